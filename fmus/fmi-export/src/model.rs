@@ -1,0 +1,235 @@
+//! What an FMU author writes: one struct whose fields are the variables, a declaration of those
+//! fields ([`Var`]), and the physics in one trait impl ([`FmuModel`]).
+
+use model_description::{
+    Capabilities, Causality, DefaultExperiment, Initial, ModelInfo, Start, VarType, Variability,
+    Variable,
+};
+use serde::{de::DeserializeOwned, Serialize};
+
+/// Accessor to the struct field behind a variable.
+pub enum Field<M> {
+    Real(fn(&mut M) -> &mut f64),
+    Integer(fn(&mut M) -> &mut i32),
+    Boolean(fn(&mut M) -> &mut bool),
+    String(fn(&mut M) -> &mut String),
+}
+
+impl<M> Clone for Field<M> {
+    fn clone(&self) -> Self {
+        match self {
+            Field::Real(f) => Field::Real(*f),
+            Field::Integer(f) => Field::Integer(*f),
+            Field::Boolean(f) => Field::Boolean(*f),
+            Field::String(f) => Field::String(*f),
+        }
+    }
+}
+
+/// One variable declaration: metadata plus the field it lives in. Value references are assigned
+/// by position in the list returned by [`FmuModel::variables`] (append new variables at the end to
+/// keep existing references stable). Start values are read from the field in `M::default()`.
+pub struct Var<M> {
+    pub meta: Variable,
+    pub field: Field<M>,
+}
+
+impl<M> Var<M> {
+    fn new(name: &str, var_type: VarType, field: Field<M>) -> Self {
+        Var {
+            meta: Variable {
+                name: name.to_string(),
+                value_reference: 0,
+                causality: Causality::Local,
+                variability: if var_type == VarType::Real {
+                    Variability::Continuous
+                } else {
+                    Variability::Discrete
+                },
+                initial: None,
+                var_type,
+                start: None,
+                unit: None,
+                declared_type: None,
+                min: None,
+                max: None,
+                description: String::new(),
+                dependencies: None,
+            },
+            field,
+        }
+    }
+    pub fn real(name: &str, f: fn(&mut M) -> &mut f64) -> Self {
+        Self::new(name, VarType::Real, Field::Real(f))
+    }
+    pub fn integer(name: &str, f: fn(&mut M) -> &mut i32) -> Self {
+        Self::new(name, VarType::Integer, Field::Integer(f))
+    }
+    pub fn boolean(name: &str, f: fn(&mut M) -> &mut bool) -> Self {
+        Self::new(name, VarType::Boolean, Field::Boolean(f))
+    }
+    pub fn string(name: &str, f: fn(&mut M) -> &mut String) -> Self {
+        Self::new(name, VarType::String, Field::String(f))
+    }
+    /// A fixed parameter (set before initialization only).
+    pub fn parameter(mut self) -> Self {
+        self.meta.causality = Causality::Parameter;
+        self.meta.variability = Variability::Fixed;
+        self
+    }
+    /// A tunable parameter (may also be set between steps).
+    pub fn tunable(mut self) -> Self {
+        self.meta.causality = Causality::Parameter;
+        self.meta.variability = Variability::Tunable;
+        self
+    }
+    pub fn input(mut self) -> Self {
+        self.meta.causality = Causality::Input;
+        self
+    }
+    pub fn output(mut self) -> Self {
+        self.meta.causality = Causality::Output;
+        self
+    }
+    pub fn local(mut self) -> Self {
+        self.meta.causality = Causality::Local;
+        self
+    }
+    /// A parameter computed from other parameters at initialization.
+    pub fn calculated_parameter(mut self) -> Self {
+        self.meta.causality = Causality::CalculatedParameter;
+        self.meta.variability = Variability::Fixed;
+        self
+    }
+    pub fn discrete(mut self) -> Self {
+        self.meta.variability = Variability::Discrete;
+        self
+    }
+    pub fn initial(mut self, i: Initial) -> Self {
+        self.meta.initial = Some(i);
+        self
+    }
+    pub fn unit(mut self, u: &str) -> Self {
+        self.meta.unit = Some(u.to_string());
+        self
+    }
+    /// Uses one of the simple types of `model_description::units::SIMPLE_TYPES` (sets the unit).
+    pub fn of_type(mut self, t: &str) -> Self {
+        let st = model_description::units::find_simple_type(t)
+            .unwrap_or_else(|| panic!("unknown simple type {t}"));
+        self.meta.declared_type = Some(t.to_string());
+        self.meta.unit = Some(st.unit.to_string());
+        self
+    }
+    pub fn min(mut self, x: f64) -> Self {
+        self.meta.min = Some(x);
+        self
+    }
+    pub fn max(mut self, x: f64) -> Self {
+        self.meta.max = Some(x);
+        self
+    }
+    pub fn range(self, lo: f64, hi: f64) -> Self {
+        self.min(lo).max(hi)
+    }
+    pub fn describe(mut self, d: &str) -> Self {
+        self.meta.description = d.to_string();
+        self
+    }
+    /// Inputs (and parameters) this output or calculated parameter depends on directly.
+    pub fn depends_on(mut self, names: &[&str]) -> Self {
+        self.meta.dependencies = Some(names.iter().map(|s| s.to_string()).collect());
+        self
+    }
+}
+
+/// Error reported by model code; the export layer logs it and maps it to a status.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ModelError {
+    /// The step (or evaluation) cannot be done as asked, but the instance is intact
+    /// (`fmi2Discard`).
+    Discard(String),
+    /// The instance cannot continue (`fmi2Error`).
+    Error(String),
+}
+
+/// Messages from the model to the importer's logger (category `logEvents` or
+/// `logStatusWarning`).
+pub trait Log {
+    fn event(&mut self, msg: &str);
+    fn warning(&mut self, msg: &str);
+}
+
+/// A logger that drops everything (for unit tests of model code).
+pub struct NoLog;
+impl Log for NoLog {
+    fn event(&mut self, _msg: &str) {}
+    fn warning(&mut self, _msg: &str) {}
+}
+
+/// A co-simulation model. The struct's fields hold parameters, inputs, outputs and internal state;
+/// `Default` gives the start values; `Clone` + serde give FMU state save/restore and
+/// serialisation, so every field that influences future steps must be part of the struct.
+pub trait FmuModel: Default + Clone + Send + Serialize + DeserializeOwned + 'static {
+    /// Model name and identifier.
+    const MODEL_IDENTIFIER: &'static str;
+    /// One-line description for `modelDescription.xml`.
+    const DESCRIPTION: &'static str;
+
+    /// The variable declarations, in value-reference order.
+    fn variables() -> Vec<Var<Self>>;
+
+    /// The default experiment (start, stop, step).
+    fn default_experiment() -> DefaultExperiment {
+        DefaultExperiment { start_time: 0.0, stop_time: 10.0, step_size: 0.01, tolerance: None }
+    }
+
+    /// Computes the initial state and calculated parameters from the parameters and start values.
+    /// Called in initialization mode whenever values were set, and at exit from it.
+    fn initialize(&mut self, start_time: f64, log: &mut dyn Log) -> Result<(), ModelError>;
+
+    /// Recomputes outputs from the current state and inputs (direct feedthrough). Called before
+    /// outputs are read when inputs changed since the last evaluation.
+    fn update_outputs(&mut self, _time: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
+        Ok(())
+    }
+
+    /// Advances the model from `time` to `time + step`, with the inputs held constant, and leaves
+    /// outputs consistent with the new time.
+    fn do_step(&mut self, time: f64, step: f64, log: &mut dyn Log) -> Result<(), ModelError>;
+}
+
+/// Model info as written to the description.
+pub fn model_info<M: FmuModel>() -> ModelInfo {
+    ModelInfo {
+        model_identifier: M::MODEL_IDENTIFIER.to_string(),
+        description: M::DESCRIPTION.to_string(),
+        author: "aerostat-fmi contributors".to_string(),
+        version: env!("CARGO_PKG_VERSION").to_string(),
+        generation_tool: concat!("aerostat fmi-export ", env!("CARGO_PKG_VERSION")).to_string(),
+        default_experiment: M::default_experiment(),
+        log_categories: model_description::standard_log_categories(),
+        capabilities: Capabilities::default(),
+    }
+}
+
+/// The declarations of `M` with value references assigned and start values read from
+/// `M::default()`.
+pub fn declared_variables<M: FmuModel>() -> Vec<Var<M>> {
+    let mut vars = M::variables();
+    let mut defaults = M::default();
+    for (i, v) in vars.iter_mut().enumerate() {
+        v.meta.value_reference = i as u32;
+        let needs_start = v.meta.causality == Causality::Input
+            || matches!(v.meta.effective_initial(), Some(Initial::Exact) | Some(Initial::Approx));
+        if needs_start {
+            v.meta.start = Some(match &v.field {
+                Field::Real(f) => Start::Real(*f(&mut defaults)),
+                Field::Integer(f) => Start::Integer(*f(&mut defaults)),
+                Field::Boolean(f) => Start::Boolean(*f(&mut defaults)),
+                Field::String(f) => Start::String(f(&mut defaults).clone()),
+            });
+        }
+    }
+    vars
+}

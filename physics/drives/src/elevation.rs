@@ -1,0 +1,215 @@
+//! Elevation drive: two geared DC motors turning the aerostat about its elevation axis
+//! (thesis 4.7.1–4.7.2, eqs 4.37–4.43, Table 4.4).
+
+use crate::{DcMotor, Zoh};
+use nalgebra::{Matrix3, Matrix3x2, Vector2, Vector3};
+use serde::{Deserialize, Serialize};
+
+/// Parameters of the elevation drive.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ElevationDriveParams {
+    /// Motor data (Table 4.4).
+    pub motor: DcMotor,
+    /// Number of motors on the elevation axis (2, 4.7.1); it multiplies the motor torque as in
+    /// eq 4.37 (2τ₁).
+    pub motor_count: f64,
+    /// Gear ratio K_G = θ₁/θ₂ (1686, 4.7.1).
+    pub gear_ratio: f64,
+    /// Inertia J₂ of the load (the aerostat) about the elevation axis (kg m²): 3.21e7, the
+    /// aerostat inertia of eq 4.29.
+    pub load_inertia: f64,
+    /// Viscous friction b₂ of the load (N m s/rad); the thesis gives none, default 0.
+    pub load_damping: f64,
+    /// Supply voltage limit (V): the applied voltage is clipped to ±this (48 V bus, 4.7.3).
+    pub supply_voltage: f64,
+}
+
+impl Default for ElevationDriveParams {
+    fn default() -> Self {
+        ElevationDriveParams {
+            motor: DcMotor::allied_mf0310025(),
+            motor_count: 2.0,
+            gear_ratio: 1686.0,
+            load_inertia: 3.21e7,
+            load_damping: 0.0,
+            supply_voltage: 48.0,
+        }
+    }
+}
+
+impl ElevationDriveParams {
+    /// Inertia reflected to the load side, J₂ + J₁K_G² (eq 4.42). Eq 4.37 counts the motor
+    /// inertia and friction once although two motors turn; the model follows the thesis (the
+    /// difference is 0.16 % of J and 0.5 % of the damping).
+    pub fn equivalent_inertia(&self) -> f64 {
+        self.load_inertia + self.motor.inertia * self.gear_ratio.powi(2)
+    }
+
+    /// Friction reflected to the load side, b₂ + b₁K_G² (eq 4.42).
+    pub fn equivalent_damping(&self) -> f64 {
+        self.load_damping + self.motor.damping * self.gear_ratio.powi(2)
+    }
+
+    /// State matrix A of eq 4.43 for x = [θ₂, ω₂, i].
+    pub fn a_matrix(&self) -> Matrix3<f64> {
+        let j = self.equivalent_inertia();
+        let m = &self.motor;
+        Matrix3::new(
+            0.0, 1.0, 0.0,
+            0.0, -self.equivalent_damping() / j, self.motor_count * self.gear_ratio * m.torque_constant / j,
+            0.0, -self.gear_ratio * m.emf_constant / m.inductance, -m.resistance / m.inductance,
+        )
+    }
+
+    /// Input matrix of eq 4.43 for u = [v, τ_E]: the voltage drives the armature current, the
+    /// external torque τ_E acts on the load in the +θ direction (the sign of eq 4.43).
+    pub fn b_matrix(&self) -> Matrix3x2<f64> {
+        Matrix3x2::new(
+            0.0, 0.0,
+            0.0, 1.0 / self.equivalent_inertia(),
+            1.0 / self.motor.inductance, 0.0,
+        )
+    }
+
+    /// Checks that the parameters describe a physical drive.
+    pub fn validate(&self) -> Result<(), String> {
+        let m = &self.motor;
+        for (name, v) in [
+            ("resistance", m.resistance),
+            ("inductance", m.inductance),
+            ("torque_constant", m.torque_constant),
+            ("emf_constant", m.emf_constant),
+            ("gear_ratio", self.gear_ratio),
+            ("load_inertia", self.load_inertia),
+            ("supply_voltage", self.supply_voltage),
+            ("motor_count", self.motor_count),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(format!("{name} = {v} must be positive"));
+            }
+        }
+        for (name, v) in [("motor inertia", m.inertia), ("motor damping", m.damping), ("load_damping", self.load_damping)] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(format!("{name} = {v} must be non-negative"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// State x = [θ₂, ω₂, i] of eq 4.43.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct ElevationState {
+    /// Elevation angle of the load θ₂ (rad).
+    pub angle: f64,
+    /// Elevation rate ω₂ (rad/s).
+    pub rate: f64,
+    /// Armature current of each motor i (A).
+    pub current: f64,
+}
+
+/// The elevation drive with its exact discretisation cached for the last step size.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ElevationDrive {
+    pub params: ElevationDriveParams,
+    pub state: ElevationState,
+    zoh: Option<Zoh<3, 2>>,
+}
+
+impl ElevationDrive {
+    pub fn new(params: ElevationDriveParams, state: ElevationState) -> Self {
+        ElevationDrive { params, state, zoh: None }
+    }
+
+    /// The voltage actually applied for a commanded `v`: clipped to the supply.
+    pub fn applied_voltage(&self, v: f64) -> f64 {
+        v.clamp(-self.params.supply_voltage, self.params.supply_voltage)
+    }
+
+    /// Advances the drive by `h` seconds with the commanded voltage `v` and external torque
+    /// `tau_e` held constant; exact for the linear model (no dependence on how a time span is cut
+    /// into steps). Returns the applied voltage.
+    pub fn step(&mut self, h: f64, v: f64, tau_e: f64) -> f64 {
+        let va = self.applied_voltage(v);
+        let p = self.params;
+        let zoh = match &self.zoh {
+            Some(z) if z.step == h => z,
+            _ => self.zoh.insert(Zoh::new(&p.a_matrix(), &p.b_matrix(), h)),
+        };
+        let x = Vector3::new(self.state.angle, self.state.rate, self.state.current);
+        let x1 = zoh.apply(&x, &Vector2::new(va, tau_e));
+        self.state = ElevationState { angle: x1[0], rate: x1[1], current: x1[2] };
+        va
+    }
+
+    /// Motor shaft speed ω₁ = K_G ω₂ (eq 4.41) (rad/s).
+    pub fn motor_speed(&self) -> f64 {
+        self.params.gear_ratio * self.state.rate
+    }
+
+    /// Torque of each motor K_m i (N m, eq 4.34).
+    pub fn motor_torque(&self) -> f64 {
+        self.params.motor.torque_constant * self.state.current
+    }
+
+    /// Electrical power drawn by all motors at applied voltage `v`: n v i (W).
+    pub fn electrical_power(&self, v: f64) -> f64 {
+        self.params.motor_count * v * self.state.current
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn step_splitting_does_not_change_the_result() {
+        let mut a = ElevationDrive::new(ElevationDriveParams::default(), ElevationState::default());
+        let mut b = a.clone();
+        for k in 0..50 {
+            let v = 48.0 * ((k as f64) * 0.3).sin();
+            a.step(0.1, v, 1.0e4);
+            for _ in 0..10 {
+                b.step(0.01, v, 1.0e4);
+            }
+        }
+        for (x, y) in [(a.state.angle, b.state.angle), (a.state.rate, b.state.rate), (a.state.current, b.state.current)] {
+            assert!((x - y).abs() <= 1e-9 * x.abs().max(1e-12), "{x} vs {y}");
+        }
+    }
+
+    #[test]
+    fn steady_speed_matches_the_dc_balance() {
+        // With v held, the drive settles where K_G K_ε ω + R i = v and n K_G K_m i = b_eq ω.
+        let p = ElevationDriveParams::default();
+        let mut d = ElevationDrive::new(p, ElevationState::default());
+        for _ in 0..200 {
+            d.step(0.5, 48.0, 0.0);
+        }
+        let m = p.motor;
+        let kg = p.gear_ratio;
+        let w = 48.0 / (kg * m.emf_constant + m.resistance * p.equivalent_damping() / (p.motor_count * kg * m.torque_constant));
+        assert!((d.state.rate - w).abs() / w < 1e-9, "{} vs {w}", d.state.rate);
+        // about 1.28 deg/s at the load
+        assert!((w.to_degrees() - 1.28).abs() < 0.02, "{}", w.to_degrees());
+    }
+
+    #[test]
+    fn supply_limit_clips_the_voltage() {
+        let d = ElevationDrive::new(ElevationDriveParams::default(), ElevationState::default());
+        assert_eq!(d.applied_voltage(2560.0), 48.0);
+        assert_eq!(d.applied_voltage(-100.0), -48.0);
+        assert_eq!(d.applied_voltage(12.5), 12.5);
+    }
+
+    #[test]
+    fn disturbance_torque_accelerates_the_load_by_tau_over_j() {
+        // Motors unpowered and at rest: the initial acceleration is τ_E / J_eq (eq 4.43).
+        let p = ElevationDriveParams::default();
+        let mut d = ElevationDrive::new(p, ElevationState::default());
+        let h = 1e-4;
+        d.step(h, 0.0, 5.0e4);
+        let expect = 5.0e4 / p.equivalent_inertia() * h;
+        assert!((d.state.rate - expect).abs() / expect < 1e-2, "{} vs {expect}", d.state.rate);
+    }
+}
