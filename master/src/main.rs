@@ -1,1 +1,110 @@
-fn main() {}
+//! `aerostat` command line.
+
+use aerostat_master::{run, Algorithm, RunOptions, Simulation};
+use anyhow::Result;
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::time::Instant;
+
+#[derive(Parser)]
+#[command(name = "aerostat", version, about = "Co-simulation master for the solar-aerostat FMUs (FMI 2.0 CS, SSP 1.0)")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a system (.ssd with FMUs in --fmu-dir, or .ssp) and write a CSV of all outputs.
+    Run {
+        system: PathBuf,
+        #[arg(long)]
+        stop: Option<f64>,
+        #[arg(long)]
+        start: Option<f64>,
+        #[arg(long, default_value_t = 0.01)]
+        step: f64,
+        #[arg(long, default_value = "gauss-seidel")]
+        algorithm: Algorithm,
+        /// Folder holding the FMUs an .ssd names (by file name).
+        #[arg(long, default_value = "target/fmu")]
+        fmu_dir: PathBuf,
+        #[arg(long, default_value = "results.csv")]
+        output: PathBuf,
+        /// Record every so many seconds (default: every step).
+        #[arg(long)]
+        output_interval: Option<f64>,
+        /// Component.variable=value (repeatable).
+        #[arg(long = "set")]
+        sets: Vec<String>,
+        /// Print every FMU log message (errors and warnings are always printed).
+        #[arg(long)]
+        verbose: bool,
+    },
+    /// Measure master overhead: steps a system without recording and prints ns per FMU step.
+    Bench {
+        system: PathBuf,
+        #[arg(long, default_value_t = 0.01)]
+        step: f64,
+        #[arg(long, default_value_t = 200_000)]
+        steps: u64,
+        #[arg(long, default_value = "gauss-seidel")]
+        algorithm: Algorithm,
+        #[arg(long, default_value = "target/fmu")]
+        fmu_dir: PathBuf,
+    },
+}
+
+fn main() {
+    if let Err(e) = real_main() {
+        eprintln!("aerostat: error: {e:#}");
+        std::process::exit(1);
+    }
+}
+
+fn real_main() -> Result<()> {
+    match Cli::parse().command {
+        Command::Run { system, stop, start, step, algorithm, fmu_dir, output, output_interval, sets, verbose } => {
+            let opts = RunOptions { start, stop, step, algorithm, sets, output_interval, fmu_dir, echo_fmu_log: verbose };
+            let t0 = Instant::now();
+            let sim = run(&system, &opts, Some(&output), true)?;
+            eprintln!(
+                "aerostat: {} from t = {} to {} s in {} steps of {} s ({:?}): {:.3} s wall; wrote {}",
+                system.display(),
+                sim.start,
+                sim.stop,
+                sim.total_steps(),
+                sim.step,
+                sim.algorithm,
+                t0.elapsed().as_secs_f64(),
+                output.display()
+            );
+            Ok(())
+        }
+        Command::Bench { system, step, steps, algorithm, fmu_dir } => {
+            let opts = RunOptions { start: Some(0.0), stop: Some(step * steps as f64), step, algorithm, fmu_dir, ..Default::default() };
+            let mut sim = Simulation::load(&system, &opts)?;
+            sim.initialize()?;
+            let n_fmu = sim.components.len() as f64;
+            let t0 = Instant::now();
+            let mut k = 0u64;
+            while sim.step()? {
+                k += 1;
+            }
+            let dt = t0.elapsed().as_secs_f64();
+            let mut row = Vec::new();
+            let t1 = Instant::now();
+            for _ in 0..(steps.min(100_000)) {
+                sim.record(&mut row)?;
+            }
+            let rec = t1.elapsed().as_secs_f64() / steps.min(100_000) as f64;
+            println!("system: {}", system.display());
+            println!("algorithm: {algorithm:?}, {k} macro steps of {step} s, {} FMUs", sim.components.len());
+            println!("wall time stepping: {dt:.4} s");
+            println!("per macro step: {:.0} ns", dt / k as f64 * 1e9);
+            println!("per FMU step (set inputs + doStep + get outputs): {:.0} ns", dt / k as f64 / n_fmu * 1e9);
+            println!("recording one row of {} outputs: {:.0} ns", sim.columns.len(), rec * 1e9);
+            Ok(())
+        }
+    }
+}

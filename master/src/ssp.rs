@@ -1,0 +1,269 @@
+//! Reader for SSP 1.0 system structure descriptions (`.ssd`, alone or inside an `.ssp`), with
+//! inline parameter sets and referenced `.ssv` files.
+
+use quick_xml::events::Event;
+use quick_xml::Reader;
+use std::path::{Path, PathBuf};
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Component {
+    pub name: String,
+    /// `source` as written, e.g. `resources/Controller.fmu`.
+    pub source: String,
+    pub connectors: Vec<(String, String)>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Connection {
+    pub start_element: String,
+    pub start_connector: String,
+    pub end_element: String,
+    pub end_connector: String,
+}
+
+/// A parameter value as written (`Component.variable`, type, value).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Parameter {
+    pub name: String,
+    pub value: String,
+}
+
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SystemDescription {
+    pub name: String,
+    pub components: Vec<Component>,
+    pub connections: Vec<Connection>,
+    pub parameters: Vec<Parameter>,
+    pub start_time: Option<f64>,
+    pub stop_time: Option<f64>,
+}
+
+#[derive(Debug, thiserror::Error)]
+#[error("{file}: {msg}")]
+pub struct SspError {
+    pub file: String,
+    pub msg: String,
+}
+
+fn attr(e: &quick_xml::events::BytesStart, key: &str) -> Option<String> {
+    e.attributes()
+        .flatten()
+        .find(|a| a.key.as_ref() == key.as_bytes())
+        .and_then(|a| a.unescape_value().ok().map(|v| v.into_owned()))
+}
+
+fn local(name: &[u8]) -> String {
+    let s = String::from_utf8_lossy(name);
+    s.rsplit(':').next().unwrap_or("").to_string()
+}
+
+/// Parses the parameters of an `.ssv` (or of an inline `ssv:ParameterSet`), prefixing names.
+fn parse_parameter_set(xml: &str, prefix: &str, file: &str) -> Result<Vec<Parameter>, SspError> {
+    let mut r = Reader::from_str(xml);
+    let mut out = Vec::new();
+    let mut current: Option<String> = None;
+    loop {
+        match r.read_event() {
+            Ok(Event::Start(e)) | Ok(Event::Empty(e)) => {
+                let n = local(e.name().as_ref());
+                if n == "Parameter" {
+                    current = attr(&e, "name");
+                } else if matches!(n.as_str(), "Real" | "Integer" | "Boolean" | "String" | "Enumeration") {
+                    if let (Some(p), Some(v)) = (current.clone(), attr(&e, "value")) {
+                        out.push(Parameter { name: format!("{prefix}{p}"), value: v });
+                    }
+                }
+            }
+            Ok(Event::Eof) => break,
+            Err(e) => return Err(SspError { file: file.into(), msg: e.to_string() }),
+            _ => {}
+        }
+    }
+    Ok(out)
+}
+
+/// Parses an SSD. `read_resource` loads referenced `.ssv` files by their `source` path.
+pub fn parse_ssd(
+    xml: &str,
+    file: &str,
+    read_resource: &dyn Fn(&str) -> Result<String, String>,
+) -> Result<SystemDescription, SspError> {
+    let err = |m: String| SspError { file: file.into(), msg: m };
+    let mut r = Reader::from_str(xml);
+    r.config_mut().trim_text(true);
+    let mut d = SystemDescription::default();
+    let mut stack: Vec<String> = Vec::new();
+    let mut component: Option<Component> = None;
+    // (binding prefix, component the binding is on)
+    let mut binding: Option<(String, Option<String>)> = None;
+    let mut inline_start: Option<usize> = None;
+    loop {
+        let pos = r.buffer_position() as usize;
+        let ev = r.read_event().map_err(|e| err(format!("XML error at byte {}: {e}", r.buffer_position())))?;
+        match ev {
+            Event::Start(ref e) | Event::Empty(ref e) => {
+                let empty = matches!(ev, Event::Empty(_));
+                let n = local(e.name().as_ref());
+                let parent = stack.last().cloned().unwrap_or_default();
+                match n.as_str() {
+                    "SystemStructureDescription" => {}
+                    "System" if d.name.is_empty() => d.name = attr(e, "name").unwrap_or_default(),
+                    "System" => return Err(err("nested systems are not supported".into())),
+                    "Component" => {
+                        component = Some(Component {
+                            name: attr(e, "name").ok_or_else(|| err("Component without name".into()))?,
+                            source: attr(e, "source").ok_or_else(|| err("Component without source".into()))?,
+                            connectors: Vec::new(),
+                        })
+                    }
+                    "Connector" if parent == "Connectors" => {
+                        if let Some(c) = component.as_mut() {
+                            c.connectors.push((attr(e, "name").unwrap_or_default(), attr(e, "kind").unwrap_or_default()));
+                        }
+                    }
+                    "Connection" => {
+                        let get = |k: &str| attr(e, k).unwrap_or_default();
+                        d.connections.push(Connection {
+                            start_element: get("startElement"),
+                            start_connector: get("startConnector"),
+                            end_element: get("endElement"),
+                            end_connector: get("endConnector"),
+                        });
+                    }
+                    "ParameterBinding" => {
+                        let on = component.as_ref().map(|c| c.name.clone());
+                        let mut prefix = attr(e, "prefix").unwrap_or_default();
+                        if let Some(c) = &on {
+                            prefix = format!("{c}.{prefix}");
+                        }
+                        if let Some(src) = attr(e, "source") {
+                            let text = read_resource(&src).map_err(|m| err(format!("parameter source {src}: {m}")))?;
+                            d.parameters.extend(parse_parameter_set(&text, &prefix, &src)?);
+                        }
+                        binding = Some((prefix, on));
+                    }
+                    "ParameterSet" if binding.is_some() && !empty => inline_start = Some(pos),
+                    "DefaultExperiment" if parent == "SystemStructureDescription" => {
+                        d.start_time = attr(e, "startTime").and_then(|s| s.parse().ok());
+                        d.stop_time = attr(e, "stopTime").and_then(|s| s.parse().ok());
+                    }
+                    _ => {}
+                }
+                if !empty {
+                    stack.push(n);
+                }
+            }
+            Event::End(ref e) => {
+                let n = local(e.name().as_ref());
+                stack.pop();
+                match n.as_str() {
+                    "Component" => {
+                        if let Some(c) = component.take() {
+                            d.components.push(c);
+                        }
+                    }
+                    "ParameterSet" => {
+                        if let (Some(start), Some((prefix, _))) = (inline_start.take(), binding.as_ref()) {
+                            let end = r.buffer_position() as usize;
+                            d.parameters.extend(parse_parameter_set(&xml[start..end], prefix, file)?);
+                        }
+                    }
+                    "ParameterBinding" => binding = None,
+                    _ => {}
+                }
+            }
+            Event::Eof => break,
+            _ => {}
+        }
+    }
+    if d.components.is_empty() {
+        return Err(err("the system has no components".into()));
+    }
+    Ok(d)
+}
+
+/// Where a system comes from: an `.ssd` with FMUs in a folder, or an `.ssp` archive.
+pub enum SystemSource {
+    Ssd { path: PathBuf, fmu_dir: PathBuf },
+    Ssp { path: PathBuf, unpacked: tempfile::TempDir },
+}
+
+impl SystemSource {
+    pub fn open(path: &Path, fmu_dir: &Path) -> Result<(SystemSource, SystemDescription), SspError> {
+        let file = path.display().to_string();
+        let err = |m: String| SspError { file: file.clone(), msg: m };
+        if path.extension().is_some_and(|e| e == "ssp") {
+            let f = std::fs::File::open(path).map_err(|e| err(e.to_string()))?;
+            let mut z = zip::ZipArchive::new(f).map_err(|e| err(format!("not a zip archive: {e}")))?;
+            let dir = tempfile::Builder::new().prefix("aerostat-ssp-").tempdir().map_err(|e| err(e.to_string()))?;
+            z.extract(dir.path()).map_err(|e| err(e.to_string()))?;
+            let xml = std::fs::read_to_string(dir.path().join("SystemStructure.ssd"))
+                .map_err(|e| err(format!("no SystemStructure.ssd: {e}")))?;
+            let root = dir.path().to_path_buf();
+            let d = parse_ssd(&xml, &file, &|src| std::fs::read_to_string(root.join(src)).map_err(|e| e.to_string()))?;
+            Ok((SystemSource::Ssp { path: path.to_path_buf(), unpacked: dir }, d))
+        } else {
+            let xml = std::fs::read_to_string(path).map_err(|e| err(e.to_string()))?;
+            let base = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+            let d = parse_ssd(&xml, &file, &|src| {
+                let p = base.join(src);
+                let alt = base.join(Path::new(src).file_name().unwrap_or_default());
+                std::fs::read_to_string(&p).or_else(|_| std::fs::read_to_string(&alt)).map_err(|e| e.to_string())
+            })?;
+            Ok((SystemSource::Ssd { path: path.to_path_buf(), fmu_dir: fmu_dir.to_path_buf() }, d))
+        }
+    }
+
+    /// The file an FMU `source` refers to.
+    pub fn resolve(&self, source: &str) -> PathBuf {
+        match self {
+            SystemSource::Ssp { unpacked, .. } => unpacked.path().join(source),
+            SystemSource::Ssd { path, fmu_dir } => {
+                let name = Path::new(source).file_name().unwrap_or_default();
+                let in_dir = fmu_dir.join(name);
+                if in_dir.exists() {
+                    in_dir
+                } else {
+                    path.parent().unwrap_or(Path::new(".")).join(source)
+                }
+            }
+        }
+    }
+
+    pub fn path(&self) -> &Path {
+        match self {
+            SystemSource::Ssd { path, .. } | SystemSource::Ssp { path, .. } => path,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reads_components_connections_and_inline_parameters() {
+        let xml = include_str!("../../examples/elevation-step.ssd");
+        let d = parse_ssd(xml, "elevation-step.ssd", &|_| Err("none".into())).unwrap();
+        assert_eq!(d.components.len(), 2);
+        assert_eq!(d.components[0].name, "Controller");
+        assert_eq!(d.components[0].source, "resources/Controller.fmu");
+        assert_eq!(d.connections.len(), 3);
+        assert_eq!(d.connections[2].start_element, "Controller");
+        assert!(d.parameters.iter().any(|p| p.name == "Controller.elevation_demand" && p.value.starts_with("1.5707963")));
+        assert_eq!(d.stop_time, Some(150.0));
+    }
+
+    #[test]
+    fn component_bindings_are_prefixed_with_the_component() {
+        let xml = r#"<ssd:SystemStructureDescription xmlns:ssd="x" xmlns:ssv="y" version="1.0" name="s">
+          <ssd:System name="S"><ssd:Elements>
+            <ssd:Component name="A" source="resources/A.fmu">
+              <ssd:ParameterBindings><ssd:ParameterBinding source="a.ssv"/></ssd:ParameterBindings>
+            </ssd:Component></ssd:Elements></ssd:System></ssd:SystemStructureDescription>"#;
+        let ssv = r#"<ssv:ParameterSet xmlns:ssv="y" version="1.0" name="p"><ssv:Parameters>
+            <ssv:Parameter name="k"><ssv:Real value="2.5"/></ssv:Parameter></ssv:Parameters></ssv:ParameterSet>"#;
+        let d = parse_ssd(xml, "s.ssd", &|src| if src == "a.ssv" { Ok(ssv.into()) } else { Err("missing".into()) }).unwrap();
+        assert_eq!(d.parameters, vec![Parameter { name: "A.k".into(), value: "2.5".into() }]);
+    }
+}
