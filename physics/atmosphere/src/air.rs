@@ -1,0 +1,220 @@
+//! Ambient air: ISA (thesis §2.6.1, eqs 2.65–2.67), the south-of-England
+//! site model at 6 km (§2.6.2, Fig 2.20, eq 2.68), humidity, density and
+//! dynamic pressure (eq 2.69). Every function takes its parameters
+//! explicitly so any quantity can be overridden.
+
+use std::f64::consts::TAU;
+
+/// ISA sea-level temperature T0, K.
+pub const ISA_T0: f64 = 288.15;
+/// ISA sea-level pressure p0, Pa.
+pub const ISA_P0: f64 = 101_325.0;
+/// ISA tropospheric lapse rate Λ, K/m.
+pub const ISA_LAPSE: f64 = 6.5e-3;
+/// Specific gas constant of dry air, J/(kg·K) (thesis §2.6.1).
+pub const R_AIR: f64 = 287.053;
+/// Specific gas constant of water vapour, J/(kg·K).
+pub const R_VAPOUR: f64 = 461.5;
+/// Standard gravity, m/s².
+pub const G0: f64 = 9.80665;
+
+/// ISA temperature, eq 2.65: `T = T0 − hΛ` (valid to 11 km).
+pub fn isa_temperature(altitude_m: f64) -> f64 {
+    ISA_T0 - altitude_m * ISA_LAPSE
+}
+
+/// Pressure of a constant-lapse-rate layer, eq 2.66 generalised to any base:
+/// `p = p_b (T_b/T)^(−g/(R Λ))`.
+pub fn lapse_pressure(p_base: f64, t_base: f64, t: f64, lapse: f64) -> f64 {
+    p_base * (t_base / t).powf(-G0 / (R_AIR * lapse))
+}
+
+/// ISA pressure, eq 2.66: `p = p0 (T0/T)^(−g/(R_air Λ))`.
+pub fn isa_pressure(altitude_m: f64) -> f64 {
+    lapse_pressure(ISA_P0, ISA_T0, isa_temperature(altitude_m), ISA_LAPSE)
+}
+
+/// Dry-air density from the ideal gas law, eq 2.67: `ρ = p/(R_air T)`.
+pub fn air_density(pressure_pa: f64, temperature_k: f64) -> f64 {
+    pressure_pa / (R_AIR * temperature_k)
+}
+
+/// ISA density at altitude (eqs 2.65–2.67).
+pub fn isa_density(altitude_m: f64) -> f64 {
+    air_density(isa_pressure(altitude_m), isa_temperature(altitude_m))
+}
+
+/// Saturation vapour pressure (Pa) over water, the Magnus–Tetens form used by
+/// thesis eq 5.26: `e_s = 611 · 10^(7.5 T/(237.7 + T))`, T in °C.
+pub fn saturation_vapour_pressure(temperature_k: f64) -> f64 {
+    let t = temperature_k - 273.15;
+    611.0 * 10f64.powf(7.5 * t / (237.7 + t))
+}
+
+/// Vapour pressure p_w in kPa, thesis eq 5.26:
+/// `p_w = 0.1 (6.11 × 10^(7.5T/(237.7+T))) · RH`, T in °C, RH as a fraction
+/// (0–1). (The 0.1 converts hPa to kPa.)
+pub fn vapour_pressure_kpa(temperature_k: f64, relative_humidity: f64) -> f64 {
+    saturation_vapour_pressure(temperature_k) * 1e-3 * relative_humidity
+}
+
+/// Humid-air density (kg/m³): dry-air partial pressure plus vapour,
+/// `ρ = (p − e)/(R_d T) + e/(R_v T)`. The thesis itself uses the dry form
+/// (eqs 2.67, 5.68); this is offered for sensitivity studies.
+pub fn humid_air_density(pressure_pa: f64, temperature_k: f64, relative_humidity: f64) -> f64 {
+    let e = vapour_pressure_kpa(temperature_k, relative_humidity) * 1e3;
+    (pressure_pa - e) / (R_AIR * temperature_k) + e / (R_VAPOUR * temperature_k)
+}
+
+/// Dynamic pressure, eq 2.69: `q = ½ ρ u_w²`.
+pub fn dynamic_pressure(density: f64, speed: f64) -> f64 {
+    0.5 * density * speed * speed
+}
+
+/// Air pressure at 6 km from air temperature, thesis regression eq 2.68
+/// (Camborne soundings, r = 0.89, 28 601 points): `p = 137.6 T + 12952.0`.
+pub fn pressure_from_temperature_eq_2_68(temperature_k: f64) -> f64 {
+    137.6 * temperature_k + 12_952.0
+}
+
+/// Mean relative humidity at 6 km over the Camborne data set (§2.6.2), %.
+pub const MEAN_RH_6KM_PERCENT: f64 = 40.77;
+
+/// Seasonal air-temperature model at 6 km for the south of England,
+/// standing in for the Camborne sounding statistics of thesis Fig 2.20.
+///
+/// Form (T in K, d day of year, 1 = 1 Jan):
+/// ```text
+/// T_mean(d) = annual_mean + amplitude · cos(2π (d − peak_day)/365.25)
+/// T_max(d)  = T_mean(d) + upper_band,   T_min(d) = T_mean(d) − lower_band
+/// ```
+/// Fig 2.20 itself is not machine-readable; the defaults are chosen so that
+/// the stated numbers are reproduced: the annual mean is the ISA value at
+/// 6 km (249.15 K), the maximum summer temperature is 267.5 K (Table 5.4),
+/// the overall max-summer − min-winter spread is 44.1 K (§2.6.2 text, so
+/// T_min = 223.4 K), and the max–min band is 29.1 K wide (text: "up to
+/// 32 K on any given day", mean 21 K). The seasonal amplitude 7.5 K with a
+/// peak on 1 August (upper-troposphere lag) is a 500 hPa mid-latitude
+/// climatology assumption, not a thesis number.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SeasonalAirTemperature {
+    pub annual_mean_k: f64,
+    pub amplitude_k: f64,
+    pub peak_day_of_year: f64,
+    pub upper_band_k: f64,
+    pub lower_band_k: f64,
+    /// Altitude the model refers to, m.
+    pub reference_altitude_m: f64,
+}
+
+impl Default for SeasonalAirTemperature {
+    fn default() -> Self {
+        // 249.15 + 7.5 + 10.85 = 267.5 ; 249.15 − 7.5 − 18.25 = 223.4
+        Self {
+            annual_mean_k: 249.15,
+            amplitude_k: 7.5,
+            peak_day_of_year: 213.0,
+            upper_band_k: 10.85,
+            lower_band_k: 18.25,
+            reference_altitude_m: 6000.0,
+        }
+    }
+}
+
+/// Which statistic of the seasonal temperature distribution to return.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TemperatureStatistic {
+    Minimum,
+    Mean,
+    Maximum,
+}
+
+impl SeasonalAirTemperature {
+    /// Temperature (K) at the reference altitude for day of year `doy`.
+    pub fn temperature(&self, doy: f64, stat: TemperatureStatistic) -> f64 {
+        let mean = self.annual_mean_k + self.amplitude_k * (TAU * (doy - self.peak_day_of_year) / 365.25).cos();
+        match stat {
+            TemperatureStatistic::Mean => mean,
+            TemperatureStatistic::Maximum => mean + self.upper_band_k,
+            TemperatureStatistic::Minimum => mean - self.lower_band_k,
+        }
+    }
+}
+
+/// Air state at a point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AirState {
+    pub temperature_k: f64,
+    pub pressure_pa: f64,
+    pub density: f64,
+    /// Relative humidity as a fraction 0–1.
+    pub relative_humidity: f64,
+}
+
+/// Extrapolate an air state known at `h_ref` to altitude `h` with the ISA
+/// lapse rate (eq 2.65) and the hydrostatic lapse-layer pressure (eq 2.66).
+/// Used to give the tether model air properties along its length when the
+/// 6 km site model is in use.
+pub fn air_at_altitude_from_reference(t_ref: f64, p_ref: f64, h_ref: f64, h: f64) -> (f64, f64) {
+    let t = t_ref - ISA_LAPSE * (h - h_ref);
+    (t, lapse_pressure(p_ref, t_ref, t, ISA_LAPSE))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn isa_at_6km_matches_thesis() {
+        // Thesis §5.4: "ISA temperature of 249.15 K at 6 km" (§2.4's 248.15 K is a typo).
+        assert!((isa_temperature(6000.0) - 249.15).abs() < 1e-12);
+        let p = isa_pressure(6000.0);
+        assert!((p - 47_181.6).abs() < 1.0, "{p}");
+        assert!((p - 47_180.0).abs() < 5.0);
+        // 0.6596 kg/m³ (§5.5.2's 0.6959 is a typo).
+        let rho = isa_density(6000.0);
+        assert!((rho - 0.6596).abs() < 2e-4, "{rho}");
+        // Sea level: 1.225 kg/m³.
+        assert!((isa_density(0.0) - 1.2250).abs() < 1e-3);
+        // 11 km tropopause: 216.65 K, 22632 Pa.
+        assert!((isa_temperature(11_000.0) - 216.65).abs() < 1e-9);
+        assert!((isa_pressure(11_000.0) - 22_632.0).abs() < 5.0);
+    }
+
+    #[test]
+    fn regression_and_site_model() {
+        // eq 2.68 at the ISA 6 km temperature is close to the ISA pressure.
+        let p = pressure_from_temperature_eq_2_68(249.15);
+        assert!((p - 47_235.04).abs() < 0.01);
+        let m = SeasonalAirTemperature::default();
+        let tmax = m.temperature(213.0, TemperatureStatistic::Maximum);
+        let tmin = m.temperature(213.0 + 365.25 / 2.0, TemperatureStatistic::Minimum);
+        assert!((tmax - 267.5).abs() < 1e-9);
+        assert!((tmax - tmin - 44.1).abs() < 1e-9);
+        // Annual mean equals ISA at 6 km.
+        let mean: f64 = (0..365).map(|d| m.temperature(d as f64 + 0.5, TemperatureStatistic::Mean)).sum::<f64>() / 365.0;
+        assert!((mean - 249.15).abs() < 0.01);
+    }
+
+    #[test]
+    fn humidity_and_dynamic_pressure() {
+        // Magnus: e_s(0 °C) = 611 Pa, e_s(20 °C) ≈ 2339 Pa (tables 2339 Pa).
+        assert!((saturation_vapour_pressure(273.15) - 611.0).abs() < 1e-9);
+        assert!((saturation_vapour_pressure(293.15) - 2339.0).abs() < 10.0);
+        // Humid air is lighter than dry air at the same p, T.
+        let dry = air_density(47_000.0, 260.0);
+        let wet = humid_air_density(47_000.0, 260.0, 1.0);
+        assert!(wet < dry && dry - wet < 2e-3);
+        assert_eq!(humid_air_density(47_000.0, 260.0, 0.0), dry);
+        // q at the 3σ wind 57 m/s and ISA 6 km density.
+        let q = dynamic_pressure(isa_density(6000.0), 57.0);
+        assert!((q - 0.5 * 0.65970 * 57.0 * 57.0).abs() < 0.5, "{q}");
+    }
+
+    #[test]
+    fn extrapolation_reproduces_isa() {
+        let (t, p) = air_at_altitude_from_reference(isa_temperature(6000.0), isa_pressure(6000.0), 6000.0, 1000.0);
+        assert!((t - isa_temperature(1000.0)).abs() < 1e-9);
+        assert!((p - isa_pressure(1000.0)).abs() < 1e-6);
+    }
+}

@@ -1,0 +1,288 @@
+//! `atmosphere` — pure-physics environment library for the tethered
+//! Sun-tracking solar aerostat of Greenhalgh (2017): Sun position, clear-sky
+//! spectral irradiance at altitude, air, wind, ground temperature and
+//! infrared. SI units, angles in radians (a `_deg` suffix marks degrees).
+//!
+//! Top-level use (setup once, then one cheap call per step):
+//! ```
+//! use atmosphere::{Environment, EnvironmentConfig, UtcDateTime};
+//! let env = Environment::new(EnvironmentConfig::default(), UtcDateTime::new(2026, 6, 21, 0, 0, 0.0));
+//! let out = env.evaluate(12.0 * 3600.0 + 6.0 * 60.0); // seconds after the epoch
+//! assert!(out.sun_elevation > 1.0 && out.direct_normal > 1000.0);
+//! ```
+
+pub mod air;
+pub mod ground;
+pub mod infrared;
+pub mod orbit;
+pub mod rng;
+pub mod spectrum;
+pub mod sun;
+pub mod time;
+pub mod wind;
+
+pub use spectrum::{AerosolType, CachedClearSky, ClearSkyIrradiance, ClearSkyModel, ClearSkyParams};
+pub use sun::{sun_position_psa, sun_vector_global, PsaCoefficients, SunPosition, PSA_2001, PSA_2020};
+pub use time::UtcDateTime;
+
+use air::{AirState, SeasonalAirTemperature, TemperatureStatistic};
+use ground::GroundTemperatureModel;
+use wind::{Gust, WeibullWind, WindProfile};
+
+/// Observer site. Defaults: 50.93 N, 1.40 W (near Southampton), 6 km.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Site {
+    pub latitude_deg: f64,
+    pub longitude_deg: f64,
+    /// Aerostat altitude above sea level, m.
+    pub altitude_m: f64,
+}
+
+impl Default for Site {
+    fn default() -> Self {
+        Self { latitude_deg: 50.93, longitude_deg: -1.40, altitude_m: 6000.0 }
+    }
+}
+
+/// How air temperature and pressure at the aerostat are obtained.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum AirModel {
+    /// ISA, eqs 2.65–2.67.
+    Isa,
+    /// Site model of §2.6.2: seasonal temperature at 6 km (Fig 2.20 fit),
+    /// pressure from regression eq 2.68, extrapolated to other altitudes with
+    /// the ISA lapse rate.
+    Seasonal { model: SeasonalAirTemperature, statistic: TemperatureStatistic },
+    /// Fixed values (e.g. Table 5.4/5.5 runs).
+    Fixed { temperature_k: f64, pressure_pa: f64 },
+}
+
+/// How the wind speed is obtained.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum WindModel {
+    /// Mean profile speed at the site altitude.
+    Mean,
+    /// Constant speed.
+    Fixed(f64),
+    /// Weibull-sampled speed with the profile's local mean and σ.
+    Weibull { seed: u64, interval_s: f64 },
+}
+
+/// Full configuration (every quantity overridable).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EnvironmentConfig {
+    pub site: Site,
+    pub clear_sky: ClearSkyParams,
+    pub psa: PsaCoefficients,
+    /// Apply Saemundsson refraction to the reported elevation and Sun vector
+    /// (off by default; the irradiance model always uses the true elevation).
+    pub apply_refraction: bool,
+    pub air: AirModel,
+    /// Relative humidity at the aerostat, fraction 0–1 (default 0.4077).
+    pub relative_humidity: f64,
+    pub wind_profile: WindProfile,
+    pub wind: WindModel,
+    /// Meteorological wind direction (from), rad clockwise from North.
+    pub wind_from_direction: f64,
+    pub gust: Option<Gust>,
+    pub ground: GroundTemperatureModel,
+    pub ground_emissivity: f64,
+    /// Clamp eq 5.21's transmittance to ≤ 1 (off: thesis-faithful).
+    pub clamp_ir_transmittance: bool,
+    /// Zenith step of the cached irradiance table, degrees.
+    pub cache_step_deg: f64,
+}
+
+impl Default for EnvironmentConfig {
+    fn default() -> Self {
+        Self {
+            site: Site::default(),
+            clear_sky: ClearSkyParams::default(),
+            psa: PSA_2020,
+            apply_refraction: false,
+            air: AirModel::Isa,
+            relative_humidity: air::MEAN_RH_6KM_PERCENT / 100.0,
+            wind_profile: WindProfile::default(),
+            wind: WindModel::Mean,
+            wind_from_direction: 270f64.to_radians(),
+            gust: None,
+            ground: GroundTemperatureModel::default(),
+            ground_emissivity: infrared::GROUND_EMISSIVITY,
+            clamp_ir_transmittance: false,
+            cache_step_deg: CachedClearSky::DEFAULT_STEP_DEG,
+        }
+    }
+}
+
+/// Everything the FMU needs at one instant. Angles in radians.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct EnvironmentOutputs {
+    pub julian_date: f64,
+    /// Sun azimuth α_s, clockwise from North.
+    pub sun_azimuth: f64,
+    /// Sun elevation ε_s (true, or apparent if refraction is enabled).
+    pub sun_elevation: f64,
+    /// Sun unit vector in global axes (x North, y West, z up), eqs 4.1–4.2.
+    pub sun_vector: [f64; 3],
+    /// Direct normal irradiance I_D, W/m².
+    pub direct_normal: f64,
+    /// Diffuse sky irradiance I_S, W/m².
+    pub diffuse: f64,
+    /// Ground-reflected irradiance I_R, W/m².
+    pub reflected: f64,
+    /// Extraterrestrial irradiance I_0, eq 2.35, W/m².
+    pub extraterrestrial: f64,
+    pub air_temperature_k: f64,
+    pub air_pressure_pa: f64,
+    pub air_density: f64,
+    /// Relative humidity, fraction.
+    pub relative_humidity: f64,
+    pub wind_speed: f64,
+    /// Wind from-direction, rad clockwise from North.
+    pub wind_direction: f64,
+    pub wind_velocity: [f64; 3],
+    pub dynamic_pressure: f64,
+    pub ground_temperature_k: f64,
+    /// Ground IR flux at altitude q_IR,g, eq 5.20, W/m².
+    pub q_ir_ground: f64,
+    /// Effective sky temperature T_sky, eq 5.25, K.
+    pub sky_temperature_k: f64,
+}
+
+/// Precomputed environment: `new` does the expensive setup (spectral model
+/// and cache, ~0.1 s release), `evaluate` is the cheap per-step call.
+#[derive(Debug, Clone)]
+pub struct Environment {
+    pub config: EnvironmentConfig,
+    pub epoch: UtcDateTime,
+    epoch_jd: f64,
+    sky: CachedClearSky,
+    lat: f64,
+    lon: f64,
+    weibull: Option<WeibullWind>,
+    /// Air state at the site when it does not depend on time (ISA / fixed),
+    /// with its sky temperature and IR transmittance (per-step savings).
+    const_air: Option<(AirState, f64, f64)>,
+    site_mean_wind: f64,
+}
+
+impl Environment {
+    pub fn new(config: EnvironmentConfig, epoch: UtcDateTime) -> Self {
+        let model = ClearSkyModel::new(config.clear_sky, config.site.altitude_m);
+        let sky = CachedClearSky::new(&model, config.cache_step_deg);
+        let h = config.site.altitude_m;
+        let weibull = match config.wind {
+            WindModel::Weibull { seed, interval_s } => {
+                Some(WeibullWind::new(seed, config.wind_profile.mean_speed(h), config.wind_profile.sigma(h), interval_s))
+            }
+            _ => None,
+        };
+        let mut env = Self {
+            config,
+            epoch,
+            epoch_jd: epoch.julian_date(),
+            sky,
+            lat: config.site.latitude_deg.to_radians(),
+            lon: config.site.longitude_deg.to_radians(),
+            weibull,
+            const_air: None,
+            site_mean_wind: config.wind_profile.mean_speed(h),
+        };
+        if !matches!(config.air, AirModel::Seasonal { .. }) {
+            let a = env.air_at(h, 1.0);
+            env.const_air = Some((a, infrared::sky_temperature(a.temperature_k, a.relative_humidity), env.ir_transmittance(a.pressure_pa)));
+        }
+        env
+    }
+
+    fn ir_transmittance(&self, pressure_pa: f64) -> f64 {
+        let pr = pressure_pa / air::ISA_P0;
+        if self.config.clamp_ir_transmittance {
+            infrared::ir_transmittance_clamped(pr)
+        } else {
+            infrared::ir_transmittance_eq_5_21(pr)
+        }
+    }
+
+    /// Air state at altitude `h` on day of year `doy` (also for the tether).
+    pub fn air_at(&self, altitude_m: f64, doy: f64) -> AirState {
+        let (t, p) = match self.config.air {
+            AirModel::Isa => (air::isa_temperature(altitude_m), air::isa_pressure(altitude_m)),
+            AirModel::Seasonal { model, statistic } => {
+                let t6 = model.temperature(doy, statistic);
+                let p6 = air::pressure_from_temperature_eq_2_68(t6);
+                air::air_at_altitude_from_reference(t6, p6, model.reference_altitude_m, altitude_m)
+            }
+            AirModel::Fixed { temperature_k, pressure_pa } => (temperature_k, pressure_pa),
+        };
+        AirState { temperature_k: t, pressure_pa: p, density: air::air_density(p, t), relative_humidity: self.config.relative_humidity }
+    }
+
+    /// Wind speed (m/s) at altitude and time (s after the epoch).
+    pub fn wind_speed_at(&self, altitude_m: f64, t_s: f64) -> f64 {
+        let prof = &self.config.wind_profile;
+        let at_site = altitude_m == self.config.site.altitude_m;
+        let mean = if at_site { self.site_mean_wind } else { prof.mean_speed(altitude_m) };
+        let base = match (self.config.wind, &self.weibull) {
+            (WindModel::Fixed(u), _) => u,
+            (WindModel::Weibull { .. }, Some(w)) => w.speed(t_s) * mean / self.site_mean_wind,
+            _ => mean,
+        };
+        base + self.config.gust.map_or(0.0, |g| g.speed(t_s))
+    }
+
+    /// Evaluate at `t_s` seconds after the epoch.
+    pub fn evaluate(&self, t_s: f64) -> EnvironmentOutputs {
+        self.evaluate_jd(self.epoch_jd + t_s / time::SECONDS_PER_DAY, t_s)
+    }
+
+    /// Evaluate at a Unix time (s since 1970-01-01 UTC).
+    pub fn evaluate_unix(&self, unix_s: f64) -> EnvironmentOutputs {
+        let jd = time::julian_date_from_unix(unix_s);
+        self.evaluate_jd(jd, (jd - self.epoch_jd) * time::SECONDS_PER_DAY)
+    }
+
+    fn evaluate_jd(&self, jd: f64, t_s: f64) -> EnvironmentOutputs {
+        let c = &self.config;
+        let sun = sun_position_psa(jd, self.lat, self.lon, &c.psa);
+        let df = orbit::distance_factor(orbit::mean_anomaly_eq_2_38(jd - time::JD_J2000), orbit::ECCENTRICITY);
+        let irr = self.sky.evaluate(sun.zenith, df);
+        let doy = time::day_of_year_from_julian_date(jd);
+        let h = c.site.altitude_m;
+        let (a, t_sky, tau) = match self.const_air {
+            Some(c) => c,
+            None => {
+                let a = self.air_at(h, doy);
+                (a, infrared::sky_temperature(a.temperature_k, a.relative_humidity), self.ir_transmittance(a.pressure_pa))
+            }
+        };
+        let mut elevation = sun.elevation;
+        if c.apply_refraction {
+            elevation += sun::refraction_saemundsson(elevation, a.pressure_pa, a.temperature_k);
+        }
+        let speed = self.wind_speed_at(h, t_s);
+        let utc_hours = (jd - 0.5).rem_euclid(1.0) * 24.0;
+        let tg = c.ground.temperature(doy, ground::local_solar_hour(utc_hours, self.lon));
+        EnvironmentOutputs {
+            julian_date: jd,
+            sun_azimuth: sun.azimuth,
+            sun_elevation: elevation,
+            sun_vector: sun_vector_global(sun.azimuth, elevation),
+            direct_normal: irr.direct_normal,
+            diffuse: irr.diffuse,
+            reflected: irr.reflected,
+            extraterrestrial: orbit::I_AVE * df,
+            air_temperature_k: a.temperature_k,
+            air_pressure_pa: a.pressure_pa,
+            air_density: a.density,
+            relative_humidity: a.relative_humidity,
+            wind_speed: speed,
+            wind_direction: c.wind_from_direction,
+            wind_velocity: wind::wind_velocity_global(speed, c.wind_from_direction),
+            dynamic_pressure: air::dynamic_pressure(a.density, speed),
+            ground_temperature_k: tg,
+            q_ir_ground: infrared::ground_ir_flux(tg, c.ground_emissivity, tau),
+            sky_temperature_k: t_sky,
+        }
+    }
+}
