@@ -151,6 +151,10 @@ pub fn parse_ssd(
                 }
                 if !empty {
                     stack.push(n);
+                } else if n == "Component" {
+                    if let Some(c) = component.take() {
+                        d.components.push(c);
+                    }
                 }
             }
             Event::End(ref e) => {

@@ -511,7 +511,7 @@ pub fn run(path: &Path, opts: &RunOptions, out: Option<&Path>, progress: bool) -
         };
         write_row(&mut sim, &mut writer)?;
         let mut k = 0u64;
-        while sim.step().with_context(|| format!("{}: step to t = {}", path.display(), sim.time + sim.step))? {
+        while sim.step().with_context(|| format!("{}: macro step from t = {} s", path.display(), sim.time))? {
             k += 1;
             if k % every == 0 || k == total {
                 write_row(&mut sim, &mut writer)?;

@@ -1,0 +1,204 @@
+"""Tests of the Atmosphere FMU with fmpy, against pvlib oracles.
+
+Run from the repository root after `cargo xtask package`:
+
+    FMU_DIR=target/fmu pytest -s tests/python/test_atmosphere.py
+
+Needs fmpy, pvlib (>= 0.10), numpy, pandas, pytest. `-s` shows the measured figures.
+"""
+
+import os
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+fmpy = pytest.importorskip("fmpy")
+pvlib = pytest.importorskip("pvlib")
+from fmpy import simulate_fmu  # noqa: E402
+from fmpy.validation import validate_fmu  # noqa: E402
+
+FMU_DIR = Path(os.environ.get("FMU_DIR", "target/fmu"))
+FMU = FMU_DIR / "Atmosphere.fmu"
+SSP = FMU_DIR.parent / "ssp" / "atmosphere-midsummer.ssp"
+
+LAT, LON, ALT = 50.93, -1.40, 6000.0
+# PSA works in UT and has no Delta T input (its fit absorbs it); pvlib's SPA needs one for the
+# Sun's ephemeris longitude. Delta T only moves the Sun's longitude by ~1e-5 deg/s, so its
+# choice changes the comparison by < 1e-4 deg; 69.2 s is the 2026 value (IERS).
+DELTA_T = 69.2
+
+OUTPUTS = [
+    "sun_azimuth", "sun_elevation", "sun_vector_x", "sun_vector_y", "sun_vector_z",
+    "direct_normal_irradiance", "diffuse_irradiance", "reflected_irradiance",
+    "extraterrestrial_irradiance", "air_temperature", "air_pressure", "air_density",
+    "relative_humidity", "wind_speed", "wind_direction", "dynamic_pressure",
+    "ground_temperature", "ground_ir_flux", "sky_temperature",
+]
+
+
+@pytest.fixture(scope="module")
+def fmu():
+    if not FMU.exists():
+        pytest.skip(f"{FMU} not built (run `cargo xtask package`, set FMU_DIR)")
+    return str(FMU)
+
+
+def start_values(ts, **extra):
+    """FMU start parameters for a UTC pandas Timestamp."""
+    v = dict(start_year=ts.year, start_month=ts.month, start_day=ts.day, start_hour=ts.hour,
+             start_minute=ts.minute, start_second=float(ts.second))
+    v.update(extra)
+    return v
+
+
+def test_validate(fmu):
+    problems = validate_fmu(fmu)
+    assert problems == [], problems
+
+
+def test_model_description(fmu):
+    md = fmpy.read_model_description(fmu)
+    by_name = {v.name: v for v in md.modelVariables}
+    for name in OUTPUTS:
+        assert by_name[name].causality == "output", name
+    assert by_name["sun_elevation"].declaredType.name == "Angle"
+    assert by_name["gust_speed"].causality == "input"
+    # only the wind outputs depend on the gust input
+    deps = {u.variable.name: [d.name for d in (u.dependencies or [])] for u in md.outputs}
+    for name in OUTPUTS:
+        expected = ["gust_speed"] if name in ("wind_speed", "dynamic_pressure") else []
+        assert deps[name] == expected, (name, deps[name])
+
+
+def test_simulate_default_experiment(fmu):
+    r = simulate_fmu(fmu)  # default experiment: 21 June 2026, 0..86400 s, 60 s step, 6 km
+    assert r["time"][-1] == pytest.approx(86400.0)
+    el = np.degrees(r["sun_elevation"])
+    i = int(np.argmax(el))
+    print(f"\n6 km, 2026-06-21: max elevation {el[i]:.3f} deg at {r['time'][i] / 3600:.3f} h UTC: "
+          f"I_D {r['direct_normal_irradiance'][i]:.1f}, I_S {r['diffuse_irradiance'][i]:.1f}, "
+          f"I_R {r['reflected_irradiance'][i]:.1f}, I_0 {r['extraterrestrial_irradiance'][i]:.1f} W/m2")
+    assert 62.2 < el[i] < 62.8
+    assert 1100 < r["direct_normal_irradiance"][i] < 1200
+    night = el < 0
+    assert np.all(r["direct_normal_irradiance"][night] == 0.0)
+    assert np.all(r["air_temperature"] == pytest.approx(249.15))  # ISA at 6 km (eq 2.65)
+    assert np.all(r["air_density"] == pytest.approx(0.6597, abs=1e-4))
+    vec = np.stack([r["sun_vector_x"], r["sun_vector_y"], r["sun_vector_z"]])
+    assert np.allclose(np.linalg.norm(vec, axis=0), 1.0)
+    assert np.allclose(vec[2], np.sin(r["sun_elevation"]))
+
+
+def test_ssp_valid():
+    if not SSP.exists():
+        pytest.skip(f"{SSP} not built")
+    from fmpy.ssp.ssd import read_ssd
+    ssd = read_ssd(str(SSP), validate=True)
+    comp = ssd.system.elements[0]
+    assert comp.name == "Atmosphere"
+    assert {c.name for c in comp.connectors} >= set(OUTPUTS)
+
+
+def sun_vector(az, el):
+    """Eqs 4.1-4.2: global axes x North, y West, z up; azimuth clockwise from North."""
+    return np.stack([np.cos(el) * np.cos(az), -np.cos(el) * np.sin(az), np.sin(el)])
+
+
+def test_sun_position_vs_spa(fmu):
+    """Hourly over 2026 at the default site and 6 km, Sun above the horizon, vs NREL SPA.
+
+    refraction = false: the FMU gives the true topocentric elevation, compared with pvlib's
+    unrefracted `elevation` column (not `apparent_elevation`).
+    """
+    t0 = pd.Timestamp("2026-01-01 00:00", tz="UTC")
+    r = simulate_fmu(fmu, start_values=start_values(t0, refraction=False), start_time=0.0,
+                     stop_time=365 * 86400.0, step_size=3600.0, output_interval=3600.0,
+                     output=["sun_azimuth", "sun_elevation", "sun_vector_x", "sun_vector_y",
+                             "sun_vector_z"])
+    times = t0 + pd.to_timedelta(r["time"], unit="s")
+    assert len(times) == 8761
+    spa = pvlib.solarposition.spa_python(times, LAT, LON, altitude=ALT, delta_t=DELTA_T, how="numpy")
+    up = spa["elevation"].to_numpy() > 0.0
+    el_spa = np.radians(spa["elevation"].to_numpy()[up])
+    az_spa = np.radians(spa["azimuth"].to_numpy()[up])
+    zen_spa = np.radians(spa["zenith"].to_numpy()[up])
+    el = r["sun_elevation"][up]
+    az = r["sun_azimuth"][up]
+    d_el = np.degrees(np.abs(el - el_spa))
+    d_az = np.abs((np.degrees(az - az_spa) + 180.0) % 360.0 - 180.0)
+    d_az_sin = d_az * np.sin(zen_spa)
+    v_fmu = np.stack([r["sun_vector_x"][up], r["sun_vector_y"][up], r["sun_vector_z"][up]])
+    v_spa = sun_vector(az_spa, el_spa)
+    sep = np.degrees(np.arccos(np.clip(np.sum(v_fmu * v_spa, axis=0), -1.0, 1.0)))
+    print(f"\nSPA comparison, 2026 hourly, {up.sum()} Sun-up samples (delta_t = {DELTA_T} s): "
+          f"elevation/zenith max {d_el.max():.5f} deg (rms {np.sqrt(np.mean(d_el**2)):.5f}), "
+          f"azimuth max {d_az.max():.5f} deg (rms {np.sqrt(np.mean(d_az**2)):.5f}), "
+          f"azimuth*sin(zenith) max {d_az_sin.max():.5f} deg, Sun-vector angle max {sep.max():.5f} deg")
+    assert up.sum() > 4300
+    assert d_el.max() < 0.01
+    assert sep.max() < 0.01
+    assert d_az_sin.max() < 0.01
+    # Raw azimuth reaches ~0.0116 deg at the highest Suns: a PSA hour-angle error of up to
+    # 0.0067 deg (1.6 s of time) amplified by 1/sin(zenith); see the FMU README.
+    assert d_az.max() < 0.015
+
+
+# Sea-level clear-sky conditions: (UTC time, label). The FMU's own true zenith is passed to
+# SPECTRL2 so that only the radiative transfer is compared.
+SEA_LEVEL_CASES = [
+    ("2026-06-21 12:00", "midsummer noon"),
+    ("2026-06-21 16:00", "midsummer afternoon"),
+    ("2026-03-20 12:00", "equinox noon"),
+    ("2026-12-21 12:00", "midwinter noon"),
+]
+
+
+def table_2_5_tropospheric(rh_percent):
+    """Angstrom exponents (lambda < 500 nm, lambda >= 500 nm) of thesis Table 2.5, tropospheric."""
+    rh = [0.0, 50.0, 70.0, 80.0, 90.0, 95.0, 98.0, 99.0]
+    lo = [1.010, 1.008, 1.005, 0.980, 0.911, 0.864, 0.797, 0.736]
+    hi = [2.389, 2.379, 2.357, 2.262, 2.130, 2.058, 1.962, 1.881]
+    return np.interp(rh_percent, rh, lo), np.interp(rh_percent, rh, hi)
+
+
+@pytest.mark.parametrize("when,label", SEA_LEVEL_CASES)
+def test_sea_level_dni_vs_spectrl2(fmu, when, label):
+    """Broadband direct normal at sea level vs pvlib's SPECTRL2 (Bird & Riordan 1986), 5 %.
+
+    Matched: pressure 101325 Pa (ISA at 0 m), precipitable water 1.4164 cm, ozone 0.3438 atm-cm,
+    aerosol optical depth at 500 nm of the library (eq 2.63 at 0 km converted with eq 2.64:
+    1.1^n2 * exp(-3.2755) = 0.0474), day of year. Not matchable: the FMU uses the two Table 2.5
+    Angstrom exponents (1.008 below / 2.381 above 500 nm) where pvlib has one (alpha = 2.381 is
+    used, the exponent of the band holding ~85 % of the direct energy); the FMU integrates the
+    ASTM G173 spectrum over 280-4000 nm (2002 lines) scaled to 1367.1 W/m2, SPECTRL2 its own
+    122-line spectrum; the FMU uses the Table 2.4 airmass of each extinction type, pvlib one
+    relative airmass (Kasten & Young 1989 here) plus its own ozone airmass.
+    """
+    ts = pd.Timestamp(when, tz="UTC")
+    rh = 40.77
+    n1, n2 = table_2_5_tropospheric(rh)
+    tau500 = 1.1**n2 * np.exp(-3.2755)
+    r = simulate_fmu(fmu, start_values=start_values(ts, altitude=0.0, ground_altitude=0.0,
+                                                    site_relative_humidity=rh / 100.0,
+                                                    precipitable_water=0.014164,
+                                                    ozone_column=0.003438, albedo=0.2),
+                     stop_time=60.0, step_size=60.0, output_interval=60.0,
+                     output=["sun_elevation", "direct_normal_irradiance", "air_pressure"])
+    zen = 90.0 - np.degrees(r["sun_elevation"][0])
+    dni_fmu = r["direct_normal_irradiance"][0]
+    assert r["air_pressure"][0] == pytest.approx(101325.0)
+    am = pvlib.atmosphere.get_relative_airmass(zen, model="kastenyoung1989")
+    doy = ts.dayofyear
+    s = pvlib.spectrum.spectrl2(
+        apparent_zenith=np.array([zen]), aoi=np.array([zen]), surface_tilt=0.0, ground_albedo=0.2,
+        surface_pressure=101325.0, relative_airmass=np.array([am]), precipitable_water=1.4164,
+        ozone=0.3438, aerosol_turbidity_500nm=tau500, dayofyear=np.array([doy]), alpha=n2)
+    wl = s["wavelength"]
+    dni_ref = float(np.trapezoid(s["dni"][:, 0], wl) if hasattr(np, "trapezoid")
+                    else np.trapz(s["dni"][:, 0], wl))
+    err = dni_fmu / dni_ref - 1.0
+    print(f"\nsea level, {label} ({when} UTC, zenith {zen:.2f} deg, airmass {am:.3f}): "
+          f"FMU I_D {dni_fmu:.1f} W/m2, SPECTRL2 {dni_ref:.1f} W/m2, difference {100 * err:+.2f} %")
+    assert abs(err) < 0.05
