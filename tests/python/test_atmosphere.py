@@ -190,7 +190,7 @@ def test_sea_level_dni_vs_spectrl2(fmu, when, label):
     dni_fmu = r["direct_normal_irradiance"][0]
     assert r["air_pressure"][0] == pytest.approx(101325.0)
     am = pvlib.atmosphere.get_relative_airmass(zen, model="kastenyoung1989")
-    doy = ts.dayofyear
+    doy = ts.day_of_year
     s = pvlib.spectrum.spectrl2(
         apparent_zenith=np.array([zen]), aoi=np.array([zen]), surface_tilt=0.0, ground_albedo=0.2,
         surface_pressure=101325.0, relative_airmass=np.array([am]), precipitable_water=1.4164,
