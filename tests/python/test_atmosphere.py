@@ -14,14 +14,15 @@ import numpy as np
 import pandas as pd
 import pytest
 
-fmpy = pytest.importorskip("fmpy")
-pvlib = pytest.importorskip("pvlib")
+import fmpy  # noqa: E402
+import pvlib  # noqa: E402
 from fmpy import simulate_fmu  # noqa: E402
 from fmpy.validation import validate_fmu  # noqa: E402
 
-FMU_DIR = Path(os.environ.get("FMU_DIR", "target/fmu"))
+from conftest import FMU_DIR, SSP_DIR  # noqa: E402
+
 FMU = FMU_DIR / "Atmosphere.fmu"
-SSP = FMU_DIR.parent / "ssp" / "atmosphere-midsummer.ssp"
+SSP = SSP_DIR / "atmosphere-midsummer.ssp"
 
 LAT, LON, ALT = 50.93, -1.40, 6000.0
 # PSA works in UT and has no Delta T input (its fit absorbs it); pvlib's SPA needs one for the
@@ -40,8 +41,7 @@ OUTPUTS = [
 
 @pytest.fixture(scope="module")
 def fmu():
-    if not FMU.exists():
-        pytest.skip(f"{FMU} not built (run `cargo xtask package`, set FMU_DIR)")
+    assert FMU.exists(), f"{FMU} not built (run `cargo xtask package`)"
     return str(FMU)
 
 
@@ -92,8 +92,7 @@ def test_simulate_default_experiment(fmu):
 
 
 def test_ssp_valid():
-    if not SSP.exists():
-        pytest.skip(f"{SSP} not built")
+    assert SSP.exists(), f"{SSP} not built (run `cargo xtask package`)"
     from fmpy.ssp.ssd import read_ssd
     ssd = read_ssd(str(SSP), validate=True)
     comp = ssd.system.elements[0]

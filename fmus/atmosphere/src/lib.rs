@@ -1,0 +1,611 @@
+//! `Atmosphere` FMU: the environment of the tethered solar aerostat of Greenhalgh (2017) at one
+//! site and altitude — Sun position (PSA), clear-sky direct/diffuse/reflected irradiance
+//! (thesis §2.5), air temperature, pressure, density and humidity, wind and gust (§2.6),
+//! ground temperature, ground infrared flux and sky temperature (§5.2.4.7).
+//!
+//! A thin wrapper of the `atmosphere` library (`physics/atmosphere`): the parameters build an
+//! [`atmosphere::EnvironmentConfig`] and a UTC epoch; the [`Environment`] (≈ 50 ms to build: the
+//! spectral clear-sky cache) is built once at initialisation and evaluated at the FMU's time
+//! (seconds after the UTC start date-time) at initialisation and at the end of every step.
+//! The model has no state besides its parameters: outputs are a pure function of (parameters,
+//! time, `gust_speed`).
+#![allow(non_snake_case)]
+
+use std::sync::Arc;
+
+use atmosphere::air::{SeasonalAirTemperature, TemperatureStatistic};
+use atmosphere::ground::GroundTemperatureModel;
+use atmosphere::wind::Gust;
+use atmosphere::{
+    AerosolType, AirModel, ClearSkyParams, Environment, EnvironmentConfig, EnvironmentOutputs, Site, UtcDateTime,
+    WindModel,
+};
+use fmi_export::model_description::DefaultExperiment;
+use fmi_export::{FmuModel, Log, ModelError, Var};
+use serde::{Deserialize, Serialize};
+
+/// The FMU's variables (fields). Everything that determines the outputs is a parameter, an input
+/// or the FMU time, so the environment itself is not serialised: it is rebuilt from the
+/// parameters when missing (e.g. after `fmi2DeSerializeFMUstate`).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Atmosphere {
+    // ---- parameters: site and time
+    pub latitude_deg: f64,
+    pub longitude_deg: f64,
+    pub altitude: f64,
+    pub start_year: i32,
+    pub start_month: i32,
+    pub start_day: i32,
+    pub start_hour: i32,
+    pub start_minute: i32,
+    pub start_second: f64,
+    // ---- parameters: Sun and clear sky
+    pub refraction: bool,
+    pub albedo: f64,
+    pub solar_constant: f64,
+    pub ground_altitude: f64,
+    pub precipitable_water: f64,
+    pub ozone_column: f64,
+    pub aerosol_type: i32,
+    // ---- parameters: air
+    pub air_model: i32,
+    pub seasonal_statistic: i32,
+    pub fixed_air_temperature: f64,
+    pub fixed_air_pressure: f64,
+    pub site_relative_humidity: f64,
+    // ---- parameters: wind
+    pub wind_model: i32,
+    pub fixed_wind_speed: f64,
+    pub wind_seed: i32,
+    pub wind_sample_interval: f64,
+    pub wind_from_direction_deg: f64,
+    pub gust_amplitude: f64,
+    pub gust_onset: f64,
+    pub gust_duration: f64,
+    // ---- parameters: ground and infrared
+    pub ground_model: i32,
+    pub ground_temperature_max: f64,
+    pub ground_temperature_min: f64,
+    pub ground_diurnal_amplitude_summer: f64,
+    pub ground_diurnal_amplitude_winter: f64,
+    pub ground_peak_day: f64,
+    pub ground_peak_solar_hour: f64,
+    pub ground_temperature_fixed: f64,
+    pub ground_emissivity: f64,
+    pub clamp_ir_transmittance: bool,
+    // ---- inputs
+    pub gust_speed: f64,
+    // ---- outputs
+    pub sun_azimuth: f64,
+    pub sun_elevation: f64,
+    pub sun_vector_x: f64,
+    pub sun_vector_y: f64,
+    pub sun_vector_z: f64,
+    pub direct_normal_irradiance: f64,
+    pub diffuse_irradiance: f64,
+    pub reflected_irradiance: f64,
+    pub extraterrestrial_irradiance: f64,
+    pub air_temperature: f64,
+    pub air_pressure: f64,
+    pub air_density: f64,
+    pub relative_humidity: f64,
+    pub wind_speed: f64,
+    pub wind_direction: f64,
+    pub dynamic_pressure: f64,
+    pub ground_temperature: f64,
+    pub ground_ir_flux: f64,
+    pub sky_temperature: f64,
+    // ---- internal (not serialised: a pure function of the parameters)
+    #[serde(skip)]
+    env: Option<Arc<Environment>>,
+}
+
+impl Default for Atmosphere {
+    fn default() -> Self {
+        let c = EnvironmentConfig::default();
+        let cs = ClearSkyParams::default();
+        let g = GroundTemperatureModel::default();
+        let gust = Gust::default();
+        let seasonal = SeasonalAirTemperature::default();
+        Atmosphere {
+            latitude_deg: c.site.latitude_deg,
+            longitude_deg: c.site.longitude_deg,
+            altitude: c.site.altitude_m,
+            start_year: 2026,
+            start_month: 6,
+            start_day: 21,
+            start_hour: 0,
+            start_minute: 0,
+            start_second: 0.0,
+            refraction: c.apply_refraction,
+            albedo: cs.ground_albedo,
+            solar_constant: cs.solar_constant,
+            ground_altitude: cs.ground_altitude_m,
+            precipitable_water: cs.precipitable_water_cm * 1e-2,
+            ozone_column: cs.ozone_atm_cm * 1e-2,
+            aerosol_type: 3,
+            air_model: 0,
+            seasonal_statistic: 0,
+            fixed_air_temperature: seasonal.annual_mean_k + seasonal.amplitude_k + seasonal.upper_band_k,
+            fixed_air_pressure: atmosphere::air::isa_pressure(6000.0),
+            site_relative_humidity: c.relative_humidity,
+            wind_model: 0,
+            fixed_wind_speed: atmosphere::wind::MEAN_WIND_6KM,
+            wind_seed: 1,
+            wind_sample_interval: 60.0,
+            wind_from_direction_deg: c.wind_from_direction.to_degrees(),
+            gust_amplitude: 0.0,
+            gust_onset: gust.onset_s,
+            gust_duration: gust.duration_s,
+            ground_model: 0,
+            ground_temperature_max: atmosphere::ground::GROUND_T_HOT_K,
+            ground_temperature_min: atmosphere::ground::GROUND_T_COLD_K,
+            ground_diurnal_amplitude_summer: g.diurnal_amplitude_summer_k,
+            ground_diurnal_amplitude_winter: g.diurnal_amplitude_winter_k,
+            ground_peak_day: g.peak_day_of_year,
+            ground_peak_solar_hour: g.peak_solar_hour,
+            ground_temperature_fixed: g.mean_k,
+            ground_emissivity: c.ground_emissivity,
+            clamp_ir_transmittance: c.clamp_ir_transmittance,
+            gust_speed: 0.0,
+            sun_azimuth: 0.0,
+            sun_elevation: 0.0,
+            sun_vector_x: 0.0,
+            sun_vector_y: 0.0,
+            sun_vector_z: 0.0,
+            direct_normal_irradiance: 0.0,
+            diffuse_irradiance: 0.0,
+            reflected_irradiance: 0.0,
+            extraterrestrial_irradiance: 0.0,
+            air_temperature: 0.0,
+            air_pressure: 0.0,
+            air_density: 0.0,
+            relative_humidity: 0.0,
+            wind_speed: 0.0,
+            wind_direction: 0.0,
+            dynamic_pressure: 0.0,
+            ground_temperature: 0.0,
+            ground_ir_flux: 0.0,
+            sky_temperature: 0.0,
+            env: None,
+        }
+    }
+}
+
+fn days_in_month(y: i32, m: i32) -> i32 {
+    match m {
+        1 | 3 | 5 | 7 | 8 | 10 | 12 => 31,
+        4 | 6 | 9 | 11 => 30,
+        _ => {
+            if (y % 4 == 0 && y % 100 != 0) || y % 400 == 0 {
+                29
+            } else {
+                28
+            }
+        }
+    }
+}
+
+impl Atmosphere {
+    /// The UTC epoch (FMU time 0) from the start parameters.
+    pub fn epoch(&self) -> Result<UtcDateTime, String> {
+        let dim = days_in_month(self.start_year, self.start_month);
+        if !(1..=12).contains(&self.start_month) || !(1..=dim).contains(&self.start_day) {
+            return Err(format!(
+                "start date {:04}-{:02}-{:02} does not exist",
+                self.start_year, self.start_month, self.start_day
+            ));
+        }
+        Ok(UtcDateTime::new(
+            self.start_year,
+            self.start_month as u32,
+            self.start_day as u32,
+            self.start_hour as u32,
+            self.start_minute as u32,
+            self.start_second,
+        ))
+    }
+
+    /// The library configuration described by the parameters.
+    #[allow(clippy::field_reassign_with_default)]
+    pub fn config(&self) -> Result<EnvironmentConfig, String> {
+        let mut c = EnvironmentConfig::default();
+        c.site = Site { latitude_deg: self.latitude_deg, longitude_deg: self.longitude_deg, altitude_m: self.altitude };
+        c.apply_refraction = self.refraction;
+        let aerosol = match self.aerosol_type {
+            0 => AerosolType::Rural,
+            1 => AerosolType::Urban,
+            2 => AerosolType::Maritime,
+            3 => AerosolType::Tropospheric,
+            k => return Err(format!("aerosol_type = {k}: must be 0 rural, 1 urban, 2 maritime, 3 tropospheric")),
+        };
+        c.clear_sky = ClearSkyParams {
+            solar_constant: self.solar_constant,
+            ground_albedo: self.albedo,
+            ground_altitude_m: self.ground_altitude,
+            precipitable_water_cm: self.precipitable_water * 1e2,
+            ozone_atm_cm: self.ozone_column * 1e2,
+            aerosol,
+            aerosol_relative_humidity_percent: self.site_relative_humidity * 100.0,
+            ..ClearSkyParams::default()
+        };
+        if self.ground_altitude > self.altitude {
+            return Err(format!(
+                "ground_altitude = {} m is above the aerostat altitude = {} m",
+                self.ground_altitude, self.altitude
+            ));
+        }
+        c.air = match self.air_model {
+            0 => AirModel::Isa,
+            1 => AirModel::Seasonal {
+                model: SeasonalAirTemperature::default(),
+                statistic: match self.seasonal_statistic {
+                    -1 => TemperatureStatistic::Minimum,
+                    0 => TemperatureStatistic::Mean,
+                    1 => TemperatureStatistic::Maximum,
+                    k => return Err(format!("seasonal_statistic = {k}: must be -1 minimum, 0 mean, 1 maximum")),
+                },
+            },
+            2 => AirModel::Fixed { temperature_k: self.fixed_air_temperature, pressure_pa: self.fixed_air_pressure },
+            k => return Err(format!("air_model = {k}: must be 0 ISA, 1 seasonal site model, 2 fixed")),
+        };
+        c.relative_humidity = self.site_relative_humidity;
+        c.wind = match self.wind_model {
+            0 => WindModel::Mean,
+            1 => WindModel::Fixed(self.fixed_wind_speed),
+            2 => WindModel::Weibull { seed: self.wind_seed as u64, interval_s: self.wind_sample_interval },
+            k => return Err(format!("wind_model = {k}: must be 0 mean profile, 1 fixed, 2 Weibull")),
+        };
+        c.wind_from_direction = self.wind_from_direction_deg.to_radians();
+        c.gust = (self.gust_amplitude != 0.0).then_some(Gust {
+            onset_s: self.gust_onset,
+            duration_s: self.gust_duration,
+            amplitude: self.gust_amplitude,
+        });
+        c.ground = match self.ground_model {
+            0 => {
+                if self.ground_temperature_max - self.ground_temperature_min
+                    < self.ground_diurnal_amplitude_summer + self.ground_diurnal_amplitude_winter
+                {
+                    return Err("ground_temperature_max - ground_temperature_min must be at least the sum of the diurnal amplitudes".into());
+                }
+                GroundTemperatureModel::fitted_to_extremes(
+                    self.ground_temperature_max,
+                    self.ground_temperature_min,
+                    self.ground_diurnal_amplitude_summer,
+                    self.ground_diurnal_amplitude_winter,
+                    self.ground_peak_day,
+                    self.ground_peak_solar_hour,
+                )
+            }
+            1 => GroundTemperatureModel::constant(self.ground_temperature_fixed),
+            k => return Err(format!("ground_model = {k}: must be 0 seasonal/diurnal, 1 constant")),
+        };
+        c.ground_emissivity = self.ground_emissivity;
+        c.clamp_ir_transmittance = self.clamp_ir_transmittance;
+        Ok(c)
+    }
+
+    /// Builds the environment unless the one held was built from the same parameters.
+    fn ensure_env(&mut self) -> Result<&Environment, ModelError> {
+        let config = self.config().map_err(ModelError::Error)?;
+        let epoch = self.epoch().map_err(ModelError::Error)?;
+        let fresh = match &self.env {
+            Some(e) => e.config == config && e.epoch == epoch,
+            None => false,
+        };
+        if !fresh {
+            self.env = Some(Arc::new(Environment::new(config, epoch)));
+        }
+        Ok(self.env.as_deref().expect("just built"))
+    }
+
+    /// Evaluates the environment at FMU time `t` (s after the epoch) and publishes the outputs.
+    fn evaluate(&mut self, t: f64) -> Result<(), ModelError> {
+        let env = match &self.env {
+            Some(e) => e.clone(),
+            None => {
+                self.ensure_env()?;
+                self.env.clone().expect("built")
+            }
+        };
+        let o = env.evaluate(t);
+        self.publish(&o);
+        Ok(())
+    }
+
+    fn publish(&mut self, o: &EnvironmentOutputs) {
+        self.sun_azimuth = o.sun_azimuth;
+        self.sun_elevation = o.sun_elevation;
+        [self.sun_vector_x, self.sun_vector_y, self.sun_vector_z] = o.sun_vector;
+        self.direct_normal_irradiance = o.direct_normal;
+        self.diffuse_irradiance = o.diffuse;
+        self.reflected_irradiance = o.reflected;
+        self.extraterrestrial_irradiance = o.extraterrestrial;
+        self.air_temperature = o.air_temperature_k;
+        self.air_pressure = o.air_pressure_pa;
+        self.air_density = o.air_density;
+        self.relative_humidity = o.relative_humidity;
+        self.wind_speed = o.wind_speed + self.gust_speed;
+        self.wind_direction = o.wind_direction;
+        self.dynamic_pressure = atmosphere::air::dynamic_pressure(o.air_density, self.wind_speed);
+        self.ground_temperature = o.ground_temperature_k;
+        self.ground_ir_flux = o.q_ir_ground;
+        self.sky_temperature = o.sky_temperature_k;
+    }
+}
+
+const GUST: &[&str] = &["gust_speed"];
+
+impl FmuModel for Atmosphere {
+    const MODEL_IDENTIFIER: &'static str = "Atmosphere";
+    const DESCRIPTION: &'static str = "Environment of the solar aerostat (Greenhalgh 2017 2.5, 2.6, 5.2.4.7): PSA Sun position, clear-sky spectral irradiance at altitude, air, wind, ground and sky temperatures";
+
+    fn variables() -> Vec<Var<Self>> {
+        type V = Var<Atmosphere>;
+        vec![
+            // ---- site and time
+            V::real("latitude_deg", |m| &mut m.latitude_deg).parameter().unit("deg").range(-90.0, 90.0)
+                .describe("Geodetic latitude of the site, degrees North"),
+            V::real("longitude_deg", |m| &mut m.longitude_deg).parameter().unit("deg").range(-180.0, 180.0)
+                .describe("Longitude of the site, degrees East"),
+            V::real("altitude", |m| &mut m.altitude).parameter().unit("m").range(0.0, 11000.0)
+                .describe("Aerostat altitude above sea level (ISA troposphere, eq 2.65, valid to 11 km)"),
+            V::integer("start_year", |m| &mut m.start_year).parameter().range(1950.0, 2100.0)
+                .describe("UTC year of FMU time 0 (PSA 2020 coefficients are fitted for 2020-2050)"),
+            V::integer("start_month", |m| &mut m.start_month).parameter().range(1.0, 12.0)
+                .describe("UTC month of FMU time 0"),
+            V::integer("start_day", |m| &mut m.start_day).parameter().range(1.0, 31.0)
+                .describe("UTC day of month of FMU time 0"),
+            V::integer("start_hour", |m| &mut m.start_hour).parameter().range(0.0, 23.0)
+                .describe("UTC hour of FMU time 0"),
+            V::integer("start_minute", |m| &mut m.start_minute).parameter().range(0.0, 59.0)
+                .describe("UTC minute of FMU time 0"),
+            V::real("start_second", |m| &mut m.start_second).parameter().unit("s").range(0.0, 60.0)
+                .describe("UTC second of FMU time 0 (FMU time is seconds after this instant, UT1 = UTC)"),
+            // ---- Sun and clear sky
+            V::boolean("refraction", |m| &mut m.refraction).parameter()
+                .describe("Add Saemundsson refraction to the reported sun_elevation and sun vector (irradiance always uses the true elevation)"),
+            V::real("albedo", |m| &mut m.albedo).parameter().unit("1").range(0.0, 1.0)
+                .describe("Broadband ground albedo (4.10.1.3) for the reflected irradiance I_R"),
+            V::real("solar_constant", |m| &mut m.solar_constant).parameter().of_type("Irradiance").range(1300.0, 1400.0)
+                .describe("Mean extraterrestrial irradiance I_ave at 1 AU (2.5.2) to which the ASTM G173 spectrum is scaled"),
+            V::real("ground_altitude", |m| &mut m.ground_altitude).parameter().unit("m").range(0.0, 5000.0)
+                .describe("Ground altitude above sea level (bottom of the atmospheric column)"),
+            V::real("precipitable_water", |m| &mut m.precipitable_water).parameter().unit("m").range(0.0, 0.1)
+                .describe("Precipitable water above the ground (0.014164 m = 1.4164 cm, U.S. Standard Atmosphere); scale height 2 km"),
+            V::real("ozone_column", |m| &mut m.ozone_column).parameter().unit("m").range(0.0, 0.01)
+                .describe("Total ozone column at STP (0.003438 m = 0.3438 atm-cm), all above the aerostat"),
+            V::integer("aerosol_type", |m| &mut m.aerosol_type).parameter().range(0.0, 3.0)
+                .describe("Aerosol model of Table 2.5 for the Angstrom exponents: 0 rural, 1 urban, 2 maritime, 3 tropospheric"),
+            // ---- air
+            V::integer("air_model", |m| &mut m.air_model).parameter().range(0.0, 2.0)
+                .describe("Air temperature/pressure: 0 ISA (eqs 2.65-2.66), 1 seasonal site model (2.6.2, eq 2.68), 2 fixed values"),
+            V::integer("seasonal_statistic", |m| &mut m.seasonal_statistic).parameter().range(-1.0, 1.0)
+                .describe("Seasonal site model statistic: -1 daily minimum, 0 mean, 1 daily maximum"),
+            V::real("fixed_air_temperature", |m| &mut m.fixed_air_temperature).parameter().of_type("Temperature").range(150.0, 350.0)
+                .describe("Air temperature for air_model = 2 (default 267.5 K, Table 5.4)"),
+            V::real("fixed_air_pressure", |m| &mut m.fixed_air_pressure).parameter().of_type("Pressure").range(1000.0, 110000.0)
+                .describe("Air pressure for air_model = 2 (default ISA at 6 km)"),
+            V::real("site_relative_humidity", |m| &mut m.site_relative_humidity).parameter().unit("1").range(0.0, 1.0)
+                .describe("Relative humidity at the aerostat as a FRACTION (default 0.4077 = 40.77 %, 2.6.2); also selects the Table 2.5 Angstrom exponents"),
+            // ---- wind
+            V::integer("wind_model", |m| &mut m.wind_model).parameter().range(0.0, 2.0)
+                .describe("Wind speed: 0 mean profile speed at the altitude (2.6.3), 1 fixed_wind_speed, 2 Weibull samples (seed wind_seed)"),
+            V::real("fixed_wind_speed", |m| &mut m.fixed_wind_speed).parameter().unit("m/s").range(0.0, 150.0)
+                .describe("Wind speed for wind_model = 1"),
+            V::integer("wind_seed", |m| &mut m.wind_seed).parameter().range(0.0, 2147483647.0)
+                .describe("Seed of the Weibull wind samples (wind_model = 2)"),
+            V::real("wind_sample_interval", |m| &mut m.wind_sample_interval).parameter().unit("s").range(1e-3, 1e6)
+                .describe("Interval between Weibull samples, linearly interpolated (wind_model = 2)"),
+            V::real("wind_from_direction_deg", |m| &mut m.wind_from_direction_deg).parameter().unit("deg").range(-360.0, 360.0)
+                .describe("Direction the wind blows FROM, degrees clockwise from North (default 270 = westerly)"),
+            V::real("gust_amplitude", |m| &mut m.gust_amplitude).parameter().unit("m/s").range(-100.0, 100.0)
+                .describe("Peak speed of a discrete 1-cos gust added to the wind speed (0 = no gust; 10.5 m/s in 4.5.2)"),
+            V::real("gust_onset", |m| &mut m.gust_onset).parameter().unit("s").range(-1e9, 1e9)
+                .describe("FMU time at which the gust starts"),
+            V::real("gust_duration", |m| &mut m.gust_duration).parameter().unit("s").range(1e-3, 1e6)
+                .describe("Duration of the 1-cos gust (not given by the thesis)"),
+            // ---- ground and infrared
+            V::integer("ground_model", |m| &mut m.ground_model).parameter().range(0.0, 1.0)
+                .describe("Ground temperature: 0 seasonal + diurnal cosines fitted to the extremes, 1 constant ground_temperature_fixed"),
+            V::real("ground_temperature_max", |m| &mut m.ground_temperature_max).parameter().of_type("Temperature").range(200.0, 350.0)
+                .describe("Annual maximum ground temperature (Tables 5.4-5.5: 309.82 K)"),
+            V::real("ground_temperature_min", |m| &mut m.ground_temperature_min).parameter().of_type("Temperature").range(200.0, 350.0)
+                .describe("Annual minimum ground temperature (Table 5.5: 272.59 K)"),
+            V::real("ground_diurnal_amplitude_summer", |m| &mut m.ground_diurnal_amplitude_summer).parameter().unit("K").range(0.0, 50.0)
+                .describe("Diurnal amplitude of the ground temperature at the seasonal peak"),
+            V::real("ground_diurnal_amplitude_winter", |m| &mut m.ground_diurnal_amplitude_winter).parameter().unit("K").range(0.0, 50.0)
+                .describe("Diurnal amplitude of the ground temperature at the seasonal minimum"),
+            V::real("ground_peak_day", |m| &mut m.ground_peak_day).parameter().unit("1").range(1.0, 366.0)
+                .describe("Day of year of the seasonal ground temperature maximum"),
+            V::real("ground_peak_solar_hour", |m| &mut m.ground_peak_solar_hour).parameter().unit("1").range(0.0, 24.0)
+                .describe("Local solar hour of the daily ground temperature maximum"),
+            V::real("ground_temperature_fixed", |m| &mut m.ground_temperature_fixed).parameter().of_type("Temperature").range(200.0, 350.0)
+                .describe("Ground temperature for ground_model = 1"),
+            V::real("ground_emissivity", |m| &mut m.ground_emissivity).parameter().unit("1").range(0.0, 1.0)
+                .describe("Ground infrared emissivity (eq 5.20)"),
+            V::boolean("clamp_ir_transmittance", |m| &mut m.clamp_ir_transmittance).parameter()
+                .describe("Clamp the IR transmittance of eq 5.21 to [0, 1] (false: thesis-faithful, exceeds 1 above ~0.4 p0)"),
+            // ---- inputs
+            V::real("gust_speed", |m| &mut m.gust_speed).input().unit("m/s").range(-200.0, 200.0)
+                .describe("External gust speed added to the wind speed along the wind direction"),
+            // ---- outputs
+            V::real("sun_azimuth", |m| &mut m.sun_azimuth).output().of_type("Angle").depends_on(&[])
+                .describe("Solar azimuth alpha_s, clockwise from North (0..2 pi)"),
+            V::real("sun_elevation", |m| &mut m.sun_elevation).output().of_type("Angle").depends_on(&[])
+                .describe("Solar elevation epsilon_s, topocentric, true (apparent if refraction)"),
+            V::real("sun_vector_x", |m| &mut m.sun_vector_x).output().unit("1").depends_on(&[])
+                .describe("Sun unit vector, North component (global axes x North, y West, z up; eqs 4.1-4.2)"),
+            V::real("sun_vector_y", |m| &mut m.sun_vector_y).output().unit("1").depends_on(&[])
+                .describe("Sun unit vector, West component"),
+            V::real("sun_vector_z", |m| &mut m.sun_vector_z).output().unit("1").depends_on(&[])
+                .describe("Sun unit vector, up component"),
+            V::real("direct_normal_irradiance", |m| &mut m.direct_normal_irradiance).output().of_type("Irradiance").depends_on(&[])
+                .describe("Clear-sky direct normal irradiance I_D at the aerostat (2.5.3)"),
+            V::real("diffuse_irradiance", |m| &mut m.diffuse_irradiance).output().of_type("Irradiance").depends_on(&[])
+                .describe("Diffuse sky irradiance I_S on an upward horizontal surface (2.5.4)"),
+            V::real("reflected_irradiance", |m| &mut m.reflected_irradiance).output().of_type("Irradiance").depends_on(&[])
+                .describe("Ground-reflected irradiance I_R on a downward horizontal surface at the aerostat"),
+            V::real("extraterrestrial_irradiance", |m| &mut m.extraterrestrial_irradiance).output().of_type("Irradiance").depends_on(&[])
+                .describe("Extraterrestrial irradiance I_0 (eq 2.35)"),
+            V::real("air_temperature", |m| &mut m.air_temperature).output().of_type("Temperature").depends_on(&[])
+                .describe("Air temperature at the aerostat"),
+            V::real("air_pressure", |m| &mut m.air_pressure).output().of_type("Pressure").depends_on(&[])
+                .describe("Air pressure at the aerostat"),
+            V::real("air_density", |m| &mut m.air_density).output().unit("kg/m3").depends_on(&[])
+                .describe("Dry-air density p/(R T), eq 2.67"),
+            V::real("relative_humidity", |m| &mut m.relative_humidity).output().unit("1").depends_on(&[])
+                .describe("Relative humidity at the aerostat, fraction 0-1"),
+            V::real("wind_speed", |m| &mut m.wind_speed).output().unit("m/s").depends_on(GUST)
+                .describe("Horizontal wind speed (model speed + parameter gust + gust_speed input)"),
+            V::real("wind_direction", |m| &mut m.wind_direction).output().of_type("Angle").depends_on(&[])
+                .describe("Direction the wind blows FROM, clockwise from North"),
+            V::real("dynamic_pressure", |m| &mut m.dynamic_pressure).output().of_type("Pressure").depends_on(GUST)
+                .describe("Dynamic pressure rho u^2 / 2 of the wind"),
+            V::real("ground_temperature", |m| &mut m.ground_temperature).output().of_type("Temperature").depends_on(&[])
+                .describe("Ground surface temperature (2.6.4 stand-in)"),
+            V::real("ground_ir_flux", |m| &mut m.ground_ir_flux).output().of_type("Irradiance").depends_on(&[])
+                .describe("Ground infrared flux at the aerostat q_IR,g (eqs 5.20-5.21)"),
+            V::real("sky_temperature", |m| &mut m.sky_temperature).output().of_type("Temperature").depends_on(&[])
+                .describe("Effective sky temperature T_sky (eq 5.25)"),
+        ]
+    }
+
+    fn default_experiment() -> DefaultExperiment {
+        DefaultExperiment { start_time: 0.0, stop_time: 86400.0, step_size: 60.0, tolerance: None }
+    }
+
+    fn initialize(&mut self, t0: f64, log: &mut dyn Log) -> Result<(), ModelError> {
+        if !(2020..=2050).contains(&self.start_year) {
+            log.warning(&format!(
+                "start_year = {}: the PSA 2020 Sun-position coefficients are fitted for 2020-2050",
+                self.start_year
+            ));
+        }
+        self.ensure_env()?;
+        self.evaluate(t0)
+    }
+
+    fn update_outputs(&mut self, t: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
+        self.evaluate(t)
+    }
+
+    fn do_step(&mut self, t: f64, h: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
+        self.evaluate(t + h)
+    }
+}
+
+fmi_export::export_fmu!(Atmosphere);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fmi_export::NoLog;
+
+    fn outputs(m: &Atmosphere) -> Vec<f64> {
+        vec![
+            m.sun_azimuth,
+            m.sun_elevation,
+            m.sun_vector_x,
+            m.sun_vector_y,
+            m.sun_vector_z,
+            m.direct_normal_irradiance,
+            m.diffuse_irradiance,
+            m.reflected_irradiance,
+            m.extraterrestrial_irradiance,
+            m.air_temperature,
+            m.air_pressure,
+            m.air_density,
+            m.relative_humidity,
+            m.wind_speed,
+            m.wind_direction,
+            m.dynamic_pressure,
+            m.ground_temperature,
+            m.ground_ir_flux,
+            m.sky_temperature,
+        ]
+    }
+
+    fn bits(v: &[f64]) -> Vec<u64> {
+        v.iter().map(|x| x.to_bits()).collect()
+    }
+
+    #[test]
+    fn midsummer_noon_elevation() {
+        let mut m = Atmosphere { start_hour: 12, ..Default::default() };
+        m.initialize(0.0, &mut NoLog).unwrap();
+        let el = m.sun_elevation.to_degrees();
+        assert!((el - 62.5).abs() < 0.3, "elevation {el}");
+        assert!(m.direct_normal_irradiance > 1000.0);
+        let v = [m.sun_vector_x, m.sun_vector_y, m.sun_vector_z];
+        assert!(((v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt() - 1.0).abs() < 1e-12);
+        assert!((v[2] - m.sun_elevation.sin()).abs() < 1e-12);
+        assert!((m.air_temperature - 249.15).abs() < 1e-9);
+    }
+
+    #[test]
+    fn steps_compose() {
+        let mut a = Atmosphere::default();
+        a.initialize(0.0, &mut NoLog).unwrap();
+        let mut b = a.clone();
+        a.do_step(0.0, 3600.0, &mut NoLog).unwrap();
+        a.do_step(3600.0, 3600.0, &mut NoLog).unwrap();
+        b.do_step(0.0, 7200.0, &mut NoLog).unwrap();
+        assert_eq!(bits(&outputs(&a)), bits(&outputs(&b)));
+    }
+
+    #[test]
+    fn state_round_trip_bit_for_bit() {
+        let mut a = Atmosphere { wind_model: 2, gust_amplitude: 5.0, gust_onset: 100.0, air_model: 1, ..Default::default() };
+        a.initialize(0.0, &mut NoLog).unwrap();
+        a.do_step(0.0, 43_210.5, &mut NoLog).unwrap();
+        // FMU state via Clone
+        let saved = a.clone();
+        // serialised state (as fmi2SerializeFMUstate does): bincode
+        let bytes = bincode::serialize(&a).unwrap();
+        let mut c: Atmosphere = bincode::deserialize(&bytes).unwrap();
+        assert!(c.env.is_none());
+        assert_eq!(bits(&outputs(&a)), bits(&outputs(&c)));
+        let mut b = saved;
+        for m in [&mut a, &mut b, &mut c] {
+            m.gust_speed = 1.5;
+            m.update_outputs(43_210.5, &mut NoLog).unwrap();
+            m.do_step(43_210.5, 17.25, &mut NoLog).unwrap();
+        }
+        assert_eq!(bits(&outputs(&a)), bits(&outputs(&b)));
+        assert_eq!(bits(&outputs(&a)), bits(&outputs(&c)));
+    }
+
+    #[test]
+    fn gust_input_feeds_through() {
+        let mut m = Atmosphere::default();
+        m.initialize(0.0, &mut NoLog).unwrap();
+        let (u0, q0) = (m.wind_speed, m.dynamic_pressure);
+        m.gust_speed = 3.0;
+        m.update_outputs(0.0, &mut NoLog).unwrap();
+        assert!((m.wind_speed - u0 - 3.0).abs() < 1e-12);
+        assert!(m.dynamic_pressure > q0);
+    }
+
+    #[test]
+    fn environment_built_once() {
+        let mut m = Atmosphere::default();
+        m.initialize(0.0, &mut NoLog).unwrap();
+        let p = Arc::as_ptr(m.env.as_ref().unwrap());
+        m.initialize(0.0, &mut NoLog).unwrap();
+        m.do_step(0.0, 1.0, &mut NoLog).unwrap();
+        assert_eq!(p, Arc::as_ptr(m.env.as_ref().unwrap()));
+        m.albedo = 0.3;
+        m.initialize(0.0, &mut NoLog).unwrap();
+        assert_ne!(p, Arc::as_ptr(m.env.as_ref().unwrap()));
+    }
+
+    #[test]
+    fn bad_parameters_rejected() {
+        let mut m = Atmosphere { start_month: 2, start_day: 30, ..Default::default() };
+        assert!(m.initialize(0.0, &mut NoLog).is_err());
+        let mut m = Atmosphere { air_model: 7, ..Default::default() };
+        assert!(m.initialize(0.0, &mut NoLog).is_err());
+    }
+}
