@@ -60,7 +60,7 @@ pub fn allowed(call: Call, state: FsmState) -> bool {
         GetRealOutputDerivatives => after_init,
         DoStep => state == StepComplete,
         CancelStep => false,
-        GetStatus => matches!(state, StepComplete | StepFailed | StepCanceled),
+        GetStatus => matches!(state, StepComplete | StepFailed | StepCanceled | Terminated),
     }
 }
 
