@@ -3,6 +3,7 @@
 //! coupling.
 
 pub mod fmu;
+pub mod plot;
 pub mod ssp;
 pub mod system;
 

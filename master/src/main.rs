@@ -41,6 +41,33 @@ enum Command {
         #[arg(long)]
         verbose: bool,
     },
+    /// Plot columns of a CSV (e.g. a run's results) as a line chart, PNG or SVG.
+    Plot {
+        csv: PathBuf,
+        /// Column on the x axis.
+        #[arg(long, default_value = "time")]
+        x: String,
+        /// Column(s) on the y axis (repeatable).
+        #[arg(long = "y", required = true)]
+        ys: Vec<String>,
+        /// Multiply x by this (e.g. 0.000277778 to plot seconds as hours).
+        #[arg(long, default_value_t = 1.0)]
+        x_scale: f64,
+        /// Multiply every y by this (e.g. 57.29578 for radians as degrees).
+        #[arg(long, default_value_t = 1.0)]
+        y_scale: f64,
+        #[arg(long, default_value = "")]
+        title: String,
+        #[arg(long)]
+        xlabel: Option<String>,
+        #[arg(long, default_value = "")]
+        ylabel: String,
+        /// Legend names, one per --y (default: the column names).
+        #[arg(long = "label")]
+        labels: Vec<String>,
+        #[arg(long, short)]
+        output: PathBuf,
+    },
     /// Measure master overhead: steps a system without recording and prints ns per FMU step.
     Bench {
         system: PathBuf,
@@ -79,6 +106,17 @@ fn real_main() -> Result<()> {
                 t0.elapsed().as_secs_f64(),
                 output.display()
             );
+            Ok(())
+        }
+        Command::Plot { csv, x, ys, x_scale, y_scale, title, xlabel, ylabel, labels, output } => {
+            let (xs, yv) = aerostat_master::plot::read_columns(&csv, &x, &ys)?;
+            let mut chart = aerostat_master::plot::Chart::new(&title, xlabel.as_deref().unwrap_or(&x), &ylabel);
+            for (k, y) in yv.iter().enumerate() {
+                let name = labels.get(k).cloned().unwrap_or_else(|| ys[k].clone());
+                chart = chart.line(&name, xs.iter().zip(y).map(|(a, b)| (a * x_scale, b * y_scale)).collect());
+            }
+            aerostat_master::plot::save(&chart, &output)?;
+            eprintln!("aerostat: wrote {}", output.display());
             Ok(())
         }
         Command::Bench { system, step, steps, algorithm, fmu_dir } => {
