@@ -12,7 +12,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 
 type Inst<M> = Instance<M>;
 
-fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
+pub fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
     if let Some(s) = p.downcast_ref::<&str>() {
         s.to_string()
     } else if let Some(s) = p.downcast_ref::<String>() {
@@ -396,7 +396,7 @@ pub unsafe fn serialized_fmu_state_size<M: FmuModel>(c: fmi2Component, state: fm
         if state.is_null() || size.is_null() {
             return i.error("fmi2SerializedFMUstateSize: NULL argument");
         }
-        *size = Inst::<M>::serialize(&*(state as *const Snapshot<M>)).len();
+        *size = i.serialize(&*(state as *const Snapshot<M>)).len();
         fmi2Status::fmi2OK
     })
 }
@@ -410,7 +410,7 @@ pub unsafe fn serialize_fmu_state<M: FmuModel>(c: fmi2Component, state: fmi2FMUs
         if state.is_null() || bytes.is_null() {
             return i.error("fmi2SerializeFMUstate: NULL argument");
         }
-        let data = Inst::<M>::serialize(&*(state as *const Snapshot<M>));
+        let data = i.serialize(&*(state as *const Snapshot<M>));
         if data.len() > size {
             return i.error(&format!("fmi2SerializeFMUstate: buffer of {size} bytes, {} needed", data.len()));
         }
@@ -561,6 +561,24 @@ pub unsafe fn get_string_status<M: FmuModel>(c: fmi2Component, kind: fmi2StatusK
             i.error(&format!("fmi2GetStringStatus: status kind {kind} is not a String status kind"))
         }
     })
+}
+
+/// Reports a model whose declaration is invalid (the variable table could not be built) through
+/// the importer's logger, since no instance exists to log through.
+///
+/// # Safety
+/// `functions` must be null or a valid callback struct; `name` null or a C string.
+pub unsafe fn report_invalid_declaration(identifier: &str, name: fmi2String, functions: *const fmi2CallbackFunctions, why: &str) {
+    if functions.is_null() {
+        return;
+    }
+    let f = &*functions;
+    let Some(logger) = f.logger else { return };
+    let msg = CString::new(format!("fmi2Instantiate: the model declaration of {identifier} is invalid: {why}").replace('%', " percent"))
+        .unwrap_or_default();
+    let fallback = CString::new(identifier).unwrap_or_default();
+    let name = if name.is_null() { fallback.as_ptr() } else { name };
+    logger(f.component_environment, name, fmi2Status::fmi2Fatal, c"logStatusError".as_ptr(), msg.as_ptr());
 }
 
 /// Not part of FMI: returns the model description, so that packaging writes exactly what the

@@ -558,38 +558,41 @@ impl<M: FmuModel> Instance<M> {
         fmi2OK
     }
 
-    pub fn serialize(s: &Snapshot<M>) -> Vec<u8> {
+    pub fn serialize(&self, s: &Snapshot<M>) -> Vec<u8> {
         let mut out = Vec::with_capacity(64);
-        out.extend_from_slice(&Self::state_tag());
+        out.extend_from_slice(&self.state_tag());
         bincode::serialize_into(&mut out, s).expect("serialising to memory cannot fail");
         out
     }
 
-    /// A tag identifying the model and its interface, so that a state of another FMU (or another
-    /// version) is refused.
-    fn state_tag() -> [u8; 8] {
-        let mut tag = [0u8; 8];
-        let guid = M::MODEL_IDENTIFIER.bytes().chain(env!("CARGO_PKG_VERSION").bytes());
-        // FNV-1a, 64 bit
+    /// A tag derived from the FMU's GUID, so that a state of another FMU or of another interface
+    /// version is refused.
+    fn state_tag(&self) -> [u8; 8] {
+        // FNV-1a, 64 bit, of the GUID
         let mut h: u64 = 0xcbf29ce484222325;
-        for b in guid {
+        for b in self.table.guid.bytes() {
             h ^= b as u64;
             h = h.wrapping_mul(0x100000001b3);
         }
-        tag.copy_from_slice(&h.to_le_bytes());
-        tag
+        h.to_le_bytes()
     }
 
     pub fn deserialize(&mut self, bytes: &[u8]) -> Result<Snapshot<M>, Status> {
         self.check(Call::FmuState, "fmi2DeSerializeFMUstate")?;
-        if bytes.len() < 8 || bytes[..8] != Self::state_tag() {
+        if bytes.len() < 8 || bytes[..8] != self.state_tag() {
             return Err(self.error(&format!(
                 "fmi2DeSerializeFMUstate: {} bytes are not a serialized state of {}",
                 bytes.len(),
                 M::MODEL_IDENTIFIER
             )));
         }
-        match bincode::deserialize::<Snapshot<M>>(&bytes[8..]) {
+        let body = &bytes[8..];
+        match bincode::deserialize::<Snapshot<M>>(body) {
+            Ok(s) if bincode::serialized_size(&s).ok() != Some(body.len() as u64) => Err(self.error(&format!(
+                "fmi2DeSerializeFMUstate: {} bytes do not hold exactly one state of {}",
+                bytes.len(),
+                M::MODEL_IDENTIFIER
+            ))),
             Ok(s) => Ok(s),
             Err(e) => Err(self.error(&format!("fmi2DeSerializeFMUstate: corrupt state: {e}"))),
         }

@@ -84,7 +84,13 @@ macro_rules! export_fmu {
             ) -> fmi2Component {
                 let t = match std::panic::catch_unwind(table) {
                     Ok(t) => t,
-                    Err(_) => return std::ptr::null_mut(),
+                    Err(p) => {
+                        let why = api::panic_message(&*p);
+                        let _ = std::panic::catch_unwind(|| {
+                            api::report_invalid_declaration(<$model as $crate::FmuModel>::MODEL_IDENTIFIER, name, functions, &why)
+                        });
+                        return std::ptr::null_mut();
+                    }
                 };
                 api::instantiate::<$model>(t, name, fmu_type, guid, resources, functions, visible, logging_on)
             }

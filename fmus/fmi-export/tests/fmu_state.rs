@@ -289,3 +289,23 @@ fn serializing_into_a_too_small_buffer_is_error() {
     f.log.expect(fmi2Error, &["fmi2SerializeFMUstate", "NULL"]);
     assert_eq!(f.free_state(&mut st), fmi2OK);
 }
+
+#[test]
+fn deserializing_a_state_with_trailing_bytes_or_a_foreign_tag_is_error() {
+    let (mut f, _) = prepared("a", 3);
+    let mut st: fmi2FMUstate = std::ptr::null_mut();
+    assert_eq!(f.get_state(&mut st), fmi2OK);
+    let bytes = f.serialize(st);
+    let mut out: fmi2FMUstate = std::ptr::null_mut();
+    let mut longer = bytes.clone();
+    longer.extend_from_slice(&[0, 1, 2]);
+    assert_eq!(f.deserialize(&longer, &mut out), fmi2Error);
+    assert!(out.is_null());
+    f.log.expect(fmi2Error, &["fmi2DeSerializeFMUstate", "exactly one state"]);
+    // The tag is derived from the GUID: flipping a tag byte makes it another FMU's state.
+    let mut foreign = bytes.clone();
+    foreign[0] ^= 0xff;
+    assert_eq!(f.deserialize(&foreign, &mut out), fmi2Error);
+    f.log.expect(fmi2Error, &["fmi2DeSerializeFMUstate", "not a serialized state"]);
+    assert_eq!(f.free_state(&mut st), fmi2OK);
+}
