@@ -7,4 +7,4 @@ pub mod plot;
 pub mod ssp;
 pub mod system;
 
-pub use system::{run, Algorithm, RunOptions, Simulation};
+pub use system::{run, run_with_summary, Algorithm, RunOptions, Simulation, Summary};

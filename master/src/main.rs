@@ -1,6 +1,6 @@
 //! `aerostat` command line.
 
-use aerostat_master::{run, Algorithm, RunOptions, Simulation};
+use aerostat_master::{run_with_summary, Algorithm, RunOptions, Simulation};
 use anyhow::Result;
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -40,6 +40,16 @@ enum Command {
         /// Print every FMU log message (errors and warnings are always printed).
         #[arg(long)]
         verbose: bool,
+        /// Communication step of one component, COMPONENT=SECONDS, a multiple of --step
+        /// (multirate; repeatable).
+        #[arg(long = "component-step")]
+        component_steps: Vec<String>,
+        /// Step components in parallel threads (Jacobi only).
+        #[arg(long, default_value_t = 1)]
+        threads: usize,
+        /// Print min/max/final of every output at the end; with a path, also write it as markdown.
+        #[arg(long, num_args = 0..=1, default_missing_value = "")]
+        summary: Option<String>,
     },
     /// Plot columns of a CSV (e.g. a run's results) as a line chart, PNG or SVG.
     Plot {
@@ -91,10 +101,29 @@ fn main() {
 
 fn real_main() -> Result<()> {
     match Cli::parse().command {
-        Command::Run { system, stop, start, step, algorithm, fmu_dir, output, output_interval, sets, verbose } => {
-            let opts = RunOptions { start, stop, step, algorithm, sets, output_interval, fmu_dir, echo_fmu_log: verbose };
+        Command::Run {
+            system, stop, start, step, algorithm, fmu_dir, output, output_interval, sets, verbose, component_steps, threads, summary,
+        } => {
+            let component_steps = component_steps
+                .iter()
+                .map(|s| {
+                    let (c, h) = s.split_once('=').ok_or_else(|| anyhow::anyhow!("--component-step {s}: expected COMPONENT=SECONDS"))?;
+                    Ok((c.trim().to_string(), h.trim().parse::<f64>().map_err(|_| anyhow::anyhow!("--component-step {s}: bad number"))?))
+                })
+                .collect::<Result<Vec<_>>>()?;
+            let opts = RunOptions {
+                start, stop, step, algorithm, sets, output_interval, fmu_dir, echo_fmu_log: verbose, component_steps, threads,
+            };
             let t0 = Instant::now();
-            let sim = run(&system, &opts, Some(&output), true)?;
+            let (sim, stats) = run_with_summary(&system, &opts, Some(&output), true)?;
+            if let Some(path) = summary {
+                let md = stats.markdown(&format!("{} — run summary", system.display()));
+                eprintln!("{md}");
+                if !path.is_empty() {
+                    std::fs::write(&path, &md)?;
+                    eprintln!("aerostat: wrote {path}");
+                }
+            }
             eprintln!(
                 "aerostat: {} from t = {} to {} s in {} steps of {} s ({:?}): {:.3} s wall; wrote {}",
                 system.display(),

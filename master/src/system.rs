@@ -48,6 +48,11 @@ pub struct RunOptions {
     pub output_interval: Option<f64>,
     pub fmu_dir: PathBuf,
     pub echo_fmu_log: bool,
+    /// Per-component communication steps `(component, step)`, each an integer multiple of
+    /// `step` (multirate).
+    pub component_steps: Vec<(String, f64)>,
+    /// Threads for stepping components in parallel (Jacobi only; 1 = sequential).
+    pub threads: usize,
 }
 
 impl Default for RunOptions {
@@ -61,6 +66,8 @@ impl Default for RunOptions {
             output_interval: None,
             fmu_dir: PathBuf::from("target/fmu"),
             echo_fmu_log: false,
+            component_steps: Vec::new(),
+            threads: 1,
         }
     }
 }
@@ -91,6 +98,8 @@ pub struct Component {
     outputs: Outputs,
     /// Links ending at this component.
     inputs: Vec<usize>,
+    /// Communication step of this component in base steps (1 = every macro step).
+    pub period: u64,
 }
 
 /// A loaded, instantiated system.
@@ -106,6 +115,7 @@ pub struct Simulation {
     pub stop: f64,
     pub step: f64,
     steps_done: u64,
+    pub threads: usize,
     /// Column names `Component.variable`, in recording order.
     pub columns: Vec<String>,
     scratch_real: Vec<f64>,
@@ -158,7 +168,7 @@ impl Simulation {
                     VarType::String => {}
                 }
             }
-            components.push(Component { name: c.name.clone(), instance, outputs, inputs: Vec::new() });
+            components.push(Component { name: c.name.clone(), instance, outputs, inputs: Vec::new(), period: 1 });
         }
         let index: HashMap<String, usize> = components.iter().enumerate().map(|(i, c)| (c.name.clone(), i)).collect();
         let mut links = Vec::new();
@@ -212,10 +222,27 @@ impl Simulation {
             stop,
             step: opts.step,
             steps_done: 0,
+            threads: opts.threads.max(1),
             columns,
             scratch_real: Vec::new(),
             scratch_int: Vec::new(),
         };
+        for (name, h) in &opts.component_steps {
+            let ratio = h / sim.step;
+            let period = ratio.round();
+            if !(period >= 1.0 && (ratio - period).abs() <= 1e-9 * ratio.max(1.0)) {
+                bail!("component step {name}={h}: must be a positive integer multiple of the base step {}", sim.step);
+            }
+            let c = sim
+                .components
+                .iter_mut()
+                .find(|c| &c.name == name)
+                .ok_or_else(|| anyhow!("component step {name}={h}: no component `{name}`"))?;
+            c.period = period as u64;
+        }
+        if sim.threads > 1 && sim.algorithm != Algorithm::Jacobi {
+            bail!("--threads {} needs --algorithm jacobi (Gauss-Seidel steps components in order)", sim.threads);
+        }
         let mut assignments: Vec<(String, String)> =
             sim.description.parameters.iter().map(|p| (p.name.clone(), p.value.clone())).collect();
         for s in &opts.sets {
@@ -337,30 +364,72 @@ impl Simulation {
         ((self.stop - self.start) / self.step - 1e-9).ceil().max(1.0) as u64
     }
 
+    /// Time at base step `k` (exact multiple of the step, clamped to the stop time).
+    fn time_at(&self, k: u64) -> f64 {
+        (self.start + k as f64 * self.step).min(self.stop)
+    }
+
     /// One macro step; returns false when the stop time is reached.
+    ///
+    /// Multirate: a component with a communication step of `p` base steps steps at the start of
+    /// each of its intervals, from `t` to `t + p h`, with the inputs current at `t` held over its
+    /// step; its outputs (valid at the end of its interval) are held for the other components
+    /// until its next step.
     pub fn step(&mut self) -> Result<bool> {
-        if self.steps_done >= self.total_steps() {
+        let total = self.total_steps();
+        let k = self.steps_done;
+        if k >= total {
             return Ok(false);
         }
-        let t = self.start + self.steps_done as f64 * self.step;
-        let t_next = (self.start + (self.steps_done + 1) as f64 * self.step).min(self.stop);
-        let h = t_next - t;
+        let t = self.time_at(k);
+        let span = |c: &Component, sim: &Simulation| -> f64 { sim.time_at((k + c.period).min(total)) - t };
+        let active: Vec<usize> = (0..self.components.len()).filter(|&i| k % self.components[i].period == 0).collect();
         match self.algorithm {
             Algorithm::Jacobi => {
-                for ci in 0..self.components.len() {
+                for &ci in &active {
                     self.apply_inputs(ci)?;
                 }
-                for c in self.components.iter_mut() {
-                    c.instance.do_step(t, h)?;
+                let spans: Vec<f64> = active.iter().map(|&ci| span(&self.components[ci], self)).collect();
+                if self.threads > 1 && active.len() > 1 {
+                    let mut jobs: Vec<(&mut Component, f64)> = Vec::new();
+                    let mut it = spans.iter();
+                    for (i, c) in self.components.iter_mut().enumerate() {
+                        if active.contains(&i) {
+                            jobs.push((c, *it.next().expect("one span per active component")));
+                        }
+                    }
+                    let per = jobs.len().div_ceil(self.threads);
+                    let results: Vec<Result<(), FmuError>> = std::thread::scope(|s| {
+                        let handles: Vec<_> = jobs
+                            .chunks_mut(per)
+                            .map(|chunk| {
+                                s.spawn(move || -> Result<(), FmuError> {
+                                    for (c, h) in chunk.iter_mut() {
+                                        c.instance.do_step(t, *h)?;
+                                    }
+                                    Ok(())
+                                })
+                            })
+                            .collect();
+                        handles.into_iter().map(|h| h.join().expect("stepping thread panicked")).collect()
+                    });
+                    for r in results {
+                        r?;
+                    }
+                } else {
+                    for (&ci, &h) in active.iter().zip(&spans) {
+                        self.components[ci].instance.do_step(t, h)?;
+                    }
                 }
                 self.refresh_all_links()?;
             }
             Algorithm::GaussSeidel => {
                 let order = std::mem::take(&mut self.order);
                 let r = (|| -> Result<(), FmuError> {
-                    for &ci in &order {
+                    for &ci in order.iter().filter(|ci| active.contains(ci)) {
                         self.refresh_links_into(ci)?;
                         self.apply_inputs(ci)?;
+                        let h = span(&self.components[ci], self);
                         self.components[ci].instance.do_step(t, h)?;
                     }
                     Ok(())
@@ -370,7 +439,7 @@ impl Simulation {
             }
         }
         self.steps_done += 1;
-        self.time = t_next;
+        self.time = self.time_at(k + 1);
         Ok(true)
     }
 
@@ -462,9 +531,68 @@ fn gauss_seidel_order(components: &[Component], links: &[Link]) -> Vec<usize> {
     order
 }
 
+/// Minimum, maximum (with their times) and final value of each recorded column.
+#[derive(Clone, Debug, Default)]
+pub struct ColumnStats {
+    pub min: f64,
+    pub min_time: f64,
+    pub max: f64,
+    pub max_time: f64,
+    pub last: f64,
+}
+
+/// Summary of a run: the statistics of every recorded output.
+#[derive(Clone, Debug, Default)]
+pub struct Summary {
+    pub columns: Vec<String>,
+    pub stats: Vec<ColumnStats>,
+    pub rows: u64,
+}
+
+impl Summary {
+    fn add(&mut self, row: &[f64]) {
+        let t = row[0];
+        if self.stats.is_empty() {
+            self.stats = row[1..]
+                .iter()
+                .map(|&v| ColumnStats { min: v, min_time: t, max: v, max_time: t, last: v })
+                .collect();
+        }
+        for (s, &v) in self.stats.iter_mut().zip(&row[1..]) {
+            if v < s.min {
+                s.min = v;
+                s.min_time = t;
+            }
+            if v > s.max {
+                s.max = v;
+                s.max_time = t;
+            }
+            s.last = v;
+        }
+        self.rows += 1;
+    }
+
+    /// The summary as a markdown table.
+    pub fn markdown(&self, title: &str) -> String {
+        let mut out = format!("# {title}\n\n{} rows recorded.\n\n| output | min | at t (s) | max | at t (s) | final |\n|---|---|---|---|---|---|\n", self.rows);
+        for (c, s) in self.columns.iter().zip(&self.stats) {
+            out.push_str(&format!(
+                "| {c} | {:.6e} | {} | {:.6e} | {} | {:.6e} |\n",
+                s.min, s.min_time, s.max, s.max_time, s.last
+            ));
+        }
+        out
+    }
+}
+
 /// Runs a system to its stop time, writing CSV rows to `out` (if any) as it goes. On error the
 /// rows written so far are flushed and the error names the FMU, call and time.
 pub fn run(path: &Path, opts: &RunOptions, out: Option<&Path>, progress: bool) -> Result<Simulation> {
+    run_with_summary(path, opts, out, progress).map(|(sim, _)| sim)
+}
+
+/// [`run`], also returning the statistics of every output over the recorded rows.
+pub fn run_with_summary(path: &Path, opts: &RunOptions, out: Option<&Path>, progress: bool) -> Result<(Simulation, Summary)> {
     let mut sim = Simulation::load(path, opts)?;
     let mut writer = match out {
         Some(p) => {
@@ -481,6 +609,7 @@ pub fn run(path: &Path, opts: &RunOptions, out: Option<&Path>, progress: bool) -
         }
         None => None,
     };
+    let mut summary = Summary { columns: sim.columns.clone(), ..Default::default() };
     let result = (|| -> Result<()> {
         sim.initialize().with_context(|| format!("{}: initialization", path.display()))?;
         let every = match opts.output_interval {
@@ -500,9 +629,11 @@ pub fn run(path: &Path, opts: &RunOptions, out: Option<&Path>, progress: bool) -
         };
         let mut row = Vec::new();
         let mut fmt = Vec::new();
+        let summary = &mut summary;
         let mut write_row = |sim: &mut Simulation, w: &mut Option<csv::Writer<std::fs::File>>| -> Result<()> {
+            sim.record(&mut row)?;
+            summary.add(&row);
             if let Some(w) = w.as_mut() {
-                sim.record(&mut row)?;
                 fmt.clear();
                 fmt.extend(row.iter().map(|x| format!("{x:?}")));
                 w.write_record(&fmt)?;
@@ -532,5 +663,5 @@ pub fn run(path: &Path, opts: &RunOptions, out: Option<&Path>, progress: bool) -
     if let Some(mut w) = writer {
         let _ = w.flush();
     }
-    result.map(|_| sim)
+    result.map(|_| (sim, summary))
 }
