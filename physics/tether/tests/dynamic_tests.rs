@@ -34,7 +34,7 @@ fn at_rest_one_hour_n20() {
 
 /// Same with Redi's 50 elements (run with `cargo test --release -p tether -- --ignored`).
 #[test]
-#[ignore]
+#[ignore = "slow in debug; run with --release -- --ignored. Always checked through the release FMU: tests/python/test_tether.py::test_dynamic_at_rest_stays_on_the_static_solution_for_an_hour"]
 fn at_rest_one_hour_n50() {
     hold_for_an_hour(50);
 }
@@ -153,7 +153,7 @@ fn gust_response() {
 /// Speed requirement: a one-hour gust simulation (N = 50, 0.1 s communication steps) in under 10 s
 /// wall time. Only meaningful in release: `cargo test --release -p tether -- --ignored`.
 #[test]
-#[ignore]
+#[ignore = "timing, release only; the scenario wall time is measured by scripts/tether-scenarios.sh (BENCHMARKS.md)"]
 fn one_hour_gust_speed_release() {
     let (mut d, inp, _) = start(50);
     let gust = DiscreteGust::one_minus_cosine(10.5, 10.0, 600.0);

@@ -1,0 +1,484 @@
+//! `Tether` FMU: the 6 km tether of the solar aerostat of Greenhalgh (2017) — static shape
+//! (thesis 2.2.6.1, eqs 2.12–2.18) or 3-D lumped-mass dynamics (2.3, 4.5.2, after Redi et al.
+//! 2011) — as an FMI 2.0 co-simulation FMU. A thin wrapper of the `tether` library
+//! (`physics/tether`) with the air and mean wind of the shared `atmosphere` library
+//! ([`air::SharedAtmosphereAir`]).
+//!
+//! * `mode = 0` (static): outputs are the converged static solution for the current inputs; the
+//!   solve (~0.1 ms) is repeated only when an input (or the built-in gust) changes.
+//! * `mode = 1` (dynamic): at initialisation the static solution for the start inputs is taken
+//!   as the state at rest; `do_step` integrates the lumped-mass model with internal sub-steps
+//!   below the explicit stability limit (symplectic Euler, 6.7 ms for the baseline), the inputs
+//!   held over chunks of at most 0.1 s (the built-in gust is sampled at each chunk midpoint).
+//!
+//! FMU state: every field is serialised except the dynamic model object, which is rebuilt from
+//! the parameters and `dynamic_state` (= `DynamicTether::to_vec`, kept after every step).
+#![allow(non_snake_case)]
+
+pub mod air;
+pub mod sizing;
+
+use fmi_export::model_description::DefaultExperiment;
+use fmi_export::{FmuModel, Log, ModelError, Var};
+use serde::{Deserialize, Serialize};
+use tether::{
+    solve_static, table_2_1, DiscreteGust, DynamicOptions, DynamicTether, StaticOptions, StaticSolution,
+    TetherInputs, TetherOutputs, TetherParams,
+};
+
+pub use air::{Air, SharedAtmosphereAir};
+
+/// Longest interval over which `do_step` holds the inputs (and the built-in gust) constant (s).
+pub const INPUT_HOLD_S: f64 = 0.1;
+
+/// The FMU's variables (fields) and state.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Tether {
+    // ---- parameters
+    pub mode: i32,
+    pub element_count: i32,
+    pub length: f64,
+    pub diameter: f64,
+    pub youngs_modulus: f64,
+    pub linear_density: f64,
+    pub axial_damping: f64,
+    pub normal_drag_coefficient: f64,
+    pub friction_drag_coefficient: f64,
+    pub aerostat_radius: f64,
+    pub aerostat_drag_coefficient: f64,
+    pub aerostat_mass: f64,
+    pub added_mass_coefficient: f64,
+    pub wind_reference_altitude: f64,
+    pub wind_profile: i32,
+    pub tether_aerodynamics: bool,
+    pub stretching: bool,
+    pub static_tolerance: f64,
+    pub max_substep: f64,
+    pub gust_amplitude: f64,
+    pub gust_onset: f64,
+    pub gust_rise: f64,
+    pub gust_hold: f64,
+    pub gust_fall: f64,
+    // ---- inputs
+    pub net_lift: f64,
+    pub wind_speed: f64,
+    pub wind_direction: f64,
+    pub gust_speed: f64,
+    // ---- outputs
+    pub top_vector_x: f64,
+    pub top_vector_y: f64,
+    pub top_vector_z: f64,
+    pub inclination: f64,
+    pub inclination_deg: f64,
+    pub tension_top: f64,
+    pub tension_ground: f64,
+    pub along_track: f64,
+    pub lateral: f64,
+    pub altitude: f64,
+    pub position_x: f64,
+    pub position_y: f64,
+    pub position_z: f64,
+    pub gust_total: f64,
+    pub internal_step: f64,
+    // ---- state
+    /// Dynamic mode: `DynamicTether::to_vec()` after the last step (empty in static mode).
+    dynamic_state: Vec<f64>,
+    /// Static mode: bit patterns of the inputs of the cached solution.
+    static_key: Option<[u64; 4]>,
+    /// Inputs at initialisation (to rebuild the dynamic model object after deserialisation).
+    init_inputs: [f64; 4],
+    #[serde(skip)]
+    dynamic: Option<DynamicTether<Air>>,
+}
+
+impl Default for Tether {
+    fn default() -> Self {
+        let p = TetherParams::baseline();
+        let i = TetherInputs::baseline();
+        Tether {
+            mode: 1,
+            element_count: 50,
+            length: p.length_m,
+            diameter: p.diameter_m,
+            youngs_modulus: p.youngs_modulus_pa,
+            linear_density: p.linear_density_kg_m,
+            axial_damping: p.axial_damping_s,
+            normal_drag_coefficient: p.normal_drag_coeff,
+            friction_drag_coefficient: p.friction_drag_coeff,
+            aerostat_radius: p.aerostat_radius_m,
+            aerostat_drag_coefficient: p.aerostat_drag_coeff,
+            aerostat_mass: p.aerostat_mass_kg,
+            added_mass_coefficient: p.aerostat_added_mass_coeff,
+            wind_reference_altitude: p.wind_ref_altitude_m,
+            wind_profile: 0,
+            tether_aerodynamics: true,
+            stretching: true,
+            static_tolerance: 1e-6,
+            max_substep: 0.0,
+            gust_amplitude: 0.0,
+            gust_onset: 60.0,
+            gust_rise: 300.0,
+            gust_hold: 0.0,
+            gust_fall: 300.0,
+            net_lift: table_2_1::net_lift_n(),
+            wind_speed: i.wind_speed_ref_m_s,
+            wind_direction: i.wind_from_azimuth_rad,
+            gust_speed: 0.0,
+            top_vector_x: 0.0,
+            top_vector_y: 0.0,
+            top_vector_z: 1.0,
+            inclination: 0.0,
+            inclination_deg: 0.0,
+            tension_top: 0.0,
+            tension_ground: 0.0,
+            along_track: 0.0,
+            lateral: 0.0,
+            altitude: 0.0,
+            position_x: 0.0,
+            position_y: 0.0,
+            position_z: 0.0,
+            gust_total: 0.0,
+            internal_step: 0.0,
+            dynamic_state: Vec::new(),
+            static_key: None,
+            init_inputs: [0.0; 4],
+            dynamic: None,
+        }
+    }
+}
+
+impl Tether {
+    /// Library parameters from the FMU parameters.
+    pub fn params(&self) -> TetherParams {
+        TetherParams {
+            length_m: self.length,
+            diameter_m: self.diameter,
+            youngs_modulus_pa: self.youngs_modulus,
+            linear_density_kg_m: self.linear_density,
+            axial_damping_s: self.axial_damping,
+            normal_drag_coeff: self.normal_drag_coefficient,
+            friction_drag_coeff: self.friction_drag_coefficient,
+            aerostat_radius_m: self.aerostat_radius,
+            aerostat_drag_coeff: self.aerostat_drag_coefficient,
+            aerostat_mass_kg: self.aerostat_mass,
+            aerostat_added_mass_coeff: self.added_mass_coefficient,
+            gravity_m_s2: tether::air::G0,
+            wind_ref_altitude_m: self.wind_reference_altitude,
+        }
+    }
+
+    pub fn air(&self) -> Result<Air, String> {
+        Air::from_choice(self.wind_profile)
+    }
+
+    pub fn static_options(&self) -> StaticOptions {
+        StaticOptions {
+            n_elements: self.element_count.max(1) as usize,
+            tether_aero: self.tether_aerodynamics,
+            stretching: self.stretching,
+            tolerance_m: self.static_tolerance,
+            ..StaticOptions::default()
+        }
+    }
+
+    fn dynamic_options(&self) -> DynamicOptions {
+        DynamicOptions {
+            n_elements: self.element_count.max(1) as usize,
+            max_substep_s: (self.max_substep > 0.0).then_some(self.max_substep),
+            ..DynamicOptions::default()
+        }
+    }
+
+    /// The built-in discrete gust ("1 − cos" rise, hold, "1 − cos" fall), if its amplitude ≠ 0.
+    pub fn builtin_gust(&self) -> Option<DiscreteGust> {
+        (self.gust_amplitude != 0.0).then_some(DiscreteGust {
+            peak_m_s: self.gust_amplitude,
+            start_s: self.gust_onset,
+            rise_s: self.gust_rise,
+            hold_s: self.gust_hold,
+            fall_s: self.gust_fall,
+        })
+    }
+
+    /// Along-track gust at time t: the `gust_speed` input plus the built-in gust.
+    pub fn gust_at(&self, t: f64) -> f64 {
+        self.gust_speed + self.builtin_gust().map_or(0.0, |g| g.velocity(t))
+    }
+
+    /// Library inputs at time t.
+    pub fn inputs_at(&self, t: f64) -> TetherInputs {
+        TetherInputs {
+            net_lift_n: self.net_lift,
+            wind_speed_ref_m_s: self.wind_speed,
+            wind_from_azimuth_rad: self.wind_direction,
+            gust_along_m_s: self.gust_at(t),
+        }
+    }
+
+    fn validate(&self) -> Result<(), String> {
+        if self.mode != 0 && self.mode != 1 {
+            return Err(format!("mode = {}: must be 0 static or 1 dynamic", self.mode));
+        }
+        if self.element_count < 2 {
+            return Err(format!("element_count = {}: must be >= 2", self.element_count));
+        }
+        let pos = [
+            ("length", self.length),
+            ("diameter", self.diameter),
+            ("youngs_modulus", self.youngs_modulus),
+            ("linear_density", self.linear_density),
+            ("aerostat_radius", self.aerostat_radius),
+            ("aerostat_mass", self.aerostat_mass),
+            ("wind_reference_altitude", self.wind_reference_altitude),
+            ("static_tolerance", self.static_tolerance),
+        ];
+        for (n, v) in pos {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(format!("{n} = {v}: must be positive and finite"));
+            }
+        }
+        if self.builtin_gust().is_some() && !(self.gust_rise > 0.0 && self.gust_fall > 0.0 && self.gust_hold >= 0.0) {
+            return Err("gust_rise and gust_fall must be > 0 and gust_hold >= 0".into());
+        }
+        self.air()?;
+        Ok(())
+    }
+
+    /// Static solution for the given inputs (same parameters, air and element count as the FMU).
+    pub fn solve_static(&self, inputs: &TetherInputs) -> Result<StaticSolution, String> {
+        let air = self.air()?;
+        solve_static(&self.params(), &air, inputs, &self.static_options()).map_err(|e| e.to_string())
+    }
+
+    fn publish(&mut self, o: &TetherOutputs, gust: f64) {
+        [self.top_vector_x, self.top_vector_y, self.top_vector_z] = o.top_unit;
+        self.inclination = o.inclination_rad;
+        self.inclination_deg = o.inclination_rad.to_degrees();
+        self.tension_top = o.tension_top_n;
+        self.tension_ground = o.tension_ground_n;
+        self.along_track = o.along_track_m;
+        self.lateral = o.lateral_m;
+        self.altitude = o.altitude_m;
+        [self.position_x, self.position_y, self.position_z] = o.aerostat_position_m;
+        self.gust_total = gust;
+    }
+
+    fn key(inp: &TetherInputs) -> [u64; 4] {
+        [
+            inp.net_lift_n.to_bits(),
+            inp.wind_speed_ref_m_s.to_bits(),
+            inp.wind_from_azimuth_rad.to_bits(),
+            inp.gust_along_m_s.to_bits(),
+        ]
+    }
+
+    /// Static mode: re-solve if the inputs at time t differ from the cached ones.
+    fn evaluate_static(&mut self, t: f64) -> Result<(), String> {
+        let inp = self.inputs_at(t);
+        let key = Self::key(&inp);
+        if self.static_key == Some(key) {
+            return Ok(());
+        }
+        let s = self.solve_static(&inp)?;
+        self.publish(&s.outputs(), inp.gust_along_m_s);
+        self.static_key = Some(key);
+        Ok(())
+    }
+
+    /// Builds the dynamic model at rest on the static solution for `inputs`.
+    fn build_dynamic(&self, inputs: &TetherInputs) -> Result<DynamicTether<Air>, String> {
+        let air = self.air()?;
+        let stat = self.solve_static(inputs)?;
+        DynamicTether::from_static(self.params(), air, self.dynamic_options(), &stat, inputs).map_err(|e| e.to_string())
+    }
+
+    /// The dynamic model object, rebuilt from `dynamic_state` if missing (after deserialisation).
+    fn dynamic_model(&mut self) -> Result<&mut DynamicTether<Air>, String> {
+        if self.dynamic.is_none() {
+            let [l, u, d, g] = self.init_inputs;
+            let inp = TetherInputs { net_lift_n: l, wind_speed_ref_m_s: u, wind_from_azimuth_rad: d, gust_along_m_s: g };
+            let mut m = self.build_dynamic(&inp)?;
+            m.from_slice(&self.dynamic_state).map_err(|e| e.to_string())?;
+            self.dynamic = Some(m);
+        }
+        Ok(self.dynamic.as_mut().expect("just built"))
+    }
+
+    /// Node positions (m, global axes), node 0 = aerostat … last = anchor, of the current state
+    /// (dynamic mode) or of the static solution for the current inputs at time t (static mode).
+    pub fn node_positions(&mut self, t: f64) -> Result<Vec<[f64; 3]>, String> {
+        if self.mode == 1 {
+            Ok(self.dynamic_model()?.node_positions())
+        } else {
+            Ok(self.solve_static(&self.inputs_at(t))?.nodes)
+        }
+    }
+}
+
+const INPUTS: &[&str] = &["net_lift", "wind_speed", "wind_direction", "gust_speed"];
+
+impl FmuModel for Tether {
+    const MODEL_IDENTIFIER: &'static str = "Tether";
+    const DESCRIPTION: &'static str = "Tether of the solar aerostat (Greenhalgh 2017 2.2.6, 2.3, 4.5): static shape (eqs 2.12-2.18) or 3-D lumped-mass dynamics, ISA air and shared mean-wind profile";
+
+    fn variables() -> Vec<Var<Self>> {
+        type V = Var<Tether>;
+        vec![
+            // ---- parameters
+            V::integer("mode", |m| &mut m.mode).parameter().range(0.0, 1.0)
+                .describe("0 static (eqs 2.12-2.18 re-solved when inputs change), 1 dynamic lumped-mass model started at the static solution"),
+            V::integer("element_count", |m| &mut m.element_count).parameter().range(2.0, 1000.0)
+                .describe("Number of tether elements N (N+1 nodes; 50 as Redi)"),
+            V::real("length", |m| &mut m.length).parameter().unit("m").range(1.0, 1e5)
+                .describe("Unstretched tether length (Table 2.1: 6000 m)"),
+            V::real("diameter", |m| &mut m.diameter).parameter().unit("m").range(1e-4, 1.0)
+                .describe("Tether diameter, aerodynamic and equivalent solid (baseline 21.0 mm: Kevlar by eq 2.33 f_s=3 + 2 Al conductors by eq 2.25 at 10 kV)"),
+            V::real("youngs_modulus", |m| &mut m.youngs_modulus).parameter().unit("Pa").range(1e6, 1e13)
+                .describe("Young's modulus on the solid area pi d^2/4 (eq 2.14; baseline 104 GPa = Kevlar 112 GPa + Al 69 GPa, assumed)"),
+            V::real("linear_density", |m| &mut m.linear_density).parameter().unit("kg/m").range(1e-4, 100.0)
+                .describe("Mass per unit unstretched length (Table 2.1: 34.2 kN / (g 6000 m) = 0.581 kg/m)"),
+            V::real("axial_damping", |m| &mut m.axial_damping).parameter().unit("s").range(0.0, 10.0)
+                .describe("Kelvin-Voigt retardation time eta of the axial force T = YA (eps + eta deps/dt), dynamic mode (assumed 2 ms)"),
+            V::real("normal_drag_coefficient", |m| &mut m.normal_drag_coefficient).parameter().unit("1").range(0.0, 10.0)
+                .describe("Tether cross-flow coefficient, 1.1 in C_L = 1.1 cos sin, C_D = 0.02 + 1.1 sin^3 (eq 2.17)"),
+            V::real("friction_drag_coefficient", |m| &mut m.friction_drag_coefficient).parameter().unit("1").range(0.0, 1.0)
+                .describe("Tether skin-friction drag coefficient, 0.02 in C_D (eq 2.17)"),
+            V::real("aerostat_radius", |m| &mut m.aerostat_radius).parameter().unit("m").range(0.1, 1000.0)
+                .describe("Aerostat (sphere) radius; drag area pi r^2 (Table 2.1: 32.5 m, 3318 m2)"),
+            V::real("aerostat_drag_coefficient", |m| &mut m.aerostat_drag_coefficient).parameter().unit("1").range(0.0, 10.0)
+                .describe("Aerostat drag coefficient C_DB on pi r^2 (eq 2.12: 0.2)"),
+            V::real("aerostat_mass", |m| &mut m.aerostat_mass).parameter().unit("kg").range(1.0, 1e8)
+                .describe("Aerostat mass without tether, dynamic mode ((950 - 319.2) kN / g = 64.3 t)"),
+            V::real("added_mass_coefficient", |m| &mut m.added_mass_coefficient).parameter().unit("1").range(0.0, 10.0)
+                .describe("Aerostat added mass = C_a rho (4/3) pi r^3, dynamic mode (0.5, sphere)"),
+            V::real("wind_reference_altitude", |m| &mut m.wind_reference_altitude).parameter().unit("m").range(1.0, 20000.0)
+                .describe("Altitude at which the wind_speed input is given (6000 m); the profile gives the shape"),
+            V::integer("wind_profile", |m| &mut m.wind_profile).parameter().range(0.0, 2.0)
+                .describe("Mean-wind shape: 0 shared atmosphere library (power law 0.3, as the Atmosphere FMU), 1 tether crate (power law 1/7), 2 uniform"),
+            V::boolean("tether_aerodynamics", |m| &mut m.tether_aerodynamics).parameter()
+                .describe("Static mode: include the tether lift and drag of eq 2.17 (off + stretching off = catenary eq 2.11)"),
+            V::boolean("stretching", |m| &mut m.stretching).parameter()
+                .describe("Static mode: include the Hooke stretching of eq 2.14"),
+            V::real("static_tolerance", |m| &mut m.static_tolerance).parameter().unit("m").range(1e-12, 100.0)
+                .describe("Shooting tolerance: distance of the ground node from the anchor (eq 2.18)"),
+            V::real("max_substep", |m| &mut m.max_substep).parameter().unit("s").range(0.0, 10.0)
+                .describe("Dynamic mode: upper bound of the internal step (0 = automatic, half the explicit stability limit: 6.7 ms for the baseline)"),
+            V::real("gust_amplitude", |m| &mut m.gust_amplitude).parameter().unit("m/s").range(-100.0, 100.0)
+                .describe("Peak of the built-in along-track gust added to gust_speed (0 = none; 10.5 m/s in 4.5.2)"),
+            V::real("gust_onset", |m| &mut m.gust_onset).parameter().unit("s").range(-1e9, 1e9)
+                .describe("FMU time at which the built-in gust starts"),
+            V::real("gust_rise", |m| &mut m.gust_rise).parameter().unit("s").range(1e-3, 1e6)
+                .describe("Rise time of the built-in gust, 1 - cos shape (300 s: calibrated to Fig 4.8's peak, the thesis gives no history)"),
+            V::real("gust_hold", |m| &mut m.gust_hold).parameter().unit("s").range(0.0, 1e6)
+                .describe("Time the built-in gust is held at its peak"),
+            V::real("gust_fall", |m| &mut m.gust_fall).parameter().unit("s").range(1e-3, 1e6)
+                .describe("Fall time of the built-in gust, 1 - cos shape"),
+            // ---- inputs
+            V::real("net_lift", |m| &mut m.net_lift).input().unit("N").range(-1e8, 1e8)
+                .describe("Net lift of the aerostat L = B - w, weight w WITHOUT the tether (eq 2.12; Table 2.1: free lift 285 kN + tether 34.2 kN)"),
+            V::real("wind_speed", |m| &mut m.wind_speed).input().unit("m/s").range(0.0, 200.0)
+                .describe("Mean wind speed AT wind_reference_altitude (not at the aerostat); 20.1 m/s at 6 km (4.8.2)"),
+            V::real("wind_direction", |m| &mut m.wind_direction).input().of_type("Angle").range(-100.0, 100.0)
+                .describe("Direction the wind comes FROM, clockwise from North (pi = from the South: aerostat blown North, +x)"),
+            V::real("gust_speed", |m| &mut m.gust_speed).input().unit("m/s").range(-200.0, 200.0)
+                .describe("Along-track gust velocity added to the mean wind at all altitudes (plus the built-in gust)"),
+            // ---- outputs
+            V::real("top_vector_x", |m| &mut m.top_vector_x).output().unit("1").depends_on(INPUTS)
+                .describe("Unit vector a of the uppermost tether element, North component (global axes x North, y West, z up; points up to the aerostat)"),
+            V::real("top_vector_y", |m| &mut m.top_vector_y).output().unit("1").depends_on(INPUTS)
+                .describe("Unit vector a, West component"),
+            V::real("top_vector_z", |m| &mut m.top_vector_z).output().unit("1").depends_on(INPUTS)
+                .describe("Unit vector a, up component"),
+            V::real("inclination", |m| &mut m.inclination).output().of_type("Angle").depends_on(INPUTS)
+                .describe("Inclination of a to the vertical, acos(a_z) (4.5.1: 15.25 deg in the mean wind)"),
+            V::real("inclination_deg", |m| &mut m.inclination_deg).output().unit("deg").depends_on(INPUTS)
+                .describe("The same inclination in degrees (for plots)"),
+            V::real("tension_top", |m| &mut m.tension_top).output().unit("N").depends_on(INPUTS)
+                .describe("Tether tension at the aerostat (2.2.6.2.2: 336 kN)"),
+            V::real("tension_ground", |m| &mut m.tension_ground).output().unit("N").depends_on(INPUTS)
+                .describe("Tether tension at the anchor"),
+            V::real("along_track", |m| &mut m.along_track).output().unit("m").depends_on(INPUTS)
+                .describe("Aerostat offset downwind of the anchor (horizontal, along the wind direction)"),
+            V::real("lateral", |m| &mut m.lateral).output().unit("m").depends_on(INPUTS)
+                .describe("Aerostat lateral offset, + to the left looking downwind"),
+            V::real("altitude", |m| &mut m.altitude).output().unit("m").depends_on(INPUTS)
+                .describe("Aerostat altitude above the anchor"),
+            V::real("position_x", |m| &mut m.position_x).output().unit("m").depends_on(INPUTS)
+                .describe("Aerostat position, North (global axes, origin at the anchor)"),
+            V::real("position_y", |m| &mut m.position_y).output().unit("m").depends_on(INPUTS)
+                .describe("Aerostat position, West"),
+            V::real("position_z", |m| &mut m.position_z).output().unit("m").depends_on(INPUTS)
+                .describe("Aerostat position, up (= altitude)"),
+            V::real("gust_total", |m| &mut m.gust_total).output().unit("m/s").depends_on(&["gust_speed"])
+                .describe("Along-track gust applied: gust_speed + built-in gust (dynamic mode: at the middle of the last 0.1 s input chunk)"),
+            V::real("internal_step", |m| &mut m.internal_step).output().unit("s").depends_on(&[])
+                .describe("Dynamic mode: internal integration step of the last do_step (0 in static mode)"),
+        ]
+    }
+
+    fn default_experiment() -> DefaultExperiment {
+        DefaultExperiment { start_time: 0.0, stop_time: 600.0, step_size: 0.1, tolerance: None }
+    }
+
+    fn initialize(&mut self, t0: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
+        self.validate().map_err(ModelError::Error)?;
+        self.static_key = None;
+        self.dynamic = None;
+        self.dynamic_state.clear();
+        self.internal_step = 0.0;
+        let inp = self.inputs_at(t0);
+        if self.mode == 0 {
+            self.evaluate_static(t0).map_err(ModelError::Error)
+        } else {
+            let m = self.build_dynamic(&inp).map_err(ModelError::Error)?;
+            self.init_inputs = [inp.net_lift_n, inp.wind_speed_ref_m_s, inp.wind_from_azimuth_rad, inp.gust_along_m_s];
+            self.dynamic_state = m.to_vec();
+            let o = m.outputs();
+            self.dynamic = Some(m);
+            self.publish(&o, inp.gust_along_m_s);
+            Ok(())
+        }
+    }
+
+    fn update_outputs(&mut self, t: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
+        if self.mode == 0 {
+            self.evaluate_static(t).map_err(ModelError::Discard)
+        } else {
+            // the state does not depend on the inputs; only the along-track/lateral split follows
+            // the direction of the last step
+            let o = self.dynamic_model().map_err(ModelError::Error)?.outputs();
+            let g = self.gust_total;
+            self.publish(&o, g);
+            Ok(())
+        }
+    }
+
+    fn do_step(&mut self, t: f64, h: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
+        if self.mode == 0 {
+            return self.evaluate_static(t + h).map_err(ModelError::Discard);
+        }
+        let chunks = (h / INPUT_HOLD_S - 1e-9).ceil().max(1.0) as usize;
+        let dt = h / chunks as f64;
+        let inputs: Vec<TetherInputs> = (0..chunks).map(|k| self.inputs_at(t + (k as f64 + 0.5) * dt)).collect();
+        let m = self.dynamic_model().map_err(ModelError::Error)?;
+        let mut o = m.outputs();
+        for inp in &inputs {
+            o = m.step(dt, inp);
+        }
+        let nsub = (dt / m.max_substep_s()).ceil().max(1.0);
+        let state = m.to_vec();
+        if state.iter().any(|x| !x.is_finite()) {
+            return Err(ModelError::Error(format!("tether state became non-finite at t = {}", t + h)));
+        }
+        self.dynamic_state = state;
+        self.internal_step = dt / nsub;
+        let g = inputs.last().map_or(0.0, |i| i.gust_along_m_s);
+        self.publish(&o, g);
+        Ok(())
+    }
+}
+
+fmi_export::export_fmu!(Tether);
+
+#[cfg(test)]
+mod tests;

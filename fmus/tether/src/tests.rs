@@ -1,0 +1,200 @@
+//! Unit tests of the model code (debug-cheap; the hour-long checks run in
+//! tests/python/test_tether.py against the release FMU).
+use super::*;
+use fmi_export::NoLog;
+
+fn init(m: &mut Tether) {
+    m.initialize(0.0, &mut NoLog).unwrap();
+    m.update_outputs(0.0, &mut NoLog).unwrap();
+}
+
+fn outputs(m: &Tether) -> Vec<f64> {
+    vec![
+        m.top_vector_x, m.top_vector_y, m.top_vector_z, m.inclination, m.tension_top, m.tension_ground,
+        m.along_track, m.lateral, m.altitude, m.position_x, m.position_y, m.position_z, m.gust_total,
+    ]
+}
+
+fn bits(v: &[f64]) -> Vec<u64> {
+    v.iter().map(|x| x.to_bits()).collect()
+}
+
+#[test]
+fn baseline_static_through_the_fmu() {
+    for profile in [0, 1] {
+        let mut m = Tether { mode: 0, wind_profile: profile, ..Default::default() };
+        init(&mut m);
+        let incl = m.inclination_deg;
+        assert!((incl - 15.25).abs() < 2.0, "profile {profile}: inclination {incl}");
+        assert!((m.tension_top - 336e3).abs() < 0.1 * 336e3, "T_top {}", m.tension_top);
+        assert!(m.tension_ground < m.tension_top && m.tension_ground > 250e3);
+        // wind from the South: aerostat North (+x) of the anchor, no lateral offset
+        assert!(m.along_track > 1500.0 && m.along_track < 2200.0, "along {}", m.along_track);
+        assert!((m.position_x - m.along_track).abs() < 1e-9 && m.lateral.abs() < 1e-6);
+        assert!(m.altitude > 5600.0 && m.altitude < 5900.0);
+        let n = (m.top_vector_x.powi(2) + m.top_vector_y.powi(2) + m.top_vector_z.powi(2)).sqrt();
+        assert!((n - 1.0).abs() < 1e-12);
+        assert!((m.top_vector_z.acos() - m.inclination).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn wind_profile_sensitivity() {
+    let solve = |p| {
+        let mut m = Tether { mode: 0, wind_profile: p, ..Default::default() };
+        init(&mut m);
+        (m.inclination_deg, m.along_track)
+    };
+    let (i0, a0) = solve(0); // shared atmosphere, power 0.3
+    let (i1, a1) = solve(1); // tether crate, power 1/7
+    let (i2, a2) = solve(2); // uniform
+    eprintln!("power 0.3: {i0:.3} deg {a0:.1} m; power 1/7: {i1:.3} deg {a1:.1} m; uniform: {i2:.3} deg {a2:.1} m");
+    // more shear (0.3) -> less wind below 6 km -> slightly less inclined, less offset
+    assert!(i0 < i1 && i1 < i2, "{i0} {i1} {i2}");
+    assert!(a0 < a1 && a1 < a2, "{a0} {a1} {a2}");
+    assert!(i1 - i0 > 0.05 && i1 - i0 < 1.0);
+    assert!((a1 - a0) / a1 > 0.005 && (a1 - a0) / a1 < 0.1);
+}
+
+#[test]
+fn static_cache_resolves_only_on_input_change() {
+    let mut m = Tether { mode: 0, ..Default::default() };
+    init(&mut m);
+    let k = m.static_key;
+    let i = m.inclination;
+    m.do_step(0.0, 1.0, &mut NoLog).unwrap();
+    assert_eq!(m.static_key, k);
+    assert_eq!(m.inclination.to_bits(), i.to_bits());
+    m.wind_speed = 25.0;
+    m.update_outputs(1.0, &mut NoLog).unwrap();
+    assert_ne!(m.static_key, k);
+    assert!(m.inclination_deg > 20.0, "{}", m.inclination_deg);
+    m.gust_speed = 0.0;
+    m.wind_speed = 20.1;
+    m.update_outputs(1.0, &mut NoLog).unwrap();
+    assert_eq!(m.inclination.to_bits(), i.to_bits());
+}
+
+#[test]
+fn dynamic_starts_at_the_static_solution_and_holds() {
+    let mut s = Tether { mode: 0, element_count: 20, ..Default::default() };
+    init(&mut s);
+    let mut d = Tether { mode: 1, element_count: 20, ..Default::default() };
+    init(&mut d);
+    assert!((d.inclination_deg - s.inclination_deg).abs() < 1e-9);
+    assert!(d.internal_step == 0.0);
+    let mut t = 0.0;
+    let mut worst: f64 = 0.0;
+    while t < 120.0 {
+        d.do_step(t, 0.5, &mut NoLog).unwrap();
+        t += 0.5;
+        worst = worst.max((d.inclination_deg - s.inclination_deg).abs());
+    }
+    assert!(worst < 0.1, "drift {worst} deg");
+    assert!(d.internal_step > 0.0 && d.internal_step < 0.05, "h = {}", d.internal_step);
+    assert_eq!(d.dynamic_state.len(), 3 + 6 * 21);
+}
+
+#[test]
+fn lateral_wind_tilts_the_tether_west_east() {
+    // wind from the West (3 pi / 2) blows East = -y
+    let mut m = Tether { mode: 0, wind_direction: 1.5 * std::f64::consts::PI, ..Default::default() };
+    init(&mut m);
+    assert!(m.position_y < -1500.0 && m.position_x.abs() < 1e-6, "{} {}", m.position_x, m.position_y);
+    assert!(m.top_vector_y < -0.2 && m.along_track > 1500.0);
+    // turning the wind by 0.3 rad in dynamic mode: the aerostat, first to the left of the new
+    // downwind direction (lateral > 0), swings East (-y) towards it (3-D model)
+    let mut d = Tether { mode: 1, element_count: 10, ..Default::default() };
+    init(&mut d);
+    d.wind_direction = std::f64::consts::PI + 0.3;
+    d.update_outputs(0.0, &mut NoLog).unwrap();
+    d.do_step(0.0, 0.1, &mut NoLog).unwrap();
+    let lat0 = d.lateral;
+    assert!((lat0 - d.position_x * 0.3f64.sin()).abs() < 1.0, "lateral {lat0}");
+    for k in 1..300 {
+        d.do_step(k as f64 * 0.1, 0.1, &mut NoLog).unwrap();
+    }
+    for k in 30..300 {
+        d.do_step(k as f64, 1.0, &mut NoLog).unwrap();
+    }
+    assert!(d.position_y < -300.0 && d.top_vector_y < -0.05, "y {} a_y {}", d.position_y, d.top_vector_y);
+    assert!(d.lateral.abs() < 0.5 * lat0, "lateral {} from {lat0}", d.lateral);
+}
+
+#[test]
+fn builtin_gust_shape() {
+    let m = Tether { gust_amplitude: 10.5, gust_onset: 60.0, gust_speed: 1.0, ..Default::default() };
+    assert_eq!(m.gust_at(59.0), 1.0);
+    assert!((m.gust_at(360.0) - 11.5).abs() < 1e-12);
+    assert!((m.gust_at(210.0) - 6.25).abs() < 1e-12);
+    assert_eq!(m.gust_at(700.0), 1.0);
+    assert_eq!(Tether::default().gust_at(360.0), 0.0);
+}
+
+#[test]
+fn state_round_trip_bit_for_bit() {
+    let mut a = Tether { element_count: 10, gust_amplitude: 10.5, gust_onset: 5.0, gust_rise: 20.0, gust_fall: 20.0, ..Default::default() };
+    init(&mut a);
+    for k in 0..30 {
+        a.do_step(k as f64 * 0.25, 0.25, &mut NoLog).unwrap();
+    }
+    let saved = a.clone();
+    let bytes = bincode::serialize(&a).unwrap();
+    let mut c: Tether = bincode::deserialize(&bytes).unwrap();
+    assert!(c.dynamic.is_none());
+    c.update_outputs(7.5, &mut NoLog).unwrap();
+    assert_eq!(bits(&outputs(&a)), bits(&outputs(&c)));
+    let mut b = saved;
+    for m in [&mut a, &mut b, &mut c] {
+        m.gust_speed = 0.7;
+        for k in 0..40 {
+            m.do_step(7.5 + k as f64 * 0.3, 0.3, &mut NoLog).unwrap();
+        }
+    }
+    assert!(a.gust_total > 5.0);
+    assert_eq!(bits(&outputs(&a)), bits(&outputs(&b)));
+    assert_eq!(bits(&outputs(&a)), bits(&outputs(&c)));
+    assert_eq!(bits(&a.dynamic_state), bits(&c.dynamic_state));
+}
+
+#[test]
+fn steps_are_chunked_at_0_1_s() {
+    // one 1 s step = ten 0.1 s steps exactly (same chunks, same inputs)
+    let mut a = Tether { element_count: 10, gust_amplitude: 10.5, gust_onset: 0.0, gust_rise: 5.0, gust_fall: 5.0, ..Default::default() };
+    init(&mut a);
+    let mut b = a.clone();
+    a.do_step(0.0, 1.0, &mut NoLog).unwrap();
+    let mut t = 0.0;
+    for _ in 0..10 {
+        b.do_step(t, 0.1, &mut NoLog).unwrap();
+        t += 0.1;
+    }
+    for (x, y) in a.dynamic_state[3..].iter().zip(&b.dynamic_state[3..]) {
+        assert!((x - y).abs() <= 1e-9 * x.abs().max(1.0), "{x} {y}");
+    }
+}
+
+#[test]
+fn invalid_parameters_are_refused() {
+    for m in [
+        Tether { mode: 2, ..Default::default() },
+        Tether { element_count: 1, ..Default::default() },
+        Tether { length: -1.0, ..Default::default() },
+        Tether { wind_profile: 7, ..Default::default() },
+        Tether { gust_amplitude: 1.0, gust_rise: 0.0, ..Default::default() },
+    ] {
+        let mut m = m;
+        assert!(matches!(m.initialize(0.0, &mut NoLog), Err(ModelError::Error(_))));
+    }
+    // a net lift too small to hold the tether up: slack, reported as an error at initialisation
+    let mut m = Tether { mode: 0, net_lift: 10e3, ..Default::default() };
+    assert!(m.initialize(0.0, &mut NoLog).is_err());
+}
+
+#[test]
+fn model_description_declares_the_interface() {
+    let xml = &crate::__fmi2_export::table().xml;
+    for name in ["mode", "element_count", "net_lift", "wind_speed", "wind_direction", "gust_speed", "top_vector_x", "inclination", "tension_top", "tension_ground", "along_track", "lateral", "altitude"] {
+        assert!(xml.contains(&format!("name=\"{name}\"")), "{name}");
+    }
+}
