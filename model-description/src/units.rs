@@ -59,6 +59,7 @@ pub static UNITS: &[UnitDef] = &[
     unit!("V.s/rad", [1, 2, -2, -1, 0, 0, 0, -1]),
     unit!("N.m.s/rad", [1, 2, -1, 0, 0, 0, 0, -1]),
     unit!("V/rad", [1, 2, -3, -1, 0, 0, 0, -1]),
+    unit!("V.s2/rad", [1, 2, -1, -1, 0, 0, 0, -1]),
     unit!("rad", [0, 0, 0, 0, 0, 0, 0, 1], &[("deg", DEG_PER_RAD, 0.0)]),
     unit!("rad/s", [0, 0, -1, 0, 0, 0, 0, 1], &[("deg/s", DEG_PER_RAD, 0.0), ("rpm", RPM_PER_RAD_S, 0.0)]),
     unit!("rad/s2", [0, 0, -2, 0, 0, 0, 0, 1], &[("deg/s2", DEG_PER_RAD, 0.0)]),

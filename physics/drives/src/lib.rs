@@ -5,11 +5,23 @@
 //! * [`ElevationDrive`]: two geared motors turning the aerostat about the elevation axis, the
 //!   combined linear state-space model of eq 4.43, integrated exactly over a step by zero-order-hold
 //!   discretisation ([`Zoh`]).
+//! * [`AzimuthDrive`]: rotation about the tether axis by two ducted fans ([`fan`]) and a
+//!   reaction wheel ([`wheel`]) with the torque allocation of Fig 4.36 ([`allocation`]), or the
+//!   ideal torque actuator of Fig 4.21 (thesis 4.3, 4.8).
 //!
 //! SI units throughout; angles in radians.
 
+pub mod allocation;
+pub mod azimuth;
 pub mod elevation;
+pub mod fan;
+pub mod wheel;
 pub mod zoh;
+
+pub use allocation::{allocate, fan_setpoints, split_torque, AllocationParams, AzimuthCommand};
+pub use azimuth::{AzimuthDrive, AzimuthDriveParams, AzimuthMode, AzimuthState};
+pub use fan::{FanParams, FanState, PidGains, Propeller, RPM};
+pub use wheel::WheelParams;
 
 pub use elevation::{ElevationDrive, ElevationDriveParams, ElevationState};
 pub use zoh::Zoh;
