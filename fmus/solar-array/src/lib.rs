@@ -1,0 +1,383 @@
+//! `SolarArray` FMU: electrical power of the solar array on the 32.5 m spherical aerostat of
+//! Greenhalgh (2017) — a spherical cap (§3.2, Appendix A) or a stepped array (§3.3) — for any
+//! pointing error, with diffuse-sky and ground-reflected light (eqs 3.10–3.16, A.10–A.17,
+//! §3.3.2) and the cell-temperature law of eq 5.42.
+//!
+//! A thin wrapper of the `solar` library (`physics/solar`): the parameters build a
+//! [`solar::ArrayConfig`]; the [`ArrayGeometry`] is built once at initialisation, held in an
+//! `Arc` (cheap clone for the copy the export layer makes before every step and for FMU states),
+//! not serialised, and rebuilt lazily from the parameters when missing (after
+//! `fmi2DeSerializeFMUstate`).
+//!
+//! The powers are a pure function of the inputs (direct feedthrough, no time dependence). The
+//! only state is `energy`, the integral of `total_power`: each step adds the trapezium
+//! `h/2 (P_start + P_end)`, where `P_start` is the power published at the end of the previous
+//! step (or at initialisation) and `P_end` the power at the end of this step with the inputs held.
+#![allow(non_snake_case)]
+
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
+use std::sync::Arc;
+
+use fmi_export::model_description::DefaultExperiment;
+use fmi_export::{FmuModel, Log, ModelError, Var};
+use serde::{Deserialize, Serialize};
+use solar::{ArrayConfig, ArrayGeometry, ArrayKind, CapMethod, DiffuseModel, StepLayout};
+
+/// Configuration codes of the `configuration` parameter.
+pub const CONFIG_CAP: i32 = 0;
+pub const CONFIG_AGLIETTI: i32 = 1;
+pub const CONFIG_REDI: i32 = 2;
+pub const CONFIG_CUSTOM_STEPPED: i32 = 3;
+
+/// Relative tolerance of the Gauss–Kronrod quadrature when `cap_method = 1`.
+pub const QUADRATURE_REL_TOL: f64 = 1e-10;
+
+/// The FMU's variables (fields). Start values in `Default`.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct SolarArray {
+    // ---- parameters: geometry
+    pub configuration: i32,
+    pub sphere_radius: f64,
+    pub cap_half_angle: f64,
+    pub central_cap_angle: f64,
+    pub step_count: i32,
+    pub step_layout: i32,
+    // ---- parameters: cells
+    pub cell_efficiency: f64,
+    pub cover_transmittance: f64,
+    pub temperature_coefficient: f64,
+    pub reference_temperature: f64,
+    // ---- parameters: models
+    pub diffuse_model: i32,
+    pub cap_method: i32,
+    pub perfect_tracking: bool,
+    pub pointing_error_offset: f64,
+    // ---- inputs
+    pub direct_irradiance: f64,
+    pub diffuse_irradiance: f64,
+    pub reflected_irradiance: f64,
+    pub pointing_error: f64,
+    pub ground_angle: f64,
+    pub sun_elevation: f64,
+    pub cell_temperature: f64,
+    // ---- calculated parameters
+    pub array_area: f64,
+    // ---- outputs
+    pub direct_power: f64,
+    pub diffuse_reflected_power: f64,
+    pub total_power: f64,
+    pub lit_area: f64,
+    pub efficiency: f64,
+    pub energy: f64,
+    pub applied_pointing_error: f64,
+    pub applied_ground_angle: f64,
+    // ---- state: total power at the last communication point (start of the next trapezium)
+    pub power_at_last_point: f64,
+    // ---- internal (not serialised: a pure function of the parameters)
+    #[serde(skip)]
+    geometry: Option<Arc<ArrayGeometry>>,
+    /// Inputs (bit patterns) of the last evaluation: `do_step` skips re-evaluating the pure
+    /// function of the inputs when `fmi2DoStep` has just brought the outputs up to date.
+    #[serde(skip)]
+    evaluated_inputs: Option<[u64; 7]>,
+}
+
+impl Default for SolarArray {
+    fn default() -> Self {
+        let c = ArrayConfig::cap();
+        SolarArray {
+            configuration: CONFIG_CAP,
+            sphere_radius: c.sphere_radius_m,
+            cap_half_angle: c.cap_half_angle,
+            central_cap_angle: 15f64.to_radians(),
+            step_count: 10,
+            step_layout: 0,
+            cell_efficiency: c.cell_efficiency,
+            cover_transmittance: c.cover_transmittance,
+            temperature_coefficient: c.temperature_coefficient_per_k,
+            reference_temperature: c.reference_temperature_k,
+            diffuse_model: 0,
+            cap_method: 0,
+            perfect_tracking: false,
+            pointing_error_offset: 0.0,
+            direct_irradiance: 0.0,
+            diffuse_irradiance: 0.0,
+            reflected_irradiance: 0.0,
+            pointing_error: 0.0,
+            ground_angle: PI,
+            sun_elevation: 0.0,
+            cell_temperature: solar::T0_K,
+            array_area: 0.0,
+            direct_power: 0.0,
+            diffuse_reflected_power: 0.0,
+            total_power: 0.0,
+            lit_area: 0.0,
+            efficiency: 0.0,
+            energy: 0.0,
+            applied_pointing_error: 0.0,
+            applied_ground_angle: 0.0,
+            power_at_last_point: 0.0,
+            geometry: None,
+            evaluated_inputs: None,
+        }
+    }
+}
+
+/// Reflects any angle into `[0, π]` as the angle between two unit vectors would be
+/// (`x ↦ acos(cos x)`, computed without the precision loss of `acos` near 0 and π).
+pub fn reflect_angle(x: f64) -> f64 {
+    let y = x.rem_euclid(TAU);
+    if y > PI {
+        TAU - y
+    } else {
+        y
+    }
+}
+
+impl SolarArray {
+    /// The library configuration described by the parameters.
+    pub fn config(&self) -> Result<ArrayConfig, String> {
+        let a = self.cap_half_angle;
+        if !(a > 0.0 && a <= FRAC_PI_2) {
+            return Err(format!("cap_half_angle = {a} rad: must be in (0, pi/2]"));
+        }
+        let kind = match self.configuration {
+            CONFIG_CAP => ArrayKind::Cap,
+            CONFIG_AGLIETTI => ArrayKind::Stepped { a_c: 30f64.to_radians(), n: 4 },
+            CONFIG_REDI => ArrayKind::Stepped { a_c: 15f64.to_radians(), n: 10 },
+            CONFIG_CUSTOM_STEPPED => {
+                if self.step_count < 1 {
+                    return Err(format!("step_count = {}: a stepped array needs at least one step", self.step_count));
+                }
+                ArrayKind::Stepped { a_c: self.central_cap_angle, n: self.step_count as usize }
+            }
+            k => {
+                return Err(format!(
+                    "configuration = {k}: must be 0 cap, 1 Aglietti (a_c 30 deg, N 4), 2 Redi (a_c 15 deg, N 10), 3 custom stepped"
+                ))
+            }
+        };
+        if let ArrayKind::Stepped { a_c, .. } = kind {
+            if !(a_c > 0.0 && a_c < a) {
+                return Err(format!(
+                    "central cap angle {a_c} rad must be in (0, cap_half_angle = {a} rad) for a stepped array"
+                ));
+            }
+        }
+        let step_layout = match self.step_layout {
+            0 => StepLayout::OuterEdgeOnSphere,
+            1 => StepLayout::InnerEdgeOnSphere,
+            k => return Err(format!("step_layout = {k}: must be 0 outer tread edges on the sphere, 1 inner edges")),
+        };
+        let diffuse_model = match self.diffuse_model {
+            0 => DiffuseModel::Thesis,
+            1 => DiffuseModel::ViewFactor,
+            k => return Err(format!("diffuse_model = {k}: must be 0 thesis (eq 3.16 clipped), 1 view factor (eq 3.12 everywhere)")),
+        };
+        let cap_method = match self.cap_method {
+            0 => CapMethod::ClosedForm,
+            1 => CapMethod::AppendixQuadrature { rel_tol: QUADRATURE_REL_TOL },
+            k => return Err(format!("cap_method = {k}: must be 0 closed form, 1 Appendix A with adaptive quadrature")),
+        };
+        Ok(ArrayConfig {
+            kind,
+            sphere_radius_m: self.sphere_radius,
+            cap_half_angle: a,
+            cell_efficiency: self.cell_efficiency,
+            cover_transmittance: self.cover_transmittance,
+            temperature_coefficient_per_k: self.temperature_coefficient,
+            reference_temperature_k: self.reference_temperature,
+            step_layout,
+            diffuse_model,
+            cap_method,
+        })
+    }
+
+    /// Builds the geometry unless the one held was built from the same parameters.
+    fn ensure_geometry(&mut self) -> Result<Arc<ArrayGeometry>, ModelError> {
+        let config = self.config().map_err(ModelError::Error)?;
+        if let Some(g) = &self.geometry {
+            if *g.config() == config {
+                return Ok(g.clone());
+            }
+        }
+        let g = Arc::new(ArrayGeometry::new(&config).map_err(|e| ModelError::Error(e.to_string()))?);
+        self.geometry = Some(g.clone());
+        Ok(g)
+    }
+
+    /// The angles used: `(β_s, β_g)`. With `perfect_tracking` the array axis points at the Sun
+    /// displaced by `pointing_error_offset` in elevation: `β_s = |offset|`,
+    /// `β_g = π/2 + sun_elevation + offset` (reflected into `[0, π]`); otherwise the inputs.
+    pub fn angles(&self) -> (f64, f64) {
+        if self.perfect_tracking {
+            let e = self.pointing_error_offset;
+            (reflect_angle(e), reflect_angle(FRAC_PI_2 + self.sun_elevation + e))
+        } else {
+            (self.pointing_error, self.ground_angle)
+        }
+    }
+
+    fn input_bits(&self) -> [u64; 7] {
+        [
+            self.direct_irradiance,
+            self.diffuse_irradiance,
+            self.reflected_irradiance,
+            self.pointing_error,
+            self.ground_angle,
+            self.sun_elevation,
+            self.cell_temperature,
+        ]
+        .map(f64::to_bits)
+    }
+
+    /// Evaluates the powers from the current inputs and publishes them.
+    fn evaluate(&mut self) -> Result<(), ModelError> {
+        let g = match &self.geometry {
+            Some(g) => g.clone(),
+            None => self.ensure_geometry()?,
+        };
+        let (beta_s, beta_g) = self.angles();
+        let p = g.power(
+            self.direct_irradiance,
+            self.diffuse_irradiance,
+            self.reflected_irradiance,
+            beta_s,
+            beta_g,
+            self.cell_temperature,
+        );
+        self.applied_pointing_error = beta_s;
+        self.applied_ground_angle = beta_g;
+        self.direct_power = p.direct_w;
+        self.diffuse_reflected_power = p.diffuse_reflected_w;
+        self.total_power = p.total_w;
+        self.lit_area = p.lit_area_m2;
+        self.efficiency = g.efficiency(self.cell_temperature);
+        self.evaluated_inputs = Some(self.input_bits());
+        Ok(())
+    }
+}
+
+const DIRECT: &[&str] = &["direct_irradiance", "pointing_error", "cell_temperature"];
+const DIFFUSE: &[&str] = &["diffuse_irradiance", "reflected_irradiance", "ground_angle", "sun_elevation", "cell_temperature"];
+const TOTAL: &[&str] = &[
+    "direct_irradiance",
+    "diffuse_irradiance",
+    "reflected_irradiance",
+    "pointing_error",
+    "ground_angle",
+    "sun_elevation",
+    "cell_temperature",
+];
+
+impl FmuModel for SolarArray {
+    const MODEL_IDENTIFIER: &'static str = "SolarArray";
+    const DESCRIPTION: &'static str = "Solar array on the 32.5 m aerostat (Greenhalgh 2017 ch. 3, App. A, eq 5.42): spherical cap or stepped array, pointing error, direct, diffuse and ground-reflected power, cell temperature";
+
+    fn variables() -> Vec<Var<Self>> {
+        type V = Var<SolarArray>;
+        vec![
+            // ---- geometry
+            V::integer("configuration", |m| &mut m.configuration).parameter().range(0.0, 3.0)
+                .describe("0 spherical cap (a = cap_half_angle, 3.2); 1 stepped, Aglietti et al. 2008b (a_c = 30 deg, N = 4); 2 stepped, Redi 2011 (a_c = 15 deg, N = 10); 3 stepped with central_cap_angle and step_count (3.3)"),
+            V::real("sphere_radius", |m| &mut m.sphere_radius).parameter().unit("m").range(0.1, 1000.0)
+                .describe("Aerostat (sphere) radius r (thesis 32.5 m)"),
+            V::real("cap_half_angle", |m| &mut m.cap_half_angle).parameter().of_type("Angle").range(1e-6, FRAC_PI_2)
+                .describe("Array half-angle a at the sphere centre, all configurations (thesis 60 deg)"),
+            V::real("central_cap_angle", |m| &mut m.central_cap_angle).parameter().of_type("Angle").range(1e-6, FRAC_PI_2)
+                .describe("Central cap half-angle a_c of the stepped array, used only with configuration = 3 (must be < cap_half_angle)"),
+            V::integer("step_count", |m| &mut m.step_count).parameter().range(1.0, 1000.0)
+                .describe("Number N of flat annular steps, used only with configuration = 3"),
+            V::integer("step_layout", |m| &mut m.step_layout).parameter().range(0.0, 1.0)
+                .describe("Stepped arrays: 0 tread outer edges on the sphere (riser depth r(cos th_i - cos th_i+1)), 1 inner edges on the sphere"),
+            // ---- cells
+            V::real("cell_efficiency", |m| &mut m.cell_efficiency).parameter().unit("1").range(0.0, 1.0)
+                .describe("Bare solar-cell efficiency at reference_temperature (thesis 0.20)"),
+            V::real("cover_transmittance", |m| &mut m.cover_transmittance).parameter().unit("1").range(0.0, 1.0)
+                .describe("Cover-glass transmittance (thesis 0.76; module efficiency eta0 = 0.152)"),
+            V::real("temperature_coefficient", |m| &mut m.temperature_coefficient).parameter().unit("1/K").range(0.0, 0.1)
+                .describe("C_t of eq 5.42: eta = eta0 (1 - C_t (T - T0)) (thesis 1e-3 /K)"),
+            V::real("reference_temperature", |m| &mut m.reference_temperature).parameter().of_type("Temperature").range(1.0, 1000.0)
+                .describe("T0 of eq 5.42 (thesis 298.15 K)"),
+            // ---- models
+            V::integer("diffuse_model", |m| &mut m.diffuse_model).parameter().range(0.0, 1.0)
+                .describe("Diffuse/reflected light on curved surfaces: 0 as printed (eq 3.16/A.10-A.17, cosine term only where elements face the ground), 1 view factors of eq 3.12 on every element"),
+            V::integer("cap_method", |m| &mut m.cap_method).parameter().range(0.0, 1.0)
+                .describe("Cap integral of eq A.1: 0 exact closed form, 1 Appendix A eqs A.2/A.7/A.9 (typo-corrected) with adaptive Gauss-Kronrod, rel. tol. 1e-10"),
+            V::boolean("perfect_tracking", |m| &mut m.perfect_tracking).parameter()
+                .describe("true: ignore pointing_error/ground_angle; the array axis points at the Sun, offset in elevation by pointing_error_offset: beta_s = |offset|, beta_g = pi/2 + sun_elevation + offset"),
+            V::real("pointing_error_offset", |m| &mut m.pointing_error_offset).parameter().of_type("Angle").range(-PI, PI)
+                .describe("Constant pointing error in elevation used with perfect_tracking (positive: axis above the Sun)"),
+            // ---- inputs
+            V::real("direct_irradiance", |m| &mut m.direct_irradiance).input().of_type("Irradiance").range(0.0, 2000.0)
+                .describe("Direct-beam irradiance I_D, normal to the beam"),
+            V::real("diffuse_irradiance", |m| &mut m.diffuse_irradiance).input().of_type("Irradiance").range(0.0, 2000.0)
+                .describe("Diffuse sky irradiance I_S (on an upward horizontal surface)"),
+            V::real("reflected_irradiance", |m| &mut m.reflected_irradiance).input().of_type("Irradiance").range(0.0, 2000.0)
+                .describe("Ground-reflected irradiance I_R (on a downward horizontal surface)"),
+            V::real("pointing_error", |m| &mut m.pointing_error).input().of_type("Angle").range(-TAU, TAU)
+                .describe("beta_s: angle between the array axis and the Sun direction (|beta_s| used, clamped at pi); ignored with perfect_tracking"),
+            V::real("ground_angle", |m| &mut m.ground_angle).input().of_type("Angle").range(-TAU, TAU)
+                .describe("beta_g: angle between the array axis and the downward vertical (pi/2 + axis elevation); ignored with perfect_tracking"),
+            V::real("sun_elevation", |m| &mut m.sun_elevation).input().of_type("Angle").range(-FRAC_PI_2, FRAC_PI_2)
+                .describe("Solar elevation; used only with perfect_tracking"),
+            V::real("cell_temperature", |m| &mut m.cell_temperature).input().of_type("Temperature").range(1.0, 1000.0)
+                .describe("Solar-cell temperature T of eq 5.42"),
+            // ---- calculated parameter
+            V::real("array_area", |m| &mut m.array_area).calculated_parameter().unit("m2")
+                .depends_on(&["configuration", "sphere_radius", "cap_half_angle", "central_cap_angle", "step_count", "step_layout"])
+                .describe("Solar-cell area: 2 pi r^2 (1 - cos a) for the cap (eq 3.28), 2 pi r^2 (1 - cos a_c) + pi r^2 (sin^2 a - sin^2 a_c) stepped (eq 3.29)"),
+            // ---- outputs
+            V::real("direct_power", |m| &mut m.direct_power).output().of_type("Power").depends_on(DIRECT)
+                .describe("Electrical power from the direct beam (A.1-A.9 cap; eq 3.27 stepped)"),
+            V::real("diffuse_reflected_power", |m| &mut m.diffuse_reflected_power).output().of_type("Power").depends_on(DIFFUSE)
+                .describe("Electrical power from diffuse sky and ground-reflected light (eqs 3.12-3.16, A.10-A.17, 3.3.2)"),
+            V::real("total_power", |m| &mut m.total_power).output().of_type("Power").depends_on(TOTAL)
+                .describe("direct_power + diffuse_reflected_power"),
+            V::real("lit_area", |m| &mut m.lit_area).output().unit("m2").depends_on(&["pointing_error"])
+                .describe("Cell area lit by the direct beam and not shadowed by a step"),
+            V::real("efficiency", |m| &mut m.efficiency).output().unit("1").depends_on(&["cell_temperature"])
+                .describe("Module efficiency eta0 (1 - C_t (T - T0)) of eq 5.42 (floored at 0)"),
+            V::real("energy", |m| &mut m.energy).output().unit("J").depends_on(&[])
+                .describe("Electrical energy since the start: trapezium of total_power over each communication step (0 at initialisation)"),
+            V::real("applied_pointing_error", |m| &mut m.applied_pointing_error).output().of_type("Angle").depends_on(&["pointing_error"])
+                .describe("beta_s used (input or |pointing_error_offset| with perfect_tracking)"),
+            V::real("applied_ground_angle", |m| &mut m.applied_ground_angle).output().of_type("Angle").depends_on(&["ground_angle", "sun_elevation"])
+                .describe("beta_g used (input, or pi/2 + sun_elevation + pointing_error_offset reflected into [0, pi] with perfect_tracking)"),
+        ]
+    }
+
+    fn default_experiment() -> DefaultExperiment {
+        DefaultExperiment { start_time: 0.0, stop_time: 86400.0, step_size: 60.0, tolerance: None }
+    }
+
+    fn initialize(&mut self, _t0: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
+        let g = self.ensure_geometry()?;
+        self.evaluated_inputs = None;
+        self.array_area = g.area_m2();
+        self.evaluate()?;
+        self.energy = 0.0;
+        self.power_at_last_point = self.total_power;
+        Ok(())
+    }
+
+    fn update_outputs(&mut self, _t: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
+        self.evaluate()
+    }
+
+    fn do_step(&mut self, _t: f64, h: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
+        // Inputs are held over the step and the powers do not depend on time: the outputs at
+        // t + h are those of the current inputs (already evaluated unless they changed).
+        if self.evaluated_inputs != Some(self.input_bits()) || self.geometry.is_none() {
+            self.evaluate()?;
+        }
+        self.energy += 0.5 * h * (self.power_at_last_point + self.total_power);
+        self.power_at_last_point = self.total_power;
+        Ok(())
+    }
+}
+
+fmi_export::export_fmu!(SolarArray);
+
+#[cfg(test)]
+mod tests;
