@@ -25,9 +25,10 @@ FMU = FMU_DIR / "Atmosphere.fmu"
 SSP = SSP_DIR / "atmosphere-midsummer.ssp"
 
 LAT, LON, ALT = 50.93, -1.40, 6000.0
-# PSA works in UT and has no Delta T input (its fit absorbs it); pvlib's SPA needs one for the
-# Sun's ephemeris longitude. Delta T only moves the Sun's longitude by ~1e-5 deg/s, so its
-# choice changes the comparison by < 1e-4 deg; 69.2 s is the 2026 value (IERS).
+# Delta T = TT - UT1 for SPA's ephemeris time: the FMU's `delta_t` parameter defaults to 69.2 s
+# (the 2025-2026 IERS value) and the same value is given to pvlib, so both evaluate the same
+# ephemeris instant. (It only moves the Sun's longitude by ~1e-5 deg/s: 67 vs 69.2 s changes the
+# PSA comparison by < 1e-4 deg; PSA works in UT and has no Delta T.)
 DELTA_T = 69.2
 
 OUTPUTS = [
@@ -105,15 +106,13 @@ def sun_vector(az, el):
     return np.stack([np.cos(el) * np.cos(az), -np.cos(el) * np.sin(az), np.sin(el)])
 
 
-def test_sun_position_vs_spa(fmu):
-    """Hourly over 2026 at the default site and 6 km, Sun above the horizon, vs NREL SPA.
-
-    refraction = false: the FMU gives the true topocentric elevation, compared with pvlib's
-    unrefracted `elevation` column (not `apparent_elevation`).
-    """
+def sun_errors(fmu, **extra):
+    """FMU Sun position vs pvlib's spa_python, hourly over 2026 at the default site and 6 km,
+    Sun above the horizon. refraction = false: the FMU gives the true topocentric elevation,
+    compared with pvlib's unrefracted `elevation` column (not `apparent_elevation`)."""
     t0 = pd.Timestamp("2026-01-01 00:00", tz="UTC")
-    r = simulate_fmu(fmu, start_values=start_values(t0, refraction=False), start_time=0.0,
-                     stop_time=365 * 86400.0, step_size=3600.0, output_interval=3600.0,
+    r = simulate_fmu(fmu, start_values=start_values(t0, refraction=False, delta_t=DELTA_T, **extra),
+                     start_time=0.0, stop_time=365 * 86400.0, step_size=3600.0, output_interval=3600.0,
                      output=["sun_azimuth", "sun_elevation", "sun_vector_x", "sun_vector_y",
                              "sun_vector_z"])
     times = t0 + pd.to_timedelta(r["time"], unit="s")
@@ -130,18 +129,39 @@ def test_sun_position_vs_spa(fmu):
     d_az_sin = d_az * np.sin(zen_spa)
     v_fmu = np.stack([r["sun_vector_x"][up], r["sun_vector_y"][up], r["sun_vector_z"][up]])
     v_spa = sun_vector(az_spa, el_spa)
-    sep = np.degrees(np.arccos(np.clip(np.sum(v_fmu * v_spa, axis=0), -1.0, 1.0)))
-    print(f"\nSPA comparison, 2026 hourly, {up.sum()} Sun-up samples (delta_t = {DELTA_T} s): "
-          f"elevation/zenith max {d_el.max():.5f} deg (rms {np.sqrt(np.mean(d_el**2)):.5f}), "
-          f"azimuth max {d_az.max():.5f} deg (rms {np.sqrt(np.mean(d_az**2)):.5f}), "
-          f"azimuth*sin(zenith) max {d_az_sin.max():.5f} deg, Sun-vector angle max {sep.max():.5f} deg")
-    assert up.sum() > 4300
+    # angle between unit vectors via the chord (arccos loses precision near 0)
+    sep = np.degrees(2.0 * np.arcsin(np.clip(np.linalg.norm(v_fmu - v_spa, axis=0) / 2.0, 0.0, 1.0)))
+    return up.sum(), d_el, d_az, d_az_sin, sep
+
+
+@pytest.mark.parametrize("algorithm,label", [(1, "NREL SPA (default)"), (2, "corrected PSA"),
+                                             (0, "PSA (thesis)")])
+def test_sun_position_vs_spa(fmu, algorithm, label):
+    """Hourly over 2026 at the default site and 6 km, Sun above the horizon, vs NREL SPA.
+
+    The must-show (0.01 deg) is asserted for the default algorithm (sun_algorithm = 1, NREL SPA)
+    and for the corrected PSA (2), which meets it in 2026 (but not in every year to 2050, see the
+    README); the thesis' plain PSA (0) is only checked against its known accuracy.
+    """
+    n_up, d_el, d_az, d_az_sin, sep = sun_errors(fmu, sun_algorithm=algorithm)
+    print(f"\nSPA comparison, {label} (sun_algorithm = {algorithm}), 2026 hourly, {n_up} Sun-up "
+          f"samples (delta_t = {DELTA_T} s): elevation max {d_el.max():.3g} deg "
+          f"(rms {np.sqrt(np.mean(d_el**2)):.3g}), azimuth max {d_az.max():.3g} deg "
+          f"(rms {np.sqrt(np.mean(d_az**2)):.3g}), azimuth*sin(zenith) max {d_az_sin.max():.3g} deg, "
+          f"Sun-vector angle max {sep.max():.3g} deg")
+    assert n_up > 4300
+    if algorithm == 0:
+        # PSA's hour angle is off by up to 0.0067 deg (1.6 s of time), which 1/sin(zenith)
+        # amplifies to ~0.0116 deg in azimuth at the highest Suns; see the README.
+        assert d_el.max() < 0.01 and sep.max() < 0.01 and d_az.max() < 0.015
+        return
     assert d_el.max() < 0.01
     assert sep.max() < 0.01
     assert d_az_sin.max() < 0.01
-    # Raw azimuth reaches ~0.0116 deg at the highest Suns: a PSA hour-angle error of up to
-    # 0.0067 deg (1.6 s of time) amplified by 1/sin(zenith); see the FMU README.
-    assert d_az.max() < 0.015
+    assert d_az.max() < 0.01
+    if algorithm == 1:
+        # the FMU's SPA (hourly-node interpolation of the geocentric part) reproduces pvlib's
+        assert d_el.max() < 1e-6 and d_az.max() < 1e-6 and sep.max() < 1e-6
 
 
 # Sea-level clear-sky conditions: (UTC time, label). The FMU's own true zenith is passed to

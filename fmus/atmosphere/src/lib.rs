@@ -1,6 +1,6 @@
 //! `Atmosphere` FMU: the environment of the tethered solar aerostat of Greenhalgh (2017) at one
-//! site and altitude — Sun position (PSA), clear-sky direct/diffuse/reflected irradiance
-//! (thesis §2.5), air temperature, pressure, density and humidity, wind and gust (§2.6),
+//! site and altitude — Sun position (NREL SPA by default, the thesis' PSA selectable),
+//! clear-sky direct/diffuse/reflected irradiance (thesis §2.5), air temperature, pressure, density and humidity, wind and gust (§2.6),
 //! ground temperature, ground infrared flux and sky temperature (§5.2.4.7).
 //!
 //! A thin wrapper of the `atmosphere` library (`physics/atmosphere`): the parameters build an
@@ -17,8 +17,8 @@ use atmosphere::air::{SeasonalAirTemperature, TemperatureStatistic};
 use atmosphere::ground::GroundTemperatureModel;
 use atmosphere::wind::Gust;
 use atmosphere::{
-    AerosolType, AirModel, ClearSkyParams, Environment, EnvironmentConfig, EnvironmentOutputs, Site, UtcDateTime,
-    WindModel,
+    AerosolType, AirModel, ClearSkyParams, Environment, EnvironmentConfig, EnvironmentOutputs, Site, SunAlgorithm,
+    UtcDateTime, WindModel, PSA_2020,
 };
 use fmi_export::model_description::DefaultExperiment;
 use fmi_export::{FmuModel, Log, ModelError, Var};
@@ -40,6 +40,8 @@ pub struct Atmosphere {
     pub start_minute: i32,
     pub start_second: f64,
     // ---- parameters: Sun and clear sky
+    pub sun_algorithm: i32,
+    pub delta_t: f64,
     pub refraction: bool,
     pub albedo: f64,
     pub solar_constant: f64,
@@ -117,6 +119,8 @@ impl Default for Atmosphere {
             start_hour: 0,
             start_minute: 0,
             start_second: 0.0,
+            sun_algorithm: 1,
+            delta_t: atmosphere::spa::DEFAULT_DELTA_T_S,
             refraction: c.apply_refraction,
             albedo: cs.ground_albedo,
             solar_constant: cs.solar_constant,
@@ -212,6 +216,12 @@ impl Atmosphere {
         let mut c = EnvironmentConfig::default();
         c.site = Site { latitude_deg: self.latitude_deg, longitude_deg: self.longitude_deg, altitude_m: self.altitude };
         c.apply_refraction = self.refraction;
+        c.sun_algorithm = match self.sun_algorithm {
+            0 => SunAlgorithm::Psa(PSA_2020),
+            1 => SunAlgorithm::Spa { delta_t_s: self.delta_t },
+            2 => SunAlgorithm::PsaCorrected(PSA_2020),
+            k => return Err(format!("sun_algorithm = {k}: must be 0 PSA (thesis), 1 NREL SPA, 2 corrected PSA")),
+        };
         let aerosol = match self.aerosol_type {
             0 => AerosolType::Rural,
             1 => AerosolType::Urban,
@@ -339,7 +349,7 @@ const GUST: &[&str] = &["gust_speed"];
 
 impl FmuModel for Atmosphere {
     const MODEL_IDENTIFIER: &'static str = "Atmosphere";
-    const DESCRIPTION: &'static str = "Environment of the solar aerostat (Greenhalgh 2017 2.5, 2.6, 5.2.4.7): PSA Sun position, clear-sky spectral irradiance at altitude, air, wind, ground and sky temperatures";
+    const DESCRIPTION: &'static str = "Environment of the solar aerostat (Greenhalgh 2017 2.5, 2.6, 5.2.4.7): Sun position (NREL SPA default, PSA selectable), clear-sky spectral irradiance at altitude, air, wind, ground and sky temperatures";
 
     fn variables() -> Vec<Var<Self>> {
         type V = Var<Atmosphere>;
@@ -352,7 +362,7 @@ impl FmuModel for Atmosphere {
             V::real("altitude", |m| &mut m.altitude).parameter().unit("m").range(0.0, 11000.0)
                 .describe("Aerostat altitude above sea level (ISA troposphere, eq 2.65, valid to 11 km)"),
             V::integer("start_year", |m| &mut m.start_year).parameter().range(1950.0, 2100.0)
-                .describe("UTC year of FMU time 0 (PSA 2020 coefficients are fitted for 2020-2050)"),
+                .describe("UTC year of FMU time 0 (the PSA 2020 coefficients of sun_algorithm 0 and 2 are fitted for 2020-2050)"),
             V::integer("start_month", |m| &mut m.start_month).parameter().range(1.0, 12.0)
                 .describe("UTC month of FMU time 0"),
             V::integer("start_day", |m| &mut m.start_day).parameter().range(1.0, 31.0)
@@ -364,6 +374,10 @@ impl FmuModel for Atmosphere {
             V::real("start_second", |m| &mut m.start_second).parameter().unit("s").range(0.0, 60.0)
                 .describe("UTC second of FMU time 0 (FMU time is seconds after this instant, UT1 = UTC)"),
             // ---- Sun and clear sky
+            V::integer("sun_algorithm", |m| &mut m.sun_algorithm).parameter().range(0.0, 2.0)
+                .describe("Sun position: 0 PSA (Blanco-Muriel 2001 with 2020 coefficients, the thesis' algorithm), 1 NREL SPA (Reda & Andreas 2004, default), 2 PSA + apparent sidereal time + Earth-Moon barycentre term"),
+            V::real("delta_t", |m| &mut m.delta_t).parameter().unit("s").range(-100.0, 300.0)
+                .describe("Delta T = TT - UT1 for SPA's ephemeris time (69.2 s in 2025-2026, IERS); unused by PSA"),
             V::boolean("refraction", |m| &mut m.refraction).parameter()
                 .describe("Add Saemundsson refraction to the reported sun_elevation and sun vector (irradiance always uses the true elevation)"),
             V::real("albedo", |m| &mut m.albedo).parameter().unit("1").range(0.0, 1.0)
@@ -477,7 +491,7 @@ impl FmuModel for Atmosphere {
     }
 
     fn initialize(&mut self, t0: f64, log: &mut dyn Log) -> Result<(), ModelError> {
-        if !(2020..=2050).contains(&self.start_year) {
+        if self.sun_algorithm != 1 && !(2020..=2050).contains(&self.start_year) {
             log.warning(&format!(
                 "start_year = {}: the PSA 2020 Sun-position coefficients are fitted for 2020-2050",
                 self.start_year
@@ -601,11 +615,34 @@ mod tests {
         assert_ne!(p, Arc::as_ptr(m.env.as_ref().unwrap()));
     }
 
+    /// The three Sun algorithms agree to PSA's accuracy; SPA (default) is the reference.
+    #[test]
+    fn sun_algorithms_selectable() {
+        let mut spa = Atmosphere { start_hour: 12, ..Default::default() };
+        let mut psa = Atmosphere { start_hour: 12, sun_algorithm: 0, ..Default::default() };
+        let mut psac = Atmosphere { start_hour: 12, sun_algorithm: 2, ..Default::default() };
+        for m in [&mut spa, &mut psa, &mut psac] {
+            m.initialize(0.0, &mut NoLog).unwrap();
+        }
+        for m in [&psa, &psac] {
+            assert!((m.sun_elevation - spa.sun_elevation).abs().to_degrees() < 0.01);
+            assert!((m.sun_azimuth - spa.sun_azimuth).abs().to_degrees() < 0.02);
+            assert_ne!(m.sun_azimuth, spa.sun_azimuth);
+        }
+        // Delta T only moves SPA by ~1e-5 deg/s
+        let mut dt = Atmosphere { start_hour: 12, delta_t: 79.2, ..Default::default() };
+        dt.initialize(0.0, &mut NoLog).unwrap();
+        let d = (dt.sun_azimuth - spa.sun_azimuth).abs().to_degrees();
+        assert!(d > 0.0 && d < 1e-3, "{d}");
+    }
+
     #[test]
     fn bad_parameters_rejected() {
         let mut m = Atmosphere { start_month: 2, start_day: 30, ..Default::default() };
         assert!(m.initialize(0.0, &mut NoLog).is_err());
         let mut m = Atmosphere { air_model: 7, ..Default::default() };
+        assert!(m.initialize(0.0, &mut NoLog).is_err());
+        let mut m = Atmosphere { sun_algorithm: 3, ..Default::default() };
         assert!(m.initialize(0.0, &mut NoLog).is_err());
     }
 }

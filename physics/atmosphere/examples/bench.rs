@@ -71,6 +71,23 @@ fn main() {
         s3 += atmosphere::time::day_of_year_from_julian_date(jd0 + k as f64 * 0.1 / 86400.0);
     }
     println!("PSA alone {:.0} ns/eval, day-of-year {:.0} ns ({s3:.0})", (t7 - t6).as_nanos() as f64 / n as f64, t7.elapsed().as_nanos() as f64 / n as f64);
+    // NREL SPA: full evaluation vs interpolated geocentric part + exact topocentric part
+    let obs = atmosphere::SpaObserver::new(0.9, -0.02, 6000.0);
+    let n_spa = 20_000;
+    let t8 = Instant::now();
+    let mut s4 = 0.0;
+    for k in 0..n_spa {
+        s4 += atmosphere::sun_position_spa(jd0 + k as f64 * 0.1 / 86400.0, &obs, 69.2).zenith;
+    }
+    let t_spa = t8.elapsed().as_nanos() as f64 / n_spa as f64;
+    let eph = atmosphere::ephemeris::Ephemeris::new(Some(69.2));
+    let t9 = Instant::now();
+    for k in 0..n {
+        let jd = jd0 + k as f64 * 0.1 / 86400.0;
+        s4 += atmosphere::spa::spa_topocentric(&eph.at(jd).spa.unwrap(), jd, &obs).zenith;
+    }
+    println!("SPA full {t_spa:.0} ns/eval; interpolated geocentric + topocentric {:.0} ns/eval ({s4:.0})",
+        t9.elapsed().as_nanos() as f64 / n as f64);
     // midsummer noon at 6 km
     let site = atmosphere::Site::default();
     let jd0 = UtcDateTime::new(2026, 6, 21, 0, 0, 0.0).julian_date();

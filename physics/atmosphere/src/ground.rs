@@ -80,7 +80,8 @@ impl GroundTemperatureModel {
 
 /// Local mean solar hour from UTC hours and longitude (radians, East +).
 pub fn local_solar_hour(utc_hours: f64, longitude: f64) -> f64 {
-    (utc_hours + longitude.to_degrees() / 15.0).rem_euclid(24.0)
+    let h = utc_hours + longitude.to_degrees() / 15.0;
+    h - 24.0 * (h / 24.0).floor()
 }
 
 #[cfg(test)]

@@ -14,15 +14,23 @@
 pub mod air;
 pub mod ground;
 pub mod infrared;
+pub mod ephemeris;
 pub mod orbit;
 pub mod rng;
+pub mod spa;
+#[rustfmt::skip]
+pub mod spa_tables;
 pub mod spectrum;
 pub mod sun;
 pub mod time;
 pub mod wind;
 
 pub use spectrum::{AerosolType, CachedClearSky, ClearSkyIrradiance, ClearSkyModel, ClearSkyParams};
-pub use sun::{sun_position_psa, sun_vector_global, PsaCoefficients, SunPosition, PSA_2001, PSA_2020};
+pub use spa::{sun_position_spa, SpaObserver};
+pub use sun::{
+    sun_position_psa, sun_position_psa_corrected, sun_vector_global, PsaCoefficients, SunAlgorithm, SunPosition, PSA_2001,
+    PSA_2020,
+};
 pub use time::UtcDateTime;
 
 use air::{AirState, SeasonalAirTemperature, TemperatureStatistic};
@@ -73,7 +81,9 @@ pub enum WindModel {
 pub struct EnvironmentConfig {
     pub site: Site,
     pub clear_sky: ClearSkyParams,
-    pub psa: PsaCoefficients,
+    /// Sun-position algorithm: NREL SPA by default (`SunAlgorithm::Spa { delta_t_s: 69.2 }`);
+    /// the thesis' PSA (`SunAlgorithm::Psa(PSA_2020)`) and corrected PSA are selectable.
+    pub sun_algorithm: SunAlgorithm,
     /// Apply Saemundsson refraction to the reported elevation and Sun vector
     /// (off by default; the irradiance model always uses the true elevation).
     pub apply_refraction: bool,
@@ -98,7 +108,7 @@ impl Default for EnvironmentConfig {
         Self {
             site: Site::default(),
             clear_sky: ClearSkyParams::default(),
-            psa: PSA_2020,
+            sun_algorithm: SunAlgorithm::default(),
             apply_refraction: false,
             air: AirModel::Isa,
             relative_humidity: air::MEAN_RH_6KM_PERCENT / 100.0,
@@ -159,6 +169,13 @@ pub struct Environment {
     sky: CachedClearSky,
     lat: f64,
     lon: f64,
+    observer: SpaObserver,
+    /// Interpolated SPA geocentric quantities and (a/r)² (see [`ephemeris`]).
+    ephemeris: ephemeris::Ephemeris,
+    /// Julian dates of 1 January 00:00 of the epoch's year and the next (fast day of year).
+    year_bounds: (f64, f64),
+    /// (cos, sin) of the wind from-direction.
+    wind_from_cos_sin: (f64, f64),
     weibull: Option<WeibullWind>,
     /// Air state at the site when it does not depend on time (ISA / fixed),
     /// with its sky temperature and IR transmittance (per-step savings).
@@ -184,6 +201,23 @@ impl Environment {
             sky,
             lat: config.site.latitude_deg.to_radians(),
             lon: config.site.longitude_deg.to_radians(),
+            observer: SpaObserver::new(
+                config.site.latitude_deg.to_radians(),
+                config.site.longitude_deg.to_radians(),
+                config.site.altitude_m,
+            ),
+            ephemeris: ephemeris::Ephemeris::new(match config.sun_algorithm {
+                SunAlgorithm::Spa { delta_t_s } => Some(delta_t_s),
+                _ => None,
+            }),
+            year_bounds: (
+                UtcDateTime::new(epoch.year, 1, 1, 0, 0, 0.0).julian_date(),
+                UtcDateTime::new(epoch.year + 1, 1, 1, 0, 0, 0.0).julian_date(),
+            ),
+            wind_from_cos_sin: {
+                let (s, c) = config.wind_from_direction.sin_cos();
+                (c, s)
+            },
             weibull,
             const_air: None,
             site_mean_wind: config.wind_profile.mean_speed(h),
@@ -244,10 +278,22 @@ impl Environment {
 
     fn evaluate_jd(&self, jd: f64, t_s: f64) -> EnvironmentOutputs {
         let c = &self.config;
-        let sun = sun_position_psa(jd, self.lat, self.lon, &c.psa);
-        let df = orbit::distance_factor(orbit::mean_anomaly_eq_2_38(jd - time::JD_J2000), orbit::ECCENTRICITY);
+        let slow = self.ephemeris.at(jd);
+        let (sun, vector) = match c.sun_algorithm {
+            SunAlgorithm::Psa(k) => (sun_position_psa(jd, self.lat, self.lon, &k), None),
+            SunAlgorithm::PsaCorrected(k) => (sun_position_psa_corrected(jd, self.lat, self.lon, &k), None),
+            SunAlgorithm::Spa { .. } => {
+                let (p, v) = spa::spa_topocentric_with_vector(&slow.spa.expect("SPA ephemeris"), jd, &self.observer);
+                (p, Some(v))
+            }
+        };
+        let df = slow.distance_factor;
         let irr = self.sky.evaluate(sun.zenith, df);
-        let doy = time::day_of_year_from_julian_date(jd);
+        let doy = if jd >= self.year_bounds.0 && jd < self.year_bounds.1 {
+            jd - self.year_bounds.0 + 1.0
+        } else {
+            time::day_of_year_from_julian_date(jd)
+        };
         let h = c.site.altitude_m;
         let (a, t_sky, tau) = match self.const_air {
             Some(c) => c,
@@ -257,17 +303,19 @@ impl Environment {
             }
         };
         let mut elevation = sun.elevation;
+        let mut vector = vector;
         if c.apply_refraction {
             elevation += sun::refraction_saemundsson(elevation, a.pressure_pa, a.temperature_k);
+            vector = None;
         }
         let speed = self.wind_speed_at(h, t_s);
-        let utc_hours = (jd - 0.5).rem_euclid(1.0) * 24.0;
+        let utc_hours = (jd - 0.5 - (jd - 0.5).floor()) * 24.0;
         let tg = c.ground.temperature(doy, ground::local_solar_hour(utc_hours, self.lon));
         EnvironmentOutputs {
             julian_date: jd,
             sun_azimuth: sun.azimuth,
             sun_elevation: elevation,
-            sun_vector: sun_vector_global(sun.azimuth, elevation),
+            sun_vector: vector.unwrap_or_else(|| sun_vector_global(sun.azimuth, elevation)),
             direct_normal: irr.direct_normal,
             diffuse: irr.diffuse,
             reflected: irr.reflected,
@@ -278,7 +326,8 @@ impl Environment {
             relative_humidity: a.relative_humidity,
             wind_speed: speed,
             wind_direction: c.wind_from_direction,
-            wind_velocity: wind::wind_velocity_global(speed, c.wind_from_direction),
+            // = wind::wind_velocity_global(speed, c.wind_from_direction), sin/cos precomputed
+            wind_velocity: [-speed * self.wind_from_cos_sin.0, speed * self.wind_from_cos_sin.1, 0.0],
             dynamic_pressure: air::dynamic_pressure(a.density, speed),
             ground_temperature_k: tg,
             q_ir_ground: infrared::ground_ir_flux(tg, c.ground_emissivity, tau),

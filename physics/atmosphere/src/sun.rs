@@ -9,7 +9,10 @@
 //!   (coefficients fitted for 1999–2015; thesis eq 2.38 is its mean anomaly).
 //! * M.J. Blanco, K. Milidonis, A. Bonanos, "Updating the PSA sun position
 //!   algorithm", Solar Energy 212, 339–341, 2020 (coefficients fitted for
-//!   2020–2050, "PSA+"). **These are the default** because the target year is 2026.
+//!   2020–2050, "PSA+"). The coefficients used by the PSA options because the target year is
+//!   2026. (The [`crate::Environment`]'s default *algorithm* is NREL SPA, [`crate::spa`]: PSA,
+//!   even with the corrections of [`sun_position_psa_corrected`], does not stay within 0.01° of
+//!   SPA in azimuth in every year; see the README.)
 //! * Saemundsson, Sky & Telescope 72, 70 (1986) / Meeus (1998) eq 16.4 for
 //!   refraction (the same formula NREL SPA uses, Reda & Andreas 2004 eq 42).
 //!
@@ -95,6 +98,26 @@ pub struct SunPosition {
     pub ecliptic_longitude: f64,
 }
 
+/// Which Sun-position algorithm the [`crate::Environment`] uses.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SunAlgorithm {
+    /// PSA (Blanco-Muriel et al. 2001, the thesis' algorithm) with the given coefficients
+    /// ([`PSA_2020`] for 2020–2050). ≈ 0.012° in azimuth from SPA at high Sun in 2026.
+    Psa(PsaCoefficients),
+    /// PSA + apparent sidereal time + Earth–Moon barycentre term
+    /// ([`sun_position_psa_corrected`]).
+    PsaCorrected(PsaCoefficients),
+    /// NREL SPA (Reda & Andreas 2004, [`crate::spa`]) with ΔT = TT − UT in seconds;
+    /// geocentric part interpolated from hourly nodes ([`crate::ephemeris`]). **Default.**
+    Spa { delta_t_s: f64 },
+}
+
+impl Default for SunAlgorithm {
+    fn default() -> Self {
+        SunAlgorithm::Spa { delta_t_s: crate::spa::DEFAULT_DELTA_T_S }
+    }
+}
+
 fn wrap_pi(x: f64) -> f64 {
     let y = x.rem_euclid(TAU);
     if y > PI {
@@ -108,6 +131,48 @@ fn wrap_pi(x: f64) -> f64 {
 /// `longitude` (radians, East positive), with coefficients `c`
 /// (use [`PSA_2020`] for 2020–2050).
 pub fn sun_position_psa(jd: f64, latitude: f64, longitude: f64, c: &PsaCoefficients) -> SunPosition {
+    psa_core(jd, latitude, longitude, c, false)
+}
+
+/// Amplitude of the Earth–Moon barycentre term in the Sun's geocentric longitude, rad:
+/// the Earth is displaced from the barycentre (which the PSA fit, like any Keplerian
+/// solar theory, follows) by `a_Moon · m_Moon/(m_Earth + m_Moon)` = 384 400 km / 82.30
+/// = 4671 km, which seen from 1 AU (149 597 871 km) is 3.122e-5 rad = 6.44″. The
+/// geocentric Sun longitude is then advanced by `6.44″ sin D` (D the Moon's mean elongation);
+/// a least-squares fit of PSA 2020's residual against SPA over 2026 gives 6.457″ sin D.
+pub const LUNAR_TERM_RAD: f64 = 384_400.0 / 82.30 / 149_597_871.0;
+
+/// Low-precision nutation in longitude Δψ (rad) of Meeus (1998) ch. 22, accurate to 0.5″:
+/// `Δψ = −17.20″ sin Ω − 1.32″ sin 2L − 0.23″ sin 2L′ + 0.21″ sin 2Ω`, with T Julian
+/// centuries from J2000.0, Ω = 125.04452° − 1934.136261° T (Moon's node),
+/// L = 280.4665° + 36000.7698° T (Sun), L′ = 218.3165° + 481267.8813° T (Moon).
+pub fn nutation_longitude_low_precision(t_centuries: f64) -> f64 {
+    let om = (125.04452 - 1934.136261 * t_centuries).to_radians();
+    let l = (280.4665 + 36000.7698 * t_centuries).to_radians();
+    let lp = (218.3165 + 481267.8813 * t_centuries).to_radians();
+    let arcsec = -17.20 * om.sin() - 1.32 * (2.0 * l).sin() - 0.23 * (2.0 * lp).sin() + 0.21 * (2.0 * om).sin();
+    (arcsec / 3600.0).to_radians()
+}
+
+/// PSA with two published corrections (this crate's "corrected PSA", `sun_algorithm = 2` in
+/// the FMU), each of which was checked to reduce the error against NREL SPA:
+/// 1. **apparent sidereal time**: GMST + the equation of the equinoxes Δψ cos ε (Meeus 1998
+///    ch. 12 and 22, low-precision Δψ of [`nutation_longitude_low_precision`], PSA's ε) —
+///    PSA's hour angle uses mean sidereal time (≈ 1 s of time missing);
+/// 2. **Earth–Moon barycentre**: ecliptic longitude + [`LUNAR_TERM_RAD`] · sin D,
+///    D = 297.8501921° + 445267.1114034° T (Meeus 1998 eq 47.2).
+///
+/// Not applied because they made the comparison *worse* (PSA's fitted constants already absorb
+/// them): the nutation Δψ, Δε in the ecliptic longitude and obliquity; the 0.000289° sin 3g
+/// term of the equation of centre; SPA's parallax in right ascension had no effect on the maxima.
+/// Result (2026, default site, hourly): azimuth max 0.0066° (raw PSA 0.0116°), but 0.0107°
+/// in 2032 and 0.0144° in 2040 — PSA's own fit residual (≈ 13″ in longitude) remains, which
+/// is why NREL SPA is the library's default.
+pub fn sun_position_psa_corrected(jd: f64, latitude: f64, longitude: f64, c: &PsaCoefficients) -> SunPosition {
+    psa_core(jd, latitude, longitude, c, true)
+}
+
+fn psa_core(jd: f64, latitude: f64, longitude: f64, c: &PsaCoefficients, corrected: bool) -> SunPosition {
     let c = &c.0;
     let n = days_since_j2000(jd);
     // UT decimal hours of the day (Julian days start at noon).
@@ -123,6 +188,13 @@ pub fn sun_position_psa(jd: f64, latitude: f64, longitude: f64, c: &PsaCoefficie
         + c[8]
         + c[9] * omega.sin();
     let obliquity = c[10] + c[11] * n + c[12] * omega.cos();
+    let t_centuries = n / 36_525.0;
+    let (ecl_long, equation_of_equinoxes) = if corrected {
+        let d = (297.850_192_1 + 445_267.111_403_4 * t_centuries).to_radians();
+        (ecl_long + LUNAR_TERM_RAD * d.sin(), nutation_longitude_low_precision(t_centuries) * obliquity.cos())
+    } else {
+        (ecl_long, 0.0)
+    };
 
     // Celestial coordinates
     let (sin_l, cos_l) = ecl_long.sin_cos();
@@ -131,7 +203,7 @@ pub fn sun_position_psa(jd: f64, latitude: f64, longitude: f64, c: &PsaCoefficie
 
     // Local coordinates
     let gmst = c[13] + c[14] * n + hours;
-    let lmst = (gmst * 15.0).to_radians() + longitude;
+    let lmst = (gmst * 15.0).to_radians() + equation_of_equinoxes + longitude;
     let hour_angle = lmst - ra;
     let (sin_lat, cos_lat) = latitude.sin_cos();
     let (sin_h, cos_h) = hour_angle.sin_cos();
