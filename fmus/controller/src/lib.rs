@@ -9,6 +9,8 @@ use control::azimuth::{AzimuthLaw, K_UNCONSTRAINED, TORQUE_LIMIT};
 use control::elevation::ElevationLaw;
 use control::geometry::{body_view, sun_vector, tether_vector, wrap_pi, Actuation, LocalAxes};
 use control::tracking::{tracking_demand, TRACKING_TOLERANCE};
+use drives::allocation::{allocate, AllocationParams};
+use drives::{FanParams, WheelParams};
 use fmi_export::model_description::DefaultExperiment;
 use fmi_export::{FmuModel, Log, ModelError, Var};
 use serde::{Deserialize, Serialize};
@@ -75,6 +77,15 @@ pub struct Controller {
     pub exact_azimuth_demand: f64,
     pub exact_elevation_demand: f64,
     pub tether_inclination: f64,
+    // Fig 4.36 allocation of the torque demand (appended; AzimuthDrive applies the same function)
+    pub wheel_only_below: f64,
+    pub fans_only_above: f64,
+    pub wheel_unloading_measured: bool,
+    pub wheel_torque_command: f64,
+    pub fan_torque_command: f64,
+    pub wheel_voltage_command: f64,
+    pub fan1_speed_setpoint: f64,
+    pub fan2_speed_setpoint: f64,
 }
 
 /// `pointing_mode` values.
@@ -138,6 +149,14 @@ impl Default for Controller {
             exact_azimuth_demand: 0.0,
             exact_elevation_demand: 0.0,
             tether_inclination: 0.0,
+            wheel_only_below: AllocationParams::default().wheel_only_below,
+            fans_only_above: AllocationParams::default().fans_only_above,
+            wheel_unloading_measured: false,
+            wheel_torque_command: 0.0,
+            fan_torque_command: 0.0,
+            wheel_voltage_command: 0.0,
+            fan1_speed_setpoint: 0.0,
+            fan2_speed_setpoint: 0.0,
         }
     }
 }
@@ -208,6 +227,22 @@ impl Controller {
         self.azimuth_torque_saturated =
             self.torque_saturation && az_law.raw_torque(self.azimuth_error, self.azimuth_rate_measured).abs() > self.torque_limit;
 
+        // Actuator commands after the Fig 4.36 allocation, for the wheel speed measured.
+        let alloc = AllocationParams { wheel_only_below: self.wheel_only_below, fans_only_above: self.fans_only_above };
+        let cmd = allocate(
+            self.azimuth_torque_demand,
+            self.wheel_speed_measured,
+            self.wheel_unloading_measured,
+            &alloc,
+            &WheelParams::default(),
+            &FanParams::default(),
+        );
+        self.wheel_torque_command = cmd.wheel_torque;
+        self.fan_torque_command = cmd.fan_torque;
+        self.wheel_voltage_command = cmd.wheel_voltage;
+        self.fan1_speed_setpoint = cmd.fan1_setpoint;
+        self.fan2_speed_setpoint = cmd.fan2_setpoint;
+
         // Measured pointing, body-frame directions.
         let bv = body_view(&axes, measured, s);
         [self.pointing_vector_x, self.pointing_vector_y, self.pointing_vector_z] = bv.pointing;
@@ -231,6 +266,11 @@ impl FmuModel for Controller {
             "tether_vector_y", "tether_vector_z", "azimuth_measured", "azimuth_demand_input",
         ];
         const EL_INPUTS: &[&str] = ALL_INPUTS;
+        const ALLOC_INPUTS: &[&str] = &[
+            "elevation_demand", "elevation_measured", "sun_azimuth", "sun_elevation", "tether_vector_x",
+            "tether_vector_y", "tether_vector_z", "azimuth_measured", "azimuth_rate_measured", "azimuth_demand_input",
+            "wheel_speed_measured", "wheel_unloading_measured",
+        ];
         const TORQUE_INPUTS: &[&str] = &[
             "elevation_demand", "elevation_measured", "sun_azimuth", "sun_elevation", "tether_vector_x",
             "tether_vector_y", "tether_vector_z", "azimuth_measured", "azimuth_rate_measured", "azimuth_demand_input",
@@ -348,6 +388,22 @@ impl FmuModel for Controller {
                 .describe("Exact solution of p = s for the elevation"),
             Var::<Self>::real("tether_inclination", |m| &mut m.tether_inclination).output().of_type("Angle").depends_on(TETHER_INPUTS)
                 .describe("Inclination of the tether vector used, from the vertical"),
+            Var::<Self>::real("wheel_only_below", |m| &mut m.wheel_only_below).tunable().of_type("Torque").range(0.0, 1e4)
+                .describe("Fig 4.36: demands below this go to the reaction wheel alone (110 N m)"),
+            Var::<Self>::real("fans_only_above", |m| &mut m.fans_only_above).tunable().of_type("Torque").range(0.0, 1e5)
+                .describe("Fig 4.36: demands above this go to the fans alone (220 N m); linear blend between"),
+            Var::<Self>::boolean("wheel_unloading_measured", |m| &mut m.wheel_unloading_measured).input().discrete()
+                .describe("AzimuthDrive.wheel_unloading: while true the fans take the whole demand (4.8.4)"),
+            Var::<Self>::real("wheel_torque_command", |m| &mut m.wheel_torque_command).output().of_type("Torque").depends_on(ALLOC_INPUTS)
+                .describe("Share of the azimuth torque demand given to the reaction wheel (Fig 4.36)"),
+            Var::<Self>::real("fan_torque_command", |m| &mut m.fan_torque_command).output().of_type("Torque").depends_on(ALLOC_INPUTS)
+                .describe("Share of the azimuth torque demand given to the fans (Fig 4.36)"),
+            Var::<Self>::real("wheel_voltage_command", |m| &mut m.wheel_voltage_command).output().of_type("Voltage").depends_on(ALLOC_INPUTS)
+                .describe("Reaction-wheel motor voltage for its share at the measured wheel speed (Table 4.6 motor)"),
+            Var::<Self>::real("fan1_speed_setpoint", |m| &mut m.fan1_speed_setpoint).output().of_type("AngularVelocity").depends_on(ALLOC_INPUTS)
+                .describe("Propeller speed set-point of fan 1 (thrust in +azimuth)"),
+            Var::<Self>::real("fan2_speed_setpoint", |m| &mut m.fan2_speed_setpoint).output().of_type("AngularVelocity").depends_on(ALLOC_INPUTS)
+                .describe("Propeller speed set-point of fan 2 (thrust in -azimuth)"),
         ]
     }
 
