@@ -29,7 +29,16 @@ ETA0 = 0.20 * 0.76  # 0.152 at 298.15 K
 CAP, AGLIETTI, REDI = 0, 1, 2
 
 INPUTS = ["direct_irradiance", "diffuse_irradiance", "reflected_irradiance", "pointing_error",
-          "ground_angle", "sun_elevation", "cell_temperature"]
+          "ground_angle", "sun_elevation", "cell_temperature", "sun_azimuth"]
+# the interface before axis_mode/axis_azimuth/axis_elevation/sun_azimuth were appended
+ORIGINAL_VARIABLES = [
+    "configuration", "sphere_radius", "cap_half_angle", "central_cap_angle", "step_count", "step_layout",
+    "cell_efficiency", "cover_transmittance", "temperature_coefficient", "reference_temperature",
+    "diffuse_model", "cap_method", "perfect_tracking", "pointing_error_offset", "direct_irradiance",
+    "diffuse_irradiance", "reflected_irradiance", "pointing_error", "ground_angle", "sun_elevation",
+    "cell_temperature", "array_area", "direct_power", "diffuse_reflected_power", "total_power", "lit_area",
+    "efficiency", "energy", "applied_pointing_error", "applied_ground_angle"]
+APPENDED_VARIABLES = ["axis_mode", "axis_azimuth", "axis_elevation", "sun_azimuth"]
 OUTPUTS = ["direct_power", "diffuse_reflected_power", "total_power", "lit_area", "efficiency",
            "energy", "applied_pointing_error", "applied_ground_angle"]
 
@@ -69,7 +78,9 @@ def test_model_description(fmu):
     deps = {u.variable.name: sorted(d.name for d in (u.dependencies or [])) for u in md.outputs}
     # direct feedthrough from the inputs; the energy integral has none
     assert deps["total_power"] == sorted(INPUTS)
-    assert deps["direct_power"] == sorted(["direct_irradiance", "pointing_error", "cell_temperature"])
+    # sun_elevation and sun_azimuth set beta_s with a fixed axis (axis_mode = 2)
+    assert deps["direct_power"] == sorted(["direct_irradiance", "pointing_error", "cell_temperature",
+                                           "sun_elevation", "sun_azimuth"])
     assert "sun_elevation" in deps["diffuse_reflected_power"]
     assert deps["efficiency"] == ["cell_temperature"]
     assert deps["energy"] == []
@@ -165,6 +176,46 @@ def test_perfect_tracking(fmu):
     v = one_step(fmu, perfect_tracking=True, pointing_error_offset=err, sun_elevation=el)
     assert v["applied_pointing_error"] == pytest.approx(err, rel=1e-15)
     assert v["applied_ground_angle"] == pytest.approx(math.pi / 2 + el + err, rel=1e-15)
+
+
+def test_appended_interface_keeps_value_references(fmu):
+    md = fmpy.read_model_description(fmu)
+    names = [v.name for v in md.modelVariables]
+    assert names == ORIGINAL_VARIABLES + APPENDED_VARIABLES
+    for i, v in enumerate(md.modelVariables):
+        assert v.valueReference == i, v.name
+    by_name = {v.name: v for v in md.modelVariables}
+    assert by_name["axis_mode"].type == "Integer" and by_name["axis_mode"].start == "0"
+    assert by_name["axis_elevation"].causality == "parameter"
+    assert by_name["sun_azimuth"].causality == "input"
+
+
+def test_axis_mode_1_equals_perfect_tracking(fmu):
+    light = dict(sun_elevation=math.radians(35.0), direct_irradiance=1000.0, diffuse_irradiance=40.0,
+                 reflected_irradiance=150.0, pointing_error_offset=math.radians(5.0), configuration=REDI)
+    a = one_step(fmu, perfect_tracking=True, **light)
+    b = one_step(fmu, axis_mode=1, **light)
+    for n in OUTPUTS:
+        assert a[n] == b[n], n
+
+
+def test_fixed_vertical_axis(fmu):
+    """Thesis 4.2: the array always facing vertical: beta_s = zenith angle of the Sun, beta_g = pi."""
+    for el_deg, az_deg in [(62.5, 180.0), (20.0, 100.0), (-5.0, 30.0)]:
+        el = math.radians(el_deg)
+        light = dict(direct_irradiance=1000.0, diffuse_irradiance=40.0, reflected_irradiance=150.0)
+        v = one_step(fmu, axis_mode=2, axis_elevation=math.pi / 2, sun_elevation=el,
+                     sun_azimuth=math.radians(az_deg), pointing_error=0.4, ground_angle=0.4, **light)
+        assert v["applied_pointing_error"] == pytest.approx(math.pi / 2 - el, abs=1e-14)
+        assert v["applied_ground_angle"] == math.pi
+        ref = one_step(fmu, pointing_error=v["applied_pointing_error"], ground_angle=math.pi, **light)
+        assert v["total_power"] == ref["total_power"]
+    # a tilted axis facing the Sun is perfect tracking for the direct beam
+    v = one_step(fmu, axis_mode=2, axis_azimuth=math.radians(135.0), axis_elevation=math.radians(40.0),
+                 sun_azimuth=math.radians(135.0), sun_elevation=math.radians(40.0), direct_irradiance=1000.0)
+    assert v["applied_pointing_error"] == pytest.approx(0.0, abs=1e-12)
+    assert v["applied_ground_angle"] == pytest.approx(math.radians(130.0), rel=1e-15)
+    assert v["direct_power"] == pytest.approx(1000.0 * ETA0 * math.pi * R**2 * math.sin(A) ** 2, rel=1e-12)
 
 
 def test_energy_integral(fmu):

@@ -29,6 +29,15 @@ pub const CONFIG_AGLIETTI: i32 = 1;
 pub const CONFIG_REDI: i32 = 2;
 pub const CONFIG_CUSTOM_STEPPED: i32 = 3;
 
+/// Codes of the `axis_mode` parameter (how the array axis, hence β_s and β_g, is set).
+/// `0`: inputs `pointing_error`/`ground_angle` (or perfect tracking if `perfect_tracking`).
+pub const AXIS_INPUTS: i32 = 0;
+/// `1`: perfect tracking (the same as `perfect_tracking = true`), offset by `pointing_error_offset`.
+pub const AXIS_TRACKING: i32 = 1;
+/// `2`: a fixed axis at `axis_azimuth`/`axis_elevation`; β_s from the `sun_azimuth` and
+/// `sun_elevation` inputs, β_g = π/2 + `axis_elevation`.
+pub const AXIS_FIXED: i32 = 2;
+
 /// Relative tolerance of the Gauss–Kronrod quadrature when `cap_method = 1`.
 pub const QUADRATURE_REL_TOL: f64 = 1e-10;
 
@@ -71,6 +80,11 @@ pub struct SolarArray {
     pub energy: f64,
     pub applied_pointing_error: f64,
     pub applied_ground_angle: f64,
+    // ---- appended after the original interface (value references of the above unchanged)
+    pub axis_mode: i32,
+    pub axis_azimuth: f64,
+    pub axis_elevation: f64,
+    pub sun_azimuth: f64,
     // ---- state: total power at the last communication point (start of the next trapezium)
     pub power_at_last_point: f64,
     // ---- internal (not serialised: a pure function of the parameters)
@@ -79,7 +93,7 @@ pub struct SolarArray {
     /// Inputs (bit patterns) of the last evaluation: `do_step` skips re-evaluating the pure
     /// function of the inputs when `fmi2DoStep` has just brought the outputs up to date.
     #[serde(skip)]
-    evaluated_inputs: Option<[u64; 7]>,
+    evaluated_inputs: Option<[u64; 8]>,
 }
 
 impl Default for SolarArray {
@@ -116,11 +130,27 @@ impl Default for SolarArray {
             energy: 0.0,
             applied_pointing_error: 0.0,
             applied_ground_angle: 0.0,
+            axis_mode: AXIS_INPUTS,
+            axis_azimuth: 0.0,
+            axis_elevation: FRAC_PI_2,
+            sun_azimuth: 0.0,
             power_at_last_point: 0.0,
             geometry: None,
             evaluated_inputs: None,
         }
     }
+}
+
+/// Angle (rad, in `[0, π]`) between the directions of azimuths `az1`, `az2` (clockwise from
+/// North) and elevations `el1`, `el2`: `atan2(|u × v|, u · v)` of the unit vectors (East, North,
+/// Up), accurate near 0 and π where `acos` is not.
+pub fn angle_between(az1: f64, el1: f64, az2: f64, el2: f64) -> f64 {
+    let u = [el1.cos() * az1.sin(), el1.cos() * az1.cos(), el1.sin()];
+    let v = [el2.cos() * az2.sin(), el2.cos() * az2.cos(), el2.sin()];
+    let c = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]];
+    let cross = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
+    let dot = u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+    cross.atan2(dot)
 }
 
 /// Reflects any angle into `[0, π]` as the angle between two unit vectors would be
@@ -206,19 +236,57 @@ impl SolarArray {
         Ok(g)
     }
 
-    /// The angles used: `(β_s, β_g)`. With `perfect_tracking` the array axis points at the Sun
-    /// displaced by `pointing_error_offset` in elevation: `β_s = |offset|`,
-    /// `β_g = π/2 + sun_elevation + offset` (reflected into `[0, π]`); otherwise the inputs.
-    pub fn angles(&self) -> (f64, f64) {
-        if self.perfect_tracking {
-            let e = self.pointing_error_offset;
-            (reflect_angle(e), reflect_angle(FRAC_PI_2 + self.sun_elevation + e))
+    /// The axis mode in effect: `axis_mode`, or [`AXIS_TRACKING`] when `axis_mode = 0` and the
+    /// (older) Boolean `perfect_tracking` is true.
+    pub fn effective_axis_mode(&self) -> i32 {
+        if self.axis_mode == AXIS_INPUTS && self.perfect_tracking {
+            AXIS_TRACKING
         } else {
-            (self.pointing_error, self.ground_angle)
+            self.axis_mode
         }
     }
 
-    fn input_bits(&self) -> [u64; 7] {
+    /// Checks the axis parameters.
+    pub fn check_axis(&self) -> Result<(), String> {
+        match self.axis_mode {
+            AXIS_INPUTS | AXIS_TRACKING => Ok(()),
+            AXIS_FIXED if self.perfect_tracking => Err(
+                "axis_mode = 2 (fixed axis) contradicts perfect_tracking = true: set one of them".into(),
+            ),
+            AXIS_FIXED => {
+                if !(self.axis_elevation.abs() <= FRAC_PI_2 && self.axis_azimuth.is_finite()) {
+                    return Err(format!("axis_elevation = {} rad: must be in [-pi/2, pi/2]", self.axis_elevation));
+                }
+                Ok(())
+            }
+            k => Err(format!("axis_mode = {k}: must be 0 inputs, 1 perfect tracking, 2 fixed axis")),
+        }
+    }
+
+    /// The angles used: `(β_s, β_g)`.
+    ///
+    /// * perfect tracking (`axis_mode = 1` or `perfect_tracking`): the array axis points at the
+    ///   Sun displaced by `pointing_error_offset` in elevation: `β_s = |offset|`,
+    ///   `β_g = π/2 + sun_elevation + offset` (reflected into `[0, π]`);
+    /// * fixed axis (`axis_mode = 2`): `β_s` is the angle between the axis (`axis_azimuth`,
+    ///   `axis_elevation`) and the Sun (`sun_azimuth`, `sun_elevation`), azimuths clockwise from
+    ///   North, `β_g = π/2 + axis_elevation`;
+    /// * otherwise the inputs.
+    pub fn angles(&self) -> (f64, f64) {
+        match self.effective_axis_mode() {
+            AXIS_TRACKING => {
+                let e = self.pointing_error_offset;
+                (reflect_angle(e), reflect_angle(FRAC_PI_2 + self.sun_elevation + e))
+            }
+            AXIS_FIXED => (
+                angle_between(self.axis_azimuth, self.axis_elevation, self.sun_azimuth, self.sun_elevation),
+                FRAC_PI_2 + self.axis_elevation,
+            ),
+            _ => (self.pointing_error, self.ground_angle),
+        }
+    }
+
+    fn input_bits(&self) -> [u64; 8] {
         [
             self.direct_irradiance,
             self.diffuse_irradiance,
@@ -227,6 +295,7 @@ impl SolarArray {
             self.ground_angle,
             self.sun_elevation,
             self.cell_temperature,
+            self.sun_azimuth,
         ]
         .map(f64::to_bits)
     }
@@ -258,7 +327,9 @@ impl SolarArray {
     }
 }
 
-const DIRECT: &[&str] = &["direct_irradiance", "pointing_error", "cell_temperature"];
+// Dependencies cover every axis mode: with a fixed axis (axis_mode = 2) β_s depends on
+// sun_azimuth and sun_elevation.
+const DIRECT: &[&str] = &["direct_irradiance", "pointing_error", "sun_elevation", "cell_temperature", "sun_azimuth"];
 const DIFFUSE: &[&str] = &["diffuse_irradiance", "reflected_irradiance", "ground_angle", "sun_elevation", "cell_temperature"];
 const TOTAL: &[&str] = &[
     "direct_irradiance",
@@ -268,6 +339,7 @@ const TOTAL: &[&str] = &[
     "ground_angle",
     "sun_elevation",
     "cell_temperature",
+    "sun_azimuth",
 ];
 
 impl FmuModel for SolarArray {
@@ -334,16 +406,25 @@ impl FmuModel for SolarArray {
                 .describe("Electrical power from diffuse sky and ground-reflected light (eqs 3.12-3.16, A.10-A.17, 3.3.2)"),
             V::real("total_power", |m| &mut m.total_power).output().of_type("Power").depends_on(TOTAL)
                 .describe("direct_power + diffuse_reflected_power"),
-            V::real("lit_area", |m| &mut m.lit_area).output().unit("m2").depends_on(&["pointing_error"])
+            V::real("lit_area", |m| &mut m.lit_area).output().unit("m2").depends_on(&["pointing_error", "sun_elevation", "sun_azimuth"])
                 .describe("Cell area lit by the direct beam and not shadowed by a step"),
             V::real("efficiency", |m| &mut m.efficiency).output().unit("1").depends_on(&["cell_temperature"])
                 .describe("Module efficiency eta0 (1 - C_t (T - T0)) of eq 5.42 (floored at 0)"),
             V::real("energy", |m| &mut m.energy).output().unit("J").depends_on(&[])
                 .describe("Electrical energy since the start: trapezium of total_power over each communication step (0 at initialisation)"),
-            V::real("applied_pointing_error", |m| &mut m.applied_pointing_error).output().of_type("Angle").depends_on(&["pointing_error"])
-                .describe("beta_s used (input or |pointing_error_offset| with perfect_tracking)"),
+            V::real("applied_pointing_error", |m| &mut m.applied_pointing_error).output().of_type("Angle").depends_on(&["pointing_error", "sun_elevation", "sun_azimuth"])
+                .describe("beta_s used (input; |pointing_error_offset| with perfect tracking; axis-Sun angle with a fixed axis)"),
             V::real("applied_ground_angle", |m| &mut m.applied_ground_angle).output().of_type("Angle").depends_on(&["ground_angle", "sun_elevation"])
-                .describe("beta_g used (input, or pi/2 + sun_elevation + pointing_error_offset reflected into [0, pi] with perfect_tracking)"),
+                .describe("beta_g used (input, or pi/2 + sun_elevation + pointing_error_offset reflected into [0, pi] with perfect tracking, or pi/2 + axis_elevation with a fixed axis)"),
+            // ---- appended (value references of the variables above are unchanged)
+            V::integer("axis_mode", |m| &mut m.axis_mode).parameter().range(0.0, 2.0)
+                .describe("Array axis: 0 from the pointing_error/ground_angle inputs (perfect tracking if perfect_tracking = true); 1 perfect tracking (as perfect_tracking = true); 2 fixed axis at axis_azimuth/axis_elevation, beta_s from sun_azimuth/sun_elevation, beta_g = pi/2 + axis_elevation"),
+            V::real("axis_azimuth", |m| &mut m.axis_azimuth).parameter().of_type("Angle").range(-TAU, TAU)
+                .describe("Azimuth of the fixed array axis, clockwise from North (axis_mode = 2; irrelevant for a vertical axis)"),
+            V::real("axis_elevation", |m| &mut m.axis_elevation).parameter().of_type("Angle").range(-FRAC_PI_2, FRAC_PI_2)
+                .describe("Elevation of the fixed array axis above the horizontal (axis_mode = 2; pi/2: facing the zenith, the vertical array of thesis 4.2)"),
+            V::real("sun_azimuth", |m| &mut m.sun_azimuth).input().of_type("Angle").range(-TAU, TAU)
+                .describe("Solar azimuth, clockwise from North (Atmosphere sun_azimuth); used only with axis_mode = 2"),
         ]
     }
 
@@ -352,6 +433,7 @@ impl FmuModel for SolarArray {
     }
 
     fn initialize(&mut self, _t0: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
+        self.check_axis().map_err(ModelError::Error)?;
         let g = self.ensure_geometry()?;
         self.evaluated_inputs = None;
         self.array_area = g.area_m2();

@@ -360,3 +360,126 @@ fn do_step_evaluates_changed_inputs_without_update_outputs() {
         assert_eq!(m.applied_pointing_error, b);
     }
 }
+
+#[test]
+fn appended_variables_keep_the_value_references() {
+    // The interface before axis_mode was added, in declaration (= value reference) order.
+    let original = [
+        "configuration", "sphere_radius", "cap_half_angle", "central_cap_angle", "step_count", "step_layout",
+        "cell_efficiency", "cover_transmittance", "temperature_coefficient", "reference_temperature",
+        "diffuse_model", "cap_method", "perfect_tracking", "pointing_error_offset", "direct_irradiance",
+        "diffuse_irradiance", "reflected_irradiance", "pointing_error", "ground_angle", "sun_elevation",
+        "cell_temperature", "array_area", "direct_power", "diffuse_reflected_power", "total_power", "lit_area",
+        "efficiency", "energy", "applied_pointing_error", "applied_ground_angle",
+    ];
+    let t = __fmi2_export::table();
+    let names: Vec<&str> = t.vars.iter().map(|v| v.meta.name.as_str()).collect();
+    assert_eq!(&names[..original.len()], &original[..]);
+    assert_eq!(&names[original.len()..], &["axis_mode", "axis_azimuth", "axis_elevation", "sun_azimuth"]);
+    for (i, v) in t.vars.iter().enumerate() {
+        assert_eq!(v.meta.value_reference, i as u32, "{}", v.meta.name);
+    }
+    let var = |name: &str| t.vars.iter().find(|v| v.meta.name == name).unwrap();
+    assert_eq!(var("sun_azimuth").meta.causality, fmi_export::model_description::Causality::Input);
+    assert_eq!(var("axis_mode").meta.causality, fmi_export::model_description::Causality::Parameter);
+    let deps = |name: &str| var(name).meta.dependencies.clone().unwrap();
+    for o in ["direct_power", "total_power", "applied_pointing_error"] {
+        assert!(deps(o).contains(&"sun_azimuth".to_string()), "{o}");
+        assert!(deps(o).contains(&"sun_elevation".to_string()), "{o}");
+    }
+}
+
+#[test]
+fn axis_mode_1_is_perfect_tracking_bit_for_bit() {
+    let mut a = SolarArray { configuration: CONFIG_REDI, perfect_tracking: true, pointing_error_offset: 0.07, ..Default::default() };
+    let mut b = SolarArray { configuration: CONFIG_REDI, axis_mode: AXIS_TRACKING, pointing_error_offset: 0.07, ..Default::default() };
+    for m in [&mut a, &mut b] {
+        m.initialize(0.0, &mut NoLog).unwrap();
+    }
+    for k in 0..20 {
+        for m in [&mut a, &mut b] {
+            m.direct_irradiance = 50.0 * k as f64;
+            m.diffuse_irradiance = 2.0 * k as f64;
+            m.reflected_irradiance = 8.0 * k as f64;
+            m.sun_elevation = 0.07 * k as f64 - 0.2;
+            m.sun_azimuth = 0.3 * k as f64; // ignored in both
+            m.pointing_error = 1.0; // ignored in both
+            m.do_step(60.0 * k as f64, 60.0, &mut NoLog).unwrap();
+        }
+        assert_eq!(outputs(&a), outputs(&b), "{k}");
+    }
+    // axis_mode = 1 wins over perfect_tracking = false; the Boolean alone still works
+    assert_eq!(b.effective_axis_mode(), AXIS_TRACKING);
+    assert_eq!(a.effective_axis_mode(), AXIS_TRACKING);
+    assert_eq!(SolarArray::default().effective_axis_mode(), AXIS_INPUTS);
+}
+
+#[test]
+fn fixed_vertical_axis_sees_the_sun_at_its_zenith_angle() {
+    // thesis 4.2: an array always facing vertical (axis at the zenith)
+    let mut m = SolarArray { axis_mode: AXIS_FIXED, axis_elevation: FRAC_PI_2, ..Default::default() };
+    m.initialize(0.0, &mut NoLog).unwrap();
+    m.pointing_error = 0.3; // ignored
+    m.ground_angle = 0.3; // ignored
+    m.direct_irradiance = 1000.0;
+    for (el_deg, az_deg) in [(62.5, 180.0), (30.0, 95.0), (5.0, 300.0), (0.0, 45.0), (-10.0, 10.0)] {
+        m.sun_elevation = f64::to_radians(el_deg);
+        m.sun_azimuth = f64::to_radians(az_deg);
+        m.update_outputs(0.0, &mut NoLog).unwrap();
+        let zenith = FRAC_PI_2 - m.sun_elevation;
+        assert!((m.applied_pointing_error - zenith).abs() < 1e-15, "{el_deg}: {}", m.applied_pointing_error);
+        assert_eq!(m.applied_ground_angle, PI);
+        // the same as the inputs mode with beta_s = zenith angle, beta_g = pi
+        let mut i = model(CONFIG_CAP);
+        i.direct_irradiance = 1000.0;
+        i.pointing_error = m.applied_pointing_error;
+        i.ground_angle = PI;
+        i.update_outputs(0.0, &mut NoLog).unwrap();
+        assert_eq!(i.total_power, m.total_power, "{el_deg}");
+    }
+    // cap: cosine law while the whole cap is lit (zenith angle <= 30 deg)
+    m.sun_elevation = 70f64.to_radians();
+    m.update_outputs(0.0, &mut NoLog).unwrap();
+    let p0 = 1000.0 * ETA0 * PI * 32.5f64.powi(2) * 0.75;
+    assert!(rel(m.direct_power, p0 * 20f64.to_radians().cos()) < 1e-12);
+}
+
+#[test]
+fn fixed_tilted_axis_geometry() {
+    // axis 30 deg up, facing South: the Sun due South at 30 deg is on the axis; due North at 30 deg
+    // is 120 deg off; due East on the horizon is 90 deg off
+    let mut m = SolarArray { axis_mode: AXIS_FIXED, axis_azimuth: PI, axis_elevation: 30f64.to_radians(), ..Default::default() };
+    m.initialize(0.0, &mut NoLog).unwrap();
+    m.direct_irradiance = 1000.0;
+    let mut check = |az: f64, el: f64, want_deg: f64| {
+        m.sun_azimuth = f64::to_radians(az);
+        m.sun_elevation = f64::to_radians(el);
+        m.update_outputs(0.0, &mut NoLog).unwrap();
+        assert!((m.applied_pointing_error - want_deg.to_radians()).abs() < 1e-14, "{az} {el}: {}", m.applied_pointing_error.to_degrees());
+        assert!((m.applied_ground_angle - 120f64.to_radians()).abs() < 1e-15);
+    };
+    check(180.0, 30.0, 0.0);
+    check(0.0, 30.0, 120.0);
+    check(90.0, 0.0, 90.0);
+    check(-180.0, 30.0, 0.0);
+    assert!(angle_between(0.3, 0.2, 0.3, 0.2) == 0.0);
+    assert!((angle_between(0.0, 0.0, PI, 0.0) - PI).abs() < 1e-15);
+    // do_step notices a changed sun_azimuth (input bits include it)
+    m.sun_azimuth = PI;
+    m.sun_elevation = 30f64.to_radians();
+    m.do_step(0.0, 1.0, &mut NoLog).unwrap();
+    assert!(m.applied_pointing_error.abs() < 1e-14);
+}
+
+#[test]
+fn bad_axis_parameters_rejected() {
+    for m in [
+        SolarArray { axis_mode: 3, ..Default::default() },
+        SolarArray { axis_mode: -1, ..Default::default() },
+        SolarArray { axis_mode: AXIS_FIXED, perfect_tracking: true, ..Default::default() },
+        SolarArray { axis_mode: AXIS_FIXED, axis_elevation: 2.0, ..Default::default() },
+    ] {
+        let mut m = m;
+        assert!(matches!(m.initialize(0.0, &mut NoLog), Err(ModelError::Error(_))), "{m:?}");
+    }
+}

@@ -150,19 +150,3 @@ fn gust_response() {
     assert!(o.inclination_rad.to_degrees() < pk_deg - 5.0);
 }
 
-/// Speed requirement: a one-hour gust simulation (N = 50, 0.1 s communication steps) in under 10 s
-/// wall time. Only meaningful in release: `cargo test --release -p tether -- --ignored`.
-#[test]
-#[ignore = "timing, release only; the scenario wall time is measured by scripts/tether-scenarios.sh (BENCHMARKS.md)"]
-fn one_hour_gust_speed_release() {
-    let (mut d, inp, _) = start(50);
-    let gust = DiscreteGust::one_minus_cosine(10.5, 10.0, 600.0);
-    let t0 = std::time::Instant::now();
-    for k in 0..36000 {
-        let t = (k as f64 + 0.5) * 0.1;
-        d.step(0.1, &TetherInputs { gust_along_m_s: gust.velocity(t), ..inp });
-    }
-    let wall = t0.elapsed().as_secs_f64();
-    eprintln!("one-hour gust simulation: {wall:.3} s wall");
-    assert!(wall < 10.0, "{wall} s");
-}
