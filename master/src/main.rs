@@ -113,6 +113,7 @@ fn real_main() -> Result<()> {
                 .collect::<Result<Vec<_>>>()?;
             let opts = RunOptions {
                 start, stop, step, algorithm, sets, output_interval, fmu_dir, echo_fmu_log: verbose, component_steps, threads,
+                ..Default::default()
             };
             let t0 = Instant::now();
             let (sim, stats) = run_with_summary(&system, &opts, Some(&output), true)?;

@@ -53,6 +53,10 @@ pub struct RunOptions {
     pub component_steps: Vec<(String, f64)>,
     /// Threads for stepping components in parallel (Jacobi only; 1 = sequential).
     pub threads: usize,
+    /// A macro step is run in parallel only when at least two active components took longer
+    /// than this per step on average (ns): threads cost ~20 µs to start, so light FMUs step
+    /// faster in sequence. 0 = always parallel.
+    pub parallel_threshold_ns: f64,
 }
 
 impl Default for RunOptions {
@@ -68,6 +72,7 @@ impl Default for RunOptions {
             echo_fmu_log: false,
             component_steps: Vec::new(),
             threads: 1,
+            parallel_threshold_ns: 2.0e5,
         }
     }
 }
@@ -100,6 +105,8 @@ pub struct Component {
     inputs: Vec<usize>,
     /// Communication step of this component in base steps (1 = every macro step).
     pub period: u64,
+    /// Running mean of this component's `fmi2DoStep` wall time (ns), for the parallel decision.
+    pub step_cost_ns: f64,
 }
 
 /// A loaded, instantiated system.
@@ -116,6 +123,7 @@ pub struct Simulation {
     pub step: f64,
     steps_done: u64,
     pub threads: usize,
+    pub parallel_threshold_ns: f64,
     /// Column names `Component.variable`, in recording order.
     pub columns: Vec<String>,
     scratch_real: Vec<f64>,
@@ -168,7 +176,7 @@ impl Simulation {
                     VarType::String => {}
                 }
             }
-            components.push(Component { name: c.name.clone(), instance, outputs, inputs: Vec::new(), period: 1 });
+            components.push(Component { name: c.name.clone(), instance, outputs, inputs: Vec::new(), period: 1, step_cost_ns: 0.0 });
         }
         let index: HashMap<String, usize> = components.iter().enumerate().map(|(i, c)| (c.name.clone(), i)).collect();
         let mut links = Vec::new();
@@ -223,6 +231,7 @@ impl Simulation {
             step: opts.step,
             steps_done: 0,
             threads: opts.threads.max(1),
+            parallel_threshold_ns: opts.parallel_threshold_ns,
             columns,
             scratch_real: Vec::new(),
             scratch_int: Vec::new(),
@@ -390,7 +399,11 @@ impl Simulation {
                     self.apply_inputs(ci)?;
                 }
                 let spans: Vec<f64> = active.iter().map(|&ci| span(&self.components[ci], self)).collect();
-                if self.threads > 1 && active.len() > 1 {
+                let heavy = active
+                    .iter()
+                    .filter(|&&ci| self.components[ci].step_cost_ns >= self.parallel_threshold_ns)
+                    .count();
+                if self.threads > 1 && active.len() > 1 && heavy >= 2 {
                     let mut jobs: Vec<(&mut Component, f64)> = Vec::new();
                     let mut it = spans.iter();
                     for (i, c) in self.components.iter_mut().enumerate() {
@@ -398,14 +411,21 @@ impl Simulation {
                             jobs.push((c, *it.next().expect("one span per active component")));
                         }
                     }
-                    let per = jobs.len().div_ceil(self.threads);
+                    // Longest first, dealt round-robin, so the heavy components land on
+                    // different threads.
+                    jobs.sort_by(|a, b| b.0.step_cost_ns.total_cmp(&a.0.step_cost_ns));
+                    let n = self.threads.min(jobs.len());
+                    let mut buckets: Vec<Vec<(&mut Component, f64)>> = (0..n).map(|_| Vec::new()).collect();
+                    for (k, job) in jobs.into_iter().enumerate() {
+                        buckets[k % n].push(job);
+                    }
                     let results: Vec<Result<(), FmuError>> = std::thread::scope(|s| {
-                        let handles: Vec<_> = jobs
-                            .chunks_mut(per)
-                            .map(|chunk| {
+                        let handles: Vec<_> = buckets
+                            .into_iter()
+                            .map(|bucket| {
                                 s.spawn(move || -> Result<(), FmuError> {
-                                    for (c, h) in chunk.iter_mut() {
-                                        c.instance.do_step(t, *h)?;
+                                    for (c, h) in bucket {
+                                        timed_step(c, t, h)?;
                                     }
                                     Ok(())
                                 })
@@ -418,7 +438,7 @@ impl Simulation {
                     }
                 } else {
                     for (&ci, &h) in active.iter().zip(&spans) {
-                        self.components[ci].instance.do_step(t, h)?;
+                        timed_step(&mut self.components[ci], t, h)?;
                     }
                 }
                 self.refresh_all_links()?;
@@ -430,7 +450,7 @@ impl Simulation {
                         self.refresh_links_into(ci)?;
                         self.apply_inputs(ci)?;
                         let h = span(&self.components[ci], self);
-                        self.components[ci].instance.do_step(t, h)?;
+                        timed_step(&mut self.components[ci], t, h)?;
                     }
                     Ok(())
                 })();
@@ -495,6 +515,15 @@ impl Simulation {
         }
         Ok(())
     }
+}
+
+/// `fmi2DoStep` of one component, updating its running mean step cost.
+fn timed_step(c: &mut Component, t: f64, h: f64) -> Result<(), FmuError> {
+    let t0 = std::time::Instant::now();
+    c.instance.do_step(t, h)?;
+    let ns = t0.elapsed().as_nanos() as f64;
+    c.step_cost_ns = if c.step_cost_ns == 0.0 { ns } else { 0.9 * c.step_cost_ns + 0.1 * ns };
+    Ok(())
 }
 
 /// Gauss-Seidel order: topological order of the connection graph without the edges that carry

@@ -62,6 +62,8 @@ fn parallel_jacobi_reproduces_sequential_jacobi_bit_for_bit() {
     seq.algorithm = Algorithm::Jacobi;
     let mut par = seq.clone();
     par.threads = 2;
+    // Light FMUs: force the parallel path so that it is exercised.
+    par.parallel_threshold_ns = 0.0;
     let a = trajectory(&seq);
     let b = trajectory(&par);
     let bits = |r: &Vec<Vec<f64>>| r.iter().map(|x| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>()).collect::<Vec<_>>();
