@@ -59,6 +59,9 @@ pub struct Tether {
     pub gust_rise: f64,
     pub gust_hold: f64,
     pub gust_fall: f64,
+    /// Subtracted from the `net_lift` input (appended for coupling a gross buoyancy, e.g. Thermal's eq 5.69 net buoyancy minus the fixed structure weight).
+    #[serde(default)]
+    pub lift_offset: f64,
     // ---- inputs
     pub net_lift: f64,
     pub wind_speed: f64,
@@ -120,6 +123,7 @@ impl Default for Tether {
             gust_rise: 300.0,
             gust_hold: 0.0,
             gust_fall: 300.0,
+            lift_offset: 0.0,
             net_lift: table_2_1::net_lift_n(),
             wind_speed: i.wind_speed_ref_m_s,
             wind_direction: i.wind_from_azimuth_rad,
@@ -208,7 +212,7 @@ impl Tether {
     /// Library inputs at time t.
     pub fn inputs_at(&self, t: f64) -> TetherInputs {
         TetherInputs {
-            net_lift_n: self.net_lift,
+            net_lift_n: self.net_lift - self.lift_offset,
             wind_speed_ref_m_s: self.wind_speed,
             wind_from_azimuth_rad: self.wind_direction,
             gust_along_m_s: self.gust_at(t),
@@ -413,6 +417,8 @@ impl FmuModel for Tether {
                 .describe("Along-track gust applied: gust_speed + built-in gust (dynamic mode: at the middle of the last 0.1 s input chunk)"),
             V::real("internal_step", |m| &mut m.internal_step).output().unit("s").depends_on(&[])
                 .describe("Dynamic mode: internal integration step of the last do_step (0 in static mode)"),
+            V::real("lift_offset", |m| &mut m.lift_offset).parameter().unit("N").range(-1e8, 1e8)
+                .describe("Subtracted from the net_lift input: net lift used = net_lift - lift_offset (0 = net_lift is L of eq 2.12; set to the fixed weight without tether when net_lift carries a buoyancy such as Thermal.net_buoyancy)"),
         ]
     }
 
