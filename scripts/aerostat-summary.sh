@@ -63,7 +63,7 @@ def energy_figures(c, unc):
     rows.append(("peak array power, SolarArray", f"{max(c['SolarArray.total_power']) / 1e3:.1f} kW"))
     if "Thermal.electrical_power" in c:
         e_th = integral(t, c["Thermal.electrical_power"]) / 3.6e6
-        rows.append(("daily converted energy, Thermal (eq 5.42 on the absorbed cell flux)", f"{e_th:.1f} kWh (SolarArray / Thermal = {e_sa / e_th:.4f})"))
+        rows.append(("daily converted energy, Thermal (eq 5.42 on the flux the cover glass transmits)", f"{e_th:.1f} kWh (SolarArray / Thermal = {e_sa / e_th:.4f})"))
     if unc is not None:
         e_u = integral(unc["time"], unc["SolarArray.total_power"]) / 3.6e6
         rows.append(("daily array energy without thermal coupling (cells at 298.15 K; aerostat-midsummer-uncoupled)", f"**{e_u:.1f} kWh** (coupled / uncoupled = {e_sa / e_u:.4f})"))
