@@ -6,8 +6,8 @@
 //! factors are integrated numerically: the point-to-polygon factor (Lambert's contour formula,
 //! exact for a flat triangle) averaged over sub-triangle points of the membrane element; the
 //! envelope→membrane factors follow from reciprocity. The tiny row-sum defect left by the
-//! quadrature (reported in `raw_defect_max`) is put on the diagonal, which keeps reciprocity exact
-//! and makes the operator conserve energy exactly.
+//! quadrature (a degree-5 rule on the envelope sub-triangles; reported in `raw_defect_max`) is put
+//! on the diagonal, which keeps reciprocity exact and makes the operator conserve energy exactly.
 
 use crate::mesh::{add, cross, dot, norm, scale, sub, Geometry, V3};
 #[allow(unused_imports)]
@@ -49,6 +49,63 @@ pub fn triangle_points(v: [V3; 3], level: u32, out: &mut Vec<(V3, f64)>) {
     triangle_points([m01, v[1], m12], level - 1, out);
     triangle_points([m20, m12, v[2]], level - 1, out);
     triangle_points([m01, m12, m20], level - 1, out);
+}
+
+/// Quadrature points (physical point, weight) of a sphere element for the envelope→membrane
+/// integrals: the parameter triangle(s) split 4^level times, each sub-triangle integrated with the
+/// 7-point degree-5 Dunavant rule and the exact density r² sin θ at every node, weights normalised
+/// to the exact area. (The centroid rule of `Geometry::quadrature` is only second order; its
+/// systematic error over the far bands dominated the membrane rows, which see the whole cap.)
+pub fn sphere_quadrature_d5(g: &Geometry, e: &crate::mesh::Element, level: u32, out: &mut Vec<(V3, f64)>) {
+    const B: [[f64; 3]; 7] = [
+        [1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0],
+        [0.059715871789770, 0.470142064105115, 0.470142064105115],
+        [0.470142064105115, 0.059715871789770, 0.470142064105115],
+        [0.470142064105115, 0.470142064105115, 0.059715871789770],
+        [0.797426985353087, 0.101286507323456, 0.101286507323456],
+        [0.101286507323456, 0.797426985353087, 0.101286507323456],
+        [0.101286507323456, 0.101286507323456, 0.797426985353087],
+    ];
+    const W: [f64; 7] = [
+        0.225,
+        0.132394152788506,
+        0.132394152788506,
+        0.132394152788506,
+        0.125939180544827,
+        0.125939180544827,
+        0.125939180544827,
+    ];
+    out.clear();
+    let mut tris = vec![[e.p[0], e.p[1], e.p[2]]];
+    if e.p.len() == 4 {
+        tris.push([e.p[0], e.p[2], e.p[3]]);
+    }
+    for _ in 0..level {
+        let mut next = Vec::with_capacity(tris.len() * 4);
+        for t in &tris {
+            let m = |a: [f64; 2], b: [f64; 2]| [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])];
+            let (m01, m12, m20) = (m(t[0], t[1]), m(t[1], t[2]), m(t[2], t[0]));
+            next.push([t[0], m01, m20]);
+            next.push([m01, t[1], m12]);
+            next.push([m20, m12, t[2]]);
+            next.push([m01, m12, m20]);
+        }
+        tris = next;
+    }
+    let mut wsum = 0.0;
+    for t in &tris {
+        let pa = 0.5 * ((t[1][0] - t[0][0]) * (t[2][1] - t[0][1]) - (t[2][0] - t[0][0]) * (t[1][1] - t[0][1])).abs();
+        for (b, w) in B.iter().zip(W) {
+            let u = b[0] * t[0][0] + b[1] * t[1][0] + b[2] * t[2][0];
+            let f = b[0] * t[0][1] + b[1] * t[1][1] + b[2] * t[2][1];
+            let wt = pa * w * u.sin();
+            wsum += wt;
+            out.push((g.point(e.surface, u, f), wt));
+        }
+    }
+    for q in out.iter_mut() {
+        q.1 *= e.area / wsum;
+    }
 }
 
 /// One radiation enclosure.
@@ -106,13 +163,15 @@ impl Enclosure {
             let el = &g.envelope[i];
             // distance in bands from the membrane ring
             let d = if upper { im as isize - 1 - el.band as isize } else { el.band as isize - im as isize };
+            // degree-5 rule per sub-triangle: the far bands are converged to ~1e-8 at level 0; the
+            // ring band (the rim membrane cells' near-singular integrand) needs the refinement
             let level = match d {
                 0 => 3,
-                1 => 3,
-                2 => 2,
-                _ => 1,
+                1 => 2,
+                2 => 1,
+                _ => 0,
             };
-            g.quadrature(el, level, &mut pts);
+            sphere_quadrature_d5(g, el, level, &mut pts);
             for (jm, &j) in mem.iter().enumerate() {
                 let mut f = 0.0;
                 for &(p, w) in &pts {
@@ -191,12 +250,13 @@ mod tests {
     #[test]
     fn enclosures_sum_to_one_and_are_reciprocal() {
         let r = 32.5;
-        for (n, vbf) in [(300usize, 0.1), (600, 0.3)] {
+        for (n, vbf) in [(300usize, 0.1), (600, 0.3), (1000, 0.2)] {
             let zm = membrane_height(r, vbf * 4.0 / 3.0 * PI * r.powi(3));
             let g = Geometry::new(r, n, PI / 3.0, zm);
             for upper in [true, false] {
                 let e = Enclosure::build(&g, upper, 0.9, 0.9);
-                assert!(e.raw_defect_max < 2e-3, "n={n} upper={upper} raw defect {}", e.raw_defect_max);
+                println!("n={n} vbf={vbf} upper={upper}: raw view-factor defect {:.3e}", e.raw_defect_max);
+                assert!(e.raw_defect_max < 1e-3, "n={n} upper={upper} raw defect {}", e.raw_defect_max);
                 assert!(e.summation_error() < 1e-12);
                 assert!(e.reciprocity_error() < 1e-12, "{}", e.reciprocity_error());
                 // the radiosity operator conserves energy: column sums of R vanish
