@@ -128,6 +128,30 @@ fn cell_split_areas(s: Surface, u1: f64, u2: f64, dphi: f64, r: f64) -> (f64, f6
     }
 }
 
+impl Element {
+    /// The element's parameter triangle(s) (a rectangle as two triangles) split 4^level times into
+    /// congruent sub-triangles, for quadrature.
+    pub fn sub_triangles(&self, level: u32) -> Vec<[[f64; 2]; 3]> {
+        let mut tris = vec![[self.p[0], self.p[1], self.p[2]]];
+        if self.p.len() == 4 {
+            tris.push([self.p[0], self.p[2], self.p[3]]);
+        }
+        for _ in 0..level {
+            let mut next = Vec::with_capacity(tris.len() * 4);
+            for t in &tris {
+                let m = |a: [f64; 2], b: [f64; 2]| [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])];
+                let (m01, m12, m20) = (m(t[0], t[1]), m(t[1], t[2]), m(t[2], t[0]));
+                next.push([t[0], m01, m20]);
+                next.push([m01, t[1], m12]);
+                next.push([m20, m12, t[2]]);
+                next.push([m01, m12, m20]);
+            }
+            tris = next;
+        }
+        tris
+    }
+}
+
 impl Geometry {
     /// Builds the mesh: about `n_target` envelope triangles, array cap of half-angle `cap` about
     /// +z, membrane plane at height `zm` (−r < zm < r; snapped to the nearest ring).
@@ -266,22 +290,7 @@ impl Geometry {
     /// 4^level times, centroid rule with the exact density, weights normalised to the exact area.
     pub fn quadrature(&self, e: &Element, level: u32, out: &mut Vec<(V3, f64)>) {
         out.clear();
-        let mut tris = vec![[e.p[0], e.p[1], e.p[2]]];
-        if e.p.len() == 4 {
-            tris.push([e.p[0], e.p[2], e.p[3]]);
-        }
-        for _ in 0..level {
-            let mut next = Vec::with_capacity(tris.len() * 4);
-            for t in &tris {
-                let m = |a: [f64; 2], b: [f64; 2]| [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])];
-                let (m01, m12, m20) = (m(t[0], t[1]), m(t[1], t[2]), m(t[2], t[0]));
-                next.push([t[0], m01, m20]);
-                next.push([m01, t[1], m12]);
-                next.push([m20, m12, t[2]]);
-                next.push([m01, m12, m20]);
-            }
-            tris = next;
-        }
+        let tris = e.sub_triangles(level);
         let mut wsum = 0.0;
         for t in &tris {
             let (u, f) = ((t[0][0] + t[1][0] + t[2][0]) / 3.0, (t[0][1] + t[1][1] + t[2][1]) / 3.0);

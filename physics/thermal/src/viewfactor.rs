@@ -76,22 +76,7 @@ pub fn sphere_quadrature_d5(g: &Geometry, e: &crate::mesh::Element, level: u32, 
         0.125939180544827,
     ];
     out.clear();
-    let mut tris = vec![[e.p[0], e.p[1], e.p[2]]];
-    if e.p.len() == 4 {
-        tris.push([e.p[0], e.p[2], e.p[3]]);
-    }
-    for _ in 0..level {
-        let mut next = Vec::with_capacity(tris.len() * 4);
-        for t in &tris {
-            let m = |a: [f64; 2], b: [f64; 2]| [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])];
-            let (m01, m12, m20) = (m(t[0], t[1]), m(t[1], t[2]), m(t[2], t[0]));
-            next.push([t[0], m01, m20]);
-            next.push([m01, t[1], m12]);
-            next.push([m20, m12, t[2]]);
-            next.push([m01, m12, m20]);
-        }
-        tris = next;
-    }
+    let tris = e.sub_triangles(level);
     let mut wsum = 0.0;
     for t in &tris {
         let pa = 0.5 * ((t[1][0] - t[0][0]) * (t[2][1] - t[0][1]) - (t[2][0] - t[0][0]) * (t[1][1] - t[0][1])).abs();
