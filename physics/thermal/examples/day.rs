@@ -3,7 +3,7 @@
 //! communication steps, and reports wall time, solver counters and the daily figures.
 //! `cargo run --release -p thermal --example day -- [n_elements] [max_substep] [helium_mass]
 //!  [required_superpressure] [out.csv]`
-//! (input: physics/thermal/results/midsummer-atmosphere.csv; env THERMAL_DAY_INPUT overrides).
+//! (input: physics/thermal/data/midsummer-atmosphere.csv; env THERMAL_DAY_INPUT overrides).
 use std::io::Write;
 use thermal::*;
 
@@ -31,7 +31,7 @@ pub struct Day {
 /// super-pressure; optional CSV output.
 #[allow(dead_code)]
 pub fn run(n: usize, h: f64, mhe: f64, dpr: f64, out: Option<&str>, quiet: bool) -> Day {
-    let input = std::env::var("THERMAL_DAY_INPUT").unwrap_or_else(|_| "physics/thermal/results/midsummer-atmosphere.csv".into());
+    let input = std::env::var("THERMAL_DAY_INPUT").unwrap_or_else(|_| "physics/thermal/data/midsummer-atmosphere.csv".into());
     let text = std::fs::read_to_string(&input).expect("input CSV");
     let mut lines = text.lines();
     let head: Vec<&str> = lines.next().unwrap().split(',').collect();

@@ -1,0 +1,30 @@
+//! Reference run of the Thermal FMU model (no FMI layer): the midsummer Atmosphere outputs
+//! (physics/thermal/data/midsummer-atmosphere.csv, linearly interpolated, sampled at the start of
+//! each communication step as a master does) with perfect tracking; every output written at full
+//! precision (shortest round-trip decimal) at each communication point.
+//! `cargo run --release -p thermal-fmu --example reference -- [n_elements] [step] [start] [stop] [reset 0|1] [out.csv]`
+use std::io::Write;
+
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+fn main() {
+    let a: Vec<String> = std::env::args().collect();
+    let arg = |k: usize, d: &str| a.get(k).cloned().unwrap_or_else(|| d.to_string());
+    let n: i32 = arg(1, "150").parse().unwrap();
+    let h: f64 = arg(2, "20").parse().unwrap();
+    let start: f64 = arg(3, "0").parse().unwrap();
+    let stop: f64 = arg(4, "86400").parse().unwrap();
+    let reset = arg(5, "0") == "1";
+    let out = arg(6, "reference.csv");
+    let t0 = std::time::Instant::now();
+    let rows = common::run_day(n, h, start, stop, reset);
+    let el = t0.elapsed().as_secs_f64();
+    let mut f = std::fs::File::create(&out).unwrap();
+    writeln!(f, "time,{}", common::OUTPUTS.join(",")).unwrap();
+    for (t, v) in &rows {
+        let s: Vec<String> = v.iter().map(|x| format!("{x}")).collect();
+        writeln!(f, "{t},{}", s.join(",")).unwrap();
+    }
+    eprintln!("{} rows in {el:.2} s -> {out}", rows.len());
+}
