@@ -84,10 +84,6 @@ mod tests {
         assert!((a.wind_speed(6000.0) - 20.1).abs() < 1e-12);
         // 0.3 power law: u(3000) = 20.1 * 0.5^0.3
         assert!((a.wind_speed(3000.0) - 20.1 * 0.5f64.powf(0.3)).abs() < 1e-9);
-        // the two ISA implementations agree
-        for h in [0.0, 2000.0, 6000.0] {
-            assert!((a.density(h) - tether::air::isa_density(h)).abs() < 1e-4, "h = {h}");
-        }
     }
 
     #[test]

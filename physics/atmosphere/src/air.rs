@@ -5,22 +5,14 @@
 
 use std::f64::consts::TAU;
 
-/// ISA sea-level temperature T0, K.
-pub const ISA_T0: f64 = 288.15;
-/// ISA sea-level pressure p0, Pa.
-pub const ISA_P0: f64 = 101_325.0;
-/// ISA tropospheric lapse rate Λ, K/m.
-pub const ISA_LAPSE: f64 = 6.5e-3;
-/// Specific gas constant of dry air, J/(kg·K) (thesis §2.6.1).
-pub const R_AIR: f64 = 287.053;
-/// Specific gas constant of water vapour, J/(kg·K).
-pub const R_VAPOUR: f64 = 461.5;
-/// Standard gravity, m/s².
-pub const G0: f64 = 9.80665;
+pub use physics_core::constants::{
+    G0, ISA_LAPSE, ISA_P0, ISA_T0, ISA_TROPOPAUSE, R_AIR, R_VAPOUR,
+};
 
-/// ISA temperature, eq 2.65: `T = T0 − hΛ` (valid to 11 km).
+/// ISA temperature, eq 2.65: `T = T0 − hΛ` up to the tropopause (11 km), isothermal above it
+/// (ISO 2533; outside the thesis' range, kept so any altitude gives finite air).
 pub fn isa_temperature(altitude_m: f64) -> f64 {
-    ISA_T0 - altitude_m * ISA_LAPSE
+    ISA_T0 - altitude_m.min(ISA_TROPOPAUSE) * ISA_LAPSE
 }
 
 /// Pressure of a constant-lapse-rate layer, eq 2.66 generalised to any base:
@@ -29,9 +21,16 @@ pub fn lapse_pressure(p_base: f64, t_base: f64, t: f64, lapse: f64) -> f64 {
     p_base * (t_base / t).powf(-G0 / (R_AIR * lapse))
 }
 
-/// ISA pressure, eq 2.66: `p = p0 (T0/T)^(−g/(R_air Λ))`.
+/// ISA pressure, eq 2.66: `p = p0 (T0/T)^(−g/(R_air Λ))`; above the tropopause the
+/// isothermal layer's `p = p_11 exp(−g (h − 11 km)/(R_air T_11))` (ISO 2533).
 pub fn isa_pressure(altitude_m: f64) -> f64 {
-    lapse_pressure(ISA_P0, ISA_T0, isa_temperature(altitude_m), ISA_LAPSE)
+    let t = isa_temperature(altitude_m);
+    let p = lapse_pressure(ISA_P0, ISA_T0, t, ISA_LAPSE);
+    if altitude_m > ISA_TROPOPAUSE {
+        p * (-G0 * (altitude_m - ISA_TROPOPAUSE) / (R_AIR * t)).exp()
+    } else {
+        p
+    }
 }
 
 /// Dry-air density from the ideal gas law, eq 2.67: `ρ = p/(R_air T)`.
@@ -162,6 +161,17 @@ pub fn air_at_altitude_from_reference(t_ref: f64, p_ref: f64, h_ref: f64, h: f64
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn isa_is_isothermal_above_the_tropopause() {
+        // ISO 2533 / US Standard Atmosphere 1976: 11 km 22 632 Pa, 216.65 K; 15 km 12 044.6 Pa.
+        assert!((isa_temperature(15_000.0) - 216.65).abs() < 1e-9);
+        assert!((isa_pressure(11_000.0) - 22_632.0).abs() < 5.0);
+        assert!((isa_pressure(15_000.0) - 12_044.6).abs() < 5.0);
+        // continuous at the tropopause: |dp/dh| = ρg ≈ 3.5 Pa/m there, so 2 µm apart ≈ 7 µPa
+        let (a, b) = (isa_pressure(ISA_TROPOPAUSE - 1e-6), isa_pressure(ISA_TROPOPAUSE + 1e-6));
+        assert!((a - b).abs() < 2e-5);
+    }
+
     use super::*;
 
     #[test]

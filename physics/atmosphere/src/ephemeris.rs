@@ -23,7 +23,7 @@
 
 use crate::spa::{spa_geocentric, SpaSlow};
 use crate::{orbit, time};
-use std::f64::consts::{PI, TAU};
+use physics_core::wrap_pi;
 use std::sync::Mutex;
 
 /// Node spacing, days (1 h).
@@ -62,10 +62,6 @@ impl Clone for Ephemeris {
     }
 }
 
-fn wrap_pi(x: f64) -> f64 {
-    let y = (x + PI).rem_euclid(TAU);
-    y - PI
-}
 
 impl Ephemeris {
     /// `spa_delta_t_s`: `Some(ΔT)` to tabulate SPA's geocentric quantities as well.

@@ -3,7 +3,7 @@
 use crate::air::vapour_pressure_kpa;
 
 /// Stefan–Boltzmann constant, W/(m²·K⁴).
-pub const STEFAN_BOLTZMANN: f64 = 5.670374419e-8;
+pub use physics_core::constants::STEFAN_BOLTZMANN;
 /// Ground emissivity ε_g (thesis §5.2.4.7).
 pub const GROUND_EMISSIVITY: f64 = 0.95;
 

@@ -87,15 +87,7 @@ pub fn trapezium_weights(x: &[f64]) -> Vec<f64> {
 
 /// Linear interpolation in a sorted table, holding the end values.
 pub fn interp_linear(xs: &[f64], ys: &[f64], x: f64) -> f64 {
-    if x <= xs[0] {
-        return ys[0];
-    }
-    if x >= xs[xs.len() - 1] {
-        return ys[ys.len() - 1];
-    }
-    let i = xs.partition_point(|&v| v <= x) - 1;
-    let t = (x - xs[i]) / (xs[i + 1] - xs[i]);
-    ys[i] + t * (ys[i + 1] - ys[i])
+    physics_core::interp::linear(xs, ys, x)
 }
 
 /// Relative airmass of thesis eq 2.42 (Gueymard 1995 / Kasten–Young form):

@@ -21,6 +21,7 @@
 //! 149 597 890 km) is applied to the zenith only; azimuth is unaffected.
 
 use crate::time::days_since_j2000;
+use physics_core::wrap_pi;
 use std::f64::consts::{PI, TAU};
 
 /// The 15 PSA coefficients in the order
@@ -118,14 +119,6 @@ impl Default for SunAlgorithm {
     }
 }
 
-fn wrap_pi(x: f64) -> f64 {
-    let y = x.rem_euclid(TAU);
-    if y > PI {
-        y - TAU
-    } else {
-        y
-    }
-}
 
 /// PSA Sun position for Julian date `jd` (UT) at geodetic `latitude` and
 /// `longitude` (radians, East positive), with coefficients `c`

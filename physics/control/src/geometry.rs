@@ -39,63 +39,10 @@
 
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
-/// A 3-vector in the global axes unless stated otherwise.
-pub type V3 = [f64; 3];
-
-pub fn dot(a: V3, b: V3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-pub fn cross(a: V3, b: V3) -> V3 {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
-}
-
-pub fn scale(a: V3, k: f64) -> V3 {
-    [a[0] * k, a[1] * k, a[2] * k]
-}
-
-pub fn add(a: V3, b: V3) -> V3 {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
-}
-
-pub fn sub(a: V3, b: V3) -> V3 {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-pub fn norm(a: V3) -> f64 {
-    dot(a, a).sqrt()
-}
-
-pub fn normalize(a: V3) -> V3 {
-    let n = norm(a);
-    scale(a, 1.0 / n)
-}
-
-/// Angle between two (not necessarily unit) vectors, accurate at 0 and π: `atan2(|u × v|, u · v)`.
-pub fn angle_between(u: V3, v: V3) -> f64 {
-    norm(cross(u, v)).atan2(dot(u, v))
-}
-
-/// Wrap an angle to (−π, π].
-pub fn wrap_pi(x: f64) -> f64 {
-    let y = (x + PI).rem_euclid(TAU) - PI;
-    if y <= -PI {
-        y + TAU
-    } else {
-        y
-    }
-}
-
-/// `x + 2πk` nearest to `reference`.
-pub fn unwrap_near(x: f64, reference: f64) -> f64 {
-    reference + wrap_pi(x - reference)
-}
-
-/// Rodrigues' rotation of x by θ about the unit axis r (eq 4.3).
-pub fn rodrigues(x: V3, r: V3, theta: f64) -> V3 {
-    let (s, c) = theta.sin_cos();
-    add(add(scale(x, c), scale(cross(r, x), s)), scale(r, (1.0 - c) * dot(r, x)))
-}
+/// A 3-vector in the global axes unless stated otherwise; the vector arithmetic, the angle
+/// wrapping (to (−π, π]) and Rodrigues' rotation (eq 4.3) are the physics core's.
+pub use physics_core::vec3::{add, angle_between, cross, dot, norm, normalize, rodrigues, scale, sub, V3};
+pub use physics_core::{unwrap_near, wrap_pi};
 
 /// Sun unit vector in the global axes from the solar azimuth α_s (clockwise from North) and
 /// elevation ε_s (eqs 4.1–4.2).

@@ -1,22 +1,13 @@
 //! Air properties seen by the tether: density and mean horizontal wind speed vs altitude.
 //!
 //! The tether only needs two scalar fields of altitude, so it talks to the atmosphere through the
-//! small [`AirProfile`] trait. [`IsaAir`] is the stand-alone default (ISA troposphere, thesis
-//! eqs 2.65–2.67, plus a documented mean-wind profile); it can be swapped for the shared
-//! `physics/atmosphere` profile later by implementing the trait for it.
+//! small [`AirProfile`] trait. [`IsaAir`] is the stand-alone default: the ISA of the shared
+//! `atmosphere` crate (thesis eqs 2.65–2.67) plus a documented mean-wind profile.
 
-/// Standard gravity used by the ISA (m/s²).
-pub const G0: f64 = 9.80665;
-/// Specific gas constant of air, thesis 2.6.1 (J/(kg·K)).
-pub const R_AIR: f64 = 287.053;
-/// ISA sea-level temperature T0 (K).
-pub const T0: f64 = 288.15;
-/// ISA sea-level pressure p0 (Pa).
-pub const P0: f64 = 101_325.0;
-/// ISA tropospheric lapse rate Λ (K/m).
-pub const LAPSE: f64 = 6.5e-3;
-/// Tropopause altitude, upper validity limit of eqs 2.65–2.66 (m).
-pub const H_TROPOPAUSE: f64 = 11_000.0;
+/// Standard gravity and the specific gas constant of air (thesis 2.6.1), shared by the suite.
+pub use physics_core::constants::{G0, R_AIR};
+/// The ISA of the shared atmosphere crate (thesis eqs 2.65–2.67; isothermal above 11 km).
+pub use atmosphere::air::{isa_density, isa_pressure, isa_temperature};
 
 /// Vertical profile of the air: density and mean (horizontal) wind speed.
 pub trait AirProfile {
@@ -34,29 +25,6 @@ impl<T: AirProfile + ?Sized> AirProfile for &T {
     fn wind_speed(&self, h: f64) -> f64 {
         (**self).wind_speed(h)
     }
-}
-
-/// ISA temperature (K), eq 2.65: T = T0 − hΛ (isothermal above 11 km).
-pub fn isa_temperature(altitude_m: f64) -> f64 {
-    T0 - LAPSE * altitude_m.min(H_TROPOPAUSE)
-}
-
-/// ISA pressure (Pa), eq 2.66: p = p0 (T0/T)^(g/(−R Λ)) = p0 (T/T0)^(g/(R Λ)).
-/// Above 11 km the isothermal-layer exponential is used (outside the thesis' range; only for robustness).
-pub fn isa_pressure(altitude_m: f64) -> f64 {
-    let h = altitude_m.min(H_TROPOPAUSE);
-    let t = T0 - LAPSE * h;
-    let p = P0 * (t / T0).powf(G0 / (R_AIR * LAPSE));
-    if altitude_m > H_TROPOPAUSE {
-        p * (-G0 * (altitude_m - H_TROPOPAUSE) / (R_AIR * t)).exp()
-    } else {
-        p
-    }
-}
-
-/// ISA density (kg/m³), eq 2.67 (ideal gas): ρ = p / (R T).
-pub fn isa_density(altitude_m: f64) -> f64 {
-    isa_pressure(altitude_m) / (R_AIR * isa_temperature(altitude_m))
 }
 
 /// Mean-wind speed profile shapes.

@@ -1,0 +1,12 @@
+//! The physics core shared by every physics crate of the aerostat suite: one 3-vector
+//! ([`vec3`]), one angle-wrapping convention ([`angle`]), the physical constants with their
+//! sources ([`constants`]) and interpolation helpers ([`interp`]). No dependencies, so every
+//! physics crate can use it without weight.
+
+pub mod angle;
+pub mod constants;
+pub mod interp;
+pub mod vec3;
+
+pub use angle::{unwrap_near, wrap_pi, wrap_two_pi};
+pub use vec3::Vec3;
