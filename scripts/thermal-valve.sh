@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 export CARGO_TARGET_DIR=${CARGO_TARGET_DIR:-target}
 cargo build --release --quiet -p aerostat-master
-cargo run --release --quiet -p thermal --example valve -- "${1:-1000}" "${2:-13000}"
+cargo run --release --quiet -p thermal-physics --example valve -- "${1:-1000}" "${2:-13000}"
 A="$CARGO_TARGET_DIR/release/aerostat"
 F=physics/thermal/results
 for h in 60 30 15; do

@@ -6,7 +6,7 @@ Run from the repository root after `cargo xtask package`:
 
 The FMU is the release build, so the checks below (coarse meshes, an hour or less of simulated
 time) take seconds; the 24 h midsummer day and the convergence / valve studies are release
-commands (scripts/thermal-midsummer.sh, `cargo run --release -p thermal --example day|valve|converge`).
+commands (scripts/thermal-midsummer.sh, `cargo run --release -p thermal-physics --example day|valve|converge`).
 """
 import math
 import time

@@ -10,8 +10,8 @@ use std::sync::{Arc, Mutex};
 use fmi_export::model_description::DefaultExperiment;
 use fmi_export::{FmuModel, Log, ModelError, Var};
 use serde::{Deserialize, Serialize};
-use thermal::props::{allowable_super_pressure, Layer, Materials};
-use thermal::{Config, Inputs, Model, State, Workspace};
+use thermal_physics::props::{allowable_super_pressure, Layer, Materials};
+use thermal_physics::{Config, Inputs, Model, State, Workspace};
 
 #[derive(Clone, Serialize, Deserialize)]
 pub struct Thermal {
@@ -352,7 +352,7 @@ impl FmuModel for Thermal {
         if self.init_key.as_ref() == Some(&(cfg.clone(), inp)) && self.state.is_some() {
             return Ok(());
         }
-        let (model, s, ws) = thermal::build_at_equilibrium(&cfg, &inp).map_err(|e| ModelError::Error(format!("initial equilibrium: {e}")))?;
+        let (model, s, ws) = thermal_physics::build_at_equilibrium(&cfg, &inp).map_err(|e| ModelError::Error(format!("initial equilibrium: {e}")))?;
         self.membrane_volume_used = model.membrane_vb;
         self.envelope_elements = model.ne as i32;
         self.membrane_elements = model.nm as i32;
@@ -385,7 +385,7 @@ impl FmuModel for Thermal {
         if self.reset_solver_each_step {
             *ws = Workspace::default();
         }
-        let s1 = model.advance(&mut ws, &inp, s, h).map_err(ModelError::Discard)?;
+        let s1 = model.advance(&mut ws, &inp, s, h).map_err(|e| ModelError::Discard(e.to_string()))?;
         self.state = Some(s1);
         self.publish();
         Ok(())

@@ -1,6 +1,6 @@
 //! Benchmark: wall time of the 24 h midsummer day (replayed Atmosphere inputs, 60 s
 //! communication steps, 30 s internal steps) per element count.
-//! `cargo run --release -p thermal --example bench -- [n1 n2 …]` (default 500 1000 2000)
+//! `cargo run --release -p thermal-physics --example bench -- [n1 n2 …]` (default 500 1000 2000)
 #[path = "day.rs"]
 mod day;
 

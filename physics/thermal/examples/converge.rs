@@ -2,7 +2,7 @@
 //! elements) and halving the internal step (30 → 15 s); reports the largest differences over the
 //! day of the gas temperature (K) and the super-pressure (% of its range and Pa) and of the cell
 //! maximum. Also the valve case (13 000 kg) whose ballonet empties and refills.
-//! `cargo run --release -p thermal --example converge -- [n] [helium_mass]` (default 1000)
+//! `cargo run --release -p thermal-physics --example converge -- [n] [helium_mass]` (default 1000)
 #[path = "day.rs"]
 mod day;
 

@@ -1,11 +1,11 @@
 //! The 24 h midsummer day of 5.6 without the FMU layer: replays the Atmosphere outputs of a
 //! `thermal-midsummer` run (CSV, linearly interpolated) with perfect tracking, 60 s
 //! communication steps, and reports wall time, solver counters and the daily figures.
-//! `cargo run --release -p thermal --example day -- [n_elements] [max_substep] [helium_mass]
+//! `cargo run --release -p thermal-physics --example day -- [n_elements] [max_substep] [helium_mass]
 //!  [required_superpressure] [out.csv]`
 //! (input: physics/thermal/data/midsummer-atmosphere.csv; env THERMAL_DAY_INPUT overrides).
 use std::io::Write;
-use thermal::*;
+use thermal_physics::*;
 
 /// One sampled row of the day (every 60 s communication point).
 #[derive(Clone, Copy, Debug)]

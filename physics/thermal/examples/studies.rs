@@ -1,9 +1,9 @@
 //! Studies of §5.4 (maximum helium mass), §5.5 (Table 5.5 buoyancy extremes, free lift) and the
 //! mesh / step convergence checks. Writes CSV to physics/thermal/results/.
-//! `cargo run --release -p thermal --example studies [n_elements]`
+//! `cargo run --release -p thermal-physics --example studies [n_elements]`
 use std::io::Write;
-use thermal::props::*;
-use thermal::*;
+use thermal_physics::props::*;
+use thermal_physics::*;
 
 fn inputs(t_air: f64, p_air: f64, wind: f64, rh: f64, tg: f64, sun: bool, elev_deg: f64) -> Inputs {
     let e = elev_deg.to_radians();

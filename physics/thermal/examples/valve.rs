@@ -3,7 +3,7 @@
 //! evening; run at internal steps of 60, 30 and 15 s. Reports the emptying / refilling times,
 //! the sign changes of the ballonet-mass rate (chattering would show as many), the regime
 //! toggles and the super-pressure band, and writes results/thermal-valve-<h>s.csv.
-//! `cargo run --release -p thermal --example valve -- [n_elements] [helium_mass]`
+//! `cargo run --release -p thermal-physics --example valve -- [n_elements] [helium_mass]`
 #[path = "day.rs"]
 mod day;
 
@@ -12,7 +12,7 @@ fn main() {
     let n: usize = a.get(1).map(|s| s.parse().unwrap()).unwrap_or(1000);
     let mhe: f64 = a.get(2).map(|s| s.parse().unwrap()).unwrap_or(13_000.0);
     let dpr = 1430.0;
-    let allow = thermal::props::allowable_super_pressure(317_600.0, 4.0, 32.5);
+    let allow = thermal_physics::props::allowable_super_pressure(317_600.0, 4.0, 32.5);
     for h in [60.0, 30.0, 15.0] {
         let path = format!("physics/thermal/results/thermal-valve-{h}s.csv");
         let d = day::run(n, h, mhe, dpr, Some(&path), true);

@@ -1,10 +1,35 @@
 //! Thermal model of the tethered solar aerostat with a ballonet (Greenhalgh 2017, chapter 5).
 //! See README.md for the equations as rebuilt here.
+//!
+//! * [`mesh`], [`viewfactor`]: geometry, view factors and radiosity operators (§5.2.1, 5.2.4.8);
+//! * [`props`]: materials and heat-transfer correlations (§5.2.4);
+//! * [`network`]: the model, its loads, residual and outputs (§5.2.2–5.2.5), with the state
+//!   vector laid out by [`layout`];
+//! * [`jacobian`], [`newton`]: the modified-Newton solve of one implicit-Euler step;
+//! * [`stepping`]: sub-stepping with the ballonet regime changes (§5.2.6.2);
+//! * [`equilibrium`]: the initial equilibrium (§5.2.6.3).
+pub mod config;
+pub mod equilibrium;
+pub mod error;
+pub mod jacobian;
+pub mod layout;
 pub mod mesh;
-pub mod model;
+pub mod network;
+pub mod newton;
 pub mod props;
+pub mod state;
+pub mod stepping;
 pub mod viewfactor;
 
+#[cfg(test)]
+mod model_tests;
+
+pub use config::{Config, Inputs, SolverOptions};
+pub use equilibrium::build_at_equilibrium;
+pub use error::ThermalError;
+pub use jacobian::Workspace;
+pub use layout::{ArrayLayer, StateLayout};
 pub use mesh::Geometry;
-pub use model::*;
+pub use network::Model;
 pub use props::Materials;
+pub use state::{JacKey, Ledger, Outputs, State};

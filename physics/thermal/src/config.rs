@@ -1,0 +1,164 @@
+//! Model configuration (parameters), solver options and the environment inputs.
+
+use crate::mesh::V3;
+use crate::props::Materials;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// Model configuration (parameters).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Config {
+    pub radius: f64,
+    pub n_elements: usize,
+    pub cap_half_angle: f64,
+    pub materials: Materials,
+    pub helium_mass: f64,
+    /// Required super-pressure Δp_req: the valve regulates against p_air + Δp_req.
+    pub required_superpressure: f64,
+    pub valve_area: f64,
+    pub valve_cd: f64,
+    /// Largest internal implicit-Euler step, s.
+    pub max_substep: f64,
+    /// Ballonet volume used to place the membrane; 0 = from the initial equilibrium.
+    pub membrane_volume: f64,
+    /// Smallest ballonet volume fraction for the membrane placement when the ballonet is empty.
+    pub min_membrane_fraction: f64,
+    pub clamp_ir_transmittance: bool,
+    /// Apply the "cos φ = 0 outside ±90°" sentence of §5.2.4.6 to the diffuse/reflected factors.
+    pub diffuse_clipping: bool,
+    /// Ground emissivity ε_g (eq 5.20).
+    pub ground_emissivity: f64,
+    /// Newton, sub-stepping and equilibrium settings.
+    #[serde(default)]
+    pub solver: SolverOptions,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Config {
+            radius: 32.5,
+            n_elements: 1000,
+            cap_half_angle: PI / 3.0,
+            materials: Materials::default(),
+            helium_mass: 13_368.0,
+            required_superpressure: 1430.0,
+            valve_area: 0.032,
+            valve_cd: 0.6,
+            max_substep: 30.0,
+            membrane_volume: 0.0,
+            min_membrane_fraction: 0.01,
+            clamp_ir_transmittance: false,
+            diffuse_clipping: false,
+            ground_emissivity: 0.95,
+            solver: SolverOptions::default(),
+        }
+    }
+}
+
+/// Settings of the globalised modified-Newton solve of one implicit-Euler step, of the step
+/// splitting and of the pseudo-transient equilibrium search. The defaults are the validated
+/// ones (every test and study uses them).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct SolverOptions {
+    /// Newton iterations per implicit-Euler solve.
+    pub max_iterations: usize,
+    /// Converged when every temperature correction is below this, K.
+    pub temperature_tolerance: f64,
+    /// … and the ballonet-mass correction below `mass_tolerance + mass_tolerance_relative · m_b`, kg.
+    pub mass_tolerance: f64,
+    pub mass_tolerance_relative: f64,
+    /// A contraction ratio θ of successive corrections below this enables the θ/(1−θ)|Δx| stop.
+    pub contraction_for_estimate: f64,
+    /// Largest temperature change per Newton step (the step is scaled down to it), K.
+    pub max_temperature_change: f64,
+    /// Backtracking halvings of the line search (fresh Jacobian).
+    pub line_search_halvings: usize,
+    /// Sufficient-decrease constant of the line search on ‖W f‖₂.
+    pub armijo: f64,
+    /// A stale Jacobian is refreshed when an accepted step reduces the merit by less than this ratio.
+    pub refresh_contraction: f64,
+    /// Temperatures of a trial iterate are clamped to this band, K.
+    pub temperature_min: f64,
+    pub temperature_max: f64,
+    /// The Jacobian of the previous step is reused while |Δt_old/Δt − 1| is below this.
+    pub jacobian_step_ratio: f64,
+    /// Relative finite-difference step of the gas columns of the Jacobian.
+    pub fd_relative_step: f64,
+    /// A failing internal step is halved up to this many times.
+    pub max_split_levels: usize,
+    /// Equilibrium: first pseudo-time step, growth per converged step, largest step, cut per
+    /// failure, smallest step, attempts, regime switches, and the steady criterion (largest
+    /// temperature change of a step at the largest step, K).
+    pub equilibrium_first_step: f64,
+    pub equilibrium_growth: f64,
+    pub equilibrium_max_step: f64,
+    pub equilibrium_cut: f64,
+    pub equilibrium_min_step: f64,
+    pub equilibrium_attempts: usize,
+    pub equilibrium_max_switches: usize,
+    pub equilibrium_steady_change: f64,
+}
+
+impl Default for SolverOptions {
+    fn default() -> Self {
+        SolverOptions {
+            max_iterations: 80,
+            temperature_tolerance: 1e-7,
+            mass_tolerance: 1e-7,
+            mass_tolerance_relative: 1e-10,
+            contraction_for_estimate: 0.5,
+            max_temperature_change: 40.0,
+            line_search_halvings: 12,
+            armijo: 1e-4,
+            refresh_contraction: 0.3,
+            temperature_min: 20.0,
+            temperature_max: 3000.0,
+            jacobian_step_ratio: 0.5,
+            fd_relative_step: 1e-6,
+            max_split_levels: 6,
+            equilibrium_first_step: 1e2,
+            equilibrium_growth: 10.0,
+            equilibrium_max_step: 1e12,
+            equilibrium_cut: 0.25,
+            equilibrium_min_step: 1e-3,
+            equilibrium_attempts: 400,
+            equilibrium_max_switches: 8,
+            equilibrium_steady_change: 1e-6,
+        }
+    }
+}
+
+/// Environment inputs (held over a step).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Inputs {
+    pub direct: f64,
+    pub diffuse: f64,
+    pub reflected: f64,
+    /// Unit vectors in the body frame: towards the Sun, towards the ground (nadir).
+    pub sun: V3,
+    pub ground: V3,
+    pub t_air: f64,
+    pub p_air: f64,
+    /// Relative humidity, fraction.
+    pub rh: f64,
+    pub wind: f64,
+    pub t_ground: f64,
+}
+
+impl Default for Inputs {
+    fn default() -> Self {
+        Inputs {
+            direct: 0.0,
+            diffuse: 0.0,
+            reflected: 0.0,
+            sun: [0.0, 0.0, 1.0],
+            ground: [0.0, 0.0, -1.0],
+            t_air: 249.15,
+            p_air: 47_181.0,
+            rh: 0.4077,
+            wind: 0.0,
+            t_ground: 288.15,
+        }
+    }
+}

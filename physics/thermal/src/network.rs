@@ -1,0 +1,356 @@
+//! The thermal network of §5.2.2–5.2.5: geometry and capacities, the per-step loads, the
+//! residual of the implicit-Euler step (local terms and internal radiation) and the outputs.
+
+use crate::config::{Config, Inputs};
+use crate::layout::StateLayout;
+use crate::mesh::{dot, membrane_height, Geometry, V3};
+use crate::props::*;
+use crate::state::{Outputs, State};
+use crate::viewfactor::Enclosure;
+use std::f64::consts::PI;
+
+/// Per-step constant loads derived from the inputs.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Loads {
+    pub q_env: Vec<f64>,
+    pub q_glass: Vec<f64>,
+    pub q_pv: Vec<f64>,
+    /// Solar flux transmitted by the cover glass to the cells, W: what the cell efficiency of
+    /// eq 5.42 converts (the project's single definition, shared with the SolarArray FMU: module
+    /// efficiency = cell efficiency x cover transmittance 1 - alpha_glass, eq 3.1).
+    pub q_tr: Vec<f64>,
+    pub h_ext: f64,
+    pub t_air: f64,
+    pub p_crit: f64,
+    pub rho_air: f64,
+    /// Equilibrium mode: the mass row is the no-flow condition p = p_crit.
+    pub steady: bool,
+    pub inp: Inputs,
+}
+
+/// The built model: geometry, enclosures, capacities.
+#[derive(Clone, Debug)]
+pub struct Model {
+    pub cfg: Config,
+    pub geom: Geometry,
+    pub encl: [Enclosure; 2],
+    /// Envelope index of each array element.
+    pub array: Vec<usize>,
+    pub ne: usize,
+    pub nm: usize,
+    pub na: usize,
+    /// Where each unknown lives in the state vector.
+    pub layout: StateLayout,
+    pub(crate) cap: Vec<f64>,
+    pub(crate) area: Vec<f64>,
+    pub(crate) g_gp: Vec<f64>,
+    pub(crate) g_ps: Vec<f64>,
+    pub(crate) g_se: Vec<f64>,
+    /// array index of each envelope element (usize::MAX if none)
+    pub(crate) arr_of_env: Vec<usize>,
+    pub volume: f64,
+    /// The ballonet volume this model was built with (`Model::new(cfg, membrane_vb)` rebuilds it
+    /// bit for bit).
+    pub membrane_vb: f64,
+}
+
+impl Model {
+    /// Builds mesh, view factors and radiosity operators for a membrane ballonet volume `vb`.
+    pub fn new(cfg: &Config, vb: f64) -> Model {
+        let r = cfg.radius;
+        let va = 4.0 / 3.0 * PI * r.powi(3);
+        let membrane_vb = vb;
+        let vb = vb.max(cfg.min_membrane_fraction * va);
+        let zm = membrane_height(r, vb);
+        let geom = Geometry::new(r, cfg.n_elements, cfg.cap_half_angle, zm);
+        let m = &cfg.materials;
+        let encl = [
+            Enclosure::build(&geom, true, m.eps_env_int, m.eps_membrane),
+            Enclosure::build(&geom, false, m.eps_env_int, m.eps_membrane),
+        ];
+        let ne = geom.envelope.len();
+        let nm = geom.membrane.len();
+        let array: Vec<usize> = (0..ne).filter(|&i| geom.envelope[i].array).collect();
+        let na = array.len();
+        let layout = StateLayout { ne, nm, na };
+        let mut arr_of_env = vec![usize::MAX; ne];
+        for (a, &i) in array.iter().enumerate() {
+            arr_of_env[i] = a;
+        }
+        let n = layout.len();
+        let mut cap = vec![0.0; n];
+        let mut area = vec![0.0; n];
+        for i in 0..ne {
+            let k = layout.envelope(i);
+            area[k] = geom.envelope[i].area;
+            cap[k] = area[k] * m.envelope.areal_capacity();
+        }
+        for j in 0..nm {
+            let k = layout.membrane(j);
+            area[k] = geom.membrane[j].area;
+            cap[k] = area[k] * m.membrane.areal_capacity();
+        }
+        let mut g_gp = vec![0.0; na];
+        let mut g_ps = vec![0.0; na];
+        let mut g_se = vec![0.0; na];
+        for (a, &i) in array.iter().enumerate() {
+            let ar = geom.envelope[i].area;
+            for (k, l) in layout.array_chain(a).into_iter().zip([m.glass, m.pv, m.substrate]) {
+                area[k] = ar;
+                cap[k] = ar * l.areal_capacity();
+            }
+            // eq 5.41
+            g_gp[a] = ar / (m.glass.resistance() + m.pv.resistance());
+            g_ps[a] = ar / (m.pv.resistance() + m.substrate.resistance());
+            g_se[a] = ar / (m.substrate.resistance() + m.envelope.resistance());
+        }
+        Model { cfg: cfg.clone(), geom, encl, array, ne, nm, na, layout, cap, area, g_gp, g_ps, g_se, arr_of_env, volume: va, membrane_vb }
+    }
+
+    /// Length of the state vector.
+    pub fn n(&self) -> usize {
+        self.layout.len()
+    }
+
+    pub(crate) fn loads(&self, inp: &Inputs) -> Loads {
+        let m = &self.cfg.materials;
+        let tau = ir_transmittance(inp.p_air, self.cfg.clamp_ir_transmittance);
+        let q_irg = self.cfg.ground_emissivity * SIGMA * inp.t_ground.powi(4) * tau; // eq 5.20
+        let q_irs = SIGMA * sky_temperature(inp.t_air, inp.rh).powi(4); // eqs 5.24–5.26
+        let s = crate::mesh::unit(inp.sun);
+        let gdir = crate::mesh::unit(inp.ground);
+        let incident = |n: V3, a: f64| -> (f64, f64) {
+            let ct = dot(n, s).max(0.0); // eq 5.13
+            let cphi_raw = dot(n, gdir);
+            let cphi = if self.cfg.diffuse_clipping { cphi_raw.max(0.0) } else { cphi_raw };
+            let p = a * (inp.direct * ct + inp.diffuse * 0.5 * (1.0 - cphi) + inp.reflected * 0.5 * (1.0 + cphi)); // 5.14–5.16
+            let earth = 0.5 * (1.0 + cphi_raw); // eq 5.23 (see README)
+            (p, earth)
+        };
+        let mut q_env = vec![0.0; self.ne];
+        let (mut q_glass, mut q_pv, mut q_tr) = (vec![0.0; self.na], vec![0.0; self.na], vec![0.0; self.na]);
+        for i in 0..self.ne {
+            let e = &self.geom.envelope[i];
+            let (p, earth) = incident(e.normal, e.area);
+            let ir = e.area * (q_irg * earth + q_irs * (1.0 - earth)); // 5.22, 5.27 (×ε below)
+            if e.array {
+                let a = self.arr_of_env[i];
+                q_glass[a] = m.alpha_glass * p + m.eps_glass * ir; // 5.18
+                q_pv[a] = (1.0 - m.alpha_glass) * m.alpha_pv * p; // 5.19
+                q_tr[a] = (1.0 - m.alpha_glass) * p;
+            } else {
+                q_env[i] = m.alpha_env * p + m.eps_env_ext * ir; // 5.17
+            }
+        }
+        Loads {
+            q_env,
+            q_glass,
+            q_pv,
+            q_tr,
+            h_ext: h_external(inp.t_air, inp.p_air, inp.wind, 2.0 * self.cfg.radius),
+            t_air: inp.t_air,
+            p_crit: inp.p_air + self.cfg.required_superpressure,
+            rho_air: inp.p_air / (R_AIR * inp.t_air),
+            steady: false,
+            inp: *inp,
+        }
+    }
+
+    /// Pressure and gas volume for gas variables (T_g, T_b, m_b).
+    pub fn gas_pv(&self, tg: f64, tb: f64, mb: f64, empty: bool) -> (f64, f64) {
+        let mg = self.cfg.helium_mass;
+        if empty {
+            (mg * R_HE * tg / self.volume, self.volume)
+        } else {
+            let p = (mg * R_HE * tg + mb * R_AIR * tb) / self.volume;
+            (p, mg * R_HE * tg / p)
+        }
+    }
+
+    /// Pressure of an empty-ballonet state (helium alone fills the envelope).
+    pub(crate) fn empty_pressure(&self, s: &State) -> f64 {
+        self.gas_pv(s.x[self.layout.t_gas()], 0.0, 0.0, true).0
+    }
+
+    pub(crate) fn valve(&self, ld: &Loads, p: f64, tb: f64) -> f64 {
+        valve_flow(self.cfg.valve_cd, self.cfg.valve_area, ld.p_crit - p, ld.rho_air, p / (R_AIR * tb.max(1.0)))
+    }
+
+    /// Local (non-radiative) residual F (W; mass row kg/s). Also the ledger rates if asked.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn local_residual(&self, ld: &Loads, x: &[f64], s0: &State, dt: f64, empty: bool, f: &mut [f64], rates: Option<&mut [f64; 5]>) {
+        let m = &self.cfg.materials;
+        let (ne, nm, na, l) = (self.ne, self.nm, self.na, self.layout);
+        let (ig, ib, im) = (l.t_gas(), l.t_ballonet(), l.m_ballonet());
+        let (tg, tb, mb) = (x[ig], x[ib], x[im]);
+        let (p, vg) = self.gas_pv(tg, tb, mb, empty);
+        let kg = free_convection_k(k_helium(tg), p / (R_HE * tg), mu_helium(tg), tg);
+        let kb = if empty { 0.0 } else { free_convection_k(k_air(tb), p / (R_AIR * tb), mu_air(tb), tb) };
+        let (mut qgas, mut qb) = (0.0, 0.0);
+        let (mut absorbed, mut emitted, mut convected, mut elec) = (0.0, 0.0, 0.0, 0.0);
+        for e in 0..ne {
+            let i = l.envelope(e);
+            let t = x[i];
+            let a = self.area[i];
+            let mut q = 0.0;
+            let above = self.geom.envelope[e].above;
+            let (k, ti) = if above { (kg, tg) } else { (kb, tb) };
+            let c = a * k * conv_f(t - ti).0;
+            if above {
+                qgas += c
+            } else {
+                qb += c
+            }
+            q -= c;
+            let ai = self.arr_of_env[e];
+            if ai == usize::MAX {
+                let em = m.eps_env_ext * SIGMA * a * t.powi(4);
+                let cv = a * ld.h_ext * (t - ld.t_air);
+                q += ld.q_env[e] - em - cv;
+                absorbed += ld.q_env[e];
+                emitted += em;
+                convected += cv;
+            } else {
+                q += self.g_se[ai] * (x[l.substrate(ai)] - t);
+            }
+            f[i] = self.cap[i] * (t - s0.x[i]) / dt - q;
+        }
+        for j in 0..nm {
+            let i = l.membrane(j);
+            let t = x[i];
+            let a = self.area[i];
+            let c1 = a * kg * conv_f(t - tg).0;
+            let c2 = a * kb * conv_f(t - tb).0;
+            qgas += c1;
+            qb += c2;
+            f[i] = self.cap[i] * (t - s0.x[i]) / dt + c1 + c2;
+        }
+        for a in 0..na {
+            let [gl, pv, su] = l.array_chain(a);
+            let e = l.envelope(self.array[a]);
+            let ar = self.area[gl];
+            let em = m.eps_glass * SIGMA * ar * x[gl].powi(4);
+            let cv = ar * ld.h_ext * (x[gl] - ld.t_air);
+            let qgp = self.g_gp[a] * (x[gl] - x[pv]);
+            let qps = self.g_ps[a] * (x[pv] - x[su]);
+            let qse = self.g_se[a] * (x[su] - x[e]);
+            let ppv = ld.q_tr[a] * m.eta0 * (1.0 - m.eta_ct * (x[pv] - m.eta_t0)); // eq 5.42 on the transmitted flux
+            f[gl] = self.cap[gl] * (x[gl] - s0.x[gl]) / dt - (ld.q_glass[a] - em - cv - qgp);
+            f[pv] = self.cap[pv] * (x[pv] - s0.x[pv]) / dt - (ld.q_pv[a] - ppv + qgp - qps);
+            f[su] = self.cap[su] * (x[su] - s0.x[su]) / dt - (qps - qse);
+            absorbed += ld.q_glass[a] + ld.q_pv[a];
+            emitted += em;
+            convected += cv;
+            elec += ppv;
+        }
+        // gases (eqs 5.43–5.47 with the ideal-gas volume split 5.48–5.52)
+        let (tg0, tb0, mb0) = (s0.x[ig], s0.x[ib], s0.x[im]);
+        let (_, vg0) = self.gas_pv(tg0, tb0, mb0, s0.empty);
+        let mg = self.cfg.helium_mass;
+        f[ig] = (mg * CV_HE * (tg - tg0) + p * (vg - vg0)) / dt - qgas;
+        let mut flow = 0.0;
+        if empty {
+            f[ib] = tb - ld.t_air;
+            f[im] = mb;
+        } else {
+            let vb0 = self.volume - vg0;
+            let md = if ld.steady { 0.0 } else { self.valve(ld, p, tb) };
+            let (min, mout) = (md.max(0.0), (-md).max(0.0));
+            flow = CP_AIR * (min * ld.t_air - mout * tb);
+            let vb = self.volume - vg;
+            f[ib] = (CV_AIR * (mb * tb - mb0 * tb0) + p * (vb - vb0)) / dt - qb - flow;
+            f[im] = if ld.steady { (p - ld.p_crit) * 1e-3 } else { (mb - mb0) / dt - md };
+        }
+        if let Some(r) = rates {
+            *r = [absorbed, emitted, convected, elec, flow];
+        }
+    }
+
+    /// Subtracts the net absorbed internal radiation Q_INT = R σT⁴ of both enclosures (eq 5.35).
+    pub(crate) fn radiation(&self, x: &[f64], f: &mut [f64]) {
+        for e in &self.encl {
+            let n = e.n();
+            let ev: Vec<f64> = e.nodes.iter().map(|&k| SIGMA * x[k].powi(4)).collect();
+            for i in 0..n {
+                let q = dot_f64(&e.r[i * n..(i + 1) * n], &ev);
+                f[e.nodes[i]] -= q;
+            }
+        }
+    }
+
+    pub(crate) fn residual(&self, ld: &Loads, x: &[f64], s0: &State, dt: f64, empty: bool, f: &mut [f64]) {
+        self.local_residual(ld, x, s0, dt, empty, f, None);
+        self.radiation(x, f);
+    }
+
+    /// Outputs of a state for the inputs.
+    pub fn outputs(&self, inp: &Inputs, s: &State) -> Outputs {
+        let l = self.layout;
+        let (tg, tb, mb) = (s.x[l.t_gas()], s.x[l.t_ballonet()], s.x[l.m_ballonet()]);
+        let (p, vg) = self.gas_pv(tg, tb, mb, s.empty);
+        let mut o = Outputs { t_gas: tg, t_ballonet: tb, pressure: p, superpressure: p - inp.p_air, ..Default::default() };
+        o.ballonet_volume = if s.empty { 0.0 } else { self.volume - vg };
+        o.ballonet_mass = if s.empty { 0.0 } else { mb };
+        // eq 5.69: the ballonet air weight p_b V_b/(R T_b) g = m_b g
+        o.net_buoyancy = (inp.p_air / (R_AIR * inp.t_air) * self.volume - self.cfg.helium_mass - o.ballonet_mass) * G0;
+        let (mut lo, mut hi, mut sum, mut at) = (f64::MAX, f64::MIN, 0.0, 0.0);
+        for e in 0..self.ne {
+            let i = l.envelope(e);
+            lo = lo.min(s.x[i]);
+            hi = hi.max(s.x[i]);
+            sum += s.x[i] * self.area[i];
+            at += self.area[i];
+        }
+        (o.env_min, o.env_mean, o.env_max) = (lo, sum / at, hi);
+        let (mut lo, mut hi, mut sum, mut at) = (f64::MAX, f64::MIN, 0.0, 0.0);
+        let ld = self.loads(inp);
+        let m = &self.cfg.materials;
+        for a in 0..self.na {
+            let t = s.x[l.cells(a)];
+            lo = lo.min(t);
+            hi = hi.max(t);
+            sum += t * self.area[l.glass(a)];
+            at += self.area[l.glass(a)];
+            o.power += ld.q_tr[a] * m.eta0 * (1.0 - m.eta_ct * (t - m.eta_t0));
+        }
+        if self.na > 0 {
+            (o.cell_min, o.cell_mean, o.cell_max) = (lo, sum / at, hi);
+        }
+        o.stress = stress_resultant(self.cfg.radius, o.superpressure);
+        o.valve_flow = if s.empty { 0.0 } else { self.valve(&ld, p, tb) };
+        o
+    }
+}
+
+/// Σ a_k b_k (4 independent sums).
+pub(crate) fn dot_f64(a: &[f64], b: &[f64]) -> f64 {
+    let mut s = [0.0f64; 4];
+    let (ac, bc) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ar, br) = (ac.remainder(), bc.remainder());
+    for (x, y) in ac.zip(bc) {
+        for l in 0..4 {
+            s[l] += x[l] * y[l];
+        }
+    }
+    let mut t = (s[0] + s[1]) + (s[2] + s[3]);
+    for (x, y) in ar.iter().zip(br) {
+        t += x * y;
+    }
+    t
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn isothermal_dark_body_in_equilibrium_with_itself_has_no_net_flux() {
+        let m = Model::new(&Config { n_elements: 200, ..Config::default() }, 20_000.0);
+        let inp = Inputs::default();
+        let s = m.uniform_state(&inp, 250.0);
+        let mut f = vec![0.0; m.n()];
+        m.radiation(&s.x, &mut f);
+        let tot: f64 = f.iter().sum();
+        assert!(tot.abs() < 1e-6 * 13000.0 * SIGMA * 250f64.powi(4), "{tot}");
+    }
+}

@@ -1,0 +1,159 @@
+//! One implicit-Euler step in a fixed ballonet regime: globalised modified Newton.
+
+use crate::error::ThermalError;
+use crate::jacobian::Workspace;
+use crate::network::{Loads, Model};
+use crate::props::R_AIR;
+use crate::state::{JacKey, State};
+
+impl Model {
+    /// One implicit-Euler step of length `dt` in a fixed regime. Globalised modified Newton:
+    /// the Jacobian is kept (across iterations and steps) while it contracts the residual; each
+    /// step is scaled so no temperature moves more than `max_temperature_change` and
+    /// (equilibrium mode) the ballonet mass stays positive (fraction to the boundary), then
+    /// backtracked on ‖W f‖ when the Jacobian is fresh, or the Jacobian is refreshed when it is
+    /// stale. Converged when the correction is below the tolerances of [`crate::SolverOptions`].
+    /// In equilibrium mode a ballonet mass driven to zero is returned as −1 kg (the ballonet
+    /// empties: the caller switches regime).
+    pub(crate) fn solve(&self, ws: &mut Workspace, ld: &Loads, s0: &State, dt: f64, empty: bool, guess: Option<&[f64]>) -> Result<State, ThermalError> {
+        let o = &self.cfg.solver;
+        let n = self.n();
+        let (ib, im) = (self.layout.t_ballonet(), self.layout.m_ballonet());
+        let mut x = guess.map(|g| g.to_vec()).unwrap_or_else(|| s0.x.clone());
+        if empty {
+            x[ib] = ld.t_air;
+            x[im] = 0.0;
+        } else if s0.empty || x[im] <= 0.0 {
+            x[ib] = ld.t_air;
+            x[im] = x[im].max(1e-3);
+        }
+        // mass scale: a ballonet filling the envelope
+        let mscale = self.volume * ld.p_crit / (R_AIR * ld.t_air);
+        let mut f = vec![0.0; n];
+        let mut ft = vec![0.0; n];
+        let mut dx = vec![0.0; n];
+        let mut xt = vec![0.0; n];
+        // the Jacobian that produced s0, if usable for this step; rebuilt exactly if the
+        // workspace holds another (restored state, other instance sharing the workspace)
+        let usable = |k: &JacKey| k.empty == empty && k.steady == ld.steady && (k.dt / dt - 1.0).abs() < o.jacobian_step_ratio;
+        match s0.jac.as_ref().filter(|k| usable(k)) {
+            Some(k) => {
+                if ws.jac.as_ref().map(|j| &j.key != k).unwrap_or(true) {
+                    let mut lk = self.loads(&k.inputs);
+                    lk.steady = k.steady;
+                    let c = std::time::Instant::now();
+                    ws.jac = Some(self.jacobian(&lk, &k.x, k.dt, k.empty));
+                    ws.t_jacobian += c.elapsed().as_secs_f64();
+                    ws.factorizations += 1;
+                }
+            }
+            None => ws.jac = None,
+        }
+        self.residual(ld, &x, s0, dt, empty, &mut f);
+        if !f.iter().all(|v| v.is_finite()) {
+            return Err(ThermalError::NonFiniteResidual);
+        }
+        // the Jacobian was evaluated at the current iterate
+        let mut fresh = false;
+        let mut last_corr = 0.0f64;
+        for _ in 0..o.max_iterations {
+            if ws.jac.is_none() {
+                let c = std::time::Instant::now();
+                ws.jac = Some(self.jacobian(ld, &x, dt, empty));
+                ws.t_jacobian += c.elapsed().as_secs_f64();
+                ws.factorizations += 1;
+                fresh = true;
+            }
+            let jac = ws.jac.as_ref().unwrap();
+            let phi0 = Self::merit(jac, &f);
+            let c = std::time::Instant::now();
+            self.newton_update(jac, &f, &mut dx);
+            ws.t_update += c.elapsed().as_secs_f64();
+            ws.newton_iterations += 1;
+            let mut dtmax = 0.0f64;
+            for i in 0..n {
+                if i != im {
+                    dtmax = dtmax.max(dx[i].abs());
+                }
+            }
+            let dm = if empty { 0.0 } else { dx[im] };
+            if !dtmax.is_finite() || !dm.is_finite() {
+                if fresh {
+                    return Err(ThermalError::Singular { dt });
+                }
+                ws.jac = None;
+                last_corr = 0.0;
+                continue;
+            }
+            // stop on the correction, or on the error estimate θ/(1−θ)|dx| of a contracting
+            // iteration (θ the ratio of successive corrections)
+            let theta = if last_corr > 0.0 { dtmax / last_corr } else { 1.0 };
+            let est = if theta < o.contraction_for_estimate { theta / (1.0 - theta) } else { 1.0 };
+            last_corr = dtmax;
+            let mtol = o.mass_tolerance + o.mass_tolerance_relative * x[im].abs();
+            let ttol = o.temperature_tolerance;
+            if (dtmax < ttol && dm.abs() < mtol) || (est * dtmax < ttol && est * dm.abs() < mtol) {
+                for i in 0..n {
+                    x[i] += dx[i];
+                }
+                if empty {
+                    x[im] = 0.0;
+                }
+                let jac = ws.jac.as_ref().map(|j| j.key.clone());
+                return Ok(State { x, empty, ledger: s0.ledger, jac, prev: vec![], prev_dt: 0.0 });
+            }
+            // step bounds
+            let mut lam = (o.max_temperature_change / dtmax).min(1.0);
+            if ld.steady && !empty && dm < 0.0 && x[im] + lam * dm < 0.1 * x[im] {
+                if x[im] < 1e-6 * mscale {
+                    // the no-flow equilibrium has no air in the ballonet
+                    x[im] = -1.0;
+                    let jac = ws.jac.as_ref().map(|j| j.key.clone());
+                    return Ok(State { x, empty, ledger: s0.ledger, jac, prev: vec![], prev_dt: 0.0 });
+                }
+                lam = 0.9 * x[im] / -dm;
+            }
+            let mut accepted = false;
+            let mut phi1 = f64::INFINITY;
+            for _ in 0..o.line_search_halvings {
+                for i in 0..n {
+                    xt[i] = x[i] + lam * dx[i];
+                    if i != im {
+                        xt[i] = xt[i].clamp(o.temperature_min, o.temperature_max);
+                    }
+                }
+                let c = std::time::Instant::now();
+                self.residual(ld, &xt, s0, dt, empty, &mut ft);
+                ws.t_residual += c.elapsed().as_secs_f64();
+                ws.residuals += 1;
+                phi1 = Self::merit(jac, &ft);
+                if phi1.is_finite() && phi1 <= (1.0 - o.armijo * lam) * phi0 {
+                    accepted = true;
+                    break;
+                }
+                if !fresh {
+                    break; // stale Jacobian: refresh rather than backtrack
+                }
+                lam *= 0.5;
+            }
+            if !accepted {
+                if fresh {
+                    return Err(ThermalError::LineSearch { dt, merit: phi0 });
+                }
+                ws.jac = None;
+                last_corr = 0.0;
+                continue;
+            }
+            std::mem::swap(&mut x, &mut xt);
+            std::mem::swap(&mut f, &mut ft);
+            // slow contraction with an old Jacobian: refresh it
+            let was_fresh = fresh;
+            fresh = false;
+            if !was_fresh && phi1 > o.refresh_contraction * phi0 {
+                ws.jac = None;
+                last_corr = 0.0;
+            }
+        }
+        Err(ThermalError::NotConverged { dt })
+    }
+}

@@ -1,0 +1,208 @@
+//! Time stepping with the ballonet boundary constraints of §5.2.6.2: equal internal steps per
+//! communication step, regime changes located within a step, failing steps split in halves.
+
+use crate::config::Inputs;
+use crate::error::ThermalError;
+use crate::jacobian::Workspace;
+use crate::network::{Loads, Model};
+use crate::props::*;
+use crate::state::State;
+
+/// Regula-falsi iterations locating the emptying time, and when it stops: ballonet mass below
+/// `EMPTYING_MASS_TOL` kg or bracket shorter than `EMPTYING_TIME_TOL` s.
+const EMPTYING_ITERATIONS: usize = 40;
+const EMPTYING_MASS_TOL: f64 = 1e-4;
+const EMPTYING_TIME_TOL: f64 = 1e-3;
+/// Bisection iterations locating the refill (p = p_crit) time, and when it stops.
+const REFILL_ITERATIONS: usize = 50;
+const REFILL_PRESSURE_TOL: f64 = 0.01;
+const REFILL_TIME_TOL: f64 = 1e-4;
+/// Safeguard of the regula falsi: the new point stays this fraction of the bracket inside it.
+const BRACKET_GUARD: f64 = 0.02;
+/// Regime changes handled within one internal step before the regime is held for its rest.
+const MAX_REGIME_CHANGES: usize = 3;
+/// A ballonet this light (kg) that would lose air again just began (re)filling: held empty.
+const REFILL_JUST_BEGAN: f64 = 1e-3;
+
+impl Model {
+    /// Books the energy of a converged step into the ledger.
+    fn book(&self, ld: &Loads, s0: &State, s1: &mut State, dt: f64) {
+        let n = self.n();
+        let l = self.layout;
+        let (ig, ib, im) = (l.t_gas(), l.t_ballonet(), l.m_ballonet());
+        let mut f = vec![0.0; n];
+        let mut r = [0.0; 5];
+        self.local_residual(ld, &s1.x, s0, dt, s1.empty, &mut f, Some(&mut r));
+        let mut du = 0.0;
+        for i in 0..n {
+            if i < ig || i > im {
+                du += self.cap[i] * (s1.x[i] - s0.x[i]);
+            }
+        }
+        du += self.cfg.helium_mass * CV_HE * (s1.x[ig] - s0.x[ig]);
+        du += CV_AIR * (s1.x[im] * s1.x[ib] - s0.x[im] * s0.x[ib]);
+        let l = &mut s1.ledger;
+        l.absorbed += r[0] * dt;
+        l.emitted += r[1] * dt;
+        l.convected += r[2] * dt;
+        l.electrical += r[3] * dt;
+        l.flow_enthalpy += r[4] * dt;
+        l.internal_energy_change += du;
+    }
+
+    /// Ends the ballonet: clears the (tiny) residual air mass, booking its energy as outflow.
+    pub(crate) fn clear_ballonet(&self, s: &mut State, t_air: f64) {
+        let (ib, im) = (self.layout.t_ballonet(), self.layout.m_ballonet());
+        let e = CV_AIR * s.x[im] * s.x[ib];
+        s.ledger.flow_enthalpy -= e;
+        s.ledger.internal_energy_change -= e;
+        s.x[im] = 0.0;
+        s.x[ib] = t_air;
+        s.empty = true;
+    }
+
+    /// `solve` from `base`, then `base` carries the Jacobian the solver now holds (so further
+    /// solves from the same start reuse it).
+    fn solve_track(&self, ws: &mut Workspace, ld: &Loads, base: &mut State, dt: f64, empty: bool, guess: Option<&[f64]>) -> Result<State, ThermalError> {
+        let r = self.solve(ws, ld, base, dt, empty, guess)?;
+        base.jac = r.jac.clone();
+        Ok(r)
+    }
+
+    /// Linear extrapolation from the previous internal step (same regime) as the Newton start.
+    fn predict(&self, s0: &State, dt: f64) -> Option<Vec<f64>> {
+        if s0.prev.len() != s0.x.len() || s0.prev_dt <= 0.0 {
+            return None;
+        }
+        let r = dt / s0.prev_dt;
+        let im = self.layout.m_ballonet();
+        let mut g: Vec<f64> = s0.x.iter().zip(&s0.prev).map(|(a, b)| a + r * (a - b)).collect();
+        g[im] = g[im].max(0.5 * s0.x[im]);
+        Some(g)
+    }
+
+    /// One internal step with the boundary constraints of §5.2.6.2 (emptying: eqs 5.53–5.56;
+    /// constant volume; refill at the critical pressure located by bisection, eqs 5.57–5.62).
+    fn substep(&self, ws: &mut Workspace, ld: &Loads, s0: &State, dt: f64, depth: usize) -> Result<State, ThermalError> {
+        let (ib, im) = (self.layout.t_ballonet(), self.layout.m_ballonet());
+        ws.steps += 1;
+        let mut base = s0.clone();
+        let guess = self.predict(s0, dt);
+        if !s0.empty {
+            let mut s1 = self.solve_track(ws, ld, &mut base, dt, false, guess.as_deref())?;
+            if s1.x[im] >= 0.0 {
+                self.book(ld, s0, &mut s1, dt);
+                s1.prev = s0.x.clone();
+                s1.prev_dt = dt;
+                return Ok(s1);
+            }
+            if s0.x[im] <= REFILL_JUST_BEGAN || depth > MAX_REGIME_CHANGES {
+                // (re)filling just began and air would leave again: stay empty this step
+                let mut s0e = base.clone();
+                self.clear_ballonet(&mut s0e, ld.t_air);
+                let mut s1 = self.solve_track(ws, ld, &mut s0e, dt, true, None)?;
+                self.book(ld, &s0e, &mut s1, dt);
+                return Ok(s1);
+            }
+            // the ballonet empties within the step: locate Δt_m (eq 5.53 as first guess)
+            let m0 = s0.x[im];
+            let m1 = s1.x[im];
+            let (mut lo, mut hi, mut glo, mut ghi) = (0.0, dt, m0, m1);
+            let mut best = None;
+            for _ in 0..EMPTYING_ITERATIONS {
+                let tau = (lo * ghi - hi * glo) / (ghi - glo);
+                let tau = tau.clamp(lo + BRACKET_GUARD * (hi - lo), hi - BRACKET_GUARD * (hi - lo));
+                let s = self.solve_track(ws, ld, &mut base, tau, false, None)?;
+                let g = s.x[im];
+                if g >= 0.0 {
+                    lo = tau;
+                    glo = g;
+                    best = Some((tau, s));
+                    if g < EMPTYING_MASS_TOL || hi - lo < EMPTYING_TIME_TOL {
+                        break;
+                    }
+                } else {
+                    hi = tau;
+                    ghi = g;
+                }
+            }
+            let (tau, mut s) = match best {
+                Some(b) => b,
+                None => (lo, s0.clone()),
+            };
+            if tau > 0.0 {
+                self.book(ld, s0, &mut s, tau);
+            }
+            self.clear_ballonet(&mut s, ld.t_air);
+            return self.substep(ws, ld, &s, dt - tau, depth + 1);
+        }
+        let mut s1 = self.solve_track(ws, ld, &mut base, dt, true, guess.as_deref())?;
+        let p1 = self.empty_pressure(&s1);
+        if p1 >= ld.p_crit || depth > MAX_REGIME_CHANGES {
+            self.book(ld, s0, &mut s1, dt);
+            s1.prev = s0.x.clone();
+            s1.prev_dt = dt;
+            return Ok(s1);
+        }
+        // pressure falls below critical: bisection for the crossing time (within 0.01 Pa)
+        let pc = |s: &State| self.empty_pressure(s) - ld.p_crit;
+        let (mut lo, mut hi) = (0.0, dt);
+        let (mut glo, mut ghi) = (pc(s0), p1 - ld.p_crit);
+        let mut best: Option<(f64, State)> = None;
+        if glo <= REFILL_PRESSURE_TOL {
+            best = Some((0.0, s0.clone()));
+        } else {
+            for _ in 0..REFILL_ITERATIONS {
+                let tau = ((lo * ghi - hi * glo) / (ghi - glo)).clamp(lo + BRACKET_GUARD * (hi - lo), hi - BRACKET_GUARD * (hi - lo));
+                let s = self.solve_track(ws, ld, &mut base, tau, true, None)?;
+                let g = pc(&s);
+                if g >= 0.0 {
+                    lo = tau;
+                    glo = g;
+                    best = Some((tau, s));
+                } else {
+                    hi = tau;
+                    ghi = g;
+                }
+                if glo.abs() < REFILL_PRESSURE_TOL || hi - lo < REFILL_TIME_TOL {
+                    break;
+                }
+            }
+        }
+        let (tau, mut s) = best.unwrap_or((0.0, s0.clone()));
+        if tau > 0.0 {
+            self.book(ld, s0, &mut s, tau);
+        }
+        s.empty = false;
+        s.x[ib] = ld.t_air;
+        s.x[im] = 0.0;
+        self.substep(ws, ld, &s, dt - tau, depth + 1)
+    }
+
+    /// Advances by `h` seconds with constant inputs, in equal internal steps ≤ max_substep.
+    pub fn advance(&self, ws: &mut Workspace, inp: &Inputs, s: &State, h: f64) -> Result<State, ThermalError> {
+        if h <= 0.0 {
+            return Ok(s.clone());
+        }
+        let ld = self.loads(inp);
+        let k = (h / self.cfg.max_substep).ceil().max(1.0) as usize;
+        let dt = h / k as f64;
+        let mut st = s.clone();
+        for _ in 0..k {
+            st = self.substep_split(ws, &ld, &st, dt, 0)?;
+        }
+        Ok(st)
+    }
+
+    /// A substep, split in halves (recursively, up to 2^-max_split_levels) if Newton fails.
+    fn substep_split(&self, ws: &mut Workspace, ld: &Loads, s: &State, dt: f64, level: usize) -> Result<State, ThermalError> {
+        match self.substep(ws, ld, s, dt, 0) {
+            Ok(v) => Ok(v),
+            Err(e) if level >= self.cfg.solver.max_split_levels => Err(e),
+            Err(_) => {
+                let h = self.substep_split(ws, ld, s, 0.5 * dt, level + 1)?;
+                self.substep_split(ws, ld, &h, 0.5 * dt, level + 1)
+            }
+        }
+    }
+}
