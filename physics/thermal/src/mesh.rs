@@ -4,35 +4,12 @@
 
 use serde::{Deserialize, Serialize};
 
-pub type V3 = [f64; 3];
-
-pub fn sub(a: V3, b: V3) -> V3 {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-pub fn dot(a: V3, b: V3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-pub fn cross(a: V3, b: V3) -> V3 {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
-}
-pub fn norm(a: V3) -> f64 {
-    dot(a, a).sqrt()
-}
-pub fn unit(a: V3) -> V3 {
-    let n = norm(a);
-    [a[0] / n, a[1] / n, a[2] / n]
-}
-pub fn scale(a: V3, s: f64) -> V3 {
-    [a[0] * s, a[1] * s, a[2] * s]
-}
-pub fn add(a: V3, b: V3) -> V3 {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
-}
+pub use physics_core::vec3::{add, cross, dot, norm, scale, sub, unit_or_zero, V3};
 
 /// Area of the spherical triangle with unit-vector vertices (Van Oosterom–Strackee), times r².
 #[allow(dead_code)]
 fn spherical_area(a: V3, b: V3, c: V3, r: f64) -> f64 {
-    let (a, b, c) = (unit(a), unit(b), unit(c));
+    let (a, b, c) = (unit_or_zero(a), unit_or_zero(b), unit_or_zero(c));
     let num = dot(a, cross(b, c)).abs();
     let den = 1.0 + dot(a, b) + dot(b, c) + dot(c, a);
     2.0 * num.atan2(den) * r * r

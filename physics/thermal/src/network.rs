@@ -117,8 +117,8 @@ impl Model {
         let tau = ir_transmittance(inp.p_air, self.cfg.clamp_ir_transmittance);
         let q_irg = self.cfg.ground_emissivity * SIGMA * inp.t_ground.powi(4) * tau; // eq 5.20
         let q_irs = SIGMA * sky_temperature(inp.t_air, inp.rh).powi(4); // eqs 5.24–5.26
-        let s = crate::mesh::unit(inp.sun);
-        let gdir = crate::mesh::unit(inp.ground);
+        let s = crate::mesh::unit_or_zero(inp.sun);
+        let gdir = crate::mesh::unit_or_zero(inp.ground);
         let incident = |n: V3, a: f64| -> (f64, f64) {
             let ct = dot(n, s).max(0.0); // eq 5.13
             let cphi_raw = dot(n, gdir);

@@ -2,12 +2,10 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Stefan–Boltzmann constant, W/(m²·K⁴).
-pub const SIGMA: f64 = 5.670374419e-8;
-/// Standard gravity, m/s².
-pub const G0: f64 = 9.80665;
-/// Specific gas constant of dry air, J/(kg·K).
-pub const R_AIR: f64 = 287.05;
+/// Stefan–Boltzmann constant, W/(m²·K⁴) (the physics core's, CODATA 2018).
+pub const SIGMA: f64 = physics_core::constants::STEFAN_BOLTZMANN;
+/// Standard gravity g₀ and the specific gas constant of dry air (the physics core's, thesis 2.6.1).
+pub use physics_core::constants::{G0, R_AIR};
 /// Specific heats of air, J/(kg·K).
 pub const CP_AIR: f64 = 1004.5;
 pub const CV_AIR: f64 = CP_AIR - R_AIR;
