@@ -2,7 +2,8 @@
 //! (physics/thermal/data/midsummer-atmosphere.csv, linearly interpolated, sampled at the start of
 //! each communication step as a master does) with perfect tracking; every output written at full
 //! precision (shortest round-trip decimal) at each communication point.
-//! `cargo run --release -p thermal-fmu --example reference -- [n_elements] [step] [start] [stop] [reset 0|1] [out.csv]`
+//! `cargo run --release -p thermal-fmu --example reference -- [n_elements] [helium_mass] [step] [start] [stop] [reset 0|1] [every] [out.csv]`
+//! (`every`: write every k-th communication point)
 use std::io::Write;
 
 #[path = "../tests/common/mod.rs"]
@@ -12,17 +13,19 @@ fn main() {
     let a: Vec<String> = std::env::args().collect();
     let arg = |k: usize, d: &str| a.get(k).cloned().unwrap_or_else(|| d.to_string());
     let n: i32 = arg(1, "150").parse().unwrap();
-    let h: f64 = arg(2, "20").parse().unwrap();
-    let start: f64 = arg(3, "0").parse().unwrap();
-    let stop: f64 = arg(4, "86400").parse().unwrap();
-    let reset = arg(5, "0") == "1";
-    let out = arg(6, "reference.csv");
+    let mhe: f64 = arg(2, "11386.5").parse().unwrap();
+    let h: f64 = arg(3, "20").parse().unwrap();
+    let start: f64 = arg(4, "0").parse().unwrap();
+    let stop: f64 = arg(5, "86400").parse().unwrap();
+    let reset = arg(6, "0") == "1";
+    let every: usize = arg(7, "1").parse().unwrap();
+    let out = arg(8, "reference.csv");
     let t0 = std::time::Instant::now();
-    let rows = common::run_day(n, h, start, stop, reset);
+    let rows = common::run_day(n, mhe, h, start, stop, reset);
     let el = t0.elapsed().as_secs_f64();
     let mut f = std::fs::File::create(&out).unwrap();
     writeln!(f, "time,{}", common::OUTPUTS.join(",")).unwrap();
-    for (t, v) in &rows {
+    for (t, v) in rows.iter().step_by(every.max(1)) {
         let s: Vec<String> = v.iter().map(|x| format!("{x}")).collect();
         writeln!(f, "{t},{}", s.join(",")).unwrap();
     }

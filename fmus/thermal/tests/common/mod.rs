@@ -62,21 +62,23 @@ impl DayInput {
     }
 }
 
-/// The model as the aerostat systems configure it (perfect tracking here), `n` target elements.
-pub fn day_model(n: i32, reset: bool) -> Thermal {
+/// The model as the midsummer systems configure it (perfect tracking here): `n` target elements,
+/// 30 s internal steps; 11 386.5 kg of helium is the 5.4 study's mass (the ballonet holds air all
+/// day), 13 000 kg the valve study's (it empties in the morning and refills in the evening).
+pub fn day_model(n: i32, helium_mass: f64, reset: bool) -> Thermal {
     let mut m = Thermal::default();
     m.n_elements = n;
     m.perfect_tracking = true;
-    m.helium_mass = 11_386.5;
+    m.helium_mass = helium_mass;
     m.max_substep = 30.0;
     m.reset_solver_each_step = reset;
     m
 }
 
 /// Runs from `start` to `stop` in steps of `h`; rows (time, outputs) at every communication point.
-pub fn run_day(n: i32, h: f64, start: f64, stop: f64, reset: bool) -> Vec<(f64, Vec<f64>)> {
+pub fn run_day(n: i32, helium_mass: f64, h: f64, start: f64, stop: f64, reset: bool) -> Vec<(f64, Vec<f64>)> {
     let input = DayInput::load();
-    let mut m = day_model(n, reset);
+    let mut m = day_model(n, helium_mass, reset);
     input.set(&mut m, start);
     m.initialize(start, &mut NoLog).unwrap();
     let mut rows = vec![(start, outputs(&m))];
