@@ -40,8 +40,12 @@ pub struct Thermal {
     pub cell_temperature_coefficient: f64,
     pub material_strength: f64,
     pub safety_factor: f64,
-    /// Appended (issue 8): drop the cached stale Jacobian at the start of every fmi2DoStep, so a step
-    /// depends only on the FMU state and inputs (bit-for-bit reruns from a restored FMU state).
+    /// No effect (kept so that the systems that set it still load). It used to drop the cached
+    /// Newton factorisation at every fmi2DoStep for bit-for-bit reruns from a restored FMU
+    /// state; that holds without it: the state records the Jacobian's linearisation point and a
+    /// restored state whose factorisation the workspace does not hold gets exactly that one
+    /// rebuilt, so keeping the workspace across steps changes no bit of the results (test
+    /// `kept_and_fresh_workspaces_give_the_same_bits` of thermal-physics).
     #[serde(default)]
     pub reset_solver_each_step: bool,
     // ---- inputs
@@ -382,9 +386,6 @@ impl FmuModel for Thermal {
         let s = self.state.as_ref().ok_or_else(|| ModelError::Error("not initialised".into()))?;
         let ws = self.ws.clone();
         let mut ws = ws.lock().unwrap_or_else(|e| e.into_inner());
-        if self.reset_solver_each_step {
-            *ws = Workspace::default();
-        }
         let s1 = model.advance(&mut ws, &inp, s, h).map_err(|e| ModelError::Discard(e.to_string()))?;
         self.state = Some(s1);
         self.publish();

@@ -4,15 +4,21 @@
 use crate::network::{Loads, Model};
 use crate::props::*;
 use crate::state::{JacKey, State};
-use faer::linalg::solvers::{DenseSolveCore, PartialPivLu};
+use faer::linalg::solvers::PartialPivLu;
 use faer::Mat;
 
 /// Stale Jacobian (modified Newton).
 pub(crate) struct Jac {
-    /// Inverse of the condensed Jacobian (ny × ny, row-major), stored in f32: the Newton update
-    /// is one dense matrix-vector product (the modified-Newton iteration converges to the f64
-    /// residual; the f32 inverse only sets the contraction rate, ~1e-7).
-    inv: Vec<f32>,
+    /// LU factors of the condensed Jacobian with partial pivoting, P J = L U (faer, f64, single
+    /// thread), stored packed row-major in f32: row i holds L_i0 … L_i,i−1 (unit diagonal implied)
+    /// then U_ii … U_i,ny−1. The Newton update is one forward and one back substitution, ny²
+    /// f32 reads like a matrix–vector product (f64 accumulation; the modified-Newton iteration
+    /// converges to the f64 residual, the f32 factors only set its contraction rate, ~1e-7).
+    lu: Vec<f32>,
+    /// 1/U_ii in f64.
+    u_diag_inv: Vec<f64>,
+    /// Row i of P b is b[perm[i]].
+    perm: Vec<usize>,
     ny: usize,
     zinv: Vec<[[f64; 3]; 3]>,
     /// Row weights of the merit function, 1/|J_ii|.
@@ -126,15 +132,8 @@ impl Model {
             j[(e, e)] -= g3 * g3 * inv[2][2];
             zinv.push(inv);
         }
-        let lu: PartialPivLu<f64> = j.partial_piv_lu();
-        let mi = lu.inverse();
-        let mut inv = vec![0.0f32; ny * ny];
-        for r in 0..ny {
-            for c in 0..ny {
-                inv[r * ny + c] = mi[(r, c)] as f32;
-            }
-        }
-        Jac { inv, ny, zinv, w, key: JacKey { x: x.to_vec(), inputs: ld.inp, dt, empty, steady: ld.steady } }
+        let (lu, u_diag_inv, perm) = packed_lu(&j);
+        Jac { lu, u_diag_inv, perm, ny, zinv, w, key: JacKey { x: x.to_vec(), inputs: ld.inp, dt, empty, steady: ld.steady } }
     }
 
     /// The Newton correction dx = −J⁻¹ f: the array chains eliminated per element (3×3), the
@@ -157,9 +156,7 @@ impl Model {
             rhs[l.envelope(self.array[a])] -= self.g_se[a] * w[a][2];
         }
         debug_assert_eq!(jac.ny, ny);
-        for i in 0..ny {
-            dx[i] = dot_f32(&jac.inv[i * ny..(i + 1) * ny], &rhs);
-        }
+        lu_solve(jac, &rhs, &mut dx[..ny]);
         for a in 0..na {
             let de = dx[l.envelope(self.array[a])];
             let inv = &jac.zinv[a];
@@ -173,6 +170,39 @@ impl Model {
     /// mass-equivalent size of each row; the Newton direction −J⁻¹f descends ‖W f‖ for any W).
     pub(crate) fn merit(jac: &Jac, f: &[f64]) -> f64 {
         f.iter().zip(&jac.w).map(|(a, w)| (a * w) * (a * w)).sum::<f64>().sqrt()
+    }
+}
+
+/// Factors `j` (P j = L U, partial pivoting) and packs the factors as [`Jac`] keeps them.
+fn packed_lu(j: &Mat<f64>) -> (Vec<f32>, Vec<f64>, Vec<usize>) {
+    let ny = j.nrows();
+    let lu: PartialPivLu<f64> = j.partial_piv_lu();
+    let (l, u) = (lu.L(), lu.U());
+    let mut packed = vec![0.0f32; ny * ny];
+    let mut u_diag_inv = vec![0.0; ny];
+    for r in 0..ny {
+        for c in 0..r {
+            packed[r * ny + c] = l[(r, c)] as f32;
+        }
+        for c in r..ny {
+            packed[r * ny + c] = u[(r, c)] as f32;
+        }
+        u_diag_inv[r] = 1.0 / u[(r, r)];
+    }
+    let perm = lu.P().arrays().0.to_vec();
+    (packed, u_diag_inv, perm)
+}
+
+/// x = J⁻¹ b from the packed factors: y = L⁻¹ P b, x = U⁻¹ y.
+fn lu_solve(jac: &Jac, b: &[f64], x: &mut [f64]) {
+    let ny = jac.ny;
+    for i in 0..ny {
+        let row = &jac.lu[i * ny..i * ny + i];
+        x[i] = b[jac.perm[i]] - dot_f32(row, &x[..i]);
+    }
+    for i in (0..ny).rev() {
+        let row = &jac.lu[i * ny + i + 1..(i + 1) * ny];
+        x[i] = (x[i] - dot_f32(row, &x[i + 1..])) * jac.u_diag_inv[i];
     }
 }
 
@@ -202,4 +232,32 @@ fn inv3(m: [[f64; 3]; 3]) -> [[f64; 3]; 3] {
         [-c(1, 0, 2, 2) / det, c(0, 0, 2, 2) / det, -c(0, 0, 1, 2) / det],
         [c(1, 0, 2, 1) / det, -c(0, 0, 2, 1) / det, c(0, 0, 1, 1) / det],
     ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use faer::linalg::solvers::Solve;
+
+    /// The packed f32 factors solve like faer's f64 LU to f32 accuracy, pivoting included.
+    #[test]
+    fn packed_lu_solves_like_the_f64_factorisation() {
+        let n = 37;
+        // diagonally weak, non-symmetric: pivoting is needed
+        let a = Mat::<f64>::from_fn(n, n, |i, k| ((i * 7 + k * 13) % 17) as f64 - 8.0 + if i == k { 0.5 } else { 0.0 });
+        let b: Vec<f64> = (0..n).map(|i| (i as f64).sin()).collect();
+        let (lu, u_diag_inv, perm) = packed_lu(&a);
+        let key = JacKey { x: vec![], inputs: Default::default(), dt: 0.0, empty: false, steady: false };
+        let jac = Jac { lu, u_diag_inv, perm, ny: n, zinv: vec![], w: vec![], key };
+        let mut x = vec![0.0; n];
+        lu_solve(&jac, &b, &mut x);
+        let exact = a.partial_piv_lu().solve(Mat::<f64>::from_fn(n, 1, |i, _| b[i]));
+        let scale = (0..n).map(|i| exact[(i, 0)].abs()).fold(0.0, f64::max);
+        for i in 0..n {
+            assert!((x[i] - exact[(i, 0)]).abs() < 1e-4 * scale, "{i}: {} vs {}", x[i], exact[(i, 0)]);
+        }
+        // residual of the f64 system
+        let r = (0..n).map(|i| ((0..n).map(|k| a[(i, k)] * x[k]).sum::<f64>() - b[i]).abs()).fold(0.0, f64::max);
+        assert!(r < 1e-4 * scale, "{r}");
+    }
 }

@@ -137,3 +137,31 @@ fn ballonet_empties_and_refills_without_chattering() {
     assert!(signs[0] < 0.0 && *signs.last().unwrap() > 0.0);
     assert!(s.ledger.relative_residual() < 1e-6);
 }
+
+/// The solver workspace is a cache: a step from a state gives the same bits whether the workspace
+/// holds the factorisation the state records (kept across steps, as the FMU does), holds another
+/// one, or is empty (both rebuilt from the state's `JacKey`) — across a sunrise, so the inputs
+/// change every step.
+#[test]
+fn kept_and_fresh_workspaces_give_the_same_bits() {
+    let cfg = Config { n_elements: 80, ..Config::default() };
+    let night = Inputs { t_air: 255.0, ..Inputs::default() };
+    let (m, s0, ws0) = build_at_equilibrium(&cfg, &night).unwrap();
+    let inputs = |k: usize| Inputs { direct: 40.0 * k as f64, diffuse: 2.0 * k as f64, t_air: 255.0 + 0.1 * k as f64, ..night };
+    let (mut kept, mut s_kept) = (ws0, s0.clone());
+    let mut s_fresh = s0.clone();
+    let mut other = Workspace::default();
+    for k in 0..12 {
+        s_kept = m.advance(&mut kept, &inputs(k), &s_kept, 60.0).unwrap();
+        // a fresh workspace every step, and one that holds a stale factorisation from elsewhere
+        let mut fresh = Workspace::default();
+        let a = m.advance(&mut fresh, &inputs(k), &s_fresh, 60.0).unwrap();
+        let b = m.advance(&mut other, &inputs(k), &s_fresh, 60.0).unwrap();
+        let _ = m.advance(&mut other, &inputs(k + 5), &a, 30.0).unwrap();
+        assert_eq!(a, b);
+        s_fresh = a;
+        let bits = |s: &State| s.x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&s_kept), bits(&s_fresh), "step {k}");
+    }
+    assert!(kept.factorizations < 12, "the kept workspace refactorised every step: {}", kept.factorizations);
+}

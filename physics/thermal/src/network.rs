@@ -269,11 +269,11 @@ impl Model {
     /// Subtracts the net absorbed internal radiation Q_INT = R σT⁴ of both enclosures (eq 5.35).
     pub(crate) fn radiation(&self, x: &[f64], f: &mut [f64]) {
         for e in &self.encl {
-            let n = e.n();
             let ev: Vec<f64> = e.nodes.iter().map(|&k| SIGMA * x[k].powi(4)).collect();
-            for i in 0..n {
-                let q = dot_f64(&e.r[i * n..(i + 1) * n], &ev);
-                f[e.nodes[i]] -= q;
+            let mut q = vec![0.0; e.n()];
+            e.absorbed(&ev, &mut q);
+            for (&k, q) in e.nodes.iter().zip(&q) {
+                f[k] -= q;
             }
         }
     }
@@ -320,23 +320,6 @@ impl Model {
         o.valve_flow = if s.empty { 0.0 } else { self.valve(&ld, p, tb) };
         o
     }
-}
-
-/// Σ a_k b_k (4 independent sums).
-pub(crate) fn dot_f64(a: &[f64], b: &[f64]) -> f64 {
-    let mut s = [0.0f64; 4];
-    let (ac, bc) = (a.chunks_exact(4), b.chunks_exact(4));
-    let (ar, br) = (ac.remainder(), bc.remainder());
-    for (x, y) in ac.zip(bc) {
-        for l in 0..4 {
-            s[l] += x[l] * y[l];
-        }
-    }
-    let mut t = (s[0] + s[1]) + (s[2] + s[3]);
-    for (x, y) in ar.iter().zip(br) {
-        t += x * y;
-    }
-    t
 }
 
 #[cfg(test)]

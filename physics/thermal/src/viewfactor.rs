@@ -93,6 +93,45 @@ pub fn sphere_quadrature_d5(g: &Geometry, e: &crate::mesh::Element, level: u32, 
     }
 }
 
+/// Rotation classes of a list of mesh elements: for each element its class (band and position
+/// within the meridian step) and its meridian k, if the elements are the meridian-k copies of
+/// their class (so a rotation by k meridian steps maps the class's meridian-0 element onto it).
+struct MeridianClasses {
+    of: Vec<(usize, usize)>,
+    n_classes: usize,
+}
+
+fn meridian_classes<'a>(g: &Geometry, elements: impl Iterator<Item = &'a crate::mesh::Element>) -> Option<MeridianClasses> {
+    let nphi = g.n_meridians;
+    let dphi = 2.0 * std::f64::consts::PI / nphi as f64;
+    let els: Vec<&crate::mesh::Element> = elements.collect();
+    let mut of = Vec::with_capacity(els.len());
+    let mut classes = std::collections::HashMap::new();
+    let mut i = 0;
+    while i < els.len() {
+        // one band (ring) is a run of consecutive elements with the same band index
+        let band = els[i].band;
+        let len = els[i..].iter().take_while(|e| e.band == band).count();
+        if nphi == 0 || len % nphi != 0 {
+            return None;
+        }
+        let per = len / nphi;
+        for p in 0..len {
+            let e = els[i + p];
+            let (k, sub) = (p / per, p % per);
+            // the element's first parameter vertex lies on its meridian
+            if (e.p[0][1] - k as f64 * dphi).abs() > 1e-9 * dphi {
+                return None;
+            }
+            let n_classes = classes.len();
+            let c = *classes.entry((band, e.surface as u8, sub)).or_insert(n_classes);
+            of.push((c, k));
+        }
+        i += len;
+    }
+    Some(MeridianClasses { of, n_classes: classes.len() })
+}
+
 /// One radiation enclosure.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Enclosure {
@@ -106,6 +145,12 @@ pub struct Enclosure {
     pub raw_defect_max: f64,
     /// Net absorbed internal radiation operator: Q_INT = R σT⁴ (row-major n×n).
     pub r: Vec<f64>,
+    /// R is symmetric (reciprocity of the exchange factors) with vanishing row sums (an isothermal
+    /// enclosure exchanges nothing): its strict upper triangle, row-major, is all the residual
+    /// needs, Q_i = Σ_k R_ik (σT_k⁴ − σT_i⁴) (half the memory traffic of R σT⁴, and every pair's
+    /// exchange is booked with opposite signs, so the operator conserves energy to rounding).
+    #[serde(skip)]
+    pub r_upper: Vec<f64>,
 }
 
 impl Enclosure {
@@ -114,6 +159,12 @@ impl Enclosure {
     }
     /// Builds the gas (`upper = true`) or ballonet enclosure.
     pub fn build(g: &Geometry, upper: bool, eps_env: f64, eps_mem: f64) -> Enclosure {
+        Self::build_with(g, upper, eps_env, eps_mem, false)
+    }
+
+    /// As [`Enclosure::build`]; `direct` integrates every envelope element instead of one per
+    /// band and rotating (the reference of the symmetry shortcut).
+    pub fn build_with(g: &Geometry, upper: bool, eps_env: f64, eps_mem: f64, direct: bool) -> Enclosure {
         let ne = g.envelope.len();
         let r2 = 4.0 * std::f64::consts::PI * g.radius * g.radius;
         let env: Vec<usize> = (0..ne).filter(|&i| g.envelope[i].above == upper).collect();
@@ -143,9 +194,16 @@ impl Enclosure {
                 p
             })
             .collect();
+        // The mesh is symmetric under rotation by one meridian step about z: the factor from the
+        // envelope element on meridian k to the membrane element on meridian m equals the factor
+        // from its meridian-0 sibling to the membrane element on meridian m − k. So only the
+        // meridian-0 elements of each band are integrated (`direct` integrates every element).
+        let env_sym = if direct { None } else { meridian_classes(g, env.iter().map(|&i| &g.envelope[i])) };
+        let mem_sym = if direct { None } else { meridian_classes(g, mem.iter().map(|&j| &g.membrane[j])) };
         let mut pts = Vec::new();
-        for (ie, &i) in env.iter().enumerate() {
-            let el = &g.envelope[i];
+        let mut row = vec![0.0; mem.len()];
+        let mut integrate = |ie: usize, row: &mut [f64]| {
+            let el = &g.envelope[env[ie]];
             // distance in bands from the membrane ring
             let d = if upper { im as isize - 1 - el.band as isize } else { el.band as isize - im as isize };
             // degree-5 rule per sub-triangle: the far bands are converged to ~1e-8 at level 0; the
@@ -157,15 +215,48 @@ impl Enclosure {
                 _ => 0,
             };
             sphere_quadrature_d5(g, el, level, &mut pts);
-            for (jm, &j) in mem.iter().enumerate() {
+            for (jm, v) in row.iter_mut().enumerate() {
                 let mut f = 0.0;
                 for &(p, w) in &pts {
                     let nin = scale(p, -1.0 / g.radius);
                     f += w * point_to_polygon(p, nin, &polys[jm]);
                 }
-                let fij = f / el.area;
-                phi[ie * n + n_e + jm] = fij;
-                phi[(n_e + jm) * n + ie] = el.area * fij / g.membrane[j].area;
+                *v = f / el.area;
+            }
+        };
+        match (&env_sym, &mem_sym) {
+            (Some(es), Some(ms)) => {
+                let nphi = g.n_meridians;
+                // membrane element of class c on meridian m
+                let mut mem_at = vec![usize::MAX; ms.n_classes * nphi];
+                for (jm, &(c, m)) in ms.of.iter().enumerate() {
+                    mem_at[c * nphi + m] = jm;
+                }
+                let mut rows = vec![Vec::new(); es.n_classes];
+                for (ie, &(c, k)) in es.of.iter().enumerate() {
+                    if k == 0 {
+                        integrate(ie, &mut row);
+                        rows[c] = row.clone();
+                    }
+                }
+                for (ie, &(c, k)) in es.of.iter().enumerate() {
+                    let el = &g.envelope[env[ie]];
+                    for (jm, &(cm, m)) in ms.of.iter().enumerate() {
+                        let fij = rows[c][mem_at[cm * nphi + (m + nphi - k) % nphi]];
+                        phi[ie * n + n_e + jm] = fij;
+                        phi[(n_e + jm) * n + ie] = el.area * fij / g.membrane[mem[jm]].area;
+                    }
+                }
+            }
+            _ => {
+                for ie in 0..n_e {
+                    integrate(ie, &mut row);
+                    let el = &g.envelope[env[ie]];
+                    for (jm, &fij) in row.iter().enumerate() {
+                        phi[ie * n + n_e + jm] = fij;
+                        phi[(n_e + jm) * n + ie] = el.area * fij / g.membrane[mem[jm]].area;
+                    }
+                }
             }
         }
         let mut raw = 0.0f64;
@@ -188,7 +279,46 @@ impl Enclosure {
                 }
             }
         }
-        Enclosure { nodes, area, eps, phi, raw_defect_max: raw, r }
+        let mut r_upper = Vec::with_capacity(n * n.saturating_sub(1) / 2);
+        for i in 0..n {
+            for k in i + 1..n {
+                // the mean of the two rounded halves
+                r_upper.push(0.5 * (r[i * n + k] + r[k * n + i]));
+            }
+        }
+        Enclosure { nodes, area, eps, phi, raw_defect_max: raw, r, r_upper }
+    }
+
+    /// Adds the net absorbed internal radiation Q_INT,i = Σ_k R_ik (e_k − e_i) of every member
+    /// to `q` (e_i = σT_i⁴ of member i).
+    pub fn absorbed(&self, e: &[f64], q: &mut [f64]) {
+        let n = self.n();
+        let mut off = 0;
+        for i in 0..n {
+            let len = n - i - 1;
+            let row = &self.r_upper[off..off + len];
+            off += len;
+            let ei = e[i];
+            let (rest_e, rest_q) = (&e[i + 1..], &mut q[i + 1..]);
+            let mut acc = [0.0f64; 4];
+            let (rc, ec) = (row.chunks_exact(4), rest_e.chunks_exact(4));
+            let (rr, er) = (rc.remainder(), ec.remainder());
+            let mut qc = rest_q.chunks_exact_mut(4);
+            for ((r4, e4), q4) in rc.zip(ec).zip(&mut qc) {
+                for l in 0..4 {
+                    let d = r4[l] * (e4[l] - ei);
+                    acc[l] += d;
+                    q4[l] -= d;
+                }
+            }
+            let mut t = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+            for ((r1, e1), q1) in rr.iter().zip(er).zip(qc.into_remainder()) {
+                let d = r1 * (e1 - ei);
+                t += d;
+                *q1 -= d;
+            }
+            q[i] += t;
+        }
     }
 
     /// Largest reciprocity error |A_i Φ_ik − A_k Φ_ki| / max(A_i Φ_ik).
@@ -230,6 +360,27 @@ mod tests {
             * (x / (1.0 + x * x).sqrt() * (y / (1.0 + x * x).sqrt()).atan()
                 + y / (1.0 + y * y).sqrt() * (x / (1.0 + y * y).sqrt()).atan());
         assert!((f - 4.0 * corner).abs() < 1e-12, "{f} {}", 4.0 * corner);
+    }
+
+    /// The rotation shortcut gives the directly integrated factors to rounding (1e-12 relative),
+    /// for the gas and ballonet enclosures of two meshes and membrane heights.
+    #[test]
+    fn symmetric_build_matches_the_direct_integration() {
+        let r = 32.5;
+        for (n, vbf) in [(120usize, 0.1), (300, 0.3)] {
+            let zm = membrane_height(r, vbf * 4.0 / 3.0 * PI * r.powi(3));
+            let g = Geometry::new(r, n, PI / 3.0, zm);
+            for upper in [true, false] {
+                let a = Enclosure::build(&g, upper, 0.9, 0.8);
+                let b = Enclosure::build_with(&g, upper, 0.9, 0.8, true);
+                let big = b.phi.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                let dphi = a.phi.iter().zip(&b.phi).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+                let rbig = b.r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                let dr = a.r.iter().zip(&b.r).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+                println!("n={n} upper={upper}: |dPhi| {dphi:.2e} of {big:.2e}, |dR| {dr:.2e} of {rbig:.2e}");
+                assert!(dphi <= 1e-12 * big && dr <= 1e-12 * rbig, "n={n} upper={upper}: {dphi:e} {dr:e}");
+            }
+        }
     }
 
     #[test]
