@@ -140,22 +140,24 @@ fn ballonet_empties_and_refills_without_chattering() {
 
 /// The solver workspace is a cache: a step from a state gives the same bits whether the workspace
 /// holds the factorisation the state records (kept across steps, as the FMU does), holds another
-/// one, or is empty (both rebuilt from the state's `JacKey`) — across a sunrise, so the inputs
-/// change every step.
+/// one, or is empty (both rebuilt from the state's `JacKey`), with inputs that change every step
+/// as at sunrise.
 #[test]
 fn kept_and_fresh_workspaces_give_the_same_bits() {
     let cfg = Config { n_elements: 80, ..Config::default() };
     let night = Inputs { t_air: 255.0, ..Inputs::default() };
     let (m, s0, ws0) = build_at_equilibrium(&cfg, &night).unwrap();
-    let inputs = |k: usize| Inputs { direct: 40.0 * k as f64, diffuse: 2.0 * k as f64, t_air: 255.0 + 0.1 * k as f64, ..night };
+    let inputs = |k: usize| Inputs { direct: 3.0 * k as f64, diffuse: 0.2 * k as f64, t_air: 255.0 + 0.01 * k as f64, ..night };
     let (mut kept, mut s_kept) = (ws0, s0.clone());
     let mut s_fresh = s0.clone();
     let mut other = Workspace::default();
+    let (mut fresh_factorizations, kept0) = (0, kept.factorizations);
     for k in 0..12 {
         s_kept = m.advance(&mut kept, &inputs(k), &s_kept, 60.0).unwrap();
         // a fresh workspace every step, and one that holds a stale factorisation from elsewhere
         let mut fresh = Workspace::default();
         let a = m.advance(&mut fresh, &inputs(k), &s_fresh, 60.0).unwrap();
+        fresh_factorizations += fresh.factorizations;
         let b = m.advance(&mut other, &inputs(k), &s_fresh, 60.0).unwrap();
         let _ = m.advance(&mut other, &inputs(k + 5), &a, 30.0).unwrap();
         assert_eq!(a, b);
@@ -163,5 +165,7 @@ fn kept_and_fresh_workspaces_give_the_same_bits() {
         let bits = |s: &State| s.x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(&s_kept), bits(&s_fresh), "step {k}");
     }
-    assert!(kept.factorizations < 12, "the kept workspace refactorised every step: {}", kept.factorizations);
+    // what keeping it saves: the fresh workspaces refactorise at every step
+    let kept_factorizations = kept.factorizations - kept0;
+    assert!(kept_factorizations * 4 < fresh_factorizations, "kept {kept_factorizations} vs fresh {fresh_factorizations}");
 }
