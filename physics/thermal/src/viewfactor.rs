@@ -150,7 +150,7 @@ pub struct Enclosure {
     /// needs, Q_i = Σ_k R_ik (σT_k⁴ − σT_i⁴) (half the memory traffic of R σT⁴, and every pair's
     /// exchange is booked with opposite signs, so the operator conserves energy to rounding).
     #[serde(skip)]
-    pub r_upper: Vec<f64>,
+    pub r_upper: Vec<f32>,
 }
 
 impl Enclosure {
@@ -283,7 +283,7 @@ impl Enclosure {
         for i in 0..n {
             for k in i + 1..n {
                 // the mean of the two rounded halves
-                r_upper.push(0.5 * (r[i * n + k] + r[k * n + i]));
+                r_upper.push((0.5 * (r[i * n + k] + r[k * n + i])) as f32);
             }
         }
         Enclosure { nodes, area, eps, phi, raw_defect_max: raw, r, r_upper }
@@ -306,14 +306,14 @@ impl Enclosure {
             let mut qc = rest_q.chunks_exact_mut(4);
             for ((r4, e4), q4) in rc.zip(ec).zip(&mut qc) {
                 for l in 0..4 {
-                    let d = r4[l] * (e4[l] - ei);
+                    let d = r4[l] as f64 * (e4[l] - ei);
                     acc[l] += d;
                     q4[l] -= d;
                 }
             }
             let mut t = (acc[0] + acc[1]) + (acc[2] + acc[3]);
             for ((r1, e1), q1) in rr.iter().zip(er).zip(qc.into_remainder()) {
-                let d = r1 * (e1 - ei);
+                let d = *r1 as f64 * (e1 - ei);
                 t += d;
                 *q1 -= d;
             }
