@@ -92,6 +92,13 @@ pub struct Thermal {
     pub view_factor_defect: f64,
     // ---- internal
     state: Option<State>,
+    /// The last environment inputs the model could use (initialisation or an accepted step): held
+    /// for the first step after initialisation if an input is then unusable (see `do_step`).
+    #[serde(default)]
+    usable_inputs: Option<Inputs>,
+    /// A step has been taken since initialisation.
+    #[serde(default)]
+    stepped: bool,
     membrane_volume_used: f64,
     #[serde(skip)]
     model: Option<Arc<Model>>,
@@ -172,6 +179,8 @@ impl Default for Thermal {
             membrane_elements: 0,
             view_factor_defect: 0.0,
             state: None,
+            usable_inputs: None,
+            stepped: false,
             membrane_volume_used: 0.0,
             model: None,
             ws: Arc::new(Mutex::new(Workspace::default())),
@@ -196,7 +205,7 @@ impl Thermal {
         m.eta_ct = self.cell_temperature_coefficient;
         Config {
             radius: self.radius,
-            n_elements: self.n_elements.max(20) as usize,
+            n_elements: self.n_elements.clamp(20, 2000) as usize,
             cap_half_angle: self.cap_half_angle,
             materials: m,
             helium_mass: self.helium_mass,
@@ -230,6 +239,42 @@ impl Thermal {
         }
     }
 
+    /// The first environment input the model cannot use, with why. The declared ranges of
+    /// `air_pressure`, `air_temperature` and `ground_temperature` start at the physical bound 0
+    /// (importers such as fmpy's `simulate_ssp` set unpropagated inputs to 0); the model needs
+    /// p_air ≥ 100 Pa, T_air ≥ 100 K, T_ground ≥ 150 K, and unit Sun / ground vectors.
+    pub fn unusable_input(&self) -> Option<String> {
+        let checks = [
+            ("air_pressure", self.air_pressure, self.air_pressure >= 100.0, "at least 100 Pa"),
+            ("air_temperature", self.air_temperature, self.air_temperature >= 100.0, "at least 100 K"),
+            ("ground_temperature", self.ground_temperature, self.ground_temperature >= 150.0, "at least 150 K"),
+        ];
+        for (name, v, ok, need) in checks {
+            if !(ok && v.is_finite()) {
+                return Some(format!("{name} = {v} is not usable (the model needs {need})"));
+            }
+        }
+        if !self.perfect_tracking {
+            let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            for (name, v) in [("sun_body", [self.sun_body_x, self.sun_body_y, self.sun_body_z]), ("ground_body", [self.ground_body_x, self.ground_body_y, self.ground_body_z])] {
+                let n = norm(v);
+                if !(n > 0.5 && n < 2.0) {
+                    return Some(format!("{name}_x/y/z = {v:?} is not usable (the model needs a unit vector)"));
+                }
+            }
+        }
+        None
+    }
+
+    /// The inputs for the model: the current ones if usable, else the last usable ones (outputs
+    /// stay finite while an importer has not yet propagated its connections).
+    fn effective_inputs(&self) -> Inputs {
+        match (self.unusable_input(), self.usable_inputs) {
+            (Some(_), Some(held)) => held,
+            _ => self.inputs(),
+        }
+    }
+
     fn model(&mut self) -> Arc<Model> {
         if self.model.is_none() {
             self.model = Some(Arc::new(Model::new(&self.config(), self.membrane_volume_used)));
@@ -239,7 +284,7 @@ impl Thermal {
 
     fn publish(&mut self) {
         let model = self.model();
-        let inp = self.inputs();
+        let inp = self.effective_inputs();
         let s = self.state.as_ref().expect("initialised");
         let o = model.outputs(&inp, s);
         self.gas_temperature = o.t_gas;
@@ -282,7 +327,7 @@ impl FmuModel for Thermal {
             V::real("required_superpressure", |m| &mut m.required_superpressure).parameter().of_type("Pressure").range(0.0, 1e5).describe("Required super-pressure: the valve regulates the ballonet against p_air + this (5.2.5.3)"),
             V::real("valve_area", |m| &mut m.valve_area).parameter().unit("m2").range(0.0, 10.0).describe("Ballonet valve area A_v (0.032 m2, 5.6)"),
             V::real("valve_discharge_coefficient", |m| &mut m.valve_discharge_coefficient).parameter().unit("1").range(0.0, 2.0).describe("Valve discharge coefficient C_v (eq 5.45; not given in the thesis)"),
-            V::integer("n_elements", |m| &mut m.n_elements).parameter().range(20.0, 20000.0).describe("Target number of envelope triangles (latitude-longitude mesh; the actual count is envelope_elements)"),
+            V::integer("n_elements", |m| &mut m.n_elements).parameter().range(20.0, 2000.0).describe("Target number of envelope triangles (latitude-longitude mesh; the actual count is envelope_elements)"),
             V::real("max_substep", |m| &mut m.max_substep).parameter().unit("s").range(0.01, 3600.0).describe("Largest internal implicit-Euler step"),
             V::real("membrane_volume", |m| &mut m.membrane_volume).parameter().unit("m3").range(0.0, 2e5).describe("Ballonet volume used to place the flat membrane; 0 = the initial equilibrium volume"),
             V::real("radius", |m| &mut m.radius).parameter().unit("m").range(1.0, 100.0).describe("Envelope radius"),
@@ -312,11 +357,11 @@ impl FmuModel for Thermal {
             V::real("ground_body_y", |m| &mut m.ground_body_y).input().unit("1").describe("Unit vector to the ground (nadir), body frame y"),
             V::real("ground_body_z", |m| &mut m.ground_body_z).input().unit("1").describe("Unit vector to the ground (nadir), body frame z"),
             V::real("sun_elevation", |m| &mut m.sun_elevation).input().of_type("Angle").describe("Sun elevation (used with perfect_tracking)"),
-            V::real("air_temperature", |m| &mut m.air_temperature).input().of_type("Temperature").range(100.0, 400.0).describe("Ambient air temperature"),
-            V::real("air_pressure", |m| &mut m.air_pressure).input().of_type("Pressure").range(100.0, 2e5).describe("Ambient air pressure"),
+            V::real("air_temperature", |m| &mut m.air_temperature).input().of_type("Temperature").range(0.0, 400.0).describe("Ambient air temperature"),
+            V::real("air_pressure", |m| &mut m.air_pressure).input().of_type("Pressure").range(0.0, 2e5).describe("Ambient air pressure"),
             V::real("relative_humidity", |m| &mut m.relative_humidity).input().unit("1").range(0.0, 1.0).describe("Relative humidity (fraction) for the sky temperature, eqs 5.25-5.26"),
             V::real("wind_speed", |m| &mut m.wind_speed).input().unit("m/s").range(0.0, 200.0).describe("Wind speed relative to the aerostat (external convection, eq 5.37)"),
-            V::real("ground_temperature", |m| &mut m.ground_temperature).input().of_type("Temperature").range(150.0, 400.0).describe("Ground temperature (eq 5.20)"),
+            V::real("ground_temperature", |m| &mut m.ground_temperature).input().of_type("Temperature").range(0.0, 400.0).describe("Ground temperature (eq 5.20)"),
             V::real("gas_temperature", |m| &mut m.gas_temperature).output().of_type("Temperature").depends_on(&[]).describe("Helium temperature"),
             V::real("ballonet_temperature", |m| &mut m.ballonet_temperature).output().of_type("Temperature").depends_on(&[]).describe("Ballonet air temperature"),
             V::real("gas_pressure", |m| &mut m.gas_pressure).output().of_type("Pressure").depends_on(&[]).describe("Gas pressure (helium and ballonet air)"),
@@ -350,6 +395,9 @@ impl FmuModel for Thermal {
     }
 
     fn initialize(&mut self, _t0: f64, log: &mut dyn Log) -> Result<(), ModelError> {
+        if let Some(why) = self.unusable_input() {
+            return Err(ModelError::Error(format!("initialisation: {why}")));
+        }
         let cfg = self.config();
         let inp = self.inputs();
         self.allowable_superpressure = allowable_super_pressure(self.material_strength, self.safety_factor, self.radius);
@@ -368,6 +416,8 @@ impl FmuModel for Thermal {
         self.model = Some(Arc::new(model));
         self.ws = Arc::new(Mutex::new(ws));
         self.state = Some(s);
+        self.usable_inputs = Some(inp);
+        self.stepped = false;
         self.init_key = Some((cfg, inp));
         self.publish();
         Ok(())
@@ -380,14 +430,28 @@ impl FmuModel for Thermal {
         Ok(())
     }
 
-    fn do_step(&mut self, _t: f64, h: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
+    /// One communication step. Unusable inputs (see `unusable_input`) are an error, except at
+    /// the first step after initialisation, which then holds the initialisation's inputs with a
+    /// warning: importers that propagate connections only after stepping (fmpy's
+    /// `simulate_ssp`) present every connected input as 0 there. Bounded work: a step that
+    /// needs more internal steps than the solver's bound (10 000) is refused with fmi2Discard.
+    fn do_step(&mut self, _t: f64, h: f64, log: &mut dyn Log) -> Result<(), ModelError> {
         let model = self.model();
-        let inp = self.inputs();
+        let inp = match (self.unusable_input(), self.usable_inputs) {
+            (None, _) => self.inputs(),
+            (Some(why), Some(held)) if !self.stepped => {
+                log.warning(&format!("{why}; the first step after initialisation holds the initialisation's inputs"));
+                held
+            }
+            (Some(why), _) => return Err(ModelError::Error(why)),
+        };
         let s = self.state.as_ref().ok_or_else(|| ModelError::Error("not initialised".into()))?;
         let ws = self.ws.clone();
         let mut ws = ws.lock().unwrap_or_else(|e| e.into_inner());
         let s1 = model.advance(&mut ws, &inp, s, h).map_err(|e| ModelError::Discard(e.to_string()))?;
         self.state = Some(s1);
+        self.usable_inputs = Some(inp);
+        self.stepped = true;
         self.publish();
         Ok(())
     }
@@ -458,5 +522,91 @@ mod tests {
         r.do_step(0.0, 300.0, &mut NoLog).unwrap();
         assert!((m.gas_temperature - r.gas_temperature).abs() < 1e-6);
         assert!(m.energy_residual_relative < 1e-6);
+    }
+}
+
+#[cfg(test)]
+mod robustness_tests {
+    use super::*;
+    use fmi_export::NoLog;
+
+    /// Records warnings.
+    #[derive(Default)]
+    struct Warnings(Vec<String>);
+    impl Log for Warnings {
+        fn event(&mut self, _msg: &str) {}
+        fn warning(&mut self, msg: &str) {
+            self.0.push(msg.to_string());
+        }
+    }
+
+    fn small() -> Thermal {
+        Thermal { n_elements: 60, ..Thermal::default() }
+    }
+
+    /// fmi2DoStep(1e10) and (1e300) never returned: now refused at once with fmi2Discard, the
+    /// state untouched (the next ordinary step gives the bits of an instance that never saw it).
+    #[test]
+    fn huge_communication_steps_are_discarded_with_bounded_work() {
+        let mut m = small();
+        m.initialize(0.0, &mut NoLog).unwrap();
+        let mut twin = m.clone();
+        for h in [1e10, 1e300, f64::MAX] {
+            match m.do_step(0.0, h, &mut NoLog) {
+                Err(ModelError::Discard(msg)) => assert!(msg.contains("internal steps") && msg.contains("10000"), "{msg}"),
+                Err(ModelError::Error(msg)) => panic!("h = {h}: error {msg}"),
+                Ok(()) => panic!("h = {h} accepted"),
+            }
+        }
+        m.do_step(0.0, 60.0, &mut NoLog).unwrap();
+        twin.do_step(0.0, 60.0, &mut NoLog).unwrap();
+        assert_eq!(m.gas_temperature.to_bits(), twin.gas_temperature.to_bits());
+        assert!(m.gas_temperature.is_finite() && m.superpressure.is_finite() && m.net_buoyancy.is_finite());
+    }
+
+    /// fmpy's simulate_ssp sets every connected input to 0 before the first propagation: the
+    /// first step holds the initialisation's inputs with a warning naming the variable (and
+    /// gives the bits of a step with those inputs); an input still unusable at the next step is
+    /// an error naming variable and value; outputs stay finite throughout.
+    #[test]
+    fn unpropagated_zero_inputs_are_held_for_the_first_step_only() {
+        let mut m = Thermal { direct_normal_irradiance: 500.0, ..small() };
+        m.initialize(0.0, &mut NoLog).unwrap();
+        let mut reference = m.clone();
+        reference.do_step(0.0, 60.0, &mut NoLog).unwrap();
+        for f in [&mut m.air_pressure, &mut m.air_temperature, &mut m.ground_temperature, &mut m.sun_body_z, &mut m.direct_normal_irradiance] {
+            *f = 0.0;
+        }
+        m.update_outputs(0.0, &mut NoLog).unwrap();
+        assert!(m.net_buoyancy.is_finite() && m.superpressure.is_finite(), "{} {}", m.net_buoyancy, m.superpressure);
+        let mut log = Warnings::default();
+        m.do_step(0.0, 60.0, &mut log).unwrap();
+        assert_eq!(log.0.len(), 1, "{:?}", log.0);
+        assert!(log.0[0].contains("air_pressure = 0"), "{:?}", log.0);
+        assert_eq!(m.gas_temperature.to_bits(), reference.gas_temperature.to_bits());
+        assert_eq!(m.cell_temperature_max.to_bits(), reference.cell_temperature_max.to_bits());
+        match m.do_step(60.0, 60.0, &mut NoLog) {
+            Err(ModelError::Error(msg)) => assert!(msg.contains("air_pressure = 0") && msg.contains("100 Pa"), "{msg}"),
+            other => panic!("{:?}", other.map(|_| ())),
+        }
+        // propagated: usable again
+        m.air_pressure = 47_181.0;
+        m.air_temperature = 249.15;
+        m.ground_temperature = 288.15;
+        m.sun_body_z = 1.0;
+        m.do_step(60.0, 60.0, &mut NoLog).unwrap();
+        assert!(m.gas_temperature.is_finite());
+    }
+
+    /// At initialisation the model must use its inputs: an unusable one is an error naming it.
+    #[test]
+    fn unusable_inputs_at_initialisation_are_an_error_naming_the_variable() {
+        let mut m = Thermal { air_pressure: 0.0, ..small() };
+        match m.initialize(0.0, &mut NoLog) {
+            Err(ModelError::Error(msg)) => assert!(msg.contains("air_pressure = 0"), "{msg}"),
+            other => panic!("{:?}", other.map(|_| ())),
+        }
+        let mut m = Thermal { ground_body_x: 0.0, ground_body_y: 0.0, ground_body_z: 0.0, ..small() };
+        assert!(matches!(m.initialize(0.0, &mut NoLog), Err(ModelError::Error(msg)) if msg.contains("ground_body")));
     }
 }

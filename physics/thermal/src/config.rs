@@ -87,6 +87,9 @@ pub struct SolverOptions {
     pub fd_relative_step: f64,
     /// A failing internal step is halved up to this many times.
     pub max_split_levels: usize,
+    /// Most internal steps one `Model::advance` may take (the work bound of one communication
+    /// step; a longer step is refused with `ThermalError::WorkBound`).
+    pub max_substeps_per_advance: usize,
     /// Equilibrium: first pseudo-time step, growth per converged step, largest step, cut per
     /// failure, smallest step, attempts, regime switches, and the steady criterion (largest
     /// temperature change of a step at the largest step, K).
@@ -117,6 +120,7 @@ impl Default for SolverOptions {
             jacobian_step_ratio: 0.5,
             fd_relative_step: 1e-6,
             max_split_levels: 6,
+            max_substeps_per_advance: 10_000,
             equilibrium_first_step: 1e2,
             equilibrium_growth: 10.0,
             equilibrium_max_step: 1e12,

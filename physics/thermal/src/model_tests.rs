@@ -169,3 +169,27 @@ fn kept_and_fresh_workspaces_give_the_same_bits() {
     let kept_factorizations = kept.factorizations - kept0;
     assert!(kept_factorizations * 4 < fresh_factorizations, "kept {kept_factorizations} vs fresh {fresh_factorizations}");
 }
+
+/// Bounded work: a communication step needing more internal steps than the bound (1e10 s and
+/// 1e300 s at 30 s) is refused at once, as are non-finite and negative steps; the state is
+/// untouched and the next ordinary step works.
+#[test]
+fn huge_steps_are_refused_without_work() {
+    let cfg = Config { n_elements: 60, ..Config::default() };
+    let inp = Inputs::default();
+    let (m, s, mut ws) = build_at_equilibrium(&cfg, &inp).unwrap();
+    for h in [1e10, 1e300, f64::MAX, 30.0 * 10_001.0] {
+        match m.advance(&mut ws, &inp, &s, h) {
+            Err(ThermalError::WorkBound { bound, .. }) => assert_eq!(bound, 10_000),
+            other => panic!("h = {h}: {other:?}"),
+        }
+        // refused before any internal step
+        assert_eq!(ws.steps, 0, "h = {h}");
+    }
+    for h in [f64::NAN, f64::INFINITY, -1.0] {
+        assert!(matches!(m.advance(&mut ws, &inp, &s, h), Err(ThermalError::InvalidStep { .. })), "h = {h}");
+    }
+    let s1 = m.advance(&mut ws, &inp, &s, 60.0).unwrap();
+    assert!(s1.x.iter().all(|v| v.is_finite()));
+    assert_eq!(ws.steps, 2);
+}

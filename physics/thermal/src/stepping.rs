@@ -180,12 +180,23 @@ impl Model {
     }
 
     /// Advances by `h` seconds with constant inputs, in equal internal steps ≤ max_substep.
+    /// Bounded work: more than `max_substeps_per_advance` internal steps are refused
+    /// (`ThermalError::WorkBound`, nothing computed); each internal step is itself bounded (Newton
+    /// iterations, regime-change searches and step splitting all have fixed limits).
     pub fn advance(&self, ws: &mut Workspace, inp: &Inputs, s: &State, h: f64) -> Result<State, ThermalError> {
-        if h <= 0.0 {
+        if !(h >= 0.0 && h.is_finite()) {
+            return Err(ThermalError::InvalidStep { h });
+        }
+        if h == 0.0 {
             return Ok(s.clone());
         }
+        let bound = self.cfg.solver.max_substeps_per_advance;
+        let substeps = (h / self.cfg.max_substep).ceil().max(1.0);
+        if !(substeps <= bound as f64) {
+            return Err(ThermalError::WorkBound { h, substeps, max_substep: self.cfg.max_substep, bound });
+        }
         let ld = self.loads(inp);
-        let k = (h / self.cfg.max_substep).ceil().max(1.0) as usize;
+        let k = substeps as usize;
         let dt = h / k as f64;
         let mut st = s.clone();
         for _ in 0..k {
