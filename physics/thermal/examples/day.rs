@@ -31,6 +31,13 @@ pub struct Day {
 /// super-pressure; optional CSV output.
 #[allow(dead_code)]
 pub fn run(n: usize, h: f64, mhe: f64, dpr: f64, out: Option<&str>, quiet: bool) -> Day {
+    let d = Config::default();
+    run_valve(n, h, mhe, dpr, d.valve_area, d.valve_cd, out, quiet)
+}
+
+/// As [`run`] with the valve area (m²) and discharge coefficient of eq 5.45.
+#[allow(dead_code, clippy::too_many_arguments)]
+pub fn run_valve(n: usize, h: f64, mhe: f64, dpr: f64, valve_area: f64, valve_cd: f64, out: Option<&str>, quiet: bool) -> Day {
     let input = std::env::var("THERMAL_DAY_INPUT").unwrap_or_else(|_| "physics/thermal/data/midsummer-atmosphere.csv".into());
     let text = std::fs::read_to_string(&input).expect("input CSV");
     let mut lines = text.lines();
@@ -58,7 +65,7 @@ pub fn run(n: usize, h: f64, mhe: f64, dpr: f64, out: Option<&str>, quiet: bool)
             t_ground: v(9),
         }
     };
-    let cfg = Config { n_elements: n, max_substep: h, helium_mass: mhe, required_superpressure: dpr, ..Config::default() };
+    let cfg = Config { n_elements: n, max_substep: h, helium_mass: mhe, required_superpressure: dpr, valve_area, valve_cd, ..Config::default() };
     let t0 = std::time::Instant::now();
     let (m, mut s, mut ws) = build_at_equilibrium(&cfg, &at(0.0)).unwrap();
     let t_build = t0.elapsed().as_secs_f64();

@@ -1,7 +1,12 @@
 //! Studies of §5.4 (maximum helium mass), §5.5 (Table 5.5 buoyancy extremes, free lift) and the
 //! mesh / step convergence checks. Writes CSV to physics/thermal/results/.
 //! `cargo run --release -p thermal-physics --example studies [n_elements]`
+//! `cargo run --release -p thermal-physics --example studies valve [n_elements]`: only the valve
+//! sensitivity of 5.6 (super-pressure band and time off the required super-pressure over the
+//! midsummer day against valve area and discharge coefficient, eq 5.45).
 use std::io::Write;
+#[path = "day.rs"]
+mod day;
 use thermal_physics::props::*;
 use thermal_physics::*;
 
@@ -21,7 +26,36 @@ fn inputs(t_air: f64, p_air: f64, wind: f64, rh: f64, tg: f64, sun: bool, elev_d
     }
 }
 
+/// The 5.6 day (11 386.5 kg, the ballonet holds air all day) for valve areas × discharge
+/// coefficients: super-pressure range, time more than 10 Pa below / above the required 1430 Pa,
+/// largest valve flow. Writes results/thermal-valve-sensitivity.csv.
+fn valve_sensitivity(n: usize) {
+    std::fs::create_dir_all("physics/thermal/results").ok();
+    let mut f = std::fs::File::create("physics/thermal/results/thermal-valve-sensitivity.csv").unwrap();
+    writeln!(f, "valve_area_m2,discharge_coefficient,superpressure_min_Pa,superpressure_max_Pa,minutes_below_required,minutes_above_required,max_inflow_kg_s,max_outflow_kg_s").unwrap();
+    println!("| valve area (m²) | C_v | super-pressure min … max (Pa) | time > 10 Pa below 1430 Pa (h) | time > 10 Pa above (h) | largest in / out flow (kg/s) |");
+    println!("|---|---|---|---|---|---|");
+    for area in [0.016, 0.032, 0.064, 0.128] {
+        for cd in [0.6, 0.8, 1.0] {
+            let d = day::run_valve(n, 30.0, 11_386.5, 1430.0, area, cd, None, true);
+            let sp: Vec<f64> = d.rows.iter().map(|r| r.o.superpressure).collect();
+            let (lo, hi) = sp.iter().fold((f64::MAX, f64::MIN), |a, &v| (a.0.min(v), a.1.max(v)));
+            // rows every 60 s
+            let below = sp.iter().filter(|&&v| v < 1430.0 - 10.0).count() as f64;
+            let above = sp.iter().filter(|&&v| v > 1430.0 + 10.0).count() as f64;
+            let qin = d.rows.iter().map(|r| r.o.valve_flow).fold(0.0, f64::max);
+            let qout = d.rows.iter().map(|r| -r.o.valve_flow).fold(0.0, f64::max);
+            writeln!(f, "{area},{cd},{lo},{hi},{below},{above},{qin},{qout}").unwrap();
+            println!("| {area} | {cd} | {lo:.0} … {hi:.0} | {:.1} | {:.1} | {qin:.3} / {qout:.3} |", below / 60.0, above / 60.0);
+        }
+    }
+}
+
 fn main() {
+    if std::env::args().nth(1).as_deref() == Some("valve") {
+        valve_sensitivity(std::env::args().nth(2).map(|s| s.parse().unwrap()).unwrap_or(300));
+        return;
+    }
     let n: usize = std::env::args().nth(1).map(|s| s.parse().unwrap()).unwrap_or(1000);
     let elev = 62.5; // Sun elevation at midsummer noon, 50.93° N (perfect tracking)
     std::fs::create_dir_all("physics/thermal/results").ok();

@@ -15,7 +15,11 @@ pub struct Config {
     pub helium_mass: f64,
     /// Required super-pressure Δp_req: the valve regulates against p_air + Δp_req.
     pub required_superpressure: f64,
+    /// Ballonet valve area A_v, m² (5.6: 0.032, the medium size of Dai et al. 2011).
     pub valve_area: f64,
+    /// Discharge coefficient C_v of eq 5.45 (not given in the thesis): 1.0, the ideal-nozzle bound,
+    /// the largest flow capacity a 0.032 m² valve can have; the thesis' "undersized" valve and
+    /// Fig 5.11's narrower super-pressure band than C_v = 0.6 gives (fmus/thermal/README.md).
     pub valve_cd: f64,
     /// Largest internal implicit-Euler step, s.
     pub max_substep: f64,
@@ -43,7 +47,7 @@ impl Default for Config {
             helium_mass: 13_368.0,
             required_superpressure: 1430.0,
             valve_area: 0.032,
-            valve_cd: 0.6,
+            valve_cd: 1.0,
             max_substep: 30.0,
             membrane_volume: 0.0,
             min_membrane_fraction: 0.01,

@@ -72,6 +72,8 @@ pub fn day_model(n: i32, helium_mass: f64, reset: bool) -> Thermal {
     m.helium_mass = helium_mass;
     m.max_substep = 30.0;
     m.reset_solver_each_step = reset;
+    // the references were written with the former default
+    m.valve_discharge_coefficient = 0.6;
     m
 }
 
