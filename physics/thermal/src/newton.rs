@@ -70,12 +70,7 @@ impl Model {
             self.newton_update(jac, &f, &mut dx);
             ws.t_update += c.elapsed().as_secs_f64();
             ws.newton_iterations += 1;
-            let mut dtmax = 0.0f64;
-            for i in 0..n {
-                if i != im {
-                    dtmax = dtmax.max(dx[i].abs());
-                }
-            }
+            let dtmax = dx.iter().enumerate().filter(|&(i, _)| i != im).fold(0.0f64, |m, (_, d)| m.max(d.abs()));
             let dm = if empty { 0.0 } else { dx[im] };
             if !dtmax.is_finite() || !dm.is_finite() {
                 if fresh {

@@ -192,7 +192,7 @@ impl Model {
         }
         let bound = self.cfg.solver.max_substeps_per_advance;
         let substeps = (h / self.cfg.max_substep).ceil().max(1.0);
-        if !(substeps <= bound as f64) {
+        if substeps.is_nan() || substeps > bound as f64 {
             return Err(ThermalError::WorkBound { h, substeps, max_substep: self.cfg.max_substep, bound });
         }
         let ld = self.loads(inp);
