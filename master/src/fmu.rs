@@ -1,32 +1,25 @@
 //! Loading an FMI 2.0 co-simulation FMU: unpack, parse the description, bind the C API.
 
 use model_description::{ParsedDescription, VarType};
-use std::ffi::{c_char, c_int, c_void, CStr, CString};
+use std::ffi::{c_char, c_void, CStr, CString};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
-pub type Component = *mut c_void;
-pub type Status = c_int;
+use fmi2_abi::*;
 
-pub const OK: Status = 0;
-pub const WARNING: Status = 1;
-pub const DISCARD: Status = 2;
-pub const ERROR: Status = 3;
-pub const FATAL: Status = 4;
+pub type Status = fmi2StatusRaw;
+
+pub const OK: Status = fmi2Status::fmi2OK as Status;
+pub const WARNING: Status = fmi2Status::fmi2Warning as Status;
+pub const DISCARD: Status = fmi2Status::fmi2Discard as Status;
+pub const ERROR: Status = fmi2Status::fmi2Error as Status;
+pub const FATAL: Status = fmi2Status::fmi2Fatal as Status;
 
 pub fn status_name(s: Status) -> &'static str {
-    match s {
-        0 => "fmi2OK",
-        1 => "fmi2Warning",
-        2 => "fmi2Discard",
-        3 => "fmi2Error",
-        4 => "fmi2Fatal",
-        5 => "fmi2Pending",
-        _ => "invalid status",
-    }
+    fmi2Status::from_raw(s).map(fmi2Status::name).unwrap_or("invalid status")
 }
 
-/// An error from an FMU call, naming the FMU, the call and the simulated time.
+/// An error from a component call, naming the component, the call and the simulated time.
 #[derive(Debug, thiserror::Error)]
 pub enum FmuError {
     #[error("{fmu}: {call} returned {} at t = {time} s{}", status_name(*.status), fmt_messages(.messages))]
@@ -43,51 +36,33 @@ fn fmt_messages(m: &[String]) -> String {
     }
 }
 
-// C function-pointer types of the FMI 2.0 API used by the master.
+/// The master's logger: non-variadic (a Rust function cannot be variadic), it prints the format
+/// string as is; this project's FMUs pass fully formatted messages.
 type Logger = unsafe extern "C" fn(*mut c_void, *const c_char, Status, *const c_char, *const c_char);
-#[repr(C)]
-struct CallbackFunctions {
-    logger: Option<Logger>,
-    allocate_memory: Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>,
-    free_memory: Option<unsafe extern "C" fn(*mut c_void)>,
-    step_finished: Option<unsafe extern "C" fn(*mut c_void, Status)>,
-    component_environment: *mut c_void,
-}
-type FInstantiate = unsafe extern "C" fn(*const c_char, c_int, *const c_char, *const c_char, *const CallbackFunctions, c_int, c_int) -> Component;
-type FComp = unsafe extern "C" fn(Component) -> Status;
-type FFree = unsafe extern "C" fn(Component);
-type FSetup = unsafe extern "C" fn(Component, c_int, f64, f64, c_int, f64) -> Status;
-type FGetR = unsafe extern "C" fn(Component, *const u32, usize, *mut f64) -> Status;
-type FSetR = unsafe extern "C" fn(Component, *const u32, usize, *const f64) -> Status;
-type FGetI = unsafe extern "C" fn(Component, *const u32, usize, *mut c_int) -> Status;
-type FSetI = unsafe extern "C" fn(Component, *const u32, usize, *const c_int) -> Status;
-type FGetS = unsafe extern "C" fn(Component, *const u32, usize, *mut *const c_char) -> Status;
-type FSetS = unsafe extern "C" fn(Component, *const u32, usize, *const *const c_char) -> Status;
-type FDoStep = unsafe extern "C" fn(Component, f64, f64, c_int) -> Status;
-type FGetState = unsafe extern "C" fn(Component, *mut *mut c_void) -> Status;
-type FSetState = unsafe extern "C" fn(Component, *mut c_void) -> Status;
-type FFreeState = unsafe extern "C" fn(Component, *mut *mut c_void) -> Status;
 
 /// The bound C API of one FMU binary.
 struct Api {
-    instantiate: FInstantiate,
-    free_instance: FFree,
-    setup_experiment: FSetup,
-    enter_init: FComp,
-    exit_init: FComp,
-    terminate: FComp,
-    get_real: FGetR,
-    set_real: FSetR,
-    get_integer: FGetI,
-    set_integer: FSetI,
-    get_boolean: FGetI,
-    set_boolean: FSetI,
-    get_string: FGetS,
-    set_string: FSetS,
-    do_step: FDoStep,
-    get_state: Option<FGetState>,
-    set_state: Option<FSetState>,
-    free_state: Option<FFreeState>,
+    instantiate: fmi2InstantiateTYPE,
+    free_instance: fmi2FreeInstanceTYPE,
+    setup_experiment: fmi2SetupExperimentTYPE,
+    enter_init: fmi2EnterInitializationModeTYPE,
+    exit_init: fmi2ExitInitializationModeTYPE,
+    terminate: fmi2TerminateTYPE,
+    reset: Option<fmi2ResetTYPE>,
+    get_real: fmi2GetRealTYPE,
+    set_real: fmi2SetRealTYPE,
+    get_integer: fmi2GetIntegerTYPE,
+    set_integer: fmi2SetIntegerTYPE,
+    get_boolean: fmi2GetBooleanTYPE,
+    set_boolean: fmi2SetBooleanTYPE,
+    get_string: fmi2GetStringTYPE,
+    set_string: fmi2SetStringTYPE,
+    do_step: fmi2DoStepTYPE,
+    get_real_status: Option<fmi2GetRealStatusTYPE>,
+    get_boolean_status: Option<fmi2GetBooleanStatusTYPE>,
+    get_state: Option<fmi2GetFMUstateTYPE>,
+    set_state: Option<fmi2SetFMUstateTYPE>,
+    free_state: Option<fmi2FreeFMUstateTYPE>,
 }
 
 /// A loaded FMU: description, unpacked files, library.
@@ -162,6 +137,7 @@ impl Fmu {
             enter_init: sym!("fmi2EnterInitializationMode"),
             exit_init: sym!("fmi2ExitInitializationMode"),
             terminate: sym!("fmi2Terminate"),
+            reset: opt!("fmi2Reset"),
             get_real: sym!("fmi2GetReal"),
             set_real: sym!("fmi2SetReal"),
             get_integer: sym!("fmi2GetInteger"),
@@ -171,6 +147,8 @@ impl Fmu {
             get_string: sym!("fmi2GetString"),
             set_string: sym!("fmi2SetString"),
             do_step: sym!("fmi2DoStep"),
+            get_real_status: opt!("fmi2GetRealStatus"),
+            get_boolean_status: opt!("fmi2GetBooleanStatus"),
             get_state: opt!("fmi2GetFMUstate"),
             set_state: opt!("fmi2SetFMUstate"),
             free_state: opt!("fmi2FreeFMUstate"),
@@ -184,41 +162,55 @@ impl Fmu {
 }
 
 /// A saved FMU state (freed with its instance).
-pub struct SavedState(*mut c_void);
+pub struct SavedState(fmi2FMUstate);
+// SAFETY: an FMU state is an opaque handle used only through its instance's calls.
 unsafe impl Send for SavedState {}
 
 /// One instance of an FMU.
 pub struct Instance {
     pub name: String,
     pub fmu: Arc<Fmu>,
-    c: Component,
+    c: fmi2Component,
     log: Box<Mutex<LogBuffer>>,
+    /// The callbacks, kept alive for the instance's life (FMUs may keep the pointer).
+    _callbacks: Box<fmi2CallbackFunctions>,
     /// Simulated time, for error messages.
     pub time: f64,
     saved: Vec<SavedState>,
+    /// Booleans as FMI 2 integers, reused across calls.
+    bool_scratch: Vec<fmi2Boolean>,
 }
 
-// An instance is used by one thread at a time (FMI 2.0 allows any thread).
+// SAFETY: an instance is used by one thread at a time (FMI 2.0 allows any thread).
 unsafe impl Send for Instance {}
 
 impl Instance {
     pub fn new(fmu: Arc<Fmu>, name: &str, echo_log: bool) -> Result<Instance, FmuError> {
         let log = Box::new(Mutex::new(LogBuffer { messages: Vec::new(), echo: echo_log }));
-        let callbacks = CallbackFunctions {
-            logger: Some(logger),
+        // SAFETY: the master's logger ignores variadic arguments; on the C ABIs FMUs are built
+        // for, a non-variadic function is called correctly through a variadic pointer.
+        let logger_fn: fmi2CallbackLogger = unsafe { std::mem::transmute::<Option<Logger>, fmi2CallbackLogger>(Some(logger)) };
+        let callbacks = Box::new(fmi2CallbackFunctions {
+            logger: logger_fn,
             allocate_memory: Some(alloc_memory),
             free_memory: Some(free_memory),
             step_finished: None,
             component_environment: &*log as *const Mutex<LogBuffer> as *mut c_void,
-        };
+        });
         let c_name = CString::new(name).map_err(|_| FmuError::Load(format!("bad instance name {name:?}")))?;
         let guid = CString::new(fmu.description.guid.clone()).unwrap_or_default();
         let resources = format!("file://{}/resources", fmu.unpacked.path().display());
         let c_res = CString::new(resources).unwrap_or_default();
-        // The callbacks struct must outlive the instance for FMUs that keep the pointer.
-        let callbacks = Box::leak(Box::new(callbacks));
         let c = unsafe {
-            (fmu.api.instantiate)(c_name.as_ptr(), 1, guid.as_ptr(), c_res.as_ptr(), callbacks, 0, echo_log as c_int)
+            (fmu.api.instantiate)(
+                c_name.as_ptr(),
+                FMI2_CO_SIMULATION,
+                guid.as_ptr(),
+                c_res.as_ptr(),
+                &*callbacks,
+                FMI2_FALSE,
+                echo_log as fmi2Boolean,
+            )
         };
         let msgs = log.lock().map(|b| b.messages.clone()).unwrap_or_default();
         if c.is_null() {
@@ -230,26 +222,42 @@ impl Instance {
                 messages: msgs,
             });
         }
-        Ok(Instance { name: name.to_string(), fmu, c, log, time: 0.0, saved: Vec::new() })
+        Ok(Instance {
+            name: name.to_string(),
+            fmu,
+            c,
+            log,
+            _callbacks: callbacks,
+            time: 0.0,
+            saved: Vec::new(),
+            bool_scratch: Vec::new(),
+        })
     }
 
-    fn check(&self, call: &str, s: Status) -> Result<Status, FmuError> {
-        if s == OK || s == WARNING {
-            return Ok(s);
-        }
+    fn failure(&self, call: &str, s: Status) -> FmuError {
         let messages = self.log.lock().map(|mut b| std::mem::take(&mut b.messages)).unwrap_or_default();
-        Err(FmuError::Call {
+        FmuError::Call {
             fmu: format!("{} ({})", self.name, self.fmu.path.display()),
             call: call.to_string(),
             status: s,
             time: self.time,
             messages,
-        })
+        }
+    }
+
+    #[inline]
+    fn check(&self, call: &str, s: Status) -> Result<Status, FmuError> {
+        if s == OK || s == WARNING {
+            return Ok(s);
+        }
+        Err(self.failure(call, s))
     }
 
     pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), FmuError> {
         self.time = start;
-        let s = unsafe { (self.fmu.api.setup_experiment)(self.c, 0, 0.0, start, stop.is_some() as c_int, stop.unwrap_or(0.0)) };
+        let s = unsafe {
+            (self.fmu.api.setup_experiment)(self.c, FMI2_FALSE, 0.0, start, stop.is_some() as fmi2Boolean, stop.unwrap_or(0.0))
+        };
         self.check("fmi2SetupExperiment", s).map(|_| ())
     }
     pub fn enter_initialization_mode(&mut self) -> Result<(), FmuError> {
@@ -264,11 +272,22 @@ impl Instance {
         let s = unsafe { (self.fmu.api.terminate)(self.c) };
         self.check("fmi2Terminate", s).map(|_| ())
     }
+    /// `fmi2Reset`: back to the state after instantiation (saved states are freed).
+    pub fn reset(&mut self) -> Result<(), FmuError> {
+        let f = self.fmu.api.reset.ok_or_else(|| FmuError::Load(format!("{}: no fmi2Reset", self.name)))?;
+        self.free_saved_states();
+        let s = unsafe { f(self.c) };
+        self.check("fmi2Reset", s).map(|_| ())
+    }
+    #[inline]
     pub fn get_real(&self, vr: &[u32], out: &mut [f64]) -> Result<(), FmuError> {
+        debug_assert_eq!(vr.len(), out.len());
         let s = unsafe { (self.fmu.api.get_real)(self.c, vr.as_ptr(), vr.len(), out.as_mut_ptr()) };
         self.check("fmi2GetReal", s).map(|_| ())
     }
+    #[inline]
     pub fn set_real(&self, vr: &[u32], v: &[f64]) -> Result<(), FmuError> {
+        debug_assert_eq!(vr.len(), v.len());
         let s = unsafe { (self.fmu.api.set_real)(self.c, vr.as_ptr(), vr.len(), v.as_ptr()) };
         self.check("fmi2SetReal", s).map(|_| ())
     }
@@ -280,10 +299,12 @@ impl Instance {
         let s = unsafe { (self.fmu.api.set_integer)(self.c, vr.as_ptr(), vr.len(), v.as_ptr()) };
         self.check("fmi2SetInteger", s).map(|_| ())
     }
+    /// `fmi2GetBoolean` (FMI 2 integers, 0 = false).
     pub fn get_boolean(&self, vr: &[u32], out: &mut [i32]) -> Result<(), FmuError> {
         let s = unsafe { (self.fmu.api.get_boolean)(self.c, vr.as_ptr(), vr.len(), out.as_mut_ptr()) };
         self.check("fmi2GetBoolean", s).map(|_| ())
     }
+    /// `fmi2SetBoolean` (FMI 2 integers, 0 = false).
     pub fn set_boolean(&self, vr: &[u32], v: &[i32]) -> Result<(), FmuError> {
         let s = unsafe { (self.fmu.api.set_boolean)(self.c, vr.as_ptr(), vr.len(), v.as_ptr()) };
         self.check("fmi2SetBoolean", s).map(|_| ())
@@ -300,18 +321,59 @@ impl Instance {
         let s = unsafe { (self.fmu.api.set_string)(self.c, &vr, 1, &p) };
         self.check("fmi2SetString", s).map(|_| ())
     }
+
+    /// `fmi2DoStep` with `noSetFMUStatePriorToCurrentPoint = fmi2False` (the master may restore
+    /// an earlier state); see [`Self::do_step_with`].
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), FmuError> {
+        match self.do_step_with(t, h, false)? {
+            StepResult::Complete => Ok(()),
+            _ => Err(self.failure("fmi2DoStep", DISCARD)),
+        }
+    }
+
+    /// `fmi2DoStep`; `no_set_state_prior` is passed as `noSetFMUStatePriorToCurrentPoint` (true
+    /// only when no state saved before `t` will be restored). A step the FMU discards is reported
+    /// as [`StepResult::Terminated`] when `fmi2GetBooleanStatus(fmi2Terminated)` says it wants to
+    /// end, otherwise as [`StepResult::Discarded`] with `fmi2LastSuccessfulTime` if it tells it.
+    #[inline]
+    pub fn do_step_with(&mut self, t: f64, h: f64, no_set_state_prior: bool) -> Result<StepResult, FmuError> {
         self.time = t;
-        let s = unsafe { (self.fmu.api.do_step)(self.c, t, h, 1) };
-        self.check("fmi2DoStep", s)?;
-        self.time = t + h;
-        Ok(())
+        let s = unsafe { (self.fmu.api.do_step)(self.c, t, h, no_set_state_prior as fmi2Boolean) };
+        if s == OK || s == WARNING {
+            self.time = t + h;
+            return Ok(StepResult::Complete);
+        }
+        if s != DISCARD {
+            return Err(self.failure("fmi2DoStep", s));
+        }
+        let mut terminated: fmi2Boolean = FMI2_FALSE;
+        let asked = self
+            .fmu
+            .api
+            .get_boolean_status
+            .map(|f| unsafe { f(self.c, FMI2_TERMINATED, &mut terminated) })
+            .unwrap_or(ERROR);
+        let mut last = f64::NAN;
+        let told = self
+            .fmu
+            .api
+            .get_real_status
+            .map(|f| unsafe { f(self.c, FMI2_LAST_SUCCESSFUL_TIME, &mut last) })
+            .unwrap_or(ERROR);
+        let last_successful_time = (told == OK && last.is_finite()).then_some(last);
+        let messages = self.log.lock().map(|mut b| std::mem::take(&mut b.messages)).unwrap_or_default();
+        if asked == OK && terminated != FMI2_FALSE {
+            let time = last_successful_time.unwrap_or(t);
+            self.time = time;
+            return Ok(StepResult::Terminated { time, messages });
+        }
+        Ok(StepResult::Discarded { last_successful_time, messages })
     }
 
     /// Saves the instance state (`fmi2GetFMUstate`); returns its index for [`Self::restore`].
     pub fn save(&mut self) -> Result<usize, FmuError> {
         let f = self.fmu.api.get_state.ok_or_else(|| FmuError::Load(format!("{}: no fmi2GetFMUstate", self.name)))?;
-        let mut st: *mut c_void = std::ptr::null_mut();
+        let mut st: fmi2FMUstate = std::ptr::null_mut();
         let s = unsafe { f(self.c, &mut st) };
         self.check("fmi2GetFMUstate", s)?;
         self.saved.push(SavedState(st));
@@ -325,6 +387,15 @@ impl Instance {
         self.check("fmi2SetFMUstate", s)?;
         self.time = time;
         Ok(())
+    }
+
+    fn free_saved_states(&mut self) {
+        if let Some(free) = self.fmu.api.free_state {
+            for mut s in self.saved.drain(..) {
+                unsafe { free(self.c, &mut s.0) };
+            }
+        }
+        self.saved.clear();
     }
 
     /// Reads a variable of any type as f64 (Booleans as 0/1) for recording.
@@ -352,14 +423,140 @@ impl Instance {
 
 impl Drop for Instance {
     fn drop(&mut self) {
-        unsafe {
-            if let Some(free) = self.fmu.api.free_state {
-                for mut s in self.saved.drain(..) {
-                    free(self.c, &mut s.0);
-                }
-            }
-            (self.fmu.api.free_instance)(self.c);
+        self.free_saved_states();
+        unsafe { (self.fmu.api.free_instance)(self.c) };
+    }
+}
+
+/// How a component's step ended.
+#[derive(Clone, Debug, PartialEq)]
+pub enum StepResult {
+    /// The step reached `t + h`.
+    Complete,
+    /// The component asks to end the simulation at `time` (FMI 2: `fmi2Discard` with
+    /// `fmi2Terminated` true); its outputs at `time` are valid.
+    Terminated { time: f64, messages: Vec<String> },
+    /// The step was discarded; `last_successful_time` tells how far the component got, if it says.
+    Discarded { last_successful_time: Option<f64>, messages: Vec<String> },
+}
+
+impl crate::component::Component for Instance {
+    fn name(&self) -> &str {
+        &self.name
+    }
+    fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), FmuError> {
+        Instance::setup_experiment(self, start, stop)
+    }
+    fn enter_initialization_mode(&mut self) -> Result<(), FmuError> {
+        Instance::enter_initialization_mode(self)
+    }
+    fn exit_initialization_mode(&mut self) -> Result<(), FmuError> {
+        Instance::exit_initialization_mode(self)
+    }
+    #[inline]
+    fn do_step(&mut self, t: f64, h: f64, no_set_state_prior: bool) -> Result<StepResult, FmuError> {
+        self.do_step_with(t, h, no_set_state_prior)
+    }
+    #[inline]
+    fn get_real(&mut self, vr: &[u32], out: &mut [f64]) -> Result<(), FmuError> {
+        Instance::get_real(self, vr, out)
+    }
+    #[inline]
+    fn set_real(&mut self, vr: &[u32], v: &[f64]) -> Result<(), FmuError> {
+        Instance::set_real(self, vr, v)
+    }
+    fn get_integer(&mut self, vr: &[u32], out: &mut [i32]) -> Result<(), FmuError> {
+        Instance::get_integer(self, vr, out)
+    }
+    fn set_integer(&mut self, vr: &[u32], v: &[i32]) -> Result<(), FmuError> {
+        Instance::set_integer(self, vr, v)
+    }
+    fn get_boolean(&mut self, vr: &[u32], out: &mut [bool]) -> Result<(), FmuError> {
+        let mut buf = std::mem::take(&mut self.bool_scratch);
+        buf.clear();
+        buf.resize(vr.len(), 0);
+        let r = Instance::get_boolean(self, vr, &mut buf);
+        for (o, b) in out.iter_mut().zip(&buf) {
+            *o = *b != FMI2_FALSE;
         }
+        self.bool_scratch = buf;
+        r
+    }
+    fn set_boolean(&mut self, vr: &[u32], v: &[bool]) -> Result<(), FmuError> {
+        let mut buf = std::mem::take(&mut self.bool_scratch);
+        buf.clear();
+        buf.extend(v.iter().map(|&b| b as fmi2Boolean));
+        let r = Instance::set_boolean(self, vr, &buf);
+        self.bool_scratch = buf;
+        r
+    }
+    fn get_string(&mut self, vr: u32) -> Result<String, FmuError> {
+        Instance::get_string(self, vr)
+    }
+    fn set_string(&mut self, vr: u32, v: &str) -> Result<(), FmuError> {
+        Instance::set_string(self, vr, v)
+    }
+    fn save_state(&mut self) -> Result<usize, FmuError> {
+        self.save()
+    }
+    fn restore_state(&mut self, index: usize, time: f64) -> Result<(), FmuError> {
+        self.restore(index, time)
+    }
+    fn reset(&mut self) -> Result<(), FmuError> {
+        Instance::reset(self)
+    }
+    fn terminate(&mut self) -> Result<(), FmuError> {
+        Instance::terminate(self)
+    }
+}
+
+/// An FMI 2.0 co-simulation FMU as a [`Model`](crate::component::Model): loaded once, instantiated
+/// as often as wanted.
+pub struct Fmi2Model {
+    pub fmu: Arc<Fmu>,
+    interface: crate::component::ModelInterface,
+}
+
+impl Fmi2Model {
+    pub fn new(fmu: Arc<Fmu>) -> Fmi2Model {
+        let d = &fmu.description;
+        let variables = d
+            .variables
+            .iter()
+            .enumerate()
+            .map(|(i, v)| {
+                // An output whose `dependencies` list is empty has no direct feedthrough.
+                let feedthrough = d
+                    .outputs
+                    .iter()
+                    .find(|(idx, _)| *idx == i + 1)
+                    .map(|(_, deps)| deps.as_ref().is_none_or(|ds| !ds.is_empty()))
+                    .unwrap_or(true);
+                crate::component::VariableInfo {
+                    name: v.name.clone(),
+                    value_reference: v.value_reference,
+                    causality: v.causality,
+                    var_type: v.var_type,
+                    feedthrough,
+                }
+            })
+            .collect();
+        let interface = crate::component::ModelInterface {
+            identifier: fmu.model_identifier().to_string(),
+            source: fmu.path.clone(),
+            variables,
+            can_save_state: d.can_get_and_set_fmu_state && fmu.api.get_state.is_some() && fmu.api.set_state.is_some(),
+        };
+        Fmi2Model { fmu, interface }
+    }
+}
+
+impl crate::component::Model for Fmi2Model {
+    fn interface(&self) -> &crate::component::ModelInterface {
+        &self.interface
+    }
+    fn instantiate(&self, name: &str, echo_log: bool) -> Result<Box<dyn crate::component::Component>, FmuError> {
+        Ok(Box::new(Instance::new(self.fmu.clone(), name, echo_log)?))
     }
 }
 

@@ -153,7 +153,7 @@ fn real_main() -> Result<()> {
             let opts = RunOptions { start: Some(0.0), stop: Some(step * steps as f64), step, algorithm, fmu_dir, ..Default::default() };
             let mut sim = Simulation::load(&system, &opts)?;
             sim.initialize()?;
-            let n_fmu = sim.components.len() as f64;
+            let n_fmu = sim.component_count() as f64;
             let t0 = Instant::now();
             let mut k = 0u64;
             while sim.step()? {
@@ -167,7 +167,7 @@ fn real_main() -> Result<()> {
             }
             let rec = t1.elapsed().as_secs_f64() / steps.min(100_000) as f64;
             println!("system: {}", system.display());
-            println!("algorithm: {algorithm:?}, {k} macro steps of {step} s, {} FMUs", sim.components.len());
+            println!("algorithm: {algorithm:?}, {k} macro steps of {step} s, {} FMUs", sim.component_count());
             println!("wall time stepping: {dt:.4} s");
             println!("per macro step: {:.0} ns", dt / k as f64 * 1e9);
             println!("per FMU step (set inputs + doStep + get outputs): {:.0} ns", dt / k as f64 / n_fmu * 1e9);

@@ -80,8 +80,7 @@ fn gauss_seidel_runs_the_controller_before_the_drive() {
     // the drive's angle at the start of the step: no delay in the loop.
     let opts = RunOptions { fmu_dir: fmu_dir(), ..Default::default() };
     let sim = Simulation::load(&example("elevation-step.ssd"), &opts).unwrap();
-    let names: Vec<_> = sim.order.iter().map(|&i| sim.components[i].name.as_str()).collect();
-    assert_eq!(names, ["Controller", "ElevationDrive"]);
+    assert_eq!(sim.gauss_seidel_order(), ["Controller", "ElevationDrive"]);
 }
 
 /// Standalone drive, voltage changing on a 0.1 s grid: steps of 0.01 s and 0.1 s give the same

@@ -104,3 +104,114 @@ fn tempfile_dir() -> std::path::PathBuf {
     std::fs::create_dir_all(&d).unwrap();
     d
 }
+
+/// An observer defined outside the master crate: keeps every row it is given.
+struct Rows {
+    rows: std::sync::Arc<std::sync::Mutex<Vec<Vec<f64>>>>,
+    columns: std::sync::Arc<std::sync::Mutex<Vec<String>>>,
+}
+
+impl aerostat_master::Observer for Rows {
+    fn initialized(&mut self, columns: &[String], time: f64, values: &[f64]) -> anyhow::Result<()> {
+        *self.columns.lock().unwrap() = columns.to_vec();
+        self.step_complete(0, time, values)
+    }
+    fn step_complete(&mut self, _step: u64, time: f64, values: &[f64]) -> anyhow::Result<()> {
+        let mut row = vec![time];
+        row.extend_from_slice(values);
+        self.rows.lock().unwrap().push(row);
+        Ok(())
+    }
+}
+
+/// A coupling algorithm defined outside the master crate, through the public system API only:
+/// Gauss-Seidel, written again.
+struct MyGaussSeidel {
+    order: Vec<usize>,
+    macro_steps: u64,
+}
+
+impl aerostat_master::algorithm::CouplingAlgorithm for MyGaussSeidel {
+    fn prepare(&mut self, system: &aerostat_master::execution::CoupledSystem) -> anyhow::Result<()> {
+        self.order = system.gauss_seidel_order().to_vec();
+        Ok(())
+    }
+    fn step(
+        &mut self,
+        system: &mut aerostat_master::execution::CoupledSystem,
+        k: u64,
+        _active: &[usize],
+    ) -> Result<bool, aerostat_master::fmu::FmuError> {
+        self.macro_steps += 1;
+        for &ci in &self.order {
+            if system.is_active(ci, k) {
+                system.transfer_inputs(ci)?;
+                if !system.step_component(ci, k)? {
+                    return Ok(false);
+                }
+                system.fetch_outputs(ci)?;
+            }
+        }
+        Ok(true)
+    }
+}
+
+fn observed(o: &RunOptions, custom: bool) -> (Vec<String>, Vec<Vec<f64>>) {
+    let loaded = aerostat_master::LoadedSystem::load(&example("elevation-step.ssd"), o).unwrap();
+    let mut exec = loaded.instantiate(o).unwrap();
+    if custom {
+        exec.set_algorithm(Box::new(MyGaussSeidel { order: vec![], macro_steps: 0 }));
+    }
+    let rows = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
+    let columns = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
+    exec.add_observer(Box::new(Rows { rows: rows.clone(), columns: columns.clone() }));
+    let end = exec.run().unwrap();
+    assert_eq!(end.time, 120.0);
+    assert!(end.early_end.is_none());
+    let c = columns.lock().unwrap().clone();
+    let r = rows.lock().unwrap().clone();
+    (c, r)
+}
+
+#[test]
+fn observer_and_algorithm_from_outside_the_crate_reproduce_gauss_seidel_bit_for_bit() {
+    let o = opts(0.02);
+    let (cols, builtin) = observed(&o, false);
+    let (cols2, custom) = observed(&o, true);
+    assert_eq!(cols, cols2);
+    // One row after initialization and one per macro step.
+    assert_eq!(builtin.len(), 6001);
+    let bits = |r: &Vec<Vec<f64>>| r.iter().map(|x| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>()).collect::<Vec<_>>();
+    assert_eq!(bits(&builtin), bits(&custom));
+    // ... and the rows are the facade's rows.
+    assert_eq!(bits(&builtin), bits(&trajectory(&o)));
+    // The run itself: the 90° elevation error (thesis Fig 4.18) is corrected within 1.81°.
+    let e = 1 + cols.iter().position(|c| c == "Controller.elevation_error_deg").unwrap();
+    assert_eq!(custom[0][e], 90.0);
+    assert!(custom.last().unwrap()[e].abs() < 1.81, "{}", custom.last().unwrap()[e]);
+}
+
+#[test]
+fn one_loaded_system_instantiated_twice_runs_the_same_case_twice() {
+    let o = opts(0.05);
+    let loaded = aerostat_master::LoadedSystem::load(&example("elevation-step.ssd"), &o).unwrap();
+    let run = |sets: Vec<String>| {
+        let mut exec = loaded.instantiate(&RunOptions { sets, ..o.clone() }).unwrap();
+        let rec = aerostat_master::observer::TimeSeriesRecorder::columns(&["ElevationDrive.angle"], 20);
+        let series = rec.series();
+        exec.add_observer(Box::new(rec));
+        exec.run().unwrap();
+        let s = series.lock().unwrap().clone();
+        s
+    };
+    let a = run(vec![]);
+    let b = run(vec![]);
+    assert_eq!(a, b);
+    // every 20 steps of 0.05 s = 1 s: 0, 1, ..., 120 s
+    assert_eq!(a.times.len(), 121);
+    assert_eq!(a.times[7], 7.0);
+    // A different case on the same loaded system: a halved voltage limit slows the slew.
+    let c = run(vec!["Controller.elevation_voltage_limit=24".into()]);
+    let angle = |s: &aerostat_master::observer::TimeSeries, i: usize| s.column("ElevationDrive.angle").unwrap()[i];
+    assert!((angle(&c, 10) - angle(&c, 0)).abs() < (angle(&a, 10) - angle(&a, 0)).abs());
+}

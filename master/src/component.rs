@@ -1,0 +1,82 @@
+//! The component seam: what the master needs of a model, whatever implements it.
+//!
+//! A [`Model`] is loaded once (for FMI 2.0: the FMU unpacked and its library bound) and
+//! instantiated as often as wanted; each instance is a [`Component`]. The FMI 2.0 importer
+//! ([`crate::fmu::Fmi2Model`], [`crate::fmu::Instance`]) is one implementation; an FMI 3 importer
+//! or an in-process Rust model plugs in by implementing the two traits.
+
+pub use crate::fmu::{FmuError, StepResult};
+use model_description::{Causality, VarType};
+use std::path::PathBuf;
+
+/// One variable of a model, as the master sees it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct VariableInfo {
+    pub name: String,
+    pub value_reference: u32,
+    pub causality: Causality,
+    pub var_type: VarType,
+    /// For an output: whether it depends directly on inputs within a step (false when the
+    /// model declares no dependencies, i.e. the output is known at the start of the step).
+    pub feedthrough: bool,
+}
+
+/// The interface of a model: its variables and capabilities.
+#[derive(Clone, Debug)]
+pub struct ModelInterface {
+    /// Model identifier (for FMI: `modelIdentifier`).
+    pub identifier: String,
+    /// Where the model came from (for messages).
+    pub source: PathBuf,
+    pub variables: Vec<VariableInfo>,
+    /// Whether instances can save and restore their state.
+    pub can_save_state: bool,
+}
+
+impl ModelInterface {
+    pub fn variable(&self, name: &str) -> Option<&VariableInfo> {
+        self.variables.iter().find(|v| v.name == name)
+    }
+    /// Outputs in declaration order.
+    pub fn outputs(&self) -> impl Iterator<Item = &VariableInfo> {
+        self.variables.iter().filter(|v| v.causality == Causality::Output)
+    }
+}
+
+/// A loaded model that can be instantiated many times.
+pub trait Model: Send + Sync {
+    fn interface(&self) -> &ModelInterface;
+    /// A fresh instance named `name` (in the Instantiated state).
+    fn instantiate(&self, name: &str, echo_log: bool) -> Result<Box<dyn Component>, FmuError>;
+}
+
+/// One instance of a model, driven through the FMI co-simulation life cycle: set up,
+/// enter/exit initialization, step, get/set by type, save/restore state, terminate.
+///
+/// Errors name the component, the call and the simulated time ([`FmuError`]).
+pub trait Component: Send {
+    fn name(&self) -> &str;
+    fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), FmuError>;
+    fn enter_initialization_mode(&mut self) -> Result<(), FmuError>;
+    fn exit_initialization_mode(&mut self) -> Result<(), FmuError>;
+    /// Advances from `t` by `h`. `no_set_state_prior`: the master promises not to restore a state
+    /// saved before `t` (FMI 2 `noSetFMUStatePriorToCurrentPoint`).
+    fn do_step(&mut self, t: f64, h: f64, no_set_state_prior: bool) -> Result<StepResult, FmuError>;
+    fn get_real(&mut self, vr: &[u32], out: &mut [f64]) -> Result<(), FmuError>;
+    fn set_real(&mut self, vr: &[u32], values: &[f64]) -> Result<(), FmuError>;
+    fn get_integer(&mut self, vr: &[u32], out: &mut [i32]) -> Result<(), FmuError>;
+    fn set_integer(&mut self, vr: &[u32], values: &[i32]) -> Result<(), FmuError>;
+    fn get_boolean(&mut self, vr: &[u32], out: &mut [bool]) -> Result<(), FmuError>;
+    fn set_boolean(&mut self, vr: &[u32], values: &[bool]) -> Result<(), FmuError>;
+    fn get_string(&mut self, vr: u32) -> Result<String, FmuError>;
+    fn set_string(&mut self, vr: u32, value: &str) -> Result<(), FmuError>;
+    /// Saves the state; returns an index for [`Self::restore_state`].
+    fn save_state(&mut self) -> Result<usize, FmuError>;
+    /// Restores the state saved under `index`; `time` is the simulated time it was saved at.
+    fn restore_state(&mut self, index: usize, time: f64) -> Result<(), FmuError>;
+    /// Back to the state after instantiation (FMI 2 `fmi2Reset`), if supported.
+    fn reset(&mut self) -> Result<(), FmuError> {
+        Err(FmuError::Load(format!("{}: reset is not supported", self.name())))
+    }
+    fn terminate(&mut self) -> Result<(), FmuError>;
+}

@@ -1,0 +1,766 @@
+//! An execution: one instantiated system, one coupling algorithm and a list of observers.
+//!
+//! The instantiated system ([`CoupledSystem`]) keeps, per component, the value references of its
+//! connected inputs and outputs and of its recorded outputs with their value buffers, all
+//! precomputed, so that a macro step allocates nothing and makes one get/set call per component,
+//! type and direction.
+
+use crate::algorithm::{CouplingAlgorithm, GaussSeidel, Jacobi};
+use crate::component::{Component, FmuError, StepResult};
+use crate::observer::Observer;
+use crate::system::{Algorithm, LoadedSystem, RunOptions, Value};
+use anyhow::{anyhow, bail, Context, Result};
+use model_description::VarType;
+
+/// Value references and value buffers of one group of variables of a component, by type.
+#[derive(Clone, Debug, Default)]
+pub struct Ports {
+    pub real_vr: Vec<u32>,
+    pub real: Vec<f64>,
+    pub integer_vr: Vec<u32>,
+    pub integer: Vec<i32>,
+    pub boolean_vr: Vec<u32>,
+    pub boolean: Vec<bool>,
+}
+
+impl Ports {
+    /// Position of `vr` of type `ty`, added if new.
+    fn slot(&mut self, ty: VarType, vr: u32) -> usize {
+        let vrs = match ty {
+            VarType::Real => &mut self.real_vr,
+            VarType::Integer => &mut self.integer_vr,
+            _ => &mut self.boolean_vr,
+        };
+        if let Some(p) = vrs.iter().position(|&v| v == vr) {
+            return p;
+        }
+        vrs.push(vr);
+        let p = vrs.len() - 1;
+        match ty {
+            VarType::Real => self.real.push(0.0),
+            VarType::Integer => self.integer.push(0),
+            _ => self.boolean.push(false),
+        }
+        p
+    }
+    /// Adds `vr` of type `ty` (duplicates kept: aliases are recorded under each name).
+    fn push(&mut self, ty: VarType, vr: u32) {
+        match ty {
+            VarType::Real => {
+                self.real_vr.push(vr);
+                self.real.push(0.0)
+            }
+            VarType::Integer => {
+                self.integer_vr.push(vr);
+                self.integer.push(0)
+            }
+            _ => {
+                self.boolean_vr.push(vr);
+                self.boolean.push(false)
+            }
+        }
+    }
+    fn len(&self) -> usize {
+        self.real.len() + self.integer.len() + self.boolean.len()
+    }
+    fn set(&self, c: &mut dyn Component) -> Result<(), FmuError> {
+        if !self.real_vr.is_empty() {
+            c.set_real(&self.real_vr, &self.real)?;
+        }
+        if !self.integer_vr.is_empty() {
+            c.set_integer(&self.integer_vr, &self.integer)?;
+        }
+        if !self.boolean_vr.is_empty() {
+            c.set_boolean(&self.boolean_vr, &self.boolean)?;
+        }
+        Ok(())
+    }
+    fn get(&mut self, c: &mut dyn Component) -> Result<(), FmuError> {
+        if !self.real_vr.is_empty() {
+            c.get_real(&self.real_vr, &mut self.real)?;
+        }
+        if !self.integer_vr.is_empty() {
+            c.get_integer(&self.integer_vr, &mut self.integer)?;
+        }
+        if !self.boolean_vr.is_empty() {
+            c.get_boolean(&self.boolean_vr, &mut self.boolean)?;
+        }
+        Ok(())
+    }
+    /// Values as f64 in the order reals, integers, booleans.
+    fn write_f64(&self, out: &mut [f64]) {
+        let (r, rest) = out.split_at_mut(self.real.len());
+        r.copy_from_slice(&self.real);
+        let (i, b) = rest.split_at_mut(self.integer.len());
+        for (o, &x) in i.iter_mut().zip(&self.integer) {
+            *o = x as f64;
+        }
+        for (o, &x) in b.iter_mut().zip(&self.boolean) {
+            *o = x as i32 as f64;
+        }
+    }
+}
+
+/// Where a connection's value is: position in the producer's output ports and in the consumer's
+/// input ports (same type at both ends).
+#[derive(Clone, Copy, Debug)]
+struct Link {
+    from: usize,
+    from_pos: usize,
+    to_pos: usize,
+    ty: VarType,
+}
+
+/// One instantiated component with its precomputed ports.
+pub struct Slot {
+    pub name: String,
+    pub component: Box<dyn Component>,
+    /// Communication step in base steps (1 = every macro step).
+    pub period: u64,
+    /// Running mean of this component's step wall time (ns), measured only when needed (parallel
+    /// Jacobi or a profile).
+    pub step_cost_ns: f64,
+    /// Total step wall time (ns) and number of steps, with a profile.
+    pub profile_ns: u128,
+    pub steps: u64,
+    inputs: Ports,
+    outputs: Ports,
+    recorded: Ports,
+    /// Links ending at this component.
+    links_in: Vec<Link>,
+    /// Producers of this component's inputs (distinct).
+    producers: Vec<usize>,
+}
+
+/// Why a run ended before its stop time, as a component asked.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Interruption {
+    /// The component asked to end the simulation at `time` (FMI 2 `fmi2Terminated`).
+    Terminated { component: String, time: f64, messages: Vec<String> },
+    /// The component discarded the step from `time`.
+    Discarded { component: String, time: f64, step: f64, last_successful_time: Option<f64>, messages: Vec<String> },
+}
+
+/// An instantiated system: components with their ports, the connections and the fixed-step
+/// schedule (base step `h`, per-component periods for multirate).
+pub struct CoupledSystem {
+    pub(crate) slots: Vec<Slot>,
+    order: Vec<usize>,
+    start: f64,
+    stop: f64,
+    h: f64,
+    total: u64,
+    timed: bool,
+    /// Whether a saved state may still be restored (then `fmi2DoStep` gets
+    /// `noSetFMUStatePriorToCurrentPoint = fmi2False`).
+    may_restore: bool,
+    interruption: Option<Interruption>,
+}
+
+impl CoupledSystem {
+    /// Number of components.
+    pub fn len(&self) -> usize {
+        self.slots.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.slots.is_empty()
+    }
+    pub fn name(&self, ci: usize) -> &str {
+        &self.slots[ci].name
+    }
+    /// Gauss-Seidel order of the components (see [`LoadedSystem::gauss_seidel_order`]).
+    pub fn gauss_seidel_order(&self) -> &[usize] {
+        &self.order
+    }
+    /// Base communication step.
+    pub fn base_step(&self) -> f64 {
+        self.h
+    }
+    /// Communication step of component `ci` in base steps.
+    pub fn period(&self, ci: usize) -> u64 {
+        self.slots[ci].period
+    }
+    /// Number of macro steps from start to stop (the last may be shorter).
+    pub fn total_steps(&self) -> u64 {
+        self.total
+    }
+    /// Time at base step `k` (exact multiple of the step, clamped to the stop time).
+    pub fn time_at(&self, k: u64) -> f64 {
+        (self.start + k as f64 * self.h).min(self.stop)
+    }
+    /// Whether component `ci` steps at macro step `k` (multirate schedule).
+    pub fn is_active(&self, ci: usize, k: u64) -> bool {
+        k % self.slots[ci].period == 0
+    }
+    /// Communication step of component `ci` starting at macro step `k`: its period times the
+    /// base step, shortened to end at the stop time.
+    pub fn span(&self, ci: usize, k: u64) -> f64 {
+        let p = self.slots[ci].period;
+        self.time_at((k + p).min(self.total)) - self.time_at(k)
+    }
+
+    /// Copies the latest gathered outputs of `ci`'s producers into `ci`'s input buffers.
+    #[inline]
+    pub fn fill_inputs(&mut self, ci: usize) {
+        let slot = &self.slots[ci];
+        if slot.links_in.is_empty() {
+            return;
+        }
+        let mut inputs = std::mem::take(&mut self.slots[ci].inputs);
+        for l in &self.slots[ci].links_in {
+            let o = &self.slots[l.from].outputs;
+            match l.ty {
+                VarType::Real => inputs.real[l.to_pos] = o.real[l.from_pos],
+                VarType::Integer => inputs.integer[l.to_pos] = o.integer[l.from_pos],
+                _ => inputs.boolean[l.to_pos] = o.boolean[l.from_pos],
+            }
+        }
+        self.slots[ci].inputs = inputs;
+    }
+
+    /// Sets `ci`'s input buffers on the component.
+    #[inline]
+    pub fn apply_inputs(&mut self, ci: usize) -> Result<(), FmuError> {
+        let s = &mut self.slots[ci];
+        s.inputs.set(s.component.as_mut())
+    }
+
+    /// [`Self::fill_inputs`] then [`Self::apply_inputs`].
+    #[inline]
+    pub fn transfer_inputs(&mut self, ci: usize) -> Result<(), FmuError> {
+        self.fill_inputs(ci);
+        self.apply_inputs(ci)
+    }
+
+    /// Reads `ci`'s connected outputs into its output buffers.
+    #[inline]
+    pub fn fetch_outputs(&mut self, ci: usize) -> Result<(), FmuError> {
+        let s = &mut self.slots[ci];
+        s.outputs.get(s.component.as_mut())
+    }
+
+    /// Reads every component's connected outputs.
+    pub fn fetch_all_outputs(&mut self) -> Result<(), FmuError> {
+        for ci in 0..self.slots.len() {
+            self.fetch_outputs(ci)?;
+        }
+        Ok(())
+    }
+
+    /// Steps component `ci` from the time of macro step `k` by its span. Returns false when the
+    /// component did not complete the step (the reason is kept for the execution: stop stepping).
+    #[inline]
+    pub fn step_component(&mut self, ci: usize, k: u64) -> Result<bool, FmuError> {
+        let t = self.time_at(k);
+        let h = self.span(ci, k);
+        let no_prior = !self.may_restore;
+        let timed = self.timed;
+        let r = step_slot(&mut self.slots[ci], t, h, no_prior, timed)?;
+        Ok(self.note(ci, t, h, r))
+    }
+
+    fn note(&mut self, ci: usize, t: f64, h: f64, r: StepResult) -> bool {
+        match r {
+            StepResult::Complete => true,
+            StepResult::Terminated { time, messages } => {
+                if self.interruption.is_none() {
+                    self.interruption = Some(Interruption::Terminated { component: self.slots[ci].name.clone(), time, messages });
+                }
+                false
+            }
+            StepResult::Discarded { last_successful_time, messages } => {
+                if self.interruption.is_none() {
+                    self.interruption = Some(Interruption::Discarded {
+                        component: self.slots[ci].name.clone(),
+                        time: t,
+                        step: h,
+                        last_successful_time,
+                        messages,
+                    });
+                }
+                false
+            }
+        }
+    }
+
+    /// Steps the components `active` of macro step `k` on up to `threads` threads (longest
+    /// first, dealt round-robin). Returns false if one did not complete its step.
+    pub(crate) fn step_parallel(&mut self, active: &[usize], k: u64, threads: usize) -> Result<bool, FmuError> {
+        let t = self.time_at(k);
+        let spans: Vec<f64> = (0..self.slots.len()).map(|ci| self.span(ci, k)).collect();
+        let no_prior = !self.may_restore;
+        let mut jobs: Vec<(usize, &mut Slot, f64)> = Vec::with_capacity(active.len());
+        for (i, s) in self.slots.iter_mut().enumerate() {
+            if active.contains(&i) {
+                jobs.push((i, s, spans[i]));
+            }
+        }
+        jobs.sort_by(|a, b| b.1.step_cost_ns.total_cmp(&a.1.step_cost_ns));
+        let n = threads.min(jobs.len()).max(1);
+        let mut buckets: Vec<Vec<(usize, &mut Slot, f64)>> = (0..n).map(|_| Vec::new()).collect();
+        for (j, job) in jobs.into_iter().enumerate() {
+            buckets[j % n].push(job);
+        }
+        let results: Vec<Result<Vec<(usize, f64, StepResult)>, FmuError>> = std::thread::scope(|s| {
+            let handles: Vec<_> = buckets
+                .into_iter()
+                .map(|bucket| {
+                    s.spawn(move || {
+                        let mut out = Vec::new();
+                        for (i, slot, h) in bucket {
+                            let r = step_slot(slot, t, h, no_prior, true)?;
+                            if r != StepResult::Complete {
+                                out.push((i, h, r));
+                            }
+                        }
+                        Ok(out)
+                    })
+                })
+                .collect();
+            handles.into_iter().map(|h| h.join().expect("stepping thread panicked")).collect()
+        });
+        let mut complete = true;
+        for r in results {
+            for (i, h, res) in r? {
+                complete &= self.note(i, t, h, res);
+            }
+        }
+        Ok(complete)
+    }
+}
+
+/// `do_step` of one component; with `timed`, updates its running mean step cost.
+#[inline]
+fn step_slot(s: &mut Slot, t: f64, h: f64, no_prior: bool, timed: bool) -> Result<StepResult, FmuError> {
+    s.steps += 1;
+    if !timed {
+        return s.component.do_step(t, h, no_prior);
+    }
+    let t0 = std::time::Instant::now();
+    let r = s.component.do_step(t, h, no_prior);
+    let ns = t0.elapsed().as_nanos();
+    s.profile_ns += ns;
+    let ns = ns as f64;
+    s.step_cost_ns = if s.step_cost_ns == 0.0 { ns } else { 0.9 * s.step_cost_ns + 0.1 * ns };
+    r
+}
+
+/// How a run ended.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunEnd {
+    /// Last simulated time reached.
+    pub time: f64,
+    pub steps: u64,
+    /// Set when a component ended the run early (FMI 2 `fmi2Terminated`).
+    pub early_end: Option<Interruption>,
+}
+
+/// A token for [`Execution::restore_state`]: `(state index, macro steps done, time)`.
+pub type StateToken = (usize, u64, f64);
+
+/// One system, one algorithm, a list of observers.
+pub struct Execution {
+    system: CoupledSystem,
+    algorithm: Box<dyn CouplingAlgorithm>,
+    observers: Vec<Box<dyn Observer>>,
+    intervals: Vec<u64>,
+    columns: Vec<String>,
+    values: Vec<f64>,
+    active: Vec<usize>,
+    steps_done: u64,
+    time: f64,
+    state: Phase,
+    early_end: Option<Interruption>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Phase {
+    Instantiated,
+    Running,
+    Ended,
+    Terminated,
+}
+
+fn parameter_set(c: &mut dyn Component, vr: u32, v: &Value) -> Result<(), FmuError> {
+    match v {
+        Value::Real(x) => c.set_real(&[vr], &[*x]),
+        Value::Integer(x) => c.set_integer(&[vr], &[*x]),
+        Value::Boolean(x) => c.set_boolean(&[vr], &[*x]),
+        Value::String(s) => c.set_string(vr, s),
+    }
+}
+
+impl Execution {
+    pub(crate) fn new(sys: &LoadedSystem, opts: &RunOptions) -> Result<Execution> {
+        let st = &sys.structure;
+        let start = opts.start.or(st.start_time).unwrap_or(0.0);
+        let stop = opts.stop.or(st.stop_time).unwrap_or(start + 1.0);
+        if !(opts.step > 0.0 && opts.step.is_finite()) {
+            bail!("--step {} must be positive", opts.step);
+        }
+        if !(stop > start) {
+            bail!("stop time {stop} must be after start time {start}");
+        }
+        if opts.threads > 1 && opts.algorithm != Algorithm::Jacobi {
+            bail!("--threads {} needs --algorithm jacobi (Gauss-Seidel steps components in order)", opts.threads);
+        }
+        let mut periods = vec![1u64; st.components.len()];
+        for (name, h) in &opts.component_steps {
+            let ratio = h / opts.step;
+            let period = ratio.round();
+            if !(period >= 1.0 && (ratio - period).abs() <= 1e-9 * ratio.max(1.0)) {
+                bail!("component step {name}={h}: must be a positive integer multiple of the base step {}", opts.step);
+            }
+            let ci = sys.component_index(name).ok_or_else(|| anyhow!("component step {name}={h}: no component `{name}`"))?;
+            periods[ci] = period as u64;
+        }
+        let mut sets = Vec::new();
+        for s in &opts.sets {
+            let (k, v) = s.split_once('=').ok_or_else(|| anyhow!("--set {s}: expected Component.variable=value"))?;
+            sets.push(sys.parameter(k.trim(), v.trim())?);
+        }
+        let mut slots = Vec::with_capacity(st.components.len());
+        let mut columns = Vec::new();
+        for (ci, decl) in st.components.iter().enumerate() {
+            let model = &sys.models[decl.model];
+            let component = model
+                .instantiate(&decl.name, opts.echo_fmu_log)
+                .with_context(|| format!("{}: component {}", sys.path.display(), decl.name))?;
+            let mut recorded = Ports::default();
+            let iface = model.interface();
+            for ty in [VarType::Real, VarType::Integer, VarType::Boolean] {
+                for v in iface.outputs().filter(|v| v.var_type == ty) {
+                    recorded.push(ty, v.value_reference);
+                    columns.push(format!("{}.{}", decl.name, v.name));
+                }
+            }
+            slots.push(Slot {
+                name: decl.name.clone(),
+                component,
+                period: periods[ci],
+                step_cost_ns: 0.0,
+                profile_ns: 0,
+                steps: 0,
+                inputs: Ports::default(),
+                outputs: Ports::default(),
+                recorded,
+                links_in: Vec::new(),
+                producers: Vec::new(),
+            });
+        }
+        for c in &st.connections {
+            let from_pos = slots[c.from].outputs.slot(c.var_type, c.from_vr);
+            let to = &mut slots[c.to];
+            let to_pos = to.inputs.slot(c.var_type, c.to_vr);
+            to.links_in.push(Link { from: c.from, from_pos, to_pos, ty: c.var_type });
+            if !to.producers.contains(&c.from) {
+                to.producers.push(c.from);
+            }
+        }
+        let total = ((stop - start) / opts.step - 1e-9).ceil().max(1.0) as u64;
+        let threads = opts.threads.max(1);
+        let system = CoupledSystem {
+            slots,
+            order: sys.gauss_seidel_order(),
+            start,
+            stop,
+            h: opts.step,
+            total,
+            timed: opts.profile || (threads > 1 && opts.parallel_threshold_ns > 0.0),
+            may_restore: false,
+            interruption: None,
+        };
+        let algorithm: Box<dyn CouplingAlgorithm> = match opts.algorithm {
+            Algorithm::GaussSeidel => Box::new(GaussSeidel::default()),
+            Algorithm::Jacobi => Box::new(Jacobi { threads, parallel_threshold_ns: opts.parallel_threshold_ns }),
+        };
+        let n_values = columns.len();
+        let mut e = Execution {
+            system,
+            algorithm,
+            observers: Vec::new(),
+            intervals: Vec::new(),
+            columns,
+            values: vec![0.0; n_values],
+            active: Vec::with_capacity(st.components.len()),
+            steps_done: 0,
+            time: start,
+            state: Phase::Instantiated,
+            early_end: None,
+        };
+        for s in e.system.slots.iter_mut() {
+            s.component.setup_experiment(start, Some(stop))?;
+        }
+        for p in st.parameters.iter().chain(&sets) {
+            let c = e.system.slots[p.component].component.as_mut();
+            parameter_set(c, p.value_reference, &p.value).with_context(|| format!("setting {}", p.name))?;
+        }
+        Ok(e)
+    }
+
+    /// Replaces the coupling algorithm (before [`Self::initialize`]).
+    pub fn set_algorithm(&mut self, algorithm: Box<dyn CouplingAlgorithm>) {
+        self.algorithm = algorithm;
+    }
+    /// Adds an observer (before [`Self::initialize`], or it misses the initial values).
+    pub fn add_observer(&mut self, observer: Box<dyn Observer>) {
+        self.observers.push(observer);
+    }
+    /// Takes the observers back (e.g. after a run).
+    pub fn take_observers(&mut self) -> Vec<Box<dyn Observer>> {
+        self.intervals.clear();
+        std::mem::take(&mut self.observers)
+    }
+    /// Column names `Component.variable` of the recorded outputs, in value order.
+    pub fn columns(&self) -> &[String] {
+        &self.columns
+    }
+    /// The instantiated system.
+    pub fn system(&self) -> &CoupledSystem {
+        &self.system
+    }
+    pub fn system_mut(&mut self) -> &mut CoupledSystem {
+        &mut self.system
+    }
+    /// Current simulated time.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+    pub fn start(&self) -> f64 {
+        self.system.start
+    }
+    pub fn stop(&self) -> f64 {
+        self.system.stop
+    }
+    pub fn step_size(&self) -> f64 {
+        self.system.h
+    }
+    pub fn total_steps(&self) -> u64 {
+        self.system.total
+    }
+    pub fn steps_done(&self) -> u64 {
+        self.steps_done
+    }
+    /// Set when a component ended the run before the stop time.
+    pub fn early_end(&self) -> Option<&Interruption> {
+        self.early_end.as_ref()
+    }
+
+    /// Sets `Component.variable` to `value` (parsed by the variable's type).
+    pub fn assign(&mut self, loaded: &LoadedSystem, key: &str, value: &str) -> Result<()> {
+        let p = loaded.parameter(key, value)?;
+        parameter_set(self.system.slots[p.component].component.as_mut(), p.value_reference, &p.value)?;
+        Ok(())
+    }
+
+    /// Gathers every recorded output into `self.values`.
+    fn gather(&mut self) -> Result<(), FmuError> {
+        let mut at = 0;
+        for s in self.system.slots.iter_mut() {
+            let n = s.recorded.len();
+            if n > 0 {
+                s.recorded.get(s.component.as_mut())?;
+                s.recorded.write_f64(&mut self.values[at..at + n]);
+                at += n;
+            }
+        }
+        Ok(())
+    }
+
+    /// Current values of all recorded outputs, `row[0]` being the time.
+    pub fn record(&mut self, row: &mut Vec<f64>) -> Result<(), FmuError> {
+        self.gather()?;
+        row.clear();
+        row.push(self.time);
+        row.extend_from_slice(&self.values);
+        Ok(())
+    }
+
+    /// Initialization mode with output propagation until the connected values are consistent
+    /// (at most 20 sweeps in Gauss-Seidel order), then exit; the observers see the initial values.
+    pub fn initialize(&mut self) -> Result<()> {
+        if self.state != Phase::Instantiated {
+            bail!("initialize: the system is already initialized");
+        }
+        let sys = &mut self.system;
+        for s in sys.slots.iter_mut() {
+            s.component.enter_initialization_mode()?;
+        }
+        let order = sys.order.clone();
+        let snapshot = |sys: &CoupledSystem| -> Vec<f64> {
+            let mut v = Vec::new();
+            for s in &sys.slots {
+                let mut buf = vec![0.0; s.inputs.len()];
+                s.inputs.write_f64(&mut buf);
+                v.extend(buf);
+            }
+            v
+        };
+        let mut previous = vec![f64::NAN; snapshot(sys).len()];
+        for _sweep in 0..20 {
+            for &ci in &order {
+                for pi in 0..sys.slots[ci].producers.len() {
+                    let p = sys.slots[ci].producers[pi];
+                    sys.fetch_outputs(p)?;
+                }
+                sys.transfer_inputs(ci)?;
+            }
+            let now = snapshot(sys);
+            let settled = now.iter().zip(&previous).all(|(a, b)| a == b || (a - b).abs() <= 1e-12 * a.abs().max(1.0));
+            previous = now;
+            if settled {
+                break;
+            }
+        }
+        for s in sys.slots.iter_mut() {
+            s.component.exit_initialization_mode()?;
+        }
+        sys.fetch_all_outputs()?;
+        self.algorithm.prepare(&self.system)?;
+        self.time = self.system.start;
+        self.state = Phase::Running;
+        self.intervals = self.observers.iter().map(|o| o.interval().max(1)).collect();
+        if !self.observers.is_empty() {
+            self.gather()?;
+            for o in self.observers.iter_mut() {
+                o.initialized(&self.columns, self.time, &self.values)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// One macro step; returns false when the stop time was reached before, or a component
+    /// ended the run early during this step (see [`Self::early_end`]).
+    ///
+    /// Multirate: a component with a communication step of `p` base steps steps at the start of
+    /// each of its intervals, from `t` to `t + p h`, with the inputs current at `t` held over its
+    /// step; its outputs (valid at the end of its interval) are held for the other components
+    /// until its next step.
+    pub fn step(&mut self) -> Result<bool> {
+        if self.state != Phase::Running {
+            return Ok(false);
+        }
+        let k = self.steps_done;
+        if k >= self.system.total {
+            return Ok(false);
+        }
+        let mut active = std::mem::take(&mut self.active);
+        active.clear();
+        active.extend((0..self.system.slots.len()).filter(|&ci| k % self.system.slots[ci].period == 0));
+        let r = self.algorithm.step(&mut self.system, k, &active);
+        self.active = active;
+        let complete = r?;
+        if !complete {
+            return self.interrupted(k);
+        }
+        self.steps_done += 1;
+        self.time = self.system.time_at(k + 1);
+        let last = self.steps_done == self.system.total;
+        self.notify(last)?;
+        Ok(true)
+    }
+
+    fn notify(&mut self, last: bool) -> Result<()> {
+        let n = self.steps_done;
+        if self.observers.is_empty() || !(last || self.intervals.iter().any(|&i| n % i == 0)) {
+            return Ok(());
+        }
+        self.gather()?;
+        for (o, &i) in self.observers.iter_mut().zip(&self.intervals) {
+            if last || n % i == 0 {
+                o.step_complete(n, self.time, &self.values)?;
+            }
+        }
+        Ok(())
+    }
+
+    fn interrupted(&mut self, k: u64) -> Result<bool> {
+        let what = self.system.interruption.take().expect("a component that did not complete its step");
+        match &what {
+            Interruption::Terminated { time, .. } => {
+                self.time = *time;
+                self.steps_done = k + 1;
+                self.state = Phase::Ended;
+                self.early_end = Some(what);
+                self.notify(true)?;
+                Ok(false)
+            }
+            Interruption::Discarded { component, time, step, last_successful_time, messages } => {
+                let log = if messages.is_empty() { String::new() } else { format!("\n  FMU log: {}", messages.join("\n  FMU log: ")) };
+                let reached = last_successful_time.map(|t| format!(" (it reached t = {t} s)")).unwrap_or_default();
+                bail!("{component}: fmi2DoStep returned fmi2Discard at t = {time} s for a step of {step} s{reached}{log}")
+            }
+        }
+    }
+
+    /// Runs to the stop time (initializing first if needed), then terminates the components;
+    /// every observer's [`Observer::finished`] is called, also when the run fails.
+    pub fn run(&mut self) -> Result<RunEnd> {
+        let r = (|| -> Result<()> {
+            if self.state == Phase::Instantiated {
+                self.initialize().context("initialization")?;
+            }
+            while self.step().with_context(|| format!("macro step from t = {} s", self.time))? {}
+            self.terminate()
+        })();
+        let t = self.time;
+        let mut fin = Ok(());
+        for o in self.observers.iter_mut() {
+            let f = o.finished(t);
+            if fin.is_ok() {
+                fin = f;
+            }
+        }
+        r?;
+        fin?;
+        Ok(RunEnd { time: self.time, steps: self.steps_done, early_end: self.early_end.clone() })
+    }
+
+    /// Saves every component's state; returns a token for [`Self::restore_state`]. From now on
+    /// components step with `noSetFMUStatePriorToCurrentPoint = fmi2False`.
+    pub fn save_state(&mut self) -> Result<StateToken> {
+        self.system.may_restore = true;
+        let mut idx = 0;
+        for s in self.system.slots.iter_mut() {
+            idx = s.component.save_state()?;
+        }
+        Ok((idx, self.steps_done, self.time))
+    }
+
+    /// Restores the state saved under `token`; the observers are told.
+    pub fn restore_state(&mut self, token: StateToken) -> Result<()> {
+        let (idx, steps, time) = token;
+        for s in self.system.slots.iter_mut() {
+            s.component.restore_state(idx, time)?;
+        }
+        self.steps_done = steps;
+        self.time = time;
+        self.system.fetch_all_outputs()?;
+        if self.state == Phase::Ended {
+            self.state = Phase::Running;
+            self.early_end = None;
+        }
+        for o in self.observers.iter_mut() {
+            o.state_restored(time)?;
+        }
+        Ok(())
+    }
+
+    /// `fmi2Terminate` of every component (once).
+    pub fn terminate(&mut self) -> Result<()> {
+        if self.state == Phase::Terminated {
+            return Ok(());
+        }
+        self.state = Phase::Terminated;
+        for s in self.system.slots.iter_mut() {
+            s.component.terminate()?;
+        }
+        Ok(())
+    }
+
+    /// Per component: name, steps taken, total step wall time (ns; measured only with
+    /// [`RunOptions::profile`]).
+    pub fn profile(&self) -> Vec<(String, u64, u128)> {
+        self.system.slots.iter().map(|s| (s.name.clone(), s.steps, s.profile_ns)).collect()
+    }
+}
