@@ -110,7 +110,7 @@ impl Default for SolarArray {
             cover_transmittance: c.cover_transmittance,
             temperature_coefficient: c.temperature_coefficient_per_k,
             reference_temperature: c.reference_temperature_k,
-            diffuse_model: 0,
+            diffuse_model: 1,
             cap_method: 0,
             perfect_tracking: false,
             pointing_error_offset: 0.0,
@@ -373,7 +373,7 @@ impl FmuModel for SolarArray {
                 .describe("T0 of eq 5.42 (thesis 298.15 K)"),
             // ---- models
             V::integer("diffuse_model", |m| &mut m.diffuse_model).parameter().range(0.0, 1.0)
-                .describe("Diffuse/reflected light on curved surfaces: 0 as printed (eq 3.16/A.10-A.17, cosine term only where elements face the ground), 1 view factors of eq 3.12 on every element"),
+                .describe("Diffuse/reflected light on curved surfaces: 0 eq A.17 as printed (thesis reproduction: cosine term only where elements face the ground), 1 exact isotropic view factors of eq 3.12 on every element (default)"),
             V::integer("cap_method", |m| &mut m.cap_method).parameter().range(0.0, 1.0)
                 .describe("Cap integral of eq A.1: 0 exact closed form, 1 Appendix A eqs A.2/A.7/A.9 (typo-corrected) with adaptive Gauss-Kronrod, rel. tol. 1e-10"),
             V::boolean("perfect_tracking", |m| &mut m.perfect_tracking).parameter()

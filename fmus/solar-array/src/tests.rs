@@ -193,8 +193,9 @@ fn perfect_tracking_angles() {
 
 #[test]
 fn diffuse_only_sky_facing_and_ground_facing() {
-    // axis straight up (beta_g = pi): cap elements all face the sky; thesis model A.17
-    let mut m = model(CONFIG_CAP);
+    // axis straight up (beta_g = pi): cap elements all face the sky; thesis model A.17 (option 0)
+    let mut m = SolarArray { diffuse_model: 0, ..Default::default() };
+    m.initialize(0.0, &mut NoLog).unwrap();
     m.diffuse_irradiance = 100.0;
     m.reflected_irradiance = 0.0;
     m.ground_angle = PI;
@@ -203,7 +204,8 @@ fn diffuse_only_sky_facing_and_ground_facing() {
     let a = 60f64.to_radians();
     let thesis = ETA0 * r2 / 2.0 * (2.0 * PI * 100.0 * (1.0 - a.cos()));
     assert!(rel(m.diffuse_reflected_power, thesis) < 1e-12, "{} vs {thesis}", m.diffuse_reflected_power);
-    let mut v = SolarArray { diffuse_model: 1, ..Default::default() };
+    let mut v = SolarArray::default();
+    assert_eq!(v.diffuse_model, 1, "exact view factors are the default");
     v.initialize(0.0, &mut NoLog).unwrap();
     v.diffuse_irradiance = 100.0;
     v.ground_angle = PI;

@@ -13,6 +13,7 @@
 
 pub mod air;
 pub mod ground;
+pub mod horizon;
 pub mod infrared;
 pub mod ephemeris;
 pub mod orbit;

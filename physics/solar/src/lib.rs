@@ -5,6 +5,8 @@
 //!
 //! * [`cap`]: spherical-cap array, direct beam (eqs 3.1–3.9, A.1–A.9) and
 //!   the clipped-cosine integral used for diffuse/reflected light (A.10–A.17).
+//! * [`diffuse`]: isotropic sky / ground view factors of plane elements and caps (eqs 3.10–3.16),
+//!   shared with the thermal model; exact view factors by default, eq A.17 as an option.
 //! * [`stepped`]: central cap plus `N` flat annular treads with the riser
 //!   shadow of eqs 3.20–3.27.
 //! * [`ArrayGeometry`]: precomputed geometry; [`ArrayGeometry::power`] is the
@@ -18,9 +20,11 @@
 //! ```
 
 pub mod cap;
+pub mod diffuse;
 pub mod quadrature;
 pub mod stepped;
 
+pub use diffuse::DiffuseModel;
 pub use stepped::StepLayout;
 
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -47,19 +51,6 @@ pub enum CapMethod {
     /// Appendix A eqs A.2/A.7/A.9 (typo-corrected) with the 1-D remainder
     /// integral by adaptive Gauss–Kronrod to the given relative tolerance.
     AppendixQuadrature { rel_tol: f64 },
-}
-
-/// Diffuse-sky / ground-reflected model for curved (cap) surfaces.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum DiffuseModel {
-    /// As printed in eqs 3.16 / A.10–A.17: the `(I_R − I_S) cosψ_g` term is
-    /// integrated only over elements facing the ground (`cosψ_g > 0`).
-    #[default]
-    Thesis,
-    /// Eqs 3.10–3.12 applied to every element (view factors `(1 ∓ cosψ_g)/2`
-    /// are valid for all ψ_g), i.e. the cosine term over the whole cap:
-    /// `P_D = ηr²/2 [2π(I_S+I_R)(1−cos a) + (I_R−I_S) π sin²a cosβ_g]`.
-    ViewFactor,
 }
 
 /// Array configuration. Constructors give the three configurations of §3.4.
@@ -271,18 +262,20 @@ impl ArrayGeometry {
     }
 
     /// Diffuse + reflected power per unit efficiency (W per unit η):
-    /// cap part eq 3.16 / A.10–A.17 (per [`DiffuseModel`]), steps eq 3.12
+    /// cap part exact view factors or eq 3.16 / A.10–A.17 (per [`DiffuseModel`]), steps eq 3.12
     /// with `ψ_g = β_g` (§3.3.2, step shadowing ignored as in the thesis).
     /// `β_g`: angle between the array axis and the downward vertical.
     pub fn diffuse_effective_w(&self, i_diffuse: f64, i_reflected: f64, beta_g: f64) -> f64 {
         let b = fold_angle(beta_g);
         let a = self.cap_angle;
+        // The clipped A.10 integral follows `cap_method` (Appendix A quadrature if selected).
         let cos_term = match self.config.diffuse_model {
             DiffuseModel::Thesis => self.cap_integral(b),
-            DiffuseModel::ViewFactor => PI * a.sin().powi(2) * b.cos(),
+            DiffuseModel::ViewFactor => diffuse::cap_cosine_integral(DiffuseModel::ViewFactor, a, b),
         };
-        let cap = 0.5 * self.r2 * ((i_diffuse + i_reflected) * cap::surface_area(a) + (i_reflected - i_diffuse) * cos_term);
-        let steps = 0.5 * self.steps_area_m2 * ((i_diffuse + i_reflected) + (i_reflected - i_diffuse) * b.cos());
+        let cap = self.r2 * diffuse::cap_irradiance_with(a, i_diffuse, i_reflected, cos_term);
+        // Flat treads: one normal, ψ_g = β_g (cosψ_g = cosβ_g ≥ −1, the unclipped 3.12 in the thesis too).
+        let steps = self.steps_area_m2 * diffuse::element_irradiance(DiffuseModel::ViewFactor, i_diffuse, i_reflected, b.cos());
         cap + steps
     }
 

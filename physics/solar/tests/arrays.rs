@@ -245,7 +245,8 @@ fn cell_temperature_eq_5_42() {
 
 #[test]
 fn diffuse_cap_thesis_model_cases_a11_to_a17() {
-    let g = geo(ArrayConfig::cap());
+    // Eq A.17 is the reproduction option (the default is the exact view-factor model).
+    let g = geo(ArrayConfig { diffuse_model: DiffuseModel::Thesis, ..ArrayConfig::cap() });
     let (is, ir) = (80.0, 30.0);
     let (r, a, eta) = (32.5f64, 60f64.to_radians(), 0.152);
     let pd = |bg: f64| g.power(0.0, is, ir, 0.0, bg, T0_K).diffuse_reflected_w;
@@ -298,7 +299,7 @@ fn diffuse_view_factor_model_and_flat_plate_limit() {
 
 #[test]
 fn diffuse_stepped_is_cap_eq_3_16_plus_steps_eq_3_12() {
-    let g = geo(ArrayConfig::redi());
+    let g = geo(ArrayConfig { diffuse_model: DiffuseModel::Thesis, ..ArrayConfig::redi() });
     let (is, ir, bg) = (80.0, 30.0, 2.4f64);
     let (r, ac, eta) = (32.5f64, 15f64.to_radians(), 0.152);
     let cap_part = eta * r * r / 2.0 * (2.0 * PI * (is + ir) * (1.0 - ac.cos()) + (ir - is) * cap::projected_lit_area(ac, bg));
@@ -307,8 +308,47 @@ fn diffuse_stepped_is_cap_eq_3_16_plus_steps_eq_3_12() {
     let p = g.power(0.0, is, ir, 0.0, bg, T0_K).diffuse_reflected_w;
     assert!(rel(p, cap_part + steps) < 1e-13);
     // The cap array collects more diffuse light than Redi's (larger, curved area; §3.4).
-    let pc = geo(ArrayConfig::cap()).power(0.0, is, ir, 0.0, bg, T0_K).diffuse_reflected_w;
+    let pc = geo(ArrayConfig { diffuse_model: DiffuseModel::Thesis, ..ArrayConfig::cap() }).power(0.0, is, ir, 0.0, bg, T0_K).diffuse_reflected_w;
     assert!(pc > p);
+    // Default (exact view factors): cap part π sin²a_c cosβ_g, treads unchanged.
+    let gv = geo(ArrayConfig::redi());
+    assert_eq!(gv.config().diffuse_model, DiffuseModel::ViewFactor);
+    let cap_vf = eta * r * r / 2.0 * (2.0 * PI * (is + ir) * (1.0 - ac.cos()) + (ir - is) * PI * ac.sin().powi(2) * bg.cos());
+    let pv = gv.power(0.0, is, ir, 0.0, bg, T0_K).diffuse_reflected_w;
+    assert!(rel(pv, cap_vf + steps) < 1e-13);
+}
+
+#[test]
+fn sun_tracking_cap_sky_diffuse_models_agree_while_the_cap_faces_the_ground() {
+    // Sky diffuse only (I_R = 0): the models coincide for β_g ≤ π/2 − a = 30°, where every
+    // element faces the ground; for a Sun-pointing cap (β_g = 90° + e) they differ at all
+    // elevations, by at most the up-facing elements' share.
+    let t = geo(ArrayConfig { diffuse_model: DiffuseModel::Thesis, ..ArrayConfig::cap() });
+    let v = geo(ArrayConfig::cap());
+    for bg_deg in [0.0f64, 10.0, 20.0, 29.9, 30.0] {
+        let b = bg_deg.to_radians();
+        let (pt, pv) = (t.power(0.0, 40.0, 0.0, 0.0, b, T0_K).diffuse_reflected_w, v.power(0.0, 40.0, 0.0, 0.0, b, T0_K).diffuse_reflected_w);
+        assert!(rel(pt, pv) < 1e-12, "{bg_deg}: {pt} {pv}");
+    }
+    for bg_deg in [31.0f64, 90.0, 150.0] {
+        let b = bg_deg.to_radians();
+        let (pt, pv) = (t.power(0.0, 40.0, 0.0, 0.0, b, T0_K).diffuse_reflected_w, v.power(0.0, 40.0, 0.0, 0.0, b, T0_K).diffuse_reflected_w);
+        assert!(pt < pv, "{bg_deg}: clipping must under-count the sky, {pt} {pv}");
+    }
+    // A cap facing straight up (β_g = 180°) with realistic I_R: A.17 credits (I_R + I_S)/2 to
+    // every element; the exact model gives the sky view area S and the ground view area
+    // G = ½[2π(1 − cos a) − π sin²a] (the rim tilted 60° sees some ground).
+    let up = PI;
+    let (is, ir) = (39.0, 164.0);
+    let k = 0.152 * 32.5f64.powi(2);
+    let dt = t.power(0.0, is, ir, 0.0, up, T0_K).diffuse_reflected_w;
+    let dv = v.power(0.0, is, ir, 0.0, up, T0_K).diffuse_reflected_w;
+    let (s_area, g_area) = solar::diffuse::cap_view_areas(60f64.to_radians(), up);
+    assert!(rel(g_area, PI / 8.0) < 1e-14);
+    assert!(rel(dv, k * (is * s_area + ir * g_area)) < 1e-13);
+    assert!(rel(dt, k * 0.5 * (is + ir) * (s_area + g_area)) < 1e-13);
+    // Difference (I_R − I_S)/2 · π sin²a · ηr² = 23.6 kW of ground light it cannot see.
+    assert!(rel(dt - dv, k * 0.5 * (ir - is) * PI * 0.75) < 1e-12, "{}", dt - dv);
 }
 
 #[test]
