@@ -26,7 +26,7 @@ pub mod sun;
 pub mod time;
 pub mod wind;
 
-pub use spectrum::{AerosolType, CachedClearSky, ClearSkyIrradiance, ClearSkyModel, ClearSkyParams};
+pub use spectrum::{AerosolType, AirmassModel, CachedClearSky, ClearSkyIrradiance, ClearSkyModel, ClearSkyParams};
 pub use spa::{sun_position_spa, SpaObserver};
 pub use sun::{
     sun_position_psa, sun_position_psa_corrected, sun_vector_global, PsaCoefficients, SunAlgorithm, SunPosition, PSA_2001,
@@ -158,6 +158,11 @@ pub struct EnvironmentOutputs {
     pub q_ir_ground: f64,
     /// Effective sky temperature T_sky, eq 5.25, K.
     pub sky_temperature_k: f64,
+    /// Fraction (0…1) of the solar disc above the observer's horizon (the factor applied to
+    /// `direct_normal`); with the thesis' eq 2.42 airmass 1 above true elevation 0, else 0.
+    pub sun_visible_fraction: f64,
+    /// Depression of the horizon below the horizontal at the observer, rad (0 with eq 2.42).
+    pub horizon_dip: f64,
 }
 
 /// Precomputed environment: `new` does the expensive setup (spectral model
@@ -182,6 +187,8 @@ pub struct Environment {
     /// with its sky temperature and IR transmittance (per-step savings).
     const_air: Option<(AirState, f64, f64)>,
     site_mean_wind: f64,
+    /// Horizon dip (rad) and the largest true zenith the beam reaches (rad).
+    horizon: (f64, f64),
 }
 
 impl Environment {
@@ -222,6 +229,13 @@ impl Environment {
             weibull,
             const_air: None,
             site_mean_wind: config.wind_profile.mean_speed(h),
+            horizon: match config.clear_sky.airmass {
+                spectrum::AirmassModel::Eq242 => (0.0, std::f64::consts::FRAC_PI_2),
+                spectrum::AirmassModel::SlantPath => {
+                    let d = horizon::horizon_dip(h, config.clear_sky.refraction_coefficient);
+                    (d, std::f64::consts::FRAC_PI_2 + d)
+                }
+            },
         };
         if !matches!(config.air, AirModel::Seasonal { .. }) {
             let a = env.air_at(h, 1.0);
@@ -289,7 +303,17 @@ impl Environment {
             }
         };
         let df = slow.distance_factor;
-        let irr = self.sky.evaluate(sun.zenith, df);
+        // Visible part of the solar disc above the (dipped) horizon; its beam is that of the
+        // lowest visible ray, so the direct irradiance falls to zero continuously.
+        let (dip, z_lim) = self.horizon;
+        let (z_eval, visible) = if dip == 0.0 {
+            (sun.zenith, if sun.zenith < z_lim { 1.0 } else { 0.0 })
+        } else {
+            let f = horizon::disc_visible_fraction(sun.elevation + dip, horizon::SOLAR_ANGULAR_RADIUS * df.sqrt());
+            (sun.zenith.min(z_lim - 1e-7), f)
+        };
+        let mut irr = self.sky.evaluate(z_eval, df);
+        irr.direct_normal *= visible;
         let doy = if jd >= self.year_bounds.0 && jd < self.year_bounds.1 {
             jd - self.year_bounds.0 + 1.0
         } else {
@@ -333,6 +357,8 @@ impl Environment {
             ground_temperature_k: tg,
             q_ir_ground: infrared::ground_ir_flux(tg, c.ground_emissivity, tau),
             sky_temperature_k: t_sky,
+            sun_visible_fraction: visible,
+            horizon_dip: dip,
         }
     }
 }

@@ -47,7 +47,10 @@
 //!   This is this crate's own documented assumption; the thesis does not state
 //!   its reflected-radiation formula.
 //!
-//! Sun at or below the horizon (true elevation ≤ 0) gives zero irradiance.
+//! Airmasses ([`AirmassModel`]): by default the slant path of a spherical atmosphere from the
+//! observer's altitude ([`crate::horizon`]), so from 6 km the beam reaches the observer until the
+//! true zenith 90° + dip (≈ 92.49°); with the thesis' eq 2.42 the Sun sets at true elevation 0°.
+//! Diffuse sky and ground-reflected light vanish at Z = 90° (their `cos Z` factor).
 
 use crate::air::{isa_pressure, ISA_P0};
 
@@ -201,6 +204,30 @@ pub struct ClearSkyParams {
     pub aerosol_ssa_variation: f64,
     /// Aerosol asymmetry factor (0.65).
     pub aerosol_asymmetry: f64,
+    /// Add the ground–sky multiple reflection (SPECTRL2 `Ig`, with `ground_albedo`) to the diffuse
+    /// sky `I_S` at the observer (default true). The thesis does not say; its Table 5.4 `I_S`
+    /// (26.34 W/m²) is closer to the value without it.
+    pub sky_ground_multiple_reflection: bool,
+    /// Airmasses: the slant path of a spherical atmosphere seen from the observer's altitude
+    /// (default; the Sun stays visible down to the horizon dip) or the thesis' eq 2.42 sea-level
+    /// fits (Sun set at true elevation 0°).
+    pub airmass: AirmassModel,
+    /// Terrestrial refraction coefficient `k` of the slant path and horizon dip (0: straight rays,
+    /// geometric horizon; [`crate::horizon::STANDARD_REFRACTION_COEFFICIENT`] with refraction).
+    pub refraction_coefficient: f64,
+}
+
+/// How the relative airmasses of the clear-sky model are obtained.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum AirmassModel {
+    /// Thesis eq 2.42 with the Table 2.4 coefficients (sea-level fits), zero irradiance for a true
+    /// zenith ≥ 90°.
+    Eq242,
+    /// Numerical slant-path integral from the observer's altitude through the ISA density (Rayleigh,
+    /// mixed gases), exponential aerosol and water-vapour profiles and a 22 km ozone shell
+    /// ([`crate::horizon`]); the beam reaches the observer down to the horizon dip (**default**).
+    #[default]
+    SlantPath,
 }
 
 impl Default for ClearSkyParams {
@@ -217,6 +244,9 @@ impl Default for ClearSkyParams {
             aerosol_ssa_400: 0.945,
             aerosol_ssa_variation: 0.095,
             aerosol_asymmetry: 0.65,
+            sky_ground_multiple_reflection: true,
+            airmass: AirmassModel::default(),
+            refraction_coefficient: 0.0,
         }
     }
 }
@@ -282,6 +312,22 @@ pub struct ClearSkyModel {
     layer_t: Vec<f64>,
     afs: f64,
     bfs: f64,
+    /// Ground altitude used for the ground column's slant path, m.
+    ground_altitude_m: f64,
+    /// Vertical columns above the observer and above the ground for the slant-path species.
+    vertical_columns: [[f64; 5]; 2],
+}
+
+/// Species of the five airmasses (Rayleigh, aerosol, water vapour, ozone, mixed gases).
+fn airmass_species(p: &ClearSkyParams) -> [crate::horizon::Species; 5] {
+    use crate::horizon::{Species, AEROSOL_SCALE_HEIGHT_M};
+    [
+        Species::Air,
+        Species::Exponential { scale_height_m: AEROSOL_SCALE_HEIGHT_M },
+        Species::Exponential { scale_height_m: p.water_vapour_scale_height_m },
+        Species::OzoneShell,
+        Species::Air,
+    ]
 }
 
 impl ClearSkyModel {
@@ -369,7 +415,62 @@ impl ClearSkyModel {
             })
             .collect();
         let cs = wl.iter().map(|&l| if l <= 450.0 { ((l + 550.0) / 1000.0).powf(1.8) } else { 1.0 }).collect();
-        Self { params, altitude_m, wavelength_nm: wl, e0w, cs, above, ground, layer_t, afs, bfs }
+        let species = airmass_species(&params);
+        let k = params.refraction_coefficient;
+        let vcol = |h: f64| species.map(|sp| crate::horizon::slant_column(sp, h, 0.0, k).unwrap_or(0.0));
+        let vertical_columns = [vcol(altitude_m), vcol(params.ground_altitude_m)];
+        Self {
+            params,
+            altitude_m,
+            wavelength_nm: wl,
+            e0w,
+            cs,
+            above,
+            ground,
+            layer_t,
+            afs,
+            bfs,
+            ground_altitude_m: params.ground_altitude_m,
+            vertical_columns,
+        }
+    }
+
+    /// Largest true zenith angle (deg) at which the beam reaches the observer: 90° + the horizon
+    /// dip for [`AirmassModel::SlantPath`], 90° for [`AirmassModel::Eq242`].
+    pub fn zenith_limit_deg(&self) -> f64 {
+        match self.params.airmass {
+            AirmassModel::Eq242 => 90.0,
+            AirmassModel::SlantPath => {
+                90.0 + crate::horizon::horizon_dip(self.altitude_m, self.params.refraction_coefficient).to_degrees()
+            }
+        }
+    }
+
+    /// Relative airmasses `[Rayleigh, aerosol, water vapour, ozone, mixed gases]` at true zenith
+    /// `zenith_deg` for the observer (`ground = false`) or the ground column; `None` if the beam
+    /// does not reach it.
+    pub fn airmasses(&self, zenith_deg: f64, ground: bool) -> Option<[f64; 5]> {
+        use airmass_coefficients as ac;
+        match self.params.airmass {
+            AirmassModel::Eq242 => {
+                if zenith_deg >= 90.0 {
+                    return None;
+                }
+                Some([ac::RAYLEIGH, ac::AEROSOL, ac::WATER_VAPOUR, ac::OZONE, ac::OXYGEN].map(|c| airmass_eq_2_42(zenith_deg, &c)))
+            }
+            AirmassModel::SlantPath => {
+                // The Earth's surface is taken at sea level for the ray geometry (terrain ignored).
+                let species = airmass_species(&self.params);
+                let (h, v) = if ground { (self.ground_altitude_m, &self.vertical_columns[1]) } else { (self.altitude_m, &self.vertical_columns[0]) };
+                let z = zenith_deg.to_radians();
+                let mut m = [0.0; 5];
+                for i in 0..5 {
+                    let s = crate::horizon::slant_column(species[i], h, z, self.params.refraction_coefficient)?;
+                    m[i] = if v[i] > 0.0 { s / v[i] } else { 1.0 };
+                }
+                Some(m)
+            }
+        }
     }
 
     /// In-band extraterrestrial irradiance at 1 AU (W/m²).
@@ -379,13 +480,11 @@ impl ClearSkyModel {
 
     /// Spectral sums for one column: returns (direct normal, diffuse) and,
     /// if `ghi_out` is given, the per-λ global horizontal spectral values × weight.
-    fn column_sums(&self, col: &Column, zenith_deg: f64, rg: f64, mut ghi_out: Option<&mut Vec<f64>>) -> (f64, f64) {
-        use airmass_coefficients as ac;
-        let mr = airmass_eq_2_42(zenith_deg, &ac::RAYLEIGH);
-        let ma = airmass_eq_2_42(zenith_deg, &ac::AEROSOL);
-        let mw = airmass_eq_2_42(zenith_deg, &ac::WATER_VAPOUR);
-        let mo = airmass_eq_2_42(zenith_deg, &ac::OZONE);
-        let mu = airmass_eq_2_42(zenith_deg, &ac::OXYGEN);
+    /// `m` = airmasses `[Rayleigh, aerosol, water vapour, ozone, mixed]`. Below the horizontal
+    /// (`cos Z ≤ 0`, possible from altitude) only the direct beam remains: the SPECTRL2 diffuse
+    /// terms carry the factor `cos Z` and vanish continuously at Z = 90°.
+    fn column_sums(&self, col: &Column, zenith_deg: f64, m: [f64; 5], rg: f64, mut ghi_out: Option<&mut Vec<f64>>) -> (f64, f64) {
+        let [mr, ma, mw, mo, mu] = m;
         let cosz = zenith_deg.to_radians().cos().max(0.0);
         let fs = 1.0 - 0.5 * ((self.afs + self.bfs * cosz) * cosz).exp();
         let (mut sum_d, mut sum_s) = (0.0, 0.0);
@@ -420,14 +519,21 @@ impl ClearSkyModel {
     /// `distance_factor` = (a/r)².
     pub fn evaluate(&self, zenith: f64, distance_factor: f64) -> ClearSkyIrradiance {
         let etr = self.extraterrestrial_band_1au() * distance_factor;
-        let zd = zenith.to_degrees();
-        if zd >= 90.0 {
+        let zd = zenith.to_degrees().abs();
+        let Some(m) = self.airmasses(zd, false) else {
             return ClearSkyIrradiance { extraterrestrial_band: etr, ..Default::default() };
-        }
-        let (d, s) = self.column_sums(&self.above, zd, self.params.ground_albedo, None);
-        let mut ghi = Vec::with_capacity(self.e0w.len());
-        self.column_sums(&self.ground, zd, self.params.ground_albedo, Some(&mut ghi));
-        let r: f64 = ghi.iter().zip(&self.layer_t).map(|(g, t)| g * t).sum::<f64>() * self.params.ground_albedo;
+        };
+        let rg_sky = if self.params.sky_ground_multiple_reflection { self.params.ground_albedo } else { 0.0 };
+        let (d, s) = self.column_sums(&self.above, zd, m, rg_sky, None);
+        // Ground-reflected light needs the Sun above the ground's horizon.
+        let r = match self.airmasses(zd, true) {
+            Some(mg) if zd < 90.0 => {
+                let mut ghi = Vec::with_capacity(self.e0w.len());
+                self.column_sums(&self.ground, zd, mg, self.params.ground_albedo, Some(&mut ghi));
+                ghi.iter().zip(&self.layer_t).map(|(g, t)| g * t).sum::<f64>() * self.params.ground_albedo
+            }
+            _ => 0.0,
+        };
         ClearSkyIrradiance {
             direct_normal: d * distance_factor,
             diffuse: s * distance_factor,
@@ -453,11 +559,19 @@ pub struct CachedClearSky {
     y: Vec<[f64; 3]>,
     m: Vec<[f64; 3]>,
     etr_1au: f64,
+    /// Near the horizon (Z ≥ [`Self::TAIL_START_DEG`]) the irradiances fall steeply: linear
+    /// interpolation on a fine grid up to the zenith limit (90° + dip with the slant path).
+    tail: Vec<[f64; 3]>,
+    zenith_limit_deg: f64,
 }
 
 impl CachedClearSky {
     /// Default zenith grid step (degrees).
     pub const DEFAULT_STEP_DEG: f64 = 0.5;
+    /// Start of the fine near-horizon table (degrees).
+    pub const TAIL_START_DEG: f64 = 89.0;
+    /// Step of the near-horizon table (degrees).
+    pub const TAIL_STEP_DEG: f64 = 0.02;
 
     /// Tabulate `model` with zenith step `step_deg` (90/step must be an integer).
     pub fn new(model: &ClearSkyModel, step_deg: f64) -> Self {
@@ -484,7 +598,16 @@ impl CachedClearSky {
         }
         y.extend_from_slice(&base);
         let m = spline_second_derivatives(&y, step_deg, slope_end);
-        Self { step_deg, inv_step: 1.0 / step_deg, offset, y, m, etr_1au: model.extraterrestrial_band_1au() }
+        let zenith_limit_deg = model.zenith_limit_deg();
+        let nt = ((zenith_limit_deg - Self::TAIL_START_DEG) / Self::TAIL_STEP_DEG).ceil() as usize;
+        let tail = (0..=nt)
+            .map(|k| {
+                let z = (Self::TAIL_START_DEG + k as f64 * Self::TAIL_STEP_DEG).min(zenith_limit_deg - 1e-9);
+                let r = model.evaluate(z.to_radians(), 1.0);
+                [r.direct_normal, r.diffuse, r.reflected]
+            })
+            .collect();
+        Self { step_deg, inv_step: 1.0 / step_deg, offset, y, m, etr_1au: model.extraterrestrial_band_1au(), tail, zenith_limit_deg }
     }
 
     /// Interpolated irradiances for true zenith `zenith` (rad).
@@ -492,8 +615,16 @@ impl CachedClearSky {
     pub fn evaluate(&self, zenith: f64, distance_factor: f64) -> ClearSkyIrradiance {
         let etr = self.etr_1au * distance_factor;
         let zd = zenith.to_degrees().abs();
-        if zd >= 90.0 {
+        if !(zd < self.zenith_limit_deg) {
             return ClearSkyIrradiance { extraterrestrial_band: etr, ..Default::default() };
+        }
+        if zd >= Self::TAIL_START_DEG {
+            let x = (zd - Self::TAIL_START_DEG) / Self::TAIL_STEP_DEG;
+            let i = (x as usize).min(self.tail.len() - 2);
+            let t = (x - i as f64).min(1.0);
+            let (a, b) = (&self.tail[i], &self.tail[i + 1]);
+            let f = |k: usize| ((1.0 - t) * a[k] + t * b[k]).max(0.0) * distance_factor;
+            return ClearSkyIrradiance { direct_normal: f(0), diffuse: f(1), reflected: f(2), extraterrestrial_band: etr };
         }
         let x = zd * self.inv_step;
         let i = (x as usize).min(self.y.len() - self.offset - 2) + self.offset;
@@ -678,8 +809,15 @@ mod tests {
             assert!(d > prev, "elevation {el}: {d} ≤ {prev}");
             prev = d;
         }
-        // Zero below the horizon; exoatmospheric limit approached from above.
-        assert_eq!(m.evaluate(91f64.to_radians(), 1.0).direct_normal, 0.0);
+        // From 6 km the beam still arrives 1° below the horizontal (horizon dip 2.49°), with no
+        // diffuse or reflected light (their cos Z factor); zero past the dip; zero below the
+        // horizontal with the thesis' eq 2.42 airmass. Exoatmospheric limit approached from above.
+        let below = m.evaluate(91f64.to_radians(), 1.0);
+        assert!(below.direct_normal > 0.0 && below.diffuse == 0.0 && below.reflected == 0.0, "{below:?}");
+        assert!((m.zenith_limit_deg() - 92.487).abs() < 0.002);
+        assert_eq!(m.evaluate((m.zenith_limit_deg() + 1e-6).to_radians(), 1.0).direct_normal, 0.0);
+        let thesis = ClearSkyModel::new(ClearSkyParams { airmass: AirmassModel::Eq242, ..Default::default() }, 6000.0);
+        assert_eq!(thesis.evaluate(91f64.to_radians(), 1.0).direct_normal, 0.0);
         assert!(prev < m.extraterrestrial_band_1au());
     }
 
@@ -690,7 +828,7 @@ mod tests {
         let z0 = m.evaluate(0.0, 1.0);
         // 60 pseudo-random zeniths (incl. near 0° and 90°) — cheap in debug.
         let mut zs: Vec<f64> = (0..56).map(|k| (k as f64 * 1.597 + 0.123) % 89.0).collect();
-        zs.extend([0.01, 0.26, 89.3, 89.97]);
+        zs.extend([0.01, 0.26, 89.3, 89.97, 90.5, 91.3, 92.2, 92.45]);
         for zd in zs {
             let z = zd.to_radians();
             let f = m.evaluate(z, 1.0);
@@ -710,6 +848,7 @@ mod tests {
         let a = c.evaluate(0.5, 1.0);
         let b = c.evaluate(0.5, 1.034);
         assert!((b.direct_normal - 1.034 * a.direct_normal).abs() < 1e-9);
-        assert_eq!(c.evaluate(1.6, 1.0).direct_normal, 0.0);
+        assert!(c.evaluate(1.6, 1.0).direct_normal > 0.0); // 91.67°: above the 6 km horizon
+        assert_eq!(c.evaluate(1.62, 1.0).direct_normal, 0.0); // 92.82°: below it
     }
 }
