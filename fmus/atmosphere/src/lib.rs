@@ -97,6 +97,11 @@ pub struct Atmosphere {
     pub ground_temperature: f64,
     pub ground_ir_flux: f64,
     pub sky_temperature: f64,
+    // ---- appended after the original interface (value references of the above unchanged)
+    pub airmass_model: i32,
+    pub multiple_reflection: bool,
+    pub sun_visible_fraction: f64,
+    pub horizon_dip: f64,
     // ---- internal (not serialised: a pure function of the parameters)
     #[serde(skip)]
     env: Option<Arc<Environment>>,
@@ -171,6 +176,10 @@ impl Default for Atmosphere {
             ground_temperature: 0.0,
             ground_ir_flux: 0.0,
             sky_temperature: 0.0,
+            airmass_model: 1,
+            multiple_reflection: true,
+            sun_visible_fraction: 0.0,
+            horizon_dip: 0.0,
             env: None,
         }
     }
@@ -237,6 +246,15 @@ impl Atmosphere {
             ozone_atm_cm: self.ozone_column * 1e2,
             aerosol,
             aerosol_relative_humidity_percent: self.site_relative_humidity * 100.0,
+            sky_ground_multiple_reflection: self.multiple_reflection,
+            airmass: match self.airmass_model {
+                0 => atmosphere::AirmassModel::Eq242,
+                1 => atmosphere::AirmassModel::SlantPath,
+                k => return Err(format!("airmass_model = {k}: must be 0 thesis eq 2.42 (Sun set at true elevation 0), 1 slant path from the altitude (Sun visible to the horizon dip)")),
+            },
+            // With `refraction`, the slant path and the horizon dip use the standard terrestrial
+            // refraction coefficient (effective Earth radius R/(1 - k)).
+            refraction_coefficient: if self.refraction { atmosphere::horizon::STANDARD_REFRACTION_COEFFICIENT } else { 0.0 },
             ..ClearSkyParams::default()
         };
         if self.ground_altitude > self.altitude {
@@ -342,6 +360,8 @@ impl Atmosphere {
         self.ground_temperature = o.ground_temperature_k;
         self.ground_ir_flux = o.q_ir_ground;
         self.sky_temperature = o.sky_temperature_k;
+        self.sun_visible_fraction = o.sun_visible_fraction;
+        self.horizon_dip = o.horizon_dip;
     }
 }
 
@@ -379,7 +399,7 @@ impl FmuModel for Atmosphere {
             V::real("delta_t", |m| &mut m.delta_t).parameter().unit("s").range(-100.0, 300.0)
                 .describe("Delta T = TT - UT1 for SPA's ephemeris time (69.2 s in 2025-2026, IERS); unused by PSA"),
             V::boolean("refraction", |m| &mut m.refraction).parameter()
-                .describe("Add Saemundsson refraction to the reported sun_elevation and sun vector (irradiance always uses the true elevation)"),
+                .describe("Add Saemundsson refraction to the reported sun_elevation and sun vector, and use the standard terrestrial refraction coefficient 0.13 for the slant path and horizon dip (irradiance evaluated at the true elevation)"),
             V::real("albedo", |m| &mut m.albedo).parameter().unit("1").range(0.0, 1.0)
                 .describe("Broadband ground albedo (4.10.1.3) for the reflected irradiance I_R"),
             V::real("solar_constant", |m| &mut m.solar_constant).parameter().of_type("Irradiance").range(1300.0, 1400.0)
@@ -483,6 +503,15 @@ impl FmuModel for Atmosphere {
                 .describe("Ground infrared flux at the aerostat q_IR,g (eqs 5.20-5.21)"),
             V::real("sky_temperature", |m| &mut m.sky_temperature).output().of_type("Temperature").depends_on(&[])
                 .describe("Effective sky temperature T_sky (eq 5.25)"),
+            // ---- appended (fidelity): new value references after the existing ones
+            V::integer("airmass_model", |m| &mut m.airmass_model).parameter().range(0.0, 1.0)
+                .describe("0 thesis eq 2.42 sea-level airmass fits (Sun set at true elevation 0); 1 slant path of a spherical atmosphere from the aerostat altitude (default: beam down to the horizon dip, scaled by the visible solar-disc fraction)"),
+            V::boolean("multiple_reflection", |m| &mut m.multiple_reflection).parameter()
+                .describe("Add the ground-sky multiple reflection (SPECTRL2 Ig, with albedo) to the diffuse irradiance I_S"),
+            V::real("sun_visible_fraction", |m| &mut m.sun_visible_fraction).output().unit("1").depends_on(&[])
+                .describe("Fraction of the solar disc above the aerostat's horizon (factor on the direct irradiance)"),
+            V::real("horizon_dip", |m| &mut m.horizon_dip).output().of_type("Angle").depends_on(&[])
+                .describe("Depression of the horizon below the horizontal at the aerostat (0 with airmass_model = 0)"),
         ]
     }
 

@@ -115,7 +115,8 @@ impl Default for Controller {
             fixed_tether_inclination: 0.0,
             fixed_tether_azimuth: std::f64::consts::PI,
             site_latitude: 50.93f64.to_radians(),
-            sun_min_elevation: 0.0,
+            // Upper limb on the 6 km horizon (the Atmosphere's sun_visible_fraction > 0).
+            sun_min_elevation: control::tracking::sun_visibility_elevation(6000.0),
             park_elevation: 0.0,
             sun_azimuth: std::f64::consts::PI,
             sun_elevation: 0.0,
@@ -321,7 +322,7 @@ impl FmuModel for Controller {
             Var::<Self>::real("site_latitude", |m| &mut m.site_latitude).parameter().of_type("Angle").range(-1.5707963267948966, 1.5707963267948966)
                 .describe("Geodetic latitude: the celestial pole about which the Sun's daily path turns, used by the tracking demand near the tether axis"),
             Var::<Self>::real("sun_min_elevation", |m| &mut m.sun_min_elevation).tunable().of_type("Angle").range(-1.6, 1.6)
-                .describe("Sun tracking starts when the solar elevation reaches this; below it the azimuth is held and the elevation parked"),
+                .describe("Sun tracking starts when the solar elevation reaches this (default: upper limb on the 6 km horizon, -2.752 deg); below it the azimuth is held and the elevation parked"),
             Var::<Self>::real("park_elevation", |m| &mut m.park_elevation).tunable().of_type("Angle").range(-10.0, 10.0)
                 .describe("Elevation demand while the Sun is below sun_min_elevation"),
             Var::<Self>::real("sun_azimuth", |m| &mut m.sun_azimuth).input().of_type("Angle").range(-10.0, 10.0)

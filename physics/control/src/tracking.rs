@@ -38,6 +38,20 @@ pub const TRACKING_TOLERANCE: f64 = 1.81 * PI / 180.0;
 /// Aerostat inertia about the tether axis (4.5.1), kg m².
 pub const AEROSTAT_INERTIA: f64 = 3.21e7;
 
+/// Mean Earth radius (m) of the horizon geometry (as the atmosphere crate's `horizon` module).
+pub const EARTH_RADIUS_M: f64 = 6_371_000.0;
+/// Apparent angular radius of the Sun (rad), 959.63″ at 1 AU.
+pub const SOLAR_ANGULAR_RADIUS: f64 = 959.63 / 3600.0 * PI / 180.0;
+
+/// True solar elevation (rad) at which the Sun's upper limb meets the geometric horizon seen from
+/// `altitude_m`: `−(arccos(R/(R + h)) + R_sun)` (−2.752° at 6 km). Below it no direct light reaches
+/// the aerostat (the Atmosphere's `sun_visible_fraction` is 0), so tracking stops; the thesis
+/// stops at true elevation 0.
+pub fn sun_visibility_elevation(altitude_m: f64) -> f64 {
+    let u = altitude_m.max(0.0) / EARTH_RADIUS_M;
+    -((u * (2.0 + u)).sqrt().atan() + SOLAR_ANGULAR_RADIUS)
+}
+
 /// Width of the super-Gaussian fade of the virtual-Sun offset, in units of sin(tol).
 pub const FADE_WIDTH: f64 = 5.0;
 
@@ -206,6 +220,15 @@ mod tests {
             az.push(d.demand.azimuth);
         }
         (t, az, worst_err)
+    }
+
+    #[test]
+    fn visibility_elevation_is_dip_plus_solar_radius() {
+        let e = sun_visibility_elevation(6000.0);
+        let dip = (EARTH_RADIUS_M / (EARTH_RADIUS_M + 6000.0)).acos();
+        assert!((e + dip + SOLAR_ANGULAR_RADIUS).abs() < 1e-12);
+        assert!((e.to_degrees() + 2.752).abs() < 0.001, "{}", e.to_degrees());
+        assert!((sun_visibility_elevation(0.0) + SOLAR_ANGULAR_RADIUS).abs() < 1e-15);
     }
 
     #[test]
