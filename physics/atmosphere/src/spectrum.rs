@@ -785,6 +785,47 @@ mod tests {
         assert!((r4.reflected / r.reflected - 2.0).abs() < 0.05);
     }
 
+    /// The thesis' Table 5.4 I_R = 17.42 W/m² (I_D 1163.25, midsummer noon at 6 km) is far below
+    /// albedo 0.2: the effective albedo that reproduces it is found by bisection (I_R grows
+    /// monotonically with the albedo) and reported; the multiple ground–sky reflection's share of
+    /// I_S is reported too (Table 5.4: I_S 26.34).
+    #[test]
+    fn effective_albedo_reproducing_table_5_4_reflected_irradiance() {
+        let (z, df) = midsummer_noon();
+        let at = |albedo: f64, multiple: bool| {
+            ClearSkyModel::new(ClearSkyParams { ground_albedo: albedo, sky_ground_multiple_reflection: multiple, ..Default::default() }, 6000.0)
+                .evaluate(z, df)
+        };
+        let (mut lo, mut hi) = (0.0, 0.2);
+        assert!(at(hi, true).reflected > 17.42);
+        for _ in 0..30 {
+            let m = 0.5 * (lo + hi);
+            if at(m, true).reflected < 17.42 {
+                lo = m
+            } else {
+                hi = m
+            }
+        }
+        let eff = 0.5 * (lo + hi);
+        let r02 = at(0.2, true);
+        let re = at(eff, true);
+        let s_off = at(0.2, false).diffuse;
+        let s_eff_off = at(eff, false).diffuse;
+        eprintln!(
+            "albedo 0.2: I_R {:.2}, I_S {:.2} (without ground-sky reflection {:.2}); effective albedo {:.4}: I_R {:.2}, I_S {:.2} (without {:.2})",
+            r02.reflected, r02.diffuse, s_off, eff, re.reflected, re.diffuse, s_eff_off
+        );
+        assert!((re.reflected - 17.42).abs() < 1e-3);
+        // Roughly ten times below 0.2 (I_R nearly linear in the albedo at these values).
+        assert!(eff > 0.015 && eff < 0.03, "{eff}");
+        assert!((eff / 0.2 - re.reflected / r02.reflected).abs() < 0.1 * eff / 0.2);
+        // The switch only removes the ground–sky term from I_S: direct and I_R unchanged.
+        let off = at(0.2, false);
+        assert_eq!(off.direct_normal, r02.direct_normal);
+        assert_eq!(off.reflected, r02.reflected);
+        assert!(off.diffuse < r02.diffuse && off.diffuse > 0.7 * r02.diffuse);
+    }
+
     #[test]
     fn direct_monotonic_in_altitude_and_elevation() {
         let (z, df) = midsummer_noon();
