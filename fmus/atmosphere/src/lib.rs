@@ -252,9 +252,8 @@ impl Atmosphere {
                 1 => atmosphere::AirmassModel::SlantPath,
                 k => return Err(format!("airmass_model = {k}: must be 0 thesis eq 2.42 (Sun set at true elevation 0), 1 slant path from the altitude (Sun visible to the horizon dip)")),
             },
-            // With `refraction`, the slant path and the horizon dip use the standard terrestrial
-            // refraction coefficient (effective Earth radius R/(1 - k)).
-            refraction_coefficient: if self.refraction { atmosphere::horizon::STANDARD_REFRACTION_COEFFICIENT } else { 0.0 },
+            // With `refraction`, the slant path is refracted too (first-order ray bending).
+            refraction: self.refraction,
             ..ClearSkyParams::default()
         };
         if self.ground_altitude > self.altitude {
@@ -399,7 +398,7 @@ impl FmuModel for Atmosphere {
             V::real("delta_t", |m| &mut m.delta_t).parameter().unit("s").range(-100.0, 300.0)
                 .describe("Delta T = TT - UT1 for SPA's ephemeris time (69.2 s in 2025-2026, IERS); unused by PSA"),
             V::boolean("refraction", |m| &mut m.refraction).parameter()
-                .describe("Add Saemundsson refraction to the reported sun_elevation and sun vector, and use the standard terrestrial refraction coefficient 0.13 for the slant path and horizon dip (irradiance evaluated at the true elevation)"),
+                .describe("Add Saemundsson refraction to the reported sun_elevation and sun vector, and refract the slant path (first-order ray bending through the ISA; the Sun then stays visible ~0.9 deg longer below the 6 km horizon)"),
             V::real("albedo", |m| &mut m.albedo).parameter().unit("1").range(0.0, 1.0)
                 .describe("Broadband ground albedo (4.10.1.3) for the reflected irradiance I_R"),
             V::real("solar_constant", |m| &mut m.solar_constant).parameter().of_type("Irradiance").range(1300.0, 1400.0)

@@ -17,8 +17,12 @@
 //!   radius `r_t = (R_e + h) sin Z` and rises again), divided by the vertical column above `h`.
 //!   With the parametrisation `r² = r_t² + x²`, `ds = dx` and the integrand is smooth (no
 //!   `1/√` singularity at the tangent point); steps are sized so the altitude changes by at most
-//!   a quarter of the profile's scale height. Refraction is represented by the same effective
-//!   radius (the ray's curvature `k/R` folded into the Earth's).
+//!   a quarter of the profile's scale height.
+//! * [`refraction_bending`] / [`apparent_zenith`] (option): first-order astronomical refraction
+//!   along the straight reference ray through the ISA (Gladstone–Dale refractivity ∝ density),
+//!   within 4 % of Bennett's formula above 2° at sea level and 11 % low at the horizon (real rays
+//!   curve into the denser air); from 6 km the grazing ray is bent by 0.86°, so the refracted Sun
+//!   stays visible to a true elevation of −3.35°.
 //!
 //! Profiles ([`Species`]): ISA density (layers to 84.85 km) for Rayleigh scattering and the mixed
 //! gases; exponential profiles for aerosol (the 6.63 km scale height implied by eq 2.63) and water
@@ -169,6 +173,86 @@ pub fn relative_airmass(species: Species, altitude_m: f64, zenith: f64, k: f64) 
     slant_column(species, altitude_m, zenith, k).map(|s| if v > 0.0 { s / v } else { 1.0 })
 }
 
+/// Refractivity `n − 1` of air at ISA sea-level density (visible light, ~550 nm).
+pub const SEA_LEVEL_REFRACTIVITY: f64 = 2.77e-4;
+
+/// Astronomical refraction (rad) accumulated along the ray that leaves the observer at altitude
+/// `altitude_m` at **apparent** zenith angle `apparent_zenith`, to first order in the refractivity:
+/// the ray's curvature is `|dn/dz| sinθ / n` (θ the local zenith angle of the ray,
+/// `sinθ = r_t/r` on the straight reference ray), `n − 1 = SEA_LEVEL_REFRACTIVITY · ρ/ρ_ISA(0)`
+/// (Gladstone–Dale), so the bending is `∫ (n₀ − 1)/ρ₀ |dρ/dz| (r_t/r) ds` over the ISA profile.
+/// `None` if the ray meets the ground. The true zenith of the source is `Z_a + bending`.
+pub fn refraction_bending(altitude_m: f64, apparent_zenith: f64) -> Option<f64> {
+    let r0 = EARTH_RADIUS_M + altitude_m;
+    let (rt, x0) = ray(r0, apparent_zenith);
+    if x0 < 0.0 && rt <= EARTH_RADIUS_M {
+        return None;
+    }
+    let rho0 = isa_full_density(0.0);
+    let rtop = EARTH_RADIUS_M + ATMOSPHERE_TOP_M;
+    let x1 = (rtop * rtop - rt * rt).max(0.0).sqrt();
+    let slope = |z: f64| {
+        let d = 5.0;
+        (isa_full_density((z - d).max(0.0)) - isa_full_density(z + d)) / (2.0 * d)
+    };
+    let g = 0.5 / 3f64.sqrt();
+    let (mut x, mut sum, mut n) = (x0, 0.0, 0);
+    let f = |x: f64| {
+        let r = (rt * rt + x * x).sqrt();
+        slope(r - EARTH_RADIUS_M) * rt / r
+    };
+    while x < x1 && n < 200_000 {
+        let r = (rt * rt + x * x).sqrt();
+        let dx = (0.25 * 6000.0 * r / x.abs().max(1.0)).min(20_000.0).min(x1 - x).max(1e-3);
+        let m = x + 0.5 * dx;
+        sum += 0.5 * dx * (f(m - g * dx) + f(m + g * dx));
+        x += dx;
+        n += 1;
+    }
+    Some(SEA_LEVEL_REFRACTIVITY / rho0 * sum)
+}
+
+/// Largest apparent zenith (rad) whose ray clears the ground from `altitude_m`: `π/2 + dip`.
+pub fn grazing_apparent_zenith(altitude_m: f64) -> f64 {
+    std::f64::consts::FRAC_PI_2 + horizon_dip(altitude_m, 0.0) - 1e-9
+}
+
+/// Apparent zenith (rad) of a source at true zenith `true_zenith` seen from `altitude_m` with the
+/// refraction of [`refraction_bending`] (`Z_t = Z_a + bending(Z_a)`, solved by bisection), or
+/// `None` if even the grazing ray's source lies above `true_zenith`… i.e. the source is below the
+/// refracted horizon.
+pub fn apparent_zenith(altitude_m: f64, true_zenith: f64) -> Option<f64> {
+    let zg = grazing_apparent_zenith(altitude_m);
+    let t = |za: f64| za + refraction_bending(altitude_m, za).unwrap_or(0.0);
+    if true_zenith > t(zg) {
+        return None;
+    }
+    let (mut lo, mut hi) = ((true_zenith - 0.05).max(0.0), true_zenith.min(zg));
+    if t(lo) > true_zenith {
+        lo = 0.0;
+    }
+    for _ in 0..40 {
+        let m = 0.5 * (lo + hi);
+        if t(m) < true_zenith {
+            lo = m
+        } else {
+            hi = m
+        }
+    }
+    Some(0.5 * (lo + hi))
+}
+
+/// Largest true zenith (rad) visible from `altitude_m`: `π/2 + dip`, plus the grazing ray's
+/// bending if `refracted`.
+pub fn true_zenith_limit(altitude_m: f64, refracted: bool) -> f64 {
+    let zg = grazing_apparent_zenith(altitude_m);
+    if refracted {
+        zg + refraction_bending(altitude_m, zg).unwrap_or(0.0)
+    } else {
+        zg
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -279,5 +363,28 @@ mod tests {
         let far = slant_column(Species::Air, 0.0, FRAC_PI_2, 0.0).unwrap();
         let full = slant_column(Species::Air, 6000.0, FRAC_PI_2 + d - 1e-9, 0.0).unwrap();
         assert!(full > far && full < 2.0 * far);
+    }
+
+    #[test]
+    fn refraction_at_sea_level_against_bennett_and_from_6km() {
+        // Bennett (1982): R = 1/tan(h + 7.31/(h + 4.4)) arcmin at apparent elevation h (deg),
+        // 1010 hPa / 10 °C; ISA sea level is 1013 hPa / 15 °C (factor 0.985).
+        let bennett = |h: f64| 1.0 / (h + 7.31 / (h + 4.4)).to_radians().tan() * (1013.25 / 1010.0) * (283.0 / 288.15);
+        for (h, tol) in [(45.0, 0.04), (10.0, 0.04), (2.0, 0.06), (0.0, 0.12)] {
+            eprintln!("h {h}: {:.3}′ (Bennett {:.3}′)", refraction_bending(0.0, (90.0f64 - h).to_radians()).unwrap().to_degrees() * 60.0, bennett(h));
+            let r = refraction_bending(0.0, (90.0f64 - h).to_radians()).unwrap().to_degrees() * 60.0;
+            assert!((r / bennett(h) - 1.0).abs() < tol, "h {h}: {r}′ vs {}′", bennett(h));
+        }
+        // From 6 km: less at the horizontal (thinner air), most along the grazing ray (through
+        // the dense lower air twice).
+        let r90 = refraction_bending(6000.0, FRAC_PI_2).unwrap();
+        let rg = refraction_bending(6000.0, grazing_apparent_zenith(6000.0)).unwrap();
+        let r0 = refraction_bending(0.0, FRAC_PI_2).unwrap();
+        assert!(r90 < r0 && rg > r0 && rg < 2.2 * r0, "{r90} {rg} {r0}");
+        // Apparent zenith inverts the bending; the refracted horizon is lower than the geometric.
+        let za = apparent_zenith(6000.0, FRAC_PI_2 + 0.03).unwrap();
+        assert!((za + refraction_bending(6000.0, za).unwrap() - (FRAC_PI_2 + 0.03)).abs() < 1e-9);
+        assert!(true_zenith_limit(6000.0, true) > true_zenith_limit(6000.0, false));
+        assert!(apparent_zenith(6000.0, true_zenith_limit(6000.0, true) + 1e-6).is_none());
     }
 }

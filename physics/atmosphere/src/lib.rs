@@ -161,7 +161,9 @@ pub struct EnvironmentOutputs {
     /// Fraction (0…1) of the solar disc above the observer's horizon (the factor applied to
     /// `direct_normal`); with the thesis' eq 2.42 airmass 1 above true elevation 0, else 0.
     pub sun_visible_fraction: f64,
-    /// Depression of the horizon below the horizontal at the observer, rad (0 with eq 2.42).
+    /// Depression below the horizontal of the lowest true solar elevation whose beam reaches the
+    /// observer (the horizon dip, plus the grazing ray's bending if the slant path is refracted),
+    /// rad (0 with eq 2.42).
     pub horizon_dip: f64,
 }
 
@@ -232,8 +234,8 @@ impl Environment {
             horizon: match config.clear_sky.airmass {
                 spectrum::AirmassModel::Eq242 => (0.0, std::f64::consts::FRAC_PI_2),
                 spectrum::AirmassModel::SlantPath => {
-                    let d = horizon::horizon_dip(h, config.clear_sky.refraction_coefficient);
-                    (d, std::f64::consts::FRAC_PI_2 + d)
+                    let z = horizon::true_zenith_limit(h, config.clear_sky.refraction);
+                    (z - std::f64::consts::FRAC_PI_2, z)
                 }
             },
         };
@@ -309,7 +311,7 @@ impl Environment {
         let (z_eval, visible) = if dip == 0.0 {
             (sun.zenith, if sun.zenith < z_lim { 1.0 } else { 0.0 })
         } else {
-            let f = horizon::disc_visible_fraction(sun.elevation + dip, horizon::SOLAR_ANGULAR_RADIUS * df.sqrt());
+            let f = horizon::disc_visible_fraction(z_lim - sun.zenith, horizon::SOLAR_ANGULAR_RADIUS * df.sqrt());
             (sun.zenith.min(z_lim - 1e-7), f)
         };
         let mut irr = self.sky.evaluate(z_eval, df);

@@ -204,9 +204,11 @@ pub struct ClearSkyParams {
     /// (default; the Sun stays visible down to the horizon dip) or the thesis' eq 2.42 sea-level
     /// fits (Sun set at true elevation 0°).
     pub airmass: AirmassModel,
-    /// Terrestrial refraction coefficient `k` of the slant path and horizon dip (0: straight rays,
-    /// geometric horizon; [`crate::horizon::STANDARD_REFRACTION_COEFFICIENT`] with refraction).
-    pub refraction_coefficient: f64,
+    /// Refract the slant path ([`AirmassModel::SlantPath`] only): the beam of a Sun at true zenith
+    /// `Z_t` arrives at the apparent zenith `Z_a` with `Z_t = Z_a + bending(Z_a)`
+    /// ([`crate::horizon::refraction_bending`]); airmasses along `Z_a`; visible to the grazing ray's
+    /// `Z_t` (default false: straight rays, geometric horizon).
+    pub refraction: bool,
 }
 
 /// How the relative airmasses of the clear-sky model are obtained.
@@ -238,7 +240,7 @@ impl Default for ClearSkyParams {
             aerosol_asymmetry: 0.65,
             sky_ground_multiple_reflection: true,
             airmass: AirmassModel::default(),
-            refraction_coefficient: 0.0,
+            refraction: false,
         }
     }
 }
@@ -408,8 +410,7 @@ impl ClearSkyModel {
             .collect();
         let cs = wl.iter().map(|&l| if l <= 450.0 { ((l + 550.0) / 1000.0).powf(1.8) } else { 1.0 }).collect();
         let species = airmass_species(&params);
-        let k = params.refraction_coefficient;
-        let vcol = |h: f64| species.map(|sp| crate::horizon::slant_column(sp, h, 0.0, k).unwrap_or(0.0));
+        let vcol = |h: f64| species.map(|sp| crate::horizon::slant_column(sp, h, 0.0, 0.0).unwrap_or(0.0));
         let vertical_columns = [vcol(altitude_m), vcol(params.ground_altitude_m)];
         Self {
             params,
@@ -433,7 +434,7 @@ impl ClearSkyModel {
         match self.params.airmass {
             AirmassModel::Eq242 => 90.0,
             AirmassModel::SlantPath => {
-                90.0 + crate::horizon::horizon_dip(self.altitude_m, self.params.refraction_coefficient).to_degrees()
+                crate::horizon::true_zenith_limit(self.altitude_m, self.params.refraction).to_degrees()
             }
         }
     }
@@ -455,9 +456,10 @@ impl ClearSkyModel {
                 let species = airmass_species(&self.params);
                 let (h, v) = if ground { (self.ground_altitude_m, &self.vertical_columns[1]) } else { (self.altitude_m, &self.vertical_columns[0]) };
                 let z = zenith_deg.to_radians();
+                let z = if self.params.refraction { crate::horizon::apparent_zenith(h, z)? } else { z };
                 let mut m = [0.0; 5];
                 for i in 0..5 {
-                    let s = crate::horizon::slant_column(species[i], h, z, self.params.refraction_coefficient)?;
+                    let s = crate::horizon::slant_column(species[i], h, z, 0.0)?;
                     m[i] = if v[i] > 0.0 { s / v[i] } else { 1.0 };
                 }
                 Some(m)

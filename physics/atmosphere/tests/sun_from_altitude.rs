@@ -5,8 +5,12 @@ use atmosphere::horizon::{horizon_dip, SOLAR_ANGULAR_RADIUS};
 use atmosphere::{AirmassModel, ClearSkyParams, Environment, EnvironmentConfig, UtcDateTime};
 
 fn env(airmass: AirmassModel) -> Environment {
+    env_r(airmass, false)
+}
+
+fn env_r(airmass: AirmassModel, refraction: bool) -> Environment {
     let mut c = EnvironmentConfig::default();
-    c.clear_sky = ClearSkyParams { airmass, ..c.clear_sky };
+    c.clear_sky = ClearSkyParams { airmass, refraction, ..c.clear_sky };
     Environment::new(c, UtcDateTime::new(2026, 6, 21, 0, 0, 0.0))
 }
 
@@ -48,6 +52,7 @@ fn crossing(lo: f64, hi: f64, f: impl Fn(f64) -> bool) -> f64 {
 fn direct_diffuse_and_reflected_fall_to_zero_continuously_at_sunset_and_sunrise() {
     let e = env(AirmassModel::SlantPath);
     let thesis = env(AirmassModel::Eq242);
+    let refracted = env_r(AirmassModel::SlantPath, true);
     // Sunrise ≈ 03:43 UTC, sunset ≈ 20:20 UTC at sea level; windows of 1 h around each.
     for (t0, t1) in [(2.5 * 3600.0, 4.5 * 3600.0), (19.5 * 3600.0, 21.5 * 3600.0)] {
         let r = max_rates(&e, t0, t1);
@@ -58,6 +63,8 @@ fn direct_diffuse_and_reflected_fall_to_zero_continuously_at_sunset_and_sunrise(
         assert!(rt[0] > 200.0, "{rt:?}");
         assert!(r[0] < 40.0, "direct {r:?}");
         assert!(r[1] < 2.0 && r[2] < 5.0, "diffuse/reflected {r:?}");
+        let rr = max_rates(&refracted, t0, t1);
+        assert!(rr[0] < 40.0 && rr[1] < 2.0 && rr[2] < 5.0, "refracted {rr:?}");
     }
 }
 
