@@ -83,8 +83,11 @@ def test_simulate_default_experiment(fmu):
           f"I_R {r['reflected_irradiance'][i]:.1f}, I_0 {r['extraterrestrial_irradiance'][i]:.1f} W/m2")
     assert 62.2 < el[i] < 62.8
     assert 1100 < r["direct_normal_irradiance"][i] < 1200
-    night = el < 0
+    # From 6 km the beam reaches the aerostat until the Sun's upper limb meets the dipped horizon
+    # (dip 2.486 deg + solar radius 0.267 deg; airmass_model = 1, the default).
+    night = el < -(2.486 + 959.63 / 3600.0) - 0.01
     assert np.all(r["direct_normal_irradiance"][night] == 0.0)
+    assert np.all(r["diffuse_irradiance"][el < 0] == 0.0)
     assert np.all(r["air_temperature"] == pytest.approx(249.15))  # ISA at 6 km (eq 2.65)
     assert np.all(r["air_density"] == pytest.approx(0.6597, abs=1e-4))
     vec = np.stack([r["sun_vector_x"], r["sun_vector_y"], r["sun_vector_z"]])
