@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Radiation-model fidelity report: the thesis' model against the exact one, side by side.
 #
-#   scripts/fidelity-report.sh [--no-build] [--quick]     # writes results/fidelity.md (+ CSVs in results/fidelity/)
+#   scripts/fidelity-report.sh [--no-build] [--quick] [--reuse]   # writes results/fidelity.md (+ runs in results/fidelity/)
+#
+# --reuse keeps the runs already in results/fidelity/ (only missing ones are made).
 #
 # "thesis" = SolarArray.diffuse_model=0 (eq A.17, clipped cosine term), Atmosphere.airmass_model=0 (eq 2.42
 # sea-level airmass, Sun set at true elevation 0), Thermal.diffuse_clipping=true, Controller.sun_min_elevation=0;
@@ -14,13 +16,16 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 T="${CARGO_TARGET_DIR:-target}"
-BUILD=1; DAYS=()
+BUILD=1; DAYS=(); REUSE=0
 for a in "$@"; do
   case "$a" in
     --no-build) BUILD=0 ;;
     --quick) DAYS=(--days 80,172,266,355) ;;
+    --reuse) REUSE=1 ;;
   esac
 done
+# true if the run producing $1 must be made
+need() { [[ $REUSE == 0 || ! -s "$1" ]]; }
 if [[ $BUILD == 1 ]]; then
   cargo xtask package >/dev/null
   cargo build --release --quiet -p aerostat-master -p annual-energy
@@ -39,16 +44,22 @@ echo "Table 3.1 ..." >&2
 TABLE31=$(cargo run --release --quiet -p solar-array-fmu --example fidelity -- --fmu-dir "$T/fmu")
 
 echo "annual study ..." >&2
-"$T/release/annual-energy" --fmu-dir "$T/fmu" --out-dir "$OUT/annual-thesis" "${DAYS[@]}" \
+need "$OUT/annual-thesis/annual-energy.md" && "$T/release/annual-energy" --fmu-dir "$T/fmu" --out-dir "$OUT/annual-thesis" "${DAYS[@]}" \
   --set Tracking.diffuse_model=0 --set Vertical.diffuse_model=0 --set Atmosphere.airmass_model=0 >/dev/null
-"$T/release/annual-energy" --fmu-dir "$T/fmu" --out-dir "$OUT/annual-exact" "${DAYS[@]}" \
+need "$OUT/annual-exact/annual-energy.md" && "$T/release/annual-energy" --fmu-dir "$T/fmu" --out-dir "$OUT/annual-exact" "${DAYS[@]}" \
   --set Tracking.diffuse_model=1 --set Vertical.diffuse_model=1 --set Atmosphere.airmass_model=1 >/dev/null
 
 echo "coupled midsummer day (two runs) ..." >&2
-"$A" run examples/aerostat-midsummer.ssd --fmu-dir "$T/fmu" "${RATES[@]}" --stop 65400 "${THESIS_SETS[@]}" \
+need "$OUT/midsummer-thesis.csv" && "$A" run examples/aerostat-midsummer.ssd --fmu-dir "$T/fmu" "${RATES[@]}" --stop 65400 "${THESIS_SETS[@]}" \
   --output-interval 5 --output "$OUT/midsummer-thesis.csv" >/dev/null
-"$A" run examples/aerostat-midsummer.ssd --fmu-dir "$T/fmu" "${RATES[@]}" --stop 65400 "${EXACT_SETS[@]}" \
+need "$OUT/midsummer-exact.csv" && "$A" run examples/aerostat-midsummer.ssd --fmu-dir "$T/fmu" "${RATES[@]}" --stop 65400 "${EXACT_SETS[@]}" \
   --output-interval 5 --output "$OUT/midsummer-exact.csv" >/dev/null
+
+echo "whole-system gust (300 s rise as in the scenario, 24.4 s rise as Table 4.2 implies) ..." >&2
+GUST_RUN=(--step 0.05 --component-step Tether=0.1 --component-step SolarArray=1 --component-step Thermal=20 --output-interval 0.5)
+need "$OUT/gust-300s.csv" && "$A" run examples/aerostat-gust.ssd --fmu-dir "$T/fmu" "${GUST_RUN[@]}" --output "$OUT/gust-300s.csv" >/dev/null
+need "$OUT/gust-24s.csv" && "$A" run examples/aerostat-gust.ssd --fmu-dir "$T/fmu" "${GUST_RUN[@]}" \
+  --set Tether.gust_rise=24.4 --set Tether.gust_fall=24.4 --set Tether.gust_onset=1775.6 --output "$OUT/gust-24s.csv" >/dev/null
 
 echo "sunrise/sunset, gust bound ..." >&2
 SUN=$(cargo run --release --quiet -p atmosphere --example sun_from_altitude)
@@ -79,9 +90,11 @@ def hm(t):
 
 def annual(path):
     txt = open(path + "/annual-energy.md").read()
-    m = re.search(r"total energy over the (\d+) days \| \*\*([\d.]+) MWh\*\* \| \*\*([\d.]+) MWh\*\* \| \*\*([\d.]+)\*\*", txt)
+    m = re.search(r"\| (annual energy|total energy over the \d+ days) \| \*\*([\d.]+) MWh\*\* \| \*\*([\d.]+) MWh\*\* \| \*\*([\d.]+)\*\*", txt)
+    n = re.search(r"^(\d+) days of", txt, re.M)
     p = re.search(r"largest peak power \| ([\d.]+) kW[^|]*\| ([\d.]+) kW", txt)
-    return m.groups(), p.groups()
+    g = m.groups()
+    return (n.group(1) if n else "365", g[1], g[2], g[3]), p.groups()
 
 def day(path):
     c = load(path)
@@ -116,6 +129,9 @@ rows = []
 for name in ["thesis", "exact"]:
     r, j, e = day(f"{out}/midsummer-{name}.csv")
     rows.append((name, r, j, e))
+print("Thermal computes its own absorbed and converted power; its `diffuse_clipping` parameter is set for the thesis run, but the "
+      "Thermal FMU's `config()` does not pass it to the model yet, so Thermal uses the view-factor form in both runs and the "
+      "differences below come from the Sun model (sunrise/sunset from 6 km) and the SolarArray's diffuse model.\n")
 print("| model | super-pressure min (time) / max (time), Pa | gas temperature min / max, K | max cell temperature, K | array energy, kWh | largest power change in 60 s, kW |")
 print("|---|---|---|---|---|---|")
 for name, r, j, e in rows:
@@ -129,5 +145,21 @@ print("Midsummer noon at 6 km (Table 5.4 conditions): " + (albedo.strip() or "(r
       ". The thesis' I_R = 17.42 W/m² corresponds to that effective albedo; `Atmosphere.albedo` and `Atmosphere.multiple_reflection` set the term.\n")
 print("## Gust response (Fig 4.50, Table 4.2)\n")
 print(gust + "\n")
+print("Whole system (examples/aerostat-gust.ssd, 7 FMUs, exact radiation model; gust peak at solar noon):\n")
+print("| gust (10.5 m/s, 1 − cos) | largest pointing error, deg | largest tether-top inclination rate (1 s), °/s | largest azimuth / elevation actuation rate (1 s), °/s | inclination range, deg |")
+print("|---|---|---|---|---|")
+import math
+for label, f in [("300 s rise and fall (scenario)", "gust-300s"), ("24.4 s rise and fall (Table 4.2's rate, inertia-free reading)", "gust-24s")]:
+    c = load(f"{out}/{f}.csv")
+    t = c["time"]
+    def rate(name, scale=1.0):
+        v = c.get(name)
+        if v is None:
+            return float("nan")
+        return max(abs(v[k + 2] - v[k]) / (t[k + 2] - t[k]) for k in range(len(v) - 2)) * scale
+    inc = c["Tether.inclination_deg"]
+    pe = max(x for x in c["Controller.pointing_error_deg"] if x == x)
+    print(f"| {label} | {pe:.2f} | {rate('Tether.inclination_deg'):.3f} | {rate('AzimuthDrive.azimuth', 180 / math.pi):.3f} / {rate('ElevationDrive.angle', 180 / math.pi):.3f} | {min(inc):.2f}–{max(inc):.2f} |")
+print()
 PY
 cat results/fidelity.md

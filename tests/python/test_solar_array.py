@@ -271,7 +271,8 @@ def test_midsummer_coupled(aerostat, tmp_path):
         pdif = d["SolarArray.diffuse_reflected_power"]
         e = d["SolarArray.energy"]
         i = int(np.argmax(p))
-        night = el < 0.0
+        # below the 6 km horizon (dip 2.486 deg + solar radius): no beam (Atmosphere airmass_model = 1)
+        night = el < -math.radians(2.486 + 959.63 / 3600.0 + 0.01)
         e_trapz = float(np.sum(0.5 * np.diff(t) * (p[1:] + p[:-1])))
         res[cfg] = dict(peak=p[i], t_peak=t[i], energy=e[-1], el_peak=el[i],
                         e_diffuse=float(np.sum(0.5 * np.diff(t) * (pdif[1:] + pdif[:-1]))))
