@@ -33,3 +33,19 @@ def run_aerostat(args, env_extra=None):
     env = dict(os.environ)
     env.update(env_extra or {})
     return subprocess.run([str(AEROSTAT), *map(str, args)], capture_output=True, text=True, env=env, cwd=ROOT)
+
+
+def pytest_terminal_summary(terminalreporter):
+    """Prints the interop matrix (tests/python/interop.py) and writes results/interop-matrix.md."""
+    import sys
+
+    interop = sys.modules.get("interop")
+    if interop is None or not any(interop.MATRIX.values()):
+        return
+    text = interop.matrix_markdown()
+    out = ROOT / "results" / "interop-matrix.md"
+    out.parent.mkdir(exist_ok=True)
+    out.write_text(text + "\n")
+    terminalreporter.write_sep("=", "interop matrix")
+    terminalreporter.write_line(text)
+    terminalreporter.write_line(f"(written to {out})")

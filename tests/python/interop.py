@@ -233,13 +233,18 @@ def run_ecos(ssp, start, stop, h):
 
 # ---------------------------------------------------------------------------- comparison
 
+# Smallest column magnitude a difference is measured against (SI units: 1 um, 1 urad, 1 uW...), so
+# that a column that is zero up to rounding (1e-27 m) does not turn its noise into 100 %.
+SCALE_FLOOR = 1e-6
+
+
 @dataclasses.dataclass
 class Agreement:
     compared: int                # columns compared
     rows: int
     worst_column: str
     worst_abs: float
-    worst_rel: float             # largest |a - b| / max(|b|) over the window, over the columns
+    worst_rel: float             # largest |a - b| / max(max |b|, SCALE_FLOOR) over the window and columns
     per_column: dict
 
 
@@ -251,8 +256,8 @@ def agreement(tool_cols, master, pairs, rows):
         a = tool_cols[tc][ti]
         b = master[mc][mi]
         d = float(np.max(np.abs(a - b))) if len(a) else 0.0
-        scale = float(np.max(np.abs(b))) if len(b) else 0.0
-        per[tc] = (d, d / scale if scale > 0 else d)
+        scale = max(float(np.max(np.abs(b))) if len(b) else 0.0, SCALE_FLOOR)
+        per[tc] = (d, d / scale)
     worst = max(per, key=lambda k: per[k][1])
     return Agreement(len(per), len(ti), worst, per[worst][0], per[worst][1], per)
 
@@ -262,13 +267,15 @@ def master_column(path, conns_by_end):
     return conns_by_end.get(path, path)
 
 
-def compare_fmpy(ssd, fm, master):
+def compare_fmpy(ssd, fm, master, first_row=1):
+    """fmpy's rows from `first_row` on (row 0 holds the step with unpropagated zero inputs)."""
     by_end = connections(ssd)
     pairs = [(c.path, master_column(c.path, by_end)) for c in connectors(ssd)]
     pairs = [(a, b) for a, b in pairs if b in master]
     n = min(len(fm["time"]), len(master["time"]) - 1)
-    assert np.allclose(fm["time"][:n] + (master["time"][1] - master["time"][0]), master["time"][1:n + 1])
-    return agreement(fm, master, pairs, (np.arange(n), np.arange(1, n + 1)))
+    h = master["time"][1] - master["time"][0]
+    assert np.allclose(fm["time"][:n] + h, master["time"][1:n + 1], rtol=0, atol=1e-9)
+    return agreement(fm, master, pairs, (np.arange(first_row, n), np.arange(first_row + 1, n + 1)))
 
 
 def compare_ecos(ssd, ec, master):

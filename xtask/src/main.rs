@@ -1,6 +1,8 @@
 //! Build tasks: `cargo xtask package` builds every FMU in release mode, writes
 //! `target/fmu/<ModelIdentifier>.fmu`, and assembles every `examples/<name>.ssd` into
-//! `target/ssp/<name>.ssp` with the FMUs it names.
+//! `target/ssp/<name>.ssp` with the FMUs it names. `cargo xtask reference` also runs each FMU's
+//! default experiment alone in the master, at its start values, and writes the reference output
+//! `fmus/<dir>/<ModelIdentifier>_ref.csv` (as the Modelica Reference-FMUs ship theirs).
 
 use anyhow::{bail, Context, Result};
 use std::fs;
@@ -184,6 +186,91 @@ fn package_ssps(root: &Path) -> Result<()> {
     Ok(())
 }
 
+/// Rows kept in a reference CSV, about: the default experiment is recorded every
+/// `REFERENCE_ROWS`-th of its length (a multiple of its step).
+const REFERENCE_ROWS: f64 = 120.0;
+
+/// `startTime`, `stopTime`, `stepSize` of a model description's DefaultExperiment.
+fn default_experiment(xml: &str) -> Result<(f64, f64, f64)> {
+    let mut reader = quick_xml::Reader::from_str(xml);
+    loop {
+        match reader.read_event() {
+            Ok(quick_xml::events::Event::Start(e)) | Ok(quick_xml::events::Event::Empty(e))
+                if e.name().as_ref() == b"DefaultExperiment" =>
+            {
+                let get = |k: &[u8]| -> Option<f64> {
+                    e.attributes().flatten().find(|a| a.key.as_ref() == k).and_then(|a| a.unescape_value().ok()?.parse().ok())
+                };
+                let (Some(start), Some(stop), Some(step)) = (get(b"startTime"), get(b"stopTime"), get(b"stepSize")) else {
+                    bail!("DefaultExperiment needs startTime, stopTime and stepSize");
+                };
+                return Ok((start, stop, step));
+            }
+            Ok(quick_xml::events::Event::Eof) => bail!("no DefaultExperiment"),
+            Err(e) => bail!("model description: {e}"),
+            _ => {}
+        }
+    }
+}
+
+/// Runs every FMU's default experiment alone in the master (inputs and parameters at their start
+/// values) and writes `fmus/<dir>/<Id>_ref.csv`: `time` and every output, full precision.
+fn write_references(root: &Path, crates: &[FmuCrate]) -> Result<()> {
+    let status = Command::new(cargo())
+        .current_dir(root)
+        .args(["build", "--release", "--quiet", "-p", "aerostat-master"])
+        .status()
+        .context("running cargo build")?;
+    if !status.success() {
+        bail!("cargo build --release -p aerostat-master failed");
+    }
+    let target = std::env::var("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|_| root.join("target"));
+    let work = target.join("reference");
+    fs::create_dir_all(&work)?;
+    for c in crates {
+        let id = &c.identifier;
+        let xml = description_from_binary(&target.join("release").join(format!("lib{id}.so")))?;
+        let (start, stop, step) = default_experiment(&xml).with_context(|| format!("{id}"))?;
+        let interval = step * ((stop - start) / step / REFERENCE_ROWS).round().max(1.0);
+        let ssd = work.join(format!("{id}.ssd"));
+        fs::write(
+            &ssd,
+            format!(
+                "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<ssd:SystemStructureDescription \
+                 xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureDescription\" version=\"1.0\" name=\"{id}-reference\">\n  \
+                 <ssd:System name=\"{id}Reference\">\n    <ssd:Elements>\n      \
+                 <ssd:Component name=\"{id}\" type=\"application/x-fmu-sharedlibrary\" source=\"resources/{id}.fmu\"/>\n    \
+                 </ssd:Elements>\n  </ssd:System>\n</ssd:SystemStructureDescription>\n"
+            ),
+        )?;
+        let csv = work.join(format!("{id}.csv"));
+        let status = Command::new(target.join("release").join("aerostat"))
+            .current_dir(root)
+            .arg("run")
+            .arg(&ssd)
+            .arg("--fmu-dir")
+            .arg(target.join("fmu"))
+            .args(["--start", &start.to_string(), "--stop", &stop.to_string(), "--step", &step.to_string()])
+            .args(["--output-interval", &interval.to_string()])
+            .arg("--output")
+            .arg(&csv)
+            .status()
+            .context("running aerostat")?;
+        if !status.success() {
+            bail!("{id}: aerostat run of the default experiment failed");
+        }
+        // columns `Id.variable` -> `variable`
+        let text = fs::read_to_string(&csv)?;
+        let (header, rows) = text.split_once('\n').context("empty CSV")?;
+        let prefix = format!("{id}.");
+        let header: Vec<&str> = header.split(',').map(|h| h.strip_prefix(prefix.as_str()).unwrap_or(h)).collect();
+        let out = c.dir.join(format!("{id}_ref.csv"));
+        fs::write(&out, format!("{}\n{rows}", header.join(",")))?;
+        println!("wrote {} ({start}-{stop} s, step {step} s, every {interval} s)", out.display());
+    }
+    Ok(())
+}
+
 fn main() -> Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let root = workspace_root();
@@ -197,6 +284,11 @@ fn main() -> Result<()> {
             package_ssps(&root)?;
             Ok(())
         }
+        Some("reference") => {
+            let crates = fmu_crates(&root)?;
+            package_fmus(&root, &crates)?;
+            write_references(&root, &crates)
+        }
         Some("list") => {
             for c in fmu_crates(&root)? {
                 println!("{}\t{}\t{}", c.identifier, c.package, c.dir.display());
@@ -204,7 +296,7 @@ fn main() -> Result<()> {
             Ok(())
         }
         _ => {
-            eprintln!("usage: cargo xtask package   build all FMUs (target/fmu) and SSPs (target/ssp)\n       cargo xtask list      list the FMU crates");
+            eprintln!("usage: cargo xtask package   build all FMUs (target/fmu) and SSPs (target/ssp)\n       cargo xtask reference write fmus/*/<Id>_ref.csv from each FMU's default experiment run alone in the master\n       cargo xtask list      list the FMU crates");
             std::process::exit(2)
         }
     }

@@ -393,7 +393,7 @@ impl FmuModel for SolarArray {
                 .describe("beta_g: angle between the array axis and the downward vertical (pi/2 + axis elevation); ignored with perfect_tracking"),
             V::real("sun_elevation", |m| &mut m.sun_elevation).input().of_type("Angle").range(-FRAC_PI_2, FRAC_PI_2)
                 .describe("Solar elevation; used only with perfect_tracking"),
-            V::real("cell_temperature", |m| &mut m.cell_temperature).input().of_type("Temperature").range(1.0, 1000.0)
+            V::real("cell_temperature", |m| &mut m.cell_temperature).input().of_type("Temperature").range(0.0, 1000.0)
                 .describe("Solar-cell temperature T of eq 5.42"),
             // ---- calculated parameter
             V::real("array_area", |m| &mut m.array_area).calculated_parameter().unit("m2")

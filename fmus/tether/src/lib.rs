@@ -23,7 +23,7 @@ use fmi_export::{FmuModel, Log, ModelError, Var};
 use serde::{Deserialize, Serialize};
 use tether::{
     solve_static, table_2_1, DiscreteGust, DynamicOptions, DynamicTether, StaticOptions, StaticSolution,
-    TetherInputs, TetherOutputs, TetherParams,
+    TetherError, TetherInputs, TetherOutputs, TetherParams,
 };
 
 pub use air::{Air, SharedAtmosphereAir};
@@ -277,16 +277,34 @@ impl Tether {
     }
 
     /// Static mode: re-solve if the inputs at time t differ from the cached ones.
-    fn evaluate_static(&mut self, t: f64) -> Result<(), String> {
+    ///
+    /// Inputs that admit no equilibrium (slack tether: the net lift cannot hold the tether up)
+    /// once an equilibrium has been found keep that last equilibrium, with a warning naming the
+    /// net lift: an importer may step with inputs it has not yet propagated (fmpy's SSP loop sets
+    /// every connected input to 0 for its first step). At initialisation it stays an error.
+    fn evaluate_static(&mut self, t: f64, log: &mut dyn Log) -> Result<(), String> {
         let inp = self.inputs_at(t);
         let key = Self::key(&inp);
         if self.static_key == Some(key) {
             return Ok(());
         }
-        let s = self.solve_static(&inp)?;
-        self.publish(&s.outputs(), inp.gust_along_m_s);
-        self.static_key = Some(key);
-        Ok(())
+        let air = self.air()?;
+        match solve_static(&self.params(), &air, &inp, &self.static_options()) {
+            Ok(s) => {
+                self.publish(&s.outputs(), inp.gust_along_m_s);
+                self.static_key = Some(key);
+                Ok(())
+            }
+            Err(TetherError::Slack) if self.static_key.is_some() => {
+                log.warning(&format!(
+                    "net_lift = {} N (net lift used {} N) at t = {t}: no static equilibrium (slack tether); \
+                     the outputs keep the last equilibrium",
+                    self.net_lift, inp.net_lift_n
+                ));
+                Ok(())
+            }
+            Err(e) => Err(e.to_string()),
+        }
     }
 
     /// Builds the dynamic model at rest on the static solution for `inputs`.
@@ -426,7 +444,7 @@ impl FmuModel for Tether {
         DefaultExperiment { start_time: 0.0, stop_time: 600.0, step_size: 0.1, tolerance: None }
     }
 
-    fn initialize(&mut self, t0: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
+    fn initialize(&mut self, t0: f64, log: &mut dyn Log) -> Result<(), ModelError> {
         self.validate().map_err(ModelError::Error)?;
         self.static_key = None;
         self.dynamic = None;
@@ -434,7 +452,7 @@ impl FmuModel for Tether {
         self.internal_step = 0.0;
         let inp = self.inputs_at(t0);
         if self.mode == 0 {
-            self.evaluate_static(t0).map_err(ModelError::Error)
+            self.evaluate_static(t0, log).map_err(ModelError::Error)
         } else {
             let m = self.build_dynamic(&inp).map_err(ModelError::Error)?;
             self.init_inputs = [inp.net_lift_n, inp.wind_speed_ref_m_s, inp.wind_from_azimuth_rad, inp.gust_along_m_s];
@@ -446,9 +464,9 @@ impl FmuModel for Tether {
         }
     }
 
-    fn update_outputs(&mut self, t: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
+    fn update_outputs(&mut self, t: f64, log: &mut dyn Log) -> Result<(), ModelError> {
         if self.mode == 0 {
-            self.evaluate_static(t).map_err(ModelError::Discard)
+            self.evaluate_static(t, log).map_err(ModelError::Discard)
         } else {
             // the state does not depend on the inputs; only the along-track/lateral split follows
             // the direction of the last step
@@ -459,9 +477,9 @@ impl FmuModel for Tether {
         }
     }
 
-    fn do_step(&mut self, t: f64, h: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
+    fn do_step(&mut self, t: f64, h: f64, log: &mut dyn Log) -> Result<(), ModelError> {
         if self.mode == 0 {
-            return self.evaluate_static(t + h).map_err(ModelError::Discard);
+            return self.evaluate_static(t + h, log).map_err(ModelError::Discard);
         }
         let chunks = (h / INPUT_HOLD_S - 1e-9).ceil().max(1.0) as usize;
         let dt = h / chunks as f64;

@@ -198,3 +198,41 @@ fn model_description_declares_the_interface() {
         assert!(xml.contains(&format!("name=\"{name}\"")), "{name}");
     }
 }
+
+/// Collects the warnings a model logs.
+#[derive(Default)]
+struct Warnings(Vec<String>);
+impl fmi_export::Log for Warnings {
+    fn event(&mut self, _msg: &str) {}
+    fn warning(&mut self, msg: &str) {
+        self.0.push(msg.to_string());
+    }
+}
+
+#[test]
+fn static_step_with_unpropagated_zero_inputs_keeps_the_equilibrium_and_warns() {
+    // fmpy's SSP loop steps once with every connected input at 0 before it propagates outputs
+    let mut m = Tether { mode: 0, lift_offset: 348288.6, net_lift: 319200.0 + 348288.6, ..Default::default() };
+    init(&mut m);
+    let before = outputs(&m);
+    assert!((m.tension_top - 336e3).abs() < 0.1 * 336e3, "T_top {}", m.tension_top);
+    (m.net_lift, m.wind_speed, m.wind_direction) = (0.0, 0.0, 0.0);
+    let mut log = Warnings::default();
+    m.do_step(0.0, 0.0625, &mut log).unwrap();
+    assert_eq!(bits(&outputs(&m)), bits(&before));
+    assert_eq!(log.0.len(), 1, "{:?}", log.0);
+    assert!(log.0[0].contains("net_lift = 0") && log.0[0].contains("slack"), "{}", log.0[0]);
+    // the propagated inputs give the equilibrium again, without a warning
+    (m.net_lift, m.wind_speed, m.wind_direction) = (319200.0 + 348288.6, 20.1, std::f64::consts::PI);
+    let mut log = Warnings::default();
+    m.do_step(0.0625, 0.0625, &mut log).unwrap();
+    assert!(log.0.is_empty(), "{:?}", log.0);
+    let mut again = Tether { mode: 0, ..Default::default() };
+    init(&mut again);
+    for (a, b) in outputs(&m).iter().zip(outputs(&again)) {
+        assert!((a - b).abs() <= 1e-9 * b.abs().max(1.0), "{a} vs {b}");
+    }
+    // at initialisation a slack tether is still an error
+    let mut m = Tether { mode: 0, lift_offset: 348288.6, ..Default::default() };
+    assert!(m.initialize(0.0, &mut NoLog).is_err());
+}
