@@ -1,8 +1,28 @@
 #!/usr/bin/env bash
 # Runs every test of the project on a fresh machine: Rust unit and integration tests, packaging
-# of all FMUs and SSPs, and the Python interop suite (fmpy, pythonfmu, pvlib) in a local venv.
+# of all FMUs and SSPs, the `fmi` crate importer test (tests/fmi-crate, where libclang is
+# available) and the Python interop suite (fmpy, ecos, pythonfmu, pvlib) in a local venv, which
+# prints the interop matrix (also written to results/interop-matrix.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+TARGET="${CARGO_TARGET_DIR:-$PWD/target}"
+
+# System libraries of two independent importers: ecos (PyPI ecospy) links Debian's libtbb12; the
+# `fmi` crate's bindgen needs libclang (libclang-dev). Installed when we can, else skipped plainly.
+SKIPPED=()
+if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
+  missing=()
+  dpkg -s libtbb12 >/dev/null 2>&1 || missing+=(libtbb12)
+  dpkg -s libclang-dev >/dev/null 2>&1 || missing+=(libclang-dev)
+  if [ ${#missing[@]} -gt 0 ]; then
+    echo "== apt-get install ${missing[*]}"
+    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}" >/dev/null \
+      || echo "!! apt-get install ${missing[*]} failed; the tests that need them are skipped"
+  fi
+else
+  echo "!! not root or no apt-get: libtbb12 and libclang-dev are not installed by this script"
+fi
+have_libclang() { ldconfig -p 2>/dev/null | grep -q 'libclang[-.0-9]*\.so' || compgen -G "/usr/lib/llvm-*/lib/libclang*.so*" >/dev/null; }
 
 echo "== cargo build (release): FMUs, master"
 cargo build --release --workspace --quiet
@@ -11,10 +31,27 @@ cargo xtask package
 echo "== cargo test"
 cargo test --workspace --quiet
 
-echo "== Python venv (.venv) with fmpy, pythonfmu, pvlib, pytest"
+echo "== fmi crate (tests/fmi-crate): the seven FMUs imported by rust-fmi against their reference CSVs"
+if have_libclang; then
+  AEROSTAT_TARGET_DIR="$TARGET" CARGO_TARGET_DIR="$TARGET/fmi-crate" \
+    cargo test --release --quiet --manifest-path tests/fmi-crate/Cargo.toml
+else
+  echo "!! SKIPPED: libclang not found (Debian: apt-get install libclang-dev, as root); the fmi crate's bindgen needs it"
+  SKIPPED+=("fmi crate importer test (no libclang)")
+  rm -f "$TARGET/interop/fmi-crate.json"
+fi
+
+echo "== Python venv (.venv) with fmpy, ecospy, pythonfmu, pvlib, pytest"
 if [ ! -x .venv/bin/python ]; then
   python3 -m venv .venv
 fi
 .venv/bin/pip install --quiet --disable-pip-version-check -r tests/python/requirements.txt
+if ! .venv/bin/python -c "import ecospy" 2>/dev/null; then
+  echo "!! ecospy cannot load (Debian's libtbb12 missing?): the ecos columns of the interop suite are skipped"
+  SKIPPED+=("ecos interop tests (ecospy cannot load)")
+fi
 echo "== pytest"
 .venv/bin/python -m pytest -q tests/python
+if [ ${#SKIPPED[@]} -gt 0 ]; then
+  printf '!! skipped: %s\n' "${SKIPPED[@]}"
+fi

@@ -22,6 +22,7 @@ import pytest
 from fmpy.ssp.simulation import simulate_ssp
 from fmpy.ssp.ssd import read_ssd
 
+import interop
 from conftest import SSP_DIR, run_aerostat
 
 SSP = SSP_DIR / "annual-energy.ssp"
@@ -43,12 +44,10 @@ def read_csv(path):
 def runs(tmp_path_factory, aerostat):
     assert SSP.exists(), f"{SSP} not built (run `cargo xtask package`)"
     ssd = read_ssd(str(SSP))
-    params = ssd.system.parameterBindings[0].parameterValues[0]
-    by_name = {p.name: p for p in params.parameters}
+    bound = {k: v for k, (_, v) in interop.bindings(ssd).items()}
+    assert bound["Vertical.axis_mode"] == 2 and bound["Tracking.axis_mode"] == 1
     # fmpy does not apply the SSD's bindings itself: pass them, with the window's date
-    by_name["Atmosphere.start_month"].value = "6"
-    by_name["Atmosphere.start_day"].value = "21"
-    assert int(by_name["Vertical.axis_mode"].value) == 2 and int(by_name["Tracking.axis_mode"].value) == 1
+    params = interop.parameter_set(ssd, {"Atmosphere.start_month": 6, "Atmosphere.start_day": 21})
     ref = simulate_ssp(str(SSP), start_time=START, stop_time=STOP, step_size=H, parameter_set=params)
     out = tmp_path_factory.mktemp("annual") / "aerostat.csv"
     p = run_aerostat(["run", SSP, "--start", START, "--stop", STOP, "--step", H, "--output", out,

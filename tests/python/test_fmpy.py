@@ -13,6 +13,7 @@ from fmpy.ssp.simulation import simulate_ssp
 from fmpy.ssp.ssd import read_ssd
 from fmpy.validation import validate_fmu
 
+import interop
 from conftest import FMU_DIR, ROOT, SSP_DIR, all_fmus, libpython, run_aerostat
 
 FMUS = all_fmus()
@@ -70,8 +71,7 @@ def read_csv(path):
 
 def test_fmpy_ssp_run_matches_aerostat_jacobi(tmp_path, aerostat):
     ssp = SSP_DIR / "elevation-step.ssp"
-    ssd = read_ssd(str(ssp))
-    params = ssd.system.parameterBindings[0].parameterValues[0]
+    params = interop.parameter_set(read_ssd(str(ssp)))
     h, stop = 0.01, 150.0
     ref = simulate_ssp(str(ssp), stop_time=stop, step_size=h, parameter_set=params)
     out = tmp_path / "jacobi.csv"

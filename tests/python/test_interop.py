@@ -47,6 +47,15 @@ FMPY_DEFAULT_TOL = 1e-9
 REFERENCE_TOL = 1e-9
 
 
+def require_ecos(kind, row):
+    """ecospy loads Debian's libtbb12; without it the ecos cells say so and the test is skipped."""
+    try:
+        import ecospy  # noqa: F401
+    except (ImportError, OSError) as e:
+        I.note(kind, row, "ecos", f"not run: ecospy cannot load ({e})")
+        pytest.skip(f"ecospy cannot load: {e}")
+
+
 @pytest.fixture(scope="module")
 def master_runs(tmp_path_factory, aerostat):
     cache = {}
@@ -80,6 +89,7 @@ def test_ssd_binds_parameters_on_components_and_declares_only_connected_inputs(n
 
 @pytest.mark.parametrize("name", SYSTEMS)
 def test_ecos_runs_the_packaged_system_as_shipped(name, master_runs):
+    require_ecos("system", name)
     ssp = I.ssp_path(name)
     ssd = read_ssd(str(ssp))
     start, stop, h = I.WINDOWS[name]
@@ -102,6 +112,7 @@ def test_ecos_applies_every_bound_parameter(name):
     """ecos reads the bindings on the components: after initialisation every bound variable that
     nothing else drives holds the SSD's value (the bound start of a connected input is replaced
     by the propagated value and is skipped)."""
+    require_ecos("system", name)
     from ecospy import EcosLib, EcosSimulation
 
     EcosLib.set_log_level("warn")
@@ -214,6 +225,7 @@ def test_fmpy_simulate_fmu_matches_the_reference_csv(fmu):
 def test_ecos_runs_each_fmu_at_its_start_values_as_the_reference_csv(fmu):
     """Every FMU initialises and steps without error at its own start values (ecos sets no input:
     they stay at their start values) and reproduces its reference CSV."""
+    require_ecos("fmu", fmu)
     from ecospy import EcosLib, EcosSimulation, EcosSimulationStructure
 
     EcosLib.set_log_level("warn")

@@ -4,9 +4,8 @@ Each scenario's packaged `target/ssp/<name>.ssp` runs in `fmpy.ssp.simulation.si
 one step size over a short window (CI) and is compared with `aerostat run --algorithm jacobi`.
 
 fmpy differs from the master in three documented ways, handled here:
-* it ignores the SSD's ParameterBindings: they are passed as `parameter_set`, with the Boolean values
-  converted to Python bools (fmpy reads them as the strings "true"/"false" and sets `value != 0.0`,
-  so "false" would become true);
+* it ignores the SSD's ParameterBindings: they are passed as `parameter_set` (`interop.parameter_set`,
+  typed values: fmpy would set the string "false" as true);
 * it does not propagate connections during initialization and starts every connector at 0 (which
   Thermal refuses: air pressure >= 100 Pa, temperatures >= 100 K; a zero tether vector is
   degenerate). The connected inputs' initialized values (the producers' outputs in the master's
@@ -14,9 +13,9 @@ fmpy differs from the master in three documented ways, handled here:
   connectors start from its FMU's values after instantiation (a wrapper of fmpy's
   `instantiate_fmu`; fmpy's Jacobi loop itself is unchanged);
 * its row i is labelled t_i but holds the outputs after the step to t_i + h.
-The Thermal mesh is coarsened to 120 target elements in both runs to keep the window cheap.
+The Thermal mesh is coarsened to 120 target elements in both runs to keep the window cheap. (The
+same systems run unmodified, without these adjustments, in test_interop.py.)
 """
-import copy
 import csv
 
 import numpy as np
@@ -25,6 +24,7 @@ import fmpy.ssp.simulation as fsim
 from fmpy.ssp.simulation import simulate_ssp
 from fmpy.ssp.ssd import read_ssd
 
+import interop
 from conftest import SSP_DIR, run_aerostat
 
 H = 0.05
@@ -64,18 +64,9 @@ def run_both(name, tmp_path, monkeypatch):
     ours = read_csv(out)
 
     ssd = read_ssd(str(ssp))
-    params = copy.deepcopy(ssd.system.parameterBindings[0].parameterValues[0])
-    by_name = {q.name: q for q in params.parameters}
-    by_name["Thermal.n_elements"].value = MESH
-    for q in params.parameters:   # fmpy keeps "false" as a string and sets it as `value != 0.0`, i.e. true
-        if q.type == "Boolean":
-            q.value = str(q.value).strip().lower() in ("true", "1")
-    template = next(q for q in params.parameters if q.type == "Real")
-    for c in ssd.system.connections:
-        q = copy.copy(template)
-        q.name = f"{c.endElement}.{c.endConnector}"
-        q.value = float(ours[f"{c.startElement}.{c.startConnector}"][0])
-        params.parameters.append(q)
+    start_values = {f"{c.endElement}.{c.endConnector}": float(ours[f"{c.startElement}.{c.startConnector}"][0])
+                    for c in ssd.system.connections}
+    params = interop.parameter_set(ssd, {"Thermal.n_elements": MESH, **start_values})
 
     original = fsim.instantiate_fmu
 
