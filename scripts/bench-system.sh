@@ -42,14 +42,10 @@ subprocess.run([aerostat, "run", ssp, "--start", str(start), "--stop", str(stop)
 t_aero = time.perf_counter() - t0
 rows = list(csv.DictReader(open(f"{out}/w.csv")))
 ssd = read_ssd(ssp)
-params = copy.deepcopy(ssd.system.parameterBindings[0].parameterValues[0])
-for q in params.parameters:   # fmpy would set the string "false" as true
-    if q.type == "Boolean":
-        q.value = str(q.value).strip().lower() in ("true", "1")
-template = next(q for q in params.parameters if q.type == "Real")
-for c in ssd.system.connections:   # initialized inputs, as tests/python/test_system.py
-    q = copy.copy(template); q.name = f"{c.endElement}.{c.endConnector}"; q.value = float(rows[0][f"{c.startElement}.{c.startConnector}"])
-    params.parameters.append(q)
+sys.path.insert(0, "tests/python")
+import interop   # the component bindings as fmpy's parameter_set, typed
+params = interop.parameter_set(ssd, {f"{c.endElement}.{c.endConnector}": float(rows[0][f"{c.startElement}.{c.startConnector}"])
+                                     for c in ssd.system.connections})   # initialized inputs, as tests/python/test_system.py
 orig = fsim.instantiate_fmu
 def inst(component, *a, **k):
     orig(component, *a, **k)

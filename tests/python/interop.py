@@ -198,9 +198,10 @@ def run_fmpy(ssp, start, stop, h):
     return {name: np.asarray(r[name], dtype=float) for name in r.dtype.names}
 
 
-def run_ecos(ssp, start, stop, h):
+def run_ecos(ssp, start, stop, h, after_init=()):
     """ecos's fixed-step engine on the SSP, the SSD's parameter set applied by name; every
-    declared connector read after initialisation and after each step."""
+    declared connector read after initialisation and after each step. `after_init`
+    [(Component.variable, FMI type)] are read once after initialisation, into `out["after_init"]`."""
     from ecospy import EcosLib, EcosSimulation
 
     EcosLib.set_log_level("warn")
@@ -218,6 +219,7 @@ def run_ecos(ssp, start, stop, h):
 
         if not sim.init(start, names[0] if names else None):
             raise RuntimeError("ecos init failed")
+        initial = {k: getter[t]("::".join(k.split(".", 1))) for k, t in after_init}
         record()
         n = int(round((stop - start) / h))
         for _ in range(n):
@@ -228,6 +230,7 @@ def run_ecos(ssp, start, stop, h):
     out = {"time": a[:, 0]}
     for i, c in enumerate(conns):
         out[c.path] = a[:, i + 1]
+    out["after_init"] = initial
     return out
 
 

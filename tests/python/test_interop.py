@@ -25,8 +25,9 @@ FMUS = [f.stem for f in all_fmus()]
 # where ecos's initialisation ends before the connected values have settled: it makes one
 # propagation sweep per FMU (7), the master sweeps until they no longer change. In the gust case
 # the loop Tether -> Controller (tether vector) -> Thermal (attitude) -> Tether (net buoyancy)
-# is still 0.014 N / 6e-7 apart after 7 sweeps, which moves the Controller's demands by ~1 %.
-ECOS_TOL = {"aerostat-gust": 2e-2}
+# is still 0.014 N / 6e-7 apart after 7 sweeps, which moves the Controller's demands by ~1 %; at
+# night (aerostat-midsummer) the same loop leaves 0.0075 N of net lift, 6e-7 relative at most.
+ECOS_TOL = {"aerostat-gust": 2e-2, "aerostat-midsummer": 2e-6}
 ECOS_DEFAULT_TOL = 1e-12
 
 # fmpy against the master, over the last quarter of the window. fmpy steps once with every
@@ -87,56 +88,54 @@ def test_ssd_binds_parameters_on_components_and_declares_only_connected_inputs(n
     assert names in ([], [ssd.name]), names
 
 
+def bound_parameters(ssd):
+    """{Component.variable: (SSD value, FMI type)} of the bindings that nothing else drives (the
+    bound start of a connected input is replaced by the propagated value)."""
+    fed = set(I.connections(ssd))
+    types = {}
+    for c in ssd.system.elements:
+        md = I.model_description(c.source.split("/")[-1])
+        types.update({f"{c.name}.{v.name}": v.type for v in md.modelVariables})
+    return {k: (v, types[k]) for k, (_, v) in I.bindings(ssd).items() if k not in fed}
+
+
 @pytest.mark.parametrize("name", SYSTEMS)
 def test_ecos_runs_the_packaged_system_as_shipped(name, master_runs):
+    """ecos applies the bindings on the components (every bound parameter holds the SSD's value
+    after initialisation) and runs the window as the master does."""
     require_ecos("system", name)
     ssp = I.ssp_path(name)
     ssd = read_ssd(str(ssp))
     start, stop, h = I.WINDOWS[name]
+    bound = bound_parameters(ssd)
     try:
-        ec = I.run_ecos(ssp, start, stop, h)
+        ec = I.run_ecos(ssp, start, stop, h, after_init=[(k, t) for k, (_, t) in bound.items()])
     except Exception as e:
         I.note("system", name, "ecos", f"FAILS: {e}")
         raise
+    for k, (v, _) in bound.items():
+        assert ec["after_init"][k] == v, (k, ec["after_init"][k], v)
     master = master_runs(name)
     a = I.compare_ecos(ssd, ec, master)
-    I.note("system", name, "ecos", I.describe(a))
-    print(f"\n{name}: ecos vs aerostat {I.describe(a)}")
+    I.note("system", name, "ecos", I.describe(a) + f"; {len(bound)} bound parameters applied")
+    print(f"\n{name}: ecos vs aerostat {I.describe(a)}; {len(bound)} bound parameters applied")
     assert a.rows == int(round((stop - start) / h)) + 1
     for col, (d, r) in a.per_column.items():
         assert r <= ECOS_TOL.get(name, ECOS_DEFAULT_TOL), (col, d, r)
 
 
-@pytest.mark.parametrize("name", SYSTEMS)
-def test_ecos_applies_every_bound_parameter(name):
-    """ecos reads the bindings on the components: after initialisation every bound variable that
-    nothing else drives holds the SSD's value (the bound start of a connected input is replaced
-    by the propagated value and is skipped)."""
-    require_ecos("system", name)
-    from ecospy import EcosLib, EcosSimulation
-
-    EcosLib.set_log_level("warn")
-    ssp = I.ssp_path(name)
-    ssd = read_ssd(str(ssp))
-    fed = set(I.connections(ssd))
-    values = {k: v for k, (_, v) in I.bindings(ssd).items() if k not in fed}
-    if not values:
-        pytest.skip("no bound parameters")
-    types = {}
-    for c in ssd.system.elements:
-        md = I.model_description(c.source.split("/")[-1])
-        types.update({f"{c.name}.{v.name}": v.type for v in md.modelVariables})
-    with EcosSimulation(ssp_path=str(ssp), step_size=1.0) as sim:
-        assert sim.init(0.0, ssd.name)
-        get = {"Real": sim.get_real, "Integer": sim.get_integer, "Enumeration": sim.get_integer, "Boolean": sim.get_bool}
-        for k, v in values.items():
-            comp, var = k.split(".", 1)
-            got = get[types[k]](f"{comp}::{var}")
-            assert got == v, (k, got, v)
-        sim.terminate()
+# Systems with Thermal: fmpy's first step sets Thermal's air temperature, pressure and ground
+# temperature to 0, below their declared minimum, and the FMU refuses them (fmi2SetReal status 3).
+# Thermal is being changed to accept unusable values with a warning; strict, so that the change
+# shows here as XPASS and these marks are removed.
+THERMAL_REFUSES_ZEROS = pytest.mark.xfail(
+    strict=True, reason="Thermal refuses the unpropagated zero inputs of fmpy's first step (fmi2SetReal status 3)")
+FMPY_SYSTEMS = [pytest.param(n, marks=THERMAL_REFUSES_ZEROS)
+                if n in ("aerostat-gust", "aerostat-limit", "aerostat-midsummer", "thermal-midsummer") else n
+                for n in SYSTEMS]
 
 
-@pytest.mark.parametrize("name", SYSTEMS)
+@pytest.mark.parametrize("name", FMPY_SYSTEMS)
 def test_fmpy_runs_the_packaged_system_as_shipped(name, master_runs):
     ssp = I.ssp_path(name)
     ssd = read_ssd(str(ssp))
