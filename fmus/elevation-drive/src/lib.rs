@@ -4,74 +4,92 @@
 #![allow(non_snake_case)]
 
 use drives::{DcMotor, ElevationDrive as Drive, ElevationDriveParams, ElevationState};
-use fmi_export::{FmuModel, Log, ModelError, Var};
-use fmi_export::model_description::DefaultExperiment;
+use fmi_export::{FmuModel, Log, ModelError, FmuVariables};
 use serde::{Deserialize, Serialize};
 
 /// The FMU's variables (fields) and state.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize, FmuVariables)]
+#[fmu(
+    identifier = "ElevationDrive",
+    description = "Elevation drive of the solar aerostat: two geared DC motors, eq 4.43 of Greenhalgh (2017), exact ZOH integration",
+    default_experiment(start = 0.0, stop = 120.0, step = 0.01),
+    start_bindings(p = ElevationDriveParams::default(), m = p.motor),
+)]
 pub struct ElevationDrive {
     // parameters
+    /// Gear ratio K_G motor:load (4.7.1)
+    #[var(parameter, unit = "1", range = 1.0..=1e5, start = p.gear_ratio)]
     pub gear_ratio: f64,
+    /// Number of motors on the elevation axis (eq 4.37)
+    #[var(parameter, unit = "1", range = 1.0..=8.0, start = p.motor_count)]
     pub motor_count: f64,
+    /// Aerostat inertia about the elevation axis J_2 (eq 4.29)
+    #[var(parameter, unit = "kg.m2", range = 1.0..=1e10, start = p.load_inertia)]
     pub load_inertia: f64,
+    /// Viscous friction of the load b_2 (not given by the thesis)
+    #[var(parameter, unit = "N.m.s/rad", range = 0.0..=1e10, start = p.load_damping)]
     pub load_damping: f64,
+    /// Supply limit: applied voltage is clipped to +-this (4.7.3)
+    #[var(parameter, ty = Voltage, range = 1.0..=1000.0, start = p.supply_voltage)]
     pub supply_voltage: f64,
+    /// Armature resistance R (Table 4.4)
+    #[var(parameter, unit = "Ohm", range = 1e-6..=1e3, start = m.resistance)]
     pub motor_resistance: f64,
+    /// Armature inductance L (Table 4.4)
+    #[var(parameter, unit = "H", range = 1e-9..=10.0, start = m.inductance)]
     pub motor_inductance: f64,
+    /// Motor torque constant K_m (Table 4.4)
+    #[var(parameter, unit = "N.m/A", range = 1e-6..=1e3, start = m.torque_constant)]
     pub motor_torque_constant: f64,
+    /// Back-emf constant K_e (equal to K_m in SI, eq 4.33)
+    #[var(parameter, unit = "V.s/rad", range = 1e-6..=1e3, start = m.emf_constant)]
     pub motor_emf_constant: f64,
+    /// Rotor inertia J_1 (Table 4.4)
+    #[var(parameter, unit = "kg.m2", range = 0.0..=1e3, start = m.inertia)]
     pub motor_inertia: f64,
+    /// Rotor viscous friction b_1 (Table 4.4, calculated value)
+    #[var(parameter, unit = "N.m.s/rad", range = 0.0..=1e3, start = m.damping)]
     pub motor_damping: f64,
+    /// Elevation angle at the start time
+    #[var(parameter, ty = Angle, range = -10.0..=10.0)]
     pub initial_angle: f64,
+    /// Elevation rate at the start time
+    #[var(parameter, ty = AngularVelocity, range = -1.0..=1.0)]
     pub initial_rate: f64,
     // inputs
+    /// Commanded motor voltage (clipped to the supply)
+    #[var(input, ty = Voltage, range = -1e4..=1e4)]
     pub voltage: f64,
+    /// External torque on the load, positive in +angle direction (eq 4.43; Table 4.3)
+    #[var(input, ty = Torque, range = -1e7..=1e7)]
     pub disturbance_torque: f64,
     // outputs
+    /// Elevation angle of the aerostat theta_2
+    #[var(output, ty = Angle, depends_on = [])]
     pub angle: f64,
+    /// Elevation rate omega_2
+    #[var(output, ty = AngularVelocity, depends_on = [])]
     pub rate: f64,
+    /// Armature current of each motor
+    #[var(output, ty = Current, depends_on = [])]
     pub current: f64,
+    /// Motor shaft speed omega_1 = K_G omega_2 (eq 4.41)
+    #[var(output, ty = AngularVelocity, depends_on = [])]
     pub motor_speed: f64,
+    /// Torque of each motor K_m i (eq 4.34)
+    #[var(output, ty = Torque, depends_on = [])]
     pub motor_torque: f64,
+    /// Voltage applied after the supply limit
+    #[var(output, ty = Voltage, depends_on = [voltage])]
     pub applied_voltage: f64,
+    /// Electrical power drawn by all motors n v i
+    #[var(output, ty = Power, depends_on = [voltage])]
     pub electrical_power: f64,
+    /// Electrical energy drawn since the start time (exact for ZOH inputs to first order in the step)
+    #[var(output, unit = "J", depends_on = [])]
     pub electrical_energy: f64,
     // internal
     drive: Option<Drive>,
-}
-
-impl Default for ElevationDrive {
-    fn default() -> Self {
-        let p = ElevationDriveParams::default();
-        let m = p.motor;
-        ElevationDrive {
-            gear_ratio: p.gear_ratio,
-            motor_count: p.motor_count,
-            load_inertia: p.load_inertia,
-            load_damping: p.load_damping,
-            supply_voltage: p.supply_voltage,
-            motor_resistance: m.resistance,
-            motor_inductance: m.inductance,
-            motor_torque_constant: m.torque_constant,
-            motor_emf_constant: m.emf_constant,
-            motor_inertia: m.inertia,
-            motor_damping: m.damping,
-            initial_angle: 0.0,
-            initial_rate: 0.0,
-            voltage: 0.0,
-            disturbance_torque: 0.0,
-            angle: 0.0,
-            rate: 0.0,
-            current: 0.0,
-            motor_speed: 0.0,
-            motor_torque: 0.0,
-            applied_voltage: 0.0,
-            electrical_power: 0.0,
-            electrical_energy: 0.0,
-            drive: None,
-        }
-    }
 }
 
 impl ElevationDrive {
@@ -107,65 +125,6 @@ impl ElevationDrive {
 }
 
 impl FmuModel for ElevationDrive {
-    const MODEL_IDENTIFIER: &'static str = "ElevationDrive";
-    const DESCRIPTION: &'static str =
-        "Elevation drive of the solar aerostat: two geared DC motors, eq 4.43 of Greenhalgh (2017), exact ZOH integration";
-
-    fn variables() -> Vec<Var<Self>> {
-        vec![
-            Var::<Self>::real("gear_ratio", |m| &mut m.gear_ratio).parameter().unit("1").range(1.0, 1e5)
-                .describe("Gear ratio K_G motor:load (4.7.1)"),
-            Var::<Self>::real("motor_count", |m| &mut m.motor_count).parameter().unit("1").range(1.0, 8.0)
-                .describe("Number of motors on the elevation axis (eq 4.37)"),
-            Var::<Self>::real("load_inertia", |m| &mut m.load_inertia).parameter().unit("kg.m2").range(1.0, 1e10)
-                .describe("Aerostat inertia about the elevation axis J_2 (eq 4.29)"),
-            Var::<Self>::real("load_damping", |m| &mut m.load_damping).parameter().unit("N.m.s/rad").range(0.0, 1e10)
-                .describe("Viscous friction of the load b_2 (not given by the thesis)"),
-            Var::<Self>::real("supply_voltage", |m| &mut m.supply_voltage).parameter().of_type("Voltage").range(1.0, 1000.0)
-                .describe("Supply limit: applied voltage is clipped to +-this (4.7.3)"),
-            Var::<Self>::real("motor_resistance", |m| &mut m.motor_resistance).parameter().unit("Ohm").range(1e-6, 1e3)
-                .describe("Armature resistance R (Table 4.4)"),
-            Var::<Self>::real("motor_inductance", |m| &mut m.motor_inductance).parameter().unit("H").range(1e-9, 10.0)
-                .describe("Armature inductance L (Table 4.4)"),
-            Var::<Self>::real("motor_torque_constant", |m| &mut m.motor_torque_constant).parameter().unit("N.m/A").range(1e-6, 1e3)
-                .describe("Motor torque constant K_m (Table 4.4)"),
-            Var::<Self>::real("motor_emf_constant", |m| &mut m.motor_emf_constant).parameter().unit("V.s/rad").range(1e-6, 1e3)
-                .describe("Back-emf constant K_e (equal to K_m in SI, eq 4.33)"),
-            Var::<Self>::real("motor_inertia", |m| &mut m.motor_inertia).parameter().unit("kg.m2").range(0.0, 1e3)
-                .describe("Rotor inertia J_1 (Table 4.4)"),
-            Var::<Self>::real("motor_damping", |m| &mut m.motor_damping).parameter().unit("N.m.s/rad").range(0.0, 1e3)
-                .describe("Rotor viscous friction b_1 (Table 4.4, calculated value)"),
-            Var::<Self>::real("initial_angle", |m| &mut m.initial_angle).parameter().of_type("Angle").range(-10.0, 10.0)
-                .describe("Elevation angle at the start time"),
-            Var::<Self>::real("initial_rate", |m| &mut m.initial_rate).parameter().of_type("AngularVelocity").range(-1.0, 1.0)
-                .describe("Elevation rate at the start time"),
-            Var::<Self>::real("voltage", |m| &mut m.voltage).input().of_type("Voltage").range(-1e4, 1e4)
-                .describe("Commanded motor voltage (clipped to the supply)"),
-            Var::<Self>::real("disturbance_torque", |m| &mut m.disturbance_torque).input().of_type("Torque").range(-1e7, 1e7)
-                .describe("External torque on the load, positive in +angle direction (eq 4.43; Table 4.3)"),
-            Var::<Self>::real("angle", |m| &mut m.angle).output().of_type("Angle").depends_on(&[])
-                .describe("Elevation angle of the aerostat theta_2"),
-            Var::<Self>::real("rate", |m| &mut m.rate).output().of_type("AngularVelocity").depends_on(&[])
-                .describe("Elevation rate omega_2"),
-            Var::<Self>::real("current", |m| &mut m.current).output().of_type("Current").depends_on(&[])
-                .describe("Armature current of each motor"),
-            Var::<Self>::real("motor_speed", |m| &mut m.motor_speed).output().of_type("AngularVelocity").depends_on(&[])
-                .describe("Motor shaft speed omega_1 = K_G omega_2 (eq 4.41)"),
-            Var::<Self>::real("motor_torque", |m| &mut m.motor_torque).output().of_type("Torque").depends_on(&[])
-                .describe("Torque of each motor K_m i (eq 4.34)"),
-            Var::<Self>::real("applied_voltage", |m| &mut m.applied_voltage).output().of_type("Voltage").depends_on(&["voltage"])
-                .describe("Voltage applied after the supply limit"),
-            Var::<Self>::real("electrical_power", |m| &mut m.electrical_power).output().of_type("Power").depends_on(&["voltage"])
-                .describe("Electrical power drawn by all motors n v i"),
-            Var::<Self>::real("electrical_energy", |m| &mut m.electrical_energy).output().unit("J").depends_on(&[])
-                .describe("Electrical energy drawn since the start time (exact for ZOH inputs to first order in the step)"),
-        ]
-    }
-
-    fn default_experiment() -> DefaultExperiment {
-        DefaultExperiment { start_time: 0.0, stop_time: 120.0, step_size: 0.01, tolerance: None }
-    }
-
     fn initialize(&mut self, _t0: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
         let p = self.params();
         p.validate().map_err(ModelError::Error)?;

@@ -24,11 +24,13 @@
 
 pub mod api;
 pub mod ffi;
+pub mod golden;
 pub mod instance;
 pub mod model;
 
 pub use instance::{Instance, Sink, Table};
-pub use model::{FmuModel, Log, ModelError, NoLog, Var};
+pub use fmi_export_derive::FmuVariables;
+pub use model::{FmuModel, FmuVariables, Log, ModelError, NoLog, Var};
 pub use model_description;
 
 /// Generates the FMI 2.0 co-simulation C API for a model type.
@@ -51,6 +53,17 @@ macro_rules! export_fmu {
             /// The variable table of this FMU (built on first use).
             pub fn table() -> &'static $crate::Table<$model> {
                 TABLE.get_or_init($crate::Table::<$model>::build)
+            }
+
+            /// The description must stay byte-identical to the golden file (see `fmi_export::golden`).
+            #[cfg(test)]
+            #[test]
+            fn model_description_equals_its_golden_file() {
+                $crate::golden::assert_model_description(
+                    &table().xml,
+                    <$model as $crate::FmuVariables>::MODEL_IDENTIFIER,
+                    env!("CARGO_MANIFEST_DIR"),
+                );
             }
 
             #[no_mangle]
@@ -87,7 +100,7 @@ macro_rules! export_fmu {
                     Err(p) => {
                         let why = api::panic_message(&*p);
                         let _ = std::panic::catch_unwind(|| {
-                            api::report_invalid_declaration(<$model as $crate::FmuModel>::MODEL_IDENTIFIER, name, functions, &why)
+                            api::report_invalid_declaration(<$model as $crate::FmuVariables>::MODEL_IDENTIFIER, name, functions, &why)
                         });
                         return std::ptr::null_mut();
                     }

@@ -97,7 +97,7 @@ impl TestModel {
     }
 }
 
-impl FmuModel for TestModel {
+impl fmi_export::FmuVariables for TestModel {
     const MODEL_IDENTIFIER: &'static str = "ConformanceTestModel";
     const DESCRIPTION: &'static str = "First-order test model of the fmi-export conformance suite";
 
@@ -119,7 +119,9 @@ impl FmuModel for TestModel {
             Var::<Self>::integer("steps", |m| &mut m.steps).output().describe("Successful steps"),
         ]
     }
+}
 
+impl FmuModel for TestModel {
     fn initialize(&mut self, _t0: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
         self.x = self.x0;
         self.tau = 1.0 / self.k;

@@ -1,0 +1,717 @@
+//! `#[derive(FmuVariables)]`: an FMU's variables declared once, on the fields of its struct.
+//!
+//! Re-exported as `fmi_export::FmuVariables`; see the `fmi-export` crate documentation for the
+//! attribute reference. The derive generates
+//!
+//! * `impl fmi_export::FmuVariables` (identifier, description, default experiment and the
+//!   `Var` table in value-reference order),
+//! * `impl Default` from the `start` values (fields without `start` take `Default::default()`),
+//! * a module (`vr` unless renamed) with one `u32` constant per variable, named after the
+//!   variable in upper case.
+//!
+//! Everything that can be checked without running the model is checked here and reported as a
+//! compile error on the offending token: unknown units and declared types (against
+//! `model_description::units`), `depends_on` names that are no variable, duplicate or missing
+//! value references, unsupported field types, and options that do not fit the field.
+
+use model_description::units;
+use proc_macro::TokenStream;
+use proc_macro2::{Span, TokenStream as TokenStream2};
+use quote::{format_ident, quote, quote_spanned};
+use std::collections::{BTreeMap, HashMap};
+use syn::parse::{Parse, ParseStream};
+use syn::punctuated::Punctuated;
+use syn::spanned::Spanned;
+use syn::{
+    bracketed, Attribute, Data, DeriveInput, Error, Expr, Fields, Ident, LitInt,
+    LitStr, Result, Token, Type,
+};
+
+#[proc_macro_derive(FmuVariables, attributes(fmu, var))]
+pub fn derive_fmu_variables(input: TokenStream) -> TokenStream {
+    let input = syn::parse_macro_input!(input as DeriveInput);
+    match expand(input) {
+        Ok(ts) => ts.into(),
+        Err(e) => e.to_compile_error().into(),
+    }
+}
+
+// ------------------------------------------------------------------------------------------------
+// Struct-level attribute
+// ------------------------------------------------------------------------------------------------
+
+#[derive(Default)]
+struct FmuAttr {
+    identifier: Option<LitStr>,
+    description: Option<LitStr>,
+    /// start, stop, step, tolerance
+    experiment: Option<[Option<Expr>; 4]>,
+    /// `let name = expr;` run before the start values are evaluated.
+    bindings: Vec<(Ident, Expr)>,
+    vr_module: Option<Ident>,
+    /// Named lists of fields usable in `depends_on`.
+    dependency_sets: Vec<(Ident, Vec<Ident>)>,
+}
+
+fn parse_ident_list(input: ParseStream) -> Result<Vec<Ident>> {
+    let content;
+    bracketed!(content in input);
+    let list = Punctuated::<Ident, Token![,]>::parse_terminated(&content)?;
+    Ok(list.into_iter().collect())
+}
+
+fn parse_fmu_attr(attrs: &[Attribute]) -> Result<FmuAttr> {
+    let mut out = FmuAttr::default();
+    for attr in attrs.iter().filter(|a| a.path().is_ident("fmu")) {
+        attr.parse_nested_meta(|meta| {
+            let key = meta.path.get_ident().map(|i| i.to_string()).unwrap_or_default();
+            match key.as_str() {
+                "identifier" => out.identifier = Some(meta.value()?.parse()?),
+                "description" => out.description = Some(meta.value()?.parse()?),
+                "vr_module" => out.vr_module = Some(meta.value()?.parse()?),
+                "default_experiment" => {
+                    let mut exp: [Option<Expr>; 4] = Default::default();
+                    meta.parse_nested_meta(|m| {
+                        let k = m.path.get_ident().map(|i| i.to_string()).unwrap_or_default();
+                        let slot = match k.as_str() {
+                            "start" => 0,
+                            "stop" => 1,
+                            "step" => 2,
+                            "tolerance" => 3,
+                            _ => return Err(m.error("expected `start`, `stop`, `step` or `tolerance`")),
+                        };
+                        exp[slot] = Some(m.value()?.parse()?);
+                        Ok(())
+                    })?;
+                    out.experiment = Some(exp);
+                }
+                "start_bindings" => {
+                    meta.parse_nested_meta(|m| {
+                        let name = m.path.require_ident()?.clone();
+                        out.bindings.push((name, m.value()?.parse()?));
+                        Ok(())
+                    })?;
+                }
+                "dependency_set" => {
+                    meta.parse_nested_meta(|m| {
+                        let name = m.path.require_ident()?.clone();
+                        let list = parse_ident_list(m.value()?)?;
+                        out.dependency_sets.push((name, list));
+                        Ok(())
+                    })?;
+                }
+                _ => {
+                    return Err(meta.error(
+                        "unknown `fmu` option; expected `identifier`, `description`, `default_experiment(..)`, \
+                         `start_bindings(..)`, `dependency_set(..)` or `vr_module`",
+                    ))
+                }
+            }
+            Ok(())
+        })?;
+    }
+    Ok(out)
+}
+
+// ------------------------------------------------------------------------------------------------
+// Field-level attribute
+// ------------------------------------------------------------------------------------------------
+
+#[derive(Clone, Copy, PartialEq)]
+enum Role {
+    Parameter,
+    Tunable,
+    Input,
+    Output,
+    CalculatedParameter,
+    Local,
+    Constant,
+}
+
+enum DeclaredType {
+    Unit(LitStr),
+    Type(Ident),
+}
+
+/// One element of `depends_on = [...]`: a field or a dependency set.
+struct DependsOn {
+    items: Vec<Ident>,
+}
+
+impl Parse for DependsOn {
+    fn parse(input: ParseStream) -> Result<Self> {
+        if input.peek(syn::token::Bracket) {
+            Ok(DependsOn { items: parse_ident_list(input)? })
+        } else {
+            Ok(DependsOn { items: vec![input.parse()?] })
+        }
+    }
+}
+
+#[derive(Default)]
+struct VarAttr {
+    span: Option<Span>,
+    role: Option<(Role, Span)>,
+    skip: bool,
+    discrete: bool,
+    initial: Option<Ident>,
+    declared: Option<DeclaredType>,
+    min: Option<Expr>,
+    max: Option<Expr>,
+    start: Option<Expr>,
+    default: Option<Expr>,
+    depends_on: Option<DependsOn>,
+    vr: Option<LitInt>,
+    name: Option<LitStr>,
+    component_descriptions: Option<Vec<LitStr>>,
+}
+
+fn parse_var_attr(attrs: &[Attribute]) -> Result<Option<VarAttr>> {
+    let mut found = None::<VarAttr>;
+    for attr in attrs.iter().filter(|a| a.path().is_ident("var")) {
+        let out = found.get_or_insert_with(VarAttr::default);
+        out.span = Some(attr.span());
+        attr.parse_nested_meta(|meta| {
+            let ident = meta.path.require_ident()?;
+            let key = ident.to_string();
+            let role = match key.as_str() {
+                "parameter" => Some(Role::Parameter),
+                "tunable" => Some(Role::Tunable),
+                "input" => Some(Role::Input),
+                "output" => Some(Role::Output),
+                "calculated_parameter" => Some(Role::CalculatedParameter),
+                "local" => Some(Role::Local),
+                "constant" => Some(Role::Constant),
+                _ => None,
+            };
+            if let Some(r) = role {
+                if out.role.is_some() {
+                    return Err(meta.error("a variable has one causality"));
+                }
+                out.role = Some((r, ident.span()));
+                return Ok(());
+            }
+            match key.as_str() {
+                "skip" => out.skip = true,
+                "discrete" => out.discrete = true,
+                "initial" => {
+                    let i: Ident = meta.value()?.parse()?;
+                    if !["exact", "approx", "calculated"].contains(&i.to_string().as_str()) {
+                        return Err(Error::new(i.span(), "`initial` is one of `exact`, `approx`, `calculated`"));
+                    }
+                    out.initial = Some(i);
+                }
+                "unit" => {
+                    if out.declared.is_some() {
+                        return Err(meta.error("give either `unit` or `ty`, not both"));
+                    }
+                    out.declared = Some(DeclaredType::Unit(meta.value()?.parse()?));
+                }
+                "ty" => {
+                    if out.declared.is_some() {
+                        return Err(meta.error("give either `unit` or `ty`, not both"));
+                    }
+                    let v = meta.value()?;
+                    let id = if v.peek(LitStr) {
+                        let s: LitStr = v.parse()?;
+                        Ident::new(&s.value(), s.span())
+                    } else {
+                        v.parse()?
+                    };
+                    out.declared = Some(DeclaredType::Type(id));
+                }
+                "range" => {
+                    let e: Expr = meta.value()?.parse()?;
+                    match e {
+                        Expr::Range(r) if matches!(r.limits, syn::RangeLimits::Closed(_)) => {
+                            let (Some(lo), Some(hi)) = (r.start, r.end) else {
+                                return Err(meta.error("`range = min..=max` needs both bounds (or use `min =` / `max =`)"));
+                            };
+                            out.min = Some(*lo);
+                            out.max = Some(*hi);
+                        }
+                        other => return Err(Error::new(other.span(), "expected an inclusive range `min..=max`")),
+                    }
+                }
+                "min" => out.min = Some(meta.value()?.parse()?),
+                "max" => out.max = Some(meta.value()?.parse()?),
+                "start" => out.start = Some(meta.value()?.parse()?),
+                "default" => out.default = Some(meta.value()?.parse()?),
+                "depends_on" => out.depends_on = Some(meta.value()?.parse()?),
+                "vr" => out.vr = Some(meta.value()?.parse()?),
+                "name" => out.name = Some(meta.value()?.parse()?),
+                "components" => {
+                    let v = meta.value()?;
+                    let content;
+                    bracketed!(content in v);
+                    let list = Punctuated::<LitStr, Token![,]>::parse_terminated(&content)?;
+                    out.component_descriptions = Some(list.into_iter().collect());
+                }
+                _ => {
+                    return Err(meta.error(
+                        "unknown `var` option; expected a causality (`parameter`, `tunable`, `input`, `output`, \
+                         `calculated_parameter`, `local`, `constant`), `skip`, `discrete`, `initial`, `unit`, `ty`, \
+                         `range`, `min`, `max`, `start`, `default`, `depends_on`, `vr`, `name` or `components`",
+                    ))
+                }
+            }
+            Ok(())
+        })?;
+    }
+    Ok(found)
+}
+
+fn doc_comment(attrs: &[Attribute]) -> String {
+    let mut lines = Vec::new();
+    for a in attrs.iter().filter(|a| a.path().is_ident("doc")) {
+        if let syn::Meta::NameValue(nv) = &a.meta {
+            if let Expr::Lit(syn::ExprLit { lit: syn::Lit::Str(s), .. }) = &nv.value {
+                let line = s.value().trim().to_string();
+                if !line.is_empty() {
+                    lines.push(line);
+                }
+            }
+        }
+    }
+    lines.join(" ")
+}
+
+// ------------------------------------------------------------------------------------------------
+// Field types
+// ------------------------------------------------------------------------------------------------
+
+#[derive(Clone, Copy, PartialEq)]
+enum Scalar {
+    Real,
+    Integer,
+    Boolean,
+    String,
+}
+
+enum FieldKind {
+    Scalar(Scalar),
+    /// `[f64; 3]`, exposed as `<name>_x`, `_y`, `_z`.
+    Vector3,
+}
+
+fn field_kind(ty: &Type) -> Result<FieldKind> {
+    let unsupported = || {
+        Error::new(
+            ty.span(),
+            "unsupported type for an FMI variable: expected `f64` (Real), `i32` (Integer), `bool` (Boolean), \
+             `String` (String) or `[f64; 3]` (three Reals `_x`, `_y`, `_z`); a field without `#[var]` is internal state",
+        )
+    };
+    match ty {
+        Type::Path(p) if p.qself.is_none() => {
+            let last = p.path.segments.last().ok_or_else(unsupported)?;
+            if !last.arguments.is_none() {
+                return Err(unsupported());
+            }
+            Ok(FieldKind::Scalar(match last.ident.to_string().as_str() {
+                "f64" => Scalar::Real,
+                "i32" => Scalar::Integer,
+                "bool" => Scalar::Boolean,
+                "String" => Scalar::String,
+                _ => return Err(unsupported()),
+            }))
+        }
+        Type::Array(a) => {
+            let elem_ok = matches!(&*a.elem, Type::Path(p) if p.path.is_ident("f64"));
+            let len_ok = matches!(&a.len, Expr::Lit(syn::ExprLit { lit: syn::Lit::Int(n), .. }) if n.base10_digits() == "3");
+            if elem_ok && len_ok {
+                Ok(FieldKind::Vector3)
+            } else {
+                Err(unsupported())
+            }
+        }
+        _ => Err(unsupported()),
+    }
+}
+
+// ------------------------------------------------------------------------------------------------
+// Expansion
+// ------------------------------------------------------------------------------------------------
+
+/// One scalar variable after flattening.
+struct Scalarvar {
+    name: String,
+    name_span: Span,
+    access: TokenStream2,
+    scalar: Scalar,
+    description: String,
+    field_index: usize,
+    vr: Option<(u32, Span)>,
+}
+
+struct VarField {
+    ident: Ident,
+    attr: VarAttr,
+    kind: FieldKind,
+    /// Indices into the list of scalar variables.
+    scalars: Vec<usize>,
+}
+
+fn expand(input: DeriveInput) -> Result<TokenStream2> {
+    let name = &input.ident;
+    if !input.generics.params.is_empty() {
+        return Err(Error::new(input.generics.span(), "`FmuVariables` needs a struct without generic parameters"));
+    }
+    let fields = match &input.data {
+        Data::Struct(s) => match &s.fields {
+            Fields::Named(f) => &f.named,
+            _ => return Err(Error::new(input.span(), "`FmuVariables` needs a struct with named fields")),
+        },
+        _ => return Err(Error::new(input.span(), "`FmuVariables` can only be derived for a struct")),
+    };
+    let fmu = parse_fmu_attr(&input.attrs)?;
+
+    // ---- collect variables
+    let mut scalars: Vec<Scalarvar> = Vec::new();
+    let mut var_fields: Vec<VarField> = Vec::new();
+    let mut default_inits = Vec::new();
+    for field in fields {
+        let ident = field.ident.clone().expect("named field");
+        let attr = parse_var_attr(&field.attrs)?;
+        let attr = match attr {
+            None => {
+                default_inits.push(quote! { #ident: ::core::default::Default::default() });
+                continue;
+            }
+            Some(a) if a.skip => {
+                if a.role.is_some() || a.start.is_some() || a.declared.is_some() || a.vr.is_some() {
+                    return Err(Error::new(
+                        a.span.unwrap_or_else(|| ident.span()),
+                        "a `skip` field is internal state: it only takes `default = expr`",
+                    ));
+                }
+                let init = match &a.default {
+                    Some(e) => quote! { #e },
+                    None => quote! { ::core::default::Default::default() },
+                };
+                default_inits.push(quote! { #ident: #init });
+                continue;
+            }
+            Some(a) => a,
+        };
+        if attr.default.is_some() {
+            return Err(Error::new(attr.span.unwrap_or_else(|| ident.span()), "`default = ..` is for `skip` fields; a variable takes `start = ..`"));
+        }
+        if attr.role.is_none() {
+            return Err(Error::new(
+                attr.span.unwrap_or_else(|| ident.span()),
+                "a variable needs a causality: `parameter`, `tunable`, `input`, `output`, `calculated_parameter`, \
+                 `local` or `constant` (or `skip` for internal state)",
+            ));
+        }
+        let kind = field_kind(&field.ty)?;
+        let init = match &attr.start {
+            Some(e) => quote! { #e },
+            None => quote! { ::core::default::Default::default() },
+        };
+        default_inits.push(quote! { #ident: #init });
+
+        let base_name = attr.name.as_ref().map(|s| s.value()).unwrap_or_else(|| ident.to_string());
+        let name_span = attr.name.as_ref().map(|s| s.span()).unwrap_or_else(|| ident.span());
+        let description = doc_comment(&field.attrs);
+        let vr = match &attr.vr {
+            Some(l) => Some((l.base10_parse::<u32>()?, l.span())),
+            None => None,
+        };
+        let field_index = var_fields.len();
+        let mut idx = Vec::new();
+        match kind {
+            FieldKind::Scalar(s) => {
+                if attr.component_descriptions.is_some() {
+                    return Err(Error::new(ident.span(), "`components` is for `[f64; 3]` fields"));
+                }
+                idx.push(scalars.len());
+                scalars.push(Scalarvar {
+                    name: base_name,
+                    name_span,
+                    access: quote! { m.#ident },
+                    scalar: s,
+                    description,
+                    field_index,
+                    vr,
+                });
+            }
+            FieldKind::Vector3 => {
+                if let Some(c) = &attr.component_descriptions {
+                    if c.len() != 3 {
+                        return Err(Error::new(ident.span(), "`components` needs three descriptions (x, y, z)"));
+                    }
+                }
+                for (k, suffix) in ["x", "y", "z"].iter().enumerate() {
+                    let desc = match &attr.component_descriptions {
+                        Some(c) => c[k].value(),
+                        None if description.is_empty() => String::new(),
+                        None => format!("{description}, {suffix}"),
+                    };
+                    let k_lit = syn::Index::from(k);
+                    idx.push(scalars.len());
+                    scalars.push(Scalarvar {
+                        name: format!("{base_name}_{suffix}"),
+                        name_span,
+                        access: quote! { m.#ident[#k_lit] },
+                        scalar: Scalar::Real,
+                        description: desc,
+                        field_index,
+                        // an explicit vr pins the x component; y and z follow it
+                        vr: vr.map(|(n, s)| (n + k as u32, s)),
+                    });
+                }
+            }
+        }
+        var_fields.push(VarField { ident, attr, kind, scalars: idx });
+    }
+
+    // ---- names unique
+    let mut by_name: HashMap<String, usize> = HashMap::new();
+    for (i, s) in scalars.iter().enumerate() {
+        if by_name.insert(s.name.clone(), i).is_some() {
+            return Err(Error::new(s.name_span, format!("two variables are named `{}`", s.name)));
+        }
+    }
+
+    // ---- value references: explicit ones are reserved, the others take the lowest free numbers
+    // in declaration order (so a struct without `vr` numbers its variables 0, 1, 2, ...).
+    let n = scalars.len();
+    let mut taken: BTreeMap<u32, usize> = BTreeMap::new();
+    for (i, s) in scalars.iter().enumerate() {
+        if let Some((v, span)) = s.vr {
+            if let Some(&other) = taken.get(&v) {
+                return Err(Error::new(
+                    span,
+                    format!("duplicate value reference {v}: already used by `{}`", scalars[other].name),
+                ));
+            }
+            taken.insert(v, i);
+        }
+    }
+    let mut vrs = vec![0u32; n];
+    let mut next = 0u32;
+    for (i, s) in scalars.iter().enumerate() {
+        match s.vr {
+            Some((v, _)) => vrs[i] = v,
+            None => {
+                while taken.contains_key(&next) {
+                    next += 1;
+                }
+                vrs[i] = next;
+                taken.insert(next, i);
+            }
+        }
+    }
+    // the export layer indexes its table by value reference, so they must be 0..n
+    for (i, s) in scalars.iter().enumerate() {
+        if vrs[i] as usize >= n {
+            let span = s.vr.map(|(_, sp)| sp).unwrap_or(s.name_span);
+            return Err(Error::new(
+                span,
+                format!(
+                    "value reference {} of `{}` leaves a gap: the {n} variables must use 0..{} (the export layer indexes by value reference)",
+                    vrs[i],
+                    s.name,
+                    n.saturating_sub(1)
+                ),
+            ));
+        }
+    }
+
+    // ---- dependency sets and depends_on
+    let field_names: HashMap<String, usize> =
+        var_fields.iter().enumerate().map(|(i, f)| (f.ident.to_string(), i)).collect();
+    let mut sets: HashMap<String, Vec<String>> = HashMap::new();
+    for (set, members) in &fmu.dependency_sets {
+        let mut names = Vec::new();
+        for m in members {
+            let Some(&fi) = field_names.get(&m.to_string()) else {
+                return Err(Error::new(m.span(), format!("`dependency_set` `{set}` names no variable field `{m}`")));
+            };
+            for &si in &var_fields[fi].scalars {
+                names.push(scalars[si].name.clone());
+            }
+        }
+        if sets.insert(set.to_string(), names).is_some() {
+            return Err(Error::new(set.span(), format!("two dependency sets are named `{set}`")));
+        }
+    }
+
+    // ---- the Var table
+    let mut entries: Vec<(u32, TokenStream2)> = Vec::new();
+    for f in &var_fields {
+        let a = &f.attr;
+        let (role, role_span) = a.role.expect("checked");
+        let deps: Option<Vec<String>> = match &a.depends_on {
+            None => None,
+            Some(d) => {
+                if !matches!(role, Role::Output | Role::CalculatedParameter) {
+                    return Err(Error::new(
+                        d.items.first().map(|i| i.span()).unwrap_or(role_span),
+                        "`depends_on` is for outputs and calculated parameters",
+                    ));
+                }
+                let mut out = Vec::new();
+                for item in &d.items {
+                    let key = item.to_string();
+                    if let Some(fi) = field_names.get(&key) {
+                        for &si in &var_fields[*fi].scalars {
+                            out.push(scalars[si].name.clone());
+                        }
+                    } else if let Some(set) = sets.get(&key) {
+                        out.extend(set.iter().cloned());
+                    } else {
+                        return Err(Error::new(
+                            item.span(),
+                            format!("`depends_on` names no variable field (or dependency set) `{key}`"),
+                        ));
+                    }
+                }
+                Some(out)
+            }
+        };
+        let declared = match &a.declared {
+            None => quote! {},
+            Some(DeclaredType::Unit(u)) => {
+                if units::find_unit(&u.value()).is_none() {
+                    let known: Vec<_> = units::UNITS.iter().map(|u| u.name).collect();
+                    return Err(Error::new(
+                        u.span(),
+                        format!("unknown unit `{}`; the known units are: {}", u.value(), known.join(", ")),
+                    ));
+                }
+                quote! { .unit(#u) }
+            }
+            Some(DeclaredType::Type(t)) => {
+                let s = t.to_string();
+                if units::find_simple_type(&s).is_none() {
+                    let known: Vec<_> = units::SIMPLE_TYPES.iter().map(|t| t.name).collect();
+                    return Err(Error::new(
+                        t.span(),
+                        format!("unknown declared type `{s}`; the known types are: {}", known.join(", ")),
+                    ));
+                }
+                quote! { .of_type(#s) }
+            }
+        };
+        let is_real = matches!(f.kind, FieldKind::Vector3 | FieldKind::Scalar(Scalar::Real));
+        let is_numeric = is_real || matches!(f.kind, FieldKind::Scalar(Scalar::Integer));
+        if a.declared.is_some() && !is_real {
+            return Err(Error::new(f.ident.span(), "`unit` and `ty` are for Real (`f64`) variables"));
+        }
+        if (a.min.is_some() || a.max.is_some()) && !is_numeric {
+            return Err(Error::new(f.ident.span(), "`range`, `min` and `max` are for Real and Integer variables"));
+        }
+        let min = a.min.as_ref().map(|e| quote_spanned! {e.span()=> .min(<f64 as ::core::convert::From<_>>::from(#e)) });
+        let max = a.max.as_ref().map(|e| quote_spanned! {e.span()=> .max(<f64 as ::core::convert::From<_>>::from(#e)) });
+        let role_call = match role {
+            Role::Parameter => quote! { .parameter() },
+            Role::Tunable => quote! { .tunable() },
+            Role::Input => quote! { .input() },
+            Role::Output => quote! { .output() },
+            Role::CalculatedParameter => quote! { .calculated_parameter() },
+            Role::Local => quote! { .local() },
+            Role::Constant => quote! { .local().constant() },
+        };
+        let discrete = a.discrete.then(|| quote! { .discrete() });
+        let initial = a.initial.as_ref().map(|i| {
+            let v = match i.to_string().as_str() {
+                "exact" => quote! { Exact },
+                "approx" => quote! { Approx },
+                _ => quote! { Calculated },
+            };
+            quote! { .initial(::fmi_export::model_description::Initial::#v) }
+        });
+        let deps = deps.map(|d| quote! { .depends_on(&[#(#d),*]) });
+        for &si in &f.scalars {
+            let s = &scalars[si];
+            let ctor = match s.scalar {
+                Scalar::Real => quote! { real },
+                Scalar::Integer => quote! { integer },
+                Scalar::Boolean => quote! { boolean },
+                Scalar::String => quote! { string },
+            };
+            let vname = &s.name;
+            let access = &s.access;
+            let desc = &s.description;
+            debug_assert_eq!(s.field_index, f.scalars.first().map(|&i| scalars[i].field_index).unwrap_or(0));
+            entries.push((
+                vrs[si],
+                quote! {
+                    ::fmi_export::Var::<Self>::#ctor(#vname, |m| &mut #access)
+                        #role_call #discrete #initial #declared #min #max
+                        .describe(#desc) #deps
+                },
+            ));
+        }
+    }
+    entries.sort_by_key(|(v, _)| *v);
+    let var_exprs = entries.iter().map(|(_, e)| e);
+
+    // ---- identifier, description, experiment
+    let identifier = fmu.identifier.as_ref().map(|l| l.value()).unwrap_or_else(|| name.to_string());
+    let description = fmu.description.as_ref().map(|l| l.value()).unwrap_or_default();
+    let experiment = fmu.experiment.as_ref().map(|exp| {
+        let start = exp[0].as_ref().map(|e| quote! { #e }).unwrap_or_else(|| quote! { 0.0 });
+        let stop = exp[1].as_ref().map(|e| quote! { #e }).unwrap_or_else(|| quote! { 10.0 });
+        let step = exp[2].as_ref().map(|e| quote! { #e }).unwrap_or_else(|| quote! { 0.01 });
+        let tol = exp[3].as_ref().map(|e| quote! { Some(#e) }).unwrap_or_else(|| quote! { None });
+        quote! {
+            fn default_experiment() -> ::fmi_export::model_description::DefaultExperiment {
+                ::fmi_export::model_description::DefaultExperiment {
+                    start_time: #start, stop_time: #stop, step_size: #step, tolerance: #tol,
+                }
+            }
+        }
+    });
+
+    // ---- vr module
+    let module = fmu.vr_module.clone().unwrap_or_else(|| format_ident!("vr"));
+    let mut consts = Vec::new();
+    let mut const_names: HashMap<String, String> = HashMap::new();
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by_key(|&i| vrs[i]);
+    for i in order {
+        let s = &scalars[i];
+        let cname = s.name.to_uppercase();
+        if let Some(other) = const_names.insert(cname.clone(), s.name.clone()) {
+            return Err(Error::new(
+                s.name_span,
+                format!("variables `{other}` and `{}` both give the constant `{module}::{cname}`", s.name),
+            ));
+        }
+        let id = Ident::new(&cname, Span::call_site());
+        let v = vrs[i];
+        let doc = format!("`{}`", s.name);
+        consts.push(quote! { #[doc = #doc] pub const #id: u32 = #v; });
+    }
+    let module_doc = format!("Value references of the variables of `{identifier}`.");
+
+    let bindings = fmu.bindings.iter().map(|(id, e)| quote! { let #id = #e; });
+
+    Ok(quote! {
+        impl ::fmi_export::FmuVariables for #name {
+            const MODEL_IDENTIFIER: &'static str = #identifier;
+            const DESCRIPTION: &'static str = #description;
+            fn variables() -> ::std::vec::Vec<::fmi_export::Var<Self>> {
+                ::std::vec![ #(#var_exprs),* ]
+            }
+            #experiment
+        }
+
+        impl ::core::default::Default for #name {
+            #[allow(clippy::redundant_field_names)]
+            fn default() -> Self {
+                #(#bindings)*
+                #name { #(#default_inits),* }
+            }
+        }
+
+        #[doc = #module_doc]
+        #[allow(dead_code)]
+        pub mod #module {
+            #(#consts)*
+        }
+    })
+}
