@@ -20,160 +20,214 @@ use atmosphere::{
     AerosolType, AirModel, ClearSkyParams, Environment, EnvironmentConfig, EnvironmentOutputs, Site, SunAlgorithm,
     UtcDateTime, WindModel, PSA_2020,
 };
-use fmi_export::model_description::DefaultExperiment;
-use fmi_export::{FmuModel, Log, ModelError, Var};
+use fmi_export::{FmuModel, Log, ModelError, FmuVariables};
 use serde::{Deserialize, Serialize};
 
 /// The FMU's variables (fields). Everything that determines the outputs is a parameter, an input
 /// or the FMU time, so the environment itself is not serialised: it is rebuilt from the
 /// parameters when missing (e.g. after `fmi2DeSerializeFMUstate`).
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize, FmuVariables)]
+#[fmu(
+    identifier = "Atmosphere",
+    description = "Environment of the solar aerostat (Greenhalgh 2017 2.5, 2.6, 5.2.4.7): Sun position (NREL SPA default, PSA selectable), clear-sky spectral irradiance at altitude, air, wind, ground and sky temperatures",
+    default_experiment(start = 0.0, stop = 86400.0, step = 60.0),
+    start_bindings(c = EnvironmentConfig::default(), cs = ClearSkyParams::default(), g = GroundTemperatureModel::default(), gust = Gust::default(), seasonal = SeasonalAirTemperature::default()),
+    dependency_set(GUST = [gust_speed]),
+)]
 pub struct Atmosphere {
     // ---- parameters: site and time
+    /// Geodetic latitude of the site, degrees North
+    #[var(parameter, unit = "deg", range = -90.0..=90.0, start = c.site.latitude_deg)]
     pub latitude_deg: f64,
+    /// Longitude of the site, degrees East
+    #[var(parameter, unit = "deg", range = -180.0..=180.0, start = c.site.longitude_deg)]
     pub longitude_deg: f64,
+    /// Aerostat altitude above sea level (ISA troposphere, eq 2.65, valid to 11 km)
+    #[var(parameter, unit = "m", range = 0.0..=11000.0, start = c.site.altitude_m)]
     pub altitude: f64,
+    /// UTC year of FMU time 0 (the PSA 2020 coefficients of sun_algorithm 0 and 2 are fitted for 2020-2050)
+    #[var(parameter, range = 1950..=2100, start = 2026)]
     pub start_year: i32,
+    /// UTC month of FMU time 0
+    #[var(parameter, range = 1..=12, start = 6)]
     pub start_month: i32,
+    /// UTC day of month of FMU time 0
+    #[var(parameter, range = 1..=31, start = 21)]
     pub start_day: i32,
+    /// UTC hour of FMU time 0
+    #[var(parameter, range = 0..=23)]
     pub start_hour: i32,
+    /// UTC minute of FMU time 0
+    #[var(parameter, range = 0..=59)]
     pub start_minute: i32,
+    /// UTC second of FMU time 0 (FMU time is seconds after this instant, UT1 = UTC)
+    #[var(parameter, unit = "s", range = 0.0..=60.0)]
     pub start_second: f64,
     // ---- parameters: Sun and clear sky
+    /// Sun position: 0 PSA (Blanco-Muriel 2001 with 2020 coefficients, the thesis' algorithm), 1 NREL SPA (Reda & Andreas 2004, default), 2 PSA + apparent sidereal time + Earth-Moon barycentre term
+    #[var(parameter, range = 0..=2, start = 1)]
     pub sun_algorithm: i32,
+    /// Delta T = TT - UT1 for SPA's ephemeris time (69.2 s in 2025-2026, IERS); unused by PSA
+    #[var(parameter, unit = "s", range = -100.0..=300.0, start = atmosphere::spa::DEFAULT_DELTA_T_S)]
     pub delta_t: f64,
+    /// Add Saemundsson refraction to the reported sun_elevation and sun vector (irradiance always uses the true elevation)
+    #[var(parameter, start = c.apply_refraction)]
     pub refraction: bool,
+    /// Broadband ground albedo (4.10.1.3) for the reflected irradiance I_R
+    #[var(parameter, unit = "1", range = 0.0..=1.0, start = cs.ground_albedo)]
     pub albedo: f64,
+    /// Mean extraterrestrial irradiance I_ave at 1 AU (2.5.2) to which the ASTM G173 spectrum is scaled
+    #[var(parameter, ty = Irradiance, range = 1300.0..=1400.0, start = cs.solar_constant)]
     pub solar_constant: f64,
+    /// Ground altitude above sea level (bottom of the atmospheric column)
+    #[var(parameter, unit = "m", range = 0.0..=5000.0, start = cs.ground_altitude_m)]
     pub ground_altitude: f64,
+    /// Precipitable water above the ground (0.014164 m = 1.4164 cm, U.S. Standard Atmosphere); scale height 2 km
+    #[var(parameter, unit = "m", range = 0.0..=0.1, start = cs.precipitable_water_cm * 1e-2)]
     pub precipitable_water: f64,
+    /// Total ozone column at STP (0.003438 m = 0.3438 atm-cm), all above the aerostat
+    #[var(parameter, unit = "m", range = 0.0..=0.01, start = cs.ozone_atm_cm * 1e-2)]
     pub ozone_column: f64,
+    /// Aerosol model of Table 2.5 for the Angstrom exponents: 0 rural, 1 urban, 2 maritime, 3 tropospheric
+    #[var(parameter, range = 0..=3, start = 3)]
     pub aerosol_type: i32,
     // ---- parameters: air
+    /// Air temperature/pressure: 0 ISA (eqs 2.65-2.66), 1 seasonal site model (2.6.2, eq 2.68), 2 fixed values
+    #[var(parameter, range = 0..=2)]
     pub air_model: i32,
+    /// Seasonal site model statistic: -1 daily minimum, 0 mean, 1 daily maximum
+    #[var(parameter, range = -1..=1)]
     pub seasonal_statistic: i32,
+    /// Air temperature for air_model = 2 (default 267.5 K, Table 5.4)
+    #[var(parameter, ty = Temperature, range = 150.0..=350.0, start = seasonal.annual_mean_k + seasonal.amplitude_k + seasonal.upper_band_k)]
     pub fixed_air_temperature: f64,
+    /// Air pressure for air_model = 2 (default ISA at 6 km)
+    #[var(parameter, ty = Pressure, range = 1000.0..=110000.0, start = atmosphere::air::isa_pressure(6000.0))]
     pub fixed_air_pressure: f64,
+    /// Relative humidity at the aerostat as a FRACTION (default 0.4077 = 40.77 %, 2.6.2); also selects the Table 2.5 Angstrom exponents
+    #[var(parameter, unit = "1", range = 0.0..=1.0, start = c.relative_humidity)]
     pub site_relative_humidity: f64,
     // ---- parameters: wind
+    /// Wind speed: 0 mean profile speed at the altitude (2.6.3), 1 fixed_wind_speed, 2 Weibull samples (seed wind_seed)
+    #[var(parameter, range = 0..=2)]
     pub wind_model: i32,
+    /// Wind speed for wind_model = 1
+    #[var(parameter, unit = "m/s", range = 0.0..=150.0, start = atmosphere::wind::MEAN_WIND_6KM)]
     pub fixed_wind_speed: f64,
+    /// Seed of the Weibull wind samples (wind_model = 2)
+    #[var(parameter, range = 0..=2147483647, start = 1)]
     pub wind_seed: i32,
+    /// Interval between Weibull samples, linearly interpolated (wind_model = 2)
+    #[var(parameter, unit = "s", range = 1e-3..=1e6, start = 60.0)]
     pub wind_sample_interval: f64,
+    /// Direction the wind blows FROM, degrees clockwise from North (default 270 = westerly)
+    #[var(parameter, unit = "deg", range = -360.0..=360.0, start = c.wind_from_direction.to_degrees())]
     pub wind_from_direction_deg: f64,
+    /// Peak speed of a discrete 1-cos gust added to the wind speed (0 = no gust; 10.5 m/s in 4.5.2)
+    #[var(parameter, unit = "m/s", range = -100.0..=100.0)]
     pub gust_amplitude: f64,
+    /// FMU time at which the gust starts
+    #[var(parameter, unit = "s", range = -1e9..=1e9, start = gust.onset_s)]
     pub gust_onset: f64,
+    /// Duration of the 1-cos gust (not given by the thesis)
+    #[var(parameter, unit = "s", range = 1e-3..=1e6, start = gust.duration_s)]
     pub gust_duration: f64,
     // ---- parameters: ground and infrared
+    /// Ground temperature: 0 seasonal + diurnal cosines fitted to the extremes, 1 constant ground_temperature_fixed
+    #[var(parameter, range = 0..=1)]
     pub ground_model: i32,
+    /// Annual maximum ground temperature (Tables 5.4-5.5: 309.82 K)
+    #[var(parameter, ty = Temperature, range = 200.0..=350.0, start = atmosphere::ground::GROUND_T_HOT_K)]
     pub ground_temperature_max: f64,
+    /// Annual minimum ground temperature (Table 5.5: 272.59 K)
+    #[var(parameter, ty = Temperature, range = 200.0..=350.0, start = atmosphere::ground::GROUND_T_COLD_K)]
     pub ground_temperature_min: f64,
+    /// Diurnal amplitude of the ground temperature at the seasonal peak
+    #[var(parameter, unit = "K", range = 0.0..=50.0, start = g.diurnal_amplitude_summer_k)]
     pub ground_diurnal_amplitude_summer: f64,
+    /// Diurnal amplitude of the ground temperature at the seasonal minimum
+    #[var(parameter, unit = "K", range = 0.0..=50.0, start = g.diurnal_amplitude_winter_k)]
     pub ground_diurnal_amplitude_winter: f64,
+    /// Day of year of the seasonal ground temperature maximum
+    #[var(parameter, unit = "1", range = 1.0..=366.0, start = g.peak_day_of_year)]
     pub ground_peak_day: f64,
+    /// Local solar hour of the daily ground temperature maximum
+    #[var(parameter, unit = "1", range = 0.0..=24.0, start = g.peak_solar_hour)]
     pub ground_peak_solar_hour: f64,
+    /// Ground temperature for ground_model = 1
+    #[var(parameter, ty = Temperature, range = 200.0..=350.0, start = g.mean_k)]
     pub ground_temperature_fixed: f64,
+    /// Ground infrared emissivity (eq 5.20)
+    #[var(parameter, unit = "1", range = 0.0..=1.0, start = c.ground_emissivity)]
     pub ground_emissivity: f64,
+    /// Clamp the IR transmittance of eq 5.21 to [0, 1] (false: thesis-faithful, exceeds 1 above ~0.4 p0)
+    #[var(parameter, start = c.clamp_ir_transmittance)]
     pub clamp_ir_transmittance: bool,
     // ---- inputs
+    /// External gust speed added to the wind speed along the wind direction
+    #[var(input, unit = "m/s", range = -200.0..=200.0)]
     pub gust_speed: f64,
     // ---- outputs
+    /// Solar azimuth alpha_s, clockwise from North (0..2 pi)
+    #[var(output, ty = Angle, depends_on = [])]
     pub sun_azimuth: f64,
+    /// Solar elevation epsilon_s, topocentric, true (apparent if refraction)
+    #[var(output, ty = Angle, depends_on = [])]
     pub sun_elevation: f64,
+    /// Sun unit vector, North component (global axes x North, y West, z up; eqs 4.1-4.2)
+    #[var(output, unit = "1", depends_on = [])]
     pub sun_vector_x: f64,
+    /// Sun unit vector, West component
+    #[var(output, unit = "1", depends_on = [])]
     pub sun_vector_y: f64,
+    /// Sun unit vector, up component
+    #[var(output, unit = "1", depends_on = [])]
     pub sun_vector_z: f64,
+    /// Clear-sky direct normal irradiance I_D at the aerostat (2.5.3)
+    #[var(output, ty = Irradiance, depends_on = [])]
     pub direct_normal_irradiance: f64,
+    /// Diffuse sky irradiance I_S on an upward horizontal surface (2.5.4)
+    #[var(output, ty = Irradiance, depends_on = [])]
     pub diffuse_irradiance: f64,
+    /// Ground-reflected irradiance I_R on a downward horizontal surface at the aerostat
+    #[var(output, ty = Irradiance, depends_on = [])]
     pub reflected_irradiance: f64,
+    /// Extraterrestrial irradiance I_0 (eq 2.35)
+    #[var(output, ty = Irradiance, depends_on = [])]
     pub extraterrestrial_irradiance: f64,
+    /// Air temperature at the aerostat
+    #[var(output, ty = Temperature, depends_on = [])]
     pub air_temperature: f64,
+    /// Air pressure at the aerostat
+    #[var(output, ty = Pressure, depends_on = [])]
     pub air_pressure: f64,
+    /// Dry-air density p/(R T), eq 2.67
+    #[var(output, unit = "kg/m3", depends_on = [])]
     pub air_density: f64,
+    /// Relative humidity at the aerostat, fraction 0-1
+    #[var(output, unit = "1", depends_on = [])]
     pub relative_humidity: f64,
+    /// Horizontal wind speed (model speed + parameter gust + gust_speed input)
+    #[var(output, unit = "m/s", depends_on = [GUST])]
     pub wind_speed: f64,
+    /// Direction the wind blows FROM, clockwise from North
+    #[var(output, ty = Angle, depends_on = [])]
     pub wind_direction: f64,
+    /// Dynamic pressure rho u^2 / 2 of the wind
+    #[var(output, ty = Pressure, depends_on = [GUST])]
     pub dynamic_pressure: f64,
+    /// Ground surface temperature (2.6.4 stand-in)
+    #[var(output, ty = Temperature, depends_on = [])]
     pub ground_temperature: f64,
+    /// Ground infrared flux at the aerostat q_IR,g (eqs 5.20-5.21)
+    #[var(output, ty = Irradiance, depends_on = [])]
     pub ground_ir_flux: f64,
+    /// Effective sky temperature T_sky (eq 5.25)
+    #[var(output, ty = Temperature, depends_on = [])]
     pub sky_temperature: f64,
     // ---- internal (not serialised: a pure function of the parameters)
     #[serde(skip)]
     env: Option<Arc<Environment>>,
-}
-
-impl Default for Atmosphere {
-    fn default() -> Self {
-        let c = EnvironmentConfig::default();
-        let cs = ClearSkyParams::default();
-        let g = GroundTemperatureModel::default();
-        let gust = Gust::default();
-        let seasonal = SeasonalAirTemperature::default();
-        Atmosphere {
-            latitude_deg: c.site.latitude_deg,
-            longitude_deg: c.site.longitude_deg,
-            altitude: c.site.altitude_m,
-            start_year: 2026,
-            start_month: 6,
-            start_day: 21,
-            start_hour: 0,
-            start_minute: 0,
-            start_second: 0.0,
-            sun_algorithm: 1,
-            delta_t: atmosphere::spa::DEFAULT_DELTA_T_S,
-            refraction: c.apply_refraction,
-            albedo: cs.ground_albedo,
-            solar_constant: cs.solar_constant,
-            ground_altitude: cs.ground_altitude_m,
-            precipitable_water: cs.precipitable_water_cm * 1e-2,
-            ozone_column: cs.ozone_atm_cm * 1e-2,
-            aerosol_type: 3,
-            air_model: 0,
-            seasonal_statistic: 0,
-            fixed_air_temperature: seasonal.annual_mean_k + seasonal.amplitude_k + seasonal.upper_band_k,
-            fixed_air_pressure: atmosphere::air::isa_pressure(6000.0),
-            site_relative_humidity: c.relative_humidity,
-            wind_model: 0,
-            fixed_wind_speed: atmosphere::wind::MEAN_WIND_6KM,
-            wind_seed: 1,
-            wind_sample_interval: 60.0,
-            wind_from_direction_deg: c.wind_from_direction.to_degrees(),
-            gust_amplitude: 0.0,
-            gust_onset: gust.onset_s,
-            gust_duration: gust.duration_s,
-            ground_model: 0,
-            ground_temperature_max: atmosphere::ground::GROUND_T_HOT_K,
-            ground_temperature_min: atmosphere::ground::GROUND_T_COLD_K,
-            ground_diurnal_amplitude_summer: g.diurnal_amplitude_summer_k,
-            ground_diurnal_amplitude_winter: g.diurnal_amplitude_winter_k,
-            ground_peak_day: g.peak_day_of_year,
-            ground_peak_solar_hour: g.peak_solar_hour,
-            ground_temperature_fixed: g.mean_k,
-            ground_emissivity: c.ground_emissivity,
-            clamp_ir_transmittance: c.clamp_ir_transmittance,
-            gust_speed: 0.0,
-            sun_azimuth: 0.0,
-            sun_elevation: 0.0,
-            sun_vector_x: 0.0,
-            sun_vector_y: 0.0,
-            sun_vector_z: 0.0,
-            direct_normal_irradiance: 0.0,
-            diffuse_irradiance: 0.0,
-            reflected_irradiance: 0.0,
-            extraterrestrial_irradiance: 0.0,
-            air_temperature: 0.0,
-            air_pressure: 0.0,
-            air_density: 0.0,
-            relative_humidity: 0.0,
-            wind_speed: 0.0,
-            wind_direction: 0.0,
-            dynamic_pressure: 0.0,
-            ground_temperature: 0.0,
-            ground_ir_flux: 0.0,
-            sky_temperature: 0.0,
-            env: None,
-        }
-    }
 }
 
 fn days_in_month(y: i32, m: i32) -> i32 {
@@ -345,151 +399,8 @@ impl Atmosphere {
     }
 }
 
-const GUST: &[&str] = &["gust_speed"];
 
 impl FmuModel for Atmosphere {
-    const MODEL_IDENTIFIER: &'static str = "Atmosphere";
-    const DESCRIPTION: &'static str = "Environment of the solar aerostat (Greenhalgh 2017 2.5, 2.6, 5.2.4.7): Sun position (NREL SPA default, PSA selectable), clear-sky spectral irradiance at altitude, air, wind, ground and sky temperatures";
-
-    fn variables() -> Vec<Var<Self>> {
-        type V = Var<Atmosphere>;
-        vec![
-            // ---- site and time
-            V::real("latitude_deg", |m| &mut m.latitude_deg).parameter().unit("deg").range(-90.0, 90.0)
-                .describe("Geodetic latitude of the site, degrees North"),
-            V::real("longitude_deg", |m| &mut m.longitude_deg).parameter().unit("deg").range(-180.0, 180.0)
-                .describe("Longitude of the site, degrees East"),
-            V::real("altitude", |m| &mut m.altitude).parameter().unit("m").range(0.0, 11000.0)
-                .describe("Aerostat altitude above sea level (ISA troposphere, eq 2.65, valid to 11 km)"),
-            V::integer("start_year", |m| &mut m.start_year).parameter().range(1950.0, 2100.0)
-                .describe("UTC year of FMU time 0 (the PSA 2020 coefficients of sun_algorithm 0 and 2 are fitted for 2020-2050)"),
-            V::integer("start_month", |m| &mut m.start_month).parameter().range(1.0, 12.0)
-                .describe("UTC month of FMU time 0"),
-            V::integer("start_day", |m| &mut m.start_day).parameter().range(1.0, 31.0)
-                .describe("UTC day of month of FMU time 0"),
-            V::integer("start_hour", |m| &mut m.start_hour).parameter().range(0.0, 23.0)
-                .describe("UTC hour of FMU time 0"),
-            V::integer("start_minute", |m| &mut m.start_minute).parameter().range(0.0, 59.0)
-                .describe("UTC minute of FMU time 0"),
-            V::real("start_second", |m| &mut m.start_second).parameter().unit("s").range(0.0, 60.0)
-                .describe("UTC second of FMU time 0 (FMU time is seconds after this instant, UT1 = UTC)"),
-            // ---- Sun and clear sky
-            V::integer("sun_algorithm", |m| &mut m.sun_algorithm).parameter().range(0.0, 2.0)
-                .describe("Sun position: 0 PSA (Blanco-Muriel 2001 with 2020 coefficients, the thesis' algorithm), 1 NREL SPA (Reda & Andreas 2004, default), 2 PSA + apparent sidereal time + Earth-Moon barycentre term"),
-            V::real("delta_t", |m| &mut m.delta_t).parameter().unit("s").range(-100.0, 300.0)
-                .describe("Delta T = TT - UT1 for SPA's ephemeris time (69.2 s in 2025-2026, IERS); unused by PSA"),
-            V::boolean("refraction", |m| &mut m.refraction).parameter()
-                .describe("Add Saemundsson refraction to the reported sun_elevation and sun vector (irradiance always uses the true elevation)"),
-            V::real("albedo", |m| &mut m.albedo).parameter().unit("1").range(0.0, 1.0)
-                .describe("Broadband ground albedo (4.10.1.3) for the reflected irradiance I_R"),
-            V::real("solar_constant", |m| &mut m.solar_constant).parameter().of_type("Irradiance").range(1300.0, 1400.0)
-                .describe("Mean extraterrestrial irradiance I_ave at 1 AU (2.5.2) to which the ASTM G173 spectrum is scaled"),
-            V::real("ground_altitude", |m| &mut m.ground_altitude).parameter().unit("m").range(0.0, 5000.0)
-                .describe("Ground altitude above sea level (bottom of the atmospheric column)"),
-            V::real("precipitable_water", |m| &mut m.precipitable_water).parameter().unit("m").range(0.0, 0.1)
-                .describe("Precipitable water above the ground (0.014164 m = 1.4164 cm, U.S. Standard Atmosphere); scale height 2 km"),
-            V::real("ozone_column", |m| &mut m.ozone_column).parameter().unit("m").range(0.0, 0.01)
-                .describe("Total ozone column at STP (0.003438 m = 0.3438 atm-cm), all above the aerostat"),
-            V::integer("aerosol_type", |m| &mut m.aerosol_type).parameter().range(0.0, 3.0)
-                .describe("Aerosol model of Table 2.5 for the Angstrom exponents: 0 rural, 1 urban, 2 maritime, 3 tropospheric"),
-            // ---- air
-            V::integer("air_model", |m| &mut m.air_model).parameter().range(0.0, 2.0)
-                .describe("Air temperature/pressure: 0 ISA (eqs 2.65-2.66), 1 seasonal site model (2.6.2, eq 2.68), 2 fixed values"),
-            V::integer("seasonal_statistic", |m| &mut m.seasonal_statistic).parameter().range(-1.0, 1.0)
-                .describe("Seasonal site model statistic: -1 daily minimum, 0 mean, 1 daily maximum"),
-            V::real("fixed_air_temperature", |m| &mut m.fixed_air_temperature).parameter().of_type("Temperature").range(150.0, 350.0)
-                .describe("Air temperature for air_model = 2 (default 267.5 K, Table 5.4)"),
-            V::real("fixed_air_pressure", |m| &mut m.fixed_air_pressure).parameter().of_type("Pressure").range(1000.0, 110000.0)
-                .describe("Air pressure for air_model = 2 (default ISA at 6 km)"),
-            V::real("site_relative_humidity", |m| &mut m.site_relative_humidity).parameter().unit("1").range(0.0, 1.0)
-                .describe("Relative humidity at the aerostat as a FRACTION (default 0.4077 = 40.77 %, 2.6.2); also selects the Table 2.5 Angstrom exponents"),
-            // ---- wind
-            V::integer("wind_model", |m| &mut m.wind_model).parameter().range(0.0, 2.0)
-                .describe("Wind speed: 0 mean profile speed at the altitude (2.6.3), 1 fixed_wind_speed, 2 Weibull samples (seed wind_seed)"),
-            V::real("fixed_wind_speed", |m| &mut m.fixed_wind_speed).parameter().unit("m/s").range(0.0, 150.0)
-                .describe("Wind speed for wind_model = 1"),
-            V::integer("wind_seed", |m| &mut m.wind_seed).parameter().range(0.0, 2147483647.0)
-                .describe("Seed of the Weibull wind samples (wind_model = 2)"),
-            V::real("wind_sample_interval", |m| &mut m.wind_sample_interval).parameter().unit("s").range(1e-3, 1e6)
-                .describe("Interval between Weibull samples, linearly interpolated (wind_model = 2)"),
-            V::real("wind_from_direction_deg", |m| &mut m.wind_from_direction_deg).parameter().unit("deg").range(-360.0, 360.0)
-                .describe("Direction the wind blows FROM, degrees clockwise from North (default 270 = westerly)"),
-            V::real("gust_amplitude", |m| &mut m.gust_amplitude).parameter().unit("m/s").range(-100.0, 100.0)
-                .describe("Peak speed of a discrete 1-cos gust added to the wind speed (0 = no gust; 10.5 m/s in 4.5.2)"),
-            V::real("gust_onset", |m| &mut m.gust_onset).parameter().unit("s").range(-1e9, 1e9)
-                .describe("FMU time at which the gust starts"),
-            V::real("gust_duration", |m| &mut m.gust_duration).parameter().unit("s").range(1e-3, 1e6)
-                .describe("Duration of the 1-cos gust (not given by the thesis)"),
-            // ---- ground and infrared
-            V::integer("ground_model", |m| &mut m.ground_model).parameter().range(0.0, 1.0)
-                .describe("Ground temperature: 0 seasonal + diurnal cosines fitted to the extremes, 1 constant ground_temperature_fixed"),
-            V::real("ground_temperature_max", |m| &mut m.ground_temperature_max).parameter().of_type("Temperature").range(200.0, 350.0)
-                .describe("Annual maximum ground temperature (Tables 5.4-5.5: 309.82 K)"),
-            V::real("ground_temperature_min", |m| &mut m.ground_temperature_min).parameter().of_type("Temperature").range(200.0, 350.0)
-                .describe("Annual minimum ground temperature (Table 5.5: 272.59 K)"),
-            V::real("ground_diurnal_amplitude_summer", |m| &mut m.ground_diurnal_amplitude_summer).parameter().unit("K").range(0.0, 50.0)
-                .describe("Diurnal amplitude of the ground temperature at the seasonal peak"),
-            V::real("ground_diurnal_amplitude_winter", |m| &mut m.ground_diurnal_amplitude_winter).parameter().unit("K").range(0.0, 50.0)
-                .describe("Diurnal amplitude of the ground temperature at the seasonal minimum"),
-            V::real("ground_peak_day", |m| &mut m.ground_peak_day).parameter().unit("1").range(1.0, 366.0)
-                .describe("Day of year of the seasonal ground temperature maximum"),
-            V::real("ground_peak_solar_hour", |m| &mut m.ground_peak_solar_hour).parameter().unit("1").range(0.0, 24.0)
-                .describe("Local solar hour of the daily ground temperature maximum"),
-            V::real("ground_temperature_fixed", |m| &mut m.ground_temperature_fixed).parameter().of_type("Temperature").range(200.0, 350.0)
-                .describe("Ground temperature for ground_model = 1"),
-            V::real("ground_emissivity", |m| &mut m.ground_emissivity).parameter().unit("1").range(0.0, 1.0)
-                .describe("Ground infrared emissivity (eq 5.20)"),
-            V::boolean("clamp_ir_transmittance", |m| &mut m.clamp_ir_transmittance).parameter()
-                .describe("Clamp the IR transmittance of eq 5.21 to [0, 1] (false: thesis-faithful, exceeds 1 above ~0.4 p0)"),
-            // ---- inputs
-            V::real("gust_speed", |m| &mut m.gust_speed).input().unit("m/s").range(-200.0, 200.0)
-                .describe("External gust speed added to the wind speed along the wind direction"),
-            // ---- outputs
-            V::real("sun_azimuth", |m| &mut m.sun_azimuth).output().of_type("Angle").depends_on(&[])
-                .describe("Solar azimuth alpha_s, clockwise from North (0..2 pi)"),
-            V::real("sun_elevation", |m| &mut m.sun_elevation).output().of_type("Angle").depends_on(&[])
-                .describe("Solar elevation epsilon_s, topocentric, true (apparent if refraction)"),
-            V::real("sun_vector_x", |m| &mut m.sun_vector_x).output().unit("1").depends_on(&[])
-                .describe("Sun unit vector, North component (global axes x North, y West, z up; eqs 4.1-4.2)"),
-            V::real("sun_vector_y", |m| &mut m.sun_vector_y).output().unit("1").depends_on(&[])
-                .describe("Sun unit vector, West component"),
-            V::real("sun_vector_z", |m| &mut m.sun_vector_z).output().unit("1").depends_on(&[])
-                .describe("Sun unit vector, up component"),
-            V::real("direct_normal_irradiance", |m| &mut m.direct_normal_irradiance).output().of_type("Irradiance").depends_on(&[])
-                .describe("Clear-sky direct normal irradiance I_D at the aerostat (2.5.3)"),
-            V::real("diffuse_irradiance", |m| &mut m.diffuse_irradiance).output().of_type("Irradiance").depends_on(&[])
-                .describe("Diffuse sky irradiance I_S on an upward horizontal surface (2.5.4)"),
-            V::real("reflected_irradiance", |m| &mut m.reflected_irradiance).output().of_type("Irradiance").depends_on(&[])
-                .describe("Ground-reflected irradiance I_R on a downward horizontal surface at the aerostat"),
-            V::real("extraterrestrial_irradiance", |m| &mut m.extraterrestrial_irradiance).output().of_type("Irradiance").depends_on(&[])
-                .describe("Extraterrestrial irradiance I_0 (eq 2.35)"),
-            V::real("air_temperature", |m| &mut m.air_temperature).output().of_type("Temperature").depends_on(&[])
-                .describe("Air temperature at the aerostat"),
-            V::real("air_pressure", |m| &mut m.air_pressure).output().of_type("Pressure").depends_on(&[])
-                .describe("Air pressure at the aerostat"),
-            V::real("air_density", |m| &mut m.air_density).output().unit("kg/m3").depends_on(&[])
-                .describe("Dry-air density p/(R T), eq 2.67"),
-            V::real("relative_humidity", |m| &mut m.relative_humidity).output().unit("1").depends_on(&[])
-                .describe("Relative humidity at the aerostat, fraction 0-1"),
-            V::real("wind_speed", |m| &mut m.wind_speed).output().unit("m/s").depends_on(GUST)
-                .describe("Horizontal wind speed (model speed + parameter gust + gust_speed input)"),
-            V::real("wind_direction", |m| &mut m.wind_direction).output().of_type("Angle").depends_on(&[])
-                .describe("Direction the wind blows FROM, clockwise from North"),
-            V::real("dynamic_pressure", |m| &mut m.dynamic_pressure).output().of_type("Pressure").depends_on(GUST)
-                .describe("Dynamic pressure rho u^2 / 2 of the wind"),
-            V::real("ground_temperature", |m| &mut m.ground_temperature).output().of_type("Temperature").depends_on(&[])
-                .describe("Ground surface temperature (2.6.4 stand-in)"),
-            V::real("ground_ir_flux", |m| &mut m.ground_ir_flux).output().of_type("Irradiance").depends_on(&[])
-                .describe("Ground infrared flux at the aerostat q_IR,g (eqs 5.20-5.21)"),
-            V::real("sky_temperature", |m| &mut m.sky_temperature).output().of_type("Temperature").depends_on(&[])
-                .describe("Effective sky temperature T_sky (eq 5.25)"),
-        ]
-    }
-
-    fn default_experiment() -> DefaultExperiment {
-        DefaultExperiment { start_time: 0.0, stop_time: 86400.0, step_size: 60.0, tolerance: None }
-    }
-
     fn initialize(&mut self, t0: f64, log: &mut dyn Log) -> Result<(), ModelError> {
         if self.sun_algorithm != 1 && !(2020..=2050).contains(&self.start_year) {
             log.warning(&format!(

@@ -1,7 +1,7 @@
 //! The AzimuthDrive model through its FmuModel trait (no FFI): interface, modes, state save/restore.
 
 use AzimuthDrive::AzimuthDrive as Model;
-use fmi_export::{FmuModel, NoLog};
+use fmi_export::{FmuModel, FmuVariables, NoLog};
 
 fn init(mode: i32) -> Model {
     let mut m = Model::default();

@@ -18,8 +18,7 @@
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use std::sync::Arc;
 
-use fmi_export::model_description::DefaultExperiment;
-use fmi_export::{FmuModel, Log, ModelError, Var};
+use fmi_export::{FmuModel, Log, ModelError, FmuVariables};
 use serde::{Deserialize, Serialize};
 use solar::{ArrayConfig, ArrayGeometry, ArrayKind, CapMethod, DiffuseModel, StepLayout};
 
@@ -42,48 +41,125 @@ pub const AXIS_FIXED: i32 = 2;
 pub const QUADRATURE_REL_TOL: f64 = 1e-10;
 
 /// The FMU's variables (fields). Start values in `Default`.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize, FmuVariables)]
+#[fmu(
+    identifier = "SolarArray",
+    description = "Solar array on the 32.5 m aerostat (Greenhalgh 2017 ch. 3, App. A, eq 5.42): spherical cap or stepped array, pointing error, direct, diffuse and ground-reflected power, cell temperature",
+    default_experiment(start = 0.0, stop = 86400.0, step = 60.0),
+    start_bindings(c = ArrayConfig::cap()),
+    dependency_set(DIRECT = [direct_irradiance, pointing_error, sun_elevation, cell_temperature, sun_azimuth]),
+    dependency_set(DIFFUSE = [diffuse_irradiance, reflected_irradiance, ground_angle, sun_elevation, cell_temperature]),
+    dependency_set(TOTAL = [direct_irradiance, diffuse_irradiance, reflected_irradiance, pointing_error, ground_angle, sun_elevation, cell_temperature, sun_azimuth]),
+)]
 pub struct SolarArray {
     // ---- parameters: geometry
+    /// 0 spherical cap (a = cap_half_angle, 3.2); 1 stepped, Aglietti et al. 2008b (a_c = 30 deg, N = 4); 2 stepped, Redi 2011 (a_c = 15 deg, N = 10); 3 stepped with central_cap_angle and step_count (3.3)
+    #[var(parameter, range = 0..=3, start = CONFIG_CAP)]
     pub configuration: i32,
+    /// Aerostat (sphere) radius r (thesis 32.5 m)
+    #[var(parameter, unit = "m", range = 0.1..=1000.0, start = c.sphere_radius_m)]
     pub sphere_radius: f64,
+    /// Array half-angle a at the sphere centre, all configurations (thesis 60 deg)
+    #[var(parameter, ty = Angle, range = 1e-6..=FRAC_PI_2, start = c.cap_half_angle)]
     pub cap_half_angle: f64,
+    /// Central cap half-angle a_c of the stepped array, used only with configuration = 3 (must be < cap_half_angle)
+    #[var(parameter, ty = Angle, range = 1e-6..=FRAC_PI_2, start = 15f64.to_radians())]
     pub central_cap_angle: f64,
+    /// Number N of flat annular steps, used only with configuration = 3
+    #[var(parameter, range = 1..=1000, start = 10)]
     pub step_count: i32,
+    /// Stepped arrays: 0 tread outer edges on the sphere (riser depth r(cos th_i - cos th_i+1)), 1 inner edges on the sphere
+    #[var(parameter, range = 0..=1)]
     pub step_layout: i32,
     // ---- parameters: cells
+    /// Bare solar-cell efficiency at reference_temperature (thesis 0.20)
+    #[var(parameter, unit = "1", range = 0.0..=1.0, start = c.cell_efficiency)]
     pub cell_efficiency: f64,
+    /// Cover-glass transmittance (thesis 0.76; module efficiency eta0 = 0.152)
+    #[var(parameter, unit = "1", range = 0.0..=1.0, start = c.cover_transmittance)]
     pub cover_transmittance: f64,
+    /// C_t of eq 5.42: eta = eta0 (1 - C_t (T - T0)) (thesis 1e-3 /K)
+    #[var(parameter, unit = "1/K", range = 0.0..=0.1, start = c.temperature_coefficient_per_k)]
     pub temperature_coefficient: f64,
+    /// T0 of eq 5.42 (thesis 298.15 K)
+    #[var(parameter, ty = Temperature, range = 1.0..=1000.0, start = c.reference_temperature_k)]
     pub reference_temperature: f64,
     // ---- parameters: models
+    /// Diffuse/reflected light on curved surfaces: 0 as printed (eq 3.16/A.10-A.17, cosine term only where elements face the ground), 1 view factors of eq 3.12 on every element
+    #[var(parameter, range = 0..=1)]
     pub diffuse_model: i32,
+    /// Cap integral of eq A.1: 0 exact closed form, 1 Appendix A eqs A.2/A.7/A.9 (typo-corrected) with adaptive Gauss-Kronrod, rel. tol. 1e-10
+    #[var(parameter, range = 0..=1)]
     pub cap_method: i32,
+    /// true: ignore pointing_error/ground_angle; the array axis points at the Sun, offset in elevation by pointing_error_offset: beta_s = |offset|, beta_g = pi/2 + sun_elevation + offset
+    #[var(parameter)]
     pub perfect_tracking: bool,
+    /// Constant pointing error in elevation used with perfect_tracking (positive: axis above the Sun)
+    #[var(parameter, ty = Angle, range = -PI..=PI)]
     pub pointing_error_offset: f64,
     // ---- inputs
+    /// Direct-beam irradiance I_D, normal to the beam
+    #[var(input, ty = Irradiance, range = 0.0..=2000.0)]
     pub direct_irradiance: f64,
+    /// Diffuse sky irradiance I_S (on an upward horizontal surface)
+    #[var(input, ty = Irradiance, range = 0.0..=2000.0)]
     pub diffuse_irradiance: f64,
+    /// Ground-reflected irradiance I_R (on a downward horizontal surface)
+    #[var(input, ty = Irradiance, range = 0.0..=2000.0)]
     pub reflected_irradiance: f64,
+    /// beta_s: angle between the array axis and the Sun direction (|beta_s| used, clamped at pi); ignored with perfect_tracking
+    #[var(input, ty = Angle, range = -TAU..=TAU)]
     pub pointing_error: f64,
+    /// beta_g: angle between the array axis and the downward vertical (pi/2 + axis elevation); ignored with perfect_tracking
+    #[var(input, ty = Angle, range = -TAU..=TAU, start = PI)]
     pub ground_angle: f64,
+    /// Solar elevation; used only with perfect_tracking
+    #[var(input, ty = Angle, range = -FRAC_PI_2..=FRAC_PI_2)]
     pub sun_elevation: f64,
+    /// Solar-cell temperature T of eq 5.42
+    #[var(input, ty = Temperature, range = 1.0..=1000.0, start = solar::T0_K)]
     pub cell_temperature: f64,
     // ---- calculated parameters
+    /// Solar-cell area: 2 pi r^2 (1 - cos a) for the cap (eq 3.28), 2 pi r^2 (1 - cos a_c) + pi r^2 (sin^2 a - sin^2 a_c) stepped (eq 3.29)
+    #[var(calculated_parameter, unit = "m2", depends_on = [configuration, sphere_radius, cap_half_angle, central_cap_angle, step_count, step_layout])]
     pub array_area: f64,
     // ---- outputs
+    /// Electrical power from the direct beam (A.1-A.9 cap; eq 3.27 stepped)
+    #[var(output, ty = Power, depends_on = [DIRECT])]
     pub direct_power: f64,
+    /// Electrical power from diffuse sky and ground-reflected light (eqs 3.12-3.16, A.10-A.17, 3.3.2)
+    #[var(output, ty = Power, depends_on = [DIFFUSE])]
     pub diffuse_reflected_power: f64,
+    /// direct_power + diffuse_reflected_power
+    #[var(output, ty = Power, depends_on = [TOTAL])]
     pub total_power: f64,
+    /// Cell area lit by the direct beam and not shadowed by a step
+    #[var(output, unit = "m2", depends_on = [pointing_error, sun_elevation, sun_azimuth])]
     pub lit_area: f64,
+    /// Module efficiency eta0 (1 - C_t (T - T0)) of eq 5.42 (floored at 0)
+    #[var(output, unit = "1", depends_on = [cell_temperature])]
     pub efficiency: f64,
+    /// Electrical energy since the start: trapezium of total_power over each communication step (0 at initialisation)
+    #[var(output, unit = "J", depends_on = [])]
     pub energy: f64,
+    /// beta_s used (input; |pointing_error_offset| with perfect tracking; axis-Sun angle with a fixed axis)
+    #[var(output, ty = Angle, depends_on = [pointing_error, sun_elevation, sun_azimuth])]
     pub applied_pointing_error: f64,
+    /// beta_g used (input, or pi/2 + sun_elevation + pointing_error_offset reflected into [0, pi] with perfect tracking, or pi/2 + axis_elevation with a fixed axis)
+    #[var(output, ty = Angle, depends_on = [ground_angle, sun_elevation])]
     pub applied_ground_angle: f64,
     // ---- appended after the original interface (value references of the above unchanged)
+    /// Array axis: 0 from the pointing_error/ground_angle inputs (perfect tracking if perfect_tracking = true); 1 perfect tracking (as perfect_tracking = true); 2 fixed axis at axis_azimuth/axis_elevation, beta_s from sun_azimuth/sun_elevation, beta_g = pi/2 + axis_elevation
+    #[var(parameter, range = 0..=2, start = AXIS_INPUTS)]
     pub axis_mode: i32,
+    /// Azimuth of the fixed array axis, clockwise from North (axis_mode = 2; irrelevant for a vertical axis)
+    #[var(parameter, ty = Angle, range = -TAU..=TAU)]
     pub axis_azimuth: f64,
+    /// Elevation of the fixed array axis above the horizontal (axis_mode = 2; pi/2: facing the zenith, the vertical array of thesis 4.2)
+    #[var(parameter, ty = Angle, range = -FRAC_PI_2..=FRAC_PI_2, start = FRAC_PI_2)]
     pub axis_elevation: f64,
+    /// Solar azimuth, clockwise from North (Atmosphere sun_azimuth); used only with axis_mode = 2
+    #[var(input, ty = Angle, range = -TAU..=TAU)]
     pub sun_azimuth: f64,
     // ---- state: total power at the last communication point (start of the next trapezium)
     pub power_at_last_point: f64,
@@ -94,51 +170,6 @@ pub struct SolarArray {
     /// function of the inputs when `fmi2DoStep` has just brought the outputs up to date.
     #[serde(skip)]
     evaluated_inputs: Option<[u64; 8]>,
-}
-
-impl Default for SolarArray {
-    fn default() -> Self {
-        let c = ArrayConfig::cap();
-        SolarArray {
-            configuration: CONFIG_CAP,
-            sphere_radius: c.sphere_radius_m,
-            cap_half_angle: c.cap_half_angle,
-            central_cap_angle: 15f64.to_radians(),
-            step_count: 10,
-            step_layout: 0,
-            cell_efficiency: c.cell_efficiency,
-            cover_transmittance: c.cover_transmittance,
-            temperature_coefficient: c.temperature_coefficient_per_k,
-            reference_temperature: c.reference_temperature_k,
-            diffuse_model: 0,
-            cap_method: 0,
-            perfect_tracking: false,
-            pointing_error_offset: 0.0,
-            direct_irradiance: 0.0,
-            diffuse_irradiance: 0.0,
-            reflected_irradiance: 0.0,
-            pointing_error: 0.0,
-            ground_angle: PI,
-            sun_elevation: 0.0,
-            cell_temperature: solar::T0_K,
-            array_area: 0.0,
-            direct_power: 0.0,
-            diffuse_reflected_power: 0.0,
-            total_power: 0.0,
-            lit_area: 0.0,
-            efficiency: 0.0,
-            energy: 0.0,
-            applied_pointing_error: 0.0,
-            applied_ground_angle: 0.0,
-            axis_mode: AXIS_INPUTS,
-            axis_azimuth: 0.0,
-            axis_elevation: FRAC_PI_2,
-            sun_azimuth: 0.0,
-            power_at_last_point: 0.0,
-            geometry: None,
-            evaluated_inputs: None,
-        }
-    }
 }
 
 /// Angle (rad, in `[0, π]`) between the directions of azimuths `az1`, `az2` (clockwise from
@@ -329,109 +360,8 @@ impl SolarArray {
 
 // Dependencies cover every axis mode: with a fixed axis (axis_mode = 2) β_s depends on
 // sun_azimuth and sun_elevation.
-const DIRECT: &[&str] = &["direct_irradiance", "pointing_error", "sun_elevation", "cell_temperature", "sun_azimuth"];
-const DIFFUSE: &[&str] = &["diffuse_irradiance", "reflected_irradiance", "ground_angle", "sun_elevation", "cell_temperature"];
-const TOTAL: &[&str] = &[
-    "direct_irradiance",
-    "diffuse_irradiance",
-    "reflected_irradiance",
-    "pointing_error",
-    "ground_angle",
-    "sun_elevation",
-    "cell_temperature",
-    "sun_azimuth",
-];
 
 impl FmuModel for SolarArray {
-    const MODEL_IDENTIFIER: &'static str = "SolarArray";
-    const DESCRIPTION: &'static str = "Solar array on the 32.5 m aerostat (Greenhalgh 2017 ch. 3, App. A, eq 5.42): spherical cap or stepped array, pointing error, direct, diffuse and ground-reflected power, cell temperature";
-
-    fn variables() -> Vec<Var<Self>> {
-        type V = Var<SolarArray>;
-        vec![
-            // ---- geometry
-            V::integer("configuration", |m| &mut m.configuration).parameter().range(0.0, 3.0)
-                .describe("0 spherical cap (a = cap_half_angle, 3.2); 1 stepped, Aglietti et al. 2008b (a_c = 30 deg, N = 4); 2 stepped, Redi 2011 (a_c = 15 deg, N = 10); 3 stepped with central_cap_angle and step_count (3.3)"),
-            V::real("sphere_radius", |m| &mut m.sphere_radius).parameter().unit("m").range(0.1, 1000.0)
-                .describe("Aerostat (sphere) radius r (thesis 32.5 m)"),
-            V::real("cap_half_angle", |m| &mut m.cap_half_angle).parameter().of_type("Angle").range(1e-6, FRAC_PI_2)
-                .describe("Array half-angle a at the sphere centre, all configurations (thesis 60 deg)"),
-            V::real("central_cap_angle", |m| &mut m.central_cap_angle).parameter().of_type("Angle").range(1e-6, FRAC_PI_2)
-                .describe("Central cap half-angle a_c of the stepped array, used only with configuration = 3 (must be < cap_half_angle)"),
-            V::integer("step_count", |m| &mut m.step_count).parameter().range(1.0, 1000.0)
-                .describe("Number N of flat annular steps, used only with configuration = 3"),
-            V::integer("step_layout", |m| &mut m.step_layout).parameter().range(0.0, 1.0)
-                .describe("Stepped arrays: 0 tread outer edges on the sphere (riser depth r(cos th_i - cos th_i+1)), 1 inner edges on the sphere"),
-            // ---- cells
-            V::real("cell_efficiency", |m| &mut m.cell_efficiency).parameter().unit("1").range(0.0, 1.0)
-                .describe("Bare solar-cell efficiency at reference_temperature (thesis 0.20)"),
-            V::real("cover_transmittance", |m| &mut m.cover_transmittance).parameter().unit("1").range(0.0, 1.0)
-                .describe("Cover-glass transmittance (thesis 0.76; module efficiency eta0 = 0.152)"),
-            V::real("temperature_coefficient", |m| &mut m.temperature_coefficient).parameter().unit("1/K").range(0.0, 0.1)
-                .describe("C_t of eq 5.42: eta = eta0 (1 - C_t (T - T0)) (thesis 1e-3 /K)"),
-            V::real("reference_temperature", |m| &mut m.reference_temperature).parameter().of_type("Temperature").range(1.0, 1000.0)
-                .describe("T0 of eq 5.42 (thesis 298.15 K)"),
-            // ---- models
-            V::integer("diffuse_model", |m| &mut m.diffuse_model).parameter().range(0.0, 1.0)
-                .describe("Diffuse/reflected light on curved surfaces: 0 as printed (eq 3.16/A.10-A.17, cosine term only where elements face the ground), 1 view factors of eq 3.12 on every element"),
-            V::integer("cap_method", |m| &mut m.cap_method).parameter().range(0.0, 1.0)
-                .describe("Cap integral of eq A.1: 0 exact closed form, 1 Appendix A eqs A.2/A.7/A.9 (typo-corrected) with adaptive Gauss-Kronrod, rel. tol. 1e-10"),
-            V::boolean("perfect_tracking", |m| &mut m.perfect_tracking).parameter()
-                .describe("true: ignore pointing_error/ground_angle; the array axis points at the Sun, offset in elevation by pointing_error_offset: beta_s = |offset|, beta_g = pi/2 + sun_elevation + offset"),
-            V::real("pointing_error_offset", |m| &mut m.pointing_error_offset).parameter().of_type("Angle").range(-PI, PI)
-                .describe("Constant pointing error in elevation used with perfect_tracking (positive: axis above the Sun)"),
-            // ---- inputs
-            V::real("direct_irradiance", |m| &mut m.direct_irradiance).input().of_type("Irradiance").range(0.0, 2000.0)
-                .describe("Direct-beam irradiance I_D, normal to the beam"),
-            V::real("diffuse_irradiance", |m| &mut m.diffuse_irradiance).input().of_type("Irradiance").range(0.0, 2000.0)
-                .describe("Diffuse sky irradiance I_S (on an upward horizontal surface)"),
-            V::real("reflected_irradiance", |m| &mut m.reflected_irradiance).input().of_type("Irradiance").range(0.0, 2000.0)
-                .describe("Ground-reflected irradiance I_R (on a downward horizontal surface)"),
-            V::real("pointing_error", |m| &mut m.pointing_error).input().of_type("Angle").range(-TAU, TAU)
-                .describe("beta_s: angle between the array axis and the Sun direction (|beta_s| used, clamped at pi); ignored with perfect_tracking"),
-            V::real("ground_angle", |m| &mut m.ground_angle).input().of_type("Angle").range(-TAU, TAU)
-                .describe("beta_g: angle between the array axis and the downward vertical (pi/2 + axis elevation); ignored with perfect_tracking"),
-            V::real("sun_elevation", |m| &mut m.sun_elevation).input().of_type("Angle").range(-FRAC_PI_2, FRAC_PI_2)
-                .describe("Solar elevation; used only with perfect_tracking"),
-            V::real("cell_temperature", |m| &mut m.cell_temperature).input().of_type("Temperature").range(1.0, 1000.0)
-                .describe("Solar-cell temperature T of eq 5.42"),
-            // ---- calculated parameter
-            V::real("array_area", |m| &mut m.array_area).calculated_parameter().unit("m2")
-                .depends_on(&["configuration", "sphere_radius", "cap_half_angle", "central_cap_angle", "step_count", "step_layout"])
-                .describe("Solar-cell area: 2 pi r^2 (1 - cos a) for the cap (eq 3.28), 2 pi r^2 (1 - cos a_c) + pi r^2 (sin^2 a - sin^2 a_c) stepped (eq 3.29)"),
-            // ---- outputs
-            V::real("direct_power", |m| &mut m.direct_power).output().of_type("Power").depends_on(DIRECT)
-                .describe("Electrical power from the direct beam (A.1-A.9 cap; eq 3.27 stepped)"),
-            V::real("diffuse_reflected_power", |m| &mut m.diffuse_reflected_power).output().of_type("Power").depends_on(DIFFUSE)
-                .describe("Electrical power from diffuse sky and ground-reflected light (eqs 3.12-3.16, A.10-A.17, 3.3.2)"),
-            V::real("total_power", |m| &mut m.total_power).output().of_type("Power").depends_on(TOTAL)
-                .describe("direct_power + diffuse_reflected_power"),
-            V::real("lit_area", |m| &mut m.lit_area).output().unit("m2").depends_on(&["pointing_error", "sun_elevation", "sun_azimuth"])
-                .describe("Cell area lit by the direct beam and not shadowed by a step"),
-            V::real("efficiency", |m| &mut m.efficiency).output().unit("1").depends_on(&["cell_temperature"])
-                .describe("Module efficiency eta0 (1 - C_t (T - T0)) of eq 5.42 (floored at 0)"),
-            V::real("energy", |m| &mut m.energy).output().unit("J").depends_on(&[])
-                .describe("Electrical energy since the start: trapezium of total_power over each communication step (0 at initialisation)"),
-            V::real("applied_pointing_error", |m| &mut m.applied_pointing_error).output().of_type("Angle").depends_on(&["pointing_error", "sun_elevation", "sun_azimuth"])
-                .describe("beta_s used (input; |pointing_error_offset| with perfect tracking; axis-Sun angle with a fixed axis)"),
-            V::real("applied_ground_angle", |m| &mut m.applied_ground_angle).output().of_type("Angle").depends_on(&["ground_angle", "sun_elevation"])
-                .describe("beta_g used (input, or pi/2 + sun_elevation + pointing_error_offset reflected into [0, pi] with perfect tracking, or pi/2 + axis_elevation with a fixed axis)"),
-            // ---- appended (value references of the variables above are unchanged)
-            V::integer("axis_mode", |m| &mut m.axis_mode).parameter().range(0.0, 2.0)
-                .describe("Array axis: 0 from the pointing_error/ground_angle inputs (perfect tracking if perfect_tracking = true); 1 perfect tracking (as perfect_tracking = true); 2 fixed axis at axis_azimuth/axis_elevation, beta_s from sun_azimuth/sun_elevation, beta_g = pi/2 + axis_elevation"),
-            V::real("axis_azimuth", |m| &mut m.axis_azimuth).parameter().of_type("Angle").range(-TAU, TAU)
-                .describe("Azimuth of the fixed array axis, clockwise from North (axis_mode = 2; irrelevant for a vertical axis)"),
-            V::real("axis_elevation", |m| &mut m.axis_elevation).parameter().of_type("Angle").range(-FRAC_PI_2, FRAC_PI_2)
-                .describe("Elevation of the fixed array axis above the horizontal (axis_mode = 2; pi/2: facing the zenith, the vertical array of thesis 4.2)"),
-            V::real("sun_azimuth", |m| &mut m.sun_azimuth).input().of_type("Angle").range(-TAU, TAU)
-                .describe("Solar azimuth, clockwise from North (Atmosphere sun_azimuth); used only with axis_mode = 2"),
-        ]
-    }
-
-    fn default_experiment() -> DefaultExperiment {
-        DefaultExperiment { start_time: 0.0, stop_time: 86400.0, step_size: 60.0, tolerance: None }
-    }
-
     fn initialize(&mut self, _t0: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
         self.check_axis().map_err(ModelError::Error)?;
         let g = self.ensure_geometry()?;

@@ -18,8 +18,7 @@
 pub mod air;
 pub mod sizing;
 
-use fmi_export::model_description::DefaultExperiment;
-use fmi_export::{FmuModel, Log, ModelError, Var};
+use fmi_export::{FmuModel, Log, ModelError, FmuVariables};
 use serde::{Deserialize, Serialize};
 use tether::{
     solve_static, table_2_1, DiscreteGust, DynamicOptions, DynamicTether, StaticOptions, StaticSolution,
@@ -32,56 +31,150 @@ pub use air::{Air, SharedAtmosphereAir};
 pub const INPUT_HOLD_S: f64 = 0.1;
 
 /// The FMU's variables (fields) and state.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize, FmuVariables)]
+#[fmu(
+    identifier = "Tether",
+    description = "Tether of the solar aerostat (Greenhalgh 2017 2.2.6, 2.3, 4.5): static shape (eqs 2.12-2.18) or 3-D lumped-mass dynamics, ISA air and shared mean-wind profile",
+    default_experiment(start = 0.0, stop = 600.0, step = 0.1),
+    start_bindings(p = TetherParams::baseline(), i = TetherInputs::baseline()),
+    dependency_set(INPUTS = [net_lift, wind_speed, wind_direction, gust_speed]),
+)]
 pub struct Tether {
     // ---- parameters
+    /// 0 static (eqs 2.12-2.18 re-solved when inputs change), 1 dynamic lumped-mass model started at the static solution
+    #[var(parameter, range = 0..=1, start = 1)]
     pub mode: i32,
+    /// Number of tether elements N (N+1 nodes; 50 as Redi)
+    #[var(parameter, range = 2..=1000, start = 50)]
     pub element_count: i32,
+    /// Unstretched tether length (Table 2.1: 6000 m)
+    #[var(parameter, unit = "m", range = 1.0..=1e5, start = p.length_m)]
     pub length: f64,
+    /// Tether diameter, aerodynamic and equivalent solid (baseline 21.0 mm: Kevlar by eq 2.33 f_s=3 + 2 Al conductors by eq 2.25 at 10 kV)
+    #[var(parameter, unit = "m", range = 1e-4..=1.0, start = p.diameter_m)]
     pub diameter: f64,
+    /// Young's modulus on the solid area pi d^2/4 (eq 2.14; baseline 104 GPa = Kevlar 112 GPa + Al 69 GPa, assumed)
+    #[var(parameter, unit = "Pa", range = 1e6..=1e13, start = p.youngs_modulus_pa)]
     pub youngs_modulus: f64,
+    /// Mass per unit unstretched length (Table 2.1: 34.2 kN / (g 6000 m) = 0.581 kg/m)
+    #[var(parameter, unit = "kg/m", range = 1e-4..=100.0, start = p.linear_density_kg_m)]
     pub linear_density: f64,
+    /// Kelvin-Voigt retardation time eta of the axial force T = YA (eps + eta deps/dt), dynamic mode (assumed 2 ms)
+    #[var(parameter, unit = "s", range = 0.0..=10.0, start = p.axial_damping_s)]
     pub axial_damping: f64,
+    /// Tether cross-flow coefficient, 1.1 in C_L = 1.1 cos sin, C_D = 0.02 + 1.1 sin^3 (eq 2.17)
+    #[var(parameter, unit = "1", range = 0.0..=10.0, start = p.normal_drag_coeff)]
     pub normal_drag_coefficient: f64,
+    /// Tether skin-friction drag coefficient, 0.02 in C_D (eq 2.17)
+    #[var(parameter, unit = "1", range = 0.0..=1.0, start = p.friction_drag_coeff)]
     pub friction_drag_coefficient: f64,
+    /// Aerostat (sphere) radius; drag area pi r^2 (Table 2.1: 32.5 m, 3318 m2)
+    #[var(parameter, unit = "m", range = 0.1..=1000.0, start = p.aerostat_radius_m)]
     pub aerostat_radius: f64,
+    /// Aerostat drag coefficient C_DB on pi r^2 (eq 2.12: 0.2)
+    #[var(parameter, unit = "1", range = 0.0..=10.0, start = p.aerostat_drag_coeff)]
     pub aerostat_drag_coefficient: f64,
+    /// Aerostat mass without tether, dynamic mode ((950 - 319.2) kN / g = 64.3 t)
+    #[var(parameter, unit = "kg", range = 1.0..=1e8, start = p.aerostat_mass_kg)]
     pub aerostat_mass: f64,
+    /// Aerostat added mass = C_a rho (4/3) pi r^3, dynamic mode (0.5, sphere)
+    #[var(parameter, unit = "1", range = 0.0..=10.0, start = p.aerostat_added_mass_coeff)]
     pub added_mass_coefficient: f64,
+    /// Altitude at which the wind_speed input is given (6000 m); the profile gives the shape
+    #[var(parameter, unit = "m", range = 1.0..=20000.0, start = p.wind_ref_altitude_m)]
     pub wind_reference_altitude: f64,
+    /// Mean-wind shape: 0 shared atmosphere library (power law 0.3, as the Atmosphere FMU), 1 tether crate (power law 1/7), 2 uniform
+    #[var(parameter, range = 0..=2)]
     pub wind_profile: i32,
+    /// Static mode: include the tether lift and drag of eq 2.17 (off + stretching off = catenary eq 2.11)
+    #[var(parameter, start = true)]
     pub tether_aerodynamics: bool,
+    /// Static mode: include the Hooke stretching of eq 2.14
+    #[var(parameter, start = true)]
     pub stretching: bool,
+    /// Shooting tolerance: distance of the ground node from the anchor (eq 2.18)
+    #[var(parameter, unit = "m", range = 1e-12..=100.0, start = 1e-6)]
     pub static_tolerance: f64,
+    /// Dynamic mode: upper bound of the internal step (0 = automatic, half the explicit stability limit: 6.7 ms for the baseline)
+    #[var(parameter, unit = "s", range = 0.0..=10.0)]
     pub max_substep: f64,
+    /// Peak of the built-in along-track gust added to gust_speed (0 = none; 10.5 m/s in 4.5.2)
+    #[var(parameter, unit = "m/s", range = -100.0..=100.0)]
     pub gust_amplitude: f64,
+    /// FMU time at which the built-in gust starts
+    #[var(parameter, unit = "s", range = -1e9..=1e9, start = 60.0)]
     pub gust_onset: f64,
+    /// Rise time of the built-in gust, 1 - cos shape (300 s: calibrated to Fig 4.8's peak, the thesis gives no history)
+    #[var(parameter, unit = "s", range = 1e-3..=1e6, start = 300.0)]
     pub gust_rise: f64,
+    /// Time the built-in gust is held at its peak
+    #[var(parameter, unit = "s", range = 0.0..=1e6)]
     pub gust_hold: f64,
+    /// Fall time of the built-in gust, 1 - cos shape
+    #[var(parameter, unit = "s", range = 1e-3..=1e6, start = 300.0)]
     pub gust_fall: f64,
-    /// Subtracted from the `net_lift` input (appended for coupling a gross buoyancy, e.g. Thermal's eq 5.69 net buoyancy minus the fixed structure weight).
+    /// Subtracted from the net_lift input: net lift used = net_lift - lift_offset (0 = net_lift is L of eq 2.12; set to the fixed weight without tether when net_lift carries a buoyancy such as Thermal.net_buoyancy)
     #[serde(default)]
+    #[var(parameter, unit = "N", range = -1e8..=1e8, vr = 43)]
     pub lift_offset: f64,
     // ---- inputs
+    /// Net lift of the aerostat L = B - w, weight w WITHOUT the tether (eq 2.12; Table 2.1: free lift 285 kN + tether 34.2 kN)
+    #[var(input, unit = "N", range = -1e8..=1e8, start = table_2_1::net_lift_n())]
     pub net_lift: f64,
+    /// Mean wind speed AT wind_reference_altitude (not at the aerostat); 20.1 m/s at 6 km (4.8.2)
+    #[var(input, unit = "m/s", range = 0.0..=200.0, start = i.wind_speed_ref_m_s)]
     pub wind_speed: f64,
+    /// Direction the wind comes FROM, clockwise from North (pi = from the South: aerostat blown North, +x)
+    #[var(input, ty = Angle, range = -100.0..=100.0, start = i.wind_from_azimuth_rad)]
     pub wind_direction: f64,
+    /// Along-track gust velocity added to the mean wind at all altitudes (plus the built-in gust)
+    #[var(input, unit = "m/s", range = -200.0..=200.0)]
     pub gust_speed: f64,
     // ---- outputs
+    /// Unit vector a of the uppermost tether element, North component (global axes x North, y West, z up; points up to the aerostat)
+    #[var(output, unit = "1", depends_on = [INPUTS])]
     pub top_vector_x: f64,
+    /// Unit vector a, West component
+    #[var(output, unit = "1", depends_on = [INPUTS])]
     pub top_vector_y: f64,
+    /// Unit vector a, up component
+    #[var(output, unit = "1", depends_on = [INPUTS], start = 1.0)]
     pub top_vector_z: f64,
+    /// Inclination of a to the vertical, acos(a_z) (4.5.1: 15.25 deg in the mean wind)
+    #[var(output, ty = Angle, depends_on = [INPUTS])]
     pub inclination: f64,
+    /// The same inclination in degrees (for plots)
+    #[var(output, unit = "deg", depends_on = [INPUTS])]
     pub inclination_deg: f64,
+    /// Tether tension at the aerostat (2.2.6.2.2: 336 kN)
+    #[var(output, unit = "N", depends_on = [INPUTS])]
     pub tension_top: f64,
+    /// Tether tension at the anchor
+    #[var(output, unit = "N", depends_on = [INPUTS])]
     pub tension_ground: f64,
+    /// Aerostat offset downwind of the anchor (horizontal, along the wind direction)
+    #[var(output, unit = "m", depends_on = [INPUTS])]
     pub along_track: f64,
+    /// Aerostat lateral offset, + to the left looking downwind
+    #[var(output, unit = "m", depends_on = [INPUTS])]
     pub lateral: f64,
+    /// Aerostat altitude above the anchor
+    #[var(output, unit = "m", depends_on = [INPUTS])]
     pub altitude: f64,
+    /// Aerostat position, North (global axes, origin at the anchor)
+    #[var(output, unit = "m", depends_on = [INPUTS])]
     pub position_x: f64,
+    /// Aerostat position, West
+    #[var(output, unit = "m", depends_on = [INPUTS])]
     pub position_y: f64,
+    /// Aerostat position, up (= altitude)
+    #[var(output, unit = "m", depends_on = [INPUTS])]
     pub position_z: f64,
+    /// Along-track gust applied: gust_speed + built-in gust (dynamic mode: at the middle of the last 0.1 s input chunk)
+    #[var(output, unit = "m/s", depends_on = [gust_speed])]
     pub gust_total: f64,
+    /// Dynamic mode: internal integration step of the last do_step (0 in static mode)
+    #[var(output, unit = "s", depends_on = [])]
     pub internal_step: f64,
     // ---- state
     /// Dynamic mode: `DynamicTether::to_vec()` after the last step (empty in static mode).
@@ -92,63 +185,6 @@ pub struct Tether {
     init_inputs: [f64; 4],
     #[serde(skip)]
     dynamic: Option<DynamicTether<Air>>,
-}
-
-impl Default for Tether {
-    fn default() -> Self {
-        let p = TetherParams::baseline();
-        let i = TetherInputs::baseline();
-        Tether {
-            mode: 1,
-            element_count: 50,
-            length: p.length_m,
-            diameter: p.diameter_m,
-            youngs_modulus: p.youngs_modulus_pa,
-            linear_density: p.linear_density_kg_m,
-            axial_damping: p.axial_damping_s,
-            normal_drag_coefficient: p.normal_drag_coeff,
-            friction_drag_coefficient: p.friction_drag_coeff,
-            aerostat_radius: p.aerostat_radius_m,
-            aerostat_drag_coefficient: p.aerostat_drag_coeff,
-            aerostat_mass: p.aerostat_mass_kg,
-            added_mass_coefficient: p.aerostat_added_mass_coeff,
-            wind_reference_altitude: p.wind_ref_altitude_m,
-            wind_profile: 0,
-            tether_aerodynamics: true,
-            stretching: true,
-            static_tolerance: 1e-6,
-            max_substep: 0.0,
-            gust_amplitude: 0.0,
-            gust_onset: 60.0,
-            gust_rise: 300.0,
-            gust_hold: 0.0,
-            gust_fall: 300.0,
-            lift_offset: 0.0,
-            net_lift: table_2_1::net_lift_n(),
-            wind_speed: i.wind_speed_ref_m_s,
-            wind_direction: i.wind_from_azimuth_rad,
-            gust_speed: 0.0,
-            top_vector_x: 0.0,
-            top_vector_y: 0.0,
-            top_vector_z: 1.0,
-            inclination: 0.0,
-            inclination_deg: 0.0,
-            tension_top: 0.0,
-            tension_ground: 0.0,
-            along_track: 0.0,
-            lateral: 0.0,
-            altitude: 0.0,
-            position_x: 0.0,
-            position_y: 0.0,
-            position_z: 0.0,
-            gust_total: 0.0,
-            internal_step: 0.0,
-            dynamic_state: Vec::new(),
-            static_key: None,
-            init_inputs: [0.0; 4],
-            dynamic: None,
-        }
-    }
 }
 
 impl Tether {
@@ -319,113 +355,8 @@ impl Tether {
     }
 }
 
-const INPUTS: &[&str] = &["net_lift", "wind_speed", "wind_direction", "gust_speed"];
 
 impl FmuModel for Tether {
-    const MODEL_IDENTIFIER: &'static str = "Tether";
-    const DESCRIPTION: &'static str = "Tether of the solar aerostat (Greenhalgh 2017 2.2.6, 2.3, 4.5): static shape (eqs 2.12-2.18) or 3-D lumped-mass dynamics, ISA air and shared mean-wind profile";
-
-    fn variables() -> Vec<Var<Self>> {
-        type V = Var<Tether>;
-        vec![
-            // ---- parameters
-            V::integer("mode", |m| &mut m.mode).parameter().range(0.0, 1.0)
-                .describe("0 static (eqs 2.12-2.18 re-solved when inputs change), 1 dynamic lumped-mass model started at the static solution"),
-            V::integer("element_count", |m| &mut m.element_count).parameter().range(2.0, 1000.0)
-                .describe("Number of tether elements N (N+1 nodes; 50 as Redi)"),
-            V::real("length", |m| &mut m.length).parameter().unit("m").range(1.0, 1e5)
-                .describe("Unstretched tether length (Table 2.1: 6000 m)"),
-            V::real("diameter", |m| &mut m.diameter).parameter().unit("m").range(1e-4, 1.0)
-                .describe("Tether diameter, aerodynamic and equivalent solid (baseline 21.0 mm: Kevlar by eq 2.33 f_s=3 + 2 Al conductors by eq 2.25 at 10 kV)"),
-            V::real("youngs_modulus", |m| &mut m.youngs_modulus).parameter().unit("Pa").range(1e6, 1e13)
-                .describe("Young's modulus on the solid area pi d^2/4 (eq 2.14; baseline 104 GPa = Kevlar 112 GPa + Al 69 GPa, assumed)"),
-            V::real("linear_density", |m| &mut m.linear_density).parameter().unit("kg/m").range(1e-4, 100.0)
-                .describe("Mass per unit unstretched length (Table 2.1: 34.2 kN / (g 6000 m) = 0.581 kg/m)"),
-            V::real("axial_damping", |m| &mut m.axial_damping).parameter().unit("s").range(0.0, 10.0)
-                .describe("Kelvin-Voigt retardation time eta of the axial force T = YA (eps + eta deps/dt), dynamic mode (assumed 2 ms)"),
-            V::real("normal_drag_coefficient", |m| &mut m.normal_drag_coefficient).parameter().unit("1").range(0.0, 10.0)
-                .describe("Tether cross-flow coefficient, 1.1 in C_L = 1.1 cos sin, C_D = 0.02 + 1.1 sin^3 (eq 2.17)"),
-            V::real("friction_drag_coefficient", |m| &mut m.friction_drag_coefficient).parameter().unit("1").range(0.0, 1.0)
-                .describe("Tether skin-friction drag coefficient, 0.02 in C_D (eq 2.17)"),
-            V::real("aerostat_radius", |m| &mut m.aerostat_radius).parameter().unit("m").range(0.1, 1000.0)
-                .describe("Aerostat (sphere) radius; drag area pi r^2 (Table 2.1: 32.5 m, 3318 m2)"),
-            V::real("aerostat_drag_coefficient", |m| &mut m.aerostat_drag_coefficient).parameter().unit("1").range(0.0, 10.0)
-                .describe("Aerostat drag coefficient C_DB on pi r^2 (eq 2.12: 0.2)"),
-            V::real("aerostat_mass", |m| &mut m.aerostat_mass).parameter().unit("kg").range(1.0, 1e8)
-                .describe("Aerostat mass without tether, dynamic mode ((950 - 319.2) kN / g = 64.3 t)"),
-            V::real("added_mass_coefficient", |m| &mut m.added_mass_coefficient).parameter().unit("1").range(0.0, 10.0)
-                .describe("Aerostat added mass = C_a rho (4/3) pi r^3, dynamic mode (0.5, sphere)"),
-            V::real("wind_reference_altitude", |m| &mut m.wind_reference_altitude).parameter().unit("m").range(1.0, 20000.0)
-                .describe("Altitude at which the wind_speed input is given (6000 m); the profile gives the shape"),
-            V::integer("wind_profile", |m| &mut m.wind_profile).parameter().range(0.0, 2.0)
-                .describe("Mean-wind shape: 0 shared atmosphere library (power law 0.3, as the Atmosphere FMU), 1 tether crate (power law 1/7), 2 uniform"),
-            V::boolean("tether_aerodynamics", |m| &mut m.tether_aerodynamics).parameter()
-                .describe("Static mode: include the tether lift and drag of eq 2.17 (off + stretching off = catenary eq 2.11)"),
-            V::boolean("stretching", |m| &mut m.stretching).parameter()
-                .describe("Static mode: include the Hooke stretching of eq 2.14"),
-            V::real("static_tolerance", |m| &mut m.static_tolerance).parameter().unit("m").range(1e-12, 100.0)
-                .describe("Shooting tolerance: distance of the ground node from the anchor (eq 2.18)"),
-            V::real("max_substep", |m| &mut m.max_substep).parameter().unit("s").range(0.0, 10.0)
-                .describe("Dynamic mode: upper bound of the internal step (0 = automatic, half the explicit stability limit: 6.7 ms for the baseline)"),
-            V::real("gust_amplitude", |m| &mut m.gust_amplitude).parameter().unit("m/s").range(-100.0, 100.0)
-                .describe("Peak of the built-in along-track gust added to gust_speed (0 = none; 10.5 m/s in 4.5.2)"),
-            V::real("gust_onset", |m| &mut m.gust_onset).parameter().unit("s").range(-1e9, 1e9)
-                .describe("FMU time at which the built-in gust starts"),
-            V::real("gust_rise", |m| &mut m.gust_rise).parameter().unit("s").range(1e-3, 1e6)
-                .describe("Rise time of the built-in gust, 1 - cos shape (300 s: calibrated to Fig 4.8's peak, the thesis gives no history)"),
-            V::real("gust_hold", |m| &mut m.gust_hold).parameter().unit("s").range(0.0, 1e6)
-                .describe("Time the built-in gust is held at its peak"),
-            V::real("gust_fall", |m| &mut m.gust_fall).parameter().unit("s").range(1e-3, 1e6)
-                .describe("Fall time of the built-in gust, 1 - cos shape"),
-            // ---- inputs
-            V::real("net_lift", |m| &mut m.net_lift).input().unit("N").range(-1e8, 1e8)
-                .describe("Net lift of the aerostat L = B - w, weight w WITHOUT the tether (eq 2.12; Table 2.1: free lift 285 kN + tether 34.2 kN)"),
-            V::real("wind_speed", |m| &mut m.wind_speed).input().unit("m/s").range(0.0, 200.0)
-                .describe("Mean wind speed AT wind_reference_altitude (not at the aerostat); 20.1 m/s at 6 km (4.8.2)"),
-            V::real("wind_direction", |m| &mut m.wind_direction).input().of_type("Angle").range(-100.0, 100.0)
-                .describe("Direction the wind comes FROM, clockwise from North (pi = from the South: aerostat blown North, +x)"),
-            V::real("gust_speed", |m| &mut m.gust_speed).input().unit("m/s").range(-200.0, 200.0)
-                .describe("Along-track gust velocity added to the mean wind at all altitudes (plus the built-in gust)"),
-            // ---- outputs
-            V::real("top_vector_x", |m| &mut m.top_vector_x).output().unit("1").depends_on(INPUTS)
-                .describe("Unit vector a of the uppermost tether element, North component (global axes x North, y West, z up; points up to the aerostat)"),
-            V::real("top_vector_y", |m| &mut m.top_vector_y).output().unit("1").depends_on(INPUTS)
-                .describe("Unit vector a, West component"),
-            V::real("top_vector_z", |m| &mut m.top_vector_z).output().unit("1").depends_on(INPUTS)
-                .describe("Unit vector a, up component"),
-            V::real("inclination", |m| &mut m.inclination).output().of_type("Angle").depends_on(INPUTS)
-                .describe("Inclination of a to the vertical, acos(a_z) (4.5.1: 15.25 deg in the mean wind)"),
-            V::real("inclination_deg", |m| &mut m.inclination_deg).output().unit("deg").depends_on(INPUTS)
-                .describe("The same inclination in degrees (for plots)"),
-            V::real("tension_top", |m| &mut m.tension_top).output().unit("N").depends_on(INPUTS)
-                .describe("Tether tension at the aerostat (2.2.6.2.2: 336 kN)"),
-            V::real("tension_ground", |m| &mut m.tension_ground).output().unit("N").depends_on(INPUTS)
-                .describe("Tether tension at the anchor"),
-            V::real("along_track", |m| &mut m.along_track).output().unit("m").depends_on(INPUTS)
-                .describe("Aerostat offset downwind of the anchor (horizontal, along the wind direction)"),
-            V::real("lateral", |m| &mut m.lateral).output().unit("m").depends_on(INPUTS)
-                .describe("Aerostat lateral offset, + to the left looking downwind"),
-            V::real("altitude", |m| &mut m.altitude).output().unit("m").depends_on(INPUTS)
-                .describe("Aerostat altitude above the anchor"),
-            V::real("position_x", |m| &mut m.position_x).output().unit("m").depends_on(INPUTS)
-                .describe("Aerostat position, North (global axes, origin at the anchor)"),
-            V::real("position_y", |m| &mut m.position_y).output().unit("m").depends_on(INPUTS)
-                .describe("Aerostat position, West"),
-            V::real("position_z", |m| &mut m.position_z).output().unit("m").depends_on(INPUTS)
-                .describe("Aerostat position, up (= altitude)"),
-            V::real("gust_total", |m| &mut m.gust_total).output().unit("m/s").depends_on(&["gust_speed"])
-                .describe("Along-track gust applied: gust_speed + built-in gust (dynamic mode: at the middle of the last 0.1 s input chunk)"),
-            V::real("internal_step", |m| &mut m.internal_step).output().unit("s").depends_on(&[])
-                .describe("Dynamic mode: internal integration step of the last do_step (0 in static mode)"),
-            V::real("lift_offset", |m| &mut m.lift_offset).parameter().unit("N").range(-1e8, 1e8)
-                .describe("Subtracted from the net_lift input: net lift used = net_lift - lift_offset (0 = net_lift is L of eq 2.12; set to the fixed weight without tether when net_lift carries a buoyancy such as Thermal.net_buoyancy)"),
-        ]
-    }
-
-    fn default_experiment() -> DefaultExperiment {
-        DefaultExperiment { start_time: 0.0, stop_time: 600.0, step_size: 0.1, tolerance: None }
-    }
-
     fn initialize(&mut self, t0: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
         self.validate().map_err(ModelError::Error)?;
         self.static_key = None;

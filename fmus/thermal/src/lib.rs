@@ -7,84 +7,216 @@
 
 use std::sync::{Arc, Mutex};
 
-use fmi_export::model_description::DefaultExperiment;
-use fmi_export::{FmuModel, Log, ModelError, Var};
+use fmi_export::{FmuModel, Log, ModelError, FmuVariables};
 use serde::{Deserialize, Serialize};
 use thermal::props::{allowable_super_pressure, Layer, Materials};
 use thermal::{Config, Inputs, Model, State, Workspace};
 
-#[derive(Clone, Serialize, Deserialize)]
+#[derive(Clone, Serialize, Deserialize, FmuVariables)]
+#[fmu(
+    identifier = "Thermal",
+    description = "Thermal model of the ballonet solar aerostat (Greenhalgh 2017 ch 5): meshed envelope, three-layer array, ballonet membrane, helium and ballonet air, valve",
+    default_experiment(start = 0.0, stop = 3600.0, step = 60.0),
+    start_bindings(c = Config::default(), m = Materials::default(), i = Inputs::default()),
+    dependency_set(ENV = [direct_normal_irradiance, diffuse_irradiance, reflected_irradiance, sun_body_x, sun_body_y, sun_body_z, ground_body_x, ground_body_y, ground_body_z, sun_elevation, air_temperature, air_pressure, relative_humidity, wind_speed, ground_temperature]),
+)]
 pub struct Thermal {
     // ---- parameters
+    /// Helium mass m_He (5.4: 13 368 kg initial estimate)
+    #[var(parameter, unit = "kg", range = 1.0..=1e6, start = c.helium_mass)]
     pub helium_mass: f64,
+    /// Required super-pressure: the valve regulates the ballonet against p_air + this (5.2.5.3)
+    #[var(parameter, ty = Pressure, range = 0.0..=1e5, start = c.required_superpressure)]
     pub required_superpressure: f64,
+    /// Ballonet valve area A_v (0.032 m2, 5.6)
+    #[var(parameter, unit = "m2", range = 0.0..=10.0, start = c.valve_area)]
     pub valve_area: f64,
+    /// Valve discharge coefficient C_v (eq 5.45; not given in the thesis)
+    #[var(parameter, unit = "1", range = 0.0..=2.0, start = c.valve_cd)]
     pub valve_discharge_coefficient: f64,
+    /// Target number of envelope triangles (latitude-longitude mesh; the actual count is envelope_elements)
+    #[var(parameter, range = 20..=20000, start = 1000)]
     pub n_elements: i32,
+    /// Largest internal implicit-Euler step
+    #[var(parameter, unit = "s", range = 0.01..=3600.0, start = c.max_substep)]
     pub max_substep: f64,
+    /// Ballonet volume used to place the flat membrane; 0 = the initial equilibrium volume
+    #[var(parameter, unit = "m3", range = 0.0..=2e5)]
     pub membrane_volume: f64,
+    /// Envelope radius
+    #[var(parameter, unit = "m", range = 1.0..=100.0, start = c.radius)]
     pub radius: f64,
+    /// Half-angle a of the solar-array cap about +z_body (60 deg)
+    #[var(parameter, ty = Angle, range = 0.0..=3.1416, start = c.cap_half_angle)]
     pub cap_half_angle: f64,
+    /// Perfect Sun tracking: Sun along +z_body, ground direction from the sun_elevation input (vector inputs ignored)
+    #[var(parameter)]
     pub perfect_tracking: bool,
+    /// With perfect_tracking: the array axis never points below this elevation (at night)
+    #[var(parameter, ty = Angle, range = -1.6..=1.6)]
     pub min_tracking_elevation: f64,
+    /// Clamp eq 5.21 to [0, 1] (as printed it exceeds 1 at 6 km)
+    #[var(parameter)]
     pub clamp_ir_transmittance: bool,
+    /// Apply the 'cos(phi) = 0 outside +-90 deg' sentence of 5.2.4.6 to eqs 5.14-5.15
+    #[var(parameter)]
     pub diffuse_clipping: bool,
+    /// Envelope external solar absorptivity (Table 5.2: 0.39)
+    #[var(parameter, unit = "1", range = 0.0..=1.0, start = m.alpha_env)]
     pub alpha_envelope: f64,
+    /// Envelope external emissivity (0.87)
+    #[var(parameter, unit = "1", range = 0.0..=1.0, start = m.eps_env_ext)]
     pub eps_envelope_external: f64,
+    /// Envelope (and membrane) internal emissivity (0.90)
+    #[var(parameter, unit = "1", range = 0.01..=0.999, start = m.eps_env_int)]
     pub eps_envelope_internal: f64,
+    /// Envelope thickness (0.406 mm)
+    #[var(parameter, unit = "m", range = 1e-6..=0.01, start = m.envelope.thickness)]
     pub envelope_thickness: f64,
+    /// Cover-glass absorptivity (Table 5.1: 0.24)
+    #[var(parameter, unit = "1", range = 0.0..=1.0, start = m.alpha_glass)]
     pub alpha_glass: f64,
+    /// Cover-glass emissivity (0.86)
+    #[var(parameter, unit = "1", range = 0.0..=1.0, start = m.eps_glass)]
     pub eps_glass: f64,
+    /// Solar-cell absorptivity (0.64)
+    #[var(parameter, unit = "1", range = 0.0..=1.0, start = m.alpha_pv)]
     pub alpha_cells: f64,
+    /// Cell efficiency eta_0 at 298.15 K (eq 5.42: 0.2)
+    #[var(parameter, unit = "1", range = 0.0..=1.0, start = m.eta0)]
     pub cell_efficiency: f64,
+    /// Efficiency-temperature coefficient C_t (1e-3 1/K)
+    #[var(parameter, unit = "1/K", range = 0.0..=0.1, start = m.eta_ct)]
     pub cell_temperature_coefficient: f64,
+    /// Envelope mechanical resistance s d (15.88 kN/50 mm = 317 600 N/m)
+    #[var(parameter, unit = "N/m", range = 1.0..=1e7, start = 15.88e3 / 0.05)]
     pub material_strength: f64,
+    /// Envelope factor of safety f_s (4)
+    #[var(parameter, unit = "1", range = 1.0..=20.0, start = 4.0)]
     pub safety_factor: f64,
-    /// Appended (issue 8): drop the cached stale Jacobian at the start of every fmi2DoStep, so a step
-    /// depends only on the FMU state and inputs (bit-for-bit reruns from a restored FMU state).
+    /// Drop the cached (stale) Newton Jacobian at the start of every step: each step then depends only on the FMU state and inputs, so a run restored from a saved FMU state reproduces the original bit for bit (the cache is solver workspace, not FMU state)
     #[serde(default)]
+    #[var(parameter, vr = 63)]
     pub reset_solver_each_step: bool,
     // ---- inputs
+    /// Direct normal irradiance I_D
+    #[var(input, ty = Irradiance, range = 0.0..=2000.0)]
     pub direct_normal_irradiance: f64,
+    /// Diffuse irradiance I_S
+    #[var(input, ty = Irradiance, range = 0.0..=2000.0)]
     pub diffuse_irradiance: f64,
+    /// Ground-reflected irradiance I_R
+    #[var(input, ty = Irradiance, range = 0.0..=2000.0)]
     pub reflected_irradiance: f64,
+    /// Unit vector to the Sun, body frame x
+    #[var(input, unit = "1")]
     pub sun_body_x: f64,
+    /// Unit vector to the Sun, body frame y
+    #[var(input, unit = "1")]
     pub sun_body_y: f64,
+    /// Unit vector to the Sun, body frame z (array axis)
+    #[var(input, unit = "1", start = 1.0)]
     pub sun_body_z: f64,
+    /// Unit vector to the ground (nadir), body frame x
+    #[var(input, unit = "1")]
     pub ground_body_x: f64,
+    /// Unit vector to the ground (nadir), body frame y
+    #[var(input, unit = "1")]
     pub ground_body_y: f64,
+    /// Unit vector to the ground (nadir), body frame z
+    #[var(input, unit = "1", start = -1.0)]
     pub ground_body_z: f64,
+    /// Sun elevation (used with perfect_tracking)
+    #[var(input, ty = Angle, start = std::f64::consts::FRAC_PI_2)]
     pub sun_elevation: f64,
+    /// Ambient air temperature
+    #[var(input, ty = Temperature, range = 100.0..=400.0, start = i.t_air)]
     pub air_temperature: f64,
+    /// Ambient air pressure
+    #[var(input, ty = Pressure, range = 100.0..=2e5, start = i.p_air)]
     pub air_pressure: f64,
+    /// Relative humidity (fraction) for the sky temperature, eqs 5.25-5.26
+    #[var(input, unit = "1", range = 0.0..=1.0, start = i.rh)]
     pub relative_humidity: f64,
+    /// Wind speed relative to the aerostat (external convection, eq 5.37)
+    #[var(input, unit = "m/s", range = 0.0..=200.0, start = i.wind)]
     pub wind_speed: f64,
+    /// Ground temperature (eq 5.20)
+    #[var(input, ty = Temperature, range = 150.0..=400.0, start = i.t_ground)]
     pub ground_temperature: f64,
     // ---- outputs
+    /// Helium temperature
+    #[var(output, ty = Temperature, depends_on = [])]
     pub gas_temperature: f64,
+    /// Ballonet air temperature
+    #[var(output, ty = Temperature, depends_on = [])]
     pub ballonet_temperature: f64,
+    /// Gas pressure (helium and ballonet air)
+    #[var(output, ty = Pressure, depends_on = [])]
     pub gas_pressure: f64,
+    /// Gas pressure minus ambient pressure
+    #[var(output, ty = Pressure, depends_on = [air_pressure])]
     pub superpressure: f64,
+    /// Ballonet air volume
+    #[var(output, unit = "m3", depends_on = [])]
     pub ballonet_volume: f64,
+    /// Ballonet air mass
+    #[var(output, unit = "kg", depends_on = [])]
     pub ballonet_air_mass: f64,
+    /// Valve mass flow into the ballonet (eq 5.45)
+    #[var(output, unit = "kg/s", depends_on = [air_pressure, air_temperature])]
     pub valve_mass_flow: f64,
+    /// Net buoyancy, eq 5.69
+    #[var(output, unit = "N", depends_on = [air_pressure, air_temperature])]
     pub net_buoyancy: f64,
+    /// Lowest envelope element temperature
+    #[var(output, ty = Temperature, depends_on = [])]
     pub envelope_temperature_min: f64,
+    /// Area-weighted mean envelope temperature
+    #[var(output, ty = Temperature, depends_on = [])]
     pub envelope_temperature_mean: f64,
+    /// Highest envelope element temperature
+    #[var(output, ty = Temperature, depends_on = [])]
     pub envelope_temperature_max: f64,
+    /// Lowest solar-cell element temperature
+    #[var(output, ty = Temperature, depends_on = [])]
     pub cell_temperature_min: f64,
+    /// Area-weighted mean solar-cell temperature
+    #[var(output, ty = Temperature, depends_on = [])]
     pub cell_temperature_mean: f64,
+    /// Highest solar-cell element temperature
+    #[var(output, ty = Temperature, depends_on = [])]
     pub cell_temperature_max: f64,
+    /// Electrical power drawn from the cells, eq 5.42
+    #[var(output, ty = Power, depends_on = [ENV])]
     pub electrical_power: f64,
+    /// Envelope stress resultant s d = r dp / 2 (eq 2.8)
+    #[var(output, unit = "N/m", depends_on = [air_pressure])]
     pub stress_resultant: f64,
+    /// material_strength / safety_factor - stress_resultant (eq 2.9 satisfied when positive)
+    #[var(output, unit = "N/m", depends_on = [air_pressure])]
     pub stress_margin: f64,
+    /// Energy balance residual since initialisation: dU - (absorbed - emitted - convected - electrical + valve enthalpy)
+    #[var(output, unit = "J", depends_on = [])]
     pub energy_residual: f64,
+    /// energy_residual over the gross boundary energy
+    #[var(output, unit = "1", depends_on = [])]
     pub energy_residual_relative: f64,
+    /// Absorbed solar + IR energy since initialisation
+    #[var(output, unit = "J", depends_on = [])]
     pub absorbed_energy: f64,
     // ---- calculated parameters
+    /// Allowable super-pressure, eq 5.66 (4886 Pa)
+    #[var(calculated_parameter, ty = Pressure)]
     pub allowable_superpressure: f64,
+    /// Envelope elements in the mesh
+    #[var(calculated_parameter)]
     pub envelope_elements: i32,
+    /// Membrane elements in the mesh
+    #[var(calculated_parameter)]
     pub membrane_elements: i32,
+    /// Largest raw row-sum defect of the view factors before the diagonal correction
+    #[var(calculated_parameter, unit = "1")]
     pub view_factor_defect: f64,
     // ---- internal
     state: Option<State>,
@@ -92,88 +224,10 @@ pub struct Thermal {
     #[serde(skip)]
     model: Option<Arc<Model>>,
     #[serde(skip)]
+    #[var(skip, default = Arc::new(Mutex::new(Workspace::default())))]
     ws: Arc<Mutex<Workspace>>,
     #[serde(skip)]
     init_key: Option<(Config, Inputs)>,
-}
-
-impl Default for Thermal {
-    fn default() -> Self {
-        let c = Config::default();
-        let m = Materials::default();
-        let i = Inputs::default();
-        Thermal {
-            helium_mass: c.helium_mass,
-            required_superpressure: c.required_superpressure,
-            valve_area: c.valve_area,
-            valve_discharge_coefficient: c.valve_cd,
-            n_elements: 1000,
-            max_substep: c.max_substep,
-            membrane_volume: 0.0,
-            radius: c.radius,
-            cap_half_angle: c.cap_half_angle,
-            perfect_tracking: false,
-            min_tracking_elevation: 0.0,
-            clamp_ir_transmittance: false,
-            diffuse_clipping: false,
-            alpha_envelope: m.alpha_env,
-            eps_envelope_external: m.eps_env_ext,
-            eps_envelope_internal: m.eps_env_int,
-            envelope_thickness: m.envelope.thickness,
-            alpha_glass: m.alpha_glass,
-            eps_glass: m.eps_glass,
-            alpha_cells: m.alpha_pv,
-            cell_efficiency: m.eta0,
-            cell_temperature_coefficient: m.eta_ct,
-            material_strength: 15.88e3 / 0.05,
-            safety_factor: 4.0,
-            reset_solver_each_step: false,
-            direct_normal_irradiance: 0.0,
-            diffuse_irradiance: 0.0,
-            reflected_irradiance: 0.0,
-            sun_body_x: 0.0,
-            sun_body_y: 0.0,
-            sun_body_z: 1.0,
-            ground_body_x: 0.0,
-            ground_body_y: 0.0,
-            ground_body_z: -1.0,
-            sun_elevation: std::f64::consts::FRAC_PI_2,
-            air_temperature: i.t_air,
-            air_pressure: i.p_air,
-            relative_humidity: i.rh,
-            wind_speed: i.wind,
-            ground_temperature: i.t_ground,
-            gas_temperature: 0.0,
-            ballonet_temperature: 0.0,
-            gas_pressure: 0.0,
-            superpressure: 0.0,
-            ballonet_volume: 0.0,
-            ballonet_air_mass: 0.0,
-            valve_mass_flow: 0.0,
-            net_buoyancy: 0.0,
-            envelope_temperature_min: 0.0,
-            envelope_temperature_mean: 0.0,
-            envelope_temperature_max: 0.0,
-            cell_temperature_min: 0.0,
-            cell_temperature_mean: 0.0,
-            cell_temperature_max: 0.0,
-            electrical_power: 0.0,
-            stress_resultant: 0.0,
-            stress_margin: 0.0,
-            energy_residual: 0.0,
-            energy_residual_relative: 0.0,
-            absorbed_energy: 0.0,
-            allowable_superpressure: 0.0,
-            envelope_elements: 0,
-            membrane_elements: 0,
-            view_factor_defect: 0.0,
-            state: None,
-            membrane_volume_used: 0.0,
-            model: None,
-            ws: Arc::new(Mutex::new(Workspace::default())),
-            init_key: None,
-        }
-    }
 }
 
 impl Thermal {
@@ -261,90 +315,8 @@ impl Thermal {
     }
 }
 
-const ENV: &[&str] = &[
-    "direct_normal_irradiance", "diffuse_irradiance", "reflected_irradiance", "sun_body_x", "sun_body_y", "sun_body_z",
-    "ground_body_x", "ground_body_y", "ground_body_z", "sun_elevation", "air_temperature", "air_pressure",
-    "relative_humidity", "wind_speed", "ground_temperature",
-];
 
 impl FmuModel for Thermal {
-    const MODEL_IDENTIFIER: &'static str = "Thermal";
-    const DESCRIPTION: &'static str = "Thermal model of the ballonet solar aerostat (Greenhalgh 2017 ch 5): meshed envelope, three-layer array, ballonet membrane, helium and ballonet air, valve";
-
-    fn variables() -> Vec<Var<Self>> {
-        type V = Var<Thermal>;
-        vec![
-            V::real("helium_mass", |m| &mut m.helium_mass).parameter().unit("kg").range(1.0, 1e6).describe("Helium mass m_He (5.4: 13 368 kg initial estimate)"),
-            V::real("required_superpressure", |m| &mut m.required_superpressure).parameter().of_type("Pressure").range(0.0, 1e5).describe("Required super-pressure: the valve regulates the ballonet against p_air + this (5.2.5.3)"),
-            V::real("valve_area", |m| &mut m.valve_area).parameter().unit("m2").range(0.0, 10.0).describe("Ballonet valve area A_v (0.032 m2, 5.6)"),
-            V::real("valve_discharge_coefficient", |m| &mut m.valve_discharge_coefficient).parameter().unit("1").range(0.0, 2.0).describe("Valve discharge coefficient C_v (eq 5.45; not given in the thesis)"),
-            V::integer("n_elements", |m| &mut m.n_elements).parameter().range(20.0, 20000.0).describe("Target number of envelope triangles (latitude-longitude mesh; the actual count is envelope_elements)"),
-            V::real("max_substep", |m| &mut m.max_substep).parameter().unit("s").range(0.01, 3600.0).describe("Largest internal implicit-Euler step"),
-            V::real("membrane_volume", |m| &mut m.membrane_volume).parameter().unit("m3").range(0.0, 2e5).describe("Ballonet volume used to place the flat membrane; 0 = the initial equilibrium volume"),
-            V::real("radius", |m| &mut m.radius).parameter().unit("m").range(1.0, 100.0).describe("Envelope radius"),
-            V::real("cap_half_angle", |m| &mut m.cap_half_angle).parameter().of_type("Angle").range(0.0, 3.1416).describe("Half-angle a of the solar-array cap about +z_body (60 deg)"),
-            V::boolean("perfect_tracking", |m| &mut m.perfect_tracking).parameter().describe("Perfect Sun tracking: Sun along +z_body, ground direction from the sun_elevation input (vector inputs ignored)"),
-            V::real("min_tracking_elevation", |m| &mut m.min_tracking_elevation).parameter().of_type("Angle").range(-1.6, 1.6).describe("With perfect_tracking: the array axis never points below this elevation (at night)"),
-            V::boolean("clamp_ir_transmittance", |m| &mut m.clamp_ir_transmittance).parameter().describe("Clamp eq 5.21 to [0, 1] (as printed it exceeds 1 at 6 km)"),
-            V::boolean("diffuse_clipping", |m| &mut m.diffuse_clipping).parameter().describe("Apply the 'cos(phi) = 0 outside +-90 deg' sentence of 5.2.4.6 to eqs 5.14-5.15"),
-            V::real("alpha_envelope", |m| &mut m.alpha_envelope).parameter().unit("1").range(0.0, 1.0).describe("Envelope external solar absorptivity (Table 5.2: 0.39)"),
-            V::real("eps_envelope_external", |m| &mut m.eps_envelope_external).parameter().unit("1").range(0.0, 1.0).describe("Envelope external emissivity (0.87)"),
-            V::real("eps_envelope_internal", |m| &mut m.eps_envelope_internal).parameter().unit("1").range(0.01, 0.999).describe("Envelope (and membrane) internal emissivity (0.90)"),
-            V::real("envelope_thickness", |m| &mut m.envelope_thickness).parameter().unit("m").range(1e-6, 0.01).describe("Envelope thickness (0.406 mm)"),
-            V::real("alpha_glass", |m| &mut m.alpha_glass).parameter().unit("1").range(0.0, 1.0).describe("Cover-glass absorptivity (Table 5.1: 0.24)"),
-            V::real("eps_glass", |m| &mut m.eps_glass).parameter().unit("1").range(0.0, 1.0).describe("Cover-glass emissivity (0.86)"),
-            V::real("alpha_cells", |m| &mut m.alpha_cells).parameter().unit("1").range(0.0, 1.0).describe("Solar-cell absorptivity (0.64)"),
-            V::real("cell_efficiency", |m| &mut m.cell_efficiency).parameter().unit("1").range(0.0, 1.0).describe("Cell efficiency eta_0 at 298.15 K (eq 5.42: 0.2)"),
-            V::real("cell_temperature_coefficient", |m| &mut m.cell_temperature_coefficient).parameter().unit("1/K").range(0.0, 0.1).describe("Efficiency-temperature coefficient C_t (1e-3 1/K)"),
-            V::real("material_strength", |m| &mut m.material_strength).parameter().unit("N/m").range(1.0, 1e7).describe("Envelope mechanical resistance s d (15.88 kN/50 mm = 317 600 N/m)"),
-            V::real("safety_factor", |m| &mut m.safety_factor).parameter().unit("1").range(1.0, 20.0).describe("Envelope factor of safety f_s (4)"),
-            V::real("direct_normal_irradiance", |m| &mut m.direct_normal_irradiance).input().of_type("Irradiance").range(0.0, 2000.0).describe("Direct normal irradiance I_D"),
-            V::real("diffuse_irradiance", |m| &mut m.diffuse_irradiance).input().of_type("Irradiance").range(0.0, 2000.0).describe("Diffuse irradiance I_S"),
-            V::real("reflected_irradiance", |m| &mut m.reflected_irradiance).input().of_type("Irradiance").range(0.0, 2000.0).describe("Ground-reflected irradiance I_R"),
-            V::real("sun_body_x", |m| &mut m.sun_body_x).input().unit("1").describe("Unit vector to the Sun, body frame x"),
-            V::real("sun_body_y", |m| &mut m.sun_body_y).input().unit("1").describe("Unit vector to the Sun, body frame y"),
-            V::real("sun_body_z", |m| &mut m.sun_body_z).input().unit("1").describe("Unit vector to the Sun, body frame z (array axis)"),
-            V::real("ground_body_x", |m| &mut m.ground_body_x).input().unit("1").describe("Unit vector to the ground (nadir), body frame x"),
-            V::real("ground_body_y", |m| &mut m.ground_body_y).input().unit("1").describe("Unit vector to the ground (nadir), body frame y"),
-            V::real("ground_body_z", |m| &mut m.ground_body_z).input().unit("1").describe("Unit vector to the ground (nadir), body frame z"),
-            V::real("sun_elevation", |m| &mut m.sun_elevation).input().of_type("Angle").describe("Sun elevation (used with perfect_tracking)"),
-            V::real("air_temperature", |m| &mut m.air_temperature).input().of_type("Temperature").range(100.0, 400.0).describe("Ambient air temperature"),
-            V::real("air_pressure", |m| &mut m.air_pressure).input().of_type("Pressure").range(100.0, 2e5).describe("Ambient air pressure"),
-            V::real("relative_humidity", |m| &mut m.relative_humidity).input().unit("1").range(0.0, 1.0).describe("Relative humidity (fraction) for the sky temperature, eqs 5.25-5.26"),
-            V::real("wind_speed", |m| &mut m.wind_speed).input().unit("m/s").range(0.0, 200.0).describe("Wind speed relative to the aerostat (external convection, eq 5.37)"),
-            V::real("ground_temperature", |m| &mut m.ground_temperature).input().of_type("Temperature").range(150.0, 400.0).describe("Ground temperature (eq 5.20)"),
-            V::real("gas_temperature", |m| &mut m.gas_temperature).output().of_type("Temperature").depends_on(&[]).describe("Helium temperature"),
-            V::real("ballonet_temperature", |m| &mut m.ballonet_temperature).output().of_type("Temperature").depends_on(&[]).describe("Ballonet air temperature"),
-            V::real("gas_pressure", |m| &mut m.gas_pressure).output().of_type("Pressure").depends_on(&[]).describe("Gas pressure (helium and ballonet air)"),
-            V::real("superpressure", |m| &mut m.superpressure).output().of_type("Pressure").depends_on(&["air_pressure"]).describe("Gas pressure minus ambient pressure"),
-            V::real("ballonet_volume", |m| &mut m.ballonet_volume).output().unit("m3").depends_on(&[]).describe("Ballonet air volume"),
-            V::real("ballonet_air_mass", |m| &mut m.ballonet_air_mass).output().unit("kg").depends_on(&[]).describe("Ballonet air mass"),
-            V::real("valve_mass_flow", |m| &mut m.valve_mass_flow).output().unit("kg/s").depends_on(&["air_pressure", "air_temperature"]).describe("Valve mass flow into the ballonet (eq 5.45)"),
-            V::real("net_buoyancy", |m| &mut m.net_buoyancy).output().unit("N").depends_on(&["air_pressure", "air_temperature"]).describe("Net buoyancy, eq 5.69"),
-            V::real("envelope_temperature_min", |m| &mut m.envelope_temperature_min).output().of_type("Temperature").depends_on(&[]).describe("Lowest envelope element temperature"),
-            V::real("envelope_temperature_mean", |m| &mut m.envelope_temperature_mean).output().of_type("Temperature").depends_on(&[]).describe("Area-weighted mean envelope temperature"),
-            V::real("envelope_temperature_max", |m| &mut m.envelope_temperature_max).output().of_type("Temperature").depends_on(&[]).describe("Highest envelope element temperature"),
-            V::real("cell_temperature_min", |m| &mut m.cell_temperature_min).output().of_type("Temperature").depends_on(&[]).describe("Lowest solar-cell element temperature"),
-            V::real("cell_temperature_mean", |m| &mut m.cell_temperature_mean).output().of_type("Temperature").depends_on(&[]).describe("Area-weighted mean solar-cell temperature"),
-            V::real("cell_temperature_max", |m| &mut m.cell_temperature_max).output().of_type("Temperature").depends_on(&[]).describe("Highest solar-cell element temperature"),
-            V::real("electrical_power", |m| &mut m.electrical_power).output().of_type("Power").depends_on(ENV).describe("Electrical power drawn from the cells, eq 5.42"),
-            V::real("stress_resultant", |m| &mut m.stress_resultant).output().unit("N/m").depends_on(&["air_pressure"]).describe("Envelope stress resultant s d = r dp / 2 (eq 2.8)"),
-            V::real("stress_margin", |m| &mut m.stress_margin).output().unit("N/m").depends_on(&["air_pressure"]).describe("material_strength / safety_factor - stress_resultant (eq 2.9 satisfied when positive)"),
-            V::real("energy_residual", |m| &mut m.energy_residual).output().unit("J").depends_on(&[]).describe("Energy balance residual since initialisation: dU - (absorbed - emitted - convected - electrical + valve enthalpy)"),
-            V::real("energy_residual_relative", |m| &mut m.energy_residual_relative).output().unit("1").depends_on(&[]).describe("energy_residual over the gross boundary energy"),
-            V::real("absorbed_energy", |m| &mut m.absorbed_energy).output().unit("J").depends_on(&[]).describe("Absorbed solar + IR energy since initialisation"),
-            V::real("allowable_superpressure", |m| &mut m.allowable_superpressure).calculated_parameter().of_type("Pressure").describe("Allowable super-pressure, eq 5.66 (4886 Pa)"),
-            V::integer("envelope_elements", |m| &mut m.envelope_elements).calculated_parameter().describe("Envelope elements in the mesh"),
-            V::integer("membrane_elements", |m| &mut m.membrane_elements).calculated_parameter().describe("Membrane elements in the mesh"),
-            V::real("view_factor_defect", |m| &mut m.view_factor_defect).calculated_parameter().unit("1").describe("Largest raw row-sum defect of the view factors before the diagonal correction"),
-            V::boolean("reset_solver_each_step", |m| &mut m.reset_solver_each_step).parameter().describe("Drop the cached (stale) Newton Jacobian at the start of every step: each step then depends only on the FMU state and inputs, so a run restored from a saved FMU state reproduces the original bit for bit (the cache is solver workspace, not FMU state)"),
-        ]
-    }
-
-    fn default_experiment() -> DefaultExperiment {
-        DefaultExperiment { start_time: 0.0, stop_time: 3600.0, step_size: 60.0, tolerance: None }
-    }
-
     fn initialize(&mut self, _t0: f64, log: &mut dyn Log) -> Result<(), ModelError> {
         let cfg = self.config();
         let inp = self.inputs();
