@@ -26,8 +26,8 @@ fn unknown_value_reference_is_error_naming_it() {
     f.log.expect(fmi2Error, &["fmi2GetReal", "unknown value reference 999"]);
     assert_eq!(f.set_real(12345, 1.0), fmi2Error);
     f.log.expect(fmi2Error, &["fmi2SetReal", "unknown value reference 12345"]);
-    assert_eq!(f.set_integer(vr::COUNT, 1), fmi2Error);
-    f.log.expect(fmi2Error, &["fmi2SetInteger", &format!("unknown value reference {}", vr::COUNT)]);
+    assert_eq!(f.set_integer(unknown_vr(), 1), fmi2Error);
+    f.log.expect(fmi2Error, &["fmi2SetInteger", &format!("unknown value reference {}", unknown_vr())]);
     // The instance is still fine.
     assert_eq!(f.do_step(0.0, 0.1), fmi2OK);
 }

@@ -8,8 +8,7 @@
 #![allow(dead_code, non_snake_case)]
 
 use fmi_export::ffi::*;
-use fmi_export::model_description::Variability;
-use fmi_export::{FmuModel, Log, ModelError, Var};
+use fmi_export::{FmuModel, FmuVariables, Log, ModelError};
 use serde::{Deserialize, Serialize};
 use std::ffi::{CStr, CString};
 use std::os::raw::c_char;
@@ -21,21 +20,9 @@ pub use fmi_export::ffi::fmi2Status::{self, *};
 // Test model: x' = -k x + u_eff, integrated exactly over each step; y = gain * x + u_eff.
 // ------------------------------------------------------------------------------------------------
 
-/// Value references (position in `variables()`).
-pub mod vr {
-    pub const K: u32 = 0; // fixed parameter, [0.01, 100]
-    pub const GAIN: u32 = 1; // tunable parameter, [-10, 10]
-    pub const U: u32 = 2; // Real input, [-5, 5]
-    pub const MODE: u32 = 3; // Integer input (magic values below)
-    pub const ENABLED: u32 = 4; // Boolean input
-    pub const LABEL: u32 = 5; // String parameter (fixed)
-    pub const Y: u32 = 6; // Real output, depends on u, gain
-    pub const X: u32 = 7; // local state (initial calculated)
-    pub const PI: u32 = 8; // local constant
-    pub const TAU: u32 = 9; // calculated parameter 1/k
-    pub const X0: u32 = 10; // fixed parameter: initial state
-    pub const STEPS: u32 = 11; // Integer output: number of successful steps
-    pub const COUNT: u32 = 12;
+/// One past the last value reference of the test model (an unknown reference).
+pub fn unknown_vr() -> u32 {
+    <TestModel as FmuVariables>::variables().len() as u32
 }
 
 /// `mode` input values that make `do_step` misbehave.
@@ -49,39 +36,49 @@ pub const DEFAULT_X0: f64 = 1.0;
 pub const DEFAULT_LABEL: &str = "default-label";
 pub const PI_VALUE: f64 = 3.25;
 
-#[derive(Clone, Debug, Serialize, Deserialize)]
+/// The test model; `vr` (generated) holds its value references.
+#[derive(Clone, Debug, Serialize, Deserialize, FmuVariables)]
+#[fmu(
+    identifier = "ConformanceTestModel",
+    description = "First-order test model of the fmi-export conformance suite"
+)]
 pub struct TestModel {
+    /// Decay rate (fixed)
+    #[var(parameter, unit = "rad/s", range = 0.01..=100.0, start = DEFAULT_K)]
     pub k: f64,
+    /// Output gain (tunable)
+    #[var(tunable, range = -10.0..=10.0, start = DEFAULT_GAIN)]
     pub gain: f64,
+    /// Forcing input
+    #[var(input, range = -5.0..=5.0)]
     pub u: f64,
+    /// Magic: 13 discard, 99 error, 666 panic
+    #[var(input)]
     pub mode: i32,
+    /// Forcing enabled
+    #[var(input, start = true)]
     pub enabled: bool,
+    /// A string parameter
+    #[var(parameter, start = DEFAULT_LABEL.to_string())]
     pub label: String,
+    /// gain * x + u
+    #[var(output, depends_on = [u, gain])]
     pub y: f64,
+    /// State
+    #[var(local)]
     pub x: f64,
+    /// A constant
+    #[var(constant, start = PI_VALUE)]
     pub pi: f64,
+    /// Time constant 1/k
+    #[var(calculated_parameter, unit = "s")]
     pub tau: f64,
+    /// Initial state
+    #[var(parameter, range = -100.0..=100.0, start = DEFAULT_X0)]
     pub x0: f64,
+    /// Successful steps
+    #[var(output)]
     pub steps: i32,
-}
-
-impl Default for TestModel {
-    fn default() -> Self {
-        TestModel {
-            k: DEFAULT_K,
-            gain: DEFAULT_GAIN,
-            u: 0.0,
-            mode: 0,
-            enabled: true,
-            label: DEFAULT_LABEL.to_string(),
-            y: 0.0,
-            x: 0.0,
-            pi: PI_VALUE,
-            tau: 0.0,
-            x0: DEFAULT_X0,
-            steps: 0,
-        }
-    }
 }
 
 impl TestModel {
@@ -94,30 +91,6 @@ impl TestModel {
     }
     fn outputs(&mut self) {
         self.y = self.gain * self.x + self.u_eff();
-    }
-}
-
-impl fmi_export::FmuVariables for TestModel {
-    const MODEL_IDENTIFIER: &'static str = "ConformanceTestModel";
-    const DESCRIPTION: &'static str = "First-order test model of the fmi-export conformance suite";
-
-    fn variables() -> Vec<Var<Self>> {
-        let mut pi = Var::<Self>::real("pi", |m| &mut m.pi).local().describe("A constant");
-        pi.meta.variability = Variability::Constant;
-        vec![
-            Var::<Self>::real("k", |m| &mut m.k).parameter().unit("rad/s").range(0.01, 100.0).describe("Decay rate (fixed)"),
-            Var::<Self>::real("gain", |m| &mut m.gain).tunable().range(-10.0, 10.0).describe("Output gain (tunable)"),
-            Var::<Self>::real("u", |m| &mut m.u).input().range(-5.0, 5.0).describe("Forcing input"),
-            Var::<Self>::integer("mode", |m| &mut m.mode).input().describe("Magic: 13 discard, 99 error, 666 panic"),
-            Var::<Self>::boolean("enabled", |m| &mut m.enabled).input().describe("Forcing enabled"),
-            Var::<Self>::string("label", |m| &mut m.label).parameter().describe("A string parameter"),
-            Var::<Self>::real("y", |m| &mut m.y).output().depends_on(&["u", "gain"]).describe("gain * x + u"),
-            Var::<Self>::real("x", |m| &mut m.x).local().describe("State"),
-            pi,
-            Var::<Self>::real("tau", |m| &mut m.tau).calculated_parameter().unit("s").describe("Time constant 1/k"),
-            Var::<Self>::real("x0", |m| &mut m.x0).parameter().range(-100.0, 100.0).describe("Initial state"),
-            Var::<Self>::integer("steps", |m| &mut m.steps).output().describe("Successful steps"),
-        ]
     }
 }
 
