@@ -13,45 +13,64 @@ fn workspace_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("xtask lives in the workspace").to_path_buf()
 }
 
-/// An FMU crate: its package name and library (= model identifier).
+/// An FMU crate: a workspace package with a `cdylib` target. Its model identifier is read from
+/// the built binary (the `modelIdentifier` of the description it declares), not assumed from the
+/// library name.
 struct FmuCrate {
     dir: PathBuf,
     package: String,
-    identifier: String,
+    /// Name of the cdylib target: the binary is `lib<lib_name>.so`.
+    lib_name: String,
 }
 
-/// Finds `fmus/*/Cargo.toml` that build a `cdylib`, reading `name` of `[package]` and `[lib]`.
+/// The workspace packages that build a `cdylib`, from `cargo metadata`, sorted by directory.
 fn fmu_crates(root: &Path) -> Result<Vec<FmuCrate>> {
-    let mut out = Vec::new();
-    let mut dirs: Vec<_> = fs::read_dir(root.join("fmus"))?.filter_map(|e| e.ok()).map(|e| e.path()).collect();
-    dirs.sort();
-    for dir in dirs {
-        let manifest = dir.join("Cargo.toml");
-        let Ok(text) = fs::read_to_string(&manifest) else { continue };
-        if !text.contains("cdylib") {
-            continue;
-        }
-        let mut section = String::new();
-        let (mut package, mut lib) = (None, None);
-        for line in text.lines() {
-            let l = line.trim();
-            if l.starts_with('[') {
-                section = l.to_string();
-            } else if let Some(v) = l.strip_prefix("name") {
-                let v = v.trim_start().trim_start_matches('=').trim().trim_matches('"').to_string();
-                match section.as_str() {
-                    "[package]" => package = Some(v),
-                    "[lib]" => lib = Some(v),
-                    _ => {}
+    let out = Command::new(cargo())
+        .current_dir(root)
+        .args(["metadata", "--format-version", "1", "--no-deps"])
+        .output()
+        .context("running cargo metadata")?;
+    if !out.status.success() {
+        bail!("cargo metadata failed: {}", String::from_utf8_lossy(&out.stderr));
+    }
+    let meta: serde_json::Value = serde_json::from_slice(&out.stdout).context("parsing cargo metadata")?;
+    let mut crates = Vec::new();
+    for pkg in meta["packages"].as_array().context("cargo metadata: no packages")? {
+        let cdylib = pkg["targets"].as_array().into_iter().flatten().find(|t| {
+            t["crate_types"].as_array().is_some_and(|k| k.iter().any(|k| k == "cdylib"))
+        });
+        let Some(target) = cdylib else { continue };
+        let manifest = pkg["manifest_path"].as_str().context("cargo metadata: package without manifest_path")?;
+        crates.push(FmuCrate {
+            dir: Path::new(manifest).parent().context("manifest path has a parent")?.to_path_buf(),
+            package: pkg["name"].as_str().context("cargo metadata: package without name")?.to_string(),
+            lib_name: target["name"].as_str().context("cargo metadata: target without name")?.replace('-', "_"),
+        });
+    }
+    crates.sort_by(|a, b| a.dir.cmp(&b.dir));
+    Ok(crates)
+}
+
+/// The `modelIdentifier` of the `<CoSimulation>` element of a description.
+fn model_identifier(xml: &str) -> Result<String> {
+    let mut reader = quick_xml::Reader::from_str(xml);
+    loop {
+        match reader.read_event() {
+            Ok(quick_xml::events::Event::Start(e)) | Ok(quick_xml::events::Event::Empty(e))
+                if e.name().as_ref() == b"CoSimulation" =>
+            {
+                for a in e.attributes().flatten() {
+                    if a.key.as_ref() == b"modelIdentifier" {
+                        return Ok(a.unescape_value()?.into_owned());
+                    }
                 }
+                bail!("<CoSimulation> has no modelIdentifier");
             }
-        }
-        match (package, lib) {
-            (Some(package), Some(identifier)) => out.push(FmuCrate { dir, package, identifier }),
-            _ => bail!("{}: an FMU crate needs [package] name and [lib] name", manifest.display()),
+            Ok(quick_xml::events::Event::Eof) => bail!("no <CoSimulation> element"),
+            Err(e) => bail!("reading the description: {e}"),
+            _ => {}
         }
     }
-    Ok(out)
 }
 
 fn cargo() -> String {
@@ -80,6 +99,12 @@ fn documentation_html(identifier: &str, readme: &str) -> String {
     )
 }
 
+/// A built FMU crate with the identifier its binary declares.
+struct FmuCrateBuilt<'a> {
+    dir: &'a Path,
+    identifier: String,
+}
+
 fn package_fmus(root: &Path, crates: &[FmuCrate]) -> Result<Vec<PathBuf>> {
     let mut cmd = Command::new(cargo());
     cmd.current_dir(root).args(["build", "--release", "--quiet"]);
@@ -95,8 +120,14 @@ fn package_fmus(root: &Path, crates: &[FmuCrate]) -> Result<Vec<PathBuf>> {
     fs::create_dir_all(&out_dir)?;
     let mut written = Vec::new();
     for c in crates {
-        let so = target.join("release").join(format!("lib{}.so", c.identifier));
+        let so = target.join("release").join(format!("lib{}.so", c.lib_name));
         let xml = description_from_binary(&so)?;
+        let identifier = model_identifier(&xml).with_context(|| format!("{}", so.display()))?;
+        if identifier != c.lib_name {
+            // importers load binaries/<platform>/<modelIdentifier>.so
+            bail!("{}: modelIdentifier {identifier} differs from the library name {}", c.package, c.lib_name);
+        }
+        let c = FmuCrateBuilt { dir: &c.dir, identifier };
         let readme = fs::read_to_string(c.dir.join("README.md")).unwrap_or_else(|_| format!("{}\n", c.identifier));
         let fmu_path = out_dir.join(format!("{}.fmu", c.identifier));
         let file = fs::File::create(&fmu_path)?;
@@ -198,8 +229,14 @@ fn main() -> Result<()> {
             Ok(())
         }
         Some("list") => {
+            // the identifier is known once the release binary exists
+            let target = std::env::var("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|_| root.join("target"));
             for c in fmu_crates(&root)? {
-                println!("{}\t{}\t{}", c.identifier, c.package, c.dir.display());
+                let so = target.join("release").join(format!("lib{}.so", c.lib_name));
+                let identifier = description_from_binary(&so)
+                    .and_then(|xml| model_identifier(&xml))
+                    .unwrap_or_else(|_| "(not built)".into());
+                println!("{identifier}\t{}\t{}", c.package, c.dir.display());
             }
             Ok(())
         }

@@ -20,7 +20,7 @@ use atmosphere::{
     AerosolType, AirModel, ClearSkyParams, Environment, EnvironmentConfig, EnvironmentOutputs, Site, SunAlgorithm,
     UtcDateTime, WindModel, PSA_2020,
 };
-use fmi_export::{FmuModel, Log, ModelError, FmuVariables};
+use fmi_export::{FmuModel, FmuVariables, Log, ModelError};
 use serde::{Deserialize, Serialize};
 
 /// The FMU's variables (fields). Everything that determines the outputs is a parameter, an input

@@ -8,7 +8,7 @@ use drives::{
     AllocationParams, AzimuthDrive as Drive, AzimuthDriveParams, AzimuthMode, AzimuthState, DcMotor,
     FanParams, FanState, PidGains, Propeller, WheelParams,
 };
-use fmi_export::{FmuModel, Log, ModelError, FmuVariables};
+use fmi_export::{FmuModel, FmuVariables, Log, ModelError};
 use serde::{Deserialize, Serialize};
 
 /// The FMU's variables (fields) and state.

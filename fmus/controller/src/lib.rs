@@ -11,7 +11,7 @@ use control::geometry::{body_view, sun_vector, tether_vector, wrap_pi, Actuation
 use control::tracking::{tracking_demand, TRACKING_TOLERANCE};
 use drives::allocation::{allocate, AllocationParams};
 use drives::{FanParams, WheelParams};
-use fmi_export::{FmuModel, Log, ModelError, FmuVariables};
+use fmi_export::{FmuModel, FmuVariables, Log, ModelError};
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Debug, Serialize, Deserialize, FmuVariables)]
@@ -20,7 +20,6 @@ use serde::{Deserialize, Serialize};
     description = "Pointing controller of the solar aerostat: elevation law (4.7.3), pointing geometry (4.4) and azimuth LQR law (4.8.1) of Greenhalgh (2017)",
     default_experiment(start = 0.0, stop = 10.0, step = 0.01),
     start_bindings(law = ElevationLaw::default()),
-    dependency_set(EL_INPUTS = [elevation_demand, elevation_measured, sun_azimuth, sun_elevation, tether_vector_x, tether_vector_y, tether_vector_z, azimuth_measured, azimuth_demand_input]),
     dependency_set(ALL_INPUTS = [elevation_demand, elevation_measured, sun_azimuth, sun_elevation, tether_vector_x, tether_vector_y, tether_vector_z, azimuth_measured, azimuth_demand_input]),
     dependency_set(TORQUE_INPUTS = [elevation_demand, elevation_measured, sun_azimuth, sun_elevation, tether_vector_x, tether_vector_y, tether_vector_z, azimuth_measured, azimuth_rate_measured, azimuth_demand_input]),
     dependency_set(VIEW_INPUTS = [elevation_measured, sun_azimuth, sun_elevation, tether_vector_x, tether_vector_y, tether_vector_z, azimuth_measured]),
@@ -47,16 +46,16 @@ pub struct Controller {
     pub elevation_rate_measured: f64,
     // outputs
     /// Elevation motor voltage command sat(K (demand - measured))
-    #[var(output, ty = Voltage, depends_on = [EL_INPUTS])]
+    #[var(output, ty = Voltage, depends_on = [ALL_INPUTS])]
     pub elevation_voltage: f64,
     /// Elevation error demand - measured
-    #[var(output, ty = Angle, depends_on = [EL_INPUTS])]
+    #[var(output, ty = Angle, depends_on = [ALL_INPUTS])]
     pub elevation_error: f64,
     /// Elevation error in degrees (as plotted in Fig 4.18)
-    #[var(output, unit = "deg", depends_on = [EL_INPUTS])]
+    #[var(output, unit = "deg", depends_on = [ALL_INPUTS])]
     pub elevation_error_deg: f64,
     /// True while the voltage command is saturated
-    #[var(output, discrete, depends_on = [EL_INPUTS])]
+    #[var(output, discrete, depends_on = [ALL_INPUTS])]
     pub elevation_saturated: bool,
     // ---- appended (pointing geometry and azimuth law)
     // parameters

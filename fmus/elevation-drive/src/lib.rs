@@ -4,7 +4,7 @@
 #![allow(non_snake_case)]
 
 use drives::{DcMotor, ElevationDrive as Drive, ElevationDriveParams, ElevationState};
-use fmi_export::{FmuModel, Log, ModelError, FmuVariables};
+use fmi_export::{FmuModel, FmuVariables, Log, ModelError};
 use serde::{Deserialize, Serialize};
 
 /// The FMU's variables (fields) and state.

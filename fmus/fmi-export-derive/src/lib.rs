@@ -17,7 +17,7 @@
 use model_description::units;
 use proc_macro::TokenStream;
 use proc_macro2::{Span, TokenStream as TokenStream2};
-use quote::{format_ident, quote, quote_spanned};
+use quote::{format_ident, quote};
 use std::collections::{BTreeMap, HashMap};
 use syn::parse::{Parse, ParseStream};
 use syn::punctuated::Punctuated;
@@ -603,8 +603,8 @@ fn expand(input: DeriveInput) -> Result<TokenStream2> {
         if (a.min.is_some() || a.max.is_some()) && !is_numeric {
             return Err(Error::new(f.ident.span(), "`range`, `min` and `max` are for Real and Integer variables"));
         }
-        let min = a.min.as_ref().map(|e| quote_spanned! {e.span()=> .min(<f64 as ::core::convert::From<_>>::from(#e)) });
-        let max = a.max.as_ref().map(|e| quote_spanned! {e.span()=> .max(<f64 as ::core::convert::From<_>>::from(#e)) });
+        let min = a.min.as_ref().map(|e| quote! { .min(<f64 as ::core::convert::From<_>>::from(#e)) });
+        let max = a.max.as_ref().map(|e| quote! { .max(<f64 as ::core::convert::From<_>>::from(#e)) });
         let role_call = match role {
             Role::Parameter => quote! { .parameter() },
             Role::Tunable => quote! { .tunable() },

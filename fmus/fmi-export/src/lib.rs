@@ -1,10 +1,84 @@
 //! FMI 2.0 co-simulation export layer, written once and shared by every FMU of the project.
 //!
-//! A model is one struct implementing [`FmuModel`]: its fields are the variables (declared once,
-//! with causality, variability, unit, range and description, by [`FmuModel::variables`]), its
-//! `Default` the start values, its trait methods the physics. [`export_fmu!`] then generates the
-//! complete FMI 2.0 co-simulation C API for it, plus `modelDescription.xml` from the same
-//! declaration.
+//! A model is one struct: its fields are the variables, each declared once, on the field, by
+//! `#[derive(FmuVariables)]`; the physics is one `impl` [`FmuModel`]. [`export_fmu!`] then
+//! generates the complete FMI 2.0 co-simulation C API for it, plus `modelDescription.xml` from the
+//! same declaration.
+//!
+//! ```
+//! use fmi_export::{FmuModel, FmuVariables, Log, ModelError};
+//! use serde::{Deserialize, Serialize};
+//!
+//! #[derive(Clone, Serialize, Deserialize, FmuVariables)]
+//! #[fmu(identifier = "Decay", description = "x' = -k x", default_experiment(stop = 5.0, step = 0.1))]
+//! pub struct Decay {
+//!     /// Decay rate
+//!     #[var(parameter, unit = "1", range = 0.0..=100.0, start = 1.0)]
+//!     pub k: f64,
+//!     /// Forcing
+//!     #[var(input, ty = Torque)]
+//!     pub u: f64,
+//!     /// State
+//!     #[var(output, depends_on = [])]
+//!     pub x: f64,
+//!     steps: u64, // internal state: Default::default()
+//! }
+//!
+//! impl FmuModel for Decay {
+//!     fn initialize(&mut self, _t0: f64, _log: &mut dyn Log) -> Result<(), ModelError> { Ok(()) }
+//!     fn do_step(&mut self, _t: f64, h: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
+//!         self.x += h * (self.u - self.k * self.x);
+//!         self.steps += 1;
+//!         Ok(())
+//!     }
+//! }
+//!
+//! assert_eq!((vr::K, vr::U, vr::X), (0, 1, 2));
+//! assert_eq!(Decay::default().k, 1.0);
+//! assert_eq!(Decay::variables()[2].meta.name, "x");
+//! ```
+//!
+//! ## `#[derive(FmuVariables)]`
+//!
+//! Struct attribute `#[fmu(...)]`:
+//! * `identifier = "Id"` (default: the struct name) and `description = "..."`;
+//! * `default_experiment(start = .., stop = .., step = .., tolerance = ..)` (defaults 0, 10, 0.01,
+//!   none);
+//! * `start_bindings(p = Params::default(), m = p.motor)`: `let` bindings the `start` expressions
+//!   may use (evaluated in order, once per `Default::default()`);
+//! * `dependency_set(NAME = [field, ...])`: a named list usable inside `depends_on`;
+//! * `vr_module = name`: name of the generated value-reference module (default `vr`).
+//!
+//! Field attribute `#[var(...)]`; the field's doc comment (lines joined by a space) is the
+//! description:
+//! * causality: `parameter` (fixed), `tunable` (tunable parameter), `input`, `output`,
+//!   `calculated_parameter`, `local` or `constant`; `discrete` makes a Real discrete;
+//!   `initial = exact | approx | calculated` overrides the FMI default;
+//! * `unit = "kg"` or `ty = Temperature` (a simple type of `model_description::units`, which sets
+//!   the unit); both are checked against the known units and types at compile time;
+//! * `range = min..=max`, or `min = ..` / `max = ..` (Real and Integer);
+//! * `start = expr`: the field's value in the generated `Default` (and so the start value in the
+//!   description); without it the field starts at `Default::default()` of its type;
+//! * `depends_on = [field, SET, ...]` (outputs and calculated parameters): each name must be a
+//!   variable field or a dependency set; `[]` declares no direct feedthrough, no `depends_on`
+//!   "may depend on everything";
+//! * `vr = N` pins a value reference; the other variables take the lowest free numbers in
+//!   declaration order (so without `vr` they are numbered 0, 1, 2, … as declared). Duplicates and
+//!   gaps (references must be 0..n) are compile errors;
+//! * `name = "..."` overrides the variable name (default: the field name);
+//! * field types: `f64` (Real), `i32` (Integer), `bool` (Boolean), `String`, and `[f64; 3]`, which
+//!   becomes three Reals `<name>_x`, `_y`, `_z` (descriptions "<doc>, x" … or
+//!   `components = ["..", "..", ".."]`; a `vr` pins `_x`, the others follow). Other types are a
+//!   compile error naming the accepted ones.
+//!
+//! A field without `#[var]` is internal state and starts at `Default::default()` of its type;
+//! `#[var(skip, default = expr)]` gives another start. Integer variables that select a mode stay
+//! FMI `Integer`s with a `range` (an FMI `Enumeration` type would change the published
+//! `modelDescription.xml` and every importer's view of these variables).
+//!
+//! Besides `impl FmuVariables` and `impl Default`, the derive writes `pub mod vr` with one `u32`
+//! constant per variable (the variable name in upper case, e.g. `vr::SUN_AZIMUTH`), for tests and
+//! Rust importers instead of hand-kept tables.
 //!
 //! Behaviour common to every FMU (see `instance.rs`):
 //! * the FMI 2.0 co-simulation state machine is enforced; a forbidden call returns `fmi2Error`

@@ -18,7 +18,7 @@
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use std::sync::Arc;
 
-use fmi_export::{FmuModel, Log, ModelError, FmuVariables};
+use fmi_export::{FmuModel, FmuVariables, Log, ModelError};
 use serde::{Deserialize, Serialize};
 use solar::{ArrayConfig, ArrayGeometry, ArrayKind, CapMethod, DiffuseModel, StepLayout};
 

@@ -379,13 +379,20 @@ fn appended_variables_keep_the_value_references() {
     for (i, v) in t.vars.iter().enumerate() {
         assert_eq!(v.meta.value_reference, i as u32, "{}", v.meta.name);
     }
-    let var = |name: &str| t.vars.iter().find(|v| v.meta.name == name).unwrap();
-    assert_eq!(var("sun_azimuth").meta.causality, fmi_export::model_description::Causality::Input);
-    assert_eq!(var("axis_mode").meta.causality, fmi_export::model_description::Causality::Parameter);
-    let deps = |name: &str| var(name).meta.dependencies.clone().unwrap();
-    for o in ["direct_power", "total_power", "applied_pointing_error"] {
-        assert!(deps(o).contains(&"sun_azimuth".to_string()), "{o}");
-        assert!(deps(o).contains(&"sun_elevation".to_string()), "{o}");
+    // the generated constants name the same references
+    assert_eq!(crate::vr::AXIS_MODE as usize, original.len());
+    assert_eq!(crate::vr::APPLIED_GROUND_ANGLE as usize, original.len() - 1);
+    let var = |vr: u32| &t.vars[vr as usize];
+    assert_eq!(var(crate::vr::SUN_AZIMUTH).meta.causality, fmi_export::model_description::Causality::Input);
+    assert_eq!(var(crate::vr::AXIS_MODE).meta.causality, fmi_export::model_description::Causality::Parameter);
+    let deps = |vr: u32| var(vr).meta.dependencies.clone().unwrap();
+    for (o, vr) in [
+        ("direct_power", crate::vr::DIRECT_POWER),
+        ("total_power", crate::vr::TOTAL_POWER),
+        ("applied_pointing_error", crate::vr::APPLIED_POINTING_ERROR),
+    ] {
+        assert!(deps(vr).contains(&"sun_azimuth".to_string()), "{o}");
+        assert!(deps(vr).contains(&"sun_elevation".to_string()), "{o}");
     }
 }
 

@@ -18,7 +18,7 @@
 pub mod air;
 pub mod sizing;
 
-use fmi_export::{FmuModel, Log, ModelError, FmuVariables};
+use fmi_export::{FmuModel, FmuVariables, Log, ModelError};
 use serde::{Deserialize, Serialize};
 use tether::{
     solve_static, table_2_1, DiscreteGust, DynamicOptions, DynamicTether, StaticOptions, StaticSolution,

@@ -7,7 +7,7 @@
 
 use std::sync::{Arc, Mutex};
 
-use fmi_export::{FmuModel, Log, ModelError, FmuVariables};
+use fmi_export::{FmuModel, FmuVariables, Log, ModelError};
 use serde::{Deserialize, Serialize};
 use thermal::props::{allowable_super_pressure, Layer, Materials};
 use thermal::{Config, Inputs, Model, State, Workspace};
