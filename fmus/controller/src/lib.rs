@@ -11,7 +11,7 @@ use control::geometry::{body_view, sun_vector, tether_vector, wrap_pi, Actuation
 use control::tracking::{tracking_demand, TRACKING_TOLERANCE};
 use drives::allocation::{allocate, AllocationParams};
 use drives::{FanParams, WheelParams};
-use fmi_export::{FmuModel, FmuVariables, Log, ModelError};
+use fmi_export::{FmuEnum, FmuModel, FmuVariables, Log, ModelError};
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Debug, Serialize, Deserialize, FmuVariables)]
@@ -60,7 +60,7 @@ pub struct Controller {
     // ---- appended (pointing geometry and azimuth law)
     // parameters
     /// 0: demands from the inputs elevation_demand, azimuth_demand_input; 1: Sun tracking, demands from the geometry (4.4) on the tracking tolerance (4.5.1)
-    #[var(parameter, range = 0..=1, start = MODE_MANUAL)]
+    #[var(parameter, enumeration = PointingMode, start = PointingMode::Manual)]
     pub pointing_mode: i32,
     /// Pointing tolerance of the azimuth demand near the tether axis (4.5.1: 1.81 deg); 0 = exact demand
     #[var(tunable, ty = Angle, range = 0.0..=0.5, start = TRACKING_TOLERANCE)]
@@ -220,9 +220,19 @@ pub struct Controller {
     pub fan2_speed_setpoint: f64,
 }
 
-/// `pointing_mode` values.
-pub const MODE_MANUAL: i32 = 0;
-pub const MODE_SUN_TRACKING: i32 = 1;
+/// How the demands are made: the values of the `pointing_mode` parameter (an FMI Integer).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, FmuEnum)]
+#[repr(i32)]
+pub enum PointingMode {
+    /// Demands from the inputs `elevation_demand`, `azimuth_demand_input`.
+    Manual = 0,
+    /// Sun tracking: demands from the geometry (4.4) on the tracking tolerance (4.5.1).
+    SunTracking = 1,
+}
+
+/// `pointing_mode` values ([`PointingMode`] as integers).
+pub const MODE_MANUAL: i32 = PointingMode::Manual as i32;
+pub const MODE_SUN_TRACKING: i32 = PointingMode::SunTracking as i32;
 
 impl Controller {
     /// Tether unit vector: the input (normalised) or the fixed inclination.

@@ -36,6 +36,73 @@ pub fn derive_fmu_variables(input: TokenStream) -> TokenStream {
     }
 }
 
+/// `#[derive(FmuEnum)]` on a fieldless enum with explicit `i32` discriminants: the Rust side of an
+/// FMI Integer variable that selects a mode (`#[var(.., enumeration = TheEnum)]`).
+#[proc_macro_derive(FmuEnum)]
+pub fn derive_fmu_enum(input: TokenStream) -> TokenStream {
+    let input = syn::parse_macro_input!(input as DeriveInput);
+    match expand_enum(input) {
+        Ok(ts) => ts.into(),
+        Err(e) => e.to_compile_error().into(),
+    }
+}
+
+fn expand_enum(input: DeriveInput) -> Result<TokenStream2> {
+    let name = &input.ident;
+    let Data::Enum(data) = &input.data else {
+        return Err(Error::new(input.span(), "`FmuEnum` can only be derived for an enum"));
+    };
+    let mut items = Vec::new();
+    for v in &data.variants {
+        if !matches!(v.fields, Fields::Unit) {
+            return Err(Error::new(v.span(), "an `FmuEnum` variant has no fields"));
+        }
+        let Some((_, disc)) = &v.discriminant else {
+            return Err(Error::new(v.span(), "an `FmuEnum` variant needs an explicit value (`Variant = 0`): it is the FMI Integer"));
+        };
+        let value: i64 = match disc {
+            Expr::Lit(syn::ExprLit { lit: syn::Lit::Int(n), .. }) => n.base10_parse()?,
+            Expr::Unary(syn::ExprUnary { op: syn::UnOp::Neg(_), expr, .. }) => match &**expr {
+                Expr::Lit(syn::ExprLit { lit: syn::Lit::Int(n), .. }) => -n.base10_parse::<i64>()?,
+                _ => return Err(Error::new(disc.span(), "expected an integer literal")),
+            },
+            _ => return Err(Error::new(disc.span(), "expected an integer literal")),
+        };
+        let value = i32::try_from(value).map_err(|_| Error::new(disc.span(), "the value must fit an i32"))?;
+        items.push((v.ident.clone(), value));
+    }
+    if items.is_empty() {
+        return Err(Error::new(input.span(), "an `FmuEnum` needs at least one variant"));
+    }
+    let min = items.iter().map(|i| i.1).min().expect("non-empty");
+    let max = items.iter().map(|i| i.1).max().expect("non-empty");
+    let names: Vec<String> = items.iter().map(|i| i.0.to_string()).collect();
+    let values: Vec<i32> = items.iter().map(|i| i.1).collect();
+    let idents: Vec<&Ident> = items.iter().map(|i| &i.0).collect();
+    let valid = items.iter().map(|(n, v)| format!("{v} ({n})")).collect::<Vec<_>>().join(", ");
+    Ok(quote! {
+        impl ::fmi_export::FmuEnum for #name {
+            const ITEMS: &'static [(&'static str, i32)] = &[#((#names, #values)),*];
+            const MIN: i32 = #min;
+            const MAX: i32 = #max;
+        }
+        impl ::core::convert::TryFrom<i32> for #name {
+            type Error = ::std::string::String;
+            fn try_from(v: i32) -> ::core::result::Result<Self, Self::Error> {
+                match v {
+                    #(#values => Ok(#name::#idents),)*
+                    k => Err(::std::format!("{} is not one of {}", k, #valid)),
+                }
+            }
+        }
+        impl ::core::convert::From<#name> for i32 {
+            fn from(e: #name) -> i32 {
+                e as i32
+            }
+        }
+    })
+}
+
 // ------------------------------------------------------------------------------------------------
 // Struct-level attribute
 // ------------------------------------------------------------------------------------------------
@@ -163,6 +230,7 @@ struct VarAttr {
     depends_on: Option<DependsOn>,
     vr: Option<LitInt>,
     name: Option<LitStr>,
+    enumeration: Option<syn::Path>,
     component_descriptions: Option<Vec<LitStr>>,
 }
 
@@ -240,6 +308,7 @@ fn parse_var_attr(attrs: &[Attribute]) -> Result<Option<VarAttr>> {
                 "depends_on" => out.depends_on = Some(meta.value()?.parse()?),
                 "vr" => out.vr = Some(meta.value()?.parse()?),
                 "name" => out.name = Some(meta.value()?.parse()?),
+                "enumeration" => out.enumeration = Some(meta.value()?.parse()?),
                 "components" => {
                     let v = meta.value()?;
                     let content;
@@ -251,7 +320,7 @@ fn parse_var_attr(attrs: &[Attribute]) -> Result<Option<VarAttr>> {
                     return Err(meta.error(
                         "unknown `var` option; expected a causality (`parameter`, `tunable`, `input`, `output`, \
                          `calculated_parameter`, `local`, `constant`), `skip`, `discrete`, `initial`, `unit`, `ty`, \
-                         `range`, `min`, `max`, `start`, `default`, `depends_on`, `vr`, `name` or `components`",
+                         `range`, `min`, `max`, `start`, `default`, `depends_on`, `vr`, `name`, `enumeration` or `components`",
                     ))
                 }
             }
@@ -405,9 +474,18 @@ fn expand(input: DeriveInput) -> Result<TokenStream2> {
             ));
         }
         let kind = field_kind(&field.ty)?;
-        let init = match &attr.start {
-            Some(e) => quote! { #e },
-            None => quote! { ::core::default::Default::default() },
+        if let Some(e) = &attr.enumeration {
+            if !matches!(kind, FieldKind::Scalar(Scalar::Integer)) {
+                return Err(Error::new(e.span(), "`enumeration` is for `i32` fields (FMI Integer)"));
+            }
+            if attr.min.is_some() || attr.max.is_some() {
+                return Err(Error::new(e.span(), "an enumeration's range is that of its variants: drop `range`/`min`/`max`"));
+            }
+        }
+        let init = match (&attr.start, &attr.enumeration) {
+            (Some(e), Some(_)) => quote! { ::core::convert::Into::<i32>::into(#e) },
+            (Some(e), None) => quote! { #e },
+            (None, _) => quote! { ::core::default::Default::default() },
         };
         default_inits.push(quote! { #ident: #init });
 
@@ -603,8 +681,14 @@ fn expand(input: DeriveInput) -> Result<TokenStream2> {
         if (a.min.is_some() || a.max.is_some()) && !is_numeric {
             return Err(Error::new(f.ident.span(), "`range`, `min` and `max` are for Real and Integer variables"));
         }
-        let min = a.min.as_ref().map(|e| quote! { .min(<f64 as ::core::convert::From<_>>::from(#e)) });
-        let max = a.max.as_ref().map(|e| quote! { .max(<f64 as ::core::convert::From<_>>::from(#e)) });
+        let mut min = a.min.as_ref().map(|e| quote! { .min(<f64 as ::core::convert::From<_>>::from(#e)) });
+        let mut max = a.max.as_ref().map(|e| quote! { .max(<f64 as ::core::convert::From<_>>::from(#e)) });
+        if let Some(e) = &a.enumeration {
+            // an FMI Integer with the range of the variants (an Enumeration type would change the
+            // published interface)
+            min = Some(quote! { .min(f64::from(<#e as ::fmi_export::FmuEnum>::MIN)) });
+            max = Some(quote! { .max(f64::from(<#e as ::fmi_export::FmuEnum>::MAX)) });
+        }
         let role_call = match role {
             Role::Parameter => quote! { .parameter() },
             Role::Tunable => quote! { .tunable() },

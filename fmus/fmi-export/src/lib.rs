@@ -72,9 +72,13 @@
 //!   compile error naming the accepted ones.
 //!
 //! A field without `#[var]` is internal state and starts at `Default::default()` of its type;
-//! `#[var(skip, default = expr)]` gives another start. Integer variables that select a mode stay
-//! FMI `Integer`s with a `range` (an FMI `Enumeration` type would change the published
-//! `modelDescription.xml` and every importer's view of these variables).
+//! `#[var(skip, default = expr)]` gives another start.
+//!
+//! Mode selectors: `#[derive(FmuEnum)]` on a `#[repr(i32)]`-style enum with explicit values, and
+//! `#[var(parameter, enumeration = PointingMode, start = PointingMode::Manual)]` on an `i32`
+//! field. The variable stays an FMI `Integer` whose range is that of the variants (an FMI
+//! `Enumeration` type would change the published `modelDescription.xml`, so every SSP and importer
+//! that sets these integers today); the model reads it with `PointingMode::try_from(self.field)`.
 //!
 //! Besides `impl FmuVariables` and `impl Default`, the derive writes `pub mod vr` with one `u32`
 //! constant per variable (the variable name in upper case, e.g. `vr::SUN_AZIMUTH`), for tests and
@@ -103,8 +107,8 @@ pub mod instance;
 pub mod model;
 
 pub use instance::{Instance, Sink, Table};
-pub use fmi_export_derive::FmuVariables;
-pub use model::{FmuModel, FmuVariables, Log, ModelError, NoLog, Var};
+pub use fmi_export_derive::{FmuEnum, FmuVariables};
+pub use model::{FmuEnum, FmuModel, FmuVariables, Log, ModelError, NoLog, Var};
 pub use model_description;
 
 /// Generates the FMI 2.0 co-simulation C API for a model type.

@@ -193,6 +193,17 @@ pub trait FmuVariables: Sized {
     }
 }
 
+/// A Rust enum behind an FMI Integer mode variable, from `#[derive(FmuEnum)]` (which also gives
+/// `TryFrom<i32>`, with an error naming the valid values, and `From<Self> for i32`). A field
+/// `#[var(parameter, enumeration = E, start = E::Variant)]` stays an `i32` FMI Integer with the
+/// range `E::MIN..=E::MAX`; the model converts with `E::try_from(self.field)`.
+pub trait FmuEnum: Sized {
+    /// Variant names and values.
+    const ITEMS: &'static [(&'static str, i32)];
+    const MIN: i32;
+    const MAX: i32;
+}
+
 /// A co-simulation model. The struct's fields hold parameters, inputs, outputs and internal state
 /// (declared by [`FmuVariables`]); `Default` gives the start values; `Clone` + serde give FMU state
 /// save/restore and serialisation, so every field that influences future steps must be part of

@@ -3,7 +3,16 @@
 //! values through `Default`, internal state and the `vr` module.
 
 use fmi_export::model_description::{Causality, Initial, VarType, Variability};
-use fmi_export::{FmuVariables, Var};
+use fmi_export::{FmuEnum, FmuVariables, Var};
+
+/// A mode selector.
+#[derive(Clone, Copy, Debug, PartialEq, FmuEnum)]
+#[repr(i32)]
+pub enum Gear {
+    Reverse = -1,
+    Neutral = 0,
+    Drive = 1,
+}
 
 struct Params {
     mass: f64,
@@ -43,6 +52,9 @@ pub struct Probe {
     /// Name
     #[var(local)]
     pub label: String,
+    /// Gear in use
+    #[var(parameter, enumeration = Gear, start = Gear::Drive)]
+    pub gear: i32,
     // internal state
     cache: Vec<f64>,
     #[var(skip, default = 42)]
@@ -62,7 +74,7 @@ fn value_references_follow_declaration_order_and_pins() {
         names,
         [
             "mass", "force", "wind_x", "wind_y", "wind_z", "position_x", "position_y", "position_z", "flag", "mode",
-            "derived_mass", "label"
+            "derived_mass", "label", "gear"
         ]
     );
     assert_eq!((vr::MASS, vr::WIND_Z, vr::POSITION_X, vr::FLAG, vr::MODE, vr::DERIVED_MASS, vr::LABEL), (0, 4, 5, 8, 9, 10, 11));
@@ -108,6 +120,18 @@ fn default_is_built_from_the_start_values() {
         _ => panic!("wind_z is Real"),
     }
     assert_eq!(m.wind, [1.0, 2.0, -3.0]);
+}
+
+#[test]
+fn an_enumeration_is_an_integer_with_the_range_of_its_variants() {
+    let vars = Probe::variables();
+    let g = &find(&vars, "gear").meta;
+    assert_eq!((g.var_type, g.min, g.max), (VarType::Integer, Some(-1.0), Some(1.0)));
+    assert_eq!(Probe::default().gear, 1);
+    assert_eq!(Gear::try_from(-1), Ok(Gear::Reverse));
+    assert_eq!(Gear::try_from(2), Err("2 is not one of -1 (Reverse), 0 (Neutral), 1 (Drive)".to_string()));
+    assert_eq!(i32::from(Gear::Neutral), 0);
+    assert_eq!(Gear::ITEMS, &[("Reverse", -1), ("Neutral", 0), ("Drive", 1)]);
 }
 
 #[test]

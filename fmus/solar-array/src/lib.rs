@@ -18,24 +18,47 @@
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use std::sync::Arc;
 
-use fmi_export::{FmuModel, FmuVariables, Log, ModelError};
+use fmi_export::{FmuEnum, FmuModel, FmuVariables, Log, ModelError};
 use serde::{Deserialize, Serialize};
 use solar::{ArrayConfig, ArrayGeometry, ArrayKind, CapMethod, DiffuseModel, StepLayout};
 
-/// Configuration codes of the `configuration` parameter.
-pub const CONFIG_CAP: i32 = 0;
-pub const CONFIG_AGLIETTI: i32 = 1;
-pub const CONFIG_REDI: i32 = 2;
-pub const CONFIG_CUSTOM_STEPPED: i32 = 3;
+/// Array configurations, the values of the `configuration` parameter (an FMI Integer).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, FmuEnum)]
+#[repr(i32)]
+pub enum Configuration {
+    /// Spherical cap (thesis 3.3.1)
+    Cap = 0,
+    /// Stepped array of Aglietti (3.3.2)
+    Aglietti = 1,
+    /// Stepped array of Redi (3.3.2)
+    Redi = 2,
+    /// Stepped array from the step parameters
+    CustomStepped = 3,
+}
 
-/// Codes of the `axis_mode` parameter (how the array axis, hence β_s and β_g, is set).
-/// `0`: inputs `pointing_error`/`ground_angle` (or perfect tracking if `perfect_tracking`).
-pub const AXIS_INPUTS: i32 = 0;
-/// `1`: perfect tracking (the same as `perfect_tracking = true`), offset by `pointing_error_offset`.
-pub const AXIS_TRACKING: i32 = 1;
-/// `2`: a fixed axis at `axis_azimuth`/`axis_elevation`; β_s from the `sun_azimuth` and
-/// `sun_elevation` inputs, β_g = π/2 + `axis_elevation`.
-pub const AXIS_FIXED: i32 = 2;
+/// Configuration codes of the `configuration` parameter.
+pub const CONFIG_CAP: i32 = Configuration::Cap as i32;
+pub const CONFIG_AGLIETTI: i32 = Configuration::Aglietti as i32;
+pub const CONFIG_REDI: i32 = Configuration::Redi as i32;
+pub const CONFIG_CUSTOM_STEPPED: i32 = Configuration::CustomStepped as i32;
+
+/// How the array axis, hence β_s and β_g, is set: the values of the `axis_mode` parameter.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, FmuEnum)]
+#[repr(i32)]
+pub enum AxisMode {
+    /// Inputs `pointing_error`/`ground_angle` (or perfect tracking if `perfect_tracking`).
+    Inputs = 0,
+    /// Perfect tracking (the same as `perfect_tracking = true`), offset by `pointing_error_offset`.
+    Tracking = 1,
+    /// A fixed axis at `axis_azimuth`/`axis_elevation`; β_s from the `sun_azimuth` and
+    /// `sun_elevation` inputs, β_g = π/2 + `axis_elevation`.
+    Fixed = 2,
+}
+
+/// Codes of the `axis_mode` parameter ([`AxisMode`] as integers).
+pub const AXIS_INPUTS: i32 = AxisMode::Inputs as i32;
+pub const AXIS_TRACKING: i32 = AxisMode::Tracking as i32;
+pub const AXIS_FIXED: i32 = AxisMode::Fixed as i32;
 
 /// Relative tolerance of the Gauss–Kronrod quadrature when `cap_method = 1`.
 pub const QUADRATURE_REL_TOL: f64 = 1e-10;
@@ -54,7 +77,7 @@ pub const QUADRATURE_REL_TOL: f64 = 1e-10;
 pub struct SolarArray {
     // ---- parameters: geometry
     /// 0 spherical cap (a = cap_half_angle, 3.2); 1 stepped, Aglietti et al. 2008b (a_c = 30 deg, N = 4); 2 stepped, Redi 2011 (a_c = 15 deg, N = 10); 3 stepped with central_cap_angle and step_count (3.3)
-    #[var(parameter, range = 0..=3, start = CONFIG_CAP)]
+    #[var(parameter, enumeration = Configuration, start = Configuration::Cap)]
     pub configuration: i32,
     /// Aerostat (sphere) radius r (thesis 32.5 m)
     #[var(parameter, unit = "m", range = 0.1..=1000.0, start = c.sphere_radius_m)]
@@ -150,7 +173,7 @@ pub struct SolarArray {
     pub applied_ground_angle: f64,
     // ---- appended after the original interface (value references of the above unchanged)
     /// Array axis: 0 from the pointing_error/ground_angle inputs (perfect tracking if perfect_tracking = true); 1 perfect tracking (as perfect_tracking = true); 2 fixed axis at axis_azimuth/axis_elevation, beta_s from sun_azimuth/sun_elevation, beta_g = pi/2 + axis_elevation
-    #[var(parameter, range = 0..=2, start = AXIS_INPUTS)]
+    #[var(parameter, enumeration = AxisMode, start = AxisMode::Inputs)]
     pub axis_mode: i32,
     /// Azimuth of the fixed array axis, clockwise from North (axis_mode = 2; irrelevant for a vertical axis)
     #[var(parameter, ty = Angle, range = -TAU..=TAU)]
