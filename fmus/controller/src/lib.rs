@@ -81,13 +81,13 @@ pub struct Controller {
     #[var(parameter, start = true)]
     pub use_tether_input: bool,
     /// Inclination of the uppermost tether segment from the vertical when use_tether_input = false (limit condition 27.47 deg, mean wind 15.25 deg)
-    #[var(parameter, ty = Angle, range = 0.0..=1.5707963267948966)]
+    #[var(parameter, ty = Angle, range = 0.0..=std::f64::consts::FRAC_PI_2)]
     pub fixed_tether_inclination: f64,
     /// Compass direction (clockwise from North) the fixed tether leans towards, i.e. of the aerostat from the anchor (pi = South)
     #[var(parameter, ty = Angle, range = -10.0..=10.0, start = std::f64::consts::PI)]
     pub fixed_tether_azimuth: f64,
     /// Geodetic latitude: the celestial pole about which the Sun's daily path turns, used by the tracking demand near the tether axis
-    #[var(parameter, ty = Angle, range = -1.5707963267948966..=1.5707963267948966, start = 50.93f64.to_radians())]
+    #[var(parameter, ty = Angle, range = -std::f64::consts::FRAC_PI_2..=std::f64::consts::FRAC_PI_2, start = 50.93f64.to_radians())]
     pub site_latitude: f64,
     /// Sun tracking starts when the solar elevation reaches this; below it the azimuth is held and the elevation parked
     #[var(tunable, ty = Angle, range = -1.6..=1.6)]

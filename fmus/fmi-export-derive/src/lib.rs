@@ -778,6 +778,8 @@ fn expand(input: DeriveInput) -> Result<TokenStream2> {
         impl ::fmi_export::FmuVariables for #name {
             const MODEL_IDENTIFIER: &'static str = #identifier;
             const DESCRIPTION: &'static str = #description;
+            // bounds are often rounded on purpose (e.g. 3.1416 as an upper limit near pi)
+            #[allow(clippy::approx_constant)]
             fn variables() -> ::std::vec::Vec<::fmi_export::Var<Self>> {
                 ::std::vec![ #(#var_exprs),* ]
             }
