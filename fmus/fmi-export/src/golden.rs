@@ -27,10 +27,15 @@ pub fn assert_model_description(xml: &str, identifier: &str, manifest_dir: &str)
     if golden == xml {
         return;
     }
+    // the GUID hashes the whole description, so report the first difference besides it
+    let strip = |l: &str| match (l.find(" guid=\"{"), l.find("}\"")) {
+        (Some(a), Some(b)) if b > a => format!("{}{}", &l[..a], &l[b + 2..]),
+        _ => l.to_string(),
+    };
     let (mut g, mut x) = (golden.lines(), xml.lines());
     for line in 1.. {
         match (g.next(), x.next()) {
-            (Some(a), Some(b)) if a == b => continue,
+            (Some(a), Some(b)) if strip(a) == strip(b) => continue,
             (a, b) => panic!(
                 "{identifier}: modelDescription.xml differs from {} at line {line}:\n golden:    {}\n generated: {}",
                 path.display(),
