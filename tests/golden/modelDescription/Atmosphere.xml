@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Atmosphere" guid="{244f389d-8c3d-e969-d8dd-3c8405ec245d}" description="Environment of the solar aerostat (Greenhalgh 2017 2.5, 2.6, 5.2.4.7): Sun position (NREL SPA default, PSA selectable), clear-sky spectral irradiance at altitude, air, wind, ground and sky temperatures" author="aerostat-fmi contributors" version="0.1.0" generationTool="aerostat fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Atmosphere" guid="{ae810b7b-26d0-3a1b-37be-934ba90d4ba2}" description="Environment of the solar aerostat (Greenhalgh 2017 2.5, 2.6, 5.2.4.7): Sun position (NREL SPA default, PSA selectable), clear-sky spectral irradiance at altitude, air, wind, ground and sky temperatures" author="aerostat-fmi contributors" version="0.1.0" generationTool="aerostat fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Atmosphere" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false">
   </CoSimulation>
   <UnitDefinitions>
@@ -95,7 +95,7 @@
     <ScalarVariable name="delta_t" valueReference="10" description="Delta T = TT - UT1 for SPA&apos;s ephemeris time (69.2 s in 2025-2026, IERS); unused by PSA" causality="parameter" variability="fixed">
       <Real unit="s" min="-100.0" max="300.0" start="69.2"/>
     </ScalarVariable>
-    <ScalarVariable name="refraction" valueReference="11" description="Add Saemundsson refraction to the reported sun_elevation and sun vector (irradiance always uses the true elevation)" causality="parameter" variability="fixed">
+    <ScalarVariable name="refraction" valueReference="11" description="Add Saemundsson refraction to the reported sun_elevation and sun vector, and refract the slant path (first-order ray bending through the ISA; the Sun then stays visible ~0.9 deg longer below the 6 km horizon)" causality="parameter" variability="fixed">
       <Boolean start="false"/>
     </ScalarVariable>
     <ScalarVariable name="albedo" valueReference="12" description="Broadband ground albedo (4.10.1.3) for the reflected irradiance I_R" causality="parameter" variability="fixed">
@@ -245,6 +245,18 @@
     <ScalarVariable name="sky_temperature" valueReference="60" description="Effective sky temperature T_sky (eq 5.25)" causality="output" variability="continuous">
       <Real declaredType="Temperature" unit="K"/>
     </ScalarVariable>
+    <ScalarVariable name="airmass_model" valueReference="61" description="0 thesis eq 2.42 sea-level airmass fits (Sun set at true elevation 0); 1 slant path of a spherical atmosphere from the aerostat altitude (default: beam down to the horizon dip, scaled by the visible solar-disc fraction)" causality="parameter" variability="fixed">
+      <Integer min="0" max="1" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="multiple_reflection" valueReference="62" description="Add the ground-sky multiple reflection (SPECTRL2 Ig, with albedo) to the diffuse irradiance I_S" causality="parameter" variability="fixed">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="sun_visible_fraction" valueReference="63" description="Fraction of the solar disc above the aerostat&apos;s horizon (factor on the direct irradiance)" causality="output" variability="continuous">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="horizon_dip" valueReference="64" description="Depression of the horizon below the horizontal at the aerostat (0 with airmass_model = 0)" causality="output" variability="continuous">
+      <Real declaredType="Angle" unit="rad"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -267,6 +279,8 @@
       <Unknown index="59" dependencies=""/>
       <Unknown index="60" dependencies=""/>
       <Unknown index="61" dependencies=""/>
+      <Unknown index="64" dependencies=""/>
+      <Unknown index="65" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="43" dependencies=""/>
@@ -288,6 +302,8 @@
       <Unknown index="59" dependencies=""/>
       <Unknown index="60" dependencies=""/>
       <Unknown index="61" dependencies=""/>
+      <Unknown index="64" dependencies=""/>
+      <Unknown index="65" dependencies=""/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

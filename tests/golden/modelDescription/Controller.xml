@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Controller" guid="{81c281a1-317c-ae78-b0b4-8cc43646baa1}" description="Pointing controller of the solar aerostat: elevation law (4.7.3), pointing geometry (4.4) and azimuth LQR law (4.8.1) of Greenhalgh (2017)" author="aerostat-fmi contributors" version="0.1.0" generationTool="aerostat fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Controller" guid="{dc3ae547-e787-1207-428e-243ab7a00154}" description="Pointing controller of the solar aerostat: elevation law (4.7.3), pointing geometry (4.4) and azimuth LQR law (4.8.1) of Greenhalgh (2017)" author="aerostat-fmi contributors" version="0.1.0" generationTool="aerostat fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Controller" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false">
   </CoSimulation>
   <UnitDefinitions>
@@ -111,8 +111,8 @@
     <ScalarVariable name="site_latitude" valueReference="18" description="Geodetic latitude: the celestial pole about which the Sun&apos;s daily path turns, used by the tracking demand near the tether axis" causality="parameter" variability="fixed">
       <Real declaredType="Angle" unit="rad" min="-1.5707963267948966" max="1.5707963267948966" start="0.888896188040712"/>
     </ScalarVariable>
-    <ScalarVariable name="sun_min_elevation" valueReference="19" description="Sun tracking starts when the solar elevation reaches this; below it the azimuth is held and the elevation parked" causality="parameter" variability="tunable">
-      <Real declaredType="Angle" unit="rad" min="-1.6" max="1.6" start="0.0"/>
+    <ScalarVariable name="sun_min_elevation" valueReference="19" description="Sun tracking starts when the solar elevation reaches this (default: upper limb on the 6 km horizon, -2.752 deg); below it the azimuth is held and the elevation parked" causality="parameter" variability="tunable">
+      <Real declaredType="Angle" unit="rad" min="-1.6" max="1.6" start="-0.04803510698149727"/>
     </ScalarVariable>
     <ScalarVariable name="park_elevation" valueReference="20" description="Elevation demand while the Sun is below sun_min_elevation" causality="parameter" variability="tunable">
       <Real declaredType="Angle" unit="rad" min="-10.0" max="10.0" start="0.0"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SolarArray" guid="{0dfaec53-8dfa-3fcd-284d-e5467a069c0d}" description="Solar array on the 32.5 m aerostat (Greenhalgh 2017 ch. 3, App. A, eq 5.42): spherical cap or stepped array, pointing error, direct, diffuse and ground-reflected power, cell temperature" author="aerostat-fmi contributors" version="0.1.0" generationTool="aerostat fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SolarArray" guid="{8ea08f63-3335-1f40-053a-feb894350712}" description="Solar array on the 32.5 m aerostat (Greenhalgh 2017 ch. 3, App. A, eq 5.42): spherical cap or stepped array, pointing error, direct, diffuse and ground-reflected power, cell temperature" author="aerostat-fmi contributors" version="0.1.0" generationTool="aerostat fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="SolarArray" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false">
   </CoSimulation>
   <UnitDefinitions>
@@ -89,8 +89,8 @@
     <ScalarVariable name="reference_temperature" valueReference="9" description="T0 of eq 5.42 (thesis 298.15 K)" causality="parameter" variability="fixed">
       <Real declaredType="Temperature" unit="K" min="1.0" max="1000.0" start="298.15"/>
     </ScalarVariable>
-    <ScalarVariable name="diffuse_model" valueReference="10" description="Diffuse/reflected light on curved surfaces: 0 as printed (eq 3.16/A.10-A.17, cosine term only where elements face the ground), 1 view factors of eq 3.12 on every element" causality="parameter" variability="fixed">
-      <Integer min="0" max="1" start="0"/>
+    <ScalarVariable name="diffuse_model" valueReference="10" description="Diffuse/reflected light on curved surfaces: 0 eq A.17 as printed (thesis reproduction: cosine term only where elements face the ground), 1 exact isotropic view factors of eq 3.12 on every element (default)" causality="parameter" variability="fixed">
+      <Integer min="0" max="1" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="cap_method" valueReference="11" description="Cap integral of eq A.1: 0 exact closed form, 1 Appendix A eqs A.2/A.7/A.9 (typo-corrected) with adaptive Gauss-Kronrod, rel. tol. 1e-10" causality="parameter" variability="fixed">
       <Integer min="0" max="1" start="0"/>
@@ -120,7 +120,7 @@
       <Real declaredType="Angle" unit="rad" min="-1.5707963267948966" max="1.5707963267948966" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="cell_temperature" valueReference="20" description="Solar-cell temperature T of eq 5.42" causality="input" variability="continuous">
-      <Real declaredType="Temperature" unit="K" min="1.0" max="1000.0" start="298.15"/>
+      <Real declaredType="Temperature" unit="K" min="0.0" max="1000.0" start="298.15"/>
     </ScalarVariable>
     <ScalarVariable name="array_area" valueReference="21" description="Solar-cell area: 2 pi r^2 (1 - cos a) for the cap (eq 3.28), 2 pi r^2 (1 - cos a_c) + pi r^2 (sin^2 a - sin^2 a_c) stepped (eq 3.29)" causality="calculatedParameter" variability="fixed">
       <Real unit="m2"/>
