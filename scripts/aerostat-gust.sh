@@ -4,15 +4,8 @@
 # solar noon (t = 1800 s) tilting the tether towards the Sun. Base step 0.05 s (Controller, drives), dynamic
 # Tether 0.1 s, SolarArray 1 s, Thermal 20 s; one hour. Writes results/aerostat-gust.{csv,md,*.png}.
 # Honours CARGO_TARGET_DIR. Usage: scripts/aerostat-gust.sh [--no-build]
-set -euo pipefail
-cd "$(dirname "$0")/.."
-T="${CARGO_TARGET_DIR:-target}"
-if [[ "${1:-}" != "--no-build" ]]; then
-  cargo build --release -p aerostat-master
-  cargo xtask package
-fi
-A="$T/release/aerostat"
-mkdir -p results
+source "$(dirname "$0")/lib.sh"
+aerostat_build "$@"
 t0=$(date +%s.%N)
 "$A" run examples/aerostat-gust.ssd --fmu-dir "$T/fmu" --step 0.05 --component-step Tether=0.1 \
   --component-step SolarArray=1 --component-step Thermal=20 --output-interval 0.5 --output results/aerostat-gust.csv \

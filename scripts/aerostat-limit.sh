@@ -3,15 +3,8 @@
 # the Controller's tether fixed at 27.47 deg South over midsummer, 03:30-20:30 UTC, multirate as
 # scripts/aerostat-midsummer.sh. Writes results/aerostat-limit.{csv,md} and results/aerostat-limit-*.png.
 # Honours CARGO_TARGET_DIR. Usage: scripts/aerostat-limit.sh [--no-build]
-set -euo pipefail
-cd "$(dirname "$0")/.."
-T="${CARGO_TARGET_DIR:-target}"
-if [[ "${1:-}" != "--no-build" ]]; then
-  cargo build --release -p aerostat-master
-  cargo xtask package
-fi
-A="$T/release/aerostat"
-mkdir -p results
+source "$(dirname "$0")/lib.sh"
+aerostat_build "$@"
 t0=$(date +%s.%N)
 "$A" run examples/aerostat-limit.ssd --fmu-dir "$T/fmu" --step 0.05 --component-step SolarArray=1 \
   --component-step Tether=1 --component-step Thermal=20 --output-interval 1 --output results/aerostat-limit.csv \

@@ -5,15 +5,8 @@
 # (examples/aerostat-midsummer-uncoupled.ssd, cells at 298.15 K). Writes results/aerostat-midsummer*.{csv,png}
 # and results/aerostat-midsummer.md (key figures computed from the CSVs by scripts/aerostat-summary.sh).
 # Honours CARGO_TARGET_DIR. Usage: scripts/aerostat-midsummer.sh [--no-build]
-set -euo pipefail
-cd "$(dirname "$0")/.."
-T="${CARGO_TARGET_DIR:-target}"
-if [[ "${1:-}" != "--no-build" ]]; then
-  cargo build --release -p aerostat-master
-  cargo xtask package
-fi
-A="$T/release/aerostat"
-mkdir -p results
+source "$(dirname "$0")/lib.sh"
+aerostat_build "$@"
 RATES=(--step 0.05 --component-step SolarArray=1 --component-step Tether=1)
 t0=$(date +%s.%N)
 "$A" run examples/aerostat-midsummer.ssd --fmu-dir "$T/fmu" "${RATES[@]}" --component-step Thermal=20 \

@@ -4,16 +4,8 @@
 #   fans + reaction wheel over the midsummer day from a 180° initial error.
 # Writes results/azimuth-*.csv and results/azimuth-*.png. Honours CARGO_TARGET_DIR.
 # Usage: scripts/azimuth-scenarios.sh [--no-build]
-set -euo pipefail
-cd "$(dirname "$0")/.."
-T="${CARGO_TARGET_DIR:-target}"
-if [[ "${1:-}" != "--no-build" ]]; then
-  cargo build --release -p aerostat-master
-  cargo xtask package
-fi
-A="$T/release/aerostat"
-FMU="$T/fmu"
-mkdir -p results
+source "$(dirname "$0")/lib.sh"
+aerostat_build "$@"
 K1="--set Controller.azimuth_K0=13.75e6 --set Controller.azimuth_K1=75.5e6 --set Controller.torque_saturation=false"
 K2="--set Controller.azimuth_K0=13e6 --set Controller.azimuth_K1=306e6 --set Controller.torque_saturation=true"
 # 180° step: manual mode, demand 0, aerostat at -180° (a hair inside, so the shortest way is +).

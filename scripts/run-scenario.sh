@@ -1,14 +1,10 @@
 #!/usr/bin/env bash
 # Builds and packages the FMUs, then runs a scenario with the aerostat master and plots it.
 # Usage: scripts/run-scenario.sh [name] [extra aerostat run args]   (default: elevation-step)
-set -euo pipefail
-cd "$(dirname "$0")/.."
 name="${1:-elevation-step}"; shift || true
-cargo xtask package >/dev/null
-cargo build --release --quiet -p aerostat-master
-A=target/release/aerostat
-mkdir -p results
-$A run "examples/$name.ssd" --step 0.01 --output "results/$name.csv" "$@"
+source "$(dirname "$0")/lib.sh"
+aerostat_build
+$A run "examples/$name.ssd" --fmu-dir "$FMU" --step 0.01 --output "results/$name.csv" "$@"
 case "$name" in
   elevation-step)
     $A plot "results/$name.csv" --y Controller.elevation_error_deg --label "elevation error" \

@@ -9,13 +9,9 @@
 # `scenarios` of the solar-array-fmu crate), then draws the PNGs with `aerostat plot`.
 # Honours CARGO_TARGET_DIR (FMUs in $CARGO_TARGET_DIR/fmu). Extra arguments go to the example
 # (e.g. `--step 30`, `--sign -1` for the error below the Sun).
-set -euo pipefail
-cd "$(dirname "$0")/.."
-T="${CARGO_TARGET_DIR:-target}"
-cargo xtask package >/dev/null
-cargo build --release --quiet -p aerostat-master
+source "$(dirname "$0")/lib.sh"
+aerostat_build
 cargo run --release --quiet -p solar-array-fmu --example scenarios -- --fmu-dir "$T/fmu" --out-dir results "$@"
-A="$T/release/aerostat"
 if "$A" plot --help >/dev/null 2>&1; then
   "$A" plot results/solar-pointing-curve.csv --x beta_deg \
     --y cap_pct --y aglietti_pct --y redi_pct --y cosine_pct \

@@ -8,14 +8,9 @@
 #   tether-gust.csv, tether-gust-inclination.png            Fig 4.8: inclination vs time, 10.5 m/s gust
 #   tether-gust-tension.png                                 tension at the aerostat and the anchor
 # Usage: scripts/tether-scenarios.sh        (honours CARGO_TARGET_DIR)
-set -euo pipefail
-cd "$(dirname "$0")/.."
-T="${CARGO_TARGET_DIR:-target}"
-cargo xtask package >/dev/null
-cargo build --release --quiet -p aerostat-master
+source "$(dirname "$0")/lib.sh"
+aerostat_build
 cargo build --release --quiet -p tether-fmu --example shape
-A="$T/release/aerostat"
-mkdir -p results
 
 "$A" run examples/tether-mean-wind.ssd --fmu-dir "$T/fmu" --stop 3600 --step 0.1 --output-interval 1 \
   --output results/tether-mean-wind.csv

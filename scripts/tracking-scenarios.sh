@@ -2,15 +2,8 @@
 # Mean-wind tracking scenario (thesis 4.9, Figs 4.46-4.47): sunrise acquisition and a day of tracking
 # with the tether fixed at 15.25 deg South. Writes results/tracking-mean-wind.{csv,png}.
 # Honours CARGO_TARGET_DIR. Usage: scripts/tracking-scenarios.sh [--no-build]
-set -euo pipefail
-cd "$(dirname "$0")/.."
-T="${CARGO_TARGET_DIR:-target}"
-if [[ "${1:-}" != "--no-build" ]]; then
-  cargo build --release -p aerostat-master
-  cargo xtask package
-fi
-A="$T/release/aerostat"
-mkdir -p results
+source "$(dirname "$0")/lib.sh"
+aerostat_build "$@"
 "$A" run examples/tracking-mean-wind.ssd --fmu-dir "$T/fmu" --step 0.05 --output-interval 1 --output results/tracking-mean-wind.csv
 H=0.000277777778
 "$A" plot results/tracking-mean-wind.csv --y Controller.pointing_error_deg --x-scale $H --xlabel "time (h after 03:30 UTC)" --ylabel "pointing error (deg)" --title "Mean-wind tracking (tether 15.25 deg South), midsummer (Fig 4.47)" -o results/tracking-mean-wind-error.png
