@@ -463,6 +463,7 @@ impl FmuModel for AzimuthDrive {
             return Err(ModelError::Error(format!("non-finite input: torque_demand {tau}, disturbance_torque {dist}")));
         }
         let d = self.drive.as_mut().expect("initialized");
+        d.check_step(h).map_err(ModelError::Discard)?;
         let (was_unloading, n0) = (d.state.unloading, d.state.unload_count);
         d.step(h, tau, dist);
         if d.state.unload_count != n0 {

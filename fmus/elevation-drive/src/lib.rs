@@ -185,10 +185,15 @@ impl FmuModel for ElevationDrive {
 
     fn do_step(&mut self, _t: f64, h: f64, log: &mut dyn Log) -> Result<(), ModelError> {
         let (v, tau) = (self.voltage, self.disturbance_torque);
+        if !(h.is_finite() && h > 0.0) {
+            return Err(ModelError::Discard(format!("communication step {h} s must be positive and finite")));
+        }
         let d = self.drive.as_mut().expect("initialized");
         let p0 = d.electrical_power(d.applied_voltage(v));
+        let was_clipped = d.clipped();
         let va = d.step(h, v, tau);
-        if va != v {
+        // logged when clipping starts (a message per clipped step would allocate every step)
+        if va != v && !was_clipped {
             log.event(&format!("voltage command {v} V clipped to the supply {va} V"));
         }
         let p1 = d.electrical_power(va);

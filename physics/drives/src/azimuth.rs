@@ -18,7 +18,8 @@ use crate::allocation::{allocate, AllocationParams, AzimuthCommand};
 use crate::fan::{FanParams, FanState};
 use crate::wheel::WheelParams;
 use crate::Zoh;
-use nalgebra::{Matrix2, Matrix2x1, Matrix4, Matrix4x2, Vector1, Vector2, Vector4};
+use nalgebra::{Matrix2, Matrix2x1, Matrix3, Matrix4, Matrix4x2, SMatrix, SVector, Vector1, Vector2, Vector3, Vector4};
+use std::sync::Arc;
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -132,6 +133,49 @@ struct Caches {
     rigid: Option<Zoh<2, 1>>,
     wheel: Option<Zoh<4, 2>>,
     fan: Option<Zoh<2, 1>>,
+    /// Multi-sub-step maps of the linear regime, built from `wheel` and `fan`; derived data, so
+    /// not part of a saved state (rebuilt on demand after a restore).
+    #[serde(skip)]
+    linear: LinearMaps,
+}
+
+/// Most sub-steps one [`LinearBlock`] covers (longer steps chain blocks).
+const LINEAR_BLOCK_MAX: usize = 4096;
+/// Most distinct (sub-step, length) blocks kept.
+const LINEAR_CACHE_SIZE: usize = 4;
+
+/// The exact map of `len` consecutive sub-steps of length `hs` while the drive is linear: the
+/// demand in the wheel-only band of Fig 4.36, no unloading, the wheel voltage inside its current
+/// and supply window, the fans commanded off with no thrust. Then each sub-step is
+/// z ← M z for z = [θ_a, ω_a, ω_w, i_w, τ, τ_ext] (the wheel voltage of Fig 4.35 being affine in
+/// ω_w and τ), the energy drawn per sub-step is the quadratic form zᵀ E z, and each idle fan's
+/// [ω_m, i, derivative filter] evolves by a fixed 3 × 3 map.
+#[derive(Clone, Debug)]
+struct LinearBlock {
+    hs: f64,
+    len: usize,
+    /// M^len.
+    map: SMatrix<f64, 6, 6>,
+    /// Σ_{k<len} (M^k)ᵀ E M^k: the energy of the block is zᵀ S z.
+    energy: SMatrix<f64, 6, 6>,
+    /// Row k: ω_w at the start of sub-step k as a function of z (for the regime checks).
+    wheel_speed_rows: Vec<[f64; 6]>,
+    /// An idle fan's 3 × 3 map to the power len.
+    fan: Matrix3<f64>,
+}
+
+/// A small cache of [`LinearBlock`]s keyed by (sub-step, length); equal whatever it holds (it is
+/// derived from the parameters and changes no result beyond rounding).
+#[derive(Clone, Debug, Default)]
+struct LinearMaps {
+    blocks: Vec<Arc<LinearBlock>>,
+    next: usize,
+}
+
+impl PartialEq for LinearMaps {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 /// The azimuth drive with its discretisations cached for the last (sub-)step size.
@@ -142,11 +186,67 @@ pub struct AzimuthDrive {
     /// The allocation of the last internal step.
     pub command: AzimuthCommand,
     caches: Caches,
+    /// Advance linear stretches by the exact multi-sub-step map (default) instead of looping.
+    #[serde(default = "yes")]
+    linear_map: bool,
+    /// Matrix exponentials computed so far (one per distinct sub-step or step size).
+    #[serde(default)]
+    exponentials: u64,
+    /// Internal sub-steps advanced by the linear map so far.
+    #[serde(default)]
+    linear_substeps: u64,
 }
+
+fn yes() -> bool {
+    true
+}
+
+/// Most internal sub-steps one communication step may take (10⁷, 10⁴ s at the 1 ms default):
+/// bounds the work of a step.
+pub const MAX_SUBSTEPS: f64 = 1e7;
 
 impl AzimuthDrive {
     pub fn new(params: AzimuthDriveParams, state: AzimuthState) -> Self {
-        AzimuthDrive { params, state, command: AzimuthCommand::default(), caches: Caches { rigid: None, wheel: None, fan: None } }
+        AzimuthDrive {
+            params,
+            state,
+            command: AzimuthCommand::default(),
+            caches: Caches { rigid: None, wheel: None, fan: None, linear: LinearMaps::default() },
+            linear_map: true,
+            exponentials: 0,
+            linear_substeps: 0,
+        }
+    }
+
+    /// Chooses between the exact multi-sub-step map of linear stretches (`true`, the default)
+    /// and the plain loop over every internal sub-step (`false`); the two agree to rounding.
+    pub fn set_linear_map(&mut self, on: bool) {
+        self.linear_map = on;
+    }
+
+    /// Matrix exponentials computed so far.
+    pub fn exponentials_computed(&self) -> u64 {
+        self.exponentials
+    }
+
+    /// Internal sub-steps advanced by the linear map (rather than the loop) so far.
+    pub fn linear_substeps(&self) -> u64 {
+        self.linear_substeps
+    }
+
+    /// Checks that a communication step `h` is positive, finite and within [`MAX_SUBSTEPS`]
+    /// internal sub-steps.
+    pub fn check_step(&self, h: f64) -> Result<(), String> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(format!("communication step {h} s must be positive and finite"));
+        }
+        if self.params.mode == AzimuthMode::FansAndWheel && h / self.params.internal_step > MAX_SUBSTEPS {
+            return Err(format!(
+                "communication step {h} s is more than {MAX_SUBSTEPS:e} internal steps of {} s",
+                self.params.internal_step
+            ));
+        }
+        Ok(())
     }
 
     /// Number of internal sub-steps for a communication step `h`.
@@ -162,7 +262,19 @@ impl AzimuthDrive {
             AzimuthMode::FansAndWheel => {
                 let n = self.substeps(h);
                 let hs = h / n as f64;
-                for _ in 0..n {
+                let mut left = n;
+                // Linear stretches by the exact map; the last sub-step always by the loop so that
+                // the held voltages and the allocation of the last sub-step are what it sets.
+                if self.linear_map && self.linear_regime(demand) {
+                    while left > 1 {
+                        let len = (left - 1).min(LINEAR_BLOCK_MAX);
+                        if !self.advance_linear(hs, len, demand, disturbance) {
+                            break;
+                        }
+                        left -= len;
+                    }
+                }
+                for _ in 0..left {
                     self.substep(hs, demand, disturbance);
                 }
             }
@@ -182,6 +294,7 @@ impl AzimuthDrive {
             Some(z) if z.step == h => z,
             _ => {
                 let (a, b) = p.rigid_matrices();
+                self.exponentials += 1;
                 self.caches.rigid.insert(Zoh::new(&a, &b, h))
             }
         };
@@ -190,26 +303,189 @@ impl AzimuthDrive {
         self.state.rate = x[1];
     }
 
+    fn fan_zoh(&mut self, hs: f64) -> &Zoh<2, 1> {
+        let p = &self.params.fan;
+        match self.caches.fan {
+            Some(ref z) if z.step == hs => {}
+            _ => {
+                self.exponentials += 1;
+                self.caches.fan = Some(Zoh::new(&p.a_matrix(), &p.b_matrix(), hs));
+            }
+        }
+        self.caches.fan.as_ref().expect("just set")
+    }
+
+    fn wheel_zoh(&mut self, hs: f64) -> &Zoh<4, 2> {
+        match self.caches.wheel {
+            Some(ref z) if z.step == hs => {}
+            _ => {
+                let (a, b) = self.params.wheel_matrices();
+                self.exponentials += 1;
+                self.caches.wheel = Some(Zoh::new(&a, &b, hs));
+            }
+        }
+        self.caches.wheel.as_ref().expect("just set")
+    }
+
+    /// The conditions of the linear regime that hold for a whole communication step if they
+    /// hold at its start: no unloading in progress, the demand in the wheel-only band (so both
+    /// fan set-points are 0) and each fan unable to reach thrust or a non-zero voltage window.
+    fn linear_regime(&self, demand: f64) -> bool {
+        let p = &self.params;
+        !self.state.unloading
+            && demand.abs() <= p.allocation.wheel_only_below
+            && self.state.fans.iter().all(|f| fan_stays_idle(f, &p.fan))
+    }
+
+    /// The wheel speeds (rad/s) at which the linear regime holds for demand `tau`: below the
+    /// unloading speed, and with the wheel voltage of the allocation inside the current-limit
+    /// window and the supply (Fig 4.35). Bounds pulled in by a relative 1e-9 so that rounding
+    /// differences between the map and the loop cannot cross a switch.
+    fn linear_wheel_speeds(&self, tau: f64) -> (f64, f64) {
+        let w = &self.params.wheel;
+        let m = &w.motor;
+        let shrink = 1.0 - 1e-9;
+        let mut lo = -w.max_speed * shrink;
+        let mut hi = w.max_speed * shrink;
+        // |b ω − τ| ≤ K i_max = peak torque (the window of `applied_voltage`)
+        let peak = w.peak_torque * shrink;
+        if m.damping > 0.0 {
+            lo = lo.max((tau - peak) / m.damping);
+            hi = hi.min((tau + peak) / m.damping);
+        } else if tau.abs() > peak {
+            return (1.0, -1.0);
+        }
+        // |v| ≤ V with v = c_ω ω + c_τ τ
+        let (cw, ct) = wheel_voltage_coefficients(w);
+        let v = w.supply_voltage * shrink;
+        lo = lo.max((-v - ct * tau) / cw);
+        hi = hi.min((v - ct * tau) / cw);
+        (lo, hi)
+    }
+
+    /// Advances `len` sub-steps of `hs` by the exact map if the wheel speed stays inside the
+    /// linear window at the start of each of them; otherwise changes nothing and returns false.
+    fn advance_linear(&mut self, hs: f64, len: usize, demand: f64, disturbance: f64) -> bool {
+        let (lo, hi) = self.linear_wheel_speeds(demand);
+        let s = &self.state;
+        let z = SVector::<f64, 6>::from([s.azimuth, s.rate, s.wheel_speed, s.wheel_current, demand, disturbance]);
+        let b = self.linear_block(hs, len);
+        for r in &b.wheel_speed_rows {
+            let w = r[0] * z[0] + r[1] * z[1] + r[2] * z[2] + r[3] * z[3] + r[4] * z[4] + r[5] * z[5];
+            if !(w >= lo && w <= hi) {
+                return false;
+            }
+        }
+        let z1 = b.map * z;
+        let energy = z.dot(&(b.energy * z));
+        let s = &mut self.state;
+        s.azimuth = z1[0];
+        s.rate = z1[1];
+        s.wheel_speed = z1[2];
+        s.wheel_current = z1[3];
+        s.energy += energy;
+        self.linear_substeps += len as u64;
+        for f in s.fans.iter_mut() {
+            if !(f.motor_speed == 0.0 && f.current == 0.0 && f.derivative == 0.0) {
+                let x = b.fan * Vector3::new(f.motor_speed, f.current, f.derivative);
+                f.motor_speed = x[0];
+                f.current = x[1];
+                f.derivative = x[2];
+            }
+            // what the speed loop does with a zero set-point
+            f.integral = 0.0;
+            f.voltage = 0.0;
+        }
+        true
+    }
+
+    /// The [`LinearBlock`] for (`hs`, `len`), from the cache or built (from the cached ZOHs).
+    fn linear_block(&mut self, hs: f64, len: usize) -> Arc<LinearBlock> {
+        if let Some(b) = self.caches.linear.blocks.iter().find(|b| b.hs == hs && b.len == len) {
+            return b.clone();
+        }
+        let fz = self.fan_zoh(hs).clone();
+        let wz = self.wheel_zoh(hs).clone();
+        let (cw, ct) = wheel_voltage_coefficients(&self.params.wheel);
+        // one sub-step: x ← Φ x + Γ [v, τ_ext], v = c_ω ω_w + c_τ τ; τ and τ_ext held
+        let mut m = SMatrix::<f64, 6, 6>::identity();
+        for i in 0..4 {
+            for j in 0..4 {
+                m[(i, j)] = wz.phi[(i, j)];
+            }
+            m[(i, 2)] += wz.gamma[(i, 0)] * cw;
+            m[(i, 4)] = wz.gamma[(i, 0)] * ct;
+            m[(i, 5)] = wz.gamma[(i, 1)];
+        }
+        // energy of one sub-step: v (i₀ + i₁)/2 h = (a z)(q z) with a z = v, q z = (i₀ + i₁) h/2
+        let mut a = SMatrix::<f64, 1, 6>::zeros();
+        a[2] = cw;
+        a[4] = ct;
+        let mut q = m.row(3).into_owned();
+        q[3] += 1.0;
+        q *= 0.5 * hs;
+        let mut pw = SMatrix::<f64, 6, 6>::identity();
+        let mut energy = SMatrix::<f64, 6, 6>::zeros();
+        let mut rows = Vec::with_capacity(len);
+        for _ in 0..len {
+            let r = pw.row(2);
+            rows.push([r[0], r[1], r[2], r[3], r[4], r[5]]);
+            let (ap, qp) = (a * pw, q * pw);
+            energy += 0.5 * (ap.transpose() * qp + qp.transpose() * ap);
+            pw = m * pw;
+        }
+        // an idle fan: [ω, i] ← Φ [ω, i] (v = 0), d ← (t_f d + ω₁ − ω₀)/(t_f + h)
+        let tf = self.params.fan.pid.derivative_filter;
+        let g = 1.0 / (tf + hs);
+        let fp = fz.phi;
+        let step = Matrix3::new(
+            fp[(0, 0)], fp[(0, 1)], 0.0,
+            fp[(1, 0)], fp[(1, 1)], 0.0,
+            (fp[(0, 0)] - 1.0) * g, fp[(0, 1)] * g, tf * g,
+        );
+        let mut fan = Matrix3::identity();
+        for _ in 0..len {
+            fan = step * fan;
+        }
+        let b = Arc::new(LinearBlock { hs, len, map: pw, energy, wheel_speed_rows: rows, fan });
+        let c = &mut self.caches.linear;
+        if c.blocks.len() < LINEAR_CACHE_SIZE {
+            c.blocks.push(b.clone());
+        } else {
+            c.blocks[c.next] = b.clone();
+            c.next = (c.next + 1) % LINEAR_CACHE_SIZE;
+        }
+        b
+    }
+
     fn substep(&mut self, hs: f64, demand: f64, disturbance: f64) {
         let p = self.params;
-        let s = &mut self.state;
         // unloading rule of 4.8.4
-        if !s.unloading && s.wheel_speed.abs() >= p.wheel.max_speed {
-            s.unloading = true;
-            s.unload_count += 1;
-        } else if s.unloading && s.wheel_speed.abs() <= p.wheel.stop_speed {
-            s.unloading = false;
+        {
+            let s = &mut self.state;
+            if !s.unloading && s.wheel_speed.abs() >= p.wheel.max_speed {
+                s.unloading = true;
+                s.unload_count += 1;
+            } else if s.unloading && s.wheel_speed.abs() <= p.wheel.stop_speed {
+                s.unloading = false;
+            }
         }
-        let cmd = allocate(demand, s.wheel_speed, s.unloading, &p.allocation, &p.wheel, &p.fan);
+        let cmd = allocate(demand, self.state.wheel_speed, self.state.unloading, &p.allocation, &p.wheel, &p.fan);
         // fans: PID, then exact motor step
-        let fz = match &self.caches.fan {
-            Some(z) if z.step == hs => z,
-            _ => self.caches.fan.insert(Zoh::new(&p.fan.a_matrix(), &p.fan.b_matrix(), hs)),
-        };
+        self.fan_zoh(hs);
+        self.wheel_zoh(hs);
+        let (fz, wz) = (self.caches.fan.as_ref().expect("cached"), self.caches.wheel.as_ref().expect("cached"));
+        let s = &mut self.state;
         let mut fan_torque = 0.0;
         let mut energy = 0.0;
         for (k, sp) in [cmd.fan1_setpoint, cmd.fan2_setpoint].into_iter().enumerate() {
             let f = &mut s.fans[k];
+            if sp <= 0.0 && f.motor_speed == 0.0 && f.current == 0.0 && f.derivative == 0.0 {
+                // an idle fan at rest stays so: what the speed loop and the motor step give
+                f.integral = 0.0;
+                f.voltage = 0.0;
+                continue;
+            }
             let sign = if k == 0 { 1.0 } else { -1.0 };
             let thrust0 = f.thrust(&p.fan);
             let v = f.control(&p.fan, sp, hs);
@@ -224,13 +500,6 @@ impl AzimuthDrive {
         }
         // aerostat + wheel: exact step
         let vw = p.wheel.applied_voltage(cmd.wheel_voltage, s.wheel_speed);
-        let wz = match &self.caches.wheel {
-            Some(z) if z.step == hs => z,
-            _ => {
-                let (a, b) = p.wheel_matrices();
-                self.caches.wheel.insert(Zoh::new(&a, &b, hs))
-            }
-        };
         let i0 = s.wheel_current;
         let x = wz.apply(
             &Vector4::new(s.azimuth, s.rate, s.wheel_speed, s.wheel_current),
@@ -279,6 +548,30 @@ impl AzimuthDrive {
         let s = &self.state;
         [s.wheel_voltage * s.wheel_current, s.fans[0].power(), s.fans[1].power()]
     }
+}
+
+/// The wheel voltage of the allocation (`WheelParams::voltage_for_torque`) as c_ω ω + c_τ τ:
+/// c_ω = R b/K_m + K_ε, c_τ = −R/K_m.
+fn wheel_voltage_coefficients(w: &WheelParams) -> (f64, f64) {
+    let m = &w.motor;
+    (m.resistance * m.damping / m.torque_constant + m.emf_constant, -m.resistance / m.torque_constant)
+}
+
+/// Whether a fan commanded off (speed loop output 0) can neither give thrust nor be given a
+/// voltage for as long as it stays off: with v = 0 the weighted energy
+/// α J ω²/2 + L i²/2 (α = K_ε/K_m) does not grow (its rate is −α b ω² − R i²), so
+/// |ω| ≤ √(ω₀² + L i₀²/(α J)) from now on; that bound must be below the cut-in speed of the
+/// propeller and, with a current limit, below the speed where the window's lower edge
+/// K_ε ω − R i_max leaves 0.
+fn fan_stays_idle(f: &FanState, p: &FanParams) -> bool {
+    let m = &p.motor;
+    let alpha = m.emf_constant / m.torque_constant;
+    let bound = (f.motor_speed * f.motor_speed + m.inductance * f.current * f.current / (alpha * p.total_inertia())).sqrt()
+        * (1.0 + 1e-9);
+    let no_thrust = bound / p.gear_ratio < p.propeller.cut_in_speed();
+    let limited = p.current_limit.is_finite() && p.current_limit > 0.0;
+    let no_voltage = !limited || m.emf_constant * bound <= m.resistance * p.current_limit;
+    no_thrust && no_voltage
 }
 
 #[cfg(test)]
@@ -448,5 +741,112 @@ mod tests {
                 assert!((u - v).abs() <= 1e-9 * u.abs().max(scale), "t {t}: {u} vs {v}");
             }
         }
+    }
+    /// A realistic demand: a slow sinusoid inside the wheel band with a disturbance, steps into
+    /// the blend band and to the fans, a long push that saturates the wheel (unloading), and the
+    /// return to the band while the fans spin down.
+    fn realistic_demand(t: f64) -> (f64, f64) {
+        let base = 80.0 * (0.07 * t).sin() + 15.0 * (0.9 * t).sin();
+        let tau = if (40.0..43.0).contains(&t) {
+            165.0
+        } else if (60.0..61.5).contains(&t) {
+            -900.0
+        } else if (80.0..150.0).contains(&t) {
+            105.0
+        } else {
+            base
+        };
+        (tau, 30.0 * (0.2 * t).cos())
+    }
+
+    #[test]
+    fn linear_map_matches_the_substep_loop() {
+        let mut fast = drive(AzimuthMode::FansAndWheel);
+        fast.state.wheel_speed = -12.0;
+        let mut slow = fast.clone();
+        slow.set_linear_map(false);
+        let h = 0.05;
+        let mut max_rel = 0.0f64;
+        for k in 0..4000 {
+            let t = k as f64 * h;
+            let (tau, dist) = realistic_demand(t);
+            // also a step that is not a whole number of internal steps, now and then
+            let hk = if k % 97 == 13 { 0.0371 } else { h };
+            fast.step(hk, tau, dist);
+            slow.step(hk, tau, dist);
+            let (x, y) = (fast.state, slow.state);
+            assert_eq!(x.unloading, y.unloading, "t {t}");
+            assert_eq!(x.unload_count, y.unload_count, "t {t}");
+            let (c, e) = (fast.command, slow.command);
+            assert_eq!((c.wheel_torque, c.fan_torque, c.fan1_setpoint, c.fan2_setpoint), (e.wheel_torque, e.fan_torque, e.fan1_setpoint, e.fan2_setpoint), "t {t}");
+            assert!((c.wheel_voltage - e.wheel_voltage).abs() <= 1e-9 * e.wheel_voltage.abs().max(1.0), "t {t}");
+            for (u, v, scale) in [
+                (x.azimuth, y.azimuth, 1.0),
+                (x.rate, y.rate, 1e-4),
+                (x.wheel_speed, y.wheel_speed, 1.0),
+                (x.wheel_current, y.wheel_current, 1.0),
+                (x.wheel_voltage, y.wheel_voltage, 1.0),
+                (x.energy, y.energy, 1e3),
+                (x.fans[0].motor_speed, y.fans[0].motor_speed, 1.0),
+                (x.fans[1].motor_speed, y.fans[1].motor_speed, 1.0),
+                (x.fans[0].derivative, y.fans[0].derivative, 1.0),
+                (x.fans[1].current, y.fans[1].current, 1.0),
+            ] {
+                let rel = (u - v).abs() / u.abs().max(scale);
+                max_rel = max_rel.max(rel);
+                assert!(rel <= 1e-9, "t {t}: {u} vs {v}");
+            }
+        }
+        // both regimes were visited: the wheel unloaded once, the fans ran, and most sub-steps
+        // went by the map
+        assert!(fast.state.unload_count >= 1, "{}", fast.state.unload_count);
+        let total = 4000.0 * 50.0;
+        let share = fast.linear_substeps() as f64 / total;
+        assert!(share > 0.5 && share < 0.98, "linear share {share}");
+        assert_eq!(slow.linear_substeps(), 0);
+        eprintln!("linear share {share:.3}, largest relative difference {max_rel:.2e}");
+    }
+
+    #[test]
+    fn linear_map_covers_long_steps_and_spin_down() {
+        // a fan spinning down below cut-in is linear too; steps longer than one block chain blocks
+        let mut fast = drive(AzimuthMode::FansAndWheel);
+        fast.state.fans[0].motor_speed = 100.0;
+        fast.state.fans[0].current = 20.0;
+        fast.state.fans[1].derivative = -3.0;
+        let mut slow = fast.clone();
+        slow.set_linear_map(false);
+        for k in 0..12 {
+            let tau = if k % 2 == 0 { 60.0 } else { -40.0 };
+            fast.step(5.0, tau, -10.0);
+            slow.step(5.0, tau, -10.0);
+            for (u, v) in [
+                (fast.state.azimuth, slow.state.azimuth),
+                (fast.state.wheel_speed, slow.state.wheel_speed),
+                (fast.state.energy, slow.state.energy),
+                (fast.state.fans[0].motor_speed, slow.state.fans[0].motor_speed),
+                (fast.state.fans[0].current, slow.state.fans[0].current),
+                (fast.state.fans[1].derivative, slow.state.fans[1].derivative),
+            ] {
+                assert!((u - v).abs() <= 1e-9 * u.abs().max(1e-6), "step {k}: {u} vs {v}");
+            }
+        }
+        assert_eq!(fast.linear_substeps(), 12 * 4999);
+        // ZOHs: one fan and one wheel exponential for the single sub-step length
+        assert_eq!(fast.exponentials_computed(), 2);
+    }
+
+    #[test]
+    fn absurd_steps_are_refused_and_a_nan_speed_does_not_panic() {
+        let d = drive(AzimuthMode::FansAndWheel);
+        assert!(d.check_step(1e300).is_err());
+        assert!(d.check_step(f64::NAN).is_err());
+        assert!(d.check_step(0.0).is_err());
+        assert!(d.check_step(0.05).is_ok());
+        assert!(d.params.wheel.applied_voltage(10.0, f64::NAN).is_nan());
+        let mut d = d;
+        d.state.wheel_speed = f64::NAN;
+        d.step(0.01, 50.0, 0.0);
+        assert!(d.state.azimuth.is_nan() || d.state.rate.is_nan() || d.state.wheel_speed.is_nan());
     }
 }

@@ -114,11 +114,28 @@ pub struct ElevationDrive {
     pub params: ElevationDriveParams,
     pub state: ElevationState,
     zoh: Option<Zoh<3, 2>>,
+    /// Matrix exponentials computed so far: one per change of the step size (the cache is
+    /// reused only for an exactly equal step, since any other step needs its own Φ and Γ).
+    #[serde(default)]
+    exponentials: u64,
+    /// Whether the last step's voltage command was clipped to the supply.
+    #[serde(default)]
+    clipped: bool,
 }
 
 impl ElevationDrive {
     pub fn new(params: ElevationDriveParams, state: ElevationState) -> Self {
-        ElevationDrive { params, state, zoh: None }
+        ElevationDrive { params, state, zoh: None, exponentials: 0, clipped: false }
+    }
+
+    /// Matrix exponentials computed so far.
+    pub fn exponentials_computed(&self) -> u64 {
+        self.exponentials
+    }
+
+    /// Whether the last step clipped its voltage command to the supply.
+    pub fn clipped(&self) -> bool {
+        self.clipped
     }
 
     /// The voltage actually applied for a commanded `v`: clipped to the supply.
@@ -131,10 +148,14 @@ impl ElevationDrive {
     /// into steps). Returns the applied voltage.
     pub fn step(&mut self, h: f64, v: f64, tau_e: f64) -> f64 {
         let va = self.applied_voltage(v);
+        self.clipped = va != v;
         let p = self.params;
         let zoh = match &self.zoh {
             Some(z) if z.step == h => z,
-            _ => self.zoh.insert(Zoh::new(&p.a_matrix(), &p.b_matrix(), h)),
+            _ => {
+                self.exponentials += 1;
+                self.zoh.insert(Zoh::new(&p.a_matrix(), &p.b_matrix(), h))
+            }
         };
         let x = Vector3::new(self.state.angle, self.state.rate, self.state.current);
         let x1 = zoh.apply(&x, &Vector2::new(va, tau_e));
@@ -211,5 +232,27 @@ mod tests {
         d.step(h, 0.0, 5.0e4);
         let expect = 5.0e4 / p.equivalent_inertia() * h;
         assert!((d.state.rate - expect).abs() / expect < 1e-2, "{} vs {expect}", d.state.rate);
+    }
+    #[test]
+    fn one_exponential_per_distinct_step() {
+        let mut d = ElevationDrive::new(ElevationDriveParams::default(), ElevationState::default());
+        // a fixed-step run computes Φ and Γ once
+        for k in 0..1000 {
+            d.step(0.05, 10.0 * (k as f64 * 0.01).sin(), 0.0);
+        }
+        assert_eq!(d.exponentials_computed(), 1);
+        // a shorter last step and back: one more each time the step changes
+        d.step(0.02, 1.0, 0.0);
+        assert_eq!(d.exponentials_computed(), 2);
+        d.step(0.05, 1.0, 0.0);
+        assert_eq!(d.exponentials_computed(), 3);
+        // a step one ulp away is a different step: recomputed, not reused
+        d.step(0.05f64.next_up(), 1.0, 0.0);
+        assert_eq!(d.exponentials_computed(), 4);
+        // the nominal step k·h of a master (`(k + 1) h − k h` drifts, `h` does not)
+        let h = 0.05;
+        let distinct: std::collections::BTreeSet<u64> =
+            (0..1_224_000u64).map(|k| ((k + 1) as f64 * h - k as f64 * h).to_bits()).collect();
+        assert!(distinct.len() > 1, "time differences take {} values", distinct.len());
     }
 }

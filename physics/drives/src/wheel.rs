@@ -91,7 +91,12 @@ impl WheelParams {
         let m = &self.motor;
         let emf = m.emf_constant * w;
         let d = m.resistance * self.current_limit();
-        v.clamp(emf - d, emf + d).clamp(-self.supply_voltage, self.supply_voltage)
+        let (lo, hi) = (emf - d, emf + d);
+        // a non-finite speed (a diverged state) gives no window: NaN, never a panic in `clamp`
+        if !(lo <= hi) {
+            return f64::NAN;
+        }
+        v.clamp(lo, hi).clamp(-self.supply_voltage, self.supply_voltage)
     }
 
     pub fn validate(&self) -> Result<(), String> {
