@@ -17,6 +17,7 @@ pub mod infrared;
 pub mod ephemeris;
 pub mod orbit;
 pub mod rng;
+pub mod sky_cache;
 pub mod spa;
 #[rustfmt::skip]
 pub mod spa_tables;
@@ -166,7 +167,7 @@ pub struct Environment {
     pub config: EnvironmentConfig,
     pub epoch: UtcDateTime,
     epoch_jd: f64,
-    sky: CachedClearSky,
+    sky: std::sync::Arc<CachedClearSky>,
     lat: f64,
     lon: f64,
     observer: SpaObserver,
@@ -185,8 +186,7 @@ pub struct Environment {
 
 impl Environment {
     pub fn new(config: EnvironmentConfig, epoch: UtcDateTime) -> Self {
-        let model = ClearSkyModel::new(config.clear_sky, config.site.altitude_m);
-        let sky = CachedClearSky::new(&model, config.cache_step_deg);
+        let sky = sky_cache::shared_clear_sky(config.clear_sky, config.site.altitude_m, config.cache_step_deg);
         let h = config.site.altitude_m;
         let weibull = match config.wind {
             WindModel::Weibull { seed, interval_s } => {

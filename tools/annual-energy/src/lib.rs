@@ -2,11 +2,17 @@
 //! peak power and daily energy of a Sun-tracking and of a vertical-facing spherical-cap array at
 //! 6 km, from the coupled system `examples/annual-energy.ssd` (Atmosphere → Tracking, Vertical).
 //!
-//! Each day is a separate [`Simulation`] of the system (0…86400 s after 00:00 UTC of the day,
-//! the date set through `RunOptions::sets` on the Atmosphere's `start_year/month/day`), so the
-//! days are independent and [`run_days_parallel`] runs them on `std::thread`s taking the next day
-//! from a shared counter; results are put back in calendar order. A day's figures do not depend
-//! on which thread ran it or in which order (tested bit for bit against [`run_days_sequential`]).
+//! [`run_day`] runs one day as a separate [`Simulation`] of the system (0…86400 s after 00:00 UTC
+//! of the day, the date set through `RunOptions::sets` on the Atmosphere's `start_year/month/day`).
+//! The study itself runs each stretch of consecutive requested days within a month as one
+//! continuous simulation ([`run_stretch`]: the FMUs are loaded and initialised once per stretch
+//! instead of once per day, the Atmosphere's clear-sky table built once), reading each day's
+//! figures off the records between its midnights; a day's figures then differ from [`run_day`]'s
+//! only by rounding (the Sun computed from another epoch, the energy as a difference of the
+//! running `energy` output; tested to 1e-9). [`run_days_parallel`] runs the stretches on
+//! `std::thread`s taking the next one from a shared counter; results are put back in calendar
+//! order. A day's figures do not depend on which thread ran it or in which order (tested bit for
+//! bit against [`run_days_sequential`]).
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
@@ -94,6 +100,11 @@ impl Study {
     }
 
     fn options(&self, date: Date) -> RunOptions {
+        self.options_for_days(date, 1)
+    }
+
+    /// Options for `days` consecutive days from 00:00 UTC of `date`.
+    fn options_for_days(&self, date: Date, days: usize) -> RunOptions {
         let mut sets = vec![
             format!("Atmosphere.start_year={}", date.year),
             format!("Atmosphere.start_month={}", date.month),
@@ -105,7 +116,7 @@ impl Study {
         sets.extend(self.extra_sets.iter().cloned());
         RunOptions {
             start: Some(0.0),
-            stop: Some(86400.0),
+            stop: Some(DAY_S * days as f64),
             step: self.step,
             algorithm: Algorithm::GaussSeidel,
             sets,
@@ -160,50 +171,135 @@ pub fn run_day(study: &Study, day_of_year: usize, date: Date) -> Result<DayResul
     Ok(DayResult { day_of_year, date, tracking: best[0], vertical: best[1], max_sun_elevation: max_el })
 }
 
-/// Runs the given `(day_of_year, date)`s one after another.
-pub fn run_days_sequential(study: &Study, days: &[(usize, Date)]) -> Result<Vec<DayResult>> {
-    days.iter().map(|&(n, d)| run_day(study, n, d)).collect()
+const DAY_S: f64 = 86400.0;
+
+/// Runs consecutive days (`days[k + 1]` the day after `days[k]`) as one simulation from 00:00 UTC
+/// of the first to 24:00 UTC of the last. Each day's figures come from the rows recorded from its
+/// midnight to the next (both included, as in [`run_day`]); its energy is the difference of the
+/// running `energy` outputs at the two.
+pub fn run_stretch(study: &Study, days: &[(usize, Date)]) -> Result<Vec<DayResult>> {
+    let Some(&(_, first)) = days.first() else { return Ok(Vec::new()) };
+    let per_day = DAY_S / study.step;
+    if days.len() > 1 && per_day != per_day.round() {
+        // midnights between recorded rows: one simulation per day
+        return days.iter().map(|&(n, d)| run_day(study, n, d)).collect();
+    }
+    let opts = study.options_for_days(first, days.len());
+    let ctx = || format!("{} from {first} for {} days", study.system.display(), days.len());
+    let mut sim = Simulation::load(&study.system, &opts).with_context(ctx)?;
+    let el = column(&sim, "Atmosphere.sun_elevation")?;
+    let cols = [
+        (column(&sim, "Tracking.total_power")?, column(&sim, "Tracking.energy")?),
+        (column(&sim, "Vertical.total_power")?, column(&sim, "Vertical.energy")?),
+    ];
+    sim.initialize().with_context(ctx)?;
+    let fresh = || [ArrayDay { peak_power_w: f64::NEG_INFINITY, peak_time_s: 0.0, energy_j: 0.0 }; 2];
+    let mut out = Vec::with_capacity(days.len());
+    let (mut best, mut energy0, mut max_el) = (fresh(), [0.0; 2], f64::NEG_INFINITY);
+    let mut k = 0; // the day being read
+    let mut row = Vec::new();
+    loop {
+        sim.record(&mut row).with_context(ctx)?;
+        let t = row[0];
+        let midnight = DAY_S * (k + 1) as f64;
+        // the row at a midnight ends day k and starts day k + 1
+        for pass in 0..2 {
+            let t_day = t - DAY_S * k as f64;
+            for (j, (b, &(p, e))) in best.iter_mut().zip(&cols).enumerate() {
+                if row[p] > b.peak_power_w {
+                    b.peak_power_w = row[p];
+                    b.peak_time_s = t_day;
+                }
+                b.energy_j = row[e] - energy0[j];
+            }
+            max_el = max_el.max(row[el]);
+            if pass == 1 || (t - midnight).abs() > 1e-6 {
+                break;
+            }
+            let (n, date) = days[k];
+            out.push(DayResult { day_of_year: n, date, tracking: best[0], vertical: best[1], max_sun_elevation: max_el });
+            k += 1;
+            if k == days.len() {
+                break;
+            }
+            (best, max_el) = (fresh(), f64::NEG_INFINITY);
+            energy0 = [row[cols[0].1], row[cols[1].1]];
+        }
+        if k == days.len() || !sim.step().with_context(ctx)? {
+            break;
+        }
+    }
+    sim.terminate().with_context(ctx)?;
+    if out.len() != days.len() {
+        bail!("{}: the run ended at t = {} s, not {} s", ctx(), sim.time, DAY_S * days.len() as f64);
+    }
+    Ok(out)
 }
 
-/// Runs the given days on `threads` threads (each takes the next day not yet started), returning
-/// the results in the order of `days`. `progress` is called after each finished day with the
-/// number done so far.
+/// Splits `days` into stretches of consecutive days within one month (index ranges).
+pub fn stretches(days: &[(usize, Date)]) -> Vec<std::ops::Range<usize>> {
+    let mut out: Vec<std::ops::Range<usize>> = Vec::new();
+    for (i, &(n, d)) in days.iter().enumerate() {
+        match out.last_mut() {
+            Some(r) if days[i - 1].0 + 1 == n && days[i - 1].1.month == d.month && days[i - 1].1.year == d.year => r.end = i + 1,
+            _ => out.push(i..i + 1),
+        }
+    }
+    out
+}
+
+/// Runs the given `(day_of_year, date)`s one stretch after another.
+pub fn run_days_sequential(study: &Study, days: &[(usize, Date)]) -> Result<Vec<DayResult>> {
+    let mut out = Vec::with_capacity(days.len());
+    for r in stretches(days) {
+        out.extend(run_stretch(study, &days[r])?);
+    }
+    Ok(out)
+}
+
+/// Runs the given days on `threads` threads (each takes the next stretch of consecutive days
+/// not yet started, see [`stretches`]), returning the results in the order of `days`. `progress`
+/// is called after each finished stretch with the number of days done so far.
 pub fn run_days_parallel(
     study: &Study,
     days: &[(usize, Date)],
     threads: usize,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Vec<DayResult>> {
+    let parts = stretches(days);
     let next = AtomicUsize::new(0);
     let done = AtomicUsize::new(0);
-    let results: Mutex<Vec<Option<Result<DayResult>>>> = Mutex::new((0..days.len()).map(|_| None).collect());
+    let results: Mutex<Vec<Option<Result<Vec<DayResult>>>>> = Mutex::new((0..parts.len()).map(|_| None).collect());
     let failed = std::sync::atomic::AtomicBool::new(false);
     std::thread::scope(|s| {
-        for _ in 0..threads.max(1).min(days.len().max(1)) {
+        for _ in 0..threads.max(1).min(parts.len().max(1)) {
             s.spawn(|| loop {
                 if failed.load(Ordering::Relaxed) {
                     break;
                 }
                 let i = next.fetch_add(1, Ordering::Relaxed);
-                if i >= days.len() {
+                if i >= parts.len() {
                     break;
                 }
-                let (n, d) = days[i];
-                let r = run_day(study, n, d);
+                let r = run_stretch(study, &days[parts[i].clone()]);
                 if r.is_err() {
                     failed.store(true, Ordering::Relaxed);
                 }
+                let n = parts[i].len();
                 results.lock().expect("results lock")[i] = Some(r);
-                progress(done.fetch_add(1, Ordering::Relaxed) + 1, days.len());
+                progress(done.fetch_add(n, Ordering::Relaxed) + n, days.len());
             });
         }
     });
     let results = results.into_inner().expect("results lock");
     let mut out = Vec::with_capacity(days.len());
-    for (r, &(n, d)) in results.into_iter().zip(days) {
+    for (r, range) in results.into_iter().zip(&parts) {
         match r {
-            Some(r) => out.push(r?),
-            None => bail!("day {n} ({d}) not run: another day failed"),
+            Some(r) => out.extend(r?),
+            None => {
+                let (n, d) = days[range.start];
+                bail!("days from {n} ({d}) not run: another stretch failed")
+            }
         }
     }
     Ok(out)
@@ -355,7 +451,7 @@ pub fn markdown(r: &[DayResult], info: &RunInfo) -> String {
          assumes thin transient clouds above the aerostat); cell temperature 298.15 K (no thermal coupling).\n",
     );
     s.push_str(&format!(
-        "\nWall time {:.1} s for the {} days on {} threads (one `Simulation` per day).\n",
+        "\nWall time {:.1} s for the {} days on {} threads (one `Simulation` per month, days read off between midnights).\n",
         info.wall_s, t.days, info.threads
     ));
     s

@@ -151,3 +151,40 @@ fn vertical_array_sees_the_sun_at_the_zenith_angle() {
     // the vertical array's peak is at the highest Sun (~12:06 UTC at 1.4 W)
     assert!((11.8 * 3600.0..12.4 * 3600.0).contains(&t_peak), "{t_peak}");
 }
+
+#[test]
+fn stretches_split_at_gaps_and_months() {
+    let d = |n: usize| (n, date_of_day(2026, n).unwrap());
+    let days: Vec<_> = [30, 31, 32, 33, 40, 41, 59, 60].into_iter().map(d).collect();
+    // 30-31 January | 32-33 February | 40-41 | 59 (28 Feb) | 60 (1 Mar)
+    assert_eq!(stretches(&days), vec![0..2, 2..4, 4..6, 6..7, 7..8]);
+    assert!(stretches(&[]).is_empty());
+}
+
+#[test]
+fn a_stretch_of_days_equals_separate_days() {
+    // four days run as one simulation against four separate simulations
+    let s = study();
+    let days: Vec<(usize, Date)> = (170..174).map(|n| (n, date_of_day(2026, n).unwrap())).collect();
+    let stretch = run_stretch(&s, &days).unwrap();
+    assert_eq!(stretch.len(), 4);
+    for (k, (a, &(n, date))) in stretch.iter().zip(&days).enumerate() {
+        let b = run_day(&s, n, date).unwrap();
+        assert_eq!((a.day_of_year, a.date), (n, date));
+        if k == 0 {
+            // the first day of a stretch is the same simulation as the day alone
+            assert_eq!(bits(a), bits(&b), "{date}");
+        }
+        for (x, y) in [
+            (a.tracking.energy_j, b.tracking.energy_j),
+            (a.vertical.energy_j, b.vertical.energy_j),
+            (a.tracking.peak_power_w, b.tracking.peak_power_w),
+            (a.vertical.peak_power_w, b.vertical.peak_power_w),
+            (a.max_sun_elevation, b.max_sun_elevation),
+        ] {
+            assert!((x - y).abs() <= 1e-9 * y.abs(), "{date}: {x} vs {y}");
+        }
+        assert_eq!(a.tracking.peak_time_s, b.tracking.peak_time_s, "{date}");
+        assert_eq!(a.vertical.peak_time_s, b.vertical.peak_time_s, "{date}");
+    }
+}
