@@ -1,4 +1,6 @@
-//! Per-step cost of the AzimuthDrive model (`FmuModel::do_step`, no FFI), both modes:
+//! Per-step cost of the AzimuthDrive model (`FmuModel::do_step`, no FFI), both modes, with a
+//! demand cycling through all allocation regions, and in mode 1 also a demand that stays in the
+//! wheel band (the tracking day: the linear regime, advanced by the exact multi-sub-step map):
 //! `cargo run --release -p azimuth-drive-fmu --example bench`
 use std::time::Instant;
 use AzimuthDrive::AzimuthDrive as Model;
@@ -23,5 +25,25 @@ fn main() {
             let inner = if mode == 1 { format!(" ({:.1} ns per 1 ms internal step)", ns / (h / 1e-3)) } else { String::new() };
             println!("{label:13} h = {h:4} s: {ns:9.1} ns per do_step{inner}  [{} steps, azimuth {:.3e} rad]", steps, m.azimuth);
         }
+    }
+    for h in [0.01, 0.05, 0.1] {
+        let mut m = Model::default();
+        m.initialize(0.0, &mut NoLog).unwrap();
+        let steps = 200_000;
+        let mut t = 0.0f64;
+        let start = Instant::now();
+        for k in 0..steps {
+            // wheel band only: a swing of ±90 N m (period 63 s, the wheel stays below 3 rad/s) with a ripple
+            m.torque_demand = 90.0 * (0.1 * t).sin() + 5.0 * (3.0 * t).sin();
+            m.do_step(t, h, &mut NoLog).unwrap();
+            t += h;
+        }
+        let ns = start.elapsed().as_secs_f64() / steps as f64 * 1e9;
+        println!(
+            "wheel band    h = {h:4} s: {ns:9.1} ns per do_step ({:.1} ns per 1 ms internal step)  [{} steps, azimuth {:.3e} rad]",
+            ns / (h / 1e-3),
+            steps,
+            m.azimuth
+        );
     }
 }

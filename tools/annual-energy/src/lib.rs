@@ -14,7 +14,8 @@
 //! order. A day's figures do not depend on which thread ran it or in which order (tested bit for
 //! bit against [`run_days_sequential`]).
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::time::Instant;
 use std::sync::Mutex;
 
 use aerostat_master::{Algorithm, RunOptions, Simulation};
@@ -173,6 +174,18 @@ pub fn run_day(study: &Study, day_of_year: usize, date: Date) -> Result<DayResul
 
 const DAY_S: f64 = 86400.0;
 
+/// Time spent (ns, summed over threads) in [`run_stretch`]: loading the system (unpacking and
+/// instantiating the FMUs, parameters), initialising it, and stepping and recording.
+pub static LOAD_NS: AtomicU64 = AtomicU64::new(0);
+pub static INIT_NS: AtomicU64 = AtomicU64::new(0);
+pub static STEP_NS: AtomicU64 = AtomicU64::new(0);
+
+fn add_elapsed(counter: &AtomicU64, since: Instant) -> Instant {
+    let now = Instant::now();
+    counter.fetch_add((now - since).as_nanos() as u64, Ordering::Relaxed);
+    now
+}
+
 /// Runs consecutive days (`days[k + 1]` the day after `days[k]`) as one simulation from 00:00 UTC
 /// of the first to 24:00 UTC of the last. Each day's figures come from the rows recorded from its
 /// midnight to the next (both included, as in [`run_day`]); its energy is the difference of the
@@ -186,13 +199,16 @@ pub fn run_stretch(study: &Study, days: &[(usize, Date)]) -> Result<Vec<DayResul
     }
     let opts = study.options_for_days(first, days.len());
     let ctx = || format!("{} from {first} for {} days", study.system.display(), days.len());
+    let t0 = Instant::now();
     let mut sim = Simulation::load(&study.system, &opts).with_context(ctx)?;
+    let t0 = add_elapsed(&LOAD_NS, t0);
     let el = column(&sim, "Atmosphere.sun_elevation")?;
     let cols = [
         (column(&sim, "Tracking.total_power")?, column(&sim, "Tracking.energy")?),
         (column(&sim, "Vertical.total_power")?, column(&sim, "Vertical.energy")?),
     ];
     sim.initialize().with_context(ctx)?;
+    let t0 = add_elapsed(&INIT_NS, t0);
     let fresh = || [ArrayDay { peak_power_w: f64::NEG_INFINITY, peak_time_s: 0.0, energy_j: 0.0 }; 2];
     let mut out = Vec::with_capacity(days.len());
     let (mut best, mut energy0, mut max_el) = (fresh(), [0.0; 2], f64::NEG_INFINITY);
@@ -230,6 +246,7 @@ pub fn run_stretch(study: &Study, days: &[(usize, Date)]) -> Result<Vec<DayResul
         }
     }
     sim.terminate().with_context(ctx)?;
+    add_elapsed(&STEP_NS, t0);
     if out.len() != days.len() {
         bail!("{}: the run ended at t = {} s, not {} s", ctx(), sim.time, DAY_S * days.len() as f64);
     }

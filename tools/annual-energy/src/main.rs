@@ -85,5 +85,12 @@ fn main() -> Result<()> {
     print!("{md}");
     println!("\nwrote {} {} {}", csv_path.display(), md_path.display(), pngs.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(" "));
     println!("wall time {wall:.2} s ({} days, {threads} threads, step {} s)", results.len(), cli.step);
+    let s = |c: &std::sync::atomic::AtomicU64| c.load(std::sync::atomic::Ordering::Relaxed) as f64 * 1e-9;
+    println!(
+        "thread time: loading {:.2} s, initialisation {:.2} s, stepping and recording {:.2} s",
+        s(&LOAD_NS),
+        s(&INIT_NS),
+        s(&STEP_NS)
+    );
     Ok(())
 }
