@@ -13,6 +13,14 @@
 //! explicit). Motor poles (L/R ≈ 10 ms, the fan's ≈ 75 rad/s pair) are integrated exactly, so
 //! there is no stability limit; results depend on the communication step only through where the
 //! inputs change.
+//!
+//! While the drive is linear — demand in the wheel-only band, no unloading, the wheel voltage
+//! inside its current and supply window, both fans off and unable to reach thrust — the
+//! sub-step loop is itself a linear map of [θ_a, ω_a, ω_w, i_w] and the held demand and
+//! disturbance, so a run of sub-steps is advanced at once by the power of that map (cached per
+//! sub-step length and count), its energy by a quadratic form, and the regime is checked at the
+//! start of every sub-step from precomputed rows of the map; otherwise, or if a check fails, the
+//! loop runs. The two agree to rounding (`linear_map_matches_the_substep_loop`).
 
 use crate::allocation::{allocate, AllocationParams, AzimuthCommand};
 use crate::fan::{FanParams, FanState};
