@@ -174,15 +174,24 @@ pub fn run_day(study: &Study, day_of_year: usize, date: Date) -> Result<DayResul
 
 const DAY_S: f64 = 86400.0;
 
-/// Time spent (ns, summed over threads) in [`run_stretch`]: loading the system (unpacking and
-/// instantiating the FMUs, parameters), initialising it, and stepping and recording.
+/// CPU time (ns, summed over threads) spent in [`run_stretch`]: loading the system (unpacking and
+/// instantiating the FMUs, parameters), initialising it, and stepping and recording. The thread's
+/// CPU time from /proc/thread-self/schedstat (Linux), else its wall time.
 pub static LOAD_NS: AtomicU64 = AtomicU64::new(0);
 pub static INIT_NS: AtomicU64 = AtomicU64::new(0);
 pub static STEP_NS: AtomicU64 = AtomicU64::new(0);
 
-fn add_elapsed(counter: &AtomicU64, since: Instant) -> Instant {
-    let now = Instant::now();
-    counter.fetch_add((now - since).as_nanos() as u64, Ordering::Relaxed);
+fn thread_time_ns() -> u64 {
+    static START: std::sync::OnceLock<Instant> = std::sync::OnceLock::new();
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next().and_then(|v| v.parse().ok()))
+        .unwrap_or_else(|| START.get_or_init(Instant::now).elapsed().as_nanos() as u64)
+}
+
+fn add_elapsed(counter: &AtomicU64, since: u64) -> u64 {
+    let now = thread_time_ns();
+    counter.fetch_add(now.saturating_sub(since), Ordering::Relaxed);
     now
 }
 
@@ -199,7 +208,7 @@ pub fn run_stretch(study: &Study, days: &[(usize, Date)]) -> Result<Vec<DayResul
     }
     let opts = study.options_for_days(first, days.len());
     let ctx = || format!("{} from {first} for {} days", study.system.display(), days.len());
-    let t0 = Instant::now();
+    let t0 = thread_time_ns();
     let mut sim = Simulation::load(&study.system, &opts).with_context(ctx)?;
     let t0 = add_elapsed(&LOAD_NS, t0);
     let el = column(&sim, "Atmosphere.sun_elevation")?;

@@ -87,7 +87,7 @@ fn main() -> Result<()> {
     println!("wall time {wall:.2} s ({} days, {threads} threads, step {} s)", results.len(), cli.step);
     let s = |c: &std::sync::atomic::AtomicU64| c.load(std::sync::atomic::Ordering::Relaxed) as f64 * 1e-9;
     println!(
-        "thread time: loading {:.2} s, initialisation {:.2} s, stepping and recording {:.2} s",
+        "CPU time over the threads: loading {:.2} s, initialisation {:.2} s, stepping and recording {:.2} s",
         s(&LOAD_NS),
         s(&INIT_NS),
         s(&STEP_NS)
