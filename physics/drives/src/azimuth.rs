@@ -25,7 +25,7 @@
 use crate::allocation::{allocate, AllocationParams, AzimuthCommand};
 use crate::fan::{FanParams, FanState};
 use crate::wheel::WheelParams;
-use crate::Zoh;
+use crate::zoh::{Zoh, ZohCache};
 use nalgebra::{Matrix2, Matrix2x1, Matrix3, Matrix4, Matrix4x2, SMatrix, SVector, Vector1, Vector2, Vector3, Vector4};
 use std::sync::Arc;
 use serde::{Deserialize, Serialize};
@@ -138,9 +138,12 @@ pub struct AzimuthState {
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 struct Caches {
-    rigid: Option<Zoh<2, 1>>,
-    wheel: Option<Zoh<4, 2>>,
-    fan: Option<Zoh<2, 1>>,
+    #[serde(skip)]
+    rigid: ZohCache<2, 1>,
+    #[serde(skip)]
+    wheel: ZohCache<4, 2>,
+    #[serde(skip)]
+    fan: ZohCache<2, 1>,
     /// Multi-sub-step maps of the linear regime, built from `wheel` and `fan`; derived data, so
     /// not part of a saved state (rebuilt on demand after a restore).
     #[serde(skip)]
@@ -219,7 +222,7 @@ impl AzimuthDrive {
             params,
             state,
             command: AzimuthCommand::default(),
-            caches: Caches { rigid: None, wheel: None, fan: None, linear: LinearMaps::default() },
+            caches: Caches { rigid: ZohCache::default(), wheel: ZohCache::default(), fan: ZohCache::default(), linear: LinearMaps::default() },
             linear_map: true,
             exponentials: 0,
             linear_substeps: 0,
@@ -298,14 +301,8 @@ impl AzimuthDrive {
             self.state.rate += acc * h;
             return;
         }
-        let z = match &self.caches.rigid {
-            Some(z) if z.step == h => z,
-            _ => {
-                let (a, b) = p.rigid_matrices();
-                self.exponentials += 1;
-                self.caches.rigid.insert(Zoh::new(&a, &b, h))
-            }
-        };
+        let (z, computed) = self.caches.rigid.get(h, || p.rigid_matrices());
+        self.exponentials += computed as u64;
         let x = z.apply(&Vector2::new(self.state.azimuth, self.state.rate), &Vector1::new(tau));
         self.state.azimuth = x[0];
         self.state.rate = x[1];
@@ -313,26 +310,16 @@ impl AzimuthDrive {
 
     fn fan_zoh(&mut self, hs: f64) -> &Zoh<2, 1> {
         let p = &self.params.fan;
-        match self.caches.fan {
-            Some(ref z) if z.step == hs => {}
-            _ => {
-                self.exponentials += 1;
-                self.caches.fan = Some(Zoh::new(&p.a_matrix(), &p.b_matrix(), hs));
-            }
-        }
-        self.caches.fan.as_ref().expect("just set")
+        let (z, computed) = self.caches.fan.get(hs, || (p.a_matrix(), p.b_matrix()));
+        self.exponentials += computed as u64;
+        z
     }
 
     fn wheel_zoh(&mut self, hs: f64) -> &Zoh<4, 2> {
-        match self.caches.wheel {
-            Some(ref z) if z.step == hs => {}
-            _ => {
-                let (a, b) = self.params.wheel_matrices();
-                self.exponentials += 1;
-                self.caches.wheel = Some(Zoh::new(&a, &b, hs));
-            }
-        }
-        self.caches.wheel.as_ref().expect("just set")
+        let p = &self.params;
+        let (z, computed) = self.caches.wheel.get(hs, || p.wheel_matrices());
+        self.exponentials += computed as u64;
+        z
     }
 
     /// The conditions of the linear regime that hold for a whole communication step if they
@@ -412,8 +399,8 @@ impl AzimuthDrive {
         if let Some(b) = self.caches.linear.blocks.iter().find(|b| b.hs == hs && b.len == len) {
             return b.clone();
         }
-        let fz = self.fan_zoh(hs).clone();
-        let wz = self.wheel_zoh(hs).clone();
+        let fz = *self.fan_zoh(hs);
+        let wz = *self.wheel_zoh(hs);
         let (cw, ct) = wheel_voltage_coefficients(&self.params.wheel);
         // one sub-step: x ← Φ x + Γ [v, τ_ext], v = c_ω ω_w + c_τ τ; τ and τ_ext held
         let mut m = SMatrix::<f64, 6, 6>::identity();
@@ -482,7 +469,7 @@ impl AzimuthDrive {
         // fans: PID, then exact motor step
         self.fan_zoh(hs);
         self.wheel_zoh(hs);
-        let (fz, wz) = (self.caches.fan.as_ref().expect("cached"), self.caches.wheel.as_ref().expect("cached"));
+        let (fz, wz) = (self.caches.fan.peek(hs).expect("cached"), self.caches.wheel.peek(hs).expect("cached"));
         let s = &mut self.state;
         let mut fan_torque = 0.0;
         let mut energy = 0.0;

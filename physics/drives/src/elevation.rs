@@ -1,7 +1,8 @@
 //! Elevation drive: two geared DC motors turning the aerostat about its elevation axis
 //! (thesis 4.7.1–4.7.2, eqs 4.37–4.43, Table 4.4).
 
-use crate::{DcMotor, Zoh};
+use crate::zoh::ZohCache;
+use crate::DcMotor;
 use nalgebra::{Matrix3, Matrix3x2, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -113,9 +114,11 @@ pub struct ElevationState {
 pub struct ElevationDrive {
     pub params: ElevationDriveParams,
     pub state: ElevationState,
-    zoh: Option<Zoh<3, 2>>,
-    /// Matrix exponentials computed so far: one per change of the step size (the cache is
-    /// reused only for an exactly equal step, since any other step needs its own Φ and Γ).
+    #[serde(skip)]
+    zoh: ZohCache<3, 2>,
+    /// Matrix exponentials computed so far: one per distinct step size while at most
+    /// `ZOH_CACHE_SIZE` are in use (the cache is reused only for an exactly equal step, since
+    /// any other step needs its own Φ and Γ).
     #[serde(default)]
     exponentials: u64,
     /// Whether the last step's voltage command was clipped to the supply.
@@ -125,7 +128,7 @@ pub struct ElevationDrive {
 
 impl ElevationDrive {
     pub fn new(params: ElevationDriveParams, state: ElevationState) -> Self {
-        ElevationDrive { params, state, zoh: None, exponentials: 0, clipped: false }
+        ElevationDrive { params, state, zoh: ZohCache::default(), exponentials: 0, clipped: false }
     }
 
     /// Matrix exponentials computed so far.
@@ -150,13 +153,8 @@ impl ElevationDrive {
         let va = self.applied_voltage(v);
         self.clipped = va != v;
         let p = self.params;
-        let zoh = match &self.zoh {
-            Some(z) if z.step == h => z,
-            _ => {
-                self.exponentials += 1;
-                self.zoh.insert(Zoh::new(&p.a_matrix(), &p.b_matrix(), h))
-            }
-        };
+        let (zoh, computed) = self.zoh.get(h, || (p.a_matrix(), p.b_matrix()));
+        self.exponentials += computed as u64;
         let x = Vector3::new(self.state.angle, self.state.rate, self.state.current);
         let x1 = zoh.apply(&x, &Vector2::new(va, tau_e));
         self.state = ElevationState { angle: x1[0], rate: x1[1], current: x1[2] };
@@ -241,14 +239,23 @@ mod tests {
             d.step(0.05, 10.0 * (k as f64 * 0.01).sin(), 0.0);
         }
         assert_eq!(d.exponentials_computed(), 1);
-        // a shorter last step and back: one more each time the step changes
+        // a shorter last step: one more; back to the first: cached
         d.step(0.02, 1.0, 0.0);
         assert_eq!(d.exponentials_computed(), 2);
         d.step(0.05, 1.0, 0.0);
-        assert_eq!(d.exponentials_computed(), 3);
-        // a step one ulp away is a different step: recomputed, not reused
+        assert_eq!(d.exponentials_computed(), 2);
+        // a step one ulp away is a different step: computed, not reused
         d.step(0.05f64.next_up(), 1.0, 0.0);
-        assert_eq!(d.exponentials_computed(), 4);
+        assert_eq!(d.exponentials_computed(), 3);
+        // a master's t(k+1) − t(k) over the 1650-1950 s window: two distinct values, two exponentials
+        let mut d = ElevationDrive::new(ElevationDriveParams::default(), ElevationState::default());
+        let t = |k: u64| 1650.0 + k as f64 * 0.05;
+        let steps: std::collections::BTreeSet<u64> = (0..6000).map(|k| (t(k + 1) - t(k)).to_bits()).collect();
+        for k in 0..6000 {
+            d.step(t(k + 1) - t(k), 5.0, 0.0);
+        }
+        assert_eq!(d.exponentials_computed(), steps.len() as u64);
+        assert_eq!(steps.len(), 2);
         // the nominal step k·h of a master (`(k + 1) h − k h` drifts, `h` does not)
         let h = 0.05;
         let distinct: std::collections::BTreeSet<u64> =

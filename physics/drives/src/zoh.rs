@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 /// Φ and Γ for one step size, cached so that a fixed communication step costs one
 /// matrix–vector product per step.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Zoh<const N: usize, const M: usize> {
     pub step: f64,
     pub phi: SMatrix<f64, N, N>,
@@ -46,6 +46,61 @@ impl<const N: usize, const M: usize> Zoh<N, M> {
     /// One step: `Φ x + Γ u`.
     pub fn apply(&self, x: &SVector<f64, N>, u: &SVector<f64, M>) -> SVector<f64, N> {
         self.phi * x + self.gamma * u
+    }
+}
+
+/// Step sizes a [`ZohCache`] holds.
+pub const ZOH_CACHE_SIZE: usize = 8;
+
+/// The discretisations of one system for the last few distinct step sizes (a master whose
+/// communication step is computed as t(k+1) − t(k) hands over a few values one ulp apart in
+/// turn). Reused only for an exactly equal step; derived data, so equal to any other cache and
+/// not part of a serialised state.
+#[derive(Clone, Copy, Debug)]
+pub struct ZohCache<const N: usize, const M: usize> {
+    entries: [Option<Zoh<N, M>>; ZOH_CACHE_SIZE],
+    last: usize,
+    next: usize,
+}
+
+impl<const N: usize, const M: usize> Default for ZohCache<N, M> {
+    fn default() -> Self {
+        ZohCache { entries: [None; ZOH_CACHE_SIZE], last: 0, next: 0 }
+    }
+}
+
+impl<const N: usize, const M: usize> PartialEq for ZohCache<N, M> {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl<const N: usize, const M: usize> ZohCache<N, M> {
+    /// The discretisation for step `h`, and whether it had to be computed (from `system()`).
+    pub fn get(&mut self, h: f64, system: impl FnOnce() -> (SMatrix<f64, N, N>, SMatrix<f64, N, M>)) -> (&Zoh<N, M>, bool) {
+        let hit = |e: &Option<Zoh<N, M>>| matches!(e, Some(z) if z.step == h);
+        if !hit(&self.entries[self.last]) {
+            match self.entries.iter().position(hit) {
+                Some(i) => self.last = i,
+                None => {
+                    let (a, b) = system();
+                    let i = self.next;
+                    self.entries[i] = Some(Zoh::new(&a, &b, h));
+                    self.next = (i + 1) % ZOH_CACHE_SIZE;
+                    self.last = i;
+                    return (self.entries[i].as_ref().expect("just set"), true);
+                }
+            }
+        }
+        (self.entries[self.last].as_ref().expect("a hit"), false)
+    }
+
+    /// The cached discretisation for step `h`, if any.
+    pub fn peek(&self, h: f64) -> Option<&Zoh<N, M>> {
+        match &self.entries[self.last] {
+            Some(z) if z.step == h => Some(z),
+            _ => self.entries.iter().flatten().find(|z| z.step == h),
+        }
     }
 }
 
