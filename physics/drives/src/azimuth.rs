@@ -200,11 +200,11 @@ pub struct AzimuthDrive {
     /// Advance linear stretches by the exact multi-sub-step map (default) instead of looping.
     #[serde(default = "yes")]
     linear_map: bool,
-    /// Matrix exponentials computed so far (one per distinct sub-step or step size).
-    #[serde(default)]
+    /// Matrix exponentials computed so far by this instance (diagnostics: not saved with the state).
+    #[serde(skip)]
     exponentials: u64,
-    /// Internal sub-steps advanced by the linear map so far.
-    #[serde(default)]
+    /// Internal sub-steps advanced by the linear map so far (diagnostics: not saved).
+    #[serde(skip)]
     linear_substeps: u64,
 }
 

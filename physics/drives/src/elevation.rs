@@ -119,7 +119,7 @@ pub struct ElevationDrive {
     /// Matrix exponentials computed so far: one per distinct step size while at most
     /// `ZOH_CACHE_SIZE` are in use (the cache is reused only for an exactly equal step, since
     /// any other step needs its own Φ and Γ).
-    #[serde(default)]
+    #[serde(skip)]
     exponentials: u64,
     /// Whether the last step's voltage command was clipped to the supply.
     #[serde(default)]
