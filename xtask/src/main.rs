@@ -1,6 +1,8 @@
 //! Build tasks: `cargo xtask package` builds every FMU in release mode, writes
 //! `target/fmu/<ModelIdentifier>.fmu`, and assembles every `examples/<name>.ssd` into
-//! `target/ssp/<name>.ssp` with the FMUs it names.
+//! `target/ssp/<name>.ssp` with the FMUs it names. `cargo xtask reference` also runs each FMU's
+//! default experiment alone in the master, at its start values, and writes the reference output
+//! `fmus/<dir>/<ModelIdentifier>_ref.csv` (as the Modelica Reference-FMUs ship theirs).
 
 use anyhow::{bail, Context, Result};
 use std::fs;
@@ -13,45 +15,64 @@ fn workspace_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("xtask lives in the workspace").to_path_buf()
 }
 
-/// An FMU crate: its package name and library (= model identifier).
+/// An FMU crate: a workspace package with a `cdylib` target. Its model identifier is read from
+/// the built binary (the `modelIdentifier` of the description it declares), not assumed from the
+/// library name.
 struct FmuCrate {
     dir: PathBuf,
     package: String,
-    identifier: String,
+    /// Name of the cdylib target: the binary is `lib<lib_name>.so`.
+    lib_name: String,
 }
 
-/// Finds `fmus/*/Cargo.toml` that build a `cdylib`, reading `name` of `[package]` and `[lib]`.
+/// The workspace packages that build a `cdylib`, from `cargo metadata`, sorted by directory.
 fn fmu_crates(root: &Path) -> Result<Vec<FmuCrate>> {
-    let mut out = Vec::new();
-    let mut dirs: Vec<_> = fs::read_dir(root.join("fmus"))?.filter_map(|e| e.ok()).map(|e| e.path()).collect();
-    dirs.sort();
-    for dir in dirs {
-        let manifest = dir.join("Cargo.toml");
-        let Ok(text) = fs::read_to_string(&manifest) else { continue };
-        if !text.contains("cdylib") {
-            continue;
-        }
-        let mut section = String::new();
-        let (mut package, mut lib) = (None, None);
-        for line in text.lines() {
-            let l = line.trim();
-            if l.starts_with('[') {
-                section = l.to_string();
-            } else if let Some(v) = l.strip_prefix("name") {
-                let v = v.trim_start().trim_start_matches('=').trim().trim_matches('"').to_string();
-                match section.as_str() {
-                    "[package]" => package = Some(v),
-                    "[lib]" => lib = Some(v),
-                    _ => {}
+    let out = Command::new(cargo())
+        .current_dir(root)
+        .args(["metadata", "--format-version", "1", "--no-deps"])
+        .output()
+        .context("running cargo metadata")?;
+    if !out.status.success() {
+        bail!("cargo metadata failed: {}", String::from_utf8_lossy(&out.stderr));
+    }
+    let meta: serde_json::Value = serde_json::from_slice(&out.stdout).context("parsing cargo metadata")?;
+    let mut crates = Vec::new();
+    for pkg in meta["packages"].as_array().context("cargo metadata: no packages")? {
+        let cdylib = pkg["targets"].as_array().into_iter().flatten().find(|t| {
+            t["crate_types"].as_array().is_some_and(|k| k.iter().any(|k| k == "cdylib"))
+        });
+        let Some(target) = cdylib else { continue };
+        let manifest = pkg["manifest_path"].as_str().context("cargo metadata: package without manifest_path")?;
+        crates.push(FmuCrate {
+            dir: Path::new(manifest).parent().context("manifest path has a parent")?.to_path_buf(),
+            package: pkg["name"].as_str().context("cargo metadata: package without name")?.to_string(),
+            lib_name: target["name"].as_str().context("cargo metadata: target without name")?.replace('-', "_"),
+        });
+    }
+    crates.sort_by(|a, b| a.dir.cmp(&b.dir));
+    Ok(crates)
+}
+
+/// The `modelIdentifier` of the `<CoSimulation>` element of a description.
+fn model_identifier(xml: &str) -> Result<String> {
+    let mut reader = quick_xml::Reader::from_str(xml);
+    loop {
+        match reader.read_event() {
+            Ok(quick_xml::events::Event::Start(e)) | Ok(quick_xml::events::Event::Empty(e))
+                if e.name().as_ref() == b"CoSimulation" =>
+            {
+                for a in e.attributes().flatten() {
+                    if a.key.as_ref() == b"modelIdentifier" {
+                        return Ok(a.unescape_value()?.into_owned());
+                    }
                 }
+                bail!("<CoSimulation> has no modelIdentifier");
             }
-        }
-        match (package, lib) {
-            (Some(package), Some(identifier)) => out.push(FmuCrate { dir, package, identifier }),
-            _ => bail!("{}: an FMU crate needs [package] name and [lib] name", manifest.display()),
+            Ok(quick_xml::events::Event::Eof) => bail!("no <CoSimulation> element"),
+            Err(e) => bail!("reading the description: {e}"),
+            _ => {}
         }
     }
-    Ok(out)
 }
 
 fn cargo() -> String {
@@ -80,6 +101,12 @@ fn documentation_html(identifier: &str, readme: &str) -> String {
     )
 }
 
+/// A built FMU crate with the identifier its binary declares.
+struct FmuCrateBuilt<'a> {
+    dir: &'a Path,
+    identifier: String,
+}
+
 fn package_fmus(root: &Path, crates: &[FmuCrate]) -> Result<Vec<PathBuf>> {
     let mut cmd = Command::new(cargo());
     cmd.current_dir(root).args(["build", "--release", "--quiet"]);
@@ -95,8 +122,14 @@ fn package_fmus(root: &Path, crates: &[FmuCrate]) -> Result<Vec<PathBuf>> {
     fs::create_dir_all(&out_dir)?;
     let mut written = Vec::new();
     for c in crates {
-        let so = target.join("release").join(format!("lib{}.so", c.identifier));
+        let so = target.join("release").join(format!("lib{}.so", c.lib_name));
         let xml = description_from_binary(&so)?;
+        let identifier = model_identifier(&xml).with_context(|| format!("{}", so.display()))?;
+        if identifier != c.lib_name {
+            // importers load binaries/<platform>/<modelIdentifier>.so
+            bail!("{}: modelIdentifier {identifier} differs from the library name {}", c.package, c.lib_name);
+        }
+        let c = FmuCrateBuilt { dir: &c.dir, identifier };
         let readme = fs::read_to_string(c.dir.join("README.md")).unwrap_or_else(|_| format!("{}\n", c.identifier));
         let fmu_path = out_dir.join(format!("{}.fmu", c.identifier));
         let file = fs::File::create(&fmu_path)?;
@@ -184,6 +217,91 @@ fn package_ssps(root: &Path) -> Result<()> {
     Ok(())
 }
 
+/// Rows kept in a reference CSV, about: the default experiment is recorded every
+/// `REFERENCE_ROWS`-th of its length (a multiple of its step).
+const REFERENCE_ROWS: f64 = 120.0;
+
+/// `startTime`, `stopTime`, `stepSize` of a model description's DefaultExperiment.
+fn default_experiment(xml: &str) -> Result<(f64, f64, f64)> {
+    let mut reader = quick_xml::Reader::from_str(xml);
+    loop {
+        match reader.read_event() {
+            Ok(quick_xml::events::Event::Start(e)) | Ok(quick_xml::events::Event::Empty(e))
+                if e.name().as_ref() == b"DefaultExperiment" =>
+            {
+                let get = |k: &[u8]| -> Option<f64> {
+                    e.attributes().flatten().find(|a| a.key.as_ref() == k).and_then(|a| a.unescape_value().ok()?.parse().ok())
+                };
+                let (Some(start), Some(stop), Some(step)) = (get(b"startTime"), get(b"stopTime"), get(b"stepSize")) else {
+                    bail!("DefaultExperiment needs startTime, stopTime and stepSize");
+                };
+                return Ok((start, stop, step));
+            }
+            Ok(quick_xml::events::Event::Eof) => bail!("no DefaultExperiment"),
+            Err(e) => bail!("model description: {e}"),
+            _ => {}
+        }
+    }
+}
+
+/// Runs every FMU's default experiment alone in the master (inputs and parameters at their start
+/// values) and writes `fmus/<dir>/<Id>_ref.csv`: `time` and every output, full precision.
+fn write_references(root: &Path, crates: &[FmuCrate]) -> Result<()> {
+    let status = Command::new(cargo())
+        .current_dir(root)
+        .args(["build", "--release", "--quiet", "-p", "aerostat-master"])
+        .status()
+        .context("running cargo build")?;
+    if !status.success() {
+        bail!("cargo build --release -p aerostat-master failed");
+    }
+    let target = std::env::var("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|_| root.join("target"));
+    let work = target.join("reference");
+    fs::create_dir_all(&work)?;
+    for c in crates {
+        let id = &c.identifier;
+        let xml = description_from_binary(&target.join("release").join(format!("lib{id}.so")))?;
+        let (start, stop, step) = default_experiment(&xml).with_context(|| format!("{id}"))?;
+        let interval = step * ((stop - start) / step / REFERENCE_ROWS).round().max(1.0);
+        let ssd = work.join(format!("{id}.ssd"));
+        fs::write(
+            &ssd,
+            format!(
+                "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<ssd:SystemStructureDescription \
+                 xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureDescription\" version=\"1.0\" name=\"{id}-reference\">\n  \
+                 <ssd:System name=\"{id}Reference\">\n    <ssd:Elements>\n      \
+                 <ssd:Component name=\"{id}\" type=\"application/x-fmu-sharedlibrary\" source=\"resources/{id}.fmu\"/>\n    \
+                 </ssd:Elements>\n  </ssd:System>\n</ssd:SystemStructureDescription>\n"
+            ),
+        )?;
+        let csv = work.join(format!("{id}.csv"));
+        let status = Command::new(target.join("release").join("aerostat"))
+            .current_dir(root)
+            .arg("run")
+            .arg(&ssd)
+            .arg("--fmu-dir")
+            .arg(target.join("fmu"))
+            .args(["--start", &start.to_string(), "--stop", &stop.to_string(), "--step", &step.to_string()])
+            .args(["--output-interval", &interval.to_string()])
+            .arg("--output")
+            .arg(&csv)
+            .status()
+            .context("running aerostat")?;
+        if !status.success() {
+            bail!("{id}: aerostat run of the default experiment failed");
+        }
+        // columns `Id.variable` -> `variable`
+        let text = fs::read_to_string(&csv)?;
+        let (header, rows) = text.split_once('\n').context("empty CSV")?;
+        let prefix = format!("{id}.");
+        let header: Vec<&str> = header.split(',').map(|h| h.strip_prefix(prefix.as_str()).unwrap_or(h)).collect();
+        let out = c.dir.join(format!("{id}_ref.csv"));
+        fs::write(&out, format!("{}\n{rows}", header.join(",")))?;
+        println!("wrote {} ({start}-{stop} s, step {step} s, every {interval} s)", out.display());
+    }
+    Ok(())
+}
+
 fn main() -> Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let root = workspace_root();
@@ -197,14 +315,25 @@ fn main() -> Result<()> {
             package_ssps(&root)?;
             Ok(())
         }
+        Some("reference") => {
+            let crates = fmu_crates(&root)?;
+            package_fmus(&root, &crates)?;
+            write_references(&root, &crates)
+        }
         Some("list") => {
+            // the identifier is known once the release binary exists
+            let target = std::env::var("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|_| root.join("target"));
             for c in fmu_crates(&root)? {
-                println!("{}\t{}\t{}", c.identifier, c.package, c.dir.display());
+                let so = target.join("release").join(format!("lib{}.so", c.lib_name));
+                let identifier = description_from_binary(&so)
+                    .and_then(|xml| model_identifier(&xml))
+                    .unwrap_or_else(|_| "(not built)".into());
+                println!("{identifier}\t{}\t{}", c.package, c.dir.display());
             }
             Ok(())
         }
         _ => {
-            eprintln!("usage: cargo xtask package   build all FMUs (target/fmu) and SSPs (target/ssp)\n       cargo xtask list      list the FMU crates");
+            eprintln!("usage: cargo xtask package   build all FMUs (target/fmu) and SSPs (target/ssp)\n       cargo xtask reference write fmus/*/<Id>_ref.csv from each FMU's default experiment run alone in the master\n       cargo xtask list      list the FMU crates");
             std::process::exit(2)
         }
     }

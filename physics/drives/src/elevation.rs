@@ -1,7 +1,8 @@
 //! Elevation drive: two geared DC motors turning the aerostat about its elevation axis
 //! (thesis 4.7.1–4.7.2, eqs 4.37–4.43, Table 4.4).
 
-use crate::{DcMotor, Zoh};
+use crate::zoh::ZohCache;
+use crate::DcMotor;
 use nalgebra::{Matrix3, Matrix3x2, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -113,12 +114,31 @@ pub struct ElevationState {
 pub struct ElevationDrive {
     pub params: ElevationDriveParams,
     pub state: ElevationState,
-    zoh: Option<Zoh<3, 2>>,
+    #[serde(skip)]
+    zoh: ZohCache<3, 2>,
+    /// Matrix exponentials computed so far: one per distinct step size while at most
+    /// `ZOH_CACHE_SIZE` are in use (the cache is reused only for an exactly equal step, since
+    /// any other step needs its own Φ and Γ).
+    #[serde(skip)]
+    exponentials: u64,
+    /// Whether the last step's voltage command was clipped to the supply.
+    #[serde(default)]
+    clipped: bool,
 }
 
 impl ElevationDrive {
     pub fn new(params: ElevationDriveParams, state: ElevationState) -> Self {
-        ElevationDrive { params, state, zoh: None }
+        ElevationDrive { params, state, zoh: ZohCache::default(), exponentials: 0, clipped: false }
+    }
+
+    /// Matrix exponentials computed so far.
+    pub fn exponentials_computed(&self) -> u64 {
+        self.exponentials
+    }
+
+    /// Whether the last step clipped its voltage command to the supply.
+    pub fn clipped(&self) -> bool {
+        self.clipped
     }
 
     /// The voltage actually applied for a commanded `v`: clipped to the supply.
@@ -131,11 +151,10 @@ impl ElevationDrive {
     /// into steps). Returns the applied voltage.
     pub fn step(&mut self, h: f64, v: f64, tau_e: f64) -> f64 {
         let va = self.applied_voltage(v);
+        self.clipped = va != v;
         let p = self.params;
-        let zoh = match &self.zoh {
-            Some(z) if z.step == h => z,
-            _ => self.zoh.insert(Zoh::new(&p.a_matrix(), &p.b_matrix(), h)),
-        };
+        let (zoh, computed) = self.zoh.get(h, || (p.a_matrix(), p.b_matrix()));
+        self.exponentials += computed as u64;
         let x = Vector3::new(self.state.angle, self.state.rate, self.state.current);
         let x1 = zoh.apply(&x, &Vector2::new(va, tau_e));
         self.state = ElevationState { angle: x1[0], rate: x1[1], current: x1[2] };
@@ -211,5 +230,36 @@ mod tests {
         d.step(h, 0.0, 5.0e4);
         let expect = 5.0e4 / p.equivalent_inertia() * h;
         assert!((d.state.rate - expect).abs() / expect < 1e-2, "{} vs {expect}", d.state.rate);
+    }
+    #[test]
+    fn one_exponential_per_distinct_step() {
+        let mut d = ElevationDrive::new(ElevationDriveParams::default(), ElevationState::default());
+        // a fixed-step run computes Φ and Γ once
+        for k in 0..1000 {
+            d.step(0.05, 10.0 * (k as f64 * 0.01).sin(), 0.0);
+        }
+        assert_eq!(d.exponentials_computed(), 1);
+        // a shorter last step: one more; back to the first: cached
+        d.step(0.02, 1.0, 0.0);
+        assert_eq!(d.exponentials_computed(), 2);
+        d.step(0.05, 1.0, 0.0);
+        assert_eq!(d.exponentials_computed(), 2);
+        // a step one ulp away is a different step: computed, not reused
+        d.step(0.05f64.next_up(), 1.0, 0.0);
+        assert_eq!(d.exponentials_computed(), 3);
+        // a master's t(k+1) − t(k) over the 1650-1950 s window: two distinct values, two exponentials
+        let mut d = ElevationDrive::new(ElevationDriveParams::default(), ElevationState::default());
+        let t = |k: u64| 1650.0 + k as f64 * 0.05;
+        let steps: std::collections::BTreeSet<u64> = (0..6000).map(|k| (t(k + 1) - t(k)).to_bits()).collect();
+        for k in 0..6000 {
+            d.step(t(k + 1) - t(k), 5.0, 0.0);
+        }
+        assert_eq!(d.exponentials_computed(), steps.len() as u64);
+        assert_eq!(steps.len(), 2);
+        // the nominal step k·h of a master (`(k + 1) h − k h` drifts, `h` does not)
+        let h = 0.05;
+        let distinct: std::collections::BTreeSet<u64> =
+            (0..1_224_000u64).map(|k| ((k + 1) as f64 * h - k as f64 * h).to_bits()).collect();
+        assert!(distinct.len() > 1, "time differences take {} values", distinct.len());
     }
 }
