@@ -259,8 +259,8 @@ fn write_references(root: &Path, crates: &[FmuCrate]) -> Result<()> {
     let work = target.join("reference");
     fs::create_dir_all(&work)?;
     for c in crates {
-        let id = &c.identifier;
-        let xml = description_from_binary(&target.join("release").join(format!("lib{id}.so")))?;
+        let xml = description_from_binary(&target.join("release").join(format!("lib{}.so", c.lib_name)))?;
+        let id = &model_identifier(&xml)?;
         let (start, stop, step) = default_experiment(&xml).with_context(|| format!("{id}"))?;
         let interval = step * ((stop - start) / step / REFERENCE_ROWS).round().max(1.0);
         let ssd = work.join(format!("{id}.ssd"));
