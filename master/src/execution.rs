@@ -150,6 +150,9 @@ pub struct CoupledSystem {
     stop: f64,
     h: f64,
     total: u64,
+    /// Number of whole base steps from start to stop (`total`, or one less when the last step
+    /// is shorter).
+    full: u64,
     timed: bool,
     /// Whether a saved state may still be restored (then `fmi2DoStep` gets
     /// `noSetFMUStatePriorToCurrentPoint = fmi2False`).
@@ -184,19 +187,29 @@ impl CoupledSystem {
     pub fn total_steps(&self) -> u64 {
         self.total
     }
-    /// Time at base step `k` (exact multiple of the step, clamped to the stop time).
+    /// Time at base step `k`: `start + k h` (no accumulated sum, so no drift), clamped to the
+    /// stop time.
+    #[inline]
     pub fn time_at(&self, k: u64) -> f64 {
         (self.start + k as f64 * self.h).min(self.stop)
     }
     /// Whether component `ci` steps at macro step `k` (multirate schedule).
+    #[inline]
     pub fn is_active(&self, ci: usize, k: u64) -> bool {
         k % self.slots[ci].period == 0
     }
-    /// Communication step of component `ci` starting at macro step `k`: its period times the
-    /// base step, shortened to end at the stop time.
+    /// Communication step of component `ci` starting at macro step `k`: exactly its period
+    /// times the base step (the same value on every step, so that FMUs caching per step size
+    /// hit), except a last step that ends at the stop time when the run is not a whole number
+    /// of steps.
+    #[inline]
     pub fn span(&self, ci: usize, k: u64) -> f64 {
         let p = self.slots[ci].period;
-        self.time_at((k + p).min(self.total)) - self.time_at(k)
+        if k + p <= self.full {
+            p as f64 * self.h
+        } else {
+            self.stop - self.time_at(k)
+        }
     }
 
     /// Copies the latest gathered outputs of `ci`'s producers into `ci`'s input buffers.
@@ -457,7 +470,10 @@ impl Execution {
                 to.producers.push(c.from);
             }
         }
-        let total = ((stop - start) / opts.step - 1e-9).ceil().max(1.0) as u64;
+        // Whole steps within a relative 1e-9 of the stop time (what the FMUs accept as reaching it).
+        let steps = (stop - start) / opts.step;
+        let total = (steps - 1e-9).ceil().max(1.0) as u64;
+        let full = ((steps + 1e-9).floor() as u64).min(total);
         let threads = opts.threads.max(1);
         let system = CoupledSystem {
             slots,
@@ -466,6 +482,7 @@ impl Execution {
             stop,
             h: opts.step,
             total,
+            full,
             timed: opts.profile || (threads > 1 && opts.parallel_threshold_ns > 0.0),
             may_restore: false,
             interruption: None,

@@ -170,7 +170,8 @@ pub struct SystemStructure {
 /// as wanted with [`Self::instantiate`]. Shareable between threads.
 pub struct LoadedSystem {
     pub path: PathBuf,
-    pub source: SystemSource,
+    /// Where the system was read from (`None` for one built from models in memory).
+    pub source: Option<SystemSource>,
     pub description: SystemDescription,
     pub structure: SystemStructure,
     pub models: Vec<Arc<dyn Model>>,
@@ -200,7 +201,33 @@ impl LoadedSystem {
         }
         let mut loaded = LoadedSystem {
             path: path.to_path_buf(),
-            source,
+            source: Some(source),
+            structure: SystemStructure {
+                name: description.name.clone(),
+                components,
+                start_time: description.start_time,
+                stop_time: description.stop_time,
+                ..Default::default()
+            },
+            description,
+            models,
+        };
+        loaded.resolve()?;
+        Ok(loaded)
+    }
+
+    /// A system of models already in memory (e.g. in-process Rust models): `description` names
+    /// the components, connections and parameters; `models[i]` is the model of
+    /// `description.components[i]` (its `source` is not read). `label` names the system in messages.
+    pub fn from_models(label: &str, description: SystemDescription, models: Vec<Arc<dyn Model>>) -> Result<LoadedSystem> {
+        if models.len() != description.components.len() {
+            bail!("{label}: {} models for {} components", models.len(), description.components.len());
+        }
+        let components =
+            description.components.iter().enumerate().map(|(i, c)| ComponentDecl { name: c.name.clone(), model: i }).collect();
+        let mut loaded = LoadedSystem {
+            path: PathBuf::from(label),
+            source: None,
             structure: SystemStructure {
                 name: description.name.clone(),
                 components,
