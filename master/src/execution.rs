@@ -141,6 +141,23 @@ pub enum Interruption {
     Discarded { component: String, time: f64, step: f64, last_successful_time: Option<f64>, messages: Vec<String> },
 }
 
+impl std::fmt::Display for Interruption {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let log = |m: &[String]| if m.is_empty() { String::new() } else { format!("\n  FMU log: {}", m.join("\n  FMU log: ")) };
+        match self {
+            Interruption::Terminated { component, time, messages } => write!(
+                f,
+                "{component} asked to end the simulation at t = {time} s (fmi2DoStep returned fmi2Discard with fmi2Terminated); the run ended there{}",
+                log(messages)
+            ),
+            Interruption::Discarded { component, time, step, last_successful_time, messages } => {
+                let reached = last_successful_time.map(|t| format!(" (it reached t = {t} s)")).unwrap_or_default();
+                write!(f, "{component}: fmi2DoStep returned fmi2Discard at t = {time} s for a step of {step} s{reached}{}", log(messages))
+            }
+        }
+    }
+}
+
 /// An instantiated system: components with their ports, the connections and the fixed-step
 /// schedule (base step `h`, per-component periods for multirate).
 pub struct CoupledSystem {
@@ -414,6 +431,25 @@ impl Execution {
         if !(stop > start) {
             bail!("stop time {stop} must be after start time {start}");
         }
+        if opts.threads == 0 {
+            bail!("--threads 0: at least one thread is needed");
+        }
+        if let Some(dt) = opts.output_interval {
+            if !(dt > 0.0 && dt.is_finite()) {
+                bail!("--output-interval {dt} must be positive");
+            }
+        }
+        if !start.is_finite() || !stop.is_finite() {
+            bail!("start {start} and stop {stop} must be finite");
+        }
+        let steps = (stop - start) / opts.step;
+        if steps > crate::system::MAX_STEPS && !opts.force {
+            bail!(
+                "--step {} from {start} to {stop} s takes {steps:.3e} macro steps, more than {:.0e}; pass --force to run it anyway",
+                opts.step,
+                crate::system::MAX_STEPS
+            );
+        }
         if opts.threads > 1 && opts.algorithm != Algorithm::Jacobi {
             bail!("--threads {} needs --algorithm jacobi (Gauss-Seidel steps components in order)", opts.threads);
         }
@@ -425,6 +461,9 @@ impl Execution {
                 bail!("component step {name}={h}: must be a positive integer multiple of the base step {}", opts.step);
             }
             let ci = sys.component_index(name).ok_or_else(|| anyhow!("component step {name}={h}: no component `{name}`"))?;
+            if *h > (stop - start) * (1.0 + 1e-9) {
+                bail!("component step {name}={h} is longer than the run ({start} to {stop} s)");
+            }
             periods[ci] = period as u64;
         }
         let mut sets = Vec::new();
@@ -471,7 +510,6 @@ impl Execution {
             }
         }
         // Whole steps within a relative 1e-9 of the stop time (what the FMUs accept as reaching it).
-        let steps = (stop - start) / opts.step;
         let total = (steps - 1e-9).ceil().max(1.0) as u64;
         let full = ((steps + 1e-9).floor() as u64).min(total);
         let threads = opts.threads.max(1);
@@ -702,10 +740,9 @@ impl Execution {
                 self.notify(true)?;
                 Ok(false)
             }
-            Interruption::Discarded { component, time, step, last_successful_time, messages } => {
-                let log = if messages.is_empty() { String::new() } else { format!("\n  FMU log: {}", messages.join("\n  FMU log: ")) };
-                let reached = last_successful_time.map(|t| format!(" (it reached t = {t} s)")).unwrap_or_default();
-                bail!("{component}: fmi2DoStep returned fmi2Discard at t = {time} s for a step of {step} s{reached}{log}")
+            Interruption::Discarded { .. } => {
+                self.time = self.system.time_at(k);
+                bail!("{what}")
             }
         }
     }

@@ -69,7 +69,7 @@ struct Api {
 pub struct Fmu {
     pub path: PathBuf,
     pub description: ParsedDescription,
-    pub unpacked: tempfile::TempDir,
+    pub unpacked: crate::cleanup::TempFolder,
     api: Api,
     _lib: libloading::Library,
 }
@@ -106,7 +106,7 @@ impl Fmu {
         let err = |m: String| FmuError::Load(format!("{}: {m}", path.display()));
         let file = std::fs::File::open(path).map_err(|e| err(format!("cannot open: {e}")))?;
         let mut zip = zip::ZipArchive::new(file).map_err(|e| err(format!("not a zip archive: {e}")))?;
-        let unpacked = tempfile::Builder::new().prefix("aerostat-fmu-").tempdir().map_err(|e| err(e.to_string()))?;
+        let unpacked = crate::cleanup::TempFolder::new("aerostat-fmu-").map_err(|e| err(e.to_string()))?;
         zip.extract(unpacked.path()).map_err(|e| err(format!("cannot unpack: {e}")))?;
         let xml = std::fs::read_to_string(unpacked.path().join("modelDescription.xml"))
             .map_err(|e| err(format!("no modelDescription.xml: {e}")))?;

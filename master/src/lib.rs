@@ -12,6 +12,8 @@
 //! * [`execution`]: one instantiated system, one algorithm and a list of observers.
 
 pub mod algorithm;
+pub mod bench;
+pub mod cleanup;
 pub mod component;
 pub mod execution;
 pub mod fmu;

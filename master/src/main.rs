@@ -1,6 +1,6 @@
 //! `aerostat` command line.
 
-use aerostat_master::{run_with_summary, Algorithm, RunOptions, Simulation};
+use aerostat_master::{run_with_summary, Algorithm, RunOptions};
 use anyhow::Result;
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -50,6 +50,12 @@ enum Command {
         /// Print min/max/final of every output at the end; with a path, also write it as markdown.
         #[arg(long, num_args = 0..=1, default_missing_value = "")]
         summary: Option<String>,
+        /// Measure each component's step time and print the table at the end.
+        #[arg(long)]
+        profile: bool,
+        /// Run even when the run takes more macro steps than the stated bound.
+        #[arg(long)]
+        force: bool,
     },
     /// Plot columns of a CSV (e.g. a run's results) as a line chart, PNG or SVG.
     Plot {
@@ -89,6 +95,9 @@ enum Command {
         algorithm: Algorithm,
         #[arg(long, default_value = "target/fmu")]
         fmu_dir: PathBuf,
+        /// Alternating rounds of the master and the bare loop; the best of each is reported.
+        #[arg(long, default_value_t = 3)]
+        rounds: usize,
     },
 }
 
@@ -100,9 +109,11 @@ fn main() {
 }
 
 fn real_main() -> Result<()> {
+    aerostat_master::cleanup::install_signal_handlers();
     match Cli::parse().command {
         Command::Run {
             system, stop, start, step, algorithm, fmu_dir, output, output_interval, sets, verbose, component_steps, threads, summary,
+            profile, force,
         } => {
             let component_steps = component_steps
                 .iter()
@@ -113,10 +124,16 @@ fn real_main() -> Result<()> {
                 .collect::<Result<Vec<_>>>()?;
             let opts = RunOptions {
                 start, stop, step, algorithm, sets, output_interval, fmu_dir, echo_fmu_log: verbose, component_steps, threads,
-                ..Default::default()
+                profile, force, ..Default::default()
             };
             let t0 = Instant::now();
             let (sim, stats) = run_with_summary(&system, &opts, Some(&output), true)?;
+            if let Some(end) = sim.execution.early_end() {
+                eprintln!("aerostat: {end}");
+            }
+            if profile {
+                eprintln!("{}", aerostat_master::simulation::profile_table(&sim.execution));
+            }
             if let Some(path) = summary {
                 let md = stats.markdown(&format!("{} — run summary", system.display()));
                 eprintln!("{md}");
@@ -129,8 +146,8 @@ fn real_main() -> Result<()> {
                 "aerostat: {} from t = {} to {} s in {} steps of {} s ({:?}): {:.3} s wall; wrote {}",
                 system.display(),
                 sim.start,
-                sim.stop,
-                sim.total_steps(),
+                sim.time,
+                sim.execution.steps_done(),
                 sim.step,
                 sim.algorithm,
                 t0.elapsed().as_secs_f64(),
@@ -149,29 +166,18 @@ fn real_main() -> Result<()> {
             eprintln!("aerostat: wrote {}", output.display());
             Ok(())
         }
-        Command::Bench { system, step, steps, algorithm, fmu_dir } => {
-            let opts = RunOptions { start: Some(0.0), stop: Some(step * steps as f64), step, algorithm, fmu_dir, ..Default::default() };
-            let mut sim = Simulation::load(&system, &opts)?;
-            sim.initialize()?;
-            let n_fmu = sim.component_count() as f64;
-            let t0 = Instant::now();
-            let mut k = 0u64;
-            while sim.step()? {
-                k += 1;
-            }
-            let dt = t0.elapsed().as_secs_f64();
-            let mut row = Vec::new();
-            let t1 = Instant::now();
-            for _ in 0..(steps.min(100_000)) {
-                sim.record(&mut row)?;
-            }
-            let rec = t1.elapsed().as_secs_f64() / steps.min(100_000) as f64;
+        Command::Bench { system, step, steps, algorithm, fmu_dir, rounds } => {
+            let r = aerostat_master::bench::bench(&system, step, steps, algorithm, &fmu_dir, rounds)?;
             println!("system: {}", system.display());
-            println!("algorithm: {algorithm:?}, {k} macro steps of {step} s, {} FMUs", sim.component_count());
-            println!("wall time stepping: {dt:.4} s");
-            println!("per macro step: {:.0} ns", dt / k as f64 * 1e9);
-            println!("per FMU step (set inputs + doStep + get outputs): {:.0} ns", dt / k as f64 / n_fmu * 1e9);
-            println!("recording one row of {} outputs: {:.0} ns", sim.columns.len(), rec * 1e9);
+            println!("algorithm: {algorithm:?}, {} macro steps of {step} s, {} FMUs, best of {rounds} rounds", r.steps, r.components);
+            println!("per FMU step, master (set inputs + doStep + get outputs): {:.0} ns", r.master_ns);
+            if r.bare_ns.is_finite() {
+                println!("per FMU step, bare loop making the same FMI calls: {:.0} ns", r.bare_ns);
+                println!("master overhead per FMU step: {:.0} ns", r.master_ns - r.bare_ns);
+                println!("per FMU step, bare loop with the drifting step t(k+1) - t(k): {:.0} ns", r.bare_drifting_ns);
+            }
+            println!("recording one row of {} outputs: {:.0} ns", r.columns, r.record_ns);
+            println!("writing one CSV row of {} outputs: {:.0} ns (with format!(\"{{x:?}}\") and the csv crate: {:.0} ns)", r.columns, r.csv_row_ns, r.csv_fmt_row_ns);
             Ok(())
         }
     }

@@ -120,6 +120,11 @@ pub fn run_with_summary(path: &Path, opts: &RunOptions, out: Option<&Path>, prog
     let mut execution = loaded.instantiate(opts)?;
     let every = output_every(opts);
     if let Some(p) = out {
+        if let Some(dir) = p.parent() {
+            if !dir.as_os_str().is_empty() && !dir.is_dir() {
+                anyhow::bail!("the output folder {} does not exist (create it first)", dir.display());
+            }
+        }
         execution.add_observer(Box::new(CsvWriter::create(p, every)?));
     }
     let summary = SummaryObserver::new(every);
@@ -132,4 +137,20 @@ pub fn run_with_summary(path: &Path, opts: &RunOptions, out: Option<&Path>, prog
     execution.take_observers();
     let summary = stats.lock().map(|s| s.clone()).unwrap_or_default();
     Ok((Simulation::new(loaded, execution, opts.algorithm), summary))
+}
+
+/// Per-component step counts and times of a profiled run, as a table.
+pub fn profile_table(e: &Execution) -> String {
+    let rows = e.profile();
+    let total: u128 = rows.iter().map(|r| r.2).sum::<u128>().max(1);
+    let mut out = String::from("| component | steps | step time (s) | per step (µs) | share |\n|---|---|---|---|---|\n");
+    for (name, steps, ns) in rows {
+        out.push_str(&format!(
+            "| {name} | {steps} | {:.3} | {:.2} | {:.1} % |\n",
+            ns as f64 * 1e-9,
+            if steps > 0 { ns as f64 / steps as f64 * 1e-3 } else { 0.0 },
+            100.0 * ns as f64 / total as f64
+        ));
+    }
+    out
 }

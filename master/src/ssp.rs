@@ -10,7 +10,17 @@ pub struct Component {
     pub name: String,
     /// `source` as written, e.g. `resources/Controller.fmu`.
     pub source: String,
-    pub connectors: Vec<(String, String)>,
+    pub connectors: Vec<Connector>,
+}
+
+/// A connector declared on a component.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Connector {
+    pub name: String,
+    /// `input`, `output`, `parameter`, `calculatedParameter`, ...
+    pub kind: String,
+    /// `Real`, `Integer`, `Boolean`, `String` or `Enumeration`, if declared.
+    pub type_name: Option<String>,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -97,6 +107,7 @@ pub fn parse_ssd(
     // (binding prefix, component the binding is on)
     let mut binding: Option<(String, Option<String>)> = None;
     let mut inline_start: Option<usize> = None;
+    let mut seen_root = false;
     loop {
         let pos = r.buffer_position() as usize;
         let ev = r.read_event().map_err(|e| err(format!("XML error at byte {}: {e}", r.buffer_position())))?;
@@ -105,6 +116,10 @@ pub fn parse_ssd(
                 let empty = matches!(ev, Event::Empty(_));
                 let n = local(e.name().as_ref());
                 let parent = stack.last().cloned().unwrap_or_default();
+                if stack.is_empty() && n != "SystemStructureDescription" {
+                    return Err(err(format!("not an SSP system structure description: the root element is <{n}>")));
+                }
+                seen_root = true;
                 match n.as_str() {
                     "SystemStructureDescription" => {}
                     "System" if d.name.is_empty() => d.name = attr(e, "name").unwrap_or_default(),
@@ -118,7 +133,16 @@ pub fn parse_ssd(
                     }
                     "Connector" if parent == "Connectors" => {
                         if let Some(c) = component.as_mut() {
-                            c.connectors.push((attr(e, "name").unwrap_or_default(), attr(e, "kind").unwrap_or_default()));
+                            c.connectors.push(Connector {
+                                name: attr(e, "name").unwrap_or_default(),
+                                kind: attr(e, "kind").unwrap_or_default(),
+                                type_name: None,
+                            });
+                        }
+                    }
+                    "Real" | "Integer" | "Boolean" | "String" | "Enumeration" if parent == "Connector" => {
+                        if let Some(k) = component.as_mut().and_then(|c| c.connectors.last_mut()) {
+                            k.type_name = Some(n.clone());
                         }
                     }
                     "Connection" => {
@@ -180,6 +204,9 @@ pub fn parse_ssd(
             _ => {}
         }
     }
+    if !seen_root {
+        return Err(err("not XML: no SystemStructureDescription element found".into()));
+    }
     if d.components.is_empty() {
         return Err(err("the system has no components".into()));
     }
@@ -189,7 +216,7 @@ pub fn parse_ssd(
 /// Where a system comes from: an `.ssd` with FMUs in a folder, or an `.ssp` archive.
 pub enum SystemSource {
     Ssd { path: PathBuf, fmu_dir: PathBuf },
-    Ssp { path: PathBuf, unpacked: tempfile::TempDir },
+    Ssp { path: PathBuf, unpacked: crate::cleanup::TempFolder },
 }
 
 impl SystemSource {
@@ -199,7 +226,7 @@ impl SystemSource {
         if path.extension().is_some_and(|e| e == "ssp") {
             let f = std::fs::File::open(path).map_err(|e| err(e.to_string()))?;
             let mut z = zip::ZipArchive::new(f).map_err(|e| err(format!("not a zip archive: {e}")))?;
-            let dir = tempfile::Builder::new().prefix("aerostat-ssp-").tempdir().map_err(|e| err(e.to_string()))?;
+            let dir = crate::cleanup::TempFolder::new("aerostat-ssp-").map_err(|e| err(e.to_string()))?;
             z.extract(dir.path()).map_err(|e| err(e.to_string()))?;
             let xml = std::fs::read_to_string(dir.path().join("SystemStructure.ssd"))
                 .map_err(|e| err(format!("no SystemStructure.ssd: {e}")))?;
@@ -256,6 +283,22 @@ mod tests {
         assert_eq!(d.connections[2].start_element, "Controller");
         assert!(d.parameters.iter().any(|p| p.name == "Controller.elevation_demand" && p.value.starts_with("1.5707963")));
         assert_eq!(d.stop_time, Some(150.0));
+    }
+
+    #[test]
+    fn text_that_is_not_xml_is_named_as_such() {
+        let e = parse_ssd("this is not a system\n", "x.ssd", &|_| Err("none".into())).unwrap_err().to_string();
+        assert!(e.contains("x.ssd") && e.contains("not XML"), "{e}");
+        let e = parse_ssd("<html><body/></html>", "y.ssd", &|_| Err("none".into())).unwrap_err().to_string();
+        assert!(e.contains("root element is <html>"), "{e}");
+    }
+
+    #[test]
+    fn connector_types_are_read() {
+        let xml = include_str!("../../examples/elevation-step.ssd");
+        let d = parse_ssd(xml, "elevation-step.ssd", &|_| Err("none".into())).unwrap();
+        let k = &d.components[0].connectors[0];
+        assert_eq!((k.name.as_str(), k.kind.as_str(), k.type_name.as_deref()), ("elevation_measured", "input", Some("Real")));
     }
 
     #[test]

@@ -75,7 +75,13 @@ pub struct RunOptions {
     pub parallel_threshold_ns: f64,
     /// Measure the wall time of every component step (clock reads per step).
     pub profile: bool,
+    /// Run even when the run takes more than [`MAX_STEPS`] macro steps.
+    pub force: bool,
 }
+
+/// Macro steps a run may take without [`RunOptions::force`] (a step too small by mistake would
+/// otherwise run for hours).
+pub const MAX_STEPS: f64 = 1e8;
 
 impl Default for RunOptions {
     fn default() -> Self {
@@ -92,6 +98,7 @@ impl Default for RunOptions {
             threads: 1,
             parallel_threshold_ns: 2.0e5,
             profile: false,
+            force: false,
         }
     }
 }
@@ -264,6 +271,48 @@ impl LoadedSystem {
 
     fn resolve(&mut self) -> Result<()> {
         let path = self.path.display().to_string();
+        let mut names = std::collections::HashSet::new();
+        for c in &self.description.components {
+            if !names.insert(c.name.as_str()) {
+                bail!("{path}: two components are named `{}` (component names must be unique)", c.name);
+            }
+        }
+        for (ci, c) in self.description.components.iter().enumerate() {
+            let iface = self.interface(ci);
+            for k in &c.connectors {
+                let v = iface.variable(&k.name).ok_or_else(|| {
+                    anyhow!("{path}: component {} declares connector `{}`, which {} has no variable of", c.name, k.name, iface.identifier)
+                })?;
+                let kind_ok = match k.kind.as_str() {
+                    "input" => v.causality == Causality::Input,
+                    "output" => v.causality == Causality::Output,
+                    "parameter" => v.causality == Causality::Parameter,
+                    "calculatedParameter" => v.causality == Causality::CalculatedParameter,
+                    _ => false,
+                };
+                if !kind_ok {
+                    bail!(
+                        "{path}: connector {}.{} is declared kind=\"{}\" but the FMU's variable has causality {}",
+                        c.name,
+                        k.name,
+                        k.kind,
+                        v.causality.as_str()
+                    );
+                }
+                if let Some(t) = &k.type_name {
+                    let type_ok = t == v.var_type.as_str() || (t == "Enumeration" && v.var_type == VarType::Integer);
+                    if !type_ok {
+                        bail!(
+                            "{path}: connector {}.{} is declared {t} but the FMU's variable is {}",
+                            c.name,
+                            k.name,
+                            v.var_type.as_str()
+                        );
+                    }
+                }
+            }
+        }
+        let mut fed = std::collections::HashSet::new();
         let mut connections = Vec::new();
         for conn in &self.description.connections {
             let find = |elem: &str, conn_name: &str, want: Causality| -> Result<(usize, u32, VarType)> {
@@ -294,6 +343,13 @@ impl LoadedSystem {
             }
             if from_ty == VarType::String {
                 bail!("{path}: connection {}.{}: String connections are not supported", conn.start_element, conn.start_connector);
+            }
+            if !fed.insert((to, to_vr)) {
+                bail!(
+                    "{path}: input {}.{} has more than one incoming connection (at most one is allowed)",
+                    conn.end_element,
+                    conn.end_connector
+                );
             }
             connections.push(Connection { from, from_vr, to, to_vr, var_type: from_ty });
         }
