@@ -7,6 +7,7 @@ use crate::observer::{CsvWriter, Observer};
 use crate::system::{Algorithm, LoadedSystem, RunOptions};
 use anyhow::{bail, Context, Result};
 use model_description::VarType;
+use std::sync::Arc;
 use std::time::Instant;
 
 /// Figures of one benchmark.
@@ -40,10 +41,11 @@ struct BareComponent {
 }
 
 fn bare_system(loaded: &LoadedSystem, opts: &RunOptions) -> Result<(Vec<BareComponent>, Vec<usize>)> {
-    let source = loaded.source.as_ref().context("bench needs a system read from a file")?;
     let mut comps = Vec::new();
     for (i, c) in loaded.description.components.iter().enumerate() {
-        let fmu = Fmu::load(&source.resolve(&c.source))?;
+        // The master's own copy of the library (a second dlopen'ed copy may be slower, e.g.
+        // through dynamic thread-local storage).
+        let fmu: Arc<Fmu> = loaded.fmus[loaded.structure.components[i].model].clone().context("bench needs FMI 2.0 FMUs")?;
         let mut inst = Instance::new(fmu, &c.name, false)?;
         inst.setup_experiment(opts.start.unwrap_or(0.0), opts.stop)?;
         for p in loaded.structure.parameters.iter().filter(|p| p.component == i) {
@@ -135,15 +137,16 @@ pub fn bench(system: &std::path::Path, step: f64, steps: u64, algorithm: Algorit
     let mut last = None;
     let bare_ok = algorithm == Algorithm::GaussSeidel && loaded.structure.connections.iter().all(|c| c.var_type == VarType::Real);
     for _ in 0..rounds.max(1) {
-        let (dt, k, e) = master_run(&loaded, &opts)?;
-        master = master.min(dt / (k as f64 * n) * 1e9);
-        last = Some((k, e));
         if bare_ok {
             let (mut comps, order) = bare_system(&loaded, &opts)?;
             bare = bare.min(bare_run(&mut comps, &order, 0.0, step, steps, false)? / (steps as f64 * n) * 1e9);
+            drop(comps);
             let (mut comps, order) = bare_system(&loaded, &opts)?;
             drift = drift.min(bare_run(&mut comps, &order, 0.0, step, steps, true)? / (steps as f64 * n) * 1e9);
         }
+        let (dt, k, e) = master_run(&loaded, &opts)?;
+        master = master.min(dt / (k as f64 * n) * 1e9);
+        last = Some((k, e));
     }
     let (k, mut e) = last.expect("one round");
     let reps = steps.clamp(1, 100_000);

@@ -182,6 +182,8 @@ pub struct LoadedSystem {
     pub description: SystemDescription,
     pub structure: SystemStructure,
     pub models: Vec<Arc<dyn Model>>,
+    /// For each model loaded from an FMI 2.0 FMU, the FMU (for direct use, e.g. the bench).
+    pub fmus: Vec<Option<Arc<Fmu>>>,
 }
 
 impl LoadedSystem {
@@ -191,6 +193,7 @@ impl LoadedSystem {
         let (source, description) = SystemSource::open(path, &opts.fmu_dir)?;
         let mut by_file: HashMap<PathBuf, usize> = HashMap::new();
         let mut models: Vec<Arc<dyn Model>> = Vec::new();
+        let mut fmus = Vec::new();
         let mut components = Vec::new();
         for c in &description.components {
             let file = source.resolve(&c.source);
@@ -199,7 +202,8 @@ impl LoadedSystem {
                 None => {
                     let fmu = Fmu::load(&file)
                         .with_context(|| format!("{}: component {} (source {})", path.display(), c.name, c.source))?;
-                    models.push(Arc::new(Fmi2Model::new(fmu)));
+                    models.push(Arc::new(Fmi2Model::new(fmu.clone())));
+                    fmus.push(Some(fmu));
                     by_file.insert(file.clone(), models.len() - 1);
                     models.len() - 1
                 }
@@ -218,6 +222,7 @@ impl LoadedSystem {
             },
             description,
             models,
+            fmus,
         };
         loaded.resolve()?;
         Ok(loaded)
@@ -243,6 +248,7 @@ impl LoadedSystem {
                 ..Default::default()
             },
             description,
+            fmus: vec![None; models.len()],
             models,
         };
         loaded.resolve()?;
