@@ -15,8 +15,16 @@ use std::time::Instant;
 pub struct BenchReport {
     pub components: usize,
     pub steps: u64,
-    /// Wall time per FMU step of the master (ns), best of the rounds.
+    /// Wall time per FMU step of the master (ns), in the best window of 10 000 macro steps over
+    /// the rounds (the other figures likewise).
     pub master_ns: f64,
+    /// Median over paired windows of 1000 macro steps (master, then the bare loop over the same
+    /// times) of the difference per FMU step: the master's overhead.
+    pub overhead_paired_ns: f64,
+    /// Mean over the whole run instead of the best window (best of the rounds), likewise below.
+    pub master_mean_ns: f64,
+    pub bare_mean_ns: f64,
+    pub bare_drifting_mean_ns: f64,
     /// Wall time per FMU step of the bare loop (ns), best of the rounds.
     pub bare_ns: f64,
     /// Same, with the drifting step `t(k+1) - t(k)` an accumulating master would pass.
@@ -87,9 +95,16 @@ fn bare_system(loaded: &LoadedSystem, opts: &RunOptions) -> Result<(Vec<BareComp
 }
 
 /// Gauss-Seidel steps of the bare loop; `drifting`: pass `t(k+1) - t(k)` as the step.
-fn bare_run(comps: &mut [BareComponent], order: &[usize], start: f64, h: f64, steps: u64, drifting: bool) -> Result<f64> {
-    let t0 = Instant::now();
+/// (best window, mean) seconds per macro step.
+fn bare_run(comps: &mut [BareComponent], order: &[usize], start: f64, h: f64, steps: u64, drifting: bool) -> Result<(f64, f64)> {
+    let all = Instant::now();
+    let mut best = f64::INFINITY;
+    let mut t0 = Instant::now();
     for k in 0..steps {
+        if k % CHUNK == 0 && k > 0 {
+            best = best.min(t0.elapsed().as_secs_f64() / CHUNK as f64);
+            t0 = Instant::now();
+        }
         let t = start + k as f64 * h;
         let step = if drifting { (start + (k + 1) as f64 * h) - t } else { h };
         for &ci in order {
@@ -107,22 +122,84 @@ fn bare_run(comps: &mut [BareComponent], order: &[usize], start: f64, h: f64, st
             }
         }
     }
-    Ok(t0.elapsed().as_secs_f64())
+    Ok((best, all.elapsed().as_secs_f64() / steps as f64))
 }
 
-fn master_run(loaded: &LoadedSystem, opts: &RunOptions) -> Result<(f64, u64, Execution)> {
+/// Gauss-Seidel macro steps `k0..k1` of the bare loop at the nominal step.
+fn bare_steps(comps: &mut [BareComponent], order: &[usize], start: f64, h: f64, k0: u64, k1: u64) -> Result<()> {
+    for k in k0..k1 {
+        let t = start + k as f64 * h;
+        for &ci in order {
+            for j in 0..comps[ci].links.len() {
+                let (from, fp, tp) = comps[ci].links[j];
+                comps[ci].inputs[tp] = comps[from].outputs[fp];
+            }
+            let c = &mut comps[ci];
+            if !c.in_vr.is_empty() {
+                c.inst.set_real(&c.in_vr, &c.inputs)?;
+            }
+            c.inst.do_step_with(t, h, true)?;
+            if !c.out_vr.is_empty() {
+                c.inst.get_real(&c.out_vr, &mut c.outputs)?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Master and bare loop in alternating windows of `PAIR` macro steps over the same simulated
+/// times; returns the per-window differences (master − bare, seconds per macro step). Paired
+/// windows see the same load, so the median difference is the overhead.
+fn paired(loaded: &LoadedSystem, opts: &RunOptions, steps: u64) -> Result<Vec<f64>> {
     let mut e = loaded.instantiate(opts)?;
     e.initialize()?;
-    let t0 = Instant::now();
+    let (mut comps, order) = bare_system(loaded, opts)?;
+    let (start, h) = (opts.start.unwrap_or(0.0), opts.step);
+    let mut diffs = Vec::new();
+    let mut k = 0;
+    while k + PAIR <= steps {
+        let t0 = Instant::now();
+        for _ in 0..PAIR {
+            e.step()?;
+        }
+        let a = t0.elapsed().as_secs_f64();
+        let t1 = Instant::now();
+        bare_steps(&mut comps, &order, start, h, k, k + PAIR)?;
+        let b = t1.elapsed().as_secs_f64();
+        diffs.push((a - b) / PAIR as f64);
+        k += PAIR;
+    }
+    Ok(diffs)
+}
+const PAIR: u64 = 1000;
+
+/// Steps per timed window: the best window is the cost without preemption by other processes.
+const CHUNK: u64 = 10_000;
+
+/// (best window, mean) seconds per macro step, steps, the execution.
+fn master_run(loaded: &LoadedSystem, opts: &RunOptions) -> Result<((f64, f64), u64, Execution)> {
+    let mut e = loaded.instantiate(opts)?;
+    e.initialize()?;
+    let all = Instant::now();
+    let mut best = f64::INFINITY;
+    let mut t0 = Instant::now();
     let mut k = 0u64;
     while e.step()? {
         k += 1;
+        if k % CHUNK == 0 {
+            best = best.min(t0.elapsed().as_secs_f64() / CHUNK as f64);
+            t0 = Instant::now();
+        }
     }
-    Ok((t0.elapsed().as_secs_f64(), k, e))
+    let mean = all.elapsed().as_secs_f64() / k as f64;
+    Ok(((best, mean), k, e))
 }
 
 /// Runs the benchmark: `rounds` alternating rounds of the master and the bare loop.
 pub fn bench(system: &std::path::Path, step: f64, steps: u64, algorithm: Algorithm, fmu_dir: &std::path::Path, rounds: usize) -> Result<BenchReport> {
+    if steps < 2 * CHUNK {
+        bail!("--steps {steps}: at least {} (timed in windows of {CHUNK})", 2 * CHUNK);
+    }
     let opts = RunOptions {
         start: Some(0.0),
         stop: Some(step * steps as f64),
@@ -133,21 +210,29 @@ pub fn bench(system: &std::path::Path, step: f64, steps: u64, algorithm: Algorit
     };
     let loaded = LoadedSystem::load(system, &opts)?;
     let n = loaded.structure.components.len() as f64;
-    let (mut master, mut bare, mut drift) = (f64::INFINITY, f64::INFINITY, f64::INFINITY);
+    let inf = (f64::INFINITY, f64::INFINITY);
+    let (mut master, mut bare, mut drift) = (inf, inf, inf);
+    let min2 = |a: (f64, f64), b: (f64, f64)| (a.0.min(b.0 / n * 1e9), a.1.min(b.1 / n * 1e9));
     let mut last = None;
+    let mut diffs = Vec::new();
     let bare_ok = algorithm == Algorithm::GaussSeidel && loaded.structure.connections.iter().all(|c| c.var_type == VarType::Real);
     for _ in 0..rounds.max(1) {
         if bare_ok {
             let (mut comps, order) = bare_system(&loaded, &opts)?;
-            bare = bare.min(bare_run(&mut comps, &order, 0.0, step, steps, false)? / (steps as f64 * n) * 1e9);
+            bare = min2(bare, bare_run(&mut comps, &order, 0.0, step, steps, false)?);
             drop(comps);
             let (mut comps, order) = bare_system(&loaded, &opts)?;
-            drift = drift.min(bare_run(&mut comps, &order, 0.0, step, steps, true)? / (steps as f64 * n) * 1e9);
+            drift = min2(drift, bare_run(&mut comps, &order, 0.0, step, steps, true)?);
         }
         let (dt, k, e) = master_run(&loaded, &opts)?;
-        master = master.min(dt / (k as f64 * n) * 1e9);
+        master = min2(master, dt);
         last = Some((k, e));
+        if bare_ok {
+            diffs.extend(paired(&loaded, &opts, steps)?);
+        }
     }
+    diffs.sort_by(f64::total_cmp);
+    let overhead_paired_ns = if diffs.is_empty() { f64::NAN } else { diffs[diffs.len() / 2] / n * 1e9 };
     let (k, mut e) = last.expect("one round");
     let reps = steps.clamp(1, 100_000);
     let mut row = Vec::new();
@@ -179,9 +264,13 @@ pub fn bench(system: &std::path::Path, step: f64, steps: u64, algorithm: Algorit
     Ok(BenchReport {
         components: n as usize,
         steps: k,
-        master_ns: master,
-        bare_ns: bare,
-        bare_drifting_ns: drift,
+        overhead_paired_ns,
+        master_ns: master.0,
+        bare_ns: bare.0,
+        bare_drifting_ns: drift.0,
+        master_mean_ns: master.1,
+        bare_mean_ns: bare.1,
+        bare_drifting_mean_ns: drift.1,
         record_ns,
         csv_row_ns,
         csv_fmt_row_ns,

@@ -232,20 +232,24 @@ impl CoupledSystem {
     /// Copies the latest gathered outputs of `ci`'s producers into `ci`'s input buffers.
     #[inline]
     pub fn fill_inputs(&mut self, ci: usize) {
-        let slot = &self.slots[ci];
-        if slot.links_in.is_empty() {
-            return;
-        }
-        let mut inputs = std::mem::take(&mut self.slots[ci].inputs);
-        for l in &self.slots[ci].links_in {
+        for j in 0..self.slots[ci].links_in.len() {
+            let l = self.slots[ci].links_in[j];
             let o = &self.slots[l.from].outputs;
             match l.ty {
-                VarType::Real => inputs.real[l.to_pos] = o.real[l.from_pos],
-                VarType::Integer => inputs.integer[l.to_pos] = o.integer[l.from_pos],
-                _ => inputs.boolean[l.to_pos] = o.boolean[l.from_pos],
+                VarType::Real => {
+                    let v = o.real[l.from_pos];
+                    self.slots[ci].inputs.real[l.to_pos] = v;
+                }
+                VarType::Integer => {
+                    let v = o.integer[l.from_pos];
+                    self.slots[ci].inputs.integer[l.to_pos] = v;
+                }
+                _ => {
+                    let v = o.boolean[l.from_pos];
+                    self.slots[ci].inputs.boolean[l.to_pos] = v;
+                }
             }
         }
-        self.slots[ci].inputs = inputs;
     }
 
     /// Sets `ci`'s input buffers on the component.

@@ -96,7 +96,7 @@ enum Command {
         #[arg(long, default_value = "target/fmu")]
         fmu_dir: PathBuf,
         /// Alternating rounds of the master and the bare loop; the best of each is reported.
-        #[arg(long, default_value_t = 3)]
+        #[arg(long, default_value_t = 5)]
         rounds: usize,
     },
 }
@@ -169,12 +169,20 @@ fn real_main() -> Result<()> {
         Command::Bench { system, step, steps, algorithm, fmu_dir, rounds } => {
             let r = aerostat_master::bench::bench(&system, step, steps, algorithm, &fmu_dir, rounds)?;
             println!("system: {}", system.display());
-            println!("algorithm: {algorithm:?}, {} macro steps of {step} s, {} FMUs, best of {rounds} rounds", r.steps, r.components);
-            println!("per FMU step, master (set inputs + doStep + get outputs): {:.0} ns", r.master_ns);
+            println!("algorithm: {algorithm:?}, {} macro steps of {step} s, {} FMUs, best 10 000-step window of {rounds} rounds", r.steps, r.components);
+            println!("per FMU step, master (set inputs + doStep + get outputs): {:.0} ns (mean over the run {:.0} ns)", r.master_ns, r.master_mean_ns);
             if r.bare_ns.is_finite() {
-                println!("per FMU step, bare loop making the same FMI calls: {:.0} ns", r.bare_ns);
-                println!("master overhead per FMU step: {:.0} ns", r.master_ns - r.bare_ns);
-                println!("per FMU step, bare loop with the drifting step t(k+1) - t(k): {:.0} ns", r.bare_drifting_ns);
+                println!("per FMU step, bare loop making the same FMI calls: {:.0} ns (mean {:.0} ns)", r.bare_ns, r.bare_mean_ns);
+                println!(
+                    "master overhead per FMU step: {:.0} ns, median of paired 1000-step windows (best windows: {:.0} ns, means: {:.0} ns)",
+                    r.overhead_paired_ns,
+                    r.master_ns - r.bare_ns,
+                    r.master_mean_ns - r.bare_mean_ns
+                );
+                println!(
+                    "per FMU step, bare loop with the drifting step t(k+1) - t(k): {:.0} ns (mean {:.0} ns)",
+                    r.bare_drifting_ns, r.bare_drifting_mean_ns
+                );
             }
             println!("recording one row of {} outputs: {:.0} ns", r.columns, r.record_ns);
             println!("writing one CSV row of {} outputs: {:.0} ns (with format!(\"{{x:?}}\") and the csv crate: {:.0} ns)", r.columns, r.csv_row_ns, r.csv_fmt_row_ns);
