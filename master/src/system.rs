@@ -411,3 +411,11 @@ impl LoadedSystem {
         Execution::new(self, opts)
     }
 }
+
+// A loaded system is shared by the workers of a study; an execution moves to a worker thread.
+const _: fn() = || {
+    fn shared<T: Send + Sync>() {}
+    fn movable<T: Send>() {}
+    shared::<LoadedSystem>();
+    movable::<Execution>();
+};
