@@ -53,17 +53,23 @@ pub fn folders() -> Vec<PathBuf> {
 
 extern "C" {
     fn signal(signum: std::ffi::c_int, handler: usize) -> usize;
+    fn raise(signum: std::ffi::c_int) -> std::ffi::c_int;
 }
+const SIG_DFL: usize = 0;
 const SIGABRT: std::ffi::c_int = 6;
 
 extern "C" fn on_abort(_sig: std::ffi::c_int) {
-    // Best effort while the process dies (an FMU aborted it); `abort` then re-raises with the
-    // default action.
+    // Best effort while the process dies (an FMU aborted it), then die of the signal.
     remove_all();
+    // SAFETY: restoring the default action and re-raising are async-signal-safe.
+    unsafe {
+        signal(SIGABRT, SIG_DFL);
+        raise(SIGABRT);
+    }
 }
 
 /// Installs the handlers: SIGINT/SIGTERM/SIGHUP remove the folders and exit with 130 after a
-/// message; SIGABRT removes them and lets the abort go on. For the command line.
+/// message; SIGABRT removes them and the process dies of the signal. For the command line.
 pub fn install_signal_handlers() {
     let _ = ctrlc::set_handler(|| {
         let n = remove_all();

@@ -144,8 +144,9 @@ extern "C" {
 }
 
 #[test]
-fn temporary_folders_are_removed_on_sigint_and_sigterm() {
-    for (sig, name) in [(15, "term"), (2, "int")] {
+fn temporary_folders_are_removed_on_sigint_sigterm_and_sigabrt() {
+    use std::os::unix::process::ExitStatusExt;
+    for (sig, name) in [(15, "term"), (2, "int"), (6, "abrt")] {
         let dir = scratch(name);
         let ssd = root().join("examples/elevation-step.ssd");
         let out = dir.join("out.csv");
@@ -175,7 +176,12 @@ fn temporary_folders_are_removed_on_sigint_and_sigterm() {
         }
         unsafe { kill(child.id() as i32, sig) };
         let status = child.wait().unwrap();
-        assert_eq!(status.code(), Some(130), "signal {sig}");
+        if sig == 6 {
+            // an abort stays an abort (for the caller), after the cleanup
+            assert_eq!(status.signal(), Some(6), "{status:?}");
+        } else {
+            assert_eq!(status.code(), Some(130), "signal {sig}");
+        }
         assert!(temps().is_empty(), "signal {sig}: left {:?}", temps());
     }
 }
