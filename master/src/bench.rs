@@ -101,7 +101,7 @@ fn bare_run(comps: &mut [BareComponent], order: &[usize], start: f64, h: f64, st
     let mut best = f64::INFINITY;
     let mut t0 = Instant::now();
     for k in 0..steps {
-        if k % CHUNK == 0 && k > 0 {
+        if k.is_multiple_of(CHUNK) && k > 0 {
             best = best.min(t0.elapsed().as_secs_f64() / CHUNK as f64);
             t0 = Instant::now();
         }
@@ -186,7 +186,7 @@ fn master_run(loaded: &LoadedSystem, opts: &RunOptions) -> Result<((f64, f64), u
     let mut k = 0u64;
     while e.step()? {
         k += 1;
-        if k % CHUNK == 0 {
+        if k.is_multiple_of(CHUNK) {
             best = best.min(t0.elapsed().as_secs_f64() / CHUNK as f64);
             t0 = Instant::now();
         }

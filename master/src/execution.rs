@@ -213,7 +213,7 @@ impl CoupledSystem {
     /// Whether component `ci` steps at macro step `k` (multirate schedule).
     #[inline]
     pub fn is_active(&self, ci: usize, k: u64) -> bool {
-        k % self.slots[ci].period == 0
+        k.is_multiple_of(self.slots[ci].period)
     }
     /// Communication step of component `ci` starting at macro step `k`: exactly its period
     /// times the base step (the same value on every step, so that FMUs caching per step size
@@ -335,7 +335,8 @@ impl CoupledSystem {
         for (j, job) in jobs.into_iter().enumerate() {
             buckets[j % n].push(job);
         }
-        let results: Vec<Result<Vec<(usize, f64, StepResult)>, FmuError>> = std::thread::scope(|s| {
+        type Incomplete = Vec<(usize, f64, StepResult)>;
+        let results: Vec<Result<Incomplete, FmuError>> = std::thread::scope(|s| {
             let handles: Vec<_> = buckets
                 .into_iter()
                 .map(|bucket| {
@@ -432,7 +433,7 @@ impl Execution {
         if !(opts.step > 0.0 && opts.step.is_finite()) {
             bail!("--step {} must be positive", opts.step);
         }
-        if !(stop > start) {
+        if stop.partial_cmp(&start) != Some(std::cmp::Ordering::Greater) {
             bail!("stop time {stop} must be after start time {start}");
         }
         if opts.threads == 0 {
@@ -705,7 +706,7 @@ impl Execution {
         }
         let mut active = std::mem::take(&mut self.active);
         active.clear();
-        active.extend((0..self.system.slots.len()).filter(|&ci| k % self.system.slots[ci].period == 0));
+        active.extend((0..self.system.slots.len()).filter(|&ci| k.is_multiple_of(self.system.slots[ci].period)));
         let r = self.algorithm.step(&mut self.system, k, &active);
         self.active = active;
         let complete = r?;
@@ -721,12 +722,12 @@ impl Execution {
 
     fn notify(&mut self, last: bool) -> Result<()> {
         let n = self.steps_done;
-        if self.observers.is_empty() || !(last || self.intervals.iter().any(|&i| n % i == 0)) {
+        if self.observers.is_empty() || !(last || self.intervals.iter().any(|&i| n.is_multiple_of(i))) {
             return Ok(());
         }
         self.gather()?;
         for (o, &i) in self.observers.iter_mut().zip(&self.intervals) {
-            if last || n % i == 0 {
+            if last || n.is_multiple_of(i) {
                 o.step_complete(n, self.time, &self.values)?;
             }
         }

@@ -283,7 +283,8 @@ fn feedback_loop_follows_the_exact_discrete_solution_with_both_algorithms() {
         assert_eq!(x.len(), 101);
         // Gauss-Seidel: the gain sees x_k (x has no feedthrough, so G steps first):
         // x_{k+1} = (1 - h) x_k. Jacobi: u lags one step: x_{k+1} = x_k - h x_{k-1}.
-        let mut exact = vec![1.0f64, if lag == 0 { 0.9 } else { 1.0 + 0.1 * -1.0 }];
+        // Both algorithms' first step sees u = -x_0 (set during initialization).
+        let mut exact = vec![1.0f64, 0.9];
         for k in 2..=100 {
             let prev = if lag == 0 { exact[k - 1] } else { exact[k - 2] };
             exact.push(exact[k - 1] - 0.1 * prev);
