@@ -399,6 +399,8 @@ pub struct Execution {
     algorithm: Box<dyn CouplingAlgorithm>,
     observers: Vec<Box<dyn Observer>>,
     intervals: Vec<u64>,
+    /// The last step each observer was given.
+    notified: Vec<u64>,
     columns: Vec<String>,
     values: Vec<f64>,
     active: Vec<usize>,
@@ -540,6 +542,7 @@ impl Execution {
             algorithm,
             observers: Vec::new(),
             intervals: Vec::new(),
+            notified: Vec::new(),
             columns,
             values: vec![0.0; n_values],
             active: Vec::with_capacity(st.components.len()),
@@ -680,6 +683,7 @@ impl Execution {
         self.time = self.system.start;
         self.state = Phase::Running;
         self.intervals = self.observers.iter().map(|o| o.interval().max(1)).collect();
+        self.notified = vec![0; self.observers.len()];
         if !self.observers.is_empty() {
             self.gather()?;
             for o in self.observers.iter_mut() {
@@ -726,9 +730,10 @@ impl Execution {
             return Ok(());
         }
         self.gather()?;
-        for (o, &i) in self.observers.iter_mut().zip(&self.intervals) {
-            if last || n.is_multiple_of(i) {
+        for ((o, &i), seen) in self.observers.iter_mut().zip(&self.intervals).zip(self.notified.iter_mut()) {
+            if (last && *seen != n) || n.is_multiple_of(i) {
                 o.step_complete(n, self.time, &self.values)?;
+                *seen = n;
             }
         }
         Ok(())
@@ -738,8 +743,15 @@ impl Execution {
         let what = self.system.interruption.take().expect("a component that did not complete its step");
         match &what {
             Interruption::Terminated { time, .. } => {
-                self.time = *time;
-                self.steps_done = k + 1;
+                // Ended within the step: a last row at that time; ended at its start: the run
+                // ends with the step before (its row is given to observers that missed it).
+                if *time > self.system.time_at(k) {
+                    self.time = *time;
+                    self.steps_done = k + 1;
+                } else {
+                    self.time = self.system.time_at(k);
+                    self.steps_done = k;
+                }
                 self.state = Phase::Ended;
                 self.early_end = Some(what);
                 self.notify(true)?;
@@ -794,6 +806,9 @@ impl Execution {
         }
         self.steps_done = steps;
         self.time = time;
+        for seen in self.notified.iter_mut() {
+            *seen = (*seen).min(steps);
+        }
         self.system.fetch_all_outputs()?;
         if self.state == Phase::Ended {
             self.state = Phase::Running;

@@ -419,3 +419,7 @@ const _: fn() = || {
     shared::<LoadedSystem>();
     movable::<Execution>();
 };
+
+// Where these were before the split.
+pub use crate::observer::{ColumnStats, Summary};
+pub use crate::simulation::{run, run_with_summary, Simulation};

@@ -30,6 +30,7 @@ struct IntegratorInstance {
     u: f64,
     terminate_at: f64,
     discard_at: f64,
+    end_before: f64,
     saved: Vec<f64>,
     calls: Calls,
 }
@@ -45,6 +46,7 @@ impl Model for Integrator {
             u: 0.0,
             terminate_at: 0.0,
             discard_at: 0.0,
+            end_before: 0.0,
             saved: vec![],
             calls: self.calls.clone(),
         }))
@@ -62,6 +64,7 @@ fn integrator(calls: &Calls) -> Arc<dyn Model> {
                 var("x", 1, Causality::Output, false),
                 var("terminate_at", 2, Causality::Parameter, false),
                 var("discard_at", 3, Causality::Parameter, false),
+                var("end_before", 4, Causality::Parameter, false),
             ],
             can_save_state: true,
         },
@@ -121,6 +124,10 @@ impl Component for IntegratorInstance {
             return Ok(StepResult::Discarded { last_successful_time: Some(t), messages: vec!["too far".into()] });
         }
         self.x += h * self.u;
+        if self.end_before > 0.0 && t >= self.end_before {
+            // asks to end without doing this step (as pythonfmu's FMUs do when a step fails)
+            return Ok(StepResult::Terminated { time: t, messages: vec!["no more data".into()] });
+        }
         if self.terminate_at > 0.0 && t + h >= self.terminate_at {
             return Ok(StepResult::Terminated { time: t + h, messages: vec!["reached the end of the data".into()] });
         }
@@ -132,7 +139,8 @@ impl Component for IntegratorInstance {
                 0 => self.u,
                 1 => self.x,
                 2 => self.terminate_at,
-                _ => self.discard_at,
+                3 => self.discard_at,
+                _ => self.end_before,
             };
         }
         Ok(())
@@ -143,6 +151,7 @@ impl Component for IntegratorInstance {
                 0 => self.u = x,
                 2 => self.terminate_at = x,
                 3 => self.discard_at = x,
+                4 => self.end_before = x,
                 _ => return unsupported(&self.name, "fmi2SetReal of an output"),
             }
         }
@@ -380,6 +389,26 @@ fn a_component_asking_to_terminate_ends_the_run_cleanly_at_its_time() {
     assert_eq!(s.times.len(), 6);
     assert_eq!(*s.times.last().unwrap(), end.time);
     assert!((s.column("I.x").unwrap()[5] - 0.9f64.powi(5)).abs() < 1e-15);
+}
+
+#[test]
+fn ending_at_the_start_of_a_step_keeps_every_row_once() {
+    let calls = Calls::default();
+    let sys = feedback(&calls, "-1");
+    let mut e = sys.instantiate(&RunOptions { sets: vec!["I.end_before=0.5".into()], ..opts(0.0, 2.0, 0.1) }).unwrap();
+    let every = TimeSeriesRecorder::columns(&["I.x"], 1);
+    let coarse = TimeSeriesRecorder::columns(&["I.x"], 4);
+    let (s1, s4) = (every.series(), coarse.series());
+    e.add_observer(Box::new(every));
+    e.add_observer(Box::new(coarse));
+    let end = e.run().unwrap();
+    assert!((end.time - 0.5).abs() < 1e-15 && end.steps == 5, "{end:?}");
+    let t1 = s1.lock().unwrap().times.clone();
+    assert_eq!(t1.len(), 6, "{t1:?}");
+    // every 4 steps: 0, 0.4, and the last row at the end time
+    let t4 = s4.lock().unwrap().times.clone();
+    assert_eq!(t4.len(), 3, "{t4:?}");
+    assert_eq!(t4[2], end.time);
 }
 
 #[test]
