@@ -731,7 +731,7 @@ impl Execution {
         }
         self.gather()?;
         for ((o, &i), seen) in self.observers.iter_mut().zip(&self.intervals).zip(self.notified.iter_mut()) {
-            if (last && *seen != n) || n.is_multiple_of(i) {
+            if *seen != n && (last || n.is_multiple_of(i)) {
                 o.step_complete(n, self.time, &self.values)?;
                 *seen = n;
             }

@@ -401,8 +401,15 @@ fn ending_at_the_start_of_a_step_keeps_every_row_once() {
     let (s1, s4) = (every.series(), coarse.series());
     e.add_observer(Box::new(every));
     e.add_observer(Box::new(coarse));
+    let csv = std::env::temp_dir().join(format!("aerostat-in-process-{}.csv", std::process::id()));
+    e.add_observer(Box::new(aerostat_master::observer::CsvWriter::create(&csv, 1).unwrap()));
     let end = e.run().unwrap();
     assert!((end.time - 0.5).abs() < 1e-15 && end.steps == 5, "{end:?}");
+    // the CSV (which does not drop repeated times) has header + 6 rows, the last at 0.5 s
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let _ = std::fs::remove_file(&csv);
+    let times: Vec<&str> = text.lines().skip(1).map(|l| l.split(',').next().unwrap()).collect();
+    assert_eq!(times, ["0.0", "0.1", "0.2", "0.30000000000000004", "0.4", "0.5"]);
     let t1 = s1.lock().unwrap().times.clone();
     assert_eq!(t1.len(), 6, "{t1:?}");
     // every 4 steps: 0, 0.4, and the last row at the end time
