@@ -327,7 +327,13 @@ impl Instance {
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), FmuError> {
         match self.do_step_with(t, h, false)? {
             StepResult::Complete => Ok(()),
-            _ => Err(self.failure("fmi2DoStep", DISCARD)),
+            StepResult::Terminated { messages, .. } | StepResult::Discarded { messages, .. } => Err(FmuError::Call {
+                fmu: format!("{} ({})", self.name, self.fmu.path.display()),
+                call: "fmi2DoStep".into(),
+                status: DISCARD,
+                time: t,
+                messages,
+            }),
         }
     }
 

@@ -138,7 +138,7 @@ fn real_main() -> Result<()> {
                 let md = stats.markdown(&format!("{} — run summary", system.display()));
                 eprintln!("{md}");
                 if !path.is_empty() {
-                    std::fs::write(&path, &md)?;
+                    std::fs::write(&path, &md).map_err(|e| anyhow::anyhow!("writing the summary {path}: {e}"))?;
                     eprintln!("aerostat: wrote {path}");
                 }
             }
