@@ -141,6 +141,23 @@ pub enum Interruption {
     Discarded { component: String, time: f64, step: f64, last_successful_time: Option<f64>, messages: Vec<String> },
 }
 
+impl std::fmt::Display for Interruption {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let log = |m: &[String]| if m.is_empty() { String::new() } else { format!("\n  FMU log: {}", m.join("\n  FMU log: ")) };
+        match self {
+            Interruption::Terminated { component, time, messages } => write!(
+                f,
+                "{component} asked to end the simulation at t = {time} s (fmi2DoStep returned fmi2Discard with fmi2Terminated); the run ended there{}",
+                log(messages)
+            ),
+            Interruption::Discarded { component, time, step, last_successful_time, messages } => {
+                let reached = last_successful_time.map(|t| format!(" (it reached t = {t} s)")).unwrap_or_default();
+                write!(f, "{component}: fmi2DoStep returned fmi2Discard at t = {time} s for a step of {step} s{reached}{}", log(messages))
+            }
+        }
+    }
+}
+
 /// An instantiated system: components with their ports, the connections and the fixed-step
 /// schedule (base step `h`, per-component periods for multirate).
 pub struct CoupledSystem {
@@ -150,6 +167,9 @@ pub struct CoupledSystem {
     stop: f64,
     h: f64,
     total: u64,
+    /// Number of whole base steps from start to stop (`total`, or one less when the last step
+    /// is shorter).
+    full: u64,
     timed: bool,
     /// Whether a saved state may still be restored (then `fmi2DoStep` gets
     /// `noSetFMUStatePriorToCurrentPoint = fmi2False`).
@@ -184,38 +204,52 @@ impl CoupledSystem {
     pub fn total_steps(&self) -> u64 {
         self.total
     }
-    /// Time at base step `k` (exact multiple of the step, clamped to the stop time).
+    /// Time at base step `k`: `start + k h` (no accumulated sum, so no drift), clamped to the
+    /// stop time.
+    #[inline]
     pub fn time_at(&self, k: u64) -> f64 {
         (self.start + k as f64 * self.h).min(self.stop)
     }
     /// Whether component `ci` steps at macro step `k` (multirate schedule).
+    #[inline]
     pub fn is_active(&self, ci: usize, k: u64) -> bool {
-        k % self.slots[ci].period == 0
+        k.is_multiple_of(self.slots[ci].period)
     }
-    /// Communication step of component `ci` starting at macro step `k`: its period times the
-    /// base step, shortened to end at the stop time.
+    /// Communication step of component `ci` starting at macro step `k`: exactly its period
+    /// times the base step (the same value on every step, so that FMUs caching per step size
+    /// hit), except a last step that ends at the stop time when the run is not a whole number
+    /// of steps.
+    #[inline]
     pub fn span(&self, ci: usize, k: u64) -> f64 {
         let p = self.slots[ci].period;
-        self.time_at((k + p).min(self.total)) - self.time_at(k)
+        if k + p <= self.full {
+            p as f64 * self.h
+        } else {
+            self.stop - self.time_at(k)
+        }
     }
 
     /// Copies the latest gathered outputs of `ci`'s producers into `ci`'s input buffers.
     #[inline]
     pub fn fill_inputs(&mut self, ci: usize) {
-        let slot = &self.slots[ci];
-        if slot.links_in.is_empty() {
-            return;
-        }
-        let mut inputs = std::mem::take(&mut self.slots[ci].inputs);
-        for l in &self.slots[ci].links_in {
+        for j in 0..self.slots[ci].links_in.len() {
+            let l = self.slots[ci].links_in[j];
             let o = &self.slots[l.from].outputs;
             match l.ty {
-                VarType::Real => inputs.real[l.to_pos] = o.real[l.from_pos],
-                VarType::Integer => inputs.integer[l.to_pos] = o.integer[l.from_pos],
-                _ => inputs.boolean[l.to_pos] = o.boolean[l.from_pos],
+                VarType::Real => {
+                    let v = o.real[l.from_pos];
+                    self.slots[ci].inputs.real[l.to_pos] = v;
+                }
+                VarType::Integer => {
+                    let v = o.integer[l.from_pos];
+                    self.slots[ci].inputs.integer[l.to_pos] = v;
+                }
+                _ => {
+                    let v = o.boolean[l.from_pos];
+                    self.slots[ci].inputs.boolean[l.to_pos] = v;
+                }
             }
         }
-        self.slots[ci].inputs = inputs;
     }
 
     /// Sets `ci`'s input buffers on the component.
@@ -301,7 +335,8 @@ impl CoupledSystem {
         for (j, job) in jobs.into_iter().enumerate() {
             buckets[j % n].push(job);
         }
-        let results: Vec<Result<Vec<(usize, f64, StepResult)>, FmuError>> = std::thread::scope(|s| {
+        type Incomplete = Vec<(usize, f64, StepResult)>;
+        let results: Vec<Result<Incomplete, FmuError>> = std::thread::scope(|s| {
             let handles: Vec<_> = buckets
                 .into_iter()
                 .map(|bucket| {
@@ -364,6 +399,8 @@ pub struct Execution {
     algorithm: Box<dyn CouplingAlgorithm>,
     observers: Vec<Box<dyn Observer>>,
     intervals: Vec<u64>,
+    /// The last step each observer was given.
+    notified: Vec<u64>,
     columns: Vec<String>,
     values: Vec<f64>,
     active: Vec<usize>,
@@ -398,8 +435,27 @@ impl Execution {
         if !(opts.step > 0.0 && opts.step.is_finite()) {
             bail!("--step {} must be positive", opts.step);
         }
-        if !(stop > start) {
+        if stop.partial_cmp(&start) != Some(std::cmp::Ordering::Greater) {
             bail!("stop time {stop} must be after start time {start}");
+        }
+        if opts.threads == 0 {
+            bail!("--threads 0: at least one thread is needed");
+        }
+        if let Some(dt) = opts.output_interval {
+            if !(dt > 0.0 && dt.is_finite()) {
+                bail!("--output-interval {dt} must be positive");
+            }
+        }
+        if !start.is_finite() || !stop.is_finite() {
+            bail!("start {start} and stop {stop} must be finite");
+        }
+        let steps = (stop - start) / opts.step;
+        if steps > crate::system::MAX_STEPS && !opts.force {
+            bail!(
+                "--step {} from {start} to {stop} s takes {steps:.3e} macro steps, more than {:.0e}; pass --force to run it anyway",
+                opts.step,
+                crate::system::MAX_STEPS
+            );
         }
         if opts.threads > 1 && opts.algorithm != Algorithm::Jacobi {
             bail!("--threads {} needs --algorithm jacobi (Gauss-Seidel steps components in order)", opts.threads);
@@ -412,6 +468,9 @@ impl Execution {
                 bail!("component step {name}={h}: must be a positive integer multiple of the base step {}", opts.step);
             }
             let ci = sys.component_index(name).ok_or_else(|| anyhow!("component step {name}={h}: no component `{name}`"))?;
+            if *h > (stop - start) * (1.0 + 1e-9) {
+                bail!("component step {name}={h} is longer than the run ({start} to {stop} s)");
+            }
             periods[ci] = period as u64;
         }
         let mut sets = Vec::new();
@@ -457,7 +516,9 @@ impl Execution {
                 to.producers.push(c.from);
             }
         }
-        let total = ((stop - start) / opts.step - 1e-9).ceil().max(1.0) as u64;
+        // Whole steps within a relative 1e-9 of the stop time (what the FMUs accept as reaching it).
+        let total = (steps - 1e-9).ceil().max(1.0) as u64;
+        let full = ((steps + 1e-9).floor() as u64).min(total);
         let threads = opts.threads.max(1);
         let system = CoupledSystem {
             slots,
@@ -466,6 +527,7 @@ impl Execution {
             stop,
             h: opts.step,
             total,
+            full,
             timed: opts.profile || (threads > 1 && opts.parallel_threshold_ns > 0.0),
             may_restore: false,
             interruption: None,
@@ -480,6 +542,7 @@ impl Execution {
             algorithm,
             observers: Vec::new(),
             intervals: Vec::new(),
+            notified: Vec::new(),
             columns,
             values: vec![0.0; n_values],
             active: Vec::with_capacity(st.components.len()),
@@ -620,6 +683,7 @@ impl Execution {
         self.time = self.system.start;
         self.state = Phase::Running;
         self.intervals = self.observers.iter().map(|o| o.interval().max(1)).collect();
+        self.notified = vec![0; self.observers.len()];
         if !self.observers.is_empty() {
             self.gather()?;
             for o in self.observers.iter_mut() {
@@ -646,7 +710,7 @@ impl Execution {
         }
         let mut active = std::mem::take(&mut self.active);
         active.clear();
-        active.extend((0..self.system.slots.len()).filter(|&ci| k % self.system.slots[ci].period == 0));
+        active.extend((0..self.system.slots.len()).filter(|&ci| k.is_multiple_of(self.system.slots[ci].period)));
         let r = self.algorithm.step(&mut self.system, k, &active);
         self.active = active;
         let complete = r?;
@@ -662,13 +726,14 @@ impl Execution {
 
     fn notify(&mut self, last: bool) -> Result<()> {
         let n = self.steps_done;
-        if self.observers.is_empty() || !(last || self.intervals.iter().any(|&i| n % i == 0)) {
+        if self.observers.is_empty() || !(last || self.intervals.iter().any(|&i| n.is_multiple_of(i))) {
             return Ok(());
         }
         self.gather()?;
-        for (o, &i) in self.observers.iter_mut().zip(&self.intervals) {
-            if last || n % i == 0 {
+        for ((o, &i), seen) in self.observers.iter_mut().zip(&self.intervals).zip(self.notified.iter_mut()) {
+            if *seen != n && (last || n.is_multiple_of(i)) {
                 o.step_complete(n, self.time, &self.values)?;
+                *seen = n;
             }
         }
         Ok(())
@@ -678,17 +743,23 @@ impl Execution {
         let what = self.system.interruption.take().expect("a component that did not complete its step");
         match &what {
             Interruption::Terminated { time, .. } => {
-                self.time = *time;
-                self.steps_done = k + 1;
+                // Ended within the step: a last row at that time; ended at its start: the run
+                // ends with the step before (its row is given to observers that missed it).
+                if *time > self.system.time_at(k) {
+                    self.time = *time;
+                    self.steps_done = k + 1;
+                } else {
+                    self.time = self.system.time_at(k);
+                    self.steps_done = k;
+                }
                 self.state = Phase::Ended;
                 self.early_end = Some(what);
                 self.notify(true)?;
                 Ok(false)
             }
-            Interruption::Discarded { component, time, step, last_successful_time, messages } => {
-                let log = if messages.is_empty() { String::new() } else { format!("\n  FMU log: {}", messages.join("\n  FMU log: ")) };
-                let reached = last_successful_time.map(|t| format!(" (it reached t = {t} s)")).unwrap_or_default();
-                bail!("{component}: fmi2DoStep returned fmi2Discard at t = {time} s for a step of {step} s{reached}{log}")
+            Interruption::Discarded { .. } => {
+                self.time = self.system.time_at(k);
+                bail!("{what}")
             }
         }
     }
@@ -735,6 +806,9 @@ impl Execution {
         }
         self.steps_done = steps;
         self.time = time;
+        for seen in self.notified.iter_mut() {
+            *seen = (*seen).min(steps);
+        }
         self.system.fetch_all_outputs()?;
         if self.state == Phase::Ended {
             self.state = Phase::Running;

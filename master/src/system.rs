@@ -75,7 +75,13 @@ pub struct RunOptions {
     pub parallel_threshold_ns: f64,
     /// Measure the wall time of every component step (clock reads per step).
     pub profile: bool,
+    /// Run even when the run takes more than [`MAX_STEPS`] macro steps.
+    pub force: bool,
 }
+
+/// Macro steps a run may take without [`RunOptions::force`] (a step too small by mistake would
+/// otherwise run for hours).
+pub const MAX_STEPS: f64 = 1e8;
 
 impl Default for RunOptions {
     fn default() -> Self {
@@ -92,6 +98,7 @@ impl Default for RunOptions {
             threads: 1,
             parallel_threshold_ns: 2.0e5,
             profile: false,
+            force: false,
         }
     }
 }
@@ -170,10 +177,13 @@ pub struct SystemStructure {
 /// as wanted with [`Self::instantiate`]. Shareable between threads.
 pub struct LoadedSystem {
     pub path: PathBuf,
-    pub source: SystemSource,
+    /// Where the system was read from (`None` for one built from models in memory).
+    pub source: Option<SystemSource>,
     pub description: SystemDescription,
     pub structure: SystemStructure,
     pub models: Vec<Arc<dyn Model>>,
+    /// For each model loaded from an FMI 2.0 FMU, the FMU (for direct use, e.g. the bench).
+    pub fmus: Vec<Option<Arc<Fmu>>>,
 }
 
 impl LoadedSystem {
@@ -183,6 +193,7 @@ impl LoadedSystem {
         let (source, description) = SystemSource::open(path, &opts.fmu_dir)?;
         let mut by_file: HashMap<PathBuf, usize> = HashMap::new();
         let mut models: Vec<Arc<dyn Model>> = Vec::new();
+        let mut fmus = Vec::new();
         let mut components = Vec::new();
         for c in &description.components {
             let file = source.resolve(&c.source);
@@ -191,7 +202,8 @@ impl LoadedSystem {
                 None => {
                     let fmu = Fmu::load(&file)
                         .with_context(|| format!("{}: component {} (source {})", path.display(), c.name, c.source))?;
-                    models.push(Arc::new(Fmi2Model::new(fmu)));
+                    models.push(Arc::new(Fmi2Model::new(fmu.clone())));
+                    fmus.push(Some(fmu));
                     by_file.insert(file.clone(), models.len() - 1);
                     models.len() - 1
                 }
@@ -200,7 +212,7 @@ impl LoadedSystem {
         }
         let mut loaded = LoadedSystem {
             path: path.to_path_buf(),
-            source,
+            source: Some(source),
             structure: SystemStructure {
                 name: description.name.clone(),
                 components,
@@ -209,6 +221,34 @@ impl LoadedSystem {
                 ..Default::default()
             },
             description,
+            models,
+            fmus,
+        };
+        loaded.resolve()?;
+        Ok(loaded)
+    }
+
+    /// A system of models already in memory (e.g. in-process Rust models): `description` names
+    /// the components, connections and parameters; `models[i]` is the model of
+    /// `description.components[i]` (its `source` is not read). `label` names the system in messages.
+    pub fn from_models(label: &str, description: SystemDescription, models: Vec<Arc<dyn Model>>) -> Result<LoadedSystem> {
+        if models.len() != description.components.len() {
+            bail!("{label}: {} models for {} components", models.len(), description.components.len());
+        }
+        let components =
+            description.components.iter().enumerate().map(|(i, c)| ComponentDecl { name: c.name.clone(), model: i }).collect();
+        let mut loaded = LoadedSystem {
+            path: PathBuf::from(label),
+            source: None,
+            structure: SystemStructure {
+                name: description.name.clone(),
+                components,
+                start_time: description.start_time,
+                stop_time: description.stop_time,
+                ..Default::default()
+            },
+            description,
+            fmus: vec![None; models.len()],
             models,
         };
         loaded.resolve()?;
@@ -237,6 +277,48 @@ impl LoadedSystem {
 
     fn resolve(&mut self) -> Result<()> {
         let path = self.path.display().to_string();
+        let mut names = std::collections::HashSet::new();
+        for c in &self.description.components {
+            if !names.insert(c.name.as_str()) {
+                bail!("{path}: two components are named `{}` (component names must be unique)", c.name);
+            }
+        }
+        for (ci, c) in self.description.components.iter().enumerate() {
+            let iface = self.interface(ci);
+            for k in &c.connectors {
+                let v = iface.variable(&k.name).ok_or_else(|| {
+                    anyhow!("{path}: component {} declares connector `{}`, which {} has no variable of", c.name, k.name, iface.identifier)
+                })?;
+                let kind_ok = match k.kind.as_str() {
+                    "input" => v.causality == Causality::Input,
+                    "output" => v.causality == Causality::Output,
+                    "parameter" => v.causality == Causality::Parameter,
+                    "calculatedParameter" => v.causality == Causality::CalculatedParameter,
+                    _ => false,
+                };
+                if !kind_ok {
+                    bail!(
+                        "{path}: connector {}.{} is declared kind=\"{}\" but the FMU's variable has causality {}",
+                        c.name,
+                        k.name,
+                        k.kind,
+                        v.causality.as_str()
+                    );
+                }
+                if let Some(t) = &k.type_name {
+                    let type_ok = t == v.var_type.as_str() || (t == "Enumeration" && v.var_type == VarType::Integer);
+                    if !type_ok {
+                        bail!(
+                            "{path}: connector {}.{} is declared {t} but the FMU's variable is {}",
+                            c.name,
+                            k.name,
+                            v.var_type.as_str()
+                        );
+                    }
+                }
+            }
+        }
+        let mut fed = std::collections::HashSet::new();
         let mut connections = Vec::new();
         for conn in &self.description.connections {
             let find = |elem: &str, conn_name: &str, want: Causality| -> Result<(usize, u32, VarType)> {
@@ -267,6 +349,13 @@ impl LoadedSystem {
             }
             if from_ty == VarType::String {
                 bail!("{path}: connection {}.{}: String connections are not supported", conn.start_element, conn.start_connector);
+            }
+            if !fed.insert((to, to_vr)) {
+                bail!(
+                    "{path}: input {}.{} has more than one incoming connection (at most one is allowed)",
+                    conn.end_element,
+                    conn.end_connector
+                );
             }
             connections.push(Connection { from, from_vr, to, to_vr, var_type: from_ty });
         }
@@ -322,3 +411,15 @@ impl LoadedSystem {
         Execution::new(self, opts)
     }
 }
+
+// A loaded system is shared by the workers of a study; an execution moves to a worker thread.
+const _: fn() = || {
+    fn shared<T: Send + Sync>() {}
+    fn movable<T: Send>() {}
+    shared::<LoadedSystem>();
+    movable::<Execution>();
+};
+
+// Where these were before the split.
+pub use crate::observer::{ColumnStats, Summary};
+pub use crate::simulation::{run, run_with_summary, Simulation};
