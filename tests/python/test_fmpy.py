@@ -142,18 +142,22 @@ def test_master_runs_an_fmu_exported_by_pythonfmu(pygain_dir, aerostat):
     assert r["ElevationDrive.angle"][-1] > 0.05
 
 
-def test_master_reports_a_failing_foreign_fmu_and_keeps_the_rows(pygain_dir, aerostat):
+def test_master_ends_cleanly_when_a_foreign_fmu_asks_to_terminate_and_keeps_the_rows(pygain_dir, aerostat):
+    # pythonfmu answers the failing step with fmi2Discard and fmi2Terminated = true: the FMI 2.0
+    # early end, which the master (like fmpy) takes as the end of the run at that time.
     out = pygain_dir / "fail.csv"
     p = run_aerostat(
         ["run", pygain_dir / "pygain.ssd", "--fmu-dir", pygain_dir, "--stop", 5, "--step", 0.1,
          "--set", "Controller.elevation_demand=1", "--set", "PyGain.fail_time=0.5", "--output", out],
         {"LD_PRELOAD": libpython()},
     )
-    assert p.returncode != 0
-    print(p.stderr)
-    for needle in ["PyGain", "fmi2DoStep", "t = 0.5"]:
-        assert needle in p.stderr, p.stderr
+    assert p.returncode == 0, p.stderr
+    said = p.stdout + p.stderr
+    print(said)
+    for needle in ["PyGain", "end the simulation", "t = 0.5"]:
+        assert needle in said, said
     r = read_csv(out)
+    # rows 0 ... 0.5, none repeated
     np.testing.assert_allclose(r["time"], np.arange(0, 0.55, 0.1), atol=1e-12)
 
 
