@@ -40,7 +40,18 @@ FMPY_LATE_TOL = {
     "azimuth-fans-wheel": 1.0,     # fan/wheel switching shifted by the lost first step: runs, finite
     "azimuth-pure-torque": 1e-2,   # the lost first step of torque still shows in the settling demand (1.4e-3)
     "elevation-step": 5e-3,        # angle offset = one step at the no-load rate, 0.0224 rad/s x 0.0625 s
-    "aerostat-gust": 5e-2,
+    # Thermal systems: fmpy's first step also gives Thermal zero irradiance and zero Sun vectors (a
+    # dark step; its unusable zero air inputs are held from initialisation with a warning), which
+    # leaves a thermal trace with time constants of hours: the gas temperature keeps 0.6 K of it,
+    # and the super-pressure (a small difference of large pressures) and the net lift that feeds
+    # the Tether keep it relatively larger over these short windows.
+    "thermal-midsummer": 5e-2,     # measured 2.4e-2 (Thermal.ballonet_temperature, 6.2 K; gas 0.61 K)
+    "aerostat-midsummer": 1.0,     # measured 0.56 (Thermal.superpressure), net lift 3.0e-2
+    "aerostat-limit": 1.0,         # measured 0.56 (Thermal.superpressure), net lift 3.0e-2
+    # The dynamic Tether is also released from zero net lift for fmpy's first step: the tether
+    # swings from there, and the fans switch on that swing, so the gust window is another run.
+    # It must run to the end with finite outputs; no agreement is asserted.
+    "aerostat-gust": None,
 }
 FMPY_DEFAULT_TOL = 1e-9
 
@@ -125,14 +136,9 @@ def test_ecos_runs_the_packaged_system_as_shipped(name, master_runs):
 
 
 # Systems with Thermal: fmpy's first step sets Thermal's air temperature, pressure and ground
-# temperature to 0, below their declared minimum, and the FMU refuses them (fmi2SetReal status 3).
-# Thermal is being changed to accept unusable values with a warning; strict, so that the change
-# shows here as XPASS and these marks are removed.
-THERMAL_REFUSES_ZEROS = pytest.mark.xfail(
-    strict=True, reason="Thermal refuses the unpropagated zero inputs of fmpy's first step (fmi2SetReal status 3)")
-FMPY_SYSTEMS = [pytest.param(n, marks=THERMAL_REFUSES_ZEROS)
-                if n in ("aerostat-gust", "aerostat-limit", "aerostat-midsummer", "thermal-midsummer") else n
-                for n in SYSTEMS]
+# temperature to 0 (unpropagated connectors); Thermal holds its initialisation's inputs for that
+# one step with a warning, so these systems run in fmpy as shipped.
+FMPY_SYSTEMS = SYSTEMS
 
 
 @pytest.mark.parametrize("name", FMPY_SYSTEMS)
@@ -154,8 +160,11 @@ def test_fmpy_runs_the_packaged_system_as_shipped(name, master_runs):
     print(f"\n{name}: fmpy vs aerostat {I.describe(a)}; last quarter {late.worst_rel:.1e} ({late.worst_column})")
     for col in fm:
         assert np.all(np.isfinite(fm[col])), col
+    tol = FMPY_LATE_TOL.get(name, FMPY_DEFAULT_TOL)
+    if tol is None:
+        return
     for col, (d, r) in late.per_column.items():
-        assert r <= FMPY_LATE_TOL.get(name, FMPY_DEFAULT_TOL), (col, d, r)
+        assert r <= tol, (col, d, r)
 
 
 # ---------------------------------------------------------------------------- FMUs
