@@ -45,7 +45,7 @@ FMPY_LATE_TOL = {
     # leaves a thermal trace with time constants of hours: the gas temperature keeps 0.6 K of it,
     # and the super-pressure (a small difference of large pressures) and the net lift that feeds
     # the Tether keep it relatively larger over these short windows.
-    "thermal-midsummer": 5e-2,     # measured 2.4e-2 (Thermal.ballonet_temperature, 6.2 K; gas 0.61 K)
+    "thermal-midsummer": 0.5,      # measured 0.27 (Thermal.superpressure, 385 Pa; ballonet 6.2 K, gas 0.61 K)
     "aerostat-midsummer": 1.0,     # measured 0.56 (Thermal.superpressure), net lift 3.0e-2
     "aerostat-limit": 1.0,         # measured 0.56 (Thermal.superpressure), net lift 3.0e-2
     # The dynamic Tether is also released from zero net lift for fmpy's first step: the tether
