@@ -262,6 +262,8 @@ impl Thermal {
             valve_cd: self.valve_discharge_coefficient,
             max_substep: self.max_substep,
             membrane_volume: self.membrane_volume,
+            clamp_ir_transmittance: self.clamp_ir_transmittance,
+            diffuse_clipping: self.diffuse_clipping,
             ..Config::default()
         }
     }

@@ -119,11 +119,15 @@ impl Model {
         let q_irs = SIGMA * sky_temperature(inp.t_air, inp.rh).powi(4); // eqs 5.24–5.26
         let s = crate::mesh::unit_or_zero(inp.sun);
         let gdir = crate::mesh::unit_or_zero(inp.ground);
+        let diffuse_model =
+            if self.cfg.diffuse_clipping { solar::diffuse::DiffuseModel::Thesis } else { solar::diffuse::DiffuseModel::ViewFactor };
         let incident = |n: V3, a: f64| -> (f64, f64) {
             let ct = dot(n, s).max(0.0); // eq 5.13
             let cphi_raw = dot(n, gdir);
-            let cphi = if self.cfg.diffuse_clipping { cphi_raw.max(0.0) } else { cphi_raw };
-            let p = a * (inp.direct * ct + inp.diffuse * 0.5 * (1.0 - cphi) + inp.reflected * 0.5 * (1.0 + cphi)); // 5.14–5.16
+            // eqs 5.14–5.16: the suite's one diffuse / ground-reflected law (eq 3.12 per element),
+            // clipped as the thesis' A.17 when `diffuse_clipping` is set.
+            let sky_ground = solar::diffuse::element_irradiance(diffuse_model, inp.diffuse, inp.reflected, cphi_raw);
+            let p = a * (inp.direct * ct + sky_ground);
             let earth = 0.5 * (1.0 + cphi_raw); // eq 5.23 (see README)
             (p, earth)
         };
