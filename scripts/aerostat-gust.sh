@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Along-track gust at maximum solar elevation (issue 8; thesis 4.5.2, 4.9, Fig 4.50): examples/aerostat-gust.ssd,
+# Along-track gust at maximum solar elevation (thesis 4.5.2, 4.9, Fig 4.50): examples/aerostat-gust.ssd,
 # the whole aerostat from 11:37:25 UTC tracking in the mean wind, the dynamic Tether's 10.5 m/s gust peaking at
 # solar noon (t = 1800 s) tilting the tether towards the Sun. Base step 0.05 s (Controller, drives), dynamic
 # Tether 0.1 s, SolarArray 1 s, Thermal 20 s; one hour. Writes results/aerostat-gust.{csv,md,*.png}.

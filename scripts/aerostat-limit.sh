@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Limit condition (issue 8; thesis 4.9, Figs 4.48-4.49): examples/aerostat-limit.ssd, the whole aerostat with
+# Limit condition (thesis 4.9, Figs 4.48-4.49): examples/aerostat-limit.ssd, the whole aerostat with
 # the Controller's tether fixed at 27.47 deg South over midsummer, 03:30-20:30 UTC, multirate as
 # scripts/aerostat-midsummer.sh. Writes results/aerostat-limit.{csv,md} and results/aerostat-limit-*.png.
 # Honours CARGO_TARGET_DIR. Usage: scripts/aerostat-limit.sh [--no-build]

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Whole aerostat over midsummer (issue 8; thesis 4.9, 5.6, Figs 4.46-4.47, 5.9-5.12): the seven FMUs of
+# Whole aerostat over midsummer (thesis 4.9, 5.6, Figs 4.46-4.47, 5.9-5.12): the seven FMUs of
 # examples/aerostat-midsummer.ssd from 03:30 UTC to 20:30 UTC, multirate (Controller and drives 0.05 s,
 # Atmosphere 0.05 s, static Tether and SolarArray 1 s, Thermal 20 s), and the same day without thermal coupling
 # (examples/aerostat-midsummer-uncoupled.ssd, cells at 298.15 K). Writes results/aerostat-midsummer*.{csv,png}

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The annual-energy scenario of issue 8 (thesis 4.2, Fig 4.1): every day of 2026 at 6 km for a
+# The annual-energy scenario (thesis 4.2, Fig 4.1): every day of 2026 at 6 km for a
 # Sun-tracking and a vertical-facing spherical-cap array, days run in parallel.
 #
 #   scripts/annual-energy.sh [annual-energy args, e.g. --threads 2 --step 60 --days 80,172]

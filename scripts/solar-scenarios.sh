@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# SolarArray scenarios of thesis 3.4 (issue 4): Table 3.1, Fig 3.7 and Figs 3.8-3.9.
+# SolarArray scenarios of thesis 3.4: Table 3.1, Fig 3.7 and Figs 3.8-3.9.
 #
 #   scripts/solar-scenarios.sh            # writes results/solar-*.csv, .md and .png, prints Table 3.1
 #

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Tether FMU scenarios (issue 5): packages the FMUs, runs examples/tether-mean-wind.ssd and
+# Tether FMU scenarios: packages the FMUs, runs examples/tether-mean-wind.ssd and
 # examples/tether-gust.ssd through the aerostat master, exports the node shapes and writes the
 # CSVs and PNGs into results/:
 #   tether-mean-wind.csv, tether-mean-wind-inclination.png  static vs dynamic at rest, 1 h

@@ -1,4 +1,4 @@
-"""The annual-energy scenario (issue 8, thesis 4.2, Fig 4.1): fmpy's SSP simulation of the packaged
+"""The annual-energy scenario (thesis 4.2, Fig 4.1): fmpy's SSP simulation of the packaged
 target/ssp/annual-energy.ssp against `aerostat` on a short window, 21 June 2026 09:00-15:00 UTC
 at 60 s, single step size.
 

@@ -1,4 +1,4 @@
-"""AzimuthDrive FMU from fmpy (issue 6): validation, default experiment, the pure-torque mode
+"""AzimuthDrive FMU from fmpy: validation, default experiment, the pure-torque mode
 against J theta'' = tau, and the fans + wheel mode delivering a 500 N m demand."""
 import math
 

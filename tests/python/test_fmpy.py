@@ -1,4 +1,4 @@
-"""fmpy interop (issue 2): validation, standalone simulation, SSP run against the master, and
+"""fmpy interop: validation, standalone simulation, SSP run against the master, and
 the master driving an FMU made by another tool (pythonfmu)."""
 import csv
 import math

@@ -1,4 +1,4 @@
-"""Whole-aerostat systems (issue 8) in fmpy's SSP loop against `aerostat` (Jacobi, same step).
+"""Whole-aerostat systems in fmpy's SSP loop against `aerostat` (Jacobi, same step).
 
 Each scenario's packaged `target/ssp/<name>.ssp` runs in `fmpy.ssp.simulation.simulate_ssp` with
 one step size over a short window (CI) and is compared with `aerostat run --algorithm jacobi`.

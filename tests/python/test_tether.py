@@ -1,4 +1,4 @@
-"""Tests of the Tether FMU (issue 5) with fmpy and the aerostat master, against the thesis
+"""Tests of the Tether FMU with fmpy and the aerostat master, against the thesis
 figures (Greenhalgh 2017, 2.2.6, 2.3, 4.5) and independent Python oracles.
 
 Run from the repository root after `cargo xtask package` and

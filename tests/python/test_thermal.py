@@ -1,4 +1,4 @@
-"""Tests of the Thermal FMU (issue 7, thesis ch 5) with fmpy.
+"""Tests of the Thermal FMU (thesis ch 5) with fmpy.
 
 Run from the repository root after `cargo xtask package`:
 

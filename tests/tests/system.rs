@@ -1,4 +1,4 @@
-//! The whole aerostat (issue 8) through the master library: multirate against single-rate runs of
+//! The whole aerostat through the master library: multirate against single-rate runs of
 //! `examples/aerostat-midsummer.ssd`, and a run restored from a saved system state reproducing
 //! the original bit for bit. Windows are short (CI): the sunrise acquisition, 03:56:40–04:01:40 UTC.
 

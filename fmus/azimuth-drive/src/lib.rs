@@ -157,7 +157,7 @@ pub struct AzimuthDrive {
     /// External torque on the aerostat about the tether axis, positive in +theta_a
     #[var(input, ty = Torque, range = -1e9..=1e9)]
     pub disturbance_torque: f64,
-    // outputs (the interface of issue 6)
+    // outputs
     /// Azimuth theta_a: rotation of the aerostat about the tether axis (not wrapped)
     #[var(output, ty = Angle, depends_on = [])]
     pub azimuth: f64,

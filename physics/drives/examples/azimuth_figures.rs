@@ -1,4 +1,4 @@
-//! The azimuth-drive figures of issue 6: `cargo run --release -p drives --example azimuth_figures`
+//! The azimuth-drive figures: `cargo run --release -p drives --example azimuth_figures`
 use drives::*;
 
 fn main() {
