@@ -536,8 +536,8 @@ pub unsafe fn get_boolean_status<M: FmuModel>(c: fmi2Component, kind: fmi2Status
             return i.error("fmi2GetBooleanStatus: value pointer is NULL");
         }
         if kind == FMI2_TERMINATED {
-            // The slave never asks to end the simulation on its own.
-            *out = FMI2_FALSE;
+            // True after a step the model could not complete because it cannot go further.
+            *out = if i.snap.terminated { FMI2_TRUE } else { FMI2_FALSE };
             fmi2Status::fmi2OK
         } else {
             i.error(&format!("fmi2GetBooleanStatus: status kind {kind} is not a Boolean status kind"))

@@ -5,6 +5,7 @@ use crate::ffi::fmi2Status::{self, *};
 use crate::ffi::{fmi2CallbackLogger, fmi2ComponentEnvironment};
 use crate::model::{declared_variables, model_info, Field, FmuModel, Log, ModelError, Var};
 use model_description::{Causality, Initial, VarType, Variability};
+use bincode::Options;
 use serde::{Deserialize, Serialize};
 use std::ffi::CString;
 
@@ -147,6 +148,8 @@ pub struct Snapshot<M> {
     pub state: FsmState,
     pub outputs_stale: bool,
     pub last_successful_time: f64,
+    /// The model asked to end the simulation (`fmi2GetBooleanStatus(fmi2Terminated)`).
+    pub terminated: bool,
 }
 
 /// The variable table of a model, built once per model type.
@@ -201,6 +204,7 @@ impl<M: FmuModel> Instance<M> {
             state: Instantiated,
             outputs_stale: true,
             last_successful_time: 0.0,
+            terminated: false,
         }
     }
 
@@ -248,7 +252,14 @@ impl<M: FmuModel> Instance<M> {
             return s;
         }
         if categories.is_empty() {
-            self.logger.enabled = [on; 4];
+            // All categories on, or all *debug* categories off: errors and warnings are reported
+            // regardless unless switched off by name.
+            if on {
+                self.logger.enabled = [true; 4];
+            } else {
+                self.logger.enabled[Category::Calls as usize] = false;
+                self.logger.enabled[Category::Events as usize] = false;
+            }
             return fmi2OK;
         }
         for c in categories {
@@ -299,13 +310,17 @@ impl<M: FmuModel> Instance<M> {
             .snap
             .model
             .initialize(t, &mut log)
-            .and_then(|_| self.snap.model.update_outputs(t, &mut log));
+            .and_then(|_| self.snap.model.update_outputs(t, &mut log))
+            .and_then(|_| match non_finite_real(self.table, &mut self.snap.model) {
+                Some(why) => Err(ModelError::Error(format!("it produced {why}"))),
+                None => Ok(()),
+            });
         match r {
             Ok(()) => {
                 self.snap.outputs_stale = false;
                 Ok(())
             }
-            Err(ModelError::Discard(m)) | Err(ModelError::Error(m)) => {
+            Err(ModelError::Discard(m)) | Err(ModelError::Error(m)) | Err(ModelError::Terminated { message: m, .. }) => {
                 Err(self.error(&format!("initialization failed: {m}")))
             }
         }
@@ -363,12 +378,20 @@ impl<M: FmuModel> Instance<M> {
             StepComplete => {
                 let t = self.snap.time;
                 let mut log = ModelLog(&mut self.logger);
-                match self.snap.model.update_outputs(t, &mut log) {
+                let r = self.snap.model.update_outputs(t, &mut log).and_then(|_| {
+                    match non_finite_real(self.table, &mut self.snap.model) {
+                        Some(why) => Err(ModelError::Discard(format!("it produced {why}"))),
+                        None => Ok(()),
+                    }
+                });
+                match r {
                     Ok(()) => {
                         self.snap.outputs_stale = false;
                         Ok(())
                     }
-                    Err(ModelError::Discard(m)) => Err(self.discard(&format!("output evaluation: {m}"))),
+                    Err(ModelError::Discard(m)) | Err(ModelError::Terminated { message: m, .. }) => {
+                        Err(self.discard(&format!("output evaluation: {m}")))
+                    }
                     Err(ModelError::Error(m)) => {
                         self.snap.state = Error;
                         Err(self.error(&format!("output evaluation: {m}")))
@@ -520,23 +543,55 @@ impl<M: FmuModel> Instance<M> {
                 ));
             }
         }
+        // A step whose end is not a finite time after `t` cannot be represented (h below the
+        // resolution of t, or t + h overflowing): refused without touching the instance.
+        let end = t + h;
+        if !(end.is_finite() && end > t) {
+            self.snap.state = StepFailed;
+            self.snap.last_successful_time = now;
+            return self.discard(&format!(
+                "fmi2DoStep: communicationStepSize = {h} from t = {t} does not give a representable later time (t + h = {end})"
+            ));
+        }
         if let Err(s) = self.refresh() {
             return s;
         }
         let mut log = ModelLog(&mut self.logger);
         // Work on a copy so that a failed step leaves the last good state in place.
         let mut next = self.snap.model.clone();
-        match next.do_step(t, h, &mut log) {
+        let r = next.do_step(t, h, &mut log);
+        // Never hand out NaN or infinities: a step that produced one is discarded.
+        let r = r.and_then(|()| match non_finite_real(self.table, &mut next) {
+            Some(why) => Err(ModelError::Discard(format!("the step produced {why}"))),
+            None => Ok(()),
+        });
+        match r {
             Ok(()) => {
                 self.snap.model = next;
-                self.snap.time = t + h;
-                self.snap.last_successful_time = t + h;
+                self.snap.time = end;
+                self.snap.last_successful_time = end;
                 self.snap.outputs_stale = false;
                 fmi2OK
             }
             Err(ModelError::Discard(m)) => {
                 self.snap.state = StepFailed;
+                self.snap.last_successful_time = now;
                 self.discard(&format!("fmi2DoStep from t = {t} by {h}: {m}"))
+            }
+            Err(ModelError::Terminated { reached, message }) => {
+                // The model went as far as it can: keep that state if it is a valid partial step.
+                self.snap.state = StepFailed;
+                self.snap.terminated = true;
+                if reached > t && reached <= end && non_finite_real(self.table, &mut next).is_none() {
+                    self.snap.model = next;
+                    self.snap.time = reached;
+                    self.snap.outputs_stale = false;
+                }
+                self.snap.last_successful_time = self.snap.time;
+                let at = self.snap.time;
+                self.discard(&format!(
+                    "fmi2DoStep from t = {t} by {h}: {message}; simulation ended at t = {at} (fmi2Terminated)"
+                ))
             }
             Err(ModelError::Error(m)) => {
                 self.snap.state = Error;
@@ -554,7 +609,11 @@ impl<M: FmuModel> Instance<M> {
         if let Err(st) = self.check(Call::FmuState, "fmi2SetFMUstate") {
             return st;
         }
-        self.snap = s.clone();
+        let mut s = s.clone();
+        if let Err(why) = validate_snapshot(self.table, &mut s) {
+            return self.error(&format!("fmi2SetFMUstate: refused state: {why}"));
+        }
+        self.snap = s;
         fmi2OK
     }
 
@@ -587,13 +646,22 @@ impl<M: FmuModel> Instance<M> {
             )));
         }
         let body = &bytes[8..];
-        match bincode::deserialize::<Snapshot<M>>(body) {
+        // A corrupt length prefix must not make bincode allocate gigabytes: no valid state is
+        // larger than the blob that holds it.
+        let opts = bincode::DefaultOptions::new()
+            .with_fixint_encoding()
+            .allow_trailing_bytes()
+            .with_limit(body.len() as u64 + 64);
+        match opts.deserialize::<Snapshot<M>>(body) {
             Ok(s) if bincode::serialized_size(&s).ok() != Some(body.len() as u64) => Err(self.error(&format!(
                 "fmi2DeSerializeFMUstate: {} bytes do not hold exactly one state of {}",
                 bytes.len(),
                 M::MODEL_IDENTIFIER
             ))),
-            Ok(s) => Ok(s),
+            Ok(mut s) => match validate_snapshot(self.table, &mut s) {
+                Ok(()) => Ok(s),
+                Err(why) => Err(self.error(&format!("fmi2DeSerializeFMUstate: refused state: {why}"))),
+            },
             Err(e) => Err(self.error(&format!("fmi2DeSerializeFMUstate: corrupt state: {e}"))),
         }
     }
@@ -610,6 +678,72 @@ impl<M: FmuModel> Instance<M> {
         self.logger.log(Category::Error, fmi2Fatal, msg);
         fmi2Fatal
     }
+}
+
+/// The first Real variable of `m` that is NaN or infinite, as "`name` = value".
+fn non_finite_real<M>(table: &Table<M>, m: &mut M) -> Option<String> {
+    for v in &table.vars {
+        if let Field::Real(g) = &v.field {
+            let x = *g(m);
+            if !x.is_finite() {
+                return Some(format!("`{}` = {x}", v.meta.name));
+            }
+        }
+    }
+    None
+}
+
+/// Checks a state before it replaces the instance's (`fmi2SetFMUstate`, `fmi2DeSerializeFMUstate`):
+/// times finite and ordered, every variable as `fmi2Set*` would accept it (parameters and inputs
+/// within their type's range and min/max, every Real finite), then the model's internal state
+/// ([`FmuModel::validate_state`]).
+pub fn validate_snapshot<M: FmuModel>(table: &Table<M>, s: &mut Snapshot<M>) -> Result<(), String> {
+    for (name, x) in [("time", s.time), ("start time", s.start_time), ("last successful time", s.last_successful_time)] {
+        if !x.is_finite() {
+            return Err(format!("{name} = {x} is not finite"));
+        }
+    }
+    if let Some(stop) = s.stop_time {
+        if !stop.is_finite() || stop < s.start_time {
+            return Err(format!("stop time = {stop} is not a finite time after the start time {}", s.start_time));
+        }
+        if s.time > stop + 1e-9 * stop.abs().max(1.0) {
+            return Err(format!("time = {} is after the stop time {stop}", s.time));
+        }
+    }
+    if s.time < s.start_time - 1e-9 * s.start_time.abs().max(1.0) {
+        return Err(format!("time = {} is before the start time {}", s.time, s.start_time));
+    }
+    if s.state == Fatal {
+        return Err("it is the state of an instance that had a fatal error".into());
+    }
+    for v in &table.vars {
+        let meta = &v.meta;
+        let ranged = matches!(meta.causality, Causality::Parameter | Causality::Input);
+        let why = match &v.field {
+            Field::Real(g) => {
+                let x = *g(&mut s.model);
+                if ranged {
+                    validate_real(meta, x).err().map(|w| format!("`{}` = {x}: {w}", meta.name))
+                } else if !x.is_finite() {
+                    Some(format!("`{}` = {x}: value is not finite", meta.name))
+                } else {
+                    None
+                }
+            }
+            Field::Integer(g) => {
+                let x = *g(&mut s.model);
+                ranged.then(|| validate_integer(meta, x).err().map(|w| format!("`{}` = {x}: {w}", meta.name))).flatten()
+            }
+            Field::Boolean(_) | Field::String(_) => None,
+        };
+        if let Some(why) = why {
+            return Err(why);
+        }
+    }
+    s.model.validate_state().map_err(|e| match e {
+        ModelError::Discard(m) | ModelError::Error(m) | ModelError::Terminated { message: m, .. } => m,
+    })
 }
 
 /// Range and finiteness check applied to every Real that is set.

@@ -16,17 +16,27 @@
 //! * `fmi2DoStep` refuses non-positive or non-finite steps, a `currentCommunicationPoint` that is
 //!   not the FMU's time (relative tolerance 1e-9) and steps past `stopTime`; a failing step leaves
 //!   the last good state in place (`fmi2Discard` → StepFailed, `fmi2Error` → Error);
+//! * a step whose end `t + h` is not a representable later time, or that would leave a Real
+//!   variable NaN or infinite, is discarded (`fmi2Discard`, `fmi2LastSuccessfulTime` = t); a
+//!   model that cannot go further ends with `fmi2Terminated` ([`ModelError::Terminated`]);
+//!   models bound their work per step with [`WorkBound`];
+//! * a state given to `fmi2SetFMUstate` or `fmi2DeSerializeFMUstate` is checked as `fmi2Set*`
+//!   checks values (and by [`FmuModel::validate_state`]) and refused with `fmi2Error` if invalid;
 //! * panics are caught at every entry point and reported as `fmi2Fatal`;
 //! * instances share no mutable state, so several may run in one process on different threads;
 //! * FMU states are deep copies of the instance; serialised states are bincode with a model tag;
 //! * logging: `logStatusError` and `logStatusWarning` are on from instantiation, `logCalls` and
-//!   `logEvents` follow `loggingOn`; `fmi2SetDebugLogging` switches any of them.
+//!   `logEvents` follow `loggingOn`; `fmi2SetDebugLogging` switches any of them by name, and
+//!   with no names switches all on, or the debug categories (`logCalls`, `logEvents`) off.
 
 pub mod api;
+pub mod budget;
 pub mod ffi;
+pub mod harness;
 pub mod instance;
 pub mod model;
 
+pub use budget::WorkBound;
 pub use instance::{Instance, Sink, Table};
 pub use model::{FmuModel, Log, ModelError, NoLog, Var};
 pub use model_description;

@@ -151,6 +151,11 @@ pub enum ModelError {
     Discard(String),
     /// The instance cannot continue (`fmi2Error`).
     Error(String),
+    /// From `do_step`: the model advanced only to `reached` (`time <= reached < time + step`,
+    /// the struct holding the state at `reached`) and cannot go further, e.g. past the end of
+    /// the range of validity of its data: `fmi2Discard`, `fmi2LastSuccessfulTime = reached` and
+    /// `fmi2Terminated = true` (FMI 2.0, 4.2.3).
+    Terminated { reached: f64, message: String },
 }
 
 /// Messages from the model to the importer's logger (category `logEvents` or
@@ -197,6 +202,14 @@ pub trait FmuModel: Default + Clone + Send + Serialize + DeserializeOwned + 'sta
     /// Advances the model from `time` to `time + step`, with the inputs held constant, and leaves
     /// outputs consistent with the new time.
     fn do_step(&mut self, time: f64, step: f64, log: &mut dyn Log) -> Result<(), ModelError>;
+
+    /// Checks the fields not declared as variables (internal state) of a state restored by
+    /// `fmi2SetFMUstate` or `fmi2DeSerializeFMUstate`, after the export layer has checked every
+    /// declared variable as `fmi2Set*` would. An `Err` refuses the state (`fmi2Error`) with its
+    /// message, which should name the field and value.
+    fn validate_state(&self) -> Result<(), ModelError> {
+        Ok(())
+    }
 }
 
 /// Model info as written to the description.

@@ -51,14 +51,18 @@ fn set_debug_logging_true_with_zero_categories_enables_all() {
 }
 
 #[test]
-fn set_debug_logging_false_with_zero_categories_disables_all() {
+fn set_debug_logging_false_with_zero_categories_disables_debug_categories_only() {
     let mut f = Fmu::with_logging("a", true);
     f.init(0.0, None);
     assert_eq!(f.set_debug_logging(false, &[]), fmi2OK);
     f.log.clear();
     assert_eq!(f.do_step(0.0, 0.1), fmi2OK);
+    assert_eq!(f.log.count_category("logCalls"), 0, "{}", f.log.dump());
+    assert_eq!(f.log.count_category("logEvents"), 0, "{}", f.log.dump());
+    // errors still reach the logger
     assert_eq!(f.set_real(vr::U, 99.0), fmi2Error);
-    assert!(f.log.all().is_empty(), "{}", f.log.dump());
+    assert_eq!(f.log.all().len(), 1, "{}", f.log.dump());
+    assert_eq!(f.log.expect(fmi2Error, &["u = 99.0"]).category, "logStatusError");
 }
 
 #[test]
