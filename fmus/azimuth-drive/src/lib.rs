@@ -91,7 +91,33 @@ pub struct AzimuthDrive {
     pub fan2_current: f64,
     pub unload_count: i32,
     // internal
+    #[serde(with = "drive_state")]
     drive: Option<Drive>,
+}
+
+/// Most internal steps one `fmi2DoStep` may take in mode 1 (≈ 0.3 s of computing; 1000 s of
+/// simulated time at the default 1 ms internal step); longer steps are discarded with the
+/// largest step that fits.
+pub const STEP_WORK: fmi_export::WorkBound = fmi_export::WorkBound::new(1.0e6, "internal steps");
+
+/// The drive is saved as (parameters, state, last allocation) only: its cached discretisations
+/// are rebuilt on the next step, so a serialized state cannot carry a corrupt cache.
+mod drive_state {
+    use drives::{AzimuthCommand, AzimuthDrive as Drive, AzimuthDriveParams, AzimuthState};
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer>(d: &Option<Drive>, s: S) -> Result<S::Ok, S::Error> {
+        d.as_ref().map(|d| (d.params, d.state, d.command)).serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Drive>, D::Error> {
+        let v: Option<(AzimuthDriveParams, AzimuthState, AzimuthCommand)> = Deserialize::deserialize(d)?;
+        Ok(v.map(|(p, s, c)| {
+            let mut drive = Drive::new(p, s);
+            drive.command = c;
+            drive
+        }))
+    }
 }
 
 impl Default for AzimuthDrive {
@@ -453,8 +479,42 @@ impl FmuModel for AzimuthDrive {
     }
 
     fn update_outputs(&mut self, _t: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
+        if self.drive.is_none() {
+            return Err(ModelError::Error("the drive is not initialized".into()));
+        }
         self.publish();
         Ok(())
+    }
+
+    /// The internal drive: built from the same parameters as the declared ones, and finite.
+    fn validate_state(&self) -> Result<(), ModelError> {
+        let Some(d) = &self.drive else { return Ok(()) };
+        let p = self.params().map_err(ModelError::Error)?;
+        if d.params != p {
+            return Err(ModelError::Error("internal drive parameters differ from the declared parameters".into()));
+        }
+        let s = &d.state;
+        let mut values = vec![
+            ("azimuth", s.azimuth),
+            ("rate", s.rate),
+            ("wheel_speed", s.wheel_speed),
+            ("wheel_current", s.wheel_current),
+            ("wheel_voltage", s.wheel_voltage),
+            ("energy", s.energy),
+        ];
+        for f in &s.fans {
+            values.extend([
+                ("fan motor_speed", f.motor_speed),
+                ("fan current", f.current),
+                ("fan integral", f.integral),
+                ("fan derivative", f.derivative),
+                ("fan voltage", f.voltage),
+            ]);
+        }
+        match values.into_iter().find(|(_, x)| !x.is_finite()) {
+            Some((n, x)) => Err(ModelError::Error(format!("internal drive state {n} = {x}"))),
+            None => Ok(()),
+        }
     }
 
     fn do_step(&mut self, _t: f64, h: f64, log: &mut dyn Log) -> Result<(), ModelError> {
@@ -462,7 +522,13 @@ impl FmuModel for AzimuthDrive {
         if !(tau.is_finite() && dist.is_finite()) {
             return Err(ModelError::Error(format!("non-finite input: torque_demand {tau}, disturbance_torque {dist}")));
         }
-        let d = self.drive.as_mut().expect("initialized");
+        let Some(d) = self.drive.as_mut() else {
+            return Err(ModelError::Error("the drive is not initialized".into()));
+        };
+        if d.params.mode == AzimuthMode::FansAndWheel {
+            // Bounded work, checked before any of it is done.
+            STEP_WORK.check_step(h, 1.0 / d.params.internal_step)?;
+        }
         let (was_unloading, n0) = (d.state.unloading, d.state.unload_count);
         d.step(h, tau, dist);
         if d.state.unload_count != n0 {
@@ -472,7 +538,8 @@ impl FmuModel for AzimuthDrive {
         }
         self.publish();
         if !(self.azimuth.is_finite() && self.azimuth_rate.is_finite() && self.applied_torque.is_finite()) {
-            return Err(ModelError::Error("state became non-finite".into()));
+            // e.g. a pure-torque step so long that theta_a overflows: the instance is intact
+            return Err(ModelError::Discard(format!("a step of {h} s makes the state non-finite")));
         }
         Ok(())
     }

@@ -31,6 +31,11 @@ pub use air::{Air, SharedAtmosphereAir};
 /// Longest interval over which `do_step` holds the inputs (and the built-in gust) constant (s).
 pub const INPUT_HOLD_S: f64 = 0.1;
 
+/// Work bound of one dynamic-mode `fmi2DoStep`: node updates (sub-steps × nodes). 1e7 is ≈ 0.3 s
+/// of computing and, for the baseline (51 nodes, 6.7 ms sub-steps), communication steps up to
+/// ≈ 1300 s; longer steps are discarded with the largest step that fits.
+pub const STEP_WORK: fmi_export::WorkBound = fmi_export::WorkBound::new(1.0e7, "node sub-steps");
+
 /// The FMU's variables (fields) and state.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Tether {
@@ -459,12 +464,41 @@ impl FmuModel for Tether {
         }
     }
 
+    /// The internal state: inputs at initialisation finite, the dynamic state empty or of the
+    /// length and element count of the parameters, and finite.
+    fn validate_state(&self) -> Result<(), ModelError> {
+        if let Some(x) = self.init_inputs.iter().find(|x| !x.is_finite()) {
+            return Err(ModelError::Error(format!("internal init_inputs holds {x}")));
+        }
+        let s = &self.dynamic_state;
+        if !s.is_empty() {
+            let n = self.element_count.max(0) as usize;
+            let expected = 3 + 6 * (n + 1);
+            if s.len() != expected || s[0] != n as f64 {
+                return Err(ModelError::Error(format!(
+                    "internal dynamic_state has {} values for {} elements, expected {expected} for element_count = {n}",
+                    s.len(),
+                    s[0]
+                )));
+            }
+            if let Some((i, x)) = s.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+                return Err(ModelError::Error(format!("internal dynamic_state[{i}] = {x}")));
+            }
+        }
+        Ok(())
+    }
+
     fn do_step(&mut self, t: f64, h: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
         if self.mode == 0 {
             return self.evaluate_static(t + h).map_err(ModelError::Discard);
         }
-        let chunks = (h / INPUT_HOLD_S - 1e-9).ceil().max(1.0) as usize;
-        let dt = h / chunks as f64;
+        let chunks = (h / INPUT_HOLD_S - 1e-9).ceil().max(1.0);
+        let dt = h / chunks;
+        let m = self.dynamic_model().map_err(ModelError::Error)?;
+        // Bounded work: checked before anything is allocated or integrated.
+        let work = chunks * m.substeps_for(dt) * (m.n_elements() + 1) as f64;
+        STEP_WORK.check_step(h, work / h)?;
+        let chunks = chunks as usize;
         let inputs: Vec<TetherInputs> = (0..chunks).map(|k| self.inputs_at(t + (k as f64 + 0.5) * dt)).collect();
         let m = self.dynamic_model().map_err(ModelError::Error)?;
         let mut o = m.outputs();

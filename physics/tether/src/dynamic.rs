@@ -47,6 +47,12 @@ impl Default for DynamicOptions {
     }
 }
 
+/// Most sub-steps one [`DynamicTether::step`] call does (≈ 1.9 h of simulated time at the
+/// baseline 6.7 ms sub-step); a longer `dt` is refused by [`DynamicTether::try_step`] and
+/// [`DynamicTether::step`] does nothing rather than loop for hours. Callers that bound their own
+/// work (the FMU) check [`DynamicTether::substeps_for`] first.
+pub const MAX_SUBSTEPS_PER_CALL: f64 = 1.0e6;
+
 /// Number of leading header values in [`DynamicTether::to_vec`].
 const HEADER: usize = 3;
 
@@ -188,9 +194,30 @@ impl<A: AirProfile + Clone> DynamicTether<A> {
         }
     }
 
+    /// Number of sub-steps [`Self::step`] takes for `dt` (as f64: may be huge or infinite).
+    pub fn substeps_for(&self, dt: f64) -> f64 {
+        (dt / self.h_max).ceil().max(1.0)
+    }
+
+    /// [`Self::step`], refusing a non-finite or negative `dt` or one needing more than
+    /// [`MAX_SUBSTEPS_PER_CALL`] sub-steps (the state is then unchanged).
+    pub fn try_step(&mut self, dt: f64, inputs: &TetherInputs) -> Result<TetherOutputs, TetherError> {
+        if !(dt.is_finite() && dt >= 0.0) {
+            return Err(TetherError::InvalidParameter("step must be finite and >= 0"));
+        }
+        if self.substeps_for(dt) > MAX_SUBSTEPS_PER_CALL {
+            return Err(TetherError::InvalidParameter("step needs more than MAX_SUBSTEPS_PER_CALL sub-steps"));
+        }
+        Ok(self.step(dt, inputs))
+    }
+
     /// Advance by `dt` seconds (any dt ≥ 0; split into equal sub-steps below the stability limit),
-    /// with `inputs` held constant. Returns the outputs at the end of the step.
+    /// with `inputs` held constant. Returns the outputs at the end of the step. A `dt` that
+    /// [`Self::try_step`] refuses leaves the state unchanged.
     pub fn step(&mut self, dt: f64, inputs: &TetherInputs) -> TetherOutputs {
+        if !(dt.is_finite() && self.substeps_for(dt) <= MAX_SUBSTEPS_PER_CALL) {
+            return self.outputs();
+        }
         self.wind_from_azimuth = inputs.wind_from_azimuth_rad;
         if dt > 0.0 {
             let wind = WindField::new(&self.params, &self.air, inputs);
