@@ -347,6 +347,21 @@ impl Atmosphere {
 
 const GUST: &[&str] = &["gust_speed"];
 
+/// First and last year of the stated validity of NREL SPA (Reda & Andreas 2004: −2000 to 6000),
+/// applied to every Sun algorithm: outside, the Sun position (and everything computed from it)
+/// is not defined by this FMU.
+pub const VALID_YEARS: (i32, i32) = (-2000, 6000);
+
+impl Atmosphere {
+    /// The FMU times (s after the start date-time) of [`VALID_YEARS`].
+    pub fn valid_time_range(&self) -> Result<(f64, f64), ModelError> {
+        let jd0 = self.epoch().map_err(ModelError::Error)?.julian_date();
+        let jd = |y: i32| UtcDateTime::new(y, 1, 1, 0, 0, 0.0).julian_date();
+        let s = |j: f64| (j - jd0) * atmosphere::time::SECONDS_PER_DAY;
+        Ok((s(jd(VALID_YEARS.0)), s(jd(VALID_YEARS.1 + 1))))
+    }
+}
+
 impl FmuModel for Atmosphere {
     const MODEL_IDENTIFIER: &'static str = "Atmosphere";
     const DESCRIPTION: &'static str = "Environment of the solar aerostat (Greenhalgh 2017 2.5, 2.6, 5.2.4.7): Sun position (NREL SPA default, PSA selectable), clear-sky spectral irradiance at altitude, air, wind, ground and sky temperatures";
@@ -497,6 +512,13 @@ impl FmuModel for Atmosphere {
                 self.start_year
             ));
         }
+        let (lo, hi) = self.valid_time_range()?;
+        if !(lo..=hi).contains(&t0) {
+            return Err(ModelError::Error(format!(
+                "start time {t0:e} s is outside the years {} to {} (FMU times {lo:.6e} to {hi:.6e} s) for which the Sun position is defined",
+                VALID_YEARS.0, VALID_YEARS.1
+            )));
+        }
         self.ensure_env()?;
         self.evaluate(t0)
     }
@@ -506,6 +528,20 @@ impl FmuModel for Atmosphere {
     }
 
     fn do_step(&mut self, t: f64, h: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
+        let (_, hi) = self.valid_time_range()?;
+        if t + h > hi {
+            // Go to the end of the defined range and stop there (fmi2Terminated).
+            let reached = hi.max(t);
+            self.evaluate(reached)?;
+            return Err(ModelError::Terminated {
+                reached,
+                message: format!(
+                    "t + h = {:e} s is after the end of year {} (t = {hi:.6e} s), beyond which the Sun position is not defined",
+                    t + h,
+                    VALID_YEARS.1
+                ),
+            });
+        }
         self.evaluate(t + h)
     }
 }
