@@ -100,6 +100,10 @@ pub struct AzimuthDrive {
 /// largest step that fits.
 pub const STEP_WORK: fmi_export::WorkBound = fmi_export::WorkBound::new(1.0e6, "internal steps");
 
+/// Longest communication step (s, ≈ 32 years; mode 0 with damping): the exact discretisation
+/// e^{A h} is computed by scaling and squaring, which does not terminate when A h nears overflow.
+pub const MAX_STEP: f64 = 1e9;
+
 /// The drive is saved as (parameters, state, last allocation) only: its cached discretisations
 /// are rebuilt on the next step, so a serialized state cannot carry a corrupt cache.
 mod drive_state {
@@ -528,6 +532,10 @@ impl FmuModel for AzimuthDrive {
         if d.params.mode == AzimuthMode::FansAndWheel {
             // Bounded work, checked before any of it is done.
             STEP_WORK.check_step(h, 1.0 / d.params.internal_step)?;
+        } else if h > MAX_STEP {
+            return Err(ModelError::Discard(format!(
+                "communicationStepSize = {h:e} s is longer than the {MAX_STEP:e} s up to which the exact discretisation is computed"
+            )));
         }
         let (was_unloading, n0) = (d.state.unloading, d.state.unload_count);
         d.step(h, tau, dist);

@@ -21,7 +21,7 @@ fn huge_steps_are_discarded_in_both_modes() {
             assert_eq!(f.do_step(0.0, 0.01), fmi2OK, "{}", f.log_text());
             let az = f.real("azimuth");
             let s = f.do_step(0.01, h);
-            if mode == 0 && h <= 1e10 {
+            if mode == 0 && h <= 1e4 {
                 // the closed form of the pure-torque model is O(1) work
                 assert_eq!(s, fmi2OK, "{}", f.log_text());
                 continue;

@@ -179,13 +179,36 @@ impl FmuModel for ElevationDrive {
     }
 
     fn update_outputs(&mut self, _t: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
+        if self.drive.is_none() {
+            return Err(ModelError::Error("the drive is not initialized".into()));
+        }
         self.publish();
         Ok(())
     }
 
+    /// The internal drive: built from the declared parameters, and finite.
+    fn validate_state(&self) -> Result<(), ModelError> {
+        let Some(d) = &self.drive else { return Ok(()) };
+        if d.params != self.params() {
+            return Err(ModelError::Error("internal drive parameters differ from the declared parameters".into()));
+        }
+        let s = &d.state;
+        match [("angle", s.angle), ("rate", s.rate), ("current", s.current)].into_iter().find(|(_, x)| !x.is_finite()) {
+            Some((n, x)) => Err(ModelError::Error(format!("internal drive state {n} = {x}"))),
+            None => Ok(()),
+        }
+    }
+
     fn do_step(&mut self, _t: f64, h: f64, log: &mut dyn Log) -> Result<(), ModelError> {
         let (v, tau) = (self.voltage, self.disturbance_torque);
-        let d = self.drive.as_mut().expect("initialized");
+        if h > MAX_STEP {
+            return Err(ModelError::Discard(format!(
+                "communicationStepSize = {h:e} s is longer than the {MAX_STEP:e} s up to which the exact discretisation is computed"
+            )));
+        }
+        let Some(d) = self.drive.as_mut() else {
+            return Err(ModelError::Error("the drive is not initialized".into()));
+        };
         let p0 = d.electrical_power(d.applied_voltage(v));
         let va = d.step(h, v, tau);
         if va != v {
@@ -201,5 +224,9 @@ impl FmuModel for ElevationDrive {
         Ok(())
     }
 }
+
+/// Longest communication step (s, ≈ 32 years): the exact discretisation e^{A h} is computed by
+/// scaling and squaring, which does not terminate when A h nears overflow (h ≈ 1e47 s).
+pub const MAX_STEP: f64 = 1e9;
 
 fmi_export::export_fmu!(ElevationDrive);

@@ -1,0 +1,289 @@
+//! `fuzz-fmu`: random FMI 2.0 calls against every packaged FMU of the project.
+//!
+//! For each FMU (the `.fmu` archives in `--fmu-dir`, unpacked, or else the `lib<Model>.so`
+//! cdylibs in `--lib-dir`) a child process loads the binary and makes `--calls` random FMI calls:
+//! values from the whole f64 range (subnormals, huge, NaN, infinities, arbitrary bit patterns)
+//! and near the declared ranges, random call order including calls the state machine forbids,
+//! FMU states taken, set, serialized, corrupted and deserialized. The parent counts
+//!
+//! * deaths: the child ended without its result line (signal, abort, panic across the C ABI);
+//!   the fuzzing of that FMU then goes on in a new child with the next seed;
+//! * hangs: no FMI call may take longer than `--hang-secs` (a per-call watchdog in the parent,
+//!   fed by one byte the child writes before each call); the child is killed and replaced;
+//! * fatals: calls returning fmi2Fatal;
+//!
+//! plus errors, discards, fmi2OK reads of NaN/inf, and fmi2Error/fmi2Discard returns without a
+//! log message. The exit status is 1 if any FMU had a death, hang, fatal, NaN or invalid status.
+//! Everything is reproducible from `--seed` (`--trace` prints each call of a child to stderr).
+
+mod api;
+mod child;
+mod gen;
+
+use anyhow::{bail, Context, Result};
+use child::{Counts, RESULT_MARK};
+use clap::Parser;
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+#[derive(Parser, Debug)]
+#[command(name = "fuzz-fmu", about = "Random FMI 2.0 calls against the packaged FMUs; counts deaths, hangs and fmi2Fatal")]
+struct Args {
+    /// FMI calls per FMU.
+    #[arg(long, default_value_t = 1_000_000)]
+    calls: u64,
+    /// Seed of the whole run (each FMU and each restarted child derives its own).
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Directory of `.fmu` archives (used if it holds any).
+    #[arg(long, default_value = "target/fmu")]
+    fmu_dir: PathBuf,
+    /// Directory of the FMU cdylibs `lib<Model>.so` (used when `--fmu-dir` has no `.fmu`).
+    #[arg(long, default_value = "target/release")]
+    lib_dir: PathBuf,
+    /// Fuzz only these FMUs (model identifiers; repeatable).
+    #[arg(long)]
+    only: Vec<String>,
+    /// A call that takes longer than this is a hang (s).
+    #[arg(long, default_value_t = 10.0)]
+    hang_secs: f64,
+    /// Most child restarts per FMU after deaths or hangs.
+    #[arg(long, default_value_t = 20)]
+    max_restarts: u32,
+    /// Print every call of the children to stderr.
+    #[arg(long)]
+    trace: bool,
+    /// Internal: run as the child fuzzing this shared library.
+    #[arg(long, hide = true)]
+    child: Option<PathBuf>,
+    /// Internal: the child's modelDescription.xml.
+    #[arg(long, hide = true)]
+    xml: Option<PathBuf>,
+}
+
+/// One FMU to fuzz.
+struct Target {
+    name: String,
+    lib: PathBuf,
+    xml: Option<PathBuf>,
+}
+
+const MODELS: [&str; 7] = ["Atmosphere", "SolarArray", "Thermal", "Tether", "ElevationDrive", "AzimuthDrive", "Controller"];
+
+fn targets(args: &Args, unpack: &Path) -> Result<Vec<Target>> {
+    let mut out = vec![];
+    let mut fmus: Vec<PathBuf> = std::fs::read_dir(&args.fmu_dir)
+        .map(|d| d.filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.extension().is_some_and(|x| x == "fmu")).collect())
+        .unwrap_or_default();
+    fmus.sort();
+    if !fmus.is_empty() {
+        for f in fmus {
+            let name = f.file_stem().unwrap_or_default().to_string_lossy().into_owned();
+            let dir = unpack.join(&name);
+            let file = std::fs::File::open(&f).with_context(|| format!("{}", f.display()))?;
+            zip::ZipArchive::new(file)
+                .and_then(|mut z| z.extract(&dir))
+                .with_context(|| format!("unpacking {}", f.display()))?;
+            let xml = dir.join("modelDescription.xml");
+            let d = model_description::parse(&std::fs::read_to_string(&xml).with_context(|| format!("{}", xml.display()))?)
+                .with_context(|| format!("{}", xml.display()))?;
+            let id = d.cs_model_identifier.unwrap_or(name.clone());
+            out.push(Target { name: id.clone(), lib: dir.join("binaries").join("linux64").join(format!("{id}.so")), xml: Some(xml) });
+        }
+    } else {
+        for m in MODELS {
+            let lib = args.lib_dir.join(format!("lib{m}.so"));
+            if lib.exists() {
+                out.push(Target { name: m.to_string(), lib, xml: None });
+            }
+        }
+    }
+    if !args.only.is_empty() {
+        out.retain(|t| args.only.contains(&t.name));
+    }
+    if out.is_empty() {
+        bail!(
+            "no FMUs found: no .fmu in {} and no lib<Model>.so in {} (run `cargo xtask package` or `cargo build --release` of the FMU crates)",
+            args.fmu_dir.display(),
+            args.lib_dir.display()
+        );
+    }
+    Ok(out)
+}
+
+#[derive(Default)]
+struct Progress {
+    beats: u64,
+    last: Option<Instant>,
+    result: Option<Counts>,
+    tail: Vec<u8>,
+}
+
+/// How one child ended.
+enum End {
+    Done(Counts),
+    Died { calls: u64, status: String },
+    Hung { calls: u64 },
+}
+
+fn run_child(exe: &Path, t: &Target, seed: u64, calls: u64, hang: Duration, trace: bool) -> Result<End> {
+    let mut cmd = Command::new(exe);
+    cmd.arg("--child").arg(&t.lib).arg("--seed").arg(seed.to_string()).arg("--calls").arg(calls.to_string());
+    if let Some(x) = &t.xml {
+        cmd.arg("--xml").arg(x);
+    }
+    if trace {
+        cmd.arg("--trace");
+    }
+    let mut child = cmd.stdout(Stdio::piped()).stderr(if trace { Stdio::inherit() } else { Stdio::null() }).spawn()?;
+    let mut stdout = child.stdout.take().expect("piped");
+    let prog = Arc::new(Mutex::new(Progress { last: Some(Instant::now()), ..Default::default() }));
+    let p2 = prog.clone();
+    let reader = std::thread::spawn(move || {
+        let mut buf = [0u8; 65536];
+        let mut in_result = false;
+        loop {
+            let n = match stdout.read(&mut buf) {
+                Ok(0) | Err(_) => break,
+                Ok(n) => n,
+            };
+            let mut p = p2.lock().unwrap_or_else(|e| e.into_inner());
+            for &b in &buf[..n] {
+                if in_result {
+                    p.tail.push(b);
+                } else if b == b'.' {
+                    p.beats += 1;
+                } else if b == RESULT_MARK {
+                    in_result = true;
+                }
+            }
+            p.last = Some(Instant::now());
+            if in_result {
+                let line = String::from_utf8_lossy(&p.tail).into_owned();
+                if line.contains('\n') {
+                    p.result = Counts::parse(&line);
+                }
+            }
+        }
+    });
+    loop {
+        std::thread::sleep(Duration::from_millis(20));
+        if let Some(st) = child.try_wait()? {
+            let _ = reader.join();
+            let p = prog.lock().unwrap_or_else(|e| e.into_inner());
+            return Ok(match (p.result, st.success()) {
+                (Some(c), true) => End::Done(c),
+                _ => End::Died { calls: p.beats, status: st.to_string() },
+            });
+        }
+        let (stalled, beats) = {
+            let p = prog.lock().unwrap_or_else(|e| e.into_inner());
+            (p.last.is_some_and(|l| l.elapsed() > hang), p.beats)
+        };
+        if stalled {
+            let _ = child.kill();
+            let _ = child.wait();
+            let _ = reader.join();
+            return Ok(End::Hung { calls: beats });
+        }
+    }
+}
+
+#[derive(Default, Clone)]
+struct Row {
+    counts: Counts,
+    deaths: u32,
+    hangs: u32,
+    secs: f64,
+}
+
+fn segment_seed(seed: u64, name: &str, segment: u32) -> u64 {
+    let mut x = seed ^ 0x5eed_f022_u64.wrapping_mul(segment as u64 + 1);
+    for b in name.bytes() {
+        x = (x ^ b as u64).wrapping_mul(0x100_0000_01b3);
+    }
+    gen::splitmix(&mut x)
+}
+
+fn main() -> Result<()> {
+    let args = Args::parse();
+    if let Some(lib) = &args.child {
+        return child::child_main(lib, args.xml.as_deref(), args.seed, args.calls, args.trace);
+    }
+    let exe = std::env::current_exe()?;
+    let unpack = tempfile::Builder::new().prefix("fuzz-fmu-").tempdir()?;
+    let targets = targets(&args, unpack.path())?;
+    let hang = Duration::from_secs_f64(args.hang_secs);
+    println!(
+        "fuzz-fmu: {} calls per FMU, seed {}, hang bound {} s per call, {} FMU(s) from {}",
+        args.calls,
+        args.seed,
+        args.hang_secs,
+        targets.len(),
+        targets[0].lib.parent().map(|p| p.display().to_string()).unwrap_or_default()
+    );
+    let mut rows = vec![];
+    for t in &targets {
+        let t0 = Instant::now();
+        let mut row = Row::default();
+        let mut segment = 0u32;
+        while row.counts.calls < args.calls {
+            let seed = segment_seed(args.seed, &t.name, segment);
+            let left = args.calls - row.counts.calls;
+            let end = run_child(&exe, t, seed, left, hang, args.trace)?;
+            let (calls, what) = match end {
+                End::Done(c) => {
+                    row.counts.add(&c);
+                    break;
+                }
+                End::Died { calls, status } => {
+                    row.deaths += 1;
+                    (calls, format!("died ({status})"))
+                }
+                End::Hung { calls } => {
+                    row.hangs += 1;
+                    (calls, format!("hung (a call took more than {} s)", args.hang_secs))
+                }
+            };
+            // the calls of the lost child count as made; their statuses are unknown
+            row.counts.calls += calls.max(1);
+            eprintln!(
+                "  {}: child {what} at call {calls}; reproduce with: fuzz-fmu --child {} --seed {seed} --calls {} --trace",
+                t.name,
+                t.lib.display(),
+                calls + 1
+            );
+            segment += 1;
+            if segment > args.max_restarts {
+                eprintln!("  {}: giving up after {} restarts", t.name, args.max_restarts);
+                break;
+            }
+        }
+        row.secs = t0.elapsed().as_secs_f64();
+        eprintln!("  {}: {} calls in {:.1} s", t.name, row.counts.calls, row.secs);
+        rows.push((t.name.clone(), row));
+    }
+    println!();
+    println!(
+        "| {:<15} | {:>9} | {:>6} | {:>5} | {:>6} | {:>8} | {:>8} | {:>4} | {:>8} | {:>7} |",
+        "FMU", "calls", "deaths", "hangs", "fatals", "errors", "discards", "NaN", "unlogged", "time s"
+    );
+    println!("|{:-<17}|{:->11}|{:->8}|{:->7}|{:->8}|{:->10}|{:->10}|{:->6}|{:->10}|{:->9}|", "", "", "", "", "", "", "", "", "", "");
+    let mut bad = false;
+    for (name, r) in &rows {
+        let c = &r.counts;
+        println!(
+            "| {:<15} | {:>9} | {:>6} | {:>5} | {:>6} | {:>8} | {:>8} | {:>4} | {:>8} | {:>7.1} |",
+            name, c.calls, r.deaths, r.hangs, c.fatal, c.error, c.discard, c.nan, c.unlogged, r.secs
+        );
+        bad |= r.deaths > 0 || r.hangs > 0 || c.fatal > 0 || c.nan > 0 || c.invalid > 0;
+    }
+    if bad {
+        println!("\nFAILED: deaths, hangs, fmi2Fatal, NaN reads or invalid statuses above");
+        std::process::exit(1);
+    }
+    Ok(())
+}
