@@ -31,10 +31,11 @@ pub use air::{Air, SharedAtmosphereAir};
 /// Longest interval over which `do_step` holds the inputs (and the built-in gust) constant (s).
 pub const INPUT_HOLD_S: f64 = 0.1;
 
-/// Work bound of one dynamic-mode `fmi2DoStep`: node updates (sub-steps × nodes). 1e7 is ≈ 0.3 s
-/// of computing and, for the baseline (51 nodes, 6.7 ms sub-steps), communication steps up to
-/// ≈ 1300 s; longer steps are discarded with the largest step that fits.
-pub const STEP_WORK: fmi_export::WorkBound = fmi_export::WorkBound::new(1.0e7, "node sub-steps");
+/// Work bound of one dynamic-mode `fmi2DoStep`: node updates (sub-steps × nodes). 1e6 is
+/// ≈ 0.1-0.3 s of computing (≈ 1.5 s if the fuzzer's subnormal parameters slow the arithmetic)
+/// and, for the baseline (51 nodes, 6.7 ms sub-steps), communication steps up to ≈ 130 s;
+/// longer steps are discarded with the largest step that fits.
+pub const STEP_WORK: fmi_export::WorkBound = fmi_export::WorkBound::new(1.0e6, "node sub-steps");
 
 /// The FMU's variables (fields) and state.
 #[derive(Clone, Debug, Serialize, Deserialize)]

@@ -32,11 +32,11 @@ fn huge_steps_are_discarded_without_work_and_report_the_last_successful_time() {
 fn the_largest_step_named_in_the_discard_message_is_accepted() {
     let mut f = started();
     let st = f.get_state();
-    assert_eq!(f.do_step(0.0, 1e4), fmi2Discard);
+    assert_eq!(f.do_step(0.0, 1e3), fmi2Discard);
     let log = f.log_text();
     let at = log.find("at most ").expect(&log) + "at most ".len();
     let max: f64 = log[at..].split(' ').next().unwrap().parse().unwrap();
-    assert!(max > 100.0 && max < 1e4, "{max}");
+    assert!(max > 100.0 && max < 1e3, "{max}");
     assert_eq!(f.set_state(st), fmi2OK);
     assert_eq!(f.do_step(0.0, 0.5 * max), fmi2OK, "{}", f.log_text());
     f.free_state(st);

@@ -52,8 +52,10 @@ pub struct Api {
     pub deserialize: unsafe extern "C" fn(Component, *const c_char, usize, *mut State) -> Status,
     pub get_directional_derivative:
         unsafe extern "C" fn(Component, *const Vr, usize, *const Vr, usize, *const f64, *mut f64) -> Status,
-    pub set_real_input_derivatives: unsafe extern "C" fn(Component, *const Vr, usize, *const c_int, *const f64) -> Status,
-    pub get_real_output_derivatives: unsafe extern "C" fn(Component, *const Vr, usize, *const c_int, *mut f64) -> Status,
+    pub set_real_input_derivatives:
+        unsafe extern "C" fn(Component, *const Vr, usize, *const c_int, *const f64) -> Status,
+    pub get_real_output_derivatives:
+        unsafe extern "C" fn(Component, *const Vr, usize, *const c_int, *mut f64) -> Status,
     pub do_step: unsafe extern "C" fn(Component, f64, f64, c_int) -> Status,
     pub cancel_step: unsafe extern "C" fn(Component) -> Status,
     pub get_status: unsafe extern "C" fn(Component, c_int, *mut Status) -> Status,
@@ -74,7 +76,8 @@ impl Api {
     pub unsafe fn bind(lib: &libloading::Library) -> anyhow::Result<Api> {
         macro_rules! sym {
             ($name:literal) => {
-                *lib.get(concat!($name, "\0").as_bytes()).map_err(|e| anyhow::anyhow!("missing {}: {e}", $name))?
+                *lib.get(concat!($name, "\0").as_bytes())
+                    .map_err(|e| anyhow::anyhow!("missing {}: {e}", $name))?
             };
         }
         Ok(Api {

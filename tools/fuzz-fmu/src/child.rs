@@ -34,7 +34,15 @@ pub struct Counts {
 impl Counts {
     pub fn values(&self) -> [u64; 10] {
         [
-            self.calls, self.ok, self.warning, self.discard, self.error, self.fatal, self.pending, self.invalid, self.nan,
+            self.calls,
+            self.ok,
+            self.warning,
+            self.discard,
+            self.error,
+            self.fatal,
+            self.pending,
+            self.invalid,
+            self.nan,
             self.unlogged,
         ]
     }
@@ -153,6 +161,10 @@ struct Inst {
     states: Vec<State>,
     /// Error or warning categories were switched off by name.
     muted: bool,
+    /// In initialization mode (as far as the fuzzer knows): every read after a write re-runs the
+    /// model's initialization there, which is the most expensive call of some FMUs, so the
+    /// fuzzer leaves it soon.
+    in_init: bool,
 }
 
 pub struct Fuzzer<'a> {
@@ -164,6 +176,8 @@ pub struct Fuzzer<'a> {
     pub counts: Counts,
     limit: u64,
     trace: bool,
+    /// Report calls slower than this (ms) on stderr.
+    pub slow_ms: Option<f64>,
     beat: std::mem::ManuallyDrop<std::fs::File>,
     callbacks: Vec<Box<Callbacks>>,
 }
@@ -186,19 +200,31 @@ impl<'a> Fuzzer<'a> {
             counts: Counts::default(),
             limit,
             trace,
+            slow_ms: None,
             beat,
             callbacks: vec![],
         })
     }
 
     /// One FMI call: heartbeat, then the call, then the bookkeeping of its status.
-    fn call(&mut self, inst: Option<usize>, what: impl FnOnce() -> String, f: impl FnOnce() -> Status) -> Status {
+    fn call(&mut self, inst: Option<usize>, what: impl Fn() -> String, f: impl FnOnce() -> Status) -> Status {
         let _ = self.beat.write_all(b".");
         if self.trace {
             eprintln!("{:>8} inst {:?}: {}", self.counts.calls, inst, what());
         }
         let before = inst.map(|i| self.insts[i].log.messages.load(Ordering::Relaxed));
+        let t0 = std::time::Instant::now();
         let s = f();
+        if let Some(ms) = self.slow_ms {
+            let took = t0.elapsed().as_secs_f64() * 1e3;
+            if took > ms {
+                eprintln!(
+                    "slow call {:>8}: {took:.0} ms, status {s}: {}",
+                    self.counts.calls,
+                    what()
+                );
+            }
+        }
         self.counts.calls += 1;
         match s {
             OK => self.counts.ok += 1,
@@ -238,32 +264,35 @@ impl<'a> Fuzzer<'a> {
         }
         let w = [
             if self.insts.len() < MAX_INSTANCES { 0.3 } else { 0.0 }, // 0 instantiate
-            0.15,                                                   // 1 free instance
-            0.4,                                                    // 2 reset
-            1.0,                                                    // 3 setup
-            1.0,                                                    // 4 enter init
-            1.2,                                                    // 5 exit init
-            0.3,                                                    // 6 terminate
-            14.0,                                                   // 7 set real
-            3.0,                                                    // 8 set integer
-            2.0,                                                    // 9 set boolean
-            0.7,                                                    // 10 set string
-            6.0,                                                    // 11 get real
-            1.5,                                                    // 12 get integer
-            1.5,                                                    // 13 get boolean
-            0.7,                                                    // 14 get string
-            18.0,                                                   // 15 do step
-            0.2,                                                    // 16 cancel step
-            2.5,                                                    // 17 status
-            2.0,                                                    // 18 get state
-            2.5,                                                    // 19 set state
-            1.0,                                                    // 20 free state
-            1.5,                                                    // 21 serialize
-            4.0,                                                    // 22 deserialize
-            0.5,                                                    // 23 debug logging
-            0.3,                                                    // 24 derivatives
+            0.05,                                                     // 1 free instance
+            0.15,                                                     // 2 reset
+            1.0,                                                      // 3 setup
+            1.0,                                                      // 4 enter init
+            1.2,                                                      // 5 exit init
+            0.3,                                                      // 6 terminate
+            14.0,                                                     // 7 set real
+            3.0,                                                      // 8 set integer
+            2.0,                                                      // 9 set boolean
+            0.7,                                                      // 10 set string
+            6.0,                                                      // 11 get real
+            1.5,                                                      // 12 get integer
+            1.5,                                                      // 13 get boolean
+            0.7,                                                      // 14 get string
+            18.0,                                                     // 15 do step
+            0.2,                                                      // 16 cancel step
+            2.5,                                                      // 17 status
+            2.0,                                                      // 18 get state
+            2.5,                                                      // 19 set state
+            1.0,                                                      // 20 free state
+            1.5,                                                      // 21 serialize
+            4.0,                                                      // 22 deserialize
+            0.5,                                                      // 23 debug logging
+            0.3,                                                      // 24 derivatives
         ];
         let i = self.rng.below(self.insts.len());
+        if self.insts[i].in_init && self.rng.chance(0.3) {
+            return self.exit_init(i);
+        }
         match self.rng.weighted(&w) {
             0 => self.instantiate(),
             1 => self.free_instance(i),
@@ -271,12 +300,16 @@ impl<'a> Fuzzer<'a> {
             3 => self.setup(i),
             4 => {
                 let (api, c) = (self.api, self.insts[i].c);
-                self.call(Some(i), || "fmi2EnterInitializationMode".into(), || unsafe { (api.enter_init)(c) });
+                if self.call(
+                    Some(i),
+                    || "fmi2EnterInitializationMode".into(),
+                    || unsafe { (api.enter_init)(c) },
+                ) == OK
+                {
+                    self.insts[i].in_init = true;
+                }
             }
-            5 => {
-                let (api, c) = (self.api, self.insts[i].c);
-                self.call(Some(i), || "fmi2ExitInitializationMode".into(), || unsafe { (api.exit_init)(c) });
-            }
+            5 => self.exit_init(i),
             6 => {
                 let (api, c) = (self.api, self.insts[i].c);
                 self.call(Some(i), || "fmi2Terminate".into(), || unsafe { (api.terminate)(c) });
@@ -306,7 +339,9 @@ impl<'a> Fuzzer<'a> {
     }
 
     fn instantiate(&mut self) {
-        let log = Box::new(InstLog { messages: AtomicUsize::new(0) });
+        let log = Box::new(InstLog {
+            messages: AtomicUsize::new(0),
+        });
         let f: FixedLogger = logger;
         // SAFETY: see `logger`.
         let lg: Logger = unsafe { std::mem::transmute::<FixedLogger, Logger>(f) };
@@ -319,9 +354,19 @@ impl<'a> Fuzzer<'a> {
         });
         let variant = self.rng.below(20);
         let name = CString::new(format!("fuzz{}", self.counts.calls)).expect("no NUL");
-        let guid = CString::new(if variant == 0 { "{00000000-0000-0000-0000-000000000000}".into() } else { self.model.guid.clone() })
-            .expect("no NUL");
-        let fmu_type: c_int = if variant == 1 { 0 } else if variant == 2 { 7 } else { 1 };
+        let guid = CString::new(if variant == 0 {
+            "{00000000-0000-0000-0000-000000000000}".into()
+        } else {
+            self.model.guid.clone()
+        })
+        .expect("no NUL");
+        let fmu_type: c_int = if variant == 1 {
+            0
+        } else if variant == 2 {
+            7
+        } else {
+            1
+        };
         let name_p = match variant {
             3 => std::ptr::null(),
             4 => c"".as_ptr(),
@@ -337,7 +382,17 @@ impl<'a> Fuzzer<'a> {
         }
         // SAFETY: valid strings (or NULL where NULL is being tested) and callbacks that outlive
         // the instance (kept in `self.callbacks` / the instance).
-        let c = unsafe { (api.instantiate)(name_p, fmu_type, guid_p, c"file:///nonexistent".as_ptr(), cb_p, 0, logging_on) };
+        let c = unsafe {
+            (api.instantiate)(
+                name_p,
+                fmu_type,
+                guid_p,
+                c"file:///nonexistent".as_ptr(),
+                cb_p,
+                0,
+                logging_on,
+            )
+        };
         self.counts.calls += 1;
         if c.is_null() {
             return;
@@ -345,14 +400,25 @@ impl<'a> Fuzzer<'a> {
         self.counts.ok += 1;
         self.callbacks.push(cb);
         // without callbacks the FMU has no logger to report to
-        self.insts.push(Inst { c, log, t: 0.0, states: vec![], muted: cb_p.is_null() });
+        self.insts.push(Inst {
+            c,
+            log,
+            t: 0.0,
+            states: vec![],
+            muted: cb_p.is_null(),
+            in_init: false,
+        });
     }
 
     fn free_instance(&mut self, i: usize) {
         let (api, c) = (self.api, self.insts[i].c);
         let states = std::mem::take(&mut self.insts[i].states);
         for mut s in states {
-            self.call(Some(i), || "fmi2FreeFMUstate".into(), || unsafe { (api.free_state)(c, &mut s) });
+            self.call(
+                Some(i),
+                || "fmi2FreeFMUstate".into(),
+                || unsafe { (api.free_state)(c, &mut s) },
+            );
         }
         let _ = self.beat.write_all(b".");
         if self.trace {
@@ -369,14 +435,29 @@ impl<'a> Fuzzer<'a> {
         let (api, c) = (self.api, self.insts[i].c);
         if self.call(Some(i), || "fmi2Reset".into(), || unsafe { (api.reset)(c) }) == OK {
             self.insts[i].t = 0.0;
+            self.insts[i].in_init = false;
         }
+    }
+
+    fn exit_init(&mut self, i: usize) {
+        let (api, c) = (self.api, self.insts[i].c);
+        self.call(
+            Some(i),
+            || "fmi2ExitInitializationMode".into(),
+            || unsafe { (api.exit_init)(c) },
+        );
+        self.insts[i].in_init = false;
     }
 
     fn setup(&mut self, i: usize) {
         let (api, c) = (self.api, self.insts[i].c);
         let start = if self.rng.chance(0.8) { 0.0 } else { self.rng.any_f64() };
         let stop_defined = self.rng.chance(0.3) as c_int;
-        let stop = if self.rng.chance(0.5) { start + self.rng.step_size() * 1000.0 } else { self.rng.any_f64() };
+        let stop = if self.rng.chance(0.5) {
+            start + self.rng.step_size() * 1000.0
+        } else {
+            self.rng.any_f64()
+        };
         let tol_defined = self.rng.chance(0.2) as c_int;
         let tol = if self.rng.chance(0.5) { 1e-6 } else { self.rng.any_f64() };
         let s = self.call(
@@ -435,8 +516,20 @@ impl<'a> Fuzzer<'a> {
         let null = !vr.is_empty() && self.rng.chance(0.01);
         self.call(
             Some(i),
-            || format!("fmi2SetReal({vr:?}, {vals:?}){}", if null { " NULL values" } else { "" }),
-            || unsafe { (api.set_real)(c, vr.as_ptr(), vr.len(), if null { std::ptr::null() } else { vals.as_ptr() }) },
+            || {
+                format!(
+                    "fmi2SetReal({vr:?}, {vals:?}){}",
+                    if null { " NULL values" } else { "" }
+                )
+            },
+            || unsafe {
+                (api.set_real)(
+                    c,
+                    vr.as_ptr(),
+                    vr.len(),
+                    if null { std::ptr::null() } else { vals.as_ptr() },
+                )
+            },
         );
     }
 
@@ -455,9 +548,11 @@ impl<'a> Fuzzer<'a> {
             .collect();
         let vr: Vec<Vr> = vrs.iter().map(|x| x.0).collect();
         let (api, c) = (self.api, self.insts[i].c);
-        self.call(Some(i), || format!("fmi2SetInteger({vr:?}, {vals:?})"), || unsafe {
-            (api.set_integer)(c, vr.as_ptr(), vr.len(), vals.as_ptr())
-        });
+        self.call(
+            Some(i),
+            || format!("fmi2SetInteger({vr:?}, {vals:?})"),
+            || unsafe { (api.set_integer)(c, vr.as_ptr(), vr.len(), vals.as_ptr()) },
+        );
     }
 
     fn set_boolean(&mut self, i: usize) {
@@ -466,21 +561,28 @@ impl<'a> Fuzzer<'a> {
         let vals: Vec<c_int> = vrs.iter().map(|_| self.rng.boolean()).collect();
         let vr: Vec<Vr> = vrs.iter().map(|x| x.0).collect();
         let (api, c) = (self.api, self.insts[i].c);
-        self.call(Some(i), || format!("fmi2SetBoolean({vr:?}, {vals:?})"), || unsafe {
-            (api.set_boolean)(c, vr.as_ptr(), vr.len(), vals.as_ptr())
-        });
+        self.call(
+            Some(i),
+            || format!("fmi2SetBoolean({vr:?}, {vals:?})"),
+            || unsafe { (api.set_boolean)(c, vr.as_ptr(), vr.len(), vals.as_ptr()) },
+        );
     }
 
     fn set_string(&mut self, i: usize) {
         let strs = self.model.strings.clone();
         let vrs = self.vrs(&strs, true);
-        let vals: Vec<CString> = vrs.iter().map(|_| CString::new(self.rng.string()).expect("no NUL")).collect();
+        let vals: Vec<CString> = vrs
+            .iter()
+            .map(|_| CString::new(self.rng.string()).expect("no NUL"))
+            .collect();
         let ptrs: Vec<Str> = vals.iter().map(|s| s.as_ptr()).collect();
         let vr: Vec<Vr> = vrs.iter().map(|x| x.0).collect();
         let (api, c) = (self.api, self.insts[i].c);
-        self.call(Some(i), || format!("fmi2SetString({vr:?}, {} strings)", ptrs.len()), || unsafe {
-            (api.set_string)(c, vr.as_ptr(), vr.len(), ptrs.as_ptr())
-        });
+        self.call(
+            Some(i),
+            || format!("fmi2SetString({vr:?}, {} strings)", ptrs.len()),
+            || unsafe { (api.set_string)(c, vr.as_ptr(), vr.len(), ptrs.as_ptr()) },
+        );
     }
 
     fn get_real(&mut self, i: usize) {
@@ -489,9 +591,11 @@ impl<'a> Fuzzer<'a> {
         let vr: Vec<Vr> = vrs.iter().map(|x| x.0).collect();
         let mut out = vec![0.0f64; vr.len()];
         let (api, c) = (self.api, self.insts[i].c);
-        let s = self.call(Some(i), || format!("fmi2GetReal({vr:?})"), || unsafe {
-            (api.get_real)(c, vr.as_ptr(), vr.len(), out.as_mut_ptr())
-        });
+        let s = self.call(
+            Some(i),
+            || format!("fmi2GetReal({vr:?})"),
+            || unsafe { (api.get_real)(c, vr.as_ptr(), vr.len(), out.as_mut_ptr()) },
+        );
         if s == OK && out.iter().any(|x| !x.is_finite()) {
             self.counts.nan += 1;
             if self.trace {
@@ -506,9 +610,11 @@ impl<'a> Fuzzer<'a> {
         let vr: Vec<Vr> = vrs.iter().map(|x| x.0).collect();
         let mut out = vec![0 as c_int; vr.len()];
         let (api, c) = (self.api, self.insts[i].c);
-        self.call(Some(i), || format!("fmi2GetInteger({vr:?})"), || unsafe {
-            (api.get_integer)(c, vr.as_ptr(), vr.len(), out.as_mut_ptr())
-        });
+        self.call(
+            Some(i),
+            || format!("fmi2GetInteger({vr:?})"),
+            || unsafe { (api.get_integer)(c, vr.as_ptr(), vr.len(), out.as_mut_ptr()) },
+        );
     }
 
     fn get_boolean(&mut self, i: usize) {
@@ -517,9 +623,11 @@ impl<'a> Fuzzer<'a> {
         let vr: Vec<Vr> = vrs.iter().map(|x| x.0).collect();
         let mut out = vec![0 as c_int; vr.len()];
         let (api, c) = (self.api, self.insts[i].c);
-        self.call(Some(i), || format!("fmi2GetBoolean({vr:?})"), || unsafe {
-            (api.get_boolean)(c, vr.as_ptr(), vr.len(), out.as_mut_ptr())
-        });
+        self.call(
+            Some(i),
+            || format!("fmi2GetBoolean({vr:?})"),
+            || unsafe { (api.get_boolean)(c, vr.as_ptr(), vr.len(), out.as_mut_ptr()) },
+        );
     }
 
     fn get_string(&mut self, i: usize) {
@@ -528,9 +636,11 @@ impl<'a> Fuzzer<'a> {
         let vr: Vec<Vr> = vrs.iter().map(|x| x.0).collect();
         let mut out: Vec<Str> = vec![std::ptr::null(); vr.len()];
         let (api, c) = (self.api, self.insts[i].c);
-        let s = self.call(Some(i), || format!("fmi2GetString({vr:?})"), || unsafe {
-            (api.get_string)(c, vr.as_ptr(), vr.len(), out.as_mut_ptr())
-        });
+        let s = self.call(
+            Some(i),
+            || format!("fmi2GetString({vr:?})"),
+            || unsafe { (api.get_string)(c, vr.as_ptr(), vr.len(), out.as_mut_ptr()) },
+        );
         if s == OK {
             for p in out {
                 if p.is_null() {
@@ -553,34 +663,55 @@ impl<'a> Fuzzer<'a> {
         let h = self.rng.step_size();
         let no_prior = self.rng.boolean();
         let (api, c) = (self.api, self.insts[i].c);
-        if self.call(Some(i), || format!("fmi2DoStep(t = {t:e}, h = {h:e})"), || unsafe { (api.do_step)(c, t, h, no_prior) }) == OK {
+        if self.call(
+            Some(i),
+            || format!("fmi2DoStep(t = {t:e}, h = {h:e})"),
+            || unsafe { (api.do_step)(c, t, h, no_prior) },
+        ) == OK
+        {
             self.insts[i].t = t + h;
         }
     }
 
     fn status(&mut self, i: usize) {
-        let kind: c_int = if self.rng.chance(0.9) { self.rng.below(4) as c_int } else { self.rng.next_u64() as c_int };
+        let kind: c_int = if self.rng.chance(0.9) {
+            self.rng.below(4) as c_int
+        } else {
+            self.rng.next_u64() as c_int
+        };
         let (api, c) = (self.api, self.insts[i].c);
         match self.rng.below(5) {
             0 => {
                 let mut v: Status = -1;
-                self.call(Some(i), || format!("fmi2GetStatus({kind})"), || unsafe { (api.get_status)(c, kind, &mut v) });
+                self.call(
+                    Some(i),
+                    || format!("fmi2GetStatus({kind})"),
+                    || unsafe { (api.get_status)(c, kind, &mut v) },
+                );
             }
             1 => {
                 let mut v = 0.0;
-                self.call(Some(i), || format!("fmi2GetRealStatus({kind})"), || unsafe { (api.get_real_status)(c, kind, &mut v) });
+                self.call(
+                    Some(i),
+                    || format!("fmi2GetRealStatus({kind})"),
+                    || unsafe { (api.get_real_status)(c, kind, &mut v) },
+                );
             }
             2 => {
                 let mut v = 0;
-                self.call(Some(i), || format!("fmi2GetIntegerStatus({kind})"), || unsafe {
-                    (api.get_integer_status)(c, kind, &mut v)
-                });
+                self.call(
+                    Some(i),
+                    || format!("fmi2GetIntegerStatus({kind})"),
+                    || unsafe { (api.get_integer_status)(c, kind, &mut v) },
+                );
             }
             3 => {
                 let mut v = 0;
-                self.call(Some(i), || format!("fmi2GetBooleanStatus({kind})"), || unsafe {
-                    (api.get_boolean_status)(c, kind, &mut v)
-                });
+                self.call(
+                    Some(i),
+                    || format!("fmi2GetBooleanStatus({kind})"),
+                    || unsafe { (api.get_boolean_status)(c, kind, &mut v) },
+                );
             }
             _ => {
                 let mut v: Str = std::ptr::null();
@@ -608,9 +739,11 @@ impl<'a> Fuzzer<'a> {
     fn learn_time(&mut self, i: usize) {
         let (api, c) = (self.api, self.insts[i].c);
         let mut v = f64::NAN;
-        if self.call(Some(i), || "fmi2GetRealStatus(fmi2LastSuccessfulTime)".into(), || unsafe {
-            (api.get_real_status)(c, 2, &mut v)
-        }) == OK
+        if self.call(
+            Some(i),
+            || "fmi2GetRealStatus(fmi2LastSuccessfulTime)".into(),
+            || unsafe { (api.get_real_status)(c, 2, &mut v) },
+        ) == OK
         {
             self.insts[i].t = v;
         }
@@ -618,15 +751,26 @@ impl<'a> Fuzzer<'a> {
 
     fn get_state(&mut self, i: usize) {
         let (api, c) = (self.api, self.insts[i].c);
-        let overwrite = !self.insts[i].states.is_empty() && (self.insts[i].states.len() >= MAX_STATES || self.rng.chance(0.3));
+        let overwrite =
+            !self.insts[i].states.is_empty() && (self.insts[i].states.len() >= MAX_STATES || self.rng.chance(0.3));
         if overwrite {
             let k = self.rng.below(self.insts[i].states.len());
             let mut s = self.insts[i].states[k];
-            self.call(Some(i), || "fmi2GetFMUstate(existing)".into(), || unsafe { (api.get_state)(c, &mut s) });
+            self.call(
+                Some(i),
+                || "fmi2GetFMUstate(existing)".into(),
+                || unsafe { (api.get_state)(c, &mut s) },
+            );
             self.insts[i].states[k] = s;
         } else {
             let mut s: State = std::ptr::null_mut();
-            if self.call(Some(i), || "fmi2GetFMUstate(new)".into(), || unsafe { (api.get_state)(c, &mut s) }) == OK && !s.is_null() {
+            if self.call(
+                Some(i),
+                || "fmi2GetFMUstate(new)".into(),
+                || unsafe { (api.get_state)(c, &mut s) },
+            ) == OK
+                && !s.is_null()
+            {
                 self.insts[i].states.push(s);
             }
         }
@@ -638,7 +782,13 @@ impl<'a> Fuzzer<'a> {
         }
         let (api, c) = (self.api, self.insts[i].c);
         let s = *self.rng.pick(&self.insts[i].states);
-        if self.call(Some(i), || "fmi2SetFMUstate".into(), || unsafe { (api.set_state)(c, s) }) == OK {
+        if self.call(
+            Some(i),
+            || "fmi2SetFMUstate".into(),
+            || unsafe { (api.set_state)(c, s) },
+        ) == OK
+        {
+            self.insts[i].in_init = false;
             self.learn_time(i);
         }
     }
@@ -647,12 +797,20 @@ impl<'a> Fuzzer<'a> {
         let (api, c) = (self.api, self.insts[i].c);
         if self.insts[i].states.is_empty() || self.rng.chance(0.1) {
             let mut s: State = std::ptr::null_mut();
-            self.call(Some(i), || "fmi2FreeFMUstate(NULL state)".into(), || unsafe { (api.free_state)(c, &mut s) });
+            self.call(
+                Some(i),
+                || "fmi2FreeFMUstate(NULL state)".into(),
+                || unsafe { (api.free_state)(c, &mut s) },
+            );
             return;
         }
         let k = self.rng.below(self.insts[i].states.len());
         let mut s = self.insts[i].states.remove(k);
-        self.call(Some(i), || "fmi2FreeFMUstate".into(), || unsafe { (api.free_state)(c, &mut s) });
+        self.call(
+            Some(i),
+            || "fmi2FreeFMUstate".into(),
+            || unsafe { (api.free_state)(c, &mut s) },
+        );
     }
 
     fn serialize(&mut self, i: usize) {
@@ -662,7 +820,12 @@ impl<'a> Fuzzer<'a> {
         let (api, c) = (self.api, self.insts[i].c);
         let s = *self.rng.pick(&self.insts[i].states);
         let mut n = 0usize;
-        if self.call(Some(i), || "fmi2SerializedFMUstateSize".into(), || unsafe { (api.serialized_size)(c, s, &mut n) }) != OK {
+        if self.call(
+            Some(i),
+            || "fmi2SerializedFMUstateSize".into(),
+            || unsafe { (api.serialized_size)(c, s, &mut n) },
+        ) != OK
+        {
             return;
         }
         if n > 1 << 28 {
@@ -672,9 +835,11 @@ impl<'a> Fuzzer<'a> {
         // sometimes a buffer too small
         let len = if self.rng.chance(0.05) { n / 2 } else { n };
         let mut buf = vec![0u8; len];
-        if self.call(Some(i), || format!("fmi2SerializeFMUstate({len} of {n} bytes)"), || unsafe {
-            (api.serialize)(c, s, buf.as_mut_ptr() as *mut c_char, len)
-        }) == OK
+        if self.call(
+            Some(i),
+            || format!("fmi2SerializeFMUstate({len} of {n} bytes)"),
+            || unsafe { (api.serialize)(c, s, buf.as_mut_ptr() as *mut c_char, len) },
+        ) == OK
             && len == n
         {
             if self.blobs.len() >= MAX_BLOBS {
@@ -708,18 +873,30 @@ impl<'a> Fuzzer<'a> {
         let (api, c) = (self.api, self.insts[i].c);
         let n = bytes.len();
         let mut s: State = std::ptr::null_mut();
-        if self.call(Some(i), || format!("fmi2DeSerializeFMUstate({n} bytes)"), || unsafe {
-            (api.deserialize)(c, bytes.as_ptr() as *const c_char, n, &mut s)
-        }) == OK
+        if self.call(
+            Some(i),
+            || format!("fmi2DeSerializeFMUstate({n} bytes)"),
+            || unsafe { (api.deserialize)(c, bytes.as_ptr() as *const c_char, n, &mut s) },
+        ) == OK
             && !s.is_null()
         {
             // use it right away most of the time, to reach the steps after a restored state
-            if self.rng.chance(0.7) && self.call(Some(i), || "fmi2SetFMUstate(deserialized)".into(), || unsafe { (api.set_state)(c, s) }) == OK {
+            if self.rng.chance(0.4)
+                && self.call(
+                    Some(i),
+                    || "fmi2SetFMUstate(deserialized)".into(),
+                    || unsafe { (api.set_state)(c, s) },
+                ) == OK
+            {
                 self.learn_time(i);
             }
             if self.insts[i].states.len() >= MAX_STATES {
                 let mut old = self.insts[i].states.remove(0);
-                self.call(Some(i), || "fmi2FreeFMUstate".into(), || unsafe { (api.free_state)(c, &mut old) });
+                self.call(
+                    Some(i),
+                    || "fmi2FreeFMUstate".into(),
+                    || unsafe { (api.free_state)(c, &mut old) },
+                );
             }
             self.insts[i].states.push(s);
         }
@@ -738,10 +915,28 @@ impl<'a> Fuzzer<'a> {
         }
         let ptrs: Vec<Str> = cats.iter().map(|c| c.as_ptr()).collect();
         let (api, c) = (self.api, self.insts[i].c);
-        let s = self.call(Some(i), || format!("fmi2SetDebugLogging({on}, {cats:?})"), || unsafe {
-            (api.set_debug_logging)(c, on, ptrs.len(), if ptrs.is_empty() { std::ptr::null() } else { ptrs.as_ptr() })
-        });
-        if s == OK && on == 0 && cats.iter().any(|c| matches!(c.to_bytes(), b"logStatusError" | b"logStatusWarning")) {
+        let s = self.call(
+            Some(i),
+            || format!("fmi2SetDebugLogging({on}, {cats:?})"),
+            || unsafe {
+                (api.set_debug_logging)(
+                    c,
+                    on,
+                    ptrs.len(),
+                    if ptrs.is_empty() {
+                        std::ptr::null()
+                    } else {
+                        ptrs.as_ptr()
+                    },
+                )
+            },
+        );
+        if s == OK
+            && on == 0
+            && cats
+                .iter()
+                .any(|c| matches!(c.to_bytes(), b"logStatusError" | b"logStatusWarning"))
+        {
             self.insts[i].muted = true;
         }
     }
@@ -751,26 +946,51 @@ impl<'a> Fuzzer<'a> {
         let null_vr: *const Vr = std::ptr::null();
         match self.rng.below(3) {
             0 => {
-                self.call(Some(i), || "fmi2GetDirectionalDerivative".into(), || unsafe {
-                    (api.get_directional_derivative)(c, null_vr, 0, null_vr, 0, std::ptr::null(), std::ptr::null_mut())
-                });
+                self.call(
+                    Some(i),
+                    || "fmi2GetDirectionalDerivative".into(),
+                    || unsafe {
+                        (api.get_directional_derivative)(
+                            c,
+                            null_vr,
+                            0,
+                            null_vr,
+                            0,
+                            std::ptr::null(),
+                            std::ptr::null_mut(),
+                        )
+                    },
+                );
             }
             1 => {
-                self.call(Some(i), || "fmi2SetRealInputDerivatives".into(), || unsafe {
-                    (api.set_real_input_derivatives)(c, null_vr, 0, std::ptr::null(), std::ptr::null())
-                });
+                self.call(
+                    Some(i),
+                    || "fmi2SetRealInputDerivatives".into(),
+                    || unsafe { (api.set_real_input_derivatives)(c, null_vr, 0, std::ptr::null(), std::ptr::null()) },
+                );
             }
             _ => {
-                self.call(Some(i), || "fmi2GetRealOutputDerivatives".into(), || unsafe {
-                    (api.get_real_output_derivatives)(c, null_vr, 0, std::ptr::null(), std::ptr::null_mut())
-                });
+                self.call(
+                    Some(i),
+                    || "fmi2GetRealOutputDerivatives".into(),
+                    || unsafe {
+                        (api.get_real_output_derivatives)(c, null_vr, 0, std::ptr::null(), std::ptr::null_mut())
+                    },
+                );
             }
         }
     }
 }
 
 /// Child entry point: loads `lib`, fuzzes `calls` calls, prints the result line.
-pub fn child_main(lib: &std::path::Path, xml: Option<&std::path::Path>, seed: u64, calls: u64, trace: bool) -> anyhow::Result<()> {
+pub fn child_main(
+    lib: &std::path::Path,
+    xml: Option<&std::path::Path>,
+    seed: u64,
+    calls: u64,
+    trace: bool,
+    slow_ms: Option<f64>,
+) -> anyhow::Result<()> {
     // SAFETY: loading an FMU binary runs its initialisers; the FMUs under test are trusted code
     // (and a crash here is what the parent counts).
     let l = unsafe { libloading::Library::new(lib) }?;
@@ -778,13 +998,19 @@ pub fn child_main(lib: &std::path::Path, xml: Option<&std::path::Path>, seed: u6
     let xml = match xml {
         Some(p) => std::fs::read_to_string(p)?,
         None => {
-            let f = api.model_description.ok_or_else(|| anyhow::anyhow!("{}: no modelDescription.xml given and no aerostat_model_description symbol", lib.display()))?;
+            let f = api.model_description.ok_or_else(|| {
+                anyhow::anyhow!(
+                    "{}: no modelDescription.xml given and no aerostat_model_description symbol",
+                    lib.display()
+                )
+            })?;
             let p = unsafe { f() };
             anyhow::ensure!(!p.is_null(), "aerostat_model_description returned NULL");
             unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
         }
     };
     let mut fz = Fuzzer::new(&api, &xml, seed, calls, trace)?;
+    fz.slow_ms = slow_ms;
     fz.run();
     let mut out = std::io::stdout().lock();
     out.write_all(&[RESULT_MARK])?;
@@ -799,7 +1025,18 @@ mod tests {
 
     #[test]
     fn result_line_round_trips() {
-        let c = Counts { calls: 10, ok: 4, warning: 0, discard: 2, error: 3, fatal: 1, pending: 0, invalid: 0, nan: 0, unlogged: 5 };
+        let c = Counts {
+            calls: 10,
+            ok: 4,
+            warning: 0,
+            discard: 2,
+            error: 3,
+            fatal: 1,
+            pending: 0,
+            invalid: 0,
+            nan: 0,
+            unlogged: 5,
+        };
         assert_eq!(Counts::parse(&c.line()), Some(c));
         assert_eq!(Counts::parse("garbage"), None);
         let mut s = c;

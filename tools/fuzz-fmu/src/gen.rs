@@ -20,7 +20,9 @@ pub fn splitmix(x: &mut u64) -> u64 {
 impl Rng {
     pub fn new(seed: u64) -> Rng {
         let mut x = seed;
-        Rng { s: [splitmix(&mut x), splitmix(&mut x), splitmix(&mut x), splitmix(&mut x)] }
+        Rng {
+            s: [splitmix(&mut x), splitmix(&mut x), splitmix(&mut x), splitmix(&mut x)],
+        }
     }
 
     pub fn next_u64(&mut self) -> u64 {
@@ -76,7 +78,7 @@ impl Rng {
             3 => *self.pick(&[f64::MAX, 1e308, 1e300, 1e100, 1e30, 1e15, 1e10, 1e6]) * sign,
             4 => *self.pick(&[f64::INFINITY, f64::NEG_INFINITY]),
             5 => f64::from_bits(0x7ff0_0000_0000_0001 | self.next_u64() & 0x800f_ffff_ffff_ffff), // NaN, any payload
-            6 | 7 => f64::from_bits(self.next_u64()), // any bit pattern
+            6 | 7 => f64::from_bits(self.next_u64()),                                             // any bit pattern
             8 | 9 => sign * 10f64.powf(self.unit() * 616.0 - 308.0), // log-uniform magnitude
             10 => sign * self.unit() * 10.0,
             _ => sign * (self.below(2000) as f64),
@@ -99,11 +101,12 @@ impl Rng {
         }
     }
 
-    /// A positive step size: mostly plausible (1e-4 … 10 s, log-uniform), else from the whole range.
+    /// A positive step size: mostly plausible (1e-4 … 10 s, log-uniform), sometimes long
+    /// (1e3 … 1e10 s), else from the whole range.
     pub fn step_size(&mut self) -> f64 {
         match self.below(10) {
             0..=5 => 10f64.powf(self.unit() * 5.0 - 4.0),
-            6 => 10f64.powf(self.unit() * 12.0 - 2.0), // up to 1e10
+            6 => 10f64.powf(self.unit() * 7.0 + 3.0), // 1e3 … 1e10: around the work bounds
             _ => self.any_f64(),
         }
     }
@@ -161,7 +164,11 @@ impl Rng {
                 1 | 2 => {
                     // an 8-byte window (often f64-aligned after the tag) set to an absurd Real
                     if n >= 8 {
-                        let i = if self.chance(0.7) { (self.below(n / 8)) * 8 } else { self.below(n - 7) };
+                        let i = if self.chance(0.7) {
+                            (self.below(n / 8)) * 8
+                        } else {
+                            self.below(n - 7)
+                        };
                         let i = i.min(n - 8);
                         b[i..i + 8].copy_from_slice(&self.any_f64().to_le_bytes());
                     }
@@ -237,7 +244,14 @@ mod tests {
                 normal += 1
             }
         }
-        for (n, k) in [("nan", nan), ("inf", inf), ("subnormal", sub), ("huge", huge), ("zero", zero), ("normal", normal)] {
+        for (n, k) in [
+            ("nan", nan),
+            ("inf", inf),
+            ("subnormal", sub),
+            ("huge", huge),
+            ("zero", zero),
+            ("normal", normal),
+        ] {
             assert!(k > 200, "{n}: {k}");
         }
     }

@@ -30,7 +30,10 @@ use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 #[derive(Parser, Debug)]
-#[command(name = "fuzz-fmu", about = "Random FMI 2.0 calls against the packaged FMUs; counts deaths, hangs and fmi2Fatal")]
+#[command(
+    name = "fuzz-fmu",
+    about = "Random FMI 2.0 calls against the packaged FMUs; counts deaths, hangs and fmi2Fatal"
+)]
 struct Args {
     /// FMI calls per FMU.
     #[arg(long, default_value_t = 1_000_000)]
@@ -50,12 +53,18 @@ struct Args {
     /// A call that takes longer than this is a hang (s).
     #[arg(long, default_value_t = 10.0)]
     hang_secs: f64,
+    /// FMUs fuzzed at the same time (one child process each).
+    #[arg(long, default_value_t = 1)]
+    jobs: usize,
     /// Most child restarts per FMU after deaths or hangs.
     #[arg(long, default_value_t = 20)]
     max_restarts: u32,
     /// Print every call of the children to stderr.
     #[arg(long)]
     trace: bool,
+    /// Print calls slower than this many milliseconds to stderr.
+    #[arg(long)]
+    slow_ms: Option<f64>,
     /// Internal: run as the child fuzzing this shared library.
     #[arg(long, hide = true)]
     child: Option<PathBuf>,
@@ -71,12 +80,24 @@ struct Target {
     xml: Option<PathBuf>,
 }
 
-const MODELS: [&str; 7] = ["Atmosphere", "SolarArray", "Thermal", "Tether", "ElevationDrive", "AzimuthDrive", "Controller"];
+const MODELS: [&str; 7] = [
+    "Atmosphere",
+    "SolarArray",
+    "Thermal",
+    "Tether",
+    "ElevationDrive",
+    "AzimuthDrive",
+    "Controller",
+];
 
 fn targets(args: &Args, unpack: &Path) -> Result<Vec<Target>> {
     let mut out = vec![];
     let mut fmus: Vec<PathBuf> = std::fs::read_dir(&args.fmu_dir)
-        .map(|d| d.filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.extension().is_some_and(|x| x == "fmu")).collect())
+        .map(|d| {
+            d.filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.extension().is_some_and(|x| x == "fmu"))
+                .collect()
+        })
         .unwrap_or_default();
     fmus.sort();
     if !fmus.is_empty() {
@@ -88,16 +109,25 @@ fn targets(args: &Args, unpack: &Path) -> Result<Vec<Target>> {
                 .and_then(|mut z| z.extract(&dir))
                 .with_context(|| format!("unpacking {}", f.display()))?;
             let xml = dir.join("modelDescription.xml");
-            let d = model_description::parse(&std::fs::read_to_string(&xml).with_context(|| format!("{}", xml.display()))?)
-                .with_context(|| format!("{}", xml.display()))?;
+            let d =
+                model_description::parse(&std::fs::read_to_string(&xml).with_context(|| format!("{}", xml.display()))?)
+                    .with_context(|| format!("{}", xml.display()))?;
             let id = d.cs_model_identifier.unwrap_or(name.clone());
-            out.push(Target { name: id.clone(), lib: dir.join("binaries").join("linux64").join(format!("{id}.so")), xml: Some(xml) });
+            out.push(Target {
+                name: id.clone(),
+                lib: dir.join("binaries").join("linux64").join(format!("{id}.so")),
+                xml: Some(xml),
+            });
         }
     } else {
         for m in MODELS {
             let lib = args.lib_dir.join(format!("lib{m}.so"));
             if lib.exists() {
-                out.push(Target { name: m.to_string(), lib, xml: None });
+                out.push(Target {
+                    name: m.to_string(),
+                    lib,
+                    xml: None,
+                });
             }
         }
     }
@@ -129,18 +159,41 @@ enum End {
     Hung { calls: u64 },
 }
 
-fn run_child(exe: &Path, t: &Target, seed: u64, calls: u64, hang: Duration, trace: bool) -> Result<End> {
+fn run_child(
+    exe: &Path,
+    t: &Target,
+    seed: u64,
+    calls: u64,
+    hang: Duration,
+    trace: bool,
+    slow_ms: Option<f64>,
+) -> Result<End> {
     let mut cmd = Command::new(exe);
-    cmd.arg("--child").arg(&t.lib).arg("--seed").arg(seed.to_string()).arg("--calls").arg(calls.to_string());
+    cmd.arg("--child")
+        .arg(&t.lib)
+        .arg("--seed")
+        .arg(seed.to_string())
+        .arg("--calls")
+        .arg(calls.to_string());
     if let Some(x) = &t.xml {
         cmd.arg("--xml").arg(x);
     }
     if trace {
         cmd.arg("--trace");
     }
-    let mut child = cmd.stdout(Stdio::piped()).stderr(if trace { Stdio::inherit() } else { Stdio::null() }).spawn()?;
+    if let Some(ms) = slow_ms {
+        cmd.arg("--slow-ms").arg(ms.to_string());
+    }
+    let verbose = trace || slow_ms.is_some();
+    let mut child = cmd
+        .stdout(Stdio::piped())
+        .stderr(if verbose { Stdio::inherit() } else { Stdio::null() })
+        .spawn()?;
     let mut stdout = child.stdout.take().expect("piped");
-    let prog = Arc::new(Mutex::new(Progress { last: Some(Instant::now()), ..Default::default() }));
+    let prog = Arc::new(Mutex::new(Progress {
+        last: Some(Instant::now()),
+        ..Default::default()
+    }));
     let p2 = prog.clone();
     let reader = std::thread::spawn(move || {
         let mut buf = [0u8; 65536];
@@ -176,7 +229,10 @@ fn run_child(exe: &Path, t: &Target, seed: u64, calls: u64, hang: Duration, trac
             let p = prog.lock().unwrap_or_else(|e| e.into_inner());
             return Ok(match (p.result, st.success()) {
                 (Some(c), true) => End::Done(c),
-                _ => End::Died { calls: p.beats, status: st.to_string() },
+                _ => End::Died {
+                    calls: p.beats,
+                    status: st.to_string(),
+                },
             });
         }
         let (stalled, beats) = {
@@ -208,10 +264,63 @@ fn segment_seed(seed: u64, name: &str, segment: u32) -> u64 {
     gen::splitmix(&mut x)
 }
 
+fn fuzz_one(args: &Args, exe: &Path, t: &Target, hang: Duration) -> Result<Row> {
+    let t0 = Instant::now();
+    let mut row = Row::default();
+    let mut segment = 0u32;
+    while row.counts.calls < args.calls {
+        let seed = segment_seed(args.seed, &t.name, segment);
+        let left = args.calls - row.counts.calls;
+        let end = run_child(exe, t, seed, left, hang, args.trace, args.slow_ms)?;
+        let (calls, what) = match end {
+            End::Done(c) => {
+                row.counts.add(&c);
+                break;
+            }
+            End::Died { calls, status } => {
+                row.deaths += 1;
+                (calls, format!("died ({status})"))
+            }
+            End::Hung { calls } => {
+                row.hangs += 1;
+                (calls, format!("hung (a call took more than {} s)", args.hang_secs))
+            }
+        };
+        // the calls of the lost child count as made; their statuses are unknown
+        row.counts.calls += calls.max(1);
+        let xml = t
+            .xml
+            .as_ref()
+            .map(|x| format!(" --xml {}", x.display()))
+            .unwrap_or_default();
+        eprintln!(
+                "  {}: child {what} at call {calls}; reproduce with: fuzz-fmu --child {}{xml} --seed {seed} --calls {} --trace",
+                t.name,
+                t.lib.display(),
+                calls + 1
+            );
+        segment += 1;
+        if segment > args.max_restarts {
+            eprintln!("  {}: giving up after {} restarts", t.name, args.max_restarts);
+            break;
+        }
+    }
+    row.secs = t0.elapsed().as_secs_f64();
+    eprintln!("  {}: {} calls in {:.1} s", t.name, row.counts.calls, row.secs);
+    Ok(row)
+}
+
 fn main() -> Result<()> {
     let args = Args::parse();
     if let Some(lib) = &args.child {
-        return child::child_main(lib, args.xml.as_deref(), args.seed, args.calls, args.trace);
+        return child::child_main(
+            lib,
+            args.xml.as_deref(),
+            args.seed,
+            args.calls,
+            args.trace,
+            args.slow_ms,
+        );
     }
     let exe = std::env::current_exe()?;
     let unpack = tempfile::Builder::new().prefix("fuzz-fmu-").tempdir()?;
@@ -223,55 +332,41 @@ fn main() -> Result<()> {
         args.seed,
         args.hang_secs,
         targets.len(),
-        targets[0].lib.parent().map(|p| p.display().to_string()).unwrap_or_default()
+        targets[0]
+            .lib
+            .parent()
+            .map(|p| p.display().to_string())
+            .unwrap_or_default()
     );
-    let mut rows = vec![];
-    for t in &targets {
-        let t0 = Instant::now();
-        let mut row = Row::default();
-        let mut segment = 0u32;
-        while row.counts.calls < args.calls {
-            let seed = segment_seed(args.seed, &t.name, segment);
-            let left = args.calls - row.counts.calls;
-            let end = run_child(&exe, t, seed, left, hang, args.trace)?;
-            let (calls, what) = match end {
-                End::Done(c) => {
-                    row.counts.add(&c);
-                    break;
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let rows: Mutex<Vec<(usize, String, Row)>> = Mutex::new(vec![]);
+    std::thread::scope(|scope| {
+        for _ in 0..args.jobs.max(1) {
+            scope.spawn(|| loop {
+                let k = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+                let Some(t) = targets.get(k) else { break };
+                match fuzz_one(&args, &exe, t, hang) {
+                    Ok(row) => rows
+                        .lock()
+                        .unwrap_or_else(|e| e.into_inner())
+                        .push((k, t.name.clone(), row)),
+                    Err(e) => eprintln!("  {}: {e:#}", t.name),
                 }
-                End::Died { calls, status } => {
-                    row.deaths += 1;
-                    (calls, format!("died ({status})"))
-                }
-                End::Hung { calls } => {
-                    row.hangs += 1;
-                    (calls, format!("hung (a call took more than {} s)", args.hang_secs))
-                }
-            };
-            // the calls of the lost child count as made; their statuses are unknown
-            row.counts.calls += calls.max(1);
-            eprintln!(
-                "  {}: child {what} at call {calls}; reproduce with: fuzz-fmu --child {} --seed {seed} --calls {} --trace",
-                t.name,
-                t.lib.display(),
-                calls + 1
-            );
-            segment += 1;
-            if segment > args.max_restarts {
-                eprintln!("  {}: giving up after {} restarts", t.name, args.max_restarts);
-                break;
-            }
+            });
         }
-        row.secs = t0.elapsed().as_secs_f64();
-        eprintln!("  {}: {} calls in {:.1} s", t.name, row.counts.calls, row.secs);
-        rows.push((t.name.clone(), row));
-    }
+    });
+    let mut rows = rows.into_inner().unwrap_or_else(|e| e.into_inner());
+    rows.sort_by_key(|r| r.0);
+    let rows: Vec<(String, Row)> = rows.into_iter().map(|(_, n, r)| (n, r)).collect();
     println!();
     println!(
         "| {:<15} | {:>9} | {:>6} | {:>5} | {:>6} | {:>8} | {:>8} | {:>4} | {:>8} | {:>7} |",
         "FMU", "calls", "deaths", "hangs", "fatals", "errors", "discards", "NaN", "unlogged", "time s"
     );
-    println!("|{:-<17}|{:->11}|{:->8}|{:->7}|{:->8}|{:->10}|{:->10}|{:->6}|{:->10}|{:->9}|", "", "", "", "", "", "", "", "", "", "");
+    println!(
+        "|{:-<17}|{:->11}|{:->8}|{:->7}|{:->8}|{:->10}|{:->10}|{:->6}|{:->10}|{:->9}|",
+        "", "", "", "", "", "", "", "", "", ""
+    );
     let mut bad = false;
     for (name, r) in &rows {
         let c = &r.counts;
