@@ -10,6 +10,8 @@ echo "== cargo xtask package"
 cargo xtask package
 echo "== cargo test"
 cargo test --workspace --quiet
+echo "== fuzz-fmu: 20 000 random FMI calls per FMU (0 deaths, hangs, fatals)"
+target/release/fuzz-fmu --fmu-dir target/fmu --calls 20000 --seed 1 --jobs 2
 
 echo "== Python venv (.venv) with fmpy, pythonfmu, pvlib, pytest"
 if [ ! -x .venv/bin/python ]; then

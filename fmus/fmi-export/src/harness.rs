@@ -80,10 +80,24 @@ impl<M: FmuModel> Harness<M> {
         let guid = CString::new(table.guid.clone()).expect("no NUL");
         // SAFETY: valid strings and callbacks; the sink outlives the instance (freed in drop).
         let c = unsafe {
-            api::instantiate::<M>(table, name.as_ptr(), FMI2_CO_SIMULATION, guid.as_ptr(), std::ptr::null(), &cb, FMI2_FALSE, FMI2_FALSE)
+            api::instantiate::<M>(
+                table,
+                name.as_ptr(),
+                FMI2_CO_SIMULATION,
+                guid.as_ptr(),
+                std::ptr::null(),
+                &cb,
+                FMI2_FALSE,
+                FMI2_FALSE,
+            )
         };
         assert!(!c.is_null(), "fmi2Instantiate failed");
-        Harness { c, table, log, _m: PhantomData }
+        Harness {
+            c,
+            table,
+            log,
+            _m: PhantomData,
+        }
     }
 
     /// Every message logged so far.
@@ -93,7 +107,10 @@ impl<M: FmuModel> Harness<M> {
 
     /// The log as text, one message a line.
     pub fn log_text(&self) -> String {
-        self.log().iter().map(|(s, c, m)| format!("[{} {c}] {m}\n", s.name())).collect()
+        self.log()
+            .iter()
+            .map(|(s, c, m)| format!("[{} {c}] {m}\n", s.name()))
+            .collect()
     }
 
     pub fn clear_log(&self) {
@@ -115,7 +132,14 @@ impl<M: FmuModel> Harness<M> {
 
     pub fn setup(&mut self, start: f64, stop: Option<f64>) -> fmi2Status {
         unsafe {
-            api::setup_experiment::<M>(self.c, FMI2_FALSE, 0.0, start, stop.is_some() as fmi2Boolean, stop.unwrap_or(0.0))
+            api::setup_experiment::<M>(
+                self.c,
+                FMI2_FALSE,
+                0.0,
+                start,
+                stop.is_some() as fmi2Boolean,
+                stop.unwrap_or(0.0),
+            )
         }
     }
     pub fn enter_init(&mut self) -> fmi2Status {
@@ -181,7 +205,12 @@ impl<M: FmuModel> Harness<M> {
     #[track_caller]
     pub fn get_state(&mut self) -> fmi2FMUstate {
         let mut st: fmi2FMUstate = std::ptr::null_mut();
-        assert_eq!(unsafe { api::get_fmu_state::<M>(self.c, &mut st) }, fmi2Status::fmi2OK, "{}", self.log_text());
+        assert_eq!(
+            unsafe { api::get_fmu_state::<M>(self.c, &mut st) },
+            fmi2Status::fmi2OK,
+            "{}",
+            self.log_text()
+        );
         st
     }
     /// The model inside a state from [`Self::get_state`] or [`Self::deserialize`], for tests
@@ -202,7 +231,10 @@ impl<M: FmuModel> Harness<M> {
     #[track_caller]
     pub fn serialize(&mut self, st: fmi2FMUstate) -> Vec<u8> {
         let mut n = 0usize;
-        assert_eq!(unsafe { api::serialized_fmu_state_size::<M>(self.c, st, &mut n) }, fmi2Status::fmi2OK);
+        assert_eq!(
+            unsafe { api::serialized_fmu_state_size::<M>(self.c, st, &mut n) },
+            fmi2Status::fmi2OK
+        );
         let mut buf = vec![0u8; n];
         assert_eq!(
             unsafe { api::serialize_fmu_state::<M>(self.c, st, buf.as_mut_ptr() as *mut fmi2Byte, n) },
@@ -213,7 +245,8 @@ impl<M: FmuModel> Harness<M> {
     /// `fmi2DeSerializeFMUstate` into a new state.
     pub fn deserialize(&mut self, bytes: &[u8]) -> (fmi2Status, fmi2FMUstate) {
         let mut st: fmi2FMUstate = std::ptr::null_mut();
-        let s = unsafe { api::deserialize_fmu_state::<M>(self.c, bytes.as_ptr() as *const fmi2Byte, bytes.len(), &mut st) };
+        let s =
+            unsafe { api::deserialize_fmu_state::<M>(self.c, bytes.as_ptr() as *const fmi2Byte, bytes.len(), &mut st) };
         (s, st)
     }
 }
