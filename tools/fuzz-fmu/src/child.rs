@@ -29,10 +29,14 @@ pub struct Counts {
     pub nan: u64,
     /// fmi2Error or fmi2Discard with no message to the logger (logging of errors not switched off).
     pub unlogged: u64,
+    /// fmi2DoStep calls that returned fmi2OK (how deep the fuzzing went).
+    pub steps_ok: u64,
+    /// fmi2DeSerializeFMUstate calls that refused a corrupted blob (fmi2Error).
+    pub states_refused: u64,
 }
 
 impl Counts {
-    pub fn values(&self) -> [u64; 10] {
+    pub fn values(&self) -> [u64; 12] {
         [
             self.calls,
             self.ok,
@@ -44,6 +48,8 @@ impl Counts {
             self.invalid,
             self.nan,
             self.unlogged,
+            self.steps_ok,
+            self.states_refused,
         ]
     }
 
@@ -60,6 +66,8 @@ impl Counts {
             invalid: g(7),
             nan: g(8),
             unlogged: g(9),
+            steps_ok: g(10),
+            states_refused: g(11),
         }
     }
 
@@ -670,6 +678,7 @@ impl<'a> Fuzzer<'a> {
         ) == OK
         {
             self.insts[i].t = t + h;
+            self.counts.steps_ok += 1;
         }
     }
 
@@ -873,13 +882,15 @@ impl<'a> Fuzzer<'a> {
         let (api, c) = (self.api, self.insts[i].c);
         let n = bytes.len();
         let mut s: State = std::ptr::null_mut();
-        if self.call(
+        let status = self.call(
             Some(i),
             || format!("fmi2DeSerializeFMUstate({n} bytes)"),
             || unsafe { (api.deserialize)(c, bytes.as_ptr() as *const c_char, n, &mut s) },
-        ) == OK
-            && !s.is_null()
-        {
+        );
+        if status == ERROR {
+            self.counts.states_refused += 1;
+        }
+        if status == OK && !s.is_null() {
             // use it right away most of the time, to reach the steps after a restored state
             if self.rng.chance(0.4)
                 && self.call(
@@ -1036,6 +1047,8 @@ mod tests {
             invalid: 0,
             nan: 0,
             unlogged: 5,
+            steps_ok: 6,
+            states_refused: 7,
         };
         assert_eq!(Counts::parse(&c.line()), Some(c));
         assert_eq!(Counts::parse("garbage"), None);

@@ -360,19 +360,30 @@ fn main() -> Result<()> {
     let rows: Vec<(String, Row)> = rows.into_iter().map(|(_, n, r)| (n, r)).collect();
     println!();
     println!(
-        "| {:<15} | {:>9} | {:>6} | {:>5} | {:>6} | {:>8} | {:>8} | {:>4} | {:>8} | {:>7} |",
-        "FMU", "calls", "deaths", "hangs", "fatals", "errors", "discards", "NaN", "unlogged", "time s"
+        "| {:<15} | {:>9} | {:>6} | {:>5} | {:>6} | {:>8} | {:>8} | {:>4} | {:>8} | {:>8} | {:>8} | {:>7} |",
+        "FMU", "calls", "deaths", "hangs", "fatals", "errors", "discards", "NaN", "unlogged", "steps OK", "refused", "time s"
     );
     println!(
-        "|{:-<17}|{:->11}|{:->8}|{:->7}|{:->8}|{:->10}|{:->10}|{:->6}|{:->10}|{:->9}|",
-        "", "", "", "", "", "", "", "", "", ""
+        "|{:-<17}|{:->11}|{:->8}|{:->7}|{:->8}|{:->10}|{:->10}|{:->6}|{:->10}|{:->10}|{:->10}|{:->9}|",
+        "", "", "", "", "", "", "", "", "", "", "", ""
     );
     let mut bad = false;
     for (name, r) in &rows {
         let c = &r.counts;
         println!(
-            "| {:<15} | {:>9} | {:>6} | {:>5} | {:>6} | {:>8} | {:>8} | {:>4} | {:>8} | {:>7.1} |",
-            name, c.calls, r.deaths, r.hangs, c.fatal, c.error, c.discard, c.nan, c.unlogged, r.secs
+            "| {:<15} | {:>9} | {:>6} | {:>5} | {:>6} | {:>8} | {:>8} | {:>4} | {:>8} | {:>8} | {:>8} | {:>7.1} |",
+            name,
+            c.calls,
+            r.deaths,
+            r.hangs,
+            c.fatal,
+            c.error,
+            c.discard,
+            c.nan,
+            c.unlogged,
+            c.steps_ok,
+            c.states_refused,
+            r.secs
         );
         bad |= r.deaths > 0 || r.hangs > 0 || c.fatal > 0 || c.nan > 0 || c.invalid > 0;
     }
