@@ -223,7 +223,19 @@ pub unsafe fn reset<M: FmuModel>(c: fmi2Component) -> fmi2Status {
 /// See [`with`]; arrays must hold `n` elements.
 pub unsafe fn get_real<M: FmuModel>(c: fmi2Component, vr: *const u32, n: usize, v: *mut f64) -> fmi2Status {
     with::<M>(c, "fmi2GetReal", |i| match (slice(vr, n), slice_mut(v, n)) {
-        (Some(vr), Some(v)) => i.get(vr, VarType::Real, "fmi2GetReal", read_real, v),
+        (Some(vr), Some(v)) => {
+            let s = i.get(vr, VarType::Real, "fmi2GetReal", read_real, v);
+            // Never hand out NaN or infinities as valid values (a failed initialization or
+            // evaluation can leave them in an instance in the Error state).
+            if s == fmi2Status::fmi2OK {
+                if let Some(k) = v.iter().position(|x| !x.is_finite()) {
+                    let name = i.table.vars[vr[k] as usize].meta.name.clone();
+                    let st = i.state();
+                    return i.error(&format!("fmi2GetReal: `{name}` = {} has no valid value (state {st:?})", v[k]));
+                }
+            }
+            s
+        }
         _ => i.error("fmi2GetReal: NULL array with nvr > 0"),
     })
 }

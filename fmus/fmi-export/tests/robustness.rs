@@ -108,3 +108,19 @@ fn errors_and_warnings_reach_the_logger_after_debug_logging_is_switched_off() {
     assert_eq!(f.set_real(vr::U, 99.0), fmi2Error);
     assert!(f.log.all().is_empty(), "{}", f.log.dump());
 }
+
+#[test]
+fn get_real_never_returns_nan_with_ok() {
+    let mut f = Fmu::initialized("a");
+    // what a failed initialization or evaluation can leave behind in the Error state
+    unsafe {
+        let inst = &mut *(f.c as *mut fmi_export::Instance<TestModel>);
+        inst.snap.model.x = f64::NAN;
+        inst.snap.state = fmi_export::instance::FsmState::Error;
+    }
+    let (s, _) = f.get_reals(&[vr::Y, vr::X]);
+    assert_eq!(s, fmi2Error);
+    f.log.expect(fmi2Error, &["fmi2GetReal", "`x` = NaN"]);
+    // finite values are still readable in the Error state
+    assert_eq!(f.get_reals(&[vr::Y]).0, fmi2OK);
+}
