@@ -30,6 +30,8 @@ echo "== cargo xtask package"
 cargo xtask package
 echo "== cargo test"
 cargo test --workspace --quiet
+echo "== fuzz-fmu: 20 000 random FMI calls per FMU (0 deaths, hangs, fatals)"
+target/release/fuzz-fmu --fmu-dir target/fmu --calls 20000 --seed 1 --jobs 2
 
 echo "== fmi crate (tests/fmi-crate): the seven FMUs imported by rust-fmi against their reference CSVs"
 if have_libclang; then

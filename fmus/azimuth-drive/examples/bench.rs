@@ -32,7 +32,7 @@ fn main() {
         let steps = 200_000;
         let mut t = 0.0f64;
         let start = Instant::now();
-        for k in 0..steps {
+        for _ in 0..steps {
             // wheel band only: a swing of ±90 N m (period 63 s, the wheel stays below 3 rad/s) with a ripple
             m.torque_demand = 90.0 * (0.1 * t).sin() + 5.0 * (3.0 * t).sin();
             m.do_step(t, h, &mut NoLog).unwrap();

@@ -522,7 +522,7 @@ mod robustness_tests {
         for h in [1e10, 1e300, f64::MAX] {
             match m.do_step(0.0, h, &mut NoLog) {
                 Err(ModelError::Discard(msg)) => assert!(msg.contains("internal steps") && msg.contains("10000"), "{msg}"),
-                Err(ModelError::Error(msg)) => panic!("h = {h}: error {msg}"),
+                Err(e) => panic!("h = {h}: {e:?}, not a discard"),
                 Ok(()) => panic!("h = {h} accepted"),
             }
         }
