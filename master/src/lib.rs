@@ -5,6 +5,7 @@
 pub mod fmu;
 pub mod plot;
 pub mod ssp;
+pub mod study;
 pub mod system;
 
 pub use system::{run, run_with_summary, Algorithm, RunOptions, Simulation, Summary};

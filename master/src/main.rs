@@ -90,6 +90,8 @@ enum Command {
         #[arg(long, default_value = "target/fmu")]
         fmu_dir: PathBuf,
     },
+    /// Sweeps, Monte Carlo and searches described by a study file (see `aerostat study --help`).
+    Study(aerostat_master::study::cli::StudyArgs),
 }
 
 fn main() {
@@ -101,6 +103,7 @@ fn main() {
 
 fn real_main() -> Result<()> {
     match Cli::parse().command {
+        Command::Study(args) => aerostat_master::study::cli::main(args),
         Command::Run {
             system, stop, start, step, algorithm, fmu_dir, output, output_interval, sets, verbose, component_steps, threads, summary,
         } => {

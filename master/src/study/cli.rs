@@ -1,0 +1,125 @@
+//! `aerostat study …` subcommands.
+
+use super::runner::{run_study, serve, Dask, Embedded, Executor, RunStudy};
+use super::spec::StudySpec;
+use anyhow::Result;
+use clap::{Args, Subcommand};
+use std::path::PathBuf;
+
+#[derive(Args, Debug)]
+pub struct StudyArgs {
+    #[command(subcommand)]
+    pub command: StudyCommand,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum StudyCommand {
+    /// Run a study file: every case, results appended to DIR/cases.csv as they finish.
+    Run {
+        study: PathBuf,
+        /// Results folder (default: results/studies/<study name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Worker threads (embedded executor).
+        #[arg(long, default_value_t = 1)]
+        jobs: usize,
+        /// Run only the cases missing from DIR or failed there.
+        #[arg(long)]
+        resume: bool,
+        /// Start over in a DIR that already holds results.
+        #[arg(long)]
+        force: bool,
+        /// Run the cases on a Dask cluster (scheduler address, e.g. tcp://127.0.0.1:8786).
+        #[arg(long)]
+        dask: Option<String>,
+        /// Stop after this many cases (the rest stay for --resume).
+        #[arg(long)]
+        max_cases: Option<usize>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// List the cases of a study (CSV on stdout) without running them.
+    Cases { study: PathBuf },
+    /// Worker process: read cases as JSON lines on stdin, write outcomes on stdout.
+    Serve { study: PathBuf },
+    /// Plot a study's results table.
+    Plot(super::plot::PlotArgs),
+}
+
+pub fn main(args: StudyArgs) -> Result<()> {
+    match args.command {
+        StudyCommand::Run { study, out, jobs, resume, force, dask, max_cases, quiet } => {
+            let spec = StudySpec::from_file(&study)?;
+            let out = out.unwrap_or_else(|| PathBuf::from("results").join("studies").join(&spec.name));
+            let mut exec: Box<dyn Executor> = match &dask {
+                Some(addr) => Box::new(Dask::connect(&spec, addr)?),
+                None => Box::new(Embedded::new(&spec, jobs, spec.timeseries.as_ref().map(|_| out.join("timeseries")))?),
+            };
+            let how = RunStudy { out: out.clone(), resume, force, progress: !quiet, max_cases };
+            let r = run_study(&spec, exec.as_mut(), &how)?;
+            drop(exec);
+            eprintln!("{}", summary(&spec, &r));
+            eprintln!("aerostat: wrote {}", out.join(super::results::TABLE).display());
+            if r.rows.iter().any(|row| !row.ok) {
+                eprintln!("aerostat: {} of {} cases failed (see the error column)", r.rows.iter().filter(|r| !r.ok).count(), r.rows.len());
+            }
+            Ok(())
+        }
+        StudyCommand::Cases { study } => {
+            let spec = StudySpec::from_file(&study)?;
+            let cases = super::generate(&spec)?;
+            let mut w = csv::Writer::from_writer(std::io::stdout());
+            let mut h = vec!["case".to_string(), "seed".to_string()];
+            h.extend(spec.factors.iter().map(|f| f.name.clone()));
+            w.write_record(&h)?;
+            for c in cases {
+                let mut r = vec![c.id.to_string(), c.seed.to_string()];
+                r.extend(c.values.iter().map(|&x| super::results::fmt(x)));
+                w.write_record(&r)?;
+            }
+            w.flush()?;
+            Ok(())
+        }
+        StudyCommand::Serve { study } => serve(&StudySpec::from_file(&study)?),
+        StudyCommand::Plot(a) => super::plot::main(a),
+    }
+}
+
+/// Cases run/failed, wall time and its split, and min / mean / max of each metric.
+pub fn summary(spec: &StudySpec, r: &super::StudyReport) -> String {
+    let mut s = format!(
+        "study {}: {} cases in the table ({} run now, {} from before), {} failed now; {:.2} s wall",
+        spec.name,
+        r.rows.len(),
+        r.ran,
+        r.skipped,
+        r.failed,
+        r.wall_s
+    );
+    if r.ran > 0 {
+        s.push_str(&format!(
+            "\n  case time summed over workers: load {:.2} s, initialize {:.2} s, step {:.2} s",
+            r.load_s, r.init_s, r.step_s
+        ));
+    }
+    if let Some(x) = &r.search {
+        s.push_str(&format!("\n  search: {x}"));
+    }
+    let names = spec.metric_names();
+    for (i, n) in names.iter().enumerate() {
+        let v: Vec<f64> = r.rows.iter().filter(|r| r.ok).map(|r| r.metrics[i]).filter(|x| !x.is_nan()).collect();
+        if v.is_empty() {
+            continue;
+        }
+        let mean = v.iter().sum::<f64>() / v.len() as f64;
+        let lo = v.iter().cloned().fold(f64::INFINITY, f64::min);
+        let hi = v.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+        let unit = spec.metrics[n].unit();
+        s.push_str(&format!("\n  {n} [{unit}]: min {lo:.6e}, mean {mean:.6e}, max {hi:.6e} ({} values)", v.len()));
+    }
+    for row in r.rows.iter().filter(|r| !r.ok).take(5) {
+        s.push_str(&format!("\n  case {} failed: {}", row.case, row.error));
+    }
+    s
+}

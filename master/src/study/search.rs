@@ -1,0 +1,246 @@
+//! Searches over continuous factors, each evaluation one case: Nelder–Mead and compass
+//! (pattern) search minimise a metric inside box bounds; bisection finds a root of
+//! `metric - target` in one factor's bounds. The searches only propose points and read back
+//! values (`eval`), so every executor runs them and every evaluation is recorded.
+
+use anyhow::{bail, Result};
+
+/// Bounds of each search variable.
+#[derive(Clone, Debug)]
+pub struct Box_ {
+    pub low: Vec<f64>,
+    pub high: Vec<f64>,
+}
+
+impl Box_ {
+    fn clamp(&self, x: &mut [f64]) {
+        for ((v, lo), hi) in x.iter_mut().zip(&self.low).zip(&self.high) {
+            *v = v.clamp(*lo, *hi);
+        }
+    }
+}
+
+/// Result of a search: the best point, its value, and the number of evaluations.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SearchResult {
+    pub x: Vec<f64>,
+    pub f: f64,
+    pub evaluations: usize,
+    pub converged: bool,
+}
+
+/// NaN (a failed case) compares as +∞ so the search moves away from it.
+fn key(f: f64) -> f64 {
+    if f.is_nan() {
+        f64::INFINITY
+    } else {
+        f
+    }
+}
+
+/// Nelder–Mead (reflection 1, expansion 2, contraction ½, shrink ½) with points clamped to the
+/// bounds; stops when the simplex's extent in every variable is below `tol` or after `max_eval`.
+pub fn nelder_mead(
+    eval: &mut dyn FnMut(&[f64]) -> Result<f64>,
+    x0: &[f64],
+    step: &[f64],
+    bounds: &Box_,
+    tol: f64,
+    max_eval: usize,
+) -> Result<SearchResult> {
+    let n = x0.len();
+    let mut evals = 0usize;
+    let mut f = |x: &[f64], evals: &mut usize| -> Result<f64> {
+        *evals += 1;
+        Ok(key(eval(x)?))
+    };
+    let mut simplex: Vec<(Vec<f64>, f64)> = Vec::with_capacity(n + 1);
+    let mut p0 = x0.to_vec();
+    bounds.clamp(&mut p0);
+    let f0 = f(&p0, &mut evals)?;
+    simplex.push((p0.clone(), f0));
+    for i in 0..n {
+        let mut p = p0.clone();
+        p[i] += step[i];
+        if p[i] > bounds.high[i] {
+            p[i] = p0[i] - step[i];
+        }
+        bounds.clamp(&mut p);
+        let fp = f(&p, &mut evals)?;
+        simplex.push((p, fp));
+    }
+    let mut converged = false;
+    while evals < max_eval {
+        simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
+        let extent = (0..n).all(|j| {
+            let (lo, hi) = simplex.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p.0[j]), hi.max(p.0[j])));
+            hi - lo <= tol
+        });
+        if extent {
+            converged = true;
+            break;
+        }
+        let centroid: Vec<f64> = (0..n).map(|j| simplex[..n].iter().map(|p| p.0[j]).sum::<f64>() / n as f64).collect();
+        let worst = simplex[n].clone();
+        let along = |c: f64| -> Vec<f64> {
+            let mut p: Vec<f64> = (0..n).map(|j| centroid[j] + c * (worst.0[j] - centroid[j])).collect();
+            bounds.clamp(&mut p);
+            p
+        };
+        let xr = along(-1.0);
+        let fr = f(&xr, &mut evals)?;
+        if fr < simplex[0].1 {
+            let xe = along(-2.0);
+            let fe = f(&xe, &mut evals)?;
+            simplex[n] = if fe < fr { (xe, fe) } else { (xr, fr) };
+        } else if fr < simplex[n - 1].1 {
+            simplex[n] = (xr, fr);
+        } else {
+            let (xc, fc) = if fr < worst.1 {
+                let x = along(-0.5);
+                let v = f(&x, &mut evals)?;
+                (x, v)
+            } else {
+                let x = along(0.5);
+                let v = f(&x, &mut evals)?;
+                (x, v)
+            };
+            if fc < worst.1.min(fr) {
+                simplex[n] = (xc, fc);
+            } else {
+                let best = simplex[0].0.clone();
+                for p in simplex.iter_mut().skip(1) {
+                    let mut x: Vec<f64> = (0..n).map(|j| best[j] + 0.5 * (p.0[j] - best[j])).collect();
+                    bounds.clamp(&mut x);
+                    let v = f(&x, &mut evals)?;
+                    *p = (x, v);
+                }
+            }
+        }
+    }
+    simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
+    Ok(SearchResult { x: simplex[0].0.clone(), f: simplex[0].1, evaluations: evals, converged })
+}
+
+/// Compass search: try ± the step along each variable; move to the first improvement, halve
+/// the step when none improves; stops when every step is below `tol`.
+pub fn pattern_search(
+    eval: &mut dyn FnMut(&[f64]) -> Result<f64>,
+    x0: &[f64],
+    step: &[f64],
+    bounds: &Box_,
+    tol: f64,
+    max_eval: usize,
+) -> Result<SearchResult> {
+    let n = x0.len();
+    let mut x = x0.to_vec();
+    bounds.clamp(&mut x);
+    let mut fx = key(eval(&x)?);
+    let mut evals = 1;
+    let mut h = step.to_vec();
+    let mut converged = false;
+    while evals < max_eval {
+        if h.iter().all(|&s| s <= tol) {
+            converged = true;
+            break;
+        }
+        let mut improved = false;
+        'dirs: for j in 0..n {
+            for sign in [1.0, -1.0] {
+                let mut y = x.clone();
+                y[j] += sign * h[j];
+                bounds.clamp(&mut y);
+                if y == x {
+                    continue;
+                }
+                let fy = key(eval(&y)?);
+                evals += 1;
+                if fy < fx {
+                    x = y;
+                    fx = fy;
+                    improved = true;
+                    break 'dirs;
+                }
+                if evals >= max_eval {
+                    break 'dirs;
+                }
+            }
+        }
+        if !improved {
+            for s in &mut h {
+                *s *= 0.5;
+            }
+        }
+    }
+    Ok(SearchResult { x, f: fx, evaluations: evals, converged })
+}
+
+/// Bisection for `g(x) = 0` on `[a, b]` (g(a) and g(b) of opposite signs); stops when the
+/// bracket is narrower than `tol`. Returns the end of the final bracket with the smaller |g|.
+pub fn bisection(g: &mut dyn FnMut(f64) -> Result<f64>, a: f64, b: f64, tol: f64, max_eval: usize) -> Result<SearchResult> {
+    let (mut a, mut b) = (a, b);
+    let (mut ga, mut gb) = (g(a)?, g(b)?);
+    let mut evals = 2;
+    if ga.is_nan() || gb.is_nan() {
+        bail!("bisection: the metric is undefined at a bound (a = {a}: {ga}, b = {b}: {gb})");
+    }
+    if ga.signum() == gb.signum() && ga != 0.0 && gb != 0.0 {
+        bail!("bisection: metric - target has the same sign at both bounds ({a}: {ga}, {b}: {gb}); no bracketed root");
+    }
+    let mut converged = false;
+    while evals < max_eval {
+        if ga == 0.0 || gb == 0.0 || (b - a).abs() <= tol {
+            converged = true;
+            break;
+        }
+        let m = 0.5 * (a + b);
+        let gm = g(m)?;
+        evals += 1;
+        if gm.is_nan() {
+            bail!("bisection: the metric is undefined at {m}");
+        }
+        if gm.signum() == ga.signum() {
+            a = m;
+            ga = gm;
+        } else {
+            b = m;
+            gb = gm;
+        }
+    }
+    let (x, f) = if ga.abs() <= gb.abs() { (a, ga) } else { (b, gb) };
+    Ok(SearchResult { x: vec![x], f, evaluations: evals, converged })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nelder_mead_finds_rosenbrock_minimum() {
+        let mut f = |x: &[f64]| Ok((1.0 - x[0]).powi(2) + 100.0 * (x[1] - x[0] * x[0]).powi(2));
+        let b = Box_ { low: vec![-5.0, -5.0], high: vec![5.0, 5.0] };
+        let r = nelder_mead(&mut f, &[-1.2, 1.0], &[0.5, 0.5], &b, 1e-8, 2000).unwrap();
+        assert!(r.converged);
+        assert!((r.x[0] - 1.0).abs() < 1e-4 && (r.x[1] - 1.0).abs() < 1e-4, "{r:?}");
+    }
+
+    #[test]
+    fn pattern_search_respects_bounds() {
+        // Unconstrained minimum at (3, -1); the box cuts x at 2.
+        let mut f = |x: &[f64]| Ok((x[0] - 3.0).powi(2) + (x[1] + 1.0).powi(2));
+        let b = Box_ { low: vec![0.0, -4.0], high: vec![2.0, 4.0] };
+        let r = pattern_search(&mut f, &[1.0, 1.0], &[0.5, 0.5], &b, 1e-7, 1000).unwrap();
+        assert!(r.converged);
+        assert!((r.x[0] - 2.0).abs() < 1e-7 && (r.x[1] + 1.0).abs() < 1e-6, "{r:?}");
+    }
+
+    #[test]
+    fn bisection_finds_sqrt2() {
+        let mut g = |x: f64| Ok(x * x - 2.0);
+        let r = bisection(&mut g, 0.0, 2.0, 1e-12, 200).unwrap();
+        assert!((r.x[0] - std::f64::consts::SQRT_2).abs() < 1e-12, "{r:?}");
+        // 2 end points + ceil(log2(2 / 1e-12)) = 41 midpoints.
+        assert_eq!(r.evaluations, 2 + 41);
+        assert!(bisection(&mut |x: f64| Ok(x * x + 1.0), -1.0, 1.0, 1e-6, 100).is_err());
+    }
+}

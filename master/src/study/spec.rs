@@ -1,0 +1,367 @@
+//! The study file: a TOML description of a system, its run options, fixed parameters, factors,
+//! metrics, optional time series and an optional search.
+
+use anyhow::{bail, Context, Result};
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// A parsed study file, paths resolved against the file's folder.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StudySpec {
+    /// Name of the study (default: the file stem).
+    #[serde(default)]
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    pub system: SystemSpec,
+    /// Fixed parameters `"Component.variable" = value` applied to every case (after the system's
+    /// own parameter bindings, before the factors).
+    #[serde(default)]
+    pub parameters: BTreeMap<String, toml::Value>,
+    /// Factors, in the order their columns appear in the results.
+    #[serde(default, rename = "factor")]
+    pub factors: Vec<FactorSpec>,
+    /// How the factor values are combined into cases.
+    #[serde(default)]
+    pub design: DesignSpec,
+    /// Metrics: `name = "expression"` or `name = { expr = "...", unit = "kWh" }`.
+    #[serde(default)]
+    pub metrics: BTreeMap<String, MetricSpec>,
+    /// Order of the metric columns (default: the order of the file's keys is lost by TOML
+    /// tables, so alphabetical unless given here).
+    #[serde(default)]
+    pub metric_order: Vec<String>,
+    #[serde(default)]
+    pub timeseries: Option<TimeseriesSpec>,
+    #[serde(default)]
+    pub search: Option<SearchSpec>,
+    /// Per-case wall-clock limit (s); a case running longer is recorded as failed.
+    #[serde(default)]
+    pub timeout: Option<f64>,
+    /// Folder of the study file (paths in it are relative to it).
+    #[serde(skip)]
+    pub base_dir: PathBuf,
+    /// The study file's text, stored with the results.
+    #[serde(skip)]
+    pub source_text: String,
+    #[serde(skip)]
+    pub source_path: PathBuf,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SystemSpec {
+    /// `.ssd` or `.ssp`, relative to the study file.
+    pub path: PathBuf,
+    /// Folder of the FMUs an `.ssd` names, relative to the study file (default: the
+    /// workspace's `target/fmu` found by walking up from the study file).
+    #[serde(default)]
+    pub fmu_dir: Option<PathBuf>,
+    pub start: Option<f64>,
+    pub stop: Option<f64>,
+    pub step: f64,
+    #[serde(default = "default_algorithm")]
+    pub algorithm: String,
+    /// Communication step of single components (s), multiples of `step`.
+    #[serde(default)]
+    pub component_steps: BTreeMap<String, f64>,
+    /// Metrics (and time series unless they give their own) see the outputs every this many
+    /// seconds (default: every step). Integrals use the trapezium rule over these samples.
+    #[serde(default)]
+    pub output_interval: Option<f64>,
+}
+
+fn default_algorithm() -> String {
+    "gauss-seidel".into()
+}
+
+/// A metric: an expression, with its unit for the table's documentation.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(untagged)]
+pub enum MetricSpec {
+    Expr(String),
+    Full {
+        expr: String,
+        #[serde(default)]
+        unit: String,
+        #[serde(default)]
+        description: String,
+    },
+}
+
+impl MetricSpec {
+    pub fn expr(&self) -> &str {
+        match self {
+            MetricSpec::Expr(e) => e,
+            MetricSpec::Full { expr, .. } => expr,
+        }
+    }
+    pub fn unit(&self) -> &str {
+        match self {
+            MetricSpec::Expr(_) => "",
+            MetricSpec::Full { unit, .. } => unit,
+        }
+    }
+}
+
+/// One factor: its column name, what it sets, and where its values come from (exactly one of
+/// `values`, `range`, `linspace`, `distribution`, `day_of_year`, `bounds` for a search).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FactorSpec {
+    pub name: String,
+    /// Variables set to the factor's value (default: `name`, if it is `Component.variable`).
+    #[serde(default)]
+    pub set: Option<OneOrMany>,
+    /// The value set is `value * scale + offset` (e.g. degrees in the table, radians in the FMU).
+    #[serde(default = "one")]
+    pub scale: f64,
+    #[serde(default)]
+    pub offset: f64,
+    #[serde(default)]
+    pub values: Option<Vec<f64>>,
+    /// `[start, stop, step]`, stop included when it falls on a step.
+    #[serde(default)]
+    pub range: Option<[f64; 3]>,
+    /// `[start, stop, count]`.
+    #[serde(default)]
+    pub linspace: Option<[f64; 3]>,
+    #[serde(default)]
+    pub distribution: Option<Distribution>,
+    /// Days of the year (1-based) of `year`; sets `<component>.start_year/month/day` (and
+    /// `start_hour/minute/second` to 0) of the Atmosphere.
+    #[serde(default)]
+    pub day_of_year: Option<DaySpec>,
+    /// Search factor: `[low, high]`.
+    #[serde(default)]
+    pub bounds: Option<[f64; 2]>,
+    /// Search factor: first value (default: the middle of the bounds).
+    #[serde(default)]
+    pub initial: Option<f64>,
+    /// Search factor: first step (default: a tenth of the bounds' width).
+    #[serde(default)]
+    pub initial_step: Option<f64>,
+    #[serde(default)]
+    pub unit: String,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(untagged)]
+pub enum OneOrMany {
+    One(String),
+    Many(Vec<String>),
+}
+
+impl OneOrMany {
+    pub fn to_vec(&self) -> Vec<String> {
+        match self {
+            OneOrMany::One(s) => vec![s.clone()],
+            OneOrMany::Many(v) => v.clone(),
+        }
+    }
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DaySpec {
+    pub year: i32,
+    /// Explicit days (default: every day of the year).
+    #[serde(default)]
+    pub days: Option<Vec<u32>>,
+    /// First and last day, inclusive.
+    #[serde(default)]
+    pub range: Option<[u32; 2]>,
+    #[serde(default = "default_atmosphere")]
+    pub component: String,
+}
+
+fn default_atmosphere() -> String {
+    "Atmosphere".into()
+}
+
+/// A random draw.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
+pub enum Distribution {
+    Uniform { low: f64, high: f64 },
+    Normal { mean: f64, std: f64 },
+    /// `ln X ~ N(mu, sigma)`.
+    Lognormal { mu: f64, sigma: f64 },
+    Weibull { shape: f64, scale: f64 },
+}
+
+/// How the cases are formed from the factors.
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DesignSpec {
+    /// Groups of listed factors that vary together (same number of values) instead of
+    /// in the full-factorial product.
+    #[serde(default)]
+    pub zip: Vec<Vec<String>>,
+    /// Number of random draws (required when a factor has a `distribution`).
+    #[serde(default)]
+    pub samples: Option<usize>,
+    /// `"random"` (independent draws) or `"latin-hypercube"`.
+    #[serde(default)]
+    pub sampling: Option<String>,
+    /// Seed of the random draws and of the per-case seeds.
+    #[serde(default)]
+    pub seed: u64,
+    /// Set to each case's seed (e.g. a turbulence seed parameter), if given.
+    #[serde(default)]
+    pub seed_parameter: Option<String>,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TimeseriesSpec {
+    /// Columns to write (`Component.variable`).
+    pub variables: Vec<String>,
+    /// Seconds between rows (default: the metric sampling).
+    #[serde(default)]
+    pub interval: Option<f64>,
+    /// `"csv"` (default).
+    #[serde(default)]
+    pub format: Option<String>,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SearchSpec {
+    /// `"nelder-mead"`, `"pattern"` (compass search) or `"bisection"` (root of `metric - target`
+    /// in one factor's bounds).
+    pub method: String,
+    /// Metric minimised, or whose root is sought.
+    pub metric: String,
+    #[serde(default)]
+    pub target: f64,
+    /// Stop when the simplex / step / bracket is smaller than this (in factor units).
+    #[serde(default = "default_tol")]
+    pub tolerance: f64,
+    #[serde(default = "default_max_eval")]
+    pub max_evaluations: usize,
+}
+
+fn default_tol() -> f64 {
+    1e-6
+}
+fn default_max_eval() -> usize {
+    200
+}
+
+impl StudySpec {
+    pub fn from_file(path: &Path) -> Result<StudySpec> {
+        let text = std::fs::read_to_string(path).with_context(|| format!("reading study file {}", path.display()))?;
+        let mut s = Self::from_str(&text, path.parent().unwrap_or(Path::new(".")))
+            .with_context(|| format!("study file {}", path.display()))?;
+        if s.name.is_empty() {
+            s.name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+        }
+        s.source_path = path.to_path_buf();
+        Ok(s)
+    }
+
+    pub fn from_str(text: &str, base_dir: &Path) -> Result<StudySpec> {
+        let mut s: StudySpec = toml::from_str(text)?;
+        s.base_dir = base_dir.to_path_buf();
+        s.source_text = text.to_string();
+        s.check()?;
+        Ok(s)
+    }
+
+    fn check(&self) -> Result<()> {
+        let mut names = std::collections::HashSet::new();
+        for f in &self.factors {
+            if !names.insert(f.name.as_str()) {
+                bail!("factor `{}` is declared twice", f.name);
+            }
+            let sources = [
+                f.values.is_some(),
+                f.range.is_some(),
+                f.linspace.is_some(),
+                f.distribution.is_some(),
+                f.day_of_year.is_some(),
+                f.bounds.is_some(),
+            ]
+            .iter()
+            .filter(|&&b| b)
+            .count();
+            if sources != 1 {
+                bail!(
+                    "factor `{}`: give exactly one of values, range, linspace, distribution, day_of_year, bounds",
+                    f.name
+                );
+            }
+            if f.set.is_none() && f.day_of_year.is_none() && !f.name.contains('.') {
+                bail!("factor `{}`: say which variable it sets (`set = \"Component.variable\"`)", f.name);
+            }
+        }
+        for m in self.metrics.keys() {
+            if names.contains(m.as_str()) {
+                bail!("`{m}` is both a factor and a metric");
+            }
+        }
+        for g in &self.design.zip {
+            for n in g {
+                if !names.contains(n.as_str()) {
+                    bail!("design.zip names unknown factor `{n}`");
+                }
+            }
+        }
+        for n in &self.metric_order {
+            if !self.metrics.contains_key(n) {
+                bail!("metric_order names unknown metric `{n}`");
+            }
+        }
+        if self.search.is_some() != self.factors.iter().any(|f| f.bounds.is_some()) {
+            bail!("a [search] needs factors with `bounds`, and factors with `bounds` need a [search]");
+        }
+        if let Some(s) = &self.search {
+            if !self.metrics.contains_key(&s.metric) {
+                bail!("search.metric `{}` is not a metric", s.metric);
+            }
+        }
+        if !(self.system.step > 0.0) {
+            bail!("system.step must be positive");
+        }
+        Ok(())
+    }
+
+    /// The system file, resolved.
+    pub fn system_path(&self) -> PathBuf {
+        self.base_dir.join(&self.system.path)
+    }
+
+    /// The FMU folder, resolved: `system.fmu_dir`, else `target/fmu` of the first ancestor of
+    /// the study file that has one, else `target/fmu` in the current directory.
+    pub fn fmu_dir(&self) -> PathBuf {
+        if let Some(d) = &self.system.fmu_dir {
+            return self.base_dir.join(d);
+        }
+        let base = std::fs::canonicalize(&self.base_dir).unwrap_or_else(|_| self.base_dir.clone());
+        for a in base.ancestors() {
+            let d = a.join("target").join("fmu");
+            if d.is_dir() {
+                return d;
+            }
+        }
+        PathBuf::from("target/fmu")
+    }
+
+    /// Metric names in column order.
+    pub fn metric_names(&self) -> Vec<String> {
+        let mut out = self.metric_order.clone();
+        for k in self.metrics.keys() {
+            if !out.contains(k) {
+                out.push(k.clone());
+            }
+        }
+        out
+    }
+}
