@@ -166,6 +166,7 @@ pub fn serve(spec: &StudySpec) -> Result<()> {
 /// each case to the scheduler; on each worker a long-lived `aerostat study serve` runs them.
 pub struct Dask {
     pub scheduler: String,
+    n_metrics: usize,
     child: std::process::Child,
     stdin: Option<std::process::ChildStdin>,
     stdout: BufReader<std::process::ChildStdout>,
@@ -205,7 +206,7 @@ impl Dask {
             .with_context(|| format!("starting the Dask bridge with {py}"))?;
         let stdin = child.stdin.take();
         let stdout = BufReader::new(child.stdout.take().expect("piped"));
-        Ok(Dask { scheduler: scheduler.to_string(), child, stdin, stdout })
+        Ok(Dask { scheduler: scheduler.to_string(), n_metrics: spec.metrics.len(), child, stdin, stdout })
     }
 }
 
@@ -223,8 +224,7 @@ impl Executor for Dask {
     fn run(&mut self, cases: Vec<Case>, done: &mut dyn FnMut(Case, CaseOutcome) -> Result<()>) -> Result<()> {
         let mut pending: HashMap<usize, Case> = cases.iter().map(|c| (c.id, c.clone())).collect();
         let stdin = self.stdin.as_mut().ok_or_else(|| anyhow!("the Dask bridge is closed"))?;
-        // The bridge reads all lines before it answers, so writing everything first cannot
-        // dead-lock on full pipes... unless there are very many cases: write from a thread.
+        // Written from a thread so that a full pipe in either direction cannot dead-lock.
         let lines: Vec<String> = cases.iter().map(|c| serde_json::to_string(&WireCase::from_case(c))).collect::<Result<_, _>>()?;
         let mut w = stdin.try_clone_fd()?;
         let writer = std::thread::spawn(move || -> std::io::Result<()> {
@@ -249,7 +249,10 @@ impl Executor for Dask {
                 }
             };
             if let Some(c) = pending.remove(&wo.id) {
-                done(c, wo.to_outcome())?;
+                let mut o = wo.to_outcome();
+                // A case lost by Dask comes back with an error and no metrics.
+                o.metrics.resize(self.n_metrics, f64::NAN);
+                done(c, o)?;
             }
         }
         writer.join().map_err(|_| anyhow!("writer thread panicked"))??;

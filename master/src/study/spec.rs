@@ -26,13 +26,9 @@ pub struct StudySpec {
     /// How the factor values are combined into cases.
     #[serde(default)]
     pub design: DesignSpec,
-    /// Metrics: `name = "expression"` or `name = { expr = "...", unit = "kWh" }`.
-    #[serde(default)]
-    pub metrics: BTreeMap<String, MetricSpec>,
-    /// Order of the metric columns (default: the order of the file's keys is lost by TOML
-    /// tables, so alphabetical unless given here).
-    #[serde(default)]
-    pub metric_order: Vec<String>,
+    /// Metrics: `name = "expression"` or `name = { expr = "...", unit = "kWh" }`, in file order.
+    #[serde(default, deserialize_with = "ordered_metrics")]
+    pub metrics: Metrics,
     #[serde(default)]
     pub timeseries: Option<TimeseriesSpec>,
     #[serde(default)]
@@ -71,6 +67,43 @@ pub struct SystemSpec {
     /// seconds (default: every step). Integrals use the trapezium rule over these samples.
     #[serde(default)]
     pub output_interval: Option<f64>,
+}
+
+/// Metrics in the order of the study file.
+#[derive(Clone, Debug, Default)]
+pub struct Metrics(pub Vec<(String, MetricSpec)>);
+
+impl Metrics {
+    pub fn len(&self) -> usize {
+        self.0.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+    pub fn contains_key(&self, k: &str) -> bool {
+        self.0.iter().any(|(n, _)| n == k)
+    }
+    pub fn keys(&self) -> impl Iterator<Item = &String> {
+        self.0.iter().map(|(n, _)| n)
+    }
+}
+
+impl std::ops::Index<&String> for Metrics {
+    type Output = MetricSpec;
+    fn index(&self, k: &String) -> &MetricSpec {
+        &self.0.iter().find(|(n, _)| n == k).expect("known metric").1
+    }
+}
+
+fn ordered_metrics<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Metrics, D::Error> {
+    // `toml::Table` keeps the file's order (the `preserve_order` feature).
+    let t = toml::Table::deserialize(d)?;
+    let mut out = Vec::new();
+    for (k, v) in t {
+        let m: MetricSpec = v.try_into().map_err(|e| serde::de::Error::custom(format!("metric `{k}`: {e}")))?;
+        out.push((k, m));
+    }
+    Ok(Metrics(out))
 }
 
 fn default_algorithm() -> String {
@@ -314,11 +347,6 @@ impl StudySpec {
                 }
             }
         }
-        for n in &self.metric_order {
-            if !self.metrics.contains_key(n) {
-                bail!("metric_order names unknown metric `{n}`");
-            }
-        }
         if self.search.is_some() != self.factors.iter().any(|f| f.bounds.is_some()) {
             bail!("a [search] needs factors with `bounds`, and factors with `bounds` need a [search]");
         }
@@ -354,14 +382,8 @@ impl StudySpec {
         PathBuf::from("target/fmu")
     }
 
-    /// Metric names in column order.
+    /// Metric names in column order (the file's).
     pub fn metric_names(&self) -> Vec<String> {
-        let mut out = self.metric_order.clone();
-        for k in self.metrics.keys() {
-            if !out.contains(k) {
-                out.push(k.clone());
-            }
-        }
-        out
+        self.metrics.keys().cloned().collect()
     }
 }

@@ -1,0 +1,76 @@
+"""Bridge between ``aerostat study run --dask ADDRESS`` (the Rust driver, which generates the
+cases and writes the results) and a Dask scheduler: reads cases as JSON lines on stdin, submits
+each to the cluster, and writes each outcome as a JSON line on stdout as soon as it is done.
+
+A worker that dies takes its running tasks with it; the scheduler gives them to another worker
+(Dask's own retry of lost tasks), so the study still completes with every case. A task that
+fails anyway is reported as a failed case with Dask's message, never as a lost one.
+"""
+
+import argparse
+import json
+import queue
+import sys
+import threading
+import uuid
+
+from distributed import Client
+
+from aerostat.worker import run_case
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="python -m aerostat.study_bridge")
+    ap.add_argument("--scheduler", required=True, help="Dask scheduler address, e.g. tcp://127.0.0.1:8786")
+    ap.add_argument("--study", required=True, help="study file (same path on every worker)")
+    ap.add_argument("--aerostat", required=True, help="aerostat binary (same path on every worker)")
+    a = ap.parse_args(argv)
+    client = Client(a.scheduler, timeout="30s")
+    done = queue.Queue()
+    state = {"submitted": 0, "eof": False}
+    futures = {}
+    lock = threading.Lock()
+    run = uuid.uuid4().hex[:8]
+
+    def on_done(fut):
+        done.put(fut)
+
+    def reader():
+        for line in sys.stdin:
+            line = line.strip()
+            if not line:
+                continue
+            case_id = json.loads(line)["id"]
+            fut = client.submit(run_case, a.aerostat, a.study, line, key=f"aerostat-case-{run}-{case_id}", pure=False, retries=2)
+            with lock:
+                futures[fut.key] = (case_id, fut)
+                state["submitted"] += 1
+            fut.add_done_callback(on_done)
+        with lock:
+            state["eof"] = True
+        done.put(None)
+
+    threading.Thread(target=reader, daemon=True).start()
+    finished = 0
+    out = sys.stdout
+    while True:
+        with lock:
+            if state["eof"] and finished == state["submitted"]:
+                break
+        fut = done.get()
+        if fut is None:
+            continue
+        with lock:
+            case_id, _ = futures.pop(fut.key)
+        try:
+            line = fut.result()
+        except Exception as e:  # noqa: BLE001 - every failure becomes a failed case
+            line = json.dumps({"id": case_id, "metrics": [], "error": f"dask: {type(e).__name__}: {e}", "wall_s": 0.0})
+        out.write(line + "\n")
+        out.flush()
+        finished += 1
+    client.close()
+
+
+if __name__ == "__main__":
+    main()
