@@ -51,8 +51,8 @@ pub struct StudySpec {
 pub struct SystemSpec {
     /// `.ssd` or `.ssp`, relative to the study file.
     pub path: PathBuf,
-    /// Folder of the FMUs an `.ssd` names, relative to the study file (default: the
-    /// workspace's `target/fmu` found by walking up from the study file).
+    /// Folder of the FMUs an `.ssd` names, relative to the study file (default:
+    /// `$AEROSTAT_FMU_DIR`, else the `target/fmu` found by walking up from the study file).
     #[serde(default)]
     pub fmu_dir: Option<PathBuf>,
     pub start: Option<f64>,
@@ -371,6 +371,9 @@ impl StudySpec {
     pub fn fmu_dir(&self) -> PathBuf {
         if let Some(d) = &self.system.fmu_dir {
             return self.base_dir.join(d);
+        }
+        if let Ok(d) = std::env::var("AEROSTAT_FMU_DIR") {
+            return PathBuf::from(d);
         }
         let base = std::fs::canonicalize(&self.base_dir).unwrap_or_else(|_| self.base_dir.clone());
         for a in base.ancestors() {
