@@ -149,7 +149,7 @@ fn bisection_recovers_the_pointing_error_of_a_known_energy() {
     let probe = StudySpec::from_str(&probe_text, &s.base_dir).unwrap();
     let pout = tempfile::tempdir().unwrap();
     let target = run(&probe, 1, pout.path(), false, None).rows[0].metrics[0];
-    s.search.as_mut().unwrap().target = target;
+    s.search.as_mut().unwrap().target = aerostat_master::study::spec::Target::Number(target);
     let out = tempfile::tempdir().unwrap();
     let r = run(&s, 1, out.path(), false, None);
     let msg = r.search.clone().unwrap();

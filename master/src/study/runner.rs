@@ -392,13 +392,14 @@ fn run_search(spec: &StudySpec, exec: &mut dyn Executor, previous: &[Row], sink:
     for r in previous.iter().filter(|r| r.ok) {
         cache.insert(r.values.iter().map(|x| x.to_bits()).collect(), (r.case, r.metrics[mi]));
     }
+    let target = s.target.value()?;
     let mut next_id = previous.iter().map(|r| r.case + 1).max().unwrap_or(0);
     let mut evals = 0usize;
     let mut eval = |x: &[f64]| -> Result<f64> {
         evals += 1;
         let k: Vec<u64> = x.iter().map(|v| v.to_bits()).collect();
         if let Some(&(_, f)) = cache.get(&k) {
-            return Ok(f - s.target);
+            return Ok(f - target);
         }
         let id = next_id;
         next_id += 1;
@@ -409,7 +410,7 @@ fn run_search(spec: &StudySpec, exec: &mut dyn Executor, previous: &[Row], sink:
             sink.take(&c, &o)
         })?;
         cache.insert(k, (id, got));
-        Ok(got - s.target)
+        Ok(got - target)
     };
     let bounds = Box_ { low: low.clone(), high: high.clone() };
     let r = match s.method.as_str() {

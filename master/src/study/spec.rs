@@ -272,13 +272,43 @@ pub struct SearchSpec {
     pub method: String,
     /// Metric minimised, or whose root is sought.
     pub metric: String,
+    /// A number, or an expression of numbers (e.g. `"2 * 317600 / (4 * 32.5)"`).
     #[serde(default)]
-    pub target: f64,
+    pub target: Target,
     /// Stop when the simplex / step / bracket is smaller than this (in factor units).
     #[serde(default = "default_tol")]
     pub tolerance: f64,
     #[serde(default = "default_max_eval")]
     pub max_evaluations: usize,
+}
+
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(untagged)]
+pub enum Target {
+    Number(f64),
+    Expr(String),
+}
+
+impl Default for Target {
+    fn default() -> Self {
+        Target::Number(0.0)
+    }
+}
+
+impl Target {
+    pub fn value(&self) -> Result<f64> {
+        match self {
+            Target::Number(x) => Ok(*x),
+            Target::Expr(e) => {
+                let m = super::metrics::MetricSet::compile(&[("target".into(), e.clone(), String::new())], &Default::default())?;
+                let v = m.values()[0];
+                if !v.is_finite() {
+                    bail!("search.target `{e}` is not a finite number");
+                }
+                Ok(v)
+            }
+        }
+    }
 }
 
 fn default_tol() -> f64 {
