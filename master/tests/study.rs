@@ -93,6 +93,24 @@ fn sweep_metrics_equal_a_direct_simulation_bit_for_bit() {
     assert!(out.path().join("study.toml").exists());
     let manifest = std::fs::read_to_string(out.path().join("manifest.json")).unwrap();
     assert!(manifest.contains("\"aerostat_version\"") && manifest.contains("\"energy_kwh\": \"kWh\""), "{manifest}");
+    // Every kind of figure is drawn from the table.
+    for (kind, by) in [("line", Some("configuration")), ("heatmap", Some("configuration")), ("hist", None), ("cdf", None), ("trace", None)] {
+        let png = out.path().join(format!("{kind}.png"));
+        aerostat_master::study::plot::main(aerostat_master::study::plot::PlotArgs {
+            results: out.path().to_path_buf(),
+            kind: kind.into(),
+            metric: "energy_kwh".into(),
+            x: Some("pointing_error_deg".into()),
+            by: by.map(String::from),
+            bins: 10,
+            scale: 1.0,
+            title: String::new(),
+            output: png.clone(),
+        })
+        .unwrap();
+        let bytes = std::fs::read(&png).unwrap();
+        assert!(bytes.starts_with(b"\x89PNG") && bytes.len() > 5000, "{kind}: {} bytes", bytes.len());
+    }
 }
 
 #[test]

@@ -129,6 +129,20 @@ def test_embedded_localcluster_and_deployment_give_the_same_table(tmp_path, depl
     assert table(tmp_path / "local") == embedded
     assert table(tmp_path / "deployed") == embedded
     assert "dask" in (tmp_path / "deployed" / "manifest.json").read_text()
+    # The Parquet table holds the same values as the CSV, bit for bit.
+    import pyarrow.parquet as pq
+
+    t = pq.read_table(tmp_path / "embedded" / "results.parquet").to_pydict()
+    header = embedded[0]
+    full = [h for h in t.keys() if h != "wall_s"]
+    assert full == header
+    for k, name in enumerate(header):
+        col = t[name]
+        for row, v in zip(embedded[1:], col):
+            if isinstance(v, float):
+                assert v == float(row[k]) or (v != v and row[k] == "NaN"), (name, v, row[k])
+            else:
+                assert str(v) == row[k], (name, v, row[k])
 
 
 def test_a_worker_killed_mid_study_loses_no_case(tmp_path, deployment):

@@ -1,7 +1,8 @@
 //! The results table: one row per case (case id, status, error, wall time, seed, factor
 //! values, metrics), appended to `cases.csv` and flushed as each case finishes, so a crash or
 //! Ctrl-C loses no finished case; `results.csv` (one row per case, in case order, the last
-//! attempt of each) is written from it at the end, with the study file and a manifest.
+//! attempt of each) and the same table as `results.parquet` are written from it at the end, with
+//! the study file and a manifest.
 
 use super::cases::Case;
 use super::case::CaseOutcome;
@@ -12,6 +13,7 @@ use std::path::{Path, PathBuf};
 
 pub const JOURNAL: &str = "cases.csv";
 pub const TABLE: &str = "results.csv";
+pub const PARQUET: &str = "results.parquet";
 
 /// Fixed columns before the factors.
 pub const FIXED: [&str; 5] = ["case", "status", "error", "wall_s", "seed"];
@@ -177,6 +179,7 @@ impl ResultsDir {
             w.flush()?;
         }
         std::fs::rename(&tmp, self.dir.join(TABLE))?;
+        write_parquet(&self.dir.join(PARQUET), spec, &rows)?;
         let units: serde_json::Map<String, serde_json::Value> = spec
             .factors
             .iter()
@@ -203,4 +206,68 @@ impl ResultsDir {
         std::fs::write(self.dir.join("manifest.json"), serde_json::to_string_pretty(&manifest)?)?;
         Ok(rows)
     }
+}
+
+/// Writes `rows` as a Parquet file with the same columns as the CSV table (`case` and `seed`
+/// as 64-bit integers, `status` and `error` as strings, factors, metrics and `wall_s` as doubles).
+pub fn write_parquet(path: &Path, spec: &StudySpec, rows: &[Row]) -> Result<()> {
+    use parquet::basic::{LogicalType, Repetition, Type as Physical};
+    use parquet::data_type::{ByteArray, ByteArrayType, DoubleType, Int64Type};
+    use parquet::file::properties::WriterProperties;
+    use parquet::file::writer::SerializedFileWriter;
+    use parquet::schema::types::Type;
+    use std::sync::Arc;
+    let names = header(spec);
+    let mut fields = Vec::new();
+    for (i, n) in names.iter().enumerate() {
+        let b = match i {
+            0 => Type::primitive_type_builder(n, Physical::INT64),
+            1 | 2 => Type::primitive_type_builder(n, Physical::BYTE_ARRAY).with_logical_type(Some(LogicalType::String)),
+            4 => Type::primitive_type_builder(n, Physical::INT64)
+                .with_logical_type(Some(LogicalType::Integer { bit_width: 64, is_signed: false })),
+            _ => Type::primitive_type_builder(n, Physical::DOUBLE),
+        };
+        fields.push(Arc::new(b.with_repetition(Repetition::REQUIRED).build()?));
+    }
+    let schema = Arc::new(Type::group_type_builder("study").with_fields(fields).build()?);
+    let tmp = path.with_extension("parquet.tmp");
+    let file = std::fs::File::create(&tmp).with_context(|| format!("creating {}", tmp.display()))?;
+    let mut w = SerializedFileWriter::new(file, schema, Arc::new(WriterProperties::builder().build()))?;
+    let mut rg = w.next_row_group()?;
+    let nf = spec.factors.len();
+    let mut i = 0;
+    while let Some(mut col) = rg.next_column()? {
+        match i {
+            0 => {
+                let v: Vec<i64> = rows.iter().map(|r| r.case as i64).collect();
+                col.typed::<Int64Type>().write_batch(&v, None, None)?;
+            }
+            1 | 2 => {
+                let v: Vec<ByteArray> = rows
+                    .iter()
+                    .map(|r| ByteArray::from(if i == 1 { if r.ok { "ok" } else { "failed" } } else { r.error.as_str() }))
+                    .collect();
+                col.typed::<ByteArrayType>().write_batch(&v, None, None)?;
+            }
+            3 => {
+                let v: Vec<f64> = rows.iter().map(|r| r.wall_s).collect();
+                col.typed::<DoubleType>().write_batch(&v, None, None)?;
+            }
+            4 => {
+                let v: Vec<i64> = rows.iter().map(|r| r.seed as i64).collect();
+                col.typed::<Int64Type>().write_batch(&v, None, None)?;
+            }
+            k => {
+                let j = k - FIXED.len();
+                let v: Vec<f64> = rows.iter().map(|r| if j < nf { r.values[j] } else { r.metrics[j - nf] }).collect();
+                col.typed::<DoubleType>().write_batch(&v, None, None)?;
+            }
+        }
+        col.close()?;
+        i += 1;
+    }
+    rg.close()?;
+    w.close()?;
+    std::fs::rename(&tmp, path)?;
+    Ok(())
 }
