@@ -1,11 +1,12 @@
-//! Runs one case of a study through today's `Simulation` (load, assign, initialize, step,
-//! record, terminate), calling the observers; the only file that knows how a case is executed.
+//! Runs one case of a study: the system is loaded once per [`CaseRunner`] (FMUs unpacked and
+//! bound once) and instantiated afresh for every case, with the metrics (and optional time
+//! series) as observers of the execution; the only file that knows how a case is executed.
 
 use super::cases::{case_sets, Case};
 use super::metrics::{MetricObserver, MetricSet};
 use super::observer::Observer;
 use super::spec::StudySpec;
-use crate::{Algorithm, RunOptions, Simulation};
+use crate::{Algorithm, LoadedSystem, RunOptions};
 use anyhow::{anyhow, Context, Result};
 use std::io::Write;
 use std::path::PathBuf;
@@ -79,6 +80,8 @@ pub struct CaseRunner {
     system: PathBuf,
     /// Folder for per-case time series (if the study asks for them).
     pub timeseries_dir: Option<PathBuf>,
+    /// The system, loaded at the first case and kept.
+    loaded: Option<LoadedSystem>,
 }
 
 fn steps_every(interval: Option<f64>, step: f64) -> u64 {
@@ -101,7 +104,7 @@ impl CaseRunner {
             component_steps: s.component_steps.iter().map(|(k, v)| (k.clone(), *v)).collect(),
             ..Default::default()
         };
-        Ok(CaseRunner { spec: spec.clone(), base, system: spec.system_path(), timeseries_dir: None })
+        Ok(CaseRunner { spec: spec.clone(), base, system: spec.system_path(), timeseries_dir: None, loaded: None })
     }
 
     /// Runs `case`; never fails: errors and panics become the outcome's error.
@@ -127,7 +130,7 @@ impl CaseRunner {
         opts.sets = case_sets(spec, &case.values, case.seed)?;
         let metrics = MetricSet::for_study(spec, &case.values)?;
         let every = steps_every(spec.system.output_interval, opts.step);
-        let mut metric_obs = MetricObserver::new(metrics, every, spec.timeout);
+        let metric_obs = MetricObserver::new(metrics, every, spec.timeout);
         let mut ts_obs = match (&spec.timeseries, &self.timeseries_dir) {
             (Some(ts), Some(dir)) => Some(TimeseriesObserver::create(
                 dir.join(format!("case-{:06}.csv", case.id)),
@@ -136,54 +139,25 @@ impl CaseRunner {
             )?),
             _ => None,
         };
-        let mut sim = Simulation::load(&self.system, &opts).with_context(|| format!("case {}: loading {}", case.id, self.system.display()))?;
-        split[0] = t0.elapsed().as_secs_f64();
+        if self.loaded.is_none() {
+            let l = LoadedSystem::load(&self.system, &opts).with_context(|| format!("loading {}", self.system.display()))?;
+            self.loaded = Some(l);
+            split[0] = t0.elapsed().as_secs_f64();
+        }
         let t1 = Instant::now();
-        let mut observers: Vec<&mut dyn Observer> = vec![&mut metric_obs];
-        if let Some(o) = ts_obs.as_mut() {
-            observers.push(o);
+        let loaded = self.loaded.as_ref().expect("loaded");
+        let mut exec = loaded.instantiate(&opts)?;
+        let result = metric_obs.result.clone();
+        exec.add_observer(Box::new(metric_obs));
+        if let Some(o) = ts_obs.take() {
+            exec.add_observer(Box::new(o));
         }
-        let columns = sim.columns.clone();
-        sim.initialize().with_context(|| format!("initialization at t = {} s", sim.time))?;
-        let mut row = Vec::with_capacity(columns.len() + 1);
-        sim.record(&mut row)?;
-        for o in observers.iter_mut() {
-            o.initialized(&columns, row[0], &row[1..])?;
-        }
+        exec.initialize().with_context(|| format!("initialization at t = {} s", exec.time()))?;
         split[1] = t1.elapsed().as_secs_f64();
         let t2 = Instant::now();
-        let total = sim.total_steps();
-        let intervals: Vec<u64> = observers.iter().map(|o| o.interval().max(1)).collect();
-        let mut k = 0u64;
-        let result = (|| -> Result<()> {
-            loop {
-                let t = sim.time;
-                if !sim.step().with_context(|| format!("macro step from t = {t} s"))? {
-                    break;
-                }
-                k += 1;
-                let last = k == total;
-                if intervals.iter().any(|&n| k % n == 0 || last) {
-                    sim.record(&mut row)?;
-                    for (o, &n) in observers.iter_mut().zip(&intervals) {
-                        if k % n == 0 || last {
-                            o.step_complete(k, row[0], &row[1..])?;
-                        }
-                    }
-                }
-            }
-            Ok(())
-        })();
-        let end = sim.time;
-        for o in observers.iter_mut() {
-            let f = o.finished(end);
-            if result.is_ok() {
-                f?;
-            }
-        }
-        result?;
-        sim.terminate()?;
+        exec.run()?;
         split[2] = t2.elapsed().as_secs_f64();
-        Ok(metric_obs.metrics.values())
+        let values = result.lock().map_err(|_| anyhow!("metrics lock poisoned"))?.take();
+        values.ok_or_else(|| anyhow!("the run ended without metrics"))
     }
 }

@@ -472,18 +472,19 @@ impl MetricSet {
 }
 
 /// The metrics as an [`Observer`], with an optional wall-clock deadline (a case running past it
-/// fails with a timeout message).
+/// fails with a timeout message). The values are left in [`Self::result`] when the run finishes.
 pub struct MetricObserver {
-    pub metrics: MetricSet,
-    pub every: u64,
-    pub deadline: Option<(std::time::Instant, f64)>,
+    metrics: MetricSet,
+    every: u64,
+    deadline: Option<(std::time::Instant, f64)>,
     last_step: u64,
+    pub result: std::sync::Arc<std::sync::Mutex<Option<Vec<f64>>>>,
 }
 
 impl MetricObserver {
     pub fn new(metrics: MetricSet, every: u64, timeout_s: Option<f64>) -> Self {
         let deadline = timeout_s.map(|s| (std::time::Instant::now() + std::time::Duration::from_secs_f64(s), s));
-        MetricObserver { metrics, every: every.max(1), deadline, last_step: 0 }
+        MetricObserver { metrics, every: every.max(1), deadline, last_step: 0, result: Default::default() }
     }
 }
 
@@ -494,8 +495,8 @@ impl Observer for MetricObserver {
         Ok(())
     }
     fn step_complete(&mut self, step: u64, time: f64, values: &[f64]) -> Result<()> {
-        if step <= self.last_step && self.last_step != 0 {
-            return Ok(()); // the same step seen twice (the final step on an interval)
+        if step <= self.last_step {
+            return Ok(()); // the same step seen twice
         }
         self.last_step = step;
         self.metrics.sample(time, values);
@@ -504,6 +505,10 @@ impl Observer for MetricObserver {
                 bail!("timeout: the case ran longer than {s} s (wall clock) and was stopped at t = {time} s");
             }
         }
+        Ok(())
+    }
+    fn finished(&mut self, _time: f64) -> Result<()> {
+        *self.result.lock().map_err(|_| anyhow!("metrics lock poisoned"))? = Some(self.metrics.values());
         Ok(())
     }
     fn interval(&self) -> u64 {
