@@ -181,3 +181,27 @@ fn bisection_recovers_the_pointing_error_of_a_known_energy() {
     assert_eq!(again.ran, 0);
     assert_eq!(again.search, r.search);
 }
+
+#[test]
+fn time_series_are_written_per_case_at_their_interval() {
+    let base = spec("short-sweep.toml");
+    let text = base.source_text.replace("values = [0, 1, 2]", "values = [1]").replace("values = [0, 5, 10, 20]", "values = [5]")
+        + "\n[timeseries]\nvariables = [\"SolarArray.energy\", \"SolarArray.total_power\"]\ninterval = 600.0\n";
+    let mut s = StudySpec::from_str(&text, &base.base_dir).unwrap();
+    s.source_path = base.source_path.clone();
+    let out = tempfile::tempdir().unwrap();
+    let mut exec = Embedded::new(&s, 1, Some(out.path().join("timeseries"))).unwrap();
+    let r = run_study(&s, &mut exec, &RunStudy { out: out.path().to_path_buf(), resume: false, force: true, progress: false, max_cases: None })
+        .unwrap();
+    assert_eq!(r.rows.len(), 1);
+    let text = std::fs::read_to_string(out.path().join("timeseries/case-000000.csv")).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines[0], "time,SolarArray.energy,SolarArray.total_power");
+    // 39600 … 46800 s every 600 s.
+    assert_eq!(lines.len(), 1 + 13);
+    let row = |i: usize| -> Vec<f64> { lines[i].split(',').map(|x| x.parse().unwrap()).collect() };
+    assert_eq!(row(1)[0], 39600.0);
+    assert_eq!(row(13)[0], 46800.0);
+    // The metric from the energy output equals the series' last minus first value, bit for bit.
+    assert_eq!(r.rows[0].metrics[2], (row(13)[1] - row(1)[1]) / 3.6e6);
+}
