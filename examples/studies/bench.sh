@@ -17,9 +17,9 @@ for what in "${@:-annual scaling overhead memory}"; do
         echo "annual-energy tool:"; tm "$T/release/annual-energy" --threads 2 --out-dir "$OUT/ae" 2>&1 | tail -1
         echo "annual study:"; tm "$A" study run examples/studies/annual-energy.toml --out "$OUT/annual" --force --jobs 2 --quiet 2>&1 | grep -E "wall|case time"
       done ;;
-    scaling) # CPU-bound cases (Table 3.1: ten days of Atmosphere + SolarArray), 1 then 2 threads
-      for j in 1 2 1 2; do
-        echo "table-3.1, --jobs $j:"; tm "$A" study run examples/studies/table-3.1.toml --out "$OUT/t31-$j" --force --jobs "$j" --quiet 2>&1 | grep -E "^[0-9.]+ s wall"
+    scaling) # CPU-bound cases (the first 4 of Table 5.5: 1000-element Thermal equilibria), 1 and 2 threads
+      for j in 1 2 2 1; do
+        echo "table-5.5 x4, --jobs $j:"; tm "$A" study run examples/studies/table-5.5.toml --out "$OUT/t55-$j" --force --jobs "$j" --max-cases 4 --quiet 2>&1 | grep -E "^[0-9.]+ s wall"
       done ;;
     overhead) # per-case overhead: 200 one-step cases, embedded (1 thread) and Dask (LocalCluster, 1 worker)
       echo "embedded:"; tm "$A" study run examples/studies/bench-tiny.toml --out "$OUT/tiny-e" --force --jobs 1 --max-cases 200 --quiet 2>&1 | grep -E "wall|case time"
