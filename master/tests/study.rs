@@ -55,7 +55,8 @@ fn sweep_metrics_equal_a_direct_simulation_bit_for_bit() {
     let e = sim.columns.iter().position(|c| c == "SolarArray.energy").unwrap() + 1;
     sim.initialize().unwrap();
     let mut rec = Vec::new();
-    let (mut peak, mut integral, mut e0, mut e1) = (f64::NEG_INFINITY, 0.0, f64::NAN, 0.0);
+    let (mut peak, mut integral, mut e0) = (f64::NEG_INFINITY, 0.0, f64::NAN);
+    let mut e1;
     let mut prev: Option<(f64, f64)> = None;
     loop {
         sim.record(&mut rec).unwrap();

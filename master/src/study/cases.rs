@@ -95,6 +95,7 @@ pub fn listed_values(f: &FactorSpec) -> Result<Option<Vec<f64>>> {
 
 /// Inverse of the standard normal CDF: Acklam's rational approximation (relative error
 /// below 1.15e-9 over (0, 1)).
+#[allow(clippy::excessive_precision)] // Acklam's published coefficients, as printed
 pub fn inverse_normal_cdf(p: f64) -> f64 {
     if p <= 0.0 {
         return f64::NEG_INFINITY;
@@ -107,7 +108,7 @@ pub fn inverse_normal_cdf(p: f64) -> f64 {
     const C: [f64; 6] = [-7.784894002430293e-3, -3.223964580411365e-1, -2.400758277161838, -2.549732539343734, 4.374664141464968, 2.938163982698783];
     const D: [f64; 4] = [7.784695709041462e-3, 3.224671290700398e-1, 2.445134137142996, 3.754408661907416];
     let lo = 0.02425;
-    let x = if p < lo {
+    if p < lo {
         let q = (-2.0 * p.ln()).sqrt();
         (((((C[0] * q + C[1]) * q + C[2]) * q + C[3]) * q + C[4]) * q + C[5]) / ((((D[0] * q + D[1]) * q + D[2]) * q + D[3]) * q + 1.0)
     } else if p <= 1.0 - lo {
@@ -118,8 +119,7 @@ pub fn inverse_normal_cdf(p: f64) -> f64 {
     } else {
         let q = (-2.0 * (1.0 - p).ln()).sqrt();
         -(((((C[0] * q + C[1]) * q + C[2]) * q + C[3]) * q + C[4]) * q + C[5]) / ((((D[0] * q + D[1]) * q + D[2]) * q + D[3]) * q + 1.0)
-    };
-    x
+    }
 }
 
 /// Complementary error function (Numerical Recipes' Chebyshev fit, relative error < 1.2e-7).

@@ -102,17 +102,17 @@ impl Agg {
         let prev = self.prev.replace((t, x));
         let inside = t >= self.from && t <= self.to;
         match self.kind {
-            AggKind::Min | AggKind::ArgMin if inside => {
-                if x < self.acc || (self.acc_t.is_nan() && !x.is_nan() && x <= self.acc) {
-                    self.acc = x;
-                    self.acc_t = t;
-                }
+            AggKind::Min | AggKind::ArgMin
+                if inside && (x < self.acc || (self.acc_t.is_nan() && !x.is_nan() && x <= self.acc)) =>
+            {
+                self.acc = x;
+                self.acc_t = t;
             }
-            AggKind::Max | AggKind::ArgMax if inside => {
-                if x > self.acc || (self.acc_t.is_nan() && !x.is_nan() && x >= self.acc) {
-                    self.acc = x;
-                    self.acc_t = t;
-                }
+            AggKind::Max | AggKind::ArgMax
+                if inside && (x > self.acc || (self.acc_t.is_nan() && !x.is_nan() && x >= self.acc)) =>
+            {
+                self.acc = x;
+                self.acc_t = t;
             }
             AggKind::Initial if inside && !self.started => {
                 self.acc = x;

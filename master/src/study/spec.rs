@@ -385,7 +385,7 @@ impl StudySpec {
                 bail!("search.metric `{}` is not a metric", s.metric);
             }
         }
-        if !(self.system.step > 0.0) {
+        if self.system.step.is_nan() || self.system.step <= 0.0 {
             bail!("system.step must be positive");
         }
         Ok(())
