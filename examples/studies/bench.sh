@@ -25,7 +25,7 @@ for what in "${@:-annual scaling overhead memory}"; do
       echo "embedded:"; tm "$A" study run examples/studies/bench-tiny.toml --out "$OUT/tiny-e" --force --jobs 1 --max-cases 200 --quiet 2>&1 | grep -E "wall|case time"
       echo "dask LocalCluster, 1 worker:"; PYTHONPATH=python AEROSTAT="$A" tm "$PY" -m aerostat.study run examples/studies/bench-tiny.toml --workers 1 --out "$OUT/tiny-d" --force --max-cases 200 --quiet 2>&1 | grep -E "wall|case time" ;;
     memory) # max RSS against the number of cases (results streamed to disk, not held)
-      for n in 100 1000 10000; do
+      for n in ${MEMORY_CASES:-100 1000 10000}; do
         echo "bench-tiny, $n cases:"; tm "$A" study run examples/studies/bench-tiny.toml --out "$OUT/mem-$n" --force --jobs 2 --max-cases "$n" --quiet 2>&1 | grep -E "^[0-9.]+ s wall"
       done ;;
   esac
