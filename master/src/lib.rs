@@ -21,6 +21,7 @@ pub mod observer;
 pub mod plot;
 pub mod simulation;
 pub mod ssp;
+pub mod study;
 pub mod system;
 
 pub use execution::{Execution, RunEnd};

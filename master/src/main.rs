@@ -99,6 +99,8 @@ enum Command {
         #[arg(long, default_value_t = 5)]
         rounds: usize,
     },
+    /// Sweeps, Monte Carlo and searches described by a study file (see `aerostat study --help`).
+    Study(aerostat_master::study::cli::StudyArgs),
 }
 
 fn main() {
@@ -111,6 +113,7 @@ fn main() {
 fn real_main() -> Result<()> {
     aerostat_master::cleanup::install_signal_handlers();
     match Cli::parse().command {
+        Command::Study(args) => aerostat_master::study::cli::main(args),
         Command::Run {
             system, stop, start, step, algorithm, fmu_dir, output, output_interval, sets, verbose, component_steps, threads, summary,
             profile, force,
