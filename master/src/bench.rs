@@ -53,7 +53,8 @@ fn bare_system(loaded: &LoadedSystem, opts: &RunOptions) -> Result<(Vec<BareComp
     for (i, c) in loaded.description.components.iter().enumerate() {
         // The master's own copy of the library (a second dlopen'ed copy may be slower, e.g.
         // through dynamic thread-local storage).
-        let fmu: Arc<Fmu> = loaded.fmus[loaded.structure.components[i].model].clone().context("bench needs FMI 2.0 FMUs")?;
+        let fmu: Arc<Fmu> =
+            loaded.fmus[loaded.structure.components[i].model].clone().context("bench needs FMI 2.0 FMUs")?;
         let mut inst = Instance::new(fmu, &c.name, false)?;
         inst.setup_experiment(opts.start.unwrap_or(0.0), opts.stop)?;
         for p in loaded.structure.parameters.iter().filter(|p| p.component == i) {
@@ -64,7 +65,14 @@ fn bare_system(loaded: &LoadedSystem, opts: &RunOptions) -> Result<(Vec<BareComp
                 crate::system::Value::String(s) => inst.set_string(p.value_reference, s)?,
             }
         }
-        comps.push(BareComponent { inst, in_vr: vec![], inputs: vec![], out_vr: vec![], outputs: vec![], links: vec![] });
+        comps.push(BareComponent {
+            inst,
+            in_vr: vec![],
+            inputs: vec![],
+            out_vr: vec![],
+            outputs: vec![],
+            links: vec![],
+        });
     }
     for l in &loaded.structure.connections {
         if l.var_type != VarType::Real {
@@ -96,7 +104,14 @@ fn bare_system(loaded: &LoadedSystem, opts: &RunOptions) -> Result<(Vec<BareComp
 
 /// Gauss-Seidel steps of the bare loop; `drifting`: pass `t(k+1) - t(k)` as the step.
 /// (best window, mean) seconds per macro step.
-fn bare_run(comps: &mut [BareComponent], order: &[usize], start: f64, h: f64, steps: u64, drifting: bool) -> Result<(f64, f64)> {
+fn bare_run(
+    comps: &mut [BareComponent],
+    order: &[usize],
+    start: f64,
+    h: f64,
+    steps: u64,
+    drifting: bool,
+) -> Result<(f64, f64)> {
     let all = Instant::now();
     let mut best = f64::INFINITY;
     let mut t0 = Instant::now();
@@ -196,7 +211,14 @@ fn master_run(loaded: &LoadedSystem, opts: &RunOptions) -> Result<((f64, f64), u
 }
 
 /// Runs the benchmark: `rounds` alternating rounds of the master and the bare loop.
-pub fn bench(system: &std::path::Path, step: f64, steps: u64, algorithm: Algorithm, fmu_dir: &std::path::Path, rounds: usize) -> Result<BenchReport> {
+pub fn bench(
+    system: &std::path::Path,
+    step: f64,
+    steps: u64,
+    algorithm: Algorithm,
+    fmu_dir: &std::path::Path,
+    rounds: usize,
+) -> Result<BenchReport> {
     if steps < 2 * CHUNK {
         bail!("--steps {steps}: at least {} (timed in windows of {CHUNK})", 2 * CHUNK);
     }
@@ -215,7 +237,8 @@ pub fn bench(system: &std::path::Path, step: f64, steps: u64, algorithm: Algorit
     let min2 = |a: (f64, f64), b: (f64, f64)| (a.0.min(b.0 / n * 1e9), a.1.min(b.1 / n * 1e9));
     let mut last = None;
     let mut diffs = Vec::new();
-    let bare_ok = algorithm == Algorithm::GaussSeidel && loaded.structure.connections.iter().all(|c| c.var_type == VarType::Real);
+    let bare_ok =
+        algorithm == Algorithm::GaussSeidel && loaded.structure.connections.iter().all(|c| c.var_type == VarType::Real);
     for _ in 0..rounds.max(1) {
         if bare_ok {
             let (mut comps, order) = bare_system(&loaded, &opts)?;

@@ -143,7 +143,13 @@ pub enum Interruption {
 
 impl std::fmt::Display for Interruption {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let log = |m: &[String]| if m.is_empty() { String::new() } else { format!("\n  FMU log: {}", m.join("\n  FMU log: ")) };
+        let log = |m: &[String]| {
+            if m.is_empty() {
+                String::new()
+            } else {
+                format!("\n  FMU log: {}", m.join("\n  FMU log: "))
+            }
+        };
         match self {
             Interruption::Terminated { component, time, messages } => write!(
                 f,
@@ -298,7 +304,8 @@ impl CoupledSystem {
             StepResult::Complete => true,
             StepResult::Terminated { time, messages } => {
                 if self.interruption.is_none() {
-                    self.interruption = Some(Interruption::Terminated { component: self.slots[ci].name.clone(), time, messages });
+                    self.interruption =
+                        Some(Interruption::Terminated { component: self.slots[ci].name.clone(), time, messages });
                 }
                 false
             }
@@ -467,7 +474,8 @@ impl Execution {
             if !(period >= 1.0 && (ratio - period).abs() <= 1e-9 * ratio.max(1.0)) {
                 bail!("component step {name}={h}: must be a positive integer multiple of the base step {}", opts.step);
             }
-            let ci = sys.component_index(name).ok_or_else(|| anyhow!("component step {name}={h}: no component `{name}`"))?;
+            let ci =
+                sys.component_index(name).ok_or_else(|| anyhow!("component step {name}={h}: no component `{name}`"))?;
             if *h > (stop - start) * (1.0 + 1e-9) {
                 bail!("component step {name}={h} is longer than the run ({start} to {stop} s)");
             }

@@ -81,11 +81,18 @@ pub struct LogBuffer {
     pub echo: bool,
 }
 
-unsafe extern "C" fn logger(env: *mut c_void, name: *const c_char, status: Status, category: *const c_char, message: *const c_char) {
+unsafe extern "C" fn logger(
+    env: *mut c_void,
+    name: *const c_char,
+    status: Status,
+    category: *const c_char,
+    message: *const c_char,
+) {
     if env.is_null() {
         return;
     }
-    let s = |p: *const c_char| if p.is_null() { String::new() } else { CStr::from_ptr(p).to_string_lossy().into_owned() };
+    let s =
+        |p: *const c_char| if p.is_null() { String::new() } else { CStr::from_ptr(p).to_string_lossy().into_owned() };
     let text = format!("[{}] {} {}: {}", s(name), status_name(status), s(category), s(message));
     let buf = &*(env as *const Mutex<LogBuffer>);
     if let Ok(mut b) = buf.lock() {
@@ -117,7 +124,8 @@ impl Fmu {
             .ok_or_else(|| err("the FMU does not support co-simulation".into()))?;
         let so = unpacked.path().join("binaries").join("linux64").join(format!("{id}.so"));
         // SAFETY: loading a shared library runs its initialisers; FMUs are trusted code here.
-        let lib = unsafe { libloading::Library::new(&so) }.map_err(|e| err(format!("cannot load {}: {e}", so.display())))?;
+        let lib =
+            unsafe { libloading::Library::new(&so) }.map_err(|e| err(format!("cannot load {}: {e}", so.display())))?;
         macro_rules! sym {
             ($name:literal) => {
                 // SAFETY: the FMI 2.0 standard fixes these symbols' signatures.
@@ -189,7 +197,8 @@ impl Instance {
         let log = Box::new(Mutex::new(LogBuffer { messages: Vec::new(), echo: echo_log }));
         // SAFETY: the master's logger ignores variadic arguments; on the C ABIs FMUs are built
         // for, a non-variadic function is called correctly through a variadic pointer.
-        let logger_fn: fmi2CallbackLogger = unsafe { std::mem::transmute::<Option<Logger>, fmi2CallbackLogger>(Some(logger)) };
+        let logger_fn: fmi2CallbackLogger =
+            unsafe { std::mem::transmute::<Option<Logger>, fmi2CallbackLogger>(Some(logger)) };
         let callbacks = Box::new(fmi2CallbackFunctions {
             logger: logger_fn,
             allocate_memory: Some(alloc_memory),
@@ -256,7 +265,14 @@ impl Instance {
     pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), FmuError> {
         self.time = start;
         let s = unsafe {
-            (self.fmu.api.setup_experiment)(self.c, FMI2_FALSE, 0.0, start, stop.is_some() as fmi2Boolean, stop.unwrap_or(0.0))
+            (self.fmu.api.setup_experiment)(
+                self.c,
+                FMI2_FALSE,
+                0.0,
+                start,
+                stop.is_some() as fmi2Boolean,
+                stop.unwrap_or(0.0),
+            )
         };
         self.check("fmi2SetupExperiment", s).map(|_| ())
     }
@@ -388,7 +404,11 @@ impl Instance {
 
     pub fn restore(&mut self, index: usize, time: f64) -> Result<(), FmuError> {
         let f = self.fmu.api.set_state.ok_or_else(|| FmuError::Load(format!("{}: no fmi2SetFMUstate", self.name)))?;
-        let st = self.saved.get(index).map(|s| s.0).ok_or_else(|| FmuError::Load(format!("{}: no saved state {index}", self.name)))?;
+        let st = self
+            .saved
+            .get(index)
+            .map(|s| s.0)
+            .ok_or_else(|| FmuError::Load(format!("{}: no saved state {index}", self.name)))?;
         let s = unsafe { f(self.c, st) };
         self.check("fmi2SetFMUstate", s)?;
         self.time = time;

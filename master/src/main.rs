@@ -115,19 +115,48 @@ fn real_main() -> Result<()> {
     match Cli::parse().command {
         Command::Study(args) => aerostat_master::study::cli::main(args),
         Command::Run {
-            system, stop, start, step, algorithm, fmu_dir, output, output_interval, sets, verbose, component_steps, threads, summary,
-            profile, force,
+            system,
+            stop,
+            start,
+            step,
+            algorithm,
+            fmu_dir,
+            output,
+            output_interval,
+            sets,
+            verbose,
+            component_steps,
+            threads,
+            summary,
+            profile,
+            force,
         } => {
             let component_steps = component_steps
                 .iter()
                 .map(|s| {
-                    let (c, h) = s.split_once('=').ok_or_else(|| anyhow::anyhow!("--component-step {s}: expected COMPONENT=SECONDS"))?;
-                    Ok((c.trim().to_string(), h.trim().parse::<f64>().map_err(|_| anyhow::anyhow!("--component-step {s}: bad number"))?))
+                    let (c, h) = s
+                        .split_once('=')
+                        .ok_or_else(|| anyhow::anyhow!("--component-step {s}: expected COMPONENT=SECONDS"))?;
+                    Ok((
+                        c.trim().to_string(),
+                        h.trim().parse::<f64>().map_err(|_| anyhow::anyhow!("--component-step {s}: bad number"))?,
+                    ))
                 })
                 .collect::<Result<Vec<_>>>()?;
             let opts = RunOptions {
-                start, stop, step, algorithm, sets, output_interval, fmu_dir, echo_fmu_log: verbose, component_steps, threads,
-                profile, force, ..Default::default()
+                start,
+                stop,
+                step,
+                algorithm,
+                sets,
+                output_interval,
+                fmu_dir,
+                echo_fmu_log: verbose,
+                component_steps,
+                threads,
+                profile,
+                force,
+                ..Default::default()
             };
             let t0 = Instant::now();
             let (sim, stats) = run_with_summary(&system, &opts, Some(&output), true)?;
@@ -173,9 +202,15 @@ fn real_main() -> Result<()> {
             let r = aerostat_master::bench::bench(&system, step, steps, algorithm, &fmu_dir, rounds)?;
             println!("system: {}", system.display());
             println!("algorithm: {algorithm:?}, {} macro steps of {step} s, {} FMUs, best 10 000-step window of {rounds} rounds", r.steps, r.components);
-            println!("per FMU step, master (set inputs + doStep + get outputs): {:.0} ns (mean over the run {:.0} ns)", r.master_ns, r.master_mean_ns);
+            println!(
+                "per FMU step, master (set inputs + doStep + get outputs): {:.0} ns (mean over the run {:.0} ns)",
+                r.master_ns, r.master_mean_ns
+            );
             if r.bare_ns.is_finite() {
-                println!("per FMU step, bare loop making the same FMI calls: {:.0} ns (mean {:.0} ns)", r.bare_ns, r.bare_mean_ns);
+                println!(
+                    "per FMU step, bare loop making the same FMI calls: {:.0} ns (mean {:.0} ns)",
+                    r.bare_ns, r.bare_mean_ns
+                );
                 println!(
                     "master overhead per FMU step: {:.0} ns, median of paired 1000-step windows (best windows: {:.0} ns, means: {:.0} ns)",
                     r.overhead_paired_ns,
@@ -188,7 +223,10 @@ fn real_main() -> Result<()> {
                 );
             }
             println!("recording one row of {} outputs: {:.0} ns", r.columns, r.record_ns);
-            println!("writing one CSV row of {} outputs: {:.0} ns (with format!(\"{{x:?}}\") and the csv crate: {:.0} ns)", r.columns, r.csv_row_ns, r.csv_fmt_row_ns);
+            println!(
+                "writing one CSV row of {} outputs: {:.0} ns (with format!(\"{{x:?}}\") and the csv crate: {:.0} ns)",
+                r.columns, r.csv_row_ns, r.csv_fmt_row_ns
+            );
             Ok(())
         }
     }

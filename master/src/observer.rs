@@ -131,7 +131,8 @@ impl Summary {
     /// Adds one row of values at time `t`.
     pub fn add(&mut self, t: f64, values: &[f64]) {
         if self.stats.is_empty() {
-            self.stats = values.iter().map(|&v| ColumnStats { min: v, min_time: t, max: v, max_time: t, last: v }).collect();
+            self.stats =
+                values.iter().map(|&v| ColumnStats { min: v, min_time: t, max: v, max_time: t, last: v }).collect();
         }
         for (s, &v) in self.stats.iter_mut().zip(values) {
             if v < s.min {
@@ -154,7 +155,10 @@ impl Summary {
             self.rows
         );
         for (c, s) in self.columns.iter().zip(&self.stats) {
-            out.push_str(&format!("| {c} | {:.6e} | {} | {:.6e} | {} | {:.6e} |\n", s.min, s.min_time, s.max, s.max_time, s.last));
+            out.push_str(&format!(
+                "| {c} | {:.6e} | {} | {:.6e} | {} | {:.6e} |\n",
+                s.min, s.min_time, s.max, s.max_time, s.last
+            ));
         }
         out
     }
@@ -297,7 +301,10 @@ impl Observer for TimeSeriesRecorder {
             Some(names) => names
                 .iter()
                 .map(|n| {
-                    columns.iter().position(|c| c == n).ok_or_else(|| anyhow::anyhow!("time series: no output column {n}"))
+                    columns
+                        .iter()
+                        .position(|c| c == n)
+                        .ok_or_else(|| anyhow::anyhow!("time series: no output column {n}"))
                 })
                 .collect::<anyhow::Result<_>>()?,
         };

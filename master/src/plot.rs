@@ -95,7 +95,8 @@ pub fn to_svg(chart: &Chart) -> Result<String> {
             .map_err(|e| anyhow!("{e}"))?;
         for (i, s) in chart.series.iter().enumerate() {
             let color = COLORS[i % COLORS.len()];
-            let pts: Vec<(f64, f64)> = s.points.iter().cloned().filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
+            let pts: Vec<(f64, f64)> =
+                s.points.iter().cloned().filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
             c.draw_series(LineSeries::new(pts, color.stroke_width(2)))
                 .map_err(|e| anyhow!("{e}"))?
                 .label(&s.name)
@@ -159,7 +160,11 @@ pub fn read_columns(csv_path: &Path, x: &str, ys: &[String]) -> Result<(Vec<f64>
     let header = r.headers()?.clone();
     let col = |name: &str| -> Result<usize> {
         header.iter().position(|h| h == name).ok_or_else(|| {
-            anyhow!("{}: no column `{name}` (columns: {})", csv_path.display(), header.iter().collect::<Vec<_>>().join(", "))
+            anyhow!(
+                "{}: no column `{name}` (columns: {})",
+                csv_path.display(),
+                header.iter().collect::<Vec<_>>().join(", ")
+            )
         })
     };
     let xi = col(x)?;
@@ -185,7 +190,9 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("c.png");
         let pts: Vec<_> = (0..100).map(|i| (i as f64, (i as f64 * 0.1).sin())).collect();
-        let chart = Chart::new("sine", "x", "y").line("sin", pts.clone()).line("half", pts.iter().map(|p| (p.0, 0.5 * p.1)).collect());
+        let chart = Chart::new("sine", "x", "y")
+            .line("sin", pts.clone())
+            .line("half", pts.iter().map(|p| (p.0, 0.5 * p.1)).collect());
         save(&chart, &path).unwrap();
         let bytes = std::fs::read(&path).unwrap();
         assert_eq!(&bytes[1..4], b"PNG");

@@ -115,7 +115,12 @@ pub fn output_every(opts: &RunOptions) -> u64 {
 }
 
 /// [`run`], also returning the statistics of every output over the recorded rows.
-pub fn run_with_summary(path: &Path, opts: &RunOptions, out: Option<&Path>, progress: bool) -> Result<(Simulation, Summary)> {
+pub fn run_with_summary(
+    path: &Path,
+    opts: &RunOptions,
+    out: Option<&Path>,
+    progress: bool,
+) -> Result<(Simulation, Summary)> {
     let loaded = LoadedSystem::load(path, opts)?;
     let mut execution = loaded.instantiate(opts)?;
     let every = output_every(opts);
@@ -143,7 +148,8 @@ pub fn run_with_summary(path: &Path, opts: &RunOptions, out: Option<&Path>, prog
 pub fn profile_table(e: &Execution) -> String {
     let rows = e.profile();
     let total: u128 = rows.iter().map(|r| r.2).sum::<u128>().max(1);
-    let mut out = String::from("| component | steps | step time (s) | per step (µs) | share |\n|---|---|---|---|---|\n");
+    let mut out =
+        String::from("| component | steps | step time (s) | per step (µs) | share |\n|---|---|---|---|---|\n");
     for (name, steps, ns) in rows {
         out.push_str(&format!(
             "| {name} | {steps} | {:.3} | {:.2} | {:.1} % |\n",

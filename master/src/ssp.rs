@@ -281,7 +281,10 @@ mod tests {
         assert_eq!(d.components[0].source, "resources/Controller.fmu");
         assert_eq!(d.connections.len(), 3);
         assert_eq!(d.connections[2].start_element, "Controller");
-        assert!(d.parameters.iter().any(|p| p.name == "Controller.elevation_demand" && p.value.starts_with("1.5707963")));
+        assert!(d
+            .parameters
+            .iter()
+            .any(|p| p.name == "Controller.elevation_demand" && p.value.starts_with("1.5707963")));
         assert_eq!(d.stop_time, Some(150.0));
     }
 
@@ -298,7 +301,10 @@ mod tests {
         let xml = include_str!("../../examples/elevation-step.ssd");
         let d = parse_ssd(xml, "elevation-step.ssd", &|_| Err("none".into())).unwrap();
         let k = &d.components[0].connectors[0];
-        assert_eq!((k.name.as_str(), k.kind.as_str(), k.type_name.as_deref()), ("elevation_measured", "input", Some("Real")));
+        assert_eq!(
+            (k.name.as_str(), k.kind.as_str(), k.type_name.as_deref()),
+            ("elevation_measured", "input", Some("Real"))
+        );
     }
 
     #[test]
@@ -310,7 +316,8 @@ mod tests {
             </ssd:Component></ssd:Elements></ssd:System></ssd:SystemStructureDescription>"#;
         let ssv = r#"<ssv:ParameterSet xmlns:ssv="y" version="1.0" name="p"><ssv:Parameters>
             <ssv:Parameter name="k"><ssv:Real value="2.5"/></ssv:Parameter></ssv:Parameters></ssv:ParameterSet>"#;
-        let d = parse_ssd(xml, "s.ssd", &|src| if src == "a.ssv" { Ok(ssv.into()) } else { Err("missing".into()) }).unwrap();
+        let d = parse_ssd(xml, "s.ssd", &|src| if src == "a.ssv" { Ok(ssv.into()) } else { Err("missing".into()) })
+            .unwrap();
         assert_eq!(d.parameters, vec![Parameter { name: "A.k".into(), value: "2.5".into() }]);
     }
 }

@@ -231,12 +231,20 @@ impl LoadedSystem {
     /// A system of models already in memory (e.g. in-process Rust models): `description` names
     /// the components, connections and parameters; `models[i]` is the model of
     /// `description.components[i]` (its `source` is not read). `label` names the system in messages.
-    pub fn from_models(label: &str, description: SystemDescription, models: Vec<Arc<dyn Model>>) -> Result<LoadedSystem> {
+    pub fn from_models(
+        label: &str,
+        description: SystemDescription,
+        models: Vec<Arc<dyn Model>>,
+    ) -> Result<LoadedSystem> {
         if models.len() != description.components.len() {
             bail!("{label}: {} models for {} components", models.len(), description.components.len());
         }
-        let components =
-            description.components.iter().enumerate().map(|(i, c)| ComponentDecl { name: c.name.clone(), model: i }).collect();
+        let components = description
+            .components
+            .iter()
+            .enumerate()
+            .map(|(i, c)| ComponentDecl { name: c.name.clone(), model: i })
+            .collect();
         let mut loaded = LoadedSystem {
             path: PathBuf::from(label),
             source: None,
@@ -287,7 +295,12 @@ impl LoadedSystem {
             let iface = self.interface(ci);
             for k in &c.connectors {
                 let v = iface.variable(&k.name).ok_or_else(|| {
-                    anyhow!("{path}: component {} declares connector `{}`, which {} has no variable of", c.name, k.name, iface.identifier)
+                    anyhow!(
+                        "{path}: component {} declares connector `{}`, which {} has no variable of",
+                        c.name,
+                        k.name,
+                        iface.identifier
+                    )
                 })?;
                 let kind_ok = match k.kind.as_str() {
                     "input" => v.causality == Causality::Input,
@@ -348,7 +361,11 @@ impl LoadedSystem {
                 );
             }
             if from_ty == VarType::String {
-                bail!("{path}: connection {}.{}: String connections are not supported", conn.start_element, conn.start_connector);
+                bail!(
+                    "{path}: connection {}.{}: String connections are not supported",
+                    conn.start_element,
+                    conn.start_connector
+                );
             }
             if !fed.insert((to, to_vr)) {
                 bail!(

@@ -60,7 +60,11 @@ fn refused(name: &str, ssd: &str, extra: &[&str], needles: &[&str]) {
         assert!(err.contains(n), "{name}: `{n}` missing from: {err}");
     }
     // and no temporary folder is left behind
-    let left: Vec<_> = std::fs::read_dir(&dir).unwrap().flatten().filter(|e| e.file_name().to_string_lossy().starts_with("aerostat-")).collect();
+    let left: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().starts_with("aerostat-"))
+        .collect();
     assert!(left.is_empty(), "{name}: left {left:?}");
 }
 
@@ -78,7 +82,12 @@ fn a_boolean_output_into_a_real_input_is_refused() {
         r#"startElement="Controller" startConnector="elevation_voltage""#,
         r#"startElement="Controller" startConnector="elevation_saturated""#,
     );
-    refused("bool-real", &ssd, &[], &["Controller.elevation_saturated", "ElevationDrive.voltage", "Boolean output to a Real input"]);
+    refused(
+        "bool-real",
+        &ssd,
+        &[],
+        &["Controller.elevation_saturated", "ElevationDrive.voltage", "Boolean output to a Real input"],
+    );
 }
 
 #[test]
@@ -99,11 +108,16 @@ fn two_components_with_one_name_are_refused() {
 #[test]
 fn connector_declarations_that_do_not_match_the_fmu_are_refused() {
     let base = elevation_ssd();
-    let name = base.replace(r#"<ssd:Connector name="rate" kind="output">"#, r#"<ssd:Connector name="rates" kind="output">"#);
+    let name =
+        base.replace(r#"<ssd:Connector name="rate" kind="output">"#, r#"<ssd:Connector name="rates" kind="output">"#);
     refused("conn-name", &name, &[], &["connector `rates`", "ElevationDrive"]);
-    let kind = base.replace(r#"<ssd:Connector name="rate" kind="output">"#, r#"<ssd:Connector name="rate" kind="input">"#);
+    let kind =
+        base.replace(r#"<ssd:Connector name="rate" kind="output">"#, r#"<ssd:Connector name="rate" kind="input">"#);
     refused("conn-kind", &kind, &[], &["ElevationDrive.rate", "kind=\"input\"", "causality output"]);
-    let ty = base.replace(r#"<ssd:Connector name="rate" kind="output"><ssc:Real/>"#, r#"<ssd:Connector name="rate" kind="output"><ssc:Boolean/>"#);
+    let ty = base.replace(
+        r#"<ssd:Connector name="rate" kind="output"><ssc:Real/>"#,
+        r#"<ssd:Connector name="rate" kind="output"><ssc:Boolean/>"#,
+    );
     refused("conn-type", &ty, &[], &["ElevationDrive.rate", "declared Boolean", "is Real"]);
 }
 

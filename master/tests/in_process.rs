@@ -95,7 +95,11 @@ fn gain() -> Arc<dyn Model> {
         interface: ModelInterface {
             identifier: "Gain".into(),
             source: "in-process".into(),
-            variables: vec![var("x", 0, Causality::Input, false), var("u", 1, Causality::Output, true), var("k", 2, Causality::Parameter, false)],
+            variables: vec![
+                var("x", 0, Causality::Input, false),
+                var("u", 1, Causality::Output, true),
+                var("k", 2, Causality::Parameter, false),
+            ],
             can_save_state: true,
         },
     })
@@ -303,7 +307,12 @@ fn feedback_loop_follows_the_exact_discrete_solution_with_both_algorithms() {
             assert!((x[1] - 0.9).abs() < 1e-15);
         }
         for k in 0..=100 {
-            assert!((x[k] - exact[k]).abs() <= 1e-12 * exact[k].abs().max(1e-3), "{alg:?} k = {k}: {} vs {}", x[k], exact[k]);
+            assert!(
+                (x[k] - exact[k]).abs() <= 1e-12 * exact[k].abs().max(1e-3),
+                "{alg:?} k = {k}: {} vs {}",
+                x[k],
+                exact[k]
+            );
         }
         if lag == 0 {
             assert!((x[100] - 0.9f64.powi(100)).abs() < 1e-15);
@@ -383,7 +392,9 @@ fn a_component_asking_to_terminate_ends_the_run_cleanly_at_its_time() {
     e.add_observer(Box::new(rec));
     let end = e.run().unwrap();
     assert!((end.time - 0.5).abs() < 1e-15, "{end:?}");
-    assert!(matches!(&end.early_end, Some(aerostat_master::execution::Interruption::Terminated { component, .. }) if component == "I"));
+    assert!(
+        matches!(&end.early_end, Some(aerostat_master::execution::Interruption::Terminated { component, .. }) if component == "I")
+    );
     let s = s.lock().unwrap();
     // rows at 0, 0.1, ..., 0.5 are kept, the last one at the end time, x = 0.9^5
     assert_eq!(s.times.len(), 6);

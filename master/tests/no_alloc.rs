@@ -30,7 +30,8 @@ static GLOBAL: Counting = Counting;
 #[test]
 fn stepping_allocates_nothing() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf();
-    let target = std::env::var("CARGO_TARGET_DIR").map(std::path::PathBuf::from).unwrap_or_else(|_| root.join("target"));
+    let target =
+        std::env::var("CARGO_TARGET_DIR").map(std::path::PathBuf::from).unwrap_or_else(|_| root.join("target"));
     let base = RunOptions { stop: Some(100.0), step: 0.01, fmu_dir: target.join("fmu"), ..Default::default() };
     let loaded = LoadedSystem::load(&root.join("examples/elevation-step.ssd"), &base).unwrap();
     let cases = [

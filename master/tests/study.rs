@@ -21,9 +21,16 @@ fn spec(name: &str) -> StudySpec {
     StudySpec::from_file(&root().join("master/tests/study-files").join(name)).unwrap()
 }
 
-fn run(spec: &StudySpec, jobs: usize, out: &Path, resume: bool, max_cases: Option<usize>) -> aerostat_master::study::StudyReport {
+fn run(
+    spec: &StudySpec,
+    jobs: usize,
+    out: &Path,
+    resume: bool,
+    max_cases: Option<usize>,
+) -> aerostat_master::study::StudyReport {
     let mut exec = Embedded::new(spec, jobs, None).unwrap();
-    run_study(spec, &mut exec, &RunStudy { out: out.to_path_buf(), resume, force: !resume, progress: false, max_cases }).unwrap()
+    run_study(spec, &mut exec, &RunStudy { out: out.to_path_buf(), resume, force: !resume, progress: false, max_cases })
+        .unwrap()
 }
 
 /// Rows without the wall time (the only column allowed to differ between runs).
@@ -46,7 +53,10 @@ fn sweep_metrics_equal_a_direct_simulation_bit_for_bit() {
         stop: Some(46800.0),
         step: 60.0,
         algorithm: Algorithm::GaussSeidel,
-        sets: vec!["SolarArray.configuration=2".into(), format!("SolarArray.pointing_error_offset={:?}", 10f64.to_radians())],
+        sets: vec![
+            "SolarArray.configuration=2".into(),
+            format!("SolarArray.pointing_error_offset={:?}", 10f64.to_radians()),
+        ],
         fmu_dir: fmu_dir(),
         ..Default::default()
     };
@@ -95,7 +105,13 @@ fn sweep_metrics_equal_a_direct_simulation_bit_for_bit() {
     let manifest = std::fs::read_to_string(out.path().join("manifest.json")).unwrap();
     assert!(manifest.contains("\"aerostat_version\"") && manifest.contains("\"energy_kwh\": \"kWh\""), "{manifest}");
     // Every kind of figure is drawn from the table.
-    for (kind, by) in [("line", Some("configuration")), ("heatmap", Some("configuration")), ("hist", None), ("cdf", None), ("trace", None)] {
+    for (kind, by) in [
+        ("line", Some("configuration")),
+        ("heatmap", Some("configuration")),
+        ("hist", None),
+        ("cdf", None),
+        ("trace", None),
+    ] {
         let png = out.path().join(format!("{kind}.png"));
         aerostat_master::study::plot::main(aerostat_master::study::plot::PlotArgs {
             results: out.path().to_path_buf(),
@@ -154,8 +170,12 @@ fn an_interrupted_study_resumes_to_the_uninterrupted_table() {
     assert_eq!(none.ran, 0);
     // Without --resume or --force an existing table is not overwritten.
     let mut exec = Embedded::new(&s, 1, None).unwrap();
-    let e = run_study(&s, &mut exec, &RunStudy { out: part.path().to_path_buf(), resume: false, force: false, progress: false, max_cases: None })
-        .unwrap_err();
+    let e = run_study(
+        &s,
+        &mut exec,
+        &RunStudy { out: part.path().to_path_buf(), resume: false, force: false, progress: false, max_cases: None },
+    )
+    .unwrap_err();
     assert!(e.to_string().contains("--resume"), "{e}");
 }
 
@@ -175,7 +195,8 @@ fn bisection_recovers_the_pointing_error_of_a_known_energy() {
     assert!(msg.contains("converged"), "{msg}");
     // Every evaluation is a row; the last bracket holds 12°.
     assert!(r.rows.len() >= 20 && r.rows.len() <= 80, "{}", r.rows.len());
-    let best = r.rows.iter().min_by(|a, b| (a.metrics[0] - target).abs().total_cmp(&(b.metrics[0] - target).abs())).unwrap();
+    let best =
+        r.rows.iter().min_by(|a, b| (a.metrics[0] - target).abs().total_cmp(&(b.metrics[0] - target).abs())).unwrap();
     assert!((best.values[0] - 12.0).abs() < 1e-5, "{msg}: best {:?}", best.values);
     // Resuming the finished search re-reads every evaluation and runs none.
     let again = run(&s, 1, out.path(), true, None);
@@ -186,14 +207,21 @@ fn bisection_recovers_the_pointing_error_of_a_known_energy() {
 #[test]
 fn time_series_are_written_per_case_at_their_interval() {
     let base = spec("short-sweep.toml");
-    let text = base.source_text.replace("values = [0, 1, 2]", "values = [1]").replace("values = [0, 5, 10, 20]", "values = [5]")
+    let text = base
+        .source_text
+        .replace("values = [0, 1, 2]", "values = [1]")
+        .replace("values = [0, 5, 10, 20]", "values = [5]")
         + "\n[timeseries]\nvariables = [\"SolarArray.energy\", \"SolarArray.total_power\"]\ninterval = 600.0\n";
     let mut s = StudySpec::from_str(&text, &base.base_dir).unwrap();
     s.source_path = base.source_path.clone();
     let out = tempfile::tempdir().unwrap();
     let mut exec = Embedded::new(&s, 1, Some(out.path().join("timeseries"))).unwrap();
-    let r = run_study(&s, &mut exec, &RunStudy { out: out.path().to_path_buf(), resume: false, force: true, progress: false, max_cases: None })
-        .unwrap();
+    let r = run_study(
+        &s,
+        &mut exec,
+        &RunStudy { out: out.path().to_path_buf(), resume: false, force: true, progress: false, max_cases: None },
+    )
+    .unwrap();
     assert_eq!(r.rows.len(), 1);
     let text = std::fs::read_to_string(out.path().join("timeseries/case-000000.csv")).unwrap();
     let lines: Vec<&str> = text.lines().collect();

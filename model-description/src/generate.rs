@@ -64,8 +64,7 @@ pub fn generate(info: &ModelInfo, vars: &[Variable]) -> Result<String, Declarati
 fn write(info: &ModelInfo, vars: &[Variable], guid: &str) -> Result<String, DeclarationError> {
     check_declarations(vars)?;
     let mut x = Xml::new();
-    x.w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))
-        .expect("writing to a Vec cannot fail");
+    x.w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None))).expect("writing to a Vec cannot fail");
     x.open(
         "fmiModelDescription",
         &[
@@ -87,21 +86,12 @@ fn write(info: &ModelInfo, vars: &[Variable], guid: &str) -> Result<String, Decl
         &[
             ("modelIdentifier", info.model_identifier.clone()),
             ("needsExecutionTool", "false".into()),
-            (
-                "canHandleVariableCommunicationStepSize",
-                bool_str(c.can_handle_variable_communication_step_size).into(),
-            ),
+            ("canHandleVariableCommunicationStepSize", bool_str(c.can_handle_variable_communication_step_size).into()),
             ("canInterpolateInputs", bool_str(c.can_interpolate_inputs).into()),
             ("maxOutputDerivativeOrder", c.max_output_derivative_order.to_string()),
             ("canRunAsynchronuously", bool_str(c.can_run_asynchronuously).into()),
-            (
-                "canBeInstantiatedOnlyOncePerProcess",
-                bool_str(c.can_be_instantiated_only_once_per_process).into(),
-            ),
-            (
-                "canNotUseMemoryManagementFunctions",
-                bool_str(c.can_not_use_memory_management_functions).into(),
-            ),
+            ("canBeInstantiatedOnlyOncePerProcess", bool_str(c.can_be_instantiated_only_once_per_process).into()),
+            ("canNotUseMemoryManagementFunctions", bool_str(c.can_not_use_memory_management_functions).into()),
             ("canGetAndSetFMUstate", bool_str(c.can_get_and_set_fmu_state).into()),
             ("canSerializeFMUstate", bool_str(c.can_serialize_fmu_state).into()),
             ("providesDirectionalDerivative", bool_str(c.provides_directional_derivative).into()),
@@ -127,12 +117,8 @@ fn write(info: &ModelInfo, vars: &[Variable], guid: &str) -> Result<String, Decl
         for u in units::UNITS.iter().filter(|u| used_units.contains(u.name)) {
             x.open("Unit", &[("name", u.name.into())]);
             let names = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"];
-            let mut attrs: Vec<(&str, String)> = names
-                .iter()
-                .zip(u.exponents)
-                .filter(|(_, e)| *e != 0)
-                .map(|(n, e)| (*n, e.to_string()))
-                .collect();
+            let mut attrs: Vec<(&str, String)> =
+                names.iter().zip(u.exponents).filter(|(_, e)| *e != 0).map(|(n, e)| (*n, e.to_string())).collect();
             let factor = units::unit_factor(u.name) * u.factor;
             if factor != 1.0 {
                 attrs.push(("factor", fmt_f64(factor)));
@@ -175,10 +161,7 @@ fn write(info: &ModelInfo, vars: &[Variable], guid: &str) -> Result<String, Decl
     }
 
     let de = &info.default_experiment;
-    let mut de_attrs = vec![
-        ("startTime", fmt_f64(de.start_time)),
-        ("stopTime", fmt_f64(de.stop_time)),
-    ];
+    let mut de_attrs = vec![("startTime", fmt_f64(de.start_time)), ("stopTime", fmt_f64(de.stop_time))];
     if let Some(tol) = de.tolerance {
         de_attrs.push(("tolerance", fmt_f64(tol)));
     }
@@ -262,8 +245,7 @@ fn write(info: &ModelInfo, vars: &[Variable], guid: &str) -> Result<String, Decl
         }
         x.close("Outputs");
     }
-    let initial: Vec<(usize, &Variable)> =
-        vars.iter().enumerate().filter(|(_, v)| v.is_initial_unknown()).collect();
+    let initial: Vec<(usize, &Variable)> = vars.iter().enumerate().filter(|(_, v)| v.is_initial_unknown()).collect();
     if !initial.is_empty() {
         x.open("InitialUnknowns", &[]);
         for (i, v) in &initial {

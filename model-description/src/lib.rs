@@ -159,10 +159,7 @@ impl Variable {
     /// True if the variable is an unknown in initialization mode (spec 2.2.8, InitialUnknowns).
     pub fn is_initial_unknown(&self) -> bool {
         match self.causality {
-            Causality::Output => matches!(
-                self.effective_initial(),
-                Some(Initial::Approx) | Some(Initial::Calculated)
-            ),
+            Causality::Output => matches!(self.effective_initial(), Some(Initial::Approx) | Some(Initial::Calculated)),
             Causality::CalculatedParameter => true,
             _ => false,
         }

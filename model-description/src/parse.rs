@@ -74,10 +74,7 @@ fn attrs(e: &BytesStart) -> Result<Vec<(String, String)>, ParseError> {
     for a in e.attributes() {
         let a = a.map_err(|err| ParseError::Xml { pos: 0, msg: err.to_string() })?;
         let key = String::from_utf8_lossy(a.key.as_ref()).into_owned();
-        let val = a
-            .unescape_value()
-            .map_err(|err| ParseError::Xml { pos: 0, msg: err.to_string() })?
-            .into_owned();
+        let val = a.unescape_value().map_err(|err| ParseError::Xml { pos: 0, msg: err.to_string() })?.into_owned();
         out.push((key, val));
     }
     Ok(out)
@@ -88,9 +85,7 @@ fn get<'a>(a: &'a [(String, String)], k: &str) -> Option<&'a str> {
 }
 
 fn req(a: &[(String, String)], elem: &str, k: &str) -> Result<String, ParseError> {
-    get(a, k)
-        .map(str::to_string)
-        .ok_or_else(|| ParseError::Missing { elem: elem.into(), attr: k.into() })
+    get(a, k).map(str::to_string).ok_or_else(|| ParseError::Missing { elem: elem.into(), attr: k.into() })
 }
 
 fn num<T: std::str::FromStr>(a: &[(String, String)], elem: &str, k: &str) -> Result<Option<T>, ParseError> {
@@ -183,9 +178,8 @@ pub fn parse(xml: &str) -> Result<ParsedDescription, ParseError> {
     let mut current: Option<ParsedVariable> = None;
     let mut seen_root = false;
     loop {
-        let ev = reader
-            .read_event()
-            .map_err(|e| ParseError::Xml { pos: reader.buffer_position(), msg: e.to_string() })?;
+        let ev =
+            reader.read_event().map_err(|e| ParseError::Xml { pos: reader.buffer_position(), msg: e.to_string() })?;
         let (e, is_empty) = match &ev {
             Event::Start(e) => (e.clone(), false),
             Event::Empty(e) => (e.clone(), true),
@@ -220,8 +214,7 @@ pub fn parse(xml: &str) -> Result<ParsedDescription, ParseError> {
                 d.cs_model_identifier = Some(req(&a, &name, "modelIdentifier")?);
                 d.can_get_and_set_fmu_state = flag(&a, "canGetAndSetFMUstate");
                 d.can_serialize_fmu_state = flag(&a, "canSerializeFMUstate");
-                d.can_handle_variable_communication_step_size =
-                    flag(&a, "canHandleVariableCommunicationStepSize");
+                d.can_handle_variable_communication_step_size = flag(&a, "canHandleVariableCommunicationStepSize");
             }
             ("fmiModelDescription", "DefaultExperiment") => {
                 d.default_start_time = num(&a, &name, "startTime")?;
@@ -262,9 +255,7 @@ pub fn parse(xml: &str) -> Result<ParsedDescription, ParseError> {
                     v.max = num(&a, t, "max")?;
                 }
             }
-            ("Outputs", "Unknown") => {
-                d.outputs.push((num(&a, &name, "index")?.unwrap_or(0), parse_deps(&a)?))
-            }
+            ("Outputs", "Unknown") => d.outputs.push((num(&a, &name, "index")?.unwrap_or(0), parse_deps(&a)?)),
             ("InitialUnknowns", "Unknown") => {
                 d.initial_unknowns.push((num(&a, &name, "index")?.unwrap_or(0), parse_deps(&a)?))
             }

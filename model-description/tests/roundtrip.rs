@@ -55,7 +55,10 @@ fn parser_reads_back_what_the_generator_writes() {
     assert_eq!(d.default_step_size, Some(1e-3));
     assert_eq!(d.variables.len(), 4);
     let k = d.variable("k").unwrap();
-    assert_eq!((k.value_reference, k.causality, k.start.as_deref(), k.min, k.max), (0, Causality::Parameter, Some("0.1"), Some(-48.0), Some(48.0)));
+    assert_eq!(
+        (k.value_reference, k.causality, k.start.as_deref(), k.min, k.max),
+        (0, Causality::Parameter, Some("0.1"), Some(-48.0), Some(48.0))
+    );
     assert_eq!(d.variable("y").unwrap().declared_type.as_deref(), Some("Voltage"));
     // Outputs: y depends on u (index 2), z on nothing.
     assert_eq!(d.outputs, vec![(3, Some(vec![2])), (4, Some(vec![]))]);
@@ -120,5 +123,8 @@ fn parser_accepts_foreign_descriptions_and_rejects_fmi1() {
     assert_eq!(d.variable("s").unwrap().start.as_deref(), Some("hello"));
     assert_eq!(d.variable("e").unwrap().var_type, VarType::Integer);
     assert!(!d.can_get_and_set_fmu_state);
-    assert!(matches!(parse(r#"<fmiModelDescription fmiVersion="1.0" modelName="X" guid="g"/>"#), Err(ParseError::NotFmi2(_))));
+    assert!(matches!(
+        parse(r#"<fmiModelDescription fmiVersion="1.0" modelName="X" guid="g"/>"#),
+        Err(ParseError::NotFmi2(_))
+    ));
 }

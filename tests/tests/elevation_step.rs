@@ -18,7 +18,11 @@ fn run(step: f64, algorithm: Algorithm) -> Trace {
     let mut sim = Simulation::load(&example("elevation-step.ssd"), &opts).unwrap();
     sim.initialize().unwrap();
     let col = |n: &str| 1 + sim.columns.iter().position(|c| c == n).unwrap_or_else(|| panic!("no column {n}"));
-    let (ce, cv, cs) = (col("Controller.elevation_error_deg"), col("Controller.elevation_voltage"), col("Controller.elevation_saturated"));
+    let (ce, cv, cs) = (
+        col("Controller.elevation_error_deg"),
+        col("Controller.elevation_voltage"),
+        col("Controller.elevation_saturated"),
+    );
     let mut tr = Trace { time: vec![], error_deg: vec![], voltage: vec![], saturated: vec![] };
     let mut row = Vec::new();
     loop {
@@ -45,7 +49,10 @@ fn ninety_degree_error_settles_within_1_81_deg_in_under_120_s_without_overshoot(
     let tr = run(0.01, Algorithm::GaussSeidel);
     assert_eq!(tr.error_deg[0], 90.0);
     let ts = settling_time(&tr, 1.81);
-    println!("settling time to 1.81 deg: {ts:.2} s; min error {:.3e} deg", tr.error_deg.iter().cloned().fold(f64::MAX, f64::min));
+    println!(
+        "settling time to 1.81 deg: {ts:.2} s; min error {:.3e} deg",
+        tr.error_deg.iter().cloned().fold(f64::MAX, f64::min)
+    );
     assert!(ts < 120.0, "settling time {ts}");
     // The error starts at +90°: an overshoot would make it negative.
     assert!(tr.error_deg.iter().all(|&e| e > -1.81), "overshoot past 1.81 deg");
@@ -152,7 +159,8 @@ fn restored_system_state_reproduces_the_run_bit_for_bit() {
 /// Bad input through the master: a rejected parameter names the FMU, the call and the variable.
 #[test]
 fn rejected_parameter_is_reported_with_fmu_call_and_variable() {
-    let opts = RunOptions { fmu_dir: fmu_dir(), sets: vec!["ElevationDrive.gear_ratio=-5".into()], ..Default::default() };
+    let opts =
+        RunOptions { fmu_dir: fmu_dir(), sets: vec!["ElevationDrive.gear_ratio=-5".into()], ..Default::default() };
     let err = match Simulation::load(&example("elevation-step.ssd"), &opts) {
         Ok(_) => panic!("a negative gear ratio must be rejected"),
         Err(e) => format!("{e:#}"),

@@ -66,7 +66,8 @@ fn parallel_jacobi_reproduces_sequential_jacobi_bit_for_bit() {
     par.parallel_threshold_ns = 0.0;
     let a = trajectory(&seq);
     let b = trajectory(&par);
-    let bits = |r: &Vec<Vec<f64>>| r.iter().map(|x| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>()).collect::<Vec<_>>();
+    let bits =
+        |r: &Vec<Vec<f64>>| r.iter().map(|x| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>()).collect::<Vec<_>>();
     assert_eq!(bits(&a), bits(&b));
 }
 
@@ -181,7 +182,8 @@ fn observer_and_algorithm_from_outside_the_crate_reproduce_gauss_seidel_bit_for_
     assert_eq!(cols, cols2);
     // One row after initialization and one per macro step.
     assert_eq!(builtin.len(), 6001);
-    let bits = |r: &Vec<Vec<f64>>| r.iter().map(|x| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>()).collect::<Vec<_>>();
+    let bits =
+        |r: &Vec<Vec<f64>>| r.iter().map(|x| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>()).collect::<Vec<_>>();
     assert_eq!(bits(&builtin), bits(&custom));
     // ... and the rows are the facade's rows.
     assert_eq!(bits(&builtin), bits(&trajectory(&o)));

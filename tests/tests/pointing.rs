@@ -11,7 +11,13 @@ struct Trace {
 }
 
 fn run(ssd: &str, step: f64, stop: Option<f64>, sets: &[&str]) -> Trace {
-    let opts = RunOptions { step, stop, fmu_dir: fmu_dir(), sets: sets.iter().map(|s| s.to_string()).collect(), ..Default::default() };
+    let opts = RunOptions {
+        step,
+        stop,
+        fmu_dir: fmu_dir(),
+        sets: sets.iter().map(|s| s.to_string()).collect(),
+        ..Default::default()
+    };
     let mut sim = Simulation::load(&example(ssd), &opts).unwrap();
     sim.initialize().unwrap();
     let col = |n: &str| 1 + sim.columns.iter().position(|c| c == n).unwrap_or_else(|| panic!("no column {n}"));
@@ -30,9 +36,12 @@ fn run(ssd: &str, step: f64, stop: Option<f64>, sets: &[&str]) -> Trace {
     tr
 }
 
-const K1: [&str; 3] = ["Controller.azimuth_K0=13.75e6", "Controller.azimuth_K1=75.5e6", "Controller.torque_saturation=false"];
-const K2: [&str; 3] = ["Controller.azimuth_K0=13e6", "Controller.azimuth_K1=306e6", "Controller.torque_saturation=true"];
-const STEP: [&str; 3] = ["Controller.pointing_mode=0", "Controller.azimuth_demand_input=0", "AzimuthDrive.initial_azimuth=-3.141592653"];
+const K1: [&str; 3] =
+    ["Controller.azimuth_K0=13.75e6", "Controller.azimuth_K1=75.5e6", "Controller.torque_saturation=false"];
+const K2: [&str; 3] =
+    ["Controller.azimuth_K0=13e6", "Controller.azimuth_K1=306e6", "Controller.torque_saturation=true"];
+const STEP: [&str; 3] =
+    ["Controller.pointing_mode=0", "Controller.azimuth_demand_input=0", "AzimuthDrive.initial_azimuth=-3.141592653"];
 
 fn settling(tr: &Trace, tol: f64) -> f64 {
     let i = tr.error_deg.iter().rposition(|e| e.abs() > tol).expect("starts outside");
@@ -47,7 +56,10 @@ fn max_abs(v: &[f64]) -> f64 {
 fn pure_torque_k_13_75e6_75_5e6_tracks_within_15_percent_of_0_66_deg() {
     let tr = run("azimuth-pure-torque.ssd", 0.1, None, &K1);
     let e = max_abs(&tr.error_deg);
-    println!("K = [13.75e6, 75.5e6]: max tracking error {e:.4} deg over {:.0} s (thesis 0.66)", tr.time.last().unwrap());
+    println!(
+        "K = [13.75e6, 75.5e6]: max tracking error {e:.4} deg over {:.0} s (thesis 0.66)",
+        tr.time.last().unwrap()
+    );
     assert!((e / 0.66 - 1.0).abs() < 0.15, "{e}");
 }
 
@@ -67,7 +79,9 @@ fn pure_torque_step_k1_settles_in_24_s_without_overshoot_at_43_2_mn_m() {
     let ts = settling(&tr, 1.81);
     let over = tr.error_deg.iter().cloned().fold(f64::MIN, f64::max);
     let peak = max_abs(&tr.torque);
-    println!("K1 step: within 1.81 deg after {ts:.2} s, max error after crossing {over:.2e} deg, peak torque {peak:.4e} N m");
+    println!(
+        "K1 step: within 1.81 deg after {ts:.2} s, max error after crossing {over:.2e} deg, peak torque {peak:.4e} N m"
+    );
     assert!((ts - 24.0).abs() <= 2.0, "{ts}");
     assert!(over <= 1e-3, "overshoot {over}");
     assert!((peak / 43.2e6 - 1.0).abs() < 0.005, "{peak}");

@@ -74,11 +74,13 @@ fn multirate_midsummer_agrees_with_single_rate_over_the_sunrise_acquisition() {
     let late_rel = |name: &str| {
         let c = col(&single, name);
         let scale = a.iter().map(|x| x[c].abs()).fold(0.0, f64::max).max(1e-300);
-        a.iter().zip(&b).filter(|(x, _)| x[0] >= STOP - 120.0).map(|(x, y)| (x[c] - y[c]).abs()).fold(0.0, f64::max) / scale
+        a.iter().zip(&b).filter(|(x, _)| x[0] >= STOP - 120.0).map(|(x, y)| (x[c] - y[c]).abs()).fold(0.0, f64::max)
+            / scale
     };
     // Pointing error after acquisition (the last 120 s of the window).
     let c = col(&single, "Controller.pointing_error_deg");
-    let late = a.iter().zip(&b).filter(|(x, _)| x[0] >= STOP - 120.0).map(|(x, y)| (x[c] - y[c]).abs()).fold(0.0, f64::max);
+    let late =
+        a.iter().zip(&b).filter(|(x, _)| x[0] >= STOP - 120.0).map(|(x, y)| (x[c] - y[c]).abs()).fold(0.0, f64::max);
     let report = [
         ("Controller.pointing_error_deg (deg, whole window)", worst("Controller.pointing_error_deg")),
         ("Controller.pointing_error_deg (deg, last 120 s)", late),
@@ -129,7 +131,8 @@ fn run_restored_from_a_saved_system_state_reproduces_the_original_bit_for_bit() 
         let again = trajectory(&mut sim, 1);
         assert_eq!(original.len(), again.len());
         assert_eq!(original.len() as f64, (STOP - 1710.0) / 0.05 + 1.0);
-        let bits = |r: &Vec<Vec<f64>>| r.iter().map(|x| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>()).collect::<Vec<_>>();
+        let bits =
+            |r: &Vec<Vec<f64>>| r.iter().map(|x| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>()).collect::<Vec<_>>();
         if bits(&original) != bits(&again) {
             let (i, j) = original
                 .iter()
@@ -141,8 +144,16 @@ fn run_restored_from_a_saved_system_state_reproduces_the_original_bit_for_bit() 
                 .filter(|&k| original[i][k].to_bits() != again[i][k].to_bits())
                 .map(|k| sim.columns[k - 1].as_str())
                 .collect();
-            panic!("{algorithm:?}: restored run differs first at t = {} in {:?}: {} vs {}", original[i][0], differing, original[i][j], again[i][j]);
+            panic!(
+                "{algorithm:?}: restored run differs first at t = {} in {:?}: {} vs {}",
+                original[i][0], differing, original[i][j], again[i][j]
+            );
         }
-        println!("{algorithm:?}: {} rows x {} columns reproduced bit for bit after restore at t = {}", again.len(), again[0].len(), token.2);
+        println!(
+            "{algorithm:?}: {} rows x {} columns reproduced bit for bit after restore at t = {}",
+            again.len(),
+            again[0].len(),
+            token.2
+        );
     }
 }

@@ -38,9 +38,11 @@ fn fmu_crates(root: &Path) -> Result<Vec<FmuCrate>> {
     let meta: serde_json::Value = serde_json::from_slice(&out.stdout).context("parsing cargo metadata")?;
     let mut crates = Vec::new();
     for pkg in meta["packages"].as_array().context("cargo metadata: no packages")? {
-        let cdylib = pkg["targets"].as_array().into_iter().flatten().find(|t| {
-            t["crate_types"].as_array().is_some_and(|k| k.iter().any(|k| k == "cdylib"))
-        });
+        let cdylib = pkg["targets"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .find(|t| t["crate_types"].as_array().is_some_and(|k| k.iter().any(|k| k == "cdylib")));
         let Some(target) = cdylib else { continue };
         let manifest = pkg["manifest_path"].as_str().context("cargo metadata: package without manifest_path")?;
         crates.push(FmuCrate {
@@ -206,7 +208,8 @@ fn package_ssps(root: &Path) -> Result<()> {
             let bytes = if src.ends_with(".fmu") {
                 fs::read(fmu_dir.join(&file_name)).with_context(|| format!("{}: FMU {src} not built", ssd.display()))?
             } else {
-                fs::read(examples.join(&file_name)).with_context(|| format!("{}: {src} not found beside it", ssd.display()))?
+                fs::read(examples.join(&file_name))
+                    .with_context(|| format!("{}: {src} not found beside it", ssd.display()))?
             };
             zip.start_file(src.as_str(), opts)?;
             zip.write_all(&bytes)?;
@@ -230,9 +233,13 @@ fn default_experiment(xml: &str) -> Result<(f64, f64, f64)> {
                 if e.name().as_ref() == b"DefaultExperiment" =>
             {
                 let get = |k: &[u8]| -> Option<f64> {
-                    e.attributes().flatten().find(|a| a.key.as_ref() == k).and_then(|a| a.unescape_value().ok()?.parse().ok())
+                    e.attributes()
+                        .flatten()
+                        .find(|a| a.key.as_ref() == k)
+                        .and_then(|a| a.unescape_value().ok()?.parse().ok())
                 };
-                let (Some(start), Some(stop), Some(step)) = (get(b"startTime"), get(b"stopTime"), get(b"stepSize")) else {
+                let (Some(start), Some(stop), Some(step)) = (get(b"startTime"), get(b"stopTime"), get(b"stepSize"))
+                else {
                     bail!("DefaultExperiment needs startTime, stopTime and stepSize");
                 };
                 return Ok((start, stop, step));

@@ -422,7 +422,6 @@ impl Atmosphere {
     }
 }
 
-
 /// First and last year of the stated validity of NREL SPA (Reda & Andreas 2004: −2000 to 6000),
 /// applied to every Sun algorithm: outside, the Sun position (and everything computed from it)
 /// is not defined by this FMU.
@@ -541,7 +540,8 @@ mod tests {
 
     #[test]
     fn state_round_trip_bit_for_bit() {
-        let mut a = Atmosphere { wind_model: 2, gust_amplitude: 5.0, gust_onset: 100.0, air_model: 1, ..Default::default() };
+        let mut a =
+            Atmosphere { wind_model: 2, gust_amplitude: 5.0, gust_onset: 100.0, air_model: 1, ..Default::default() };
         a.initialize(0.0, &mut NoLog).unwrap();
         a.do_step(0.0, 43_210.5, &mut NoLog).unwrap();
         // FMU state via Clone

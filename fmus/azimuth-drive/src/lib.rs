@@ -5,8 +5,8 @@
 #![allow(non_snake_case)]
 
 use drives::{
-    AllocationParams, AzimuthDrive as Drive, AzimuthDriveParams, AzimuthMode, AzimuthState, DcMotor,
-    FanParams, FanState, PidGains, Propeller, WheelParams,
+    AllocationParams, AzimuthDrive as Drive, AzimuthDriveParams, AzimuthMode, AzimuthState, DcMotor, FanParams,
+    FanState, PidGains, Propeller, WheelParams,
 };
 use fmi_export::{FmuModel, FmuVariables, Log, ModelError};
 use serde::{Deserialize, Serialize};
@@ -318,9 +318,17 @@ impl AzimuthDrive {
                 current_limit: self.fan_current_limit,
                 min_speed: self.fan_min_speed,
                 max_speed: self.fan_max_speed,
-                pid: PidGains { kp: self.fan_kp, ki: self.fan_ki, kd: self.fan_kd, derivative_filter: self.fan_derivative_filter },
+                pid: PidGains {
+                    kp: self.fan_kp,
+                    ki: self.fan_ki,
+                    kd: self.fan_kd,
+                    derivative_filter: self.fan_derivative_filter,
+                },
             },
-            allocation: AllocationParams { wheel_only_below: self.wheel_only_below, fans_only_above: self.fans_only_above },
+            allocation: AllocationParams {
+                wheel_only_below: self.wheel_only_below,
+                fans_only_above: self.fans_only_above,
+            },
         };
         p.validate()?;
         Ok(p)

@@ -1,7 +1,7 @@
 //! The AzimuthDrive model through its FmuModel trait (no FFI): interface, modes, state save/restore.
 
-use AzimuthDrive::AzimuthDrive as Model;
 use fmi_export::{FmuModel, FmuVariables, NoLog};
+use AzimuthDrive::AzimuthDrive as Model;
 
 fn init(mode: i32) -> Model {
     let mut m = Model::default();
@@ -32,9 +32,21 @@ fn interface_of_issue_6() {
         assert_eq!(find(n).meta.causality, Causality::Parameter, "{n}");
     }
     for n in [
-        "azimuth", "azimuth_rate", "applied_torque", "wheel_speed", "wheel_momentum", "wheel_unloading",
-        "fan1_speed", "fan2_speed", "fan1_thrust", "fan2_thrust", "wheel_power", "fan1_power",
-        "fan2_power", "total_power", "energy",
+        "azimuth",
+        "azimuth_rate",
+        "applied_torque",
+        "wheel_speed",
+        "wheel_momentum",
+        "wheel_unloading",
+        "fan1_speed",
+        "fan2_speed",
+        "fan1_thrust",
+        "fan2_thrust",
+        "wheel_power",
+        "fan1_power",
+        "fan2_power",
+        "total_power",
+        "energy",
     ] {
         assert_eq!(find(n).meta.causality, Causality::Output, "{n}");
     }

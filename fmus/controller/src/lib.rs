@@ -278,11 +278,8 @@ impl Controller {
         // Elevation law (4.7.3). In manual mode exactly as the first version; in Sun tracking the
         // error is wrapped to (−π, π] (the elevation axis turns through 360°, 2.3).
         let law = ElevationLaw { gain: self.elevation_gain, voltage_limit: self.elevation_voltage_limit };
-        self.elevation_error = if tracking {
-            wrap_pi(el_demand - self.elevation_measured)
-        } else {
-            el_demand - self.elevation_measured
-        };
+        self.elevation_error =
+            if tracking { wrap_pi(el_demand - self.elevation_measured) } else { el_demand - self.elevation_measured };
         self.elevation_error_deg = self.elevation_error.to_degrees();
         let target = self.elevation_measured + self.elevation_error;
         self.elevation_voltage = law.voltage(target, self.elevation_measured);
@@ -297,8 +294,8 @@ impl Controller {
             torque_limit: if self.torque_saturation { Some(self.torque_limit) } else { None },
         };
         self.azimuth_torque_demand = az_law.torque(self.azimuth_error, self.azimuth_rate_measured);
-        self.azimuth_torque_saturated =
-            self.torque_saturation && az_law.raw_torque(self.azimuth_error, self.azimuth_rate_measured).abs() > self.torque_limit;
+        self.azimuth_torque_saturated = self.torque_saturation
+            && az_law.raw_torque(self.azimuth_error, self.azimuth_rate_measured).abs() > self.torque_limit;
 
         // Actuator commands after the Fig 4.36 allocation, for the wheel speed measured.
         let alloc = AllocationParams { wheel_only_below: self.wheel_only_below, fans_only_above: self.fans_only_above };

@@ -1,7 +1,7 @@
 //! The Controller's actuator commands follow the Fig 4.36 allocation of its torque demand.
 
-use Controller::Controller as Model;
 use fmi_export::{FmuModel, NoLog};
+use Controller::Controller as Model;
 
 fn controller_with_demand(torque: f64, unloading: bool) -> Model {
     let mut c = Model::default();

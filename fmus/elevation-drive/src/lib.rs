@@ -128,10 +128,8 @@ impl FmuModel for ElevationDrive {
     fn initialize(&mut self, _t0: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
         let p = self.params();
         p.validate().map_err(ModelError::Error)?;
-        self.drive = Some(Drive::new(
-            p,
-            ElevationState { angle: self.initial_angle, rate: self.initial_rate, current: 0.0 },
-        ));
+        self.drive =
+            Some(Drive::new(p, ElevationState { angle: self.initial_angle, rate: self.initial_rate, current: 0.0 }));
         self.electrical_energy = 0.0;
         self.publish();
         Ok(())

@@ -22,10 +22,7 @@ use std::collections::{BTreeMap, HashMap};
 use syn::parse::{Parse, ParseStream};
 use syn::punctuated::Punctuated;
 use syn::spanned::Spanned;
-use syn::{
-    bracketed, Attribute, Data, DeriveInput, Error, Expr, Fields, Ident, LitInt,
-    LitStr, Result, Token, Type,
-};
+use syn::{bracketed, Attribute, Data, DeriveInput, Error, Expr, Fields, Ident, LitInt, LitStr, Result, Token, Type};
 
 #[proc_macro_derive(FmuVariables, attributes(fmu, var))]
 pub fn derive_fmu_variables(input: TokenStream) -> TokenStream {
@@ -58,7 +55,10 @@ fn expand_enum(input: DeriveInput) -> Result<TokenStream2> {
             return Err(Error::new(v.span(), "an `FmuEnum` variant has no fields"));
         }
         let Some((_, disc)) = &v.discriminant else {
-            return Err(Error::new(v.span(), "an `FmuEnum` variant needs an explicit value (`Variant = 0`): it is the FMI Integer"));
+            return Err(Error::new(
+                v.span(),
+                "an `FmuEnum` variant needs an explicit value (`Variant = 0`): it is the FMI Integer",
+            ));
         };
         let value: i64 = match disc {
             Expr::Lit(syn::ExprLit { lit: syn::Lit::Int(n), .. }) => n.base10_parse()?,
@@ -387,7 +387,8 @@ fn field_kind(ty: &Type) -> Result<FieldKind> {
         }
         Type::Array(a) => {
             let elem_ok = matches!(&*a.elem, Type::Path(p) if p.path.is_ident("f64"));
-            let len_ok = matches!(&a.len, Expr::Lit(syn::ExprLit { lit: syn::Lit::Int(n), .. }) if n.base10_digits() == "3");
+            let len_ok =
+                matches!(&a.len, Expr::Lit(syn::ExprLit { lit: syn::Lit::Int(n), .. }) if n.base10_digits() == "3");
             if elem_ok && len_ok {
                 Ok(FieldKind::Vector3)
             } else {
@@ -464,7 +465,10 @@ fn expand(input: DeriveInput) -> Result<TokenStream2> {
             Some(a) => a,
         };
         if attr.default.is_some() {
-            return Err(Error::new(attr.span.unwrap_or_else(|| ident.span()), "`default = ..` is for `skip` fields; a variable takes `start = ..`"));
+            return Err(Error::new(
+                attr.span.unwrap_or_else(|| ident.span()),
+                "`default = ..` is for `skip` fields; a variable takes `start = ..`",
+            ));
         }
         if attr.role.is_none() {
             return Err(Error::new(
@@ -479,7 +483,10 @@ fn expand(input: DeriveInput) -> Result<TokenStream2> {
                 return Err(Error::new(e.span(), "`enumeration` is for `i32` fields (FMI Integer)"));
             }
             if attr.min.is_some() || attr.max.is_some() {
-                return Err(Error::new(e.span(), "an enumeration's range is that of its variants: drop `range`/`min`/`max`"));
+                return Err(Error::new(
+                    e.span(),
+                    "an enumeration's range is that of its variants: drop `range`/`min`/`max`",
+                ));
             }
         }
         let init = match (&attr.start, &attr.enumeration) {

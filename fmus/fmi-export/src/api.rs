@@ -105,12 +105,8 @@ pub unsafe fn instantiate<M: FmuModel>(
             Callbacks { logger: f.logger, env: f.component_environment }
         };
         let name = cstr(instance_name);
-        let mut inst = Inst::<M>::new(
-            table,
-            name.as_deref().unwrap_or("?"),
-            Sink::Callback(callbacks),
-            logging_on != FMI2_FALSE,
-        );
+        let mut inst =
+            Inst::<M>::new(table, name.as_deref().unwrap_or("?"), Sink::Callback(callbacks), logging_on != FMI2_FALSE);
         let Some(name) = name else {
             inst.error("fmi2Instantiate: instanceName is NULL");
             return std::ptr::null_mut();
@@ -278,7 +274,8 @@ pub unsafe fn get_string<M: FmuModel>(c: fmi2Component, vr: *const u32, n: usize
                 &mut tmp,
             );
             if s == fmi2Status::fmi2OK {
-                i.string_buffer = tmp.into_iter().map(|t| CString::new(t.replace('\0', " ")).unwrap_or_default()).collect();
+                i.string_buffer =
+                    tmp.into_iter().map(|t| CString::new(t.replace('\0', " ")).unwrap_or_default()).collect();
                 for (k, cs) in i.string_buffer.iter().enumerate() {
                     v[k] = cs.as_ptr();
                 }
@@ -310,14 +307,25 @@ pub unsafe fn set_integer<M: FmuModel>(c: fmi2Component, vr: *const u32, n: usiz
 }
 /// # Safety
 /// See [`with`]; arrays must hold `n` elements.
-pub unsafe fn set_boolean<M: FmuModel>(c: fmi2Component, vr: *const u32, n: usize, v: *const fmi2Boolean) -> fmi2Status {
+pub unsafe fn set_boolean<M: FmuModel>(
+    c: fmi2Component,
+    vr: *const u32,
+    n: usize,
+    v: *const fmi2Boolean,
+) -> fmi2Status {
     with::<M>(c, "fmi2SetBoolean", |i| match (slice(vr, n), slice(v, n)) {
         (Some(vr), Some(v)) => i.set(
             vr,
             v,
             VarType::Boolean,
             "fmi2SetBoolean",
-            |_, x| if x == FMI2_TRUE || x == FMI2_FALSE { Ok(()) } else { Err("not fmi2True (1) or fmi2False (0)".into()) },
+            |_, x| {
+                if x == FMI2_TRUE || x == FMI2_FALSE {
+                    Ok(())
+                } else {
+                    Err("not fmi2True (1) or fmi2False (0)".into())
+                }
+            },
             |f, m, x| write_boolean(f, m, x != FMI2_FALSE),
         ),
         _ => i.error("fmi2SetBoolean: NULL array with nvr > 0"),
@@ -400,7 +408,11 @@ pub unsafe fn free_fmu_state<M: FmuModel>(c: fmi2Component, state: *mut fmi2FMUs
 }
 /// # Safety
 /// See [`with`]; `state` a state of this model, `size` writable.
-pub unsafe fn serialized_fmu_state_size<M: FmuModel>(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> fmi2Status {
+pub unsafe fn serialized_fmu_state_size<M: FmuModel>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
     with::<M>(c, "fmi2SerializedFMUstateSize", |i| {
         if let Err(s) = i.check(Call::FmuState, "fmi2SerializedFMUstateSize") {
             return s;
@@ -414,7 +426,12 @@ pub unsafe fn serialized_fmu_state_size<M: FmuModel>(c: fmi2Component, state: fm
 }
 /// # Safety
 /// See [`with`]; `bytes` must hold `size` bytes.
-pub unsafe fn serialize_fmu_state<M: FmuModel>(c: fmi2Component, state: fmi2FMUstate, bytes: *mut fmi2Byte, size: usize) -> fmi2Status {
+pub unsafe fn serialize_fmu_state<M: FmuModel>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    bytes: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status {
     with::<M>(c, "fmi2SerializeFMUstate", |i| {
         if let Err(s) = i.check(Call::FmuState, "fmi2SerializeFMUstate") {
             return s;
@@ -432,7 +449,12 @@ pub unsafe fn serialize_fmu_state<M: FmuModel>(c: fmi2Component, state: fmi2FMUs
 }
 /// # Safety
 /// See [`with`]; `bytes` must hold `size` bytes, `state` writable.
-pub unsafe fn deserialize_fmu_state<M: FmuModel>(c: fmi2Component, bytes: *const fmi2Byte, size: usize, state: *mut fmi2FMUstate) -> fmi2Status {
+pub unsafe fn deserialize_fmu_state<M: FmuModel>(
+    c: fmi2Component,
+    bytes: *const fmi2Byte,
+    size: usize,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
     with::<M>(c, "fmi2DeSerializeFMUstate", |i| {
         if state.is_null() || (bytes.is_null() && size > 0) {
             return i.error("fmi2DeSerializeFMUstate: NULL argument");
@@ -456,7 +478,11 @@ pub unsafe fn deserialize_fmu_state<M: FmuModel>(c: fmi2Component, bytes: *const
 /// See [`with`].
 pub unsafe fn get_directional_derivative<M: FmuModel>(c: fmi2Component) -> fmi2Status {
     with::<M>(c, "fmi2GetDirectionalDerivative", |i| {
-        i.unsupported(Call::GetDirectionalDerivative, "fmi2GetDirectionalDerivative", "providesDirectionalDerivative = false")
+        i.unsupported(
+            Call::GetDirectionalDerivative,
+            "fmi2GetDirectionalDerivative",
+            "providesDirectionalDerivative = false",
+        )
     })
 }
 /// # Safety
@@ -539,7 +565,11 @@ pub unsafe fn get_integer_status<M: FmuModel>(c: fmi2Component, kind: fmi2Status
 }
 /// # Safety
 /// See [`with`]; `out` writable.
-pub unsafe fn get_boolean_status<M: FmuModel>(c: fmi2Component, kind: fmi2StatusKind, out: *mut fmi2Boolean) -> fmi2Status {
+pub unsafe fn get_boolean_status<M: FmuModel>(
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    out: *mut fmi2Boolean,
+) -> fmi2Status {
     with::<M>(c, "fmi2GetBooleanStatus", |i| {
         if let Err(s) = i.check(Call::GetStatus, "fmi2GetBooleanStatus") {
             return s;
@@ -558,7 +588,11 @@ pub unsafe fn get_boolean_status<M: FmuModel>(c: fmi2Component, kind: fmi2Status
 }
 /// # Safety
 /// See [`with`]; `out` writable.
-pub unsafe fn get_string_status<M: FmuModel>(c: fmi2Component, kind: fmi2StatusKind, out: *mut fmi2String) -> fmi2Status {
+pub unsafe fn get_string_status<M: FmuModel>(
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    out: *mut fmi2String,
+) -> fmi2Status {
     with::<M>(c, "fmi2GetStringStatus", |i| {
         if let Err(s) = i.check(Call::GetStatus, "fmi2GetStringStatus") {
             return s;
@@ -580,14 +614,21 @@ pub unsafe fn get_string_status<M: FmuModel>(c: fmi2Component, kind: fmi2StatusK
 ///
 /// # Safety
 /// `functions` must be null or a valid callback struct; `name` null or a C string.
-pub unsafe fn report_invalid_declaration(identifier: &str, name: fmi2String, functions: *const fmi2CallbackFunctions, why: &str) {
+pub unsafe fn report_invalid_declaration(
+    identifier: &str,
+    name: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    why: &str,
+) {
     if functions.is_null() {
         return;
     }
     let f = &*functions;
     let Some(logger) = f.logger else { return };
-    let msg = CString::new(format!("fmi2Instantiate: the model declaration of {identifier} is invalid: {why}").replace('%', " percent"))
-        .unwrap_or_default();
+    let msg = CString::new(
+        format!("fmi2Instantiate: the model declaration of {identifier} is invalid: {why}").replace('%', " percent"),
+    )
+    .unwrap_or_default();
     let fallback = CString::new(identifier).unwrap_or_default();
     let name = if name.is_null() { fallback.as_ptr() } else { name };
     logger(f.component_environment, name, fmi2Status::fmi2Fatal, c"logStatusError".as_ptr(), msg.as_ptr());

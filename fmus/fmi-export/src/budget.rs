@@ -61,10 +61,9 @@ mod tests {
         let b = WorkBound::new(1000.0, "sub-steps");
         assert_eq!(b.check_step(1.0, 1000.0), Ok(()));
         match b.check_step(2.0, 1000.0) {
-            Err(ModelError::Discard(m)) => assert!(
-                m.contains("2.000e3 sub-steps") && m.contains("at most 1.000000e0 s"),
-                "{m}"
-            ),
+            Err(ModelError::Discard(m)) => {
+                assert!(m.contains("2.000e3 sub-steps") && m.contains("at most 1.000000e0 s"), "{m}")
+            }
             other => panic!("{other:?}"),
         }
         // overflowing products are refused, not wrapped

@@ -10,9 +10,7 @@ use std::path::{Path, PathBuf};
 /// Path of the golden description of `identifier`, from the manifest directory of an FMU crate
 /// (`fmus/<crate>`).
 pub fn golden_path(manifest_dir: &str, identifier: &str) -> PathBuf {
-    Path::new(manifest_dir)
-        .join("../../tests/golden/modelDescription")
-        .join(format!("{identifier}.xml"))
+    Path::new(manifest_dir).join("../../tests/golden/modelDescription").join(format!("{identifier}.xml"))
 }
 
 /// Panics with the first differing line unless `xml` equals the golden file.

@@ -92,12 +92,7 @@ impl<M: FmuModel> Harness<M> {
             )
         };
         assert!(!c.is_null(), "fmi2Instantiate failed");
-        Harness {
-            c,
-            table,
-            log,
-            _m: PhantomData,
-        }
+        Harness { c, table, log, _m: PhantomData }
     }
 
     /// Every message logged so far.
@@ -107,10 +102,7 @@ impl<M: FmuModel> Harness<M> {
 
     /// The log as text, one message a line.
     pub fn log_text(&self) -> String {
-        self.log()
-            .iter()
-            .map(|(s, c, m)| format!("[{} {c}] {m}\n", s.name()))
-            .collect()
+        self.log().iter().map(|(s, c, m)| format!("[{} {c}] {m}\n", s.name())).collect()
     }
 
     pub fn clear_log(&self) {
@@ -205,12 +197,7 @@ impl<M: FmuModel> Harness<M> {
     #[track_caller]
     pub fn get_state(&mut self) -> fmi2FMUstate {
         let mut st: fmi2FMUstate = std::ptr::null_mut();
-        assert_eq!(
-            unsafe { api::get_fmu_state::<M>(self.c, &mut st) },
-            fmi2Status::fmi2OK,
-            "{}",
-            self.log_text()
-        );
+        assert_eq!(unsafe { api::get_fmu_state::<M>(self.c, &mut st) }, fmi2Status::fmi2OK, "{}", self.log_text());
         st
     }
     /// The model inside a state from [`Self::get_state`] or [`Self::deserialize`], for tests
@@ -231,10 +218,7 @@ impl<M: FmuModel> Harness<M> {
     #[track_caller]
     pub fn serialize(&mut self, st: fmi2FMUstate) -> Vec<u8> {
         let mut n = 0usize;
-        assert_eq!(
-            unsafe { api::serialized_fmu_state_size::<M>(self.c, st, &mut n) },
-            fmi2Status::fmi2OK
-        );
+        assert_eq!(unsafe { api::serialized_fmu_state_size::<M>(self.c, st, &mut n) }, fmi2Status::fmi2OK);
         let mut buf = vec![0u8; n];
         assert_eq!(
             unsafe { api::serialize_fmu_state::<M>(self.c, st, buf.as_mut_ptr() as *mut fmi2Byte, n) },

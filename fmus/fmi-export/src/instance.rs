@@ -4,8 +4,8 @@
 use crate::ffi::fmi2Status::{self, *};
 use crate::ffi::{fmi2CallbackLogger, fmi2ComponentEnvironment};
 use crate::model::{declared_variables, model_info, Field, FmuModel, Log, ModelError, Var};
-use model_description::{Causality, Initial, VarType, Variability};
 use bincode::Options;
+use model_description::{Causality, Initial, VarType, Variability};
 use serde::{Deserialize, Serialize};
 use std::ffi::CString;
 
@@ -306,23 +306,21 @@ impl<M: FmuModel> Instance<M> {
     fn run_initialize(&mut self) -> Result<(), Status> {
         let t = self.snap.start_time;
         let mut log = ModelLog(&mut self.logger);
-        let r = self
-            .snap
-            .model
-            .initialize(t, &mut log)
-            .and_then(|_| self.snap.model.update_outputs(t, &mut log))
-            .and_then(|_| match non_finite_real(self.table, &mut self.snap.model) {
-                Some(why) => Err(ModelError::Error(format!("it produced {why}"))),
-                None => Ok(()),
-            });
+        let r =
+            self.snap.model.initialize(t, &mut log).and_then(|_| self.snap.model.update_outputs(t, &mut log)).and_then(
+                |_| match non_finite_real(self.table, &mut self.snap.model) {
+                    Some(why) => Err(ModelError::Error(format!("it produced {why}"))),
+                    None => Ok(()),
+                },
+            );
         match r {
             Ok(()) => {
                 self.snap.outputs_stale = false;
                 Ok(())
             }
-            Err(ModelError::Discard(m)) | Err(ModelError::Error(m)) | Err(ModelError::Terminated { message: m, .. }) => {
-                Err(self.error(&format!("initialization failed: {m}")))
-            }
+            Err(ModelError::Discard(m))
+            | Err(ModelError::Error(m))
+            | Err(ModelError::Terminated { message: m, .. }) => Err(self.error(&format!("initialization failed: {m}"))),
         }
     }
 
@@ -462,8 +460,7 @@ impl<M: FmuModel> Instance<M> {
         let initial = var.effective_initial();
         let ok = match self.snap.state {
             Instantiated => {
-                var.causality == Causality::Input
-                    || matches!(initial, Some(Initial::Exact) | Some(Initial::Approx))
+                var.causality == Causality::Input || matches!(initial, Some(Initial::Exact) | Some(Initial::Approx))
             }
             InitializationMode => var.causality == Causality::Input || initial == Some(Initial::Exact),
             StepComplete => {
@@ -531,9 +528,8 @@ impl<M: FmuModel> Instance<M> {
         let now = self.snap.time;
         let tol = 1e-9 * now.abs().max(1.0);
         if !t.is_finite() || (t - now).abs() > tol {
-            return self.error(&format!(
-                "fmi2DoStep: currentCommunicationPoint = {t} does not match the FMU time {now}"
-            ));
+            return self
+                .error(&format!("fmi2DoStep: currentCommunicationPoint = {t} does not match the FMU time {now}"));
         }
         if let Some(stop) = self.snap.stop_time {
             if t + h > stop + 1e-9 * stop.abs().max(1.0) {
@@ -698,7 +694,8 @@ fn non_finite_real<M>(table: &Table<M>, m: &mut M) -> Option<String> {
 /// within their type's range and min/max, every Real finite), then the model's internal state
 /// ([`FmuModel::validate_state`]).
 pub fn validate_snapshot<M: FmuModel>(table: &Table<M>, s: &mut Snapshot<M>) -> Result<(), String> {
-    for (name, x) in [("time", s.time), ("start time", s.start_time), ("last successful time", s.last_successful_time)] {
+    for (name, x) in [("time", s.time), ("start time", s.start_time), ("last successful time", s.last_successful_time)]
+    {
         if !x.is_finite() {
             return Err(format!("{name} = {x} is not finite"));
         }

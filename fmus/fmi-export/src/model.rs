@@ -4,8 +4,7 @@
 //! ([`FmuModel`]).
 
 use model_description::{
-    Capabilities, Causality, DefaultExperiment, Initial, ModelInfo, Start, VarType, Variability,
-    Variable,
+    Capabilities, Causality, DefaultExperiment, Initial, ModelInfo, Start, VarType, Variability, Variable,
 };
 use serde::{de::DeserializeOwned, Serialize};
 
@@ -44,11 +43,7 @@ impl<M> Var<M> {
                 name: name.to_string(),
                 value_reference: 0,
                 causality: Causality::Local,
-                variability: if var_type == VarType::Real {
-                    Variability::Continuous
-                } else {
-                    Variability::Discrete
-                },
+                variability: if var_type == VarType::Real { Variability::Continuous } else { Variability::Discrete },
                 initial: None,
                 var_type,
                 start: None,
@@ -123,8 +118,7 @@ impl<M> Var<M> {
     }
     /// Uses one of the simple types of `model_description::units::SIMPLE_TYPES` (sets the unit).
     pub fn of_type(mut self, t: &str) -> Self {
-        let st = model_description::units::find_simple_type(t)
-            .unwrap_or_else(|| panic!("unknown simple type {t}"));
+        let st = model_description::units::find_simple_type(t).unwrap_or_else(|| panic!("unknown simple type {t}"));
         self.meta.declared_type = Some(t.to_string());
         self.meta.unit = Some(st.unit.to_string());
         self

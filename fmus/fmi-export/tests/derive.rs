@@ -73,11 +73,25 @@ fn value_references_follow_declaration_order_and_pins() {
     assert_eq!(
         names,
         [
-            "mass", "force", "wind_x", "wind_y", "wind_z", "position_x", "position_y", "position_z", "flag", "mode",
-            "derived_mass", "label", "gear"
+            "mass",
+            "force",
+            "wind_x",
+            "wind_y",
+            "wind_z",
+            "position_x",
+            "position_y",
+            "position_z",
+            "flag",
+            "mode",
+            "derived_mass",
+            "label",
+            "gear"
         ]
     );
-    assert_eq!((vr::MASS, vr::WIND_Z, vr::POSITION_X, vr::FLAG, vr::MODE, vr::DERIVED_MASS, vr::LABEL), (0, 4, 5, 8, 9, 10, 11));
+    assert_eq!(
+        (vr::MASS, vr::WIND_Z, vr::POSITION_X, vr::FLAG, vr::MODE, vr::DERIVED_MASS, vr::LABEL),
+        (0, 4, 5, 8, 9, 10, 11)
+    );
 }
 
 #[test]
@@ -88,7 +102,10 @@ fn metadata_comes_from_the_attributes() {
     assert_eq!((m.unit.as_deref(), m.min, m.max), (Some("kg"), Some(0.0), Some(1e3)));
     assert_eq!(m.description, "Mass of the body (continued on a second line)");
     let f = &find(&vars, "force").meta;
-    assert_eq!((f.declared_type.as_deref(), f.unit.as_deref(), f.min, f.max), (Some("Torque"), Some("N.m"), Some(-5.0), None));
+    assert_eq!(
+        (f.declared_type.as_deref(), f.unit.as_deref(), f.min, f.max),
+        (Some("Torque"), Some("N.m"), Some(-5.0), None)
+    );
     let w = &find(&vars, "wind_y").meta;
     assert_eq!((w.causality, w.description.as_str()), (Causality::Input, "Wind vector, y"));
     let p = &find(&vars, "position_z").meta;
@@ -100,9 +117,15 @@ fn metadata_comes_from_the_attributes() {
     let b = &find(&vars, "flag").meta;
     assert_eq!((b.variability, b.initial, b.var_type), (Variability::Discrete, Some(Initial::Exact), VarType::Boolean));
     let t = &find(&vars, "mode").meta;
-    assert_eq!((t.causality, t.variability, t.var_type), (Causality::Parameter, Variability::Tunable, VarType::Integer));
+    assert_eq!(
+        (t.causality, t.variability, t.var_type),
+        (Causality::Parameter, Variability::Tunable, VarType::Integer)
+    );
     let c = &find(&vars, "derived_mass").meta;
-    assert_eq!((c.causality, c.dependencies.as_deref()), (Causality::CalculatedParameter, Some(&["mass".to_string()][..])));
+    assert_eq!(
+        (c.causality, c.dependencies.as_deref()),
+        (Causality::CalculatedParameter, Some(&["mass".to_string()][..]))
+    );
     assert_eq!(find(&vars, "label").meta.var_type, VarType::String);
 }
 

@@ -201,7 +201,8 @@ fn deserializing_garbage_bytes_is_error_without_crash() {
     // Not our tag.
     let garbage: Vec<u8> = (0..200u32).map(|i| (i.wrapping_mul(2654435761) >> 13) as u8).collect();
     assert_eq!(f.deserialize(&garbage, &mut st), fmi2Error);
-    f.log.expect(fmi2Error, &["fmi2DeSerializeFMUstate", "200 bytes", "not a serialized state", "ConformanceTestModel"]);
+    f.log
+        .expect(fmi2Error, &["fmi2DeSerializeFMUstate", "200 bytes", "not a serialized state", "ConformanceTestModel"]);
     assert!(st.is_null());
     // Empty buffer.
     assert_eq!(f.deserialize(&[], &mut st), fmi2Error);

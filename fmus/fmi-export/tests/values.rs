@@ -12,7 +12,19 @@ fn start_values_are_readable_in_initialization_mode() {
     assert_eq!(f.enter_init(), fmi2OK);
     let (s, v) = f.get_reals(&[vr::K, vr::GAIN, vr::U, vr::PI, vr::X0, vr::TAU, vr::X, vr::Y]);
     assert_eq!(s, fmi2OK, "{}", f.log.dump());
-    assert_eq!(v, vec![DEFAULT_K, DEFAULT_GAIN, 0.0, PI_VALUE, DEFAULT_X0, 1.0 / DEFAULT_K, DEFAULT_X0, DEFAULT_GAIN * DEFAULT_X0]);
+    assert_eq!(
+        v,
+        vec![
+            DEFAULT_K,
+            DEFAULT_GAIN,
+            0.0,
+            PI_VALUE,
+            DEFAULT_X0,
+            1.0 / DEFAULT_K,
+            DEFAULT_X0,
+            DEFAULT_GAIN * DEFAULT_X0
+        ]
+    );
     assert_eq!(f.get_integers(&[vr::MODE, vr::STEPS]), (fmi2OK, vec![0, 0]));
     assert_eq!(f.get_booleans(&[vr::ENABLED]), (fmi2OK, vec![FMI2_TRUE]));
     assert_eq!(f.get_strings(&[vr::LABEL]), (fmi2OK, vec![Some(DEFAULT_LABEL.to_string())]));

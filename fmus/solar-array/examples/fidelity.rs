@@ -18,14 +18,23 @@ use aerostat_master::{Algorithm, RunOptions, Simulation};
 use anyhow::{bail, Context, Result};
 
 /// (peak kW, daily kWh, diffuse + reflected kWh) of one day.
-fn day(ssd: &PathBuf, fmu_dir: &PathBuf, configuration: i32, error_deg: f64, model: &[&str]) -> Result<(f64, f64, f64)> {
+fn day(
+    ssd: &PathBuf,
+    fmu_dir: &PathBuf,
+    configuration: i32,
+    error_deg: f64,
+    model: &[&str],
+) -> Result<(f64, f64, f64)> {
     let opts = RunOptions {
         step: 60.0,
         algorithm: Algorithm::GaussSeidel,
-        sets: [format!("SolarArray.configuration={configuration}"), format!("SolarArray.pointing_error_offset={:?}", error_deg.to_radians())]
-            .into_iter()
-            .chain(model.iter().map(|s| s.to_string()))
-            .collect(),
+        sets: [
+            format!("SolarArray.configuration={configuration}"),
+            format!("SolarArray.pointing_error_offset={:?}", error_deg.to_radians()),
+        ]
+        .into_iter()
+        .chain(model.iter().map(|s| s.to_string()))
+        .collect(),
         fmu_dir: fmu_dir.clone(),
         ..Default::default()
     };

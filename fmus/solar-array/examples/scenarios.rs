@@ -49,7 +49,14 @@ fn trapz(t: &[f64], y: &[f64]) -> f64 {
     t.windows(2).zip(y.windows(2)).map(|(t, y)| 0.5 * (t[1] - t[0]) * (y[0] + y[1])).sum()
 }
 
-fn run_day(ssd: &Path, fmu_dir: &Path, step: f64, configuration: i32, error_rad: f64, extra: &[&str]) -> Result<DayRun> {
+fn run_day(
+    ssd: &Path,
+    fmu_dir: &Path,
+    step: f64,
+    configuration: i32,
+    error_rad: f64,
+    extra: &[&str],
+) -> Result<DayRun> {
     let opts = RunOptions {
         step,
         algorithm: Algorithm::GaussSeidel,
@@ -80,7 +87,16 @@ fn run_day(ssd: &Path, fmu_dir: &Path, step: f64, configuration: i32, error_rad:
         col("Atmosphere.sun_elevation")?,
     );
     sim.initialize()?;
-    let mut r = DayRun { time: vec![], total: vec![], direct: vec![], diffuse: vec![], elevation: vec![], i_s: vec![], i_r: vec![], energy_out: 0.0 };
+    let mut r = DayRun {
+        time: vec![],
+        total: vec![],
+        direct: vec![],
+        diffuse: vec![],
+        elevation: vec![],
+        i_s: vec![],
+        i_r: vec![],
+        energy_out: 0.0,
+    };
     let mut row = Vec::new();
     loop {
         sim.record(&mut row)?;
@@ -133,7 +149,9 @@ fn main() -> Result<()> {
             let e = r.energy_out / 3.6e6;
             let e_trapz = trapz(&r.time, &r.total) / 3.6e6;
             if (e - e_trapz).abs() > 1e-9 * e.abs().max(1.0) {
-                bail!("{name} {deg}°: FMU energy {e} kWh differs from the trapezium of the recorded power {e_trapz} kWh");
+                bail!(
+                    "{name} {deg}°: FMU energy {e} kWh differs from the trapezium of the recorded power {e_trapz} kWh"
+                );
             }
             if k == 0 {
                 e0 = e;
@@ -141,7 +159,17 @@ fn main() -> Result<()> {
             }
             let ed = trapz(&r.time, &r.direct) / 3.6e6;
             let ef = trapz(&r.time, &r.diffuse) / 3.6e6;
-            writeln!(csv, "{name},{deg},{:.4},{:.4},{:.4},{:.6},{:.6},{:.4},{:.4}", peak / 1e3, t_peak / 3600.0, e, e / e0, peak / p0, ed, ef)?;
+            writeln!(
+                csv,
+                "{name},{deg},{:.4},{:.4},{:.4},{:.6},{:.6},{:.4},{:.4}",
+                peak / 1e3,
+                t_peak / 3600.0,
+                e,
+                e / e0,
+                peak / p0,
+                ed,
+                ef
+            )?;
             let label = if k == 0 { name } else { "" };
             writeln!(md, "| {label} | {deg} | {:.1} | {:.0} | {:.4} |", peak / 1e3, e, e / e0)?;
             if k == 0 {
@@ -241,7 +269,8 @@ fn main() -> Result<()> {
         m.direct_power
     };
     let p0 = power(&mut models[0], 0.0);
-    let mut s = String::from("beta_deg,cap_kw,aglietti_kw,redi_kw,cosine_kw,cap_pct,aglietti_pct,redi_pct,cosine_pct\n");
+    let mut s =
+        String::from("beta_deg,cap_kw,aglietti_kw,redi_kw,cosine_kw,cap_pct,aglietti_pct,redi_pct,cosine_pct\n");
     for k in 0..=180 {
         let deg = k as f64 * 0.5;
         let b = deg.to_radians();
@@ -250,8 +279,14 @@ fn main() -> Result<()> {
         writeln!(
             s,
             "{deg},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6}",
-            p[0] / 1e3, p[1] / 1e3, p[2] / 1e3, c / 1e3,
-            100.0 * p[0] / p0, 100.0 * p[1] / p0, 100.0 * p[2] / p0, 100.0 * c / p0
+            p[0] / 1e3,
+            p[1] / 1e3,
+            p[2] / 1e3,
+            c / 1e3,
+            100.0 * p[0] / p0,
+            100.0 * p[1] / p0,
+            100.0 * p[2] / p0,
+            100.0 * c / p0
         )?;
     }
     if sign > 0.0 {
@@ -260,7 +295,10 @@ fn main() -> Result<()> {
     let areas: Vec<f64> = models.iter().map(|m| m.array_area).collect();
     println!(
         "areas: cap {:.2} m2, Aglietti {:.2} m2, Redi {:.2} m2; zero-error direct power at 1000 W/m2: {:.3} kW",
-        areas[0], areas[1], areas[2], p0 / 1e3
+        areas[0],
+        areas[1],
+        areas[2],
+        p0 / 1e3
     );
     println!("wrote {}", out_dir.display());
     Ok(())

@@ -256,7 +256,11 @@ impl SolarArray {
         let diffuse_model = match self.diffuse_model {
             0 => DiffuseModel::Thesis,
             1 => DiffuseModel::ViewFactor,
-            k => return Err(format!("diffuse_model = {k}: must be 0 thesis (eq 3.16 clipped), 1 view factor (eq 3.12 everywhere)")),
+            k => {
+                return Err(format!(
+                    "diffuse_model = {k}: must be 0 thesis (eq 3.16 clipped), 1 view factor (eq 3.12 everywhere)"
+                ))
+            }
         };
         let cap_method = match self.cap_method {
             0 => CapMethod::ClosedForm,
@@ -304,9 +308,9 @@ impl SolarArray {
     pub fn check_axis(&self) -> Result<(), String> {
         match self.axis_mode {
             AXIS_INPUTS | AXIS_TRACKING => Ok(()),
-            AXIS_FIXED if self.perfect_tracking => Err(
-                "axis_mode = 2 (fixed axis) contradicts perfect_tracking = true: set one of them".into(),
-            ),
+            AXIS_FIXED if self.perfect_tracking => {
+                Err("axis_mode = 2 (fixed axis) contradicts perfect_tracking = true: set one of them".into())
+            }
             AXIS_FIXED => {
                 if !(self.axis_elevation.abs() <= FRAC_PI_2 && self.axis_azimuth.is_finite()) {
                     return Err(format!("axis_elevation = {} rad: must be in [-pi/2, pi/2]", self.axis_elevation));

@@ -61,7 +61,9 @@ fn array_areas_eqs_3_28_and_3_29() {
     let r2 = 32.5f64 * 32.5;
     let (a, ac) = (60f64.to_radians(), 15f64.to_radians());
     assert!(rel(cap.array_area, 2.0 * PI * r2 * (1.0 - a.cos())) < 1e-14);
-    assert!(rel(redi.array_area, 2.0 * PI * r2 * (1.0 - ac.cos()) + PI * r2 * (a.sin().powi(2) - ac.sin().powi(2))) < 1e-13);
+    assert!(
+        rel(redi.array_area, 2.0 * PI * r2 * (1.0 - ac.cos()) + PI * r2 * (a.sin().powi(2) - ac.sin().powi(2))) < 1e-13
+    );
     assert!((agl.array_area - 2548.29).abs() < 0.01, "{}", agl.array_area);
     // lit area at zero error: the whole array
     for m in [cap, redi] {
@@ -261,7 +263,12 @@ fn energy_is_trapezium_of_published_power() {
 
 #[test]
 fn state_round_trip_bit_for_bit() {
-    let mut a = SolarArray { configuration: CONFIG_REDI, perfect_tracking: true, pointing_error_offset: 0.1, ..Default::default() };
+    let mut a = SolarArray {
+        configuration: CONFIG_REDI,
+        perfect_tracking: true,
+        pointing_error_offset: 0.1,
+        ..Default::default()
+    };
     a.initialize(0.0, &mut NoLog).unwrap();
     a.direct_irradiance = 1100.0;
     a.diffuse_irradiance = 50.0;
@@ -367,12 +374,36 @@ fn do_step_evaluates_changed_inputs_without_update_outputs() {
 fn appended_variables_keep_the_value_references() {
     // The interface before axis_mode was added, in declaration (= value reference) order.
     let original = [
-        "configuration", "sphere_radius", "cap_half_angle", "central_cap_angle", "step_count", "step_layout",
-        "cell_efficiency", "cover_transmittance", "temperature_coefficient", "reference_temperature",
-        "diffuse_model", "cap_method", "perfect_tracking", "pointing_error_offset", "direct_irradiance",
-        "diffuse_irradiance", "reflected_irradiance", "pointing_error", "ground_angle", "sun_elevation",
-        "cell_temperature", "array_area", "direct_power", "diffuse_reflected_power", "total_power", "lit_area",
-        "efficiency", "energy", "applied_pointing_error", "applied_ground_angle",
+        "configuration",
+        "sphere_radius",
+        "cap_half_angle",
+        "central_cap_angle",
+        "step_count",
+        "step_layout",
+        "cell_efficiency",
+        "cover_transmittance",
+        "temperature_coefficient",
+        "reference_temperature",
+        "diffuse_model",
+        "cap_method",
+        "perfect_tracking",
+        "pointing_error_offset",
+        "direct_irradiance",
+        "diffuse_irradiance",
+        "reflected_irradiance",
+        "pointing_error",
+        "ground_angle",
+        "sun_elevation",
+        "cell_temperature",
+        "array_area",
+        "direct_power",
+        "diffuse_reflected_power",
+        "total_power",
+        "lit_area",
+        "efficiency",
+        "energy",
+        "applied_pointing_error",
+        "applied_ground_angle",
     ];
     let t = __fmi2_export::table();
     let names: Vec<&str> = t.vars.iter().map(|v| v.meta.name.as_str()).collect();
@@ -400,8 +431,18 @@ fn appended_variables_keep_the_value_references() {
 
 #[test]
 fn axis_mode_1_is_perfect_tracking_bit_for_bit() {
-    let mut a = SolarArray { configuration: CONFIG_REDI, perfect_tracking: true, pointing_error_offset: 0.07, ..Default::default() };
-    let mut b = SolarArray { configuration: CONFIG_REDI, axis_mode: AXIS_TRACKING, pointing_error_offset: 0.07, ..Default::default() };
+    let mut a = SolarArray {
+        configuration: CONFIG_REDI,
+        perfect_tracking: true,
+        pointing_error_offset: 0.07,
+        ..Default::default()
+    };
+    let mut b = SolarArray {
+        configuration: CONFIG_REDI,
+        axis_mode: AXIS_TRACKING,
+        pointing_error_offset: 0.07,
+        ..Default::default()
+    };
     for m in [&mut a, &mut b] {
         m.initialize(0.0, &mut NoLog).unwrap();
     }
@@ -457,14 +498,23 @@ fn fixed_vertical_axis_sees_the_sun_at_its_zenith_angle() {
 fn fixed_tilted_axis_geometry() {
     // axis 30 deg up, facing South: the Sun due South at 30 deg is on the axis; due North at 30 deg
     // is 120 deg off; due East on the horizon is 90 deg off
-    let mut m = SolarArray { axis_mode: AXIS_FIXED, axis_azimuth: PI, axis_elevation: 30f64.to_radians(), ..Default::default() };
+    let mut m = SolarArray {
+        axis_mode: AXIS_FIXED,
+        axis_azimuth: PI,
+        axis_elevation: 30f64.to_radians(),
+        ..Default::default()
+    };
     m.initialize(0.0, &mut NoLog).unwrap();
     m.direct_irradiance = 1000.0;
     let mut check = |az: f64, el: f64, want_deg: f64| {
         m.sun_azimuth = f64::to_radians(az);
         m.sun_elevation = f64::to_radians(el);
         m.update_outputs(0.0, &mut NoLog).unwrap();
-        assert!((m.applied_pointing_error - want_deg.to_radians()).abs() < 1e-14, "{az} {el}: {}", m.applied_pointing_error.to_degrees());
+        assert!(
+            (m.applied_pointing_error - want_deg.to_radians()).abs() < 1e-14,
+            "{az} {el}: {}",
+            m.applied_pointing_error.to_degrees()
+        );
         assert!((m.applied_ground_angle - 120f64.to_radians()).abs() < 1e-15);
     };
     check(180.0, 30.0, 0.0);

@@ -20,29 +20,62 @@ fn main() {
     let mut output: Option<String> = None;
     let mut sensitivity = false;
     let mut i = 0;
-    let num = |i: usize| -> f64 { args.get(i + 1).and_then(|v| v.parse().ok()).unwrap_or_else(|| panic!("{} needs a number", args[i])) };
+    let num = |i: usize| -> f64 {
+        args.get(i + 1).and_then(|v| v.parse().ok()).unwrap_or_else(|| panic!("{} needs a number", args[i]))
+    };
     while i < args.len() {
         match args[i].as_str() {
-            "--wind-profile" => { m.wind_profile = num(i) as i32; i += 1; }
-            "--elements" => { m.element_count = num(i) as i32; i += 1; }
-            "--dynamic-until" => { until = Some(num(i)); i += 1; }
-            "--gust-amplitude" => { m.gust_amplitude = num(i); i += 1; }
-            "--wind-speed" => { m.wind_speed = num(i); i += 1; }
-            "--output" => { output = args.get(i + 1).cloned(); i += 1; }
+            "--wind-profile" => {
+                m.wind_profile = num(i) as i32;
+                i += 1;
+            }
+            "--elements" => {
+                m.element_count = num(i) as i32;
+                i += 1;
+            }
+            "--dynamic-until" => {
+                until = Some(num(i));
+                i += 1;
+            }
+            "--gust-amplitude" => {
+                m.gust_amplitude = num(i);
+                i += 1;
+            }
+            "--wind-speed" => {
+                m.wind_speed = num(i);
+                i += 1;
+            }
+            "--output" => {
+                output = args.get(i + 1).cloned();
+                i += 1;
+            }
             "--sensitivity" => sensitivity = true,
-            a => { eprintln!("unknown argument {a}"); std::process::exit(2); }
+            a => {
+                eprintln!("unknown argument {a}");
+                std::process::exit(2);
+            }
         }
         i += 1;
     }
     if sensitivity {
-        eprintln!("# wind-profile sensitivity, baseline static (wind_speed {} m/s at {} m):", m.wind_speed, m.wind_reference_altitude);
+        eprintln!(
+            "# wind-profile sensitivity, baseline static (wind_speed {} m/s at {} m):",
+            m.wind_speed, m.wind_reference_altitude
+        );
         eprintln!("# profile, inclination_deg, tension_top_kN, along_track_m, altitude_m");
         for p in 0..3 {
             let mut s = m.clone();
             s.mode = 0;
             s.wind_profile = p;
             s.initialize(0.0, &mut NoLog).expect("static solve");
-            eprintln!("# {p} {:<40} {:.3} {:.2} {:.1} {:.1}", Tether::Air::CHOICES[p as usize], s.inclination_deg, s.tension_top / 1e3, s.along_track, s.altitude);
+            eprintln!(
+                "# {p} {:<40} {:.3} {:.2} {:.1} {:.1}",
+                Tether::Air::CHOICES[p as usize],
+                s.inclination_deg,
+                s.tension_top / 1e3,
+                s.along_track,
+                s.altitude
+            );
         }
     }
     let mut t = 0.0;
@@ -53,7 +86,9 @@ fn main() {
         while t < tend - 1e-9 {
             m.do_step(t, 0.1, &mut NoLog).expect("step");
             t += 0.1;
-            if m.inclination_deg > peak.1 { peak = (t, m.inclination_deg); }
+            if m.inclination_deg > peak.1 {
+                peak = (t, m.inclination_deg);
+            }
         }
         eprintln!("# dynamic to t = {t:.1} s: peak inclination so far {:.3} deg at {:.1} s", peak.1, peak.0);
     } else {

@@ -21,8 +21,8 @@ pub mod sizing;
 use fmi_export::{FmuModel, FmuVariables, Log, ModelError};
 use serde::{Deserialize, Serialize};
 use tether::{
-    solve_static, table_2_1, DiscreteGust, DynamicOptions, DynamicTether, StaticOptions, StaticSolution,
-    TetherError, TetherInputs, TetherOutputs, TetherParams,
+    solve_static, table_2_1, DiscreteGust, DynamicOptions, DynamicTether, StaticOptions, StaticSolution, TetherError,
+    TetherInputs, TetherOutputs, TetherParams,
 };
 
 pub use air::{Air, SharedAtmosphereAir};
@@ -360,7 +360,8 @@ impl Tether {
     fn dynamic_model(&mut self) -> Result<&mut DynamicTether<Air>, String> {
         if self.dynamic.is_none() {
             let [l, u, d, g] = self.init_inputs;
-            let inp = TetherInputs { net_lift_n: l, wind_speed_ref_m_s: u, wind_from_azimuth_rad: d, gust_along_m_s: g };
+            let inp =
+                TetherInputs { net_lift_n: l, wind_speed_ref_m_s: u, wind_from_azimuth_rad: d, gust_along_m_s: g };
             let mut m = self.build_dynamic(&inp)?;
             m.from_slice(&self.dynamic_state).map_err(|e| e.to_string())?;
             self.dynamic = Some(m);
@@ -378,7 +379,6 @@ impl Tether {
         }
     }
 }
-
 
 impl FmuModel for Tether {
     fn initialize(&mut self, t0: f64, log: &mut dyn Log) -> Result<(), ModelError> {

@@ -10,8 +10,19 @@ fn init(m: &mut Tether) {
 
 fn outputs(m: &Tether) -> Vec<f64> {
     vec![
-        m.top_vector_x, m.top_vector_y, m.top_vector_z, m.inclination, m.tension_top, m.tension_ground,
-        m.along_track, m.lateral, m.altitude, m.position_x, m.position_y, m.position_z, m.gust_total,
+        m.top_vector_x,
+        m.top_vector_y,
+        m.top_vector_z,
+        m.inclination,
+        m.tension_top,
+        m.tension_ground,
+        m.along_track,
+        m.lateral,
+        m.altitude,
+        m.position_x,
+        m.position_y,
+        m.position_z,
+        m.gust_total,
     ]
 }
 
@@ -133,7 +144,14 @@ fn builtin_gust_shape() {
 
 #[test]
 fn state_round_trip_bit_for_bit() {
-    let mut a = Tether { element_count: 10, gust_amplitude: 10.5, gust_onset: 5.0, gust_rise: 20.0, gust_fall: 20.0, ..Default::default() };
+    let mut a = Tether {
+        element_count: 10,
+        gust_amplitude: 10.5,
+        gust_onset: 5.0,
+        gust_rise: 20.0,
+        gust_fall: 20.0,
+        ..Default::default()
+    };
     init(&mut a);
     for k in 0..30 {
         a.do_step(k as f64 * 0.25, 0.25, &mut NoLog).unwrap();
@@ -160,7 +178,14 @@ fn state_round_trip_bit_for_bit() {
 #[test]
 fn steps_are_chunked_at_0_1_s() {
     // one 1 s step = ten 0.1 s steps exactly (same chunks, same inputs)
-    let mut a = Tether { element_count: 10, gust_amplitude: 10.5, gust_onset: 0.0, gust_rise: 5.0, gust_fall: 5.0, ..Default::default() };
+    let mut a = Tether {
+        element_count: 10,
+        gust_amplitude: 10.5,
+        gust_onset: 0.0,
+        gust_rise: 5.0,
+        gust_fall: 5.0,
+        ..Default::default()
+    };
     init(&mut a);
     let mut b = a.clone();
     a.do_step(0.0, 1.0, &mut NoLog).unwrap();
@@ -194,7 +219,21 @@ fn invalid_parameters_are_refused() {
 #[test]
 fn model_description_declares_the_interface() {
     let xml = &crate::__fmi2_export::table().xml;
-    for name in ["mode", "element_count", "net_lift", "wind_speed", "wind_direction", "gust_speed", "top_vector_x", "inclination", "tension_top", "tension_ground", "along_track", "lateral", "altitude"] {
+    for name in [
+        "mode",
+        "element_count",
+        "net_lift",
+        "wind_speed",
+        "wind_direction",
+        "gust_speed",
+        "top_vector_x",
+        "inclination",
+        "tension_top",
+        "tension_ground",
+        "along_track",
+        "lateral",
+        "altitude",
+    ] {
         assert!(xml.contains(&format!("name=\"{name}\"")), "{name}");
     }
 }

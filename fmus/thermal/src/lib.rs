@@ -273,7 +273,10 @@ impl Thermal {
             let e = self.sun_elevation.max(self.min_tracking_elevation);
             ([0.0, 0.0, 1.0], [-e.cos(), 0.0, -e.sin()])
         } else {
-            ([self.sun_body_x, self.sun_body_y, self.sun_body_z], [self.ground_body_x, self.ground_body_y, self.ground_body_z])
+            (
+                [self.sun_body_x, self.sun_body_y, self.sun_body_z],
+                [self.ground_body_x, self.ground_body_y, self.ground_body_z],
+            )
         };
         Inputs {
             direct: self.direct_normal_irradiance,
@@ -306,7 +309,10 @@ impl Thermal {
         }
         if !self.perfect_tracking {
             let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-            for (name, v) in [("sun_body", [self.sun_body_x, self.sun_body_y, self.sun_body_z]), ("ground_body", [self.ground_body_x, self.ground_body_y, self.ground_body_z])] {
+            for (name, v) in [
+                ("sun_body", [self.sun_body_x, self.sun_body_y, self.sun_body_z]),
+                ("ground_body", [self.ground_body_x, self.ground_body_y, self.ground_body_z]),
+            ] {
                 let n = norm(v);
                 if !(n > 0.5 && n < 2.0) {
                     return Some(format!("{name}_x/y/z = {v:?} is not usable (the model needs a unit vector)"));
@@ -360,7 +366,6 @@ impl Thermal {
     }
 }
 
-
 impl FmuModel for Thermal {
     fn initialize(&mut self, _t0: f64, log: &mut dyn Log) -> Result<(), ModelError> {
         if let Some(why) = self.unusable_input() {
@@ -368,18 +373,23 @@ impl FmuModel for Thermal {
         }
         let cfg = self.config();
         let inp = self.inputs();
-        self.allowable_superpressure = allowable_super_pressure(self.material_strength, self.safety_factor, self.radius);
+        self.allowable_superpressure =
+            allowable_super_pressure(self.material_strength, self.safety_factor, self.radius);
         if self.init_key.as_ref() == Some(&(cfg.clone(), inp)) && self.state.is_some() {
             return Ok(());
         }
-        let (model, s, ws) = thermal_physics::build_at_equilibrium(&cfg, &inp).map_err(|e| ModelError::Error(format!("initial equilibrium: {e}")))?;
+        let (model, s, ws) = thermal_physics::build_at_equilibrium(&cfg, &inp)
+            .map_err(|e| ModelError::Error(format!("initial equilibrium: {e}")))?;
         self.membrane_volume_used = model.membrane_vb;
         self.envelope_elements = model.ne as i32;
         self.membrane_elements = model.nm as i32;
         self.view_factor_defect = model.encl[0].raw_defect_max.max(model.encl[1].raw_defect_max);
         log.event(&format!(
             "mesh {} envelope + {} membrane elements, membrane volume {:.0} m3, ballonet {}",
-            model.ne, model.nm, model.geom.ballonet_volume(), if s.empty { "empty" } else { "holds air" }
+            model.ne,
+            model.nm,
+            model.geom.ballonet_volume(),
+            if s.empty { "empty" } else { "holds air" }
         ));
         self.model = Some(Arc::new(model));
         self.ws = Arc::new(Mutex::new(ws));
@@ -465,7 +475,9 @@ mod tests {
             for k in 0..4 {
                 m.air_temperature = 249.15 + k as f64;
                 m.do_step(120.0 + 60.0 * k as f64, 60.0, &mut NoLog).unwrap();
-                out.extend([m.gas_temperature, m.superpressure, m.cell_temperature_max, m.ballonet_air_mass].map(f64::to_bits));
+                out.extend(
+                    [m.gas_temperature, m.superpressure, m.cell_temperature_max, m.ballonet_air_mass].map(f64::to_bits),
+                );
             }
             out
         };
@@ -521,7 +533,9 @@ mod robustness_tests {
         let mut twin = m.clone();
         for h in [1e10, 1e300, f64::MAX] {
             match m.do_step(0.0, h, &mut NoLog) {
-                Err(ModelError::Discard(msg)) => assert!(msg.contains("internal steps") && msg.contains("10000"), "{msg}"),
+                Err(ModelError::Discard(msg)) => {
+                    assert!(msg.contains("internal steps") && msg.contains("10000"), "{msg}")
+                }
                 Err(e) => panic!("h = {h}: {e:?}, not a discard"),
                 Ok(()) => panic!("h = {h} accepted"),
             }
@@ -542,7 +556,13 @@ mod robustness_tests {
         m.initialize(0.0, &mut NoLog).unwrap();
         let mut reference = m.clone();
         reference.do_step(0.0, 60.0, &mut NoLog).unwrap();
-        for f in [&mut m.air_pressure, &mut m.air_temperature, &mut m.ground_temperature, &mut m.sun_body_z, &mut m.direct_normal_irradiance] {
+        for f in [
+            &mut m.air_pressure,
+            &mut m.air_temperature,
+            &mut m.ground_temperature,
+            &mut m.sun_body_z,
+            &mut m.direct_normal_irradiance,
+        ] {
             *f = 0.0;
         }
         m.update_outputs(0.0, &mut NoLog).unwrap();

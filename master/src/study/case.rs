@@ -57,7 +57,12 @@ impl Observer for TimeseriesObserver {
         self.idx = self
             .names
             .iter()
-            .map(|n| columns.iter().position(|c| c == n).ok_or_else(|| anyhow!("timeseries: `{n}` is not an output of the system")))
+            .map(|n| {
+                columns
+                    .iter()
+                    .position(|c| c == n)
+                    .ok_or_else(|| anyhow!("timeseries: `{n}` is not an output of the system"))
+            })
             .collect::<Result<_>>()?;
         writeln!(self.out, "time,{}", self.names.join(","))?;
         self.row(time, values)
@@ -116,11 +121,19 @@ impl CaseRunner {
             Ok(Ok(m)) => (m, None),
             Ok(Err(e)) => (vec![f64::NAN; self.spec.metrics.len()], Some(format!("{e:#}"))),
             Err(p) => {
-                let msg = p.downcast_ref::<String>().cloned().or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()));
+                let msg =
+                    p.downcast_ref::<String>().cloned().or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()));
                 (vec![f64::NAN; self.spec.metrics.len()], Some(format!("panic: {}", msg.unwrap_or_default())))
             }
         };
-        CaseOutcome { metrics, error, wall_s: t0.elapsed().as_secs_f64(), load_s: split[0], init_s: split[1], step_s: split[2] }
+        CaseOutcome {
+            metrics,
+            error,
+            wall_s: t0.elapsed().as_secs_f64(),
+            load_s: split[0],
+            init_s: split[1],
+            step_s: split[2],
+        }
     }
 
     fn run_inner(&mut self, case: &Case, split: &mut [f64; 3]) -> Result<Vec<f64>> {
@@ -140,7 +153,8 @@ impl CaseRunner {
             _ => None,
         };
         if self.loaded.is_none() {
-            let l = LoadedSystem::load(&self.system, &opts).with_context(|| format!("loading {}", self.system.display()))?;
+            let l = LoadedSystem::load(&self.system, &opts)
+                .with_context(|| format!("loading {}", self.system.display()))?;
             self.loaded = Some(l);
             split[0] = t0.elapsed().as_secs_f64();
         }

@@ -81,7 +81,9 @@ pub fn listed_values(f: &FactorSpec) -> Result<Option<Vec<f64>>> {
         if n == 1 {
             return Ok(Some(vec![a]));
         }
-        return Ok(Some((0..n).map(|k| if k == n - 1 { b } else { a + (b - a) * k as f64 / (n - 1) as f64 }).collect()));
+        return Ok(Some(
+            (0..n).map(|k| if k == n - 1 { b } else { a + (b - a) * k as f64 / (n - 1) as f64 }).collect(),
+        ));
     }
     if let Some(d) = &f.day_of_year {
         let days = d.days();
@@ -103,14 +105,30 @@ pub fn inverse_normal_cdf(p: f64) -> f64 {
     if p >= 1.0 {
         return f64::INFINITY;
     }
-    const A: [f64; 6] = [-3.969683028665376e1, 2.209460984245205e2, -2.759285104469687e2, 1.383577518672690e2, -3.066479806614716e1, 2.506628277459239];
-    const B: [f64; 5] = [-5.447609879822406e1, 1.615858368580409e2, -1.556989798598866e2, 6.680131188771972e1, -1.328068155288572e1];
-    const C: [f64; 6] = [-7.784894002430293e-3, -3.223964580411365e-1, -2.400758277161838, -2.549732539343734, 4.374664141464968, 2.938163982698783];
+    const A: [f64; 6] = [
+        -3.969683028665376e1,
+        2.209460984245205e2,
+        -2.759285104469687e2,
+        1.383577518672690e2,
+        -3.066479806614716e1,
+        2.506628277459239,
+    ];
+    const B: [f64; 5] =
+        [-5.447609879822406e1, 1.615858368580409e2, -1.556989798598866e2, 6.680131188771972e1, -1.328068155288572e1];
+    const C: [f64; 6] = [
+        -7.784894002430293e-3,
+        -3.223964580411365e-1,
+        -2.400758277161838,
+        -2.549732539343734,
+        4.374664141464968,
+        2.938163982698783,
+    ];
     const D: [f64; 4] = [7.784695709041462e-3, 3.224671290700398e-1, 2.445134137142996, 3.754408661907416];
     let lo = 0.02425;
     if p < lo {
         let q = (-2.0 * p.ln()).sqrt();
-        (((((C[0] * q + C[1]) * q + C[2]) * q + C[3]) * q + C[4]) * q + C[5]) / ((((D[0] * q + D[1]) * q + D[2]) * q + D[3]) * q + 1.0)
+        (((((C[0] * q + C[1]) * q + C[2]) * q + C[3]) * q + C[4]) * q + C[5])
+            / ((((D[0] * q + D[1]) * q + D[2]) * q + D[3]) * q + 1.0)
     } else if p <= 1.0 - lo {
         let q = p - 0.5;
         let r = q * q;
@@ -118,7 +136,8 @@ pub fn inverse_normal_cdf(p: f64) -> f64 {
             / (((((B[0] * r + B[1]) * r + B[2]) * r + B[3]) * r + B[4]) * r + 1.0)
     } else {
         let q = (-2.0 * (1.0 - p).ln()).sqrt();
-        -(((((C[0] * q + C[1]) * q + C[2]) * q + C[3]) * q + C[4]) * q + C[5]) / ((((D[0] * q + D[1]) * q + D[2]) * q + D[3]) * q + 1.0)
+        -(((((C[0] * q + C[1]) * q + C[2]) * q + C[3]) * q + C[4]) * q + C[5])
+            / ((((D[0] * q + D[1]) * q + D[2]) * q + D[3]) * q + 1.0)
     }
 }
 
@@ -126,12 +145,15 @@ pub fn inverse_normal_cdf(p: f64) -> f64 {
 pub fn erfc(x: f64) -> f64 {
     let z = x.abs();
     let t = 1.0 / (1.0 + 0.5 * z);
-    let r = t * (-z * z - 1.26551223
-        + t * (1.00002368
-            + t * (0.37409196
-                + t * (0.09678418
-                    + t * (-0.18628806 + t * (0.27886807 + t * (-1.13520398 + t * (1.48851587 + t * (-0.82215223 + t * 0.17087277)))))))))
-        .exp();
+    let r = t
+        * (-z * z - 1.26551223
+            + t * (1.00002368
+                + t * (0.37409196
+                    + t * (0.09678418
+                        + t * (-0.18628806
+                            + t * (0.27886807
+                                + t * (-1.13520398 + t * (1.48851587 + t * (-0.82215223 + t * 0.17087277)))))))))
+            .exp();
     if x >= 0.0 {
         r
     } else {
@@ -168,8 +190,12 @@ impl Distribution {
         match *self {
             Distribution::Uniform { low, high } => rng.gen_range(low..high),
             Distribution::Normal { mean, std } => rand_distr::Normal::new(mean, std).expect("checked").sample(rng),
-            Distribution::Lognormal { mu, sigma } => rand_distr::LogNormal::new(mu, sigma).expect("checked").sample(rng),
-            Distribution::Weibull { shape, scale } => rand_distr::Weibull::new(scale, shape).expect("checked").sample(rng),
+            Distribution::Lognormal { mu, sigma } => {
+                rand_distr::LogNormal::new(mu, sigma).expect("checked").sample(rng)
+            }
+            Distribution::Weibull { shape, scale } => {
+                rand_distr::Weibull::new(scale, shape).expect("checked").sample(rng)
+            }
         }
     }
 }
@@ -224,7 +250,10 @@ pub fn generate(spec: &StudySpec) -> Result<Vec<Case>> {
         let len = lists[group[0]].as_ref().map(|v| v.len());
         for &g in &group {
             match lists[g].as_ref() {
-                None => bail!("design.zip: factor `{}` is not listed (values, range, linspace or day_of_year)", spec.factors[g].name),
+                None => bail!(
+                    "design.zip: factor `{}` is not listed (values, range, linspace or day_of_year)",
+                    spec.factors[g].name
+                ),
                 Some(v) if Some(v.len()) != len => bail!(
                     "design.zip: factors {} have different numbers of values",
                     group.iter().map(|&k| spec.factors[k].name.as_str()).collect::<Vec<_>>().join(", ")
@@ -236,7 +265,8 @@ pub fn generate(spec: &StudySpec) -> Result<Vec<Case>> {
         axes.push(group);
     }
     let random: Vec<usize> = (0..nf).filter(|&i| spec.factors[i].distribution.is_some()).collect();
-    let dists: Vec<Distribution> = random.iter().map(|&i| spec.factors[i].distribution.clone().expect("random")).collect();
+    let dists: Vec<Distribution> =
+        random.iter().map(|&i| spec.factors[i].distribution.clone().expect("random")).collect();
     for (&i, d) in random.iter().zip(&dists) {
         d.check(&spec.factors[i].name)?;
     }
@@ -342,7 +372,8 @@ mod tests {
     use super::*;
 
     fn spec(text: &str) -> StudySpec {
-        StudySpec::from_str(&format!("[system]\npath = \"x.ssd\"\nstep = 1.0\n{text}"), std::path::Path::new(".")).unwrap()
+        StudySpec::from_str(&format!("[system]\npath = \"x.ssd\"\nstep = 1.0\n{text}"), std::path::Path::new("."))
+            .unwrap()
     }
 
     fn normal_cdf(x: f64) -> f64 {
@@ -355,7 +386,11 @@ mod tests {
         assert!((inverse_normal_cdf(0.975) - 1.959963984540054).abs() < 1.15e-9 * 1.96);
         assert!(inverse_normal_cdf(0.5).abs() < 1e-12);
         for p in [1e-10, 1e-4, 0.01, 0.2, 0.7, 0.99, 1.0 - 1e-7] {
-            assert!((inverse_normal_cdf(p) + inverse_normal_cdf(1.0 - p)).abs() < 1e-6 * inverse_normal_cdf(p).abs().max(1.0), "{p}");
+            assert!(
+                (inverse_normal_cdf(p) + inverse_normal_cdf(1.0 - p)).abs()
+                    < 1e-6 * inverse_normal_cdf(p).abs().max(1.0),
+                "{p}"
+            );
             // erfc's own relative error is 1.2e-7.
             assert!((normal_cdf(inverse_normal_cdf(p)) - p).abs() < 2e-7 * p.min(1.0 - p) + 1e-15, "{p}");
         }
@@ -401,12 +436,10 @@ zip = [["B.b", "C.c"]]
         ];
         let n = 200;
         let s = draw_samples(&dists, n, true, 7);
-        let cdfs: [&dyn Fn(f64) -> f64; 4] = [
-            &|x| (x - 2.0) / 3.0,
-            &|x| normal_cdf((x - 1.0) / 0.5),
-            &|x| 1.0 - (-(x / 3.0f64).powi(2)).exp(),
-            &|x| normal_cdf(x.ln() / 0.25),
-        ];
+        let cdfs: [&dyn Fn(f64) -> f64; 4] =
+            [&|x| (x - 2.0) / 3.0, &|x| normal_cdf((x - 1.0) / 0.5), &|x| 1.0 - (-(x / 3.0f64).powi(2)).exp(), &|x| {
+                normal_cdf(x.ln() / 0.25)
+            }];
         for (j, cdf) in cdfs.iter().enumerate() {
             let mut strata: Vec<usize> = s.iter().map(|r| ((cdf(r[j]) * n as f64) as usize).min(n - 1)).collect();
             strata.sort();
@@ -497,7 +530,11 @@ values = [2.0]
 
     #[test]
     fn bad_study_files_are_rejected_with_the_reason() {
-        let bad = |t: &str| StudySpec::from_str(&format!("[system]\npath = \"x.ssd\"\nstep = 1.0\n{t}"), std::path::Path::new(".")).unwrap_err().to_string();
+        let bad = |t: &str| {
+            StudySpec::from_str(&format!("[system]\npath = \"x.ssd\"\nstep = 1.0\n{t}"), std::path::Path::new("."))
+                .unwrap_err()
+                .to_string()
+        };
         assert!(bad("[[factor]]\nname = \"A.a\"\nvalues = [1]\nrange = [0, 1, 1]").contains("exactly one"));
         assert!(bad("[[factor]]\nname = \"a\"\nvalues = [1]").contains("which variable"));
         assert!(bad("[design]\nzip = [[\"nope\"]]").contains("nope"));

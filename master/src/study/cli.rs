@@ -62,7 +62,11 @@ pub fn main(args: StudyArgs) -> Result<()> {
             eprintln!("{}", summary(&spec, &r));
             eprintln!("aerostat: wrote {}", out.join(super::results::TABLE).display());
             if r.rows.iter().any(|row| !row.ok) {
-                eprintln!("aerostat: {} of {} cases failed (see the error column)", r.rows.iter().filter(|r| !r.ok).count(), r.rows.len());
+                eprintln!(
+                    "aerostat: {} of {} cases failed (see the error column)",
+                    r.rows.iter().filter(|r| !r.ok).count(),
+                    r.rows.len()
+                );
             }
             Ok(())
         }

@@ -208,7 +208,8 @@ impl Parser {
                     return Ok(Ast::Call { name: n, args, kwargs });
                 }
                 loop {
-                    let is_kw = matches!(self.peek(), Some(Tok::Name(_))) && self.toks.get(self.pos + 1) == Some(&Tok::Assign);
+                    let is_kw =
+                        matches!(self.peek(), Some(Tok::Name(_))) && self.toks.get(self.pos + 1) == Some(&Tok::Assign);
                     if is_kw {
                         let Some(Tok::Name(k)) = self.next() else { unreachable!() };
                         self.pos += 1;

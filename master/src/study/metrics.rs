@@ -259,7 +259,10 @@ impl Compiler<'_> {
             Ast::Name(n) if n == "time" => Signal::Time,
             Ast::Name(n) if n.contains('.') => Signal::Col(self.col(n)),
             Ast::Name(n) => Signal::Const(
-                *self.factors.get(n).ok_or_else(|| anyhow!("`{n}`: not an output (Component.variable), `time` or a factor"))?,
+                *self
+                    .factors
+                    .get(n)
+                    .ok_or_else(|| anyhow!("`{n}`: not an output (Component.variable), `time` or a factor"))?,
             ),
             Ast::Neg(e) => Signal::Neg(Box::new(self.signal(e)?)),
             Ast::Bin(op, l, r) => Signal::Bin(*op, Box::new(self.signal(l)?), Box::new(self.signal(r)?)),
@@ -349,7 +352,18 @@ impl Compiler<'_> {
                     },
                     _ => self.signal(&args[0])?,
                 };
-                let mut agg = Agg { kind, signal, from, to, prev: None, acc: 0.0, acc_t: 0.0, span: 0.0, started: false, crossing };
+                let mut agg = Agg {
+                    kind,
+                    signal,
+                    from,
+                    to,
+                    prev: None,
+                    acc: 0.0,
+                    acc_t: 0.0,
+                    span: 0.0,
+                    started: false,
+                    crossing,
+                };
                 agg.reset();
                 self.aggs.push(agg);
                 MExpr::Agg(self.aggs.len() - 1)
@@ -390,7 +404,13 @@ impl MetricSet {
         let n = metrics.len();
         let mut state = vec![0u8; n];
         let mut order = Vec::with_capacity(n);
-        fn visit(i: usize, deps: &[Vec<usize>], state: &mut [u8], order: &mut Vec<usize>, names: &[(String, String, String)]) -> Result<()> {
+        fn visit(
+            i: usize,
+            deps: &[Vec<usize>],
+            state: &mut [u8],
+            order: &mut Vec<usize>,
+            names: &[(String, String, String)],
+        ) -> Result<()> {
             match state[i] {
                 2 => return Ok(()),
                 1 => bail!("metric `{}` depends on itself", names[i].0),
@@ -430,7 +450,8 @@ impl MetricSet {
                 (n, m.expr().to_string(), m.unit().to_string())
             })
             .collect();
-        let factors: HashMap<String, f64> = spec.factors.iter().map(|f| f.name.clone()).zip(factor_values.iter().copied()).collect();
+        let factors: HashMap<String, f64> =
+            spec.factors.iter().map(|f| f.name.clone()).zip(factor_values.iter().copied()).collect();
         MetricSet::compile(&list, &factors)
     }
 
@@ -440,7 +461,10 @@ impl MetricSet {
             .needed
             .iter()
             .map(|n| {
-                columns.iter().position(|c| c == n).ok_or_else(|| anyhow!("metrics read `{n}`, which is not an output of the system"))
+                columns
+                    .iter()
+                    .position(|c| c == n)
+                    .ok_or_else(|| anyhow!("metrics read `{n}`, which is not an output of the system"))
             })
             .collect::<Result<_>>()?;
         self.columns_bound = true;
@@ -521,7 +545,8 @@ mod tests {
     use super::*;
 
     fn run(exprs: &[(&str, &str)], f: impl Fn(f64) -> Vec<f64>, cols: &[&str], t_end: f64, n: usize) -> Vec<f64> {
-        let list: Vec<(String, String, String)> = exprs.iter().map(|(a, b)| (a.to_string(), b.to_string(), String::new())).collect();
+        let list: Vec<(String, String, String)> =
+            exprs.iter().map(|(a, b)| (a.to_string(), b.to_string(), String::new())).collect();
         let mut m = MetricSet::compile(&list, &HashMap::from([("k".to_string(), 2.0)])).unwrap();
         let cols: Vec<String> = cols.iter().map(|s| s.to_string()).collect();
         m.bind(&cols).unwrap();
@@ -536,7 +561,14 @@ mod tests {
     fn integral_mean_min_max_of_known_signals() {
         // x = t on [0, 10]: integral 50 exactly (linear: the trapezium rule is exact).
         let v = run(
-            &[("i", "integral(A.x)"), ("m", "mean(A.x)"), ("lo", "min(A.x)"), ("hi", "max(A.x)"), ("f", "final(A.x)"), ("w", "integral(A.x, from = 2, to = 4.5)")],
+            &[
+                ("i", "integral(A.x)"),
+                ("m", "mean(A.x)"),
+                ("lo", "min(A.x)"),
+                ("hi", "max(A.x)"),
+                ("f", "final(A.x)"),
+                ("w", "integral(A.x, from = 2, to = 4.5)"),
+            ],
             |t| vec![t],
             &["A.x"],
             10.0,
@@ -551,7 +583,8 @@ mod tests {
         assert!((v[5] - 8.125).abs() < 1e-12, "{}", v[5]);
         // sin over a period: ∫_0^π sin = 2, trapezium error ~ π³/(12 n²).
         let n = 2000;
-        let v = run(&[("i", "integral(A.y)"), ("t", "argmax(A.y)")], |t| vec![t.sin()], &["A.y"], std::f64::consts::PI, n);
+        let v =
+            run(&[("i", "integral(A.y)"), ("t", "argmax(A.y)")], |t| vec![t.sin()], &["A.y"], std::f64::consts::PI, n);
         // Trapezium error (h²/12)(f'(π) - f'(0)) = -h²/6 to leading order.
         let h = std::f64::consts::PI / n as f64;
         let err = v[0] - 2.0;
@@ -591,7 +624,12 @@ mod tests {
     #[test]
     fn arithmetic_on_metrics_factors_and_dependencies() {
         let v = run(
-            &[("kwh", "joules / 3.6e6"), ("joules", "integral(A.p)"), ("scaled", "k * max(abs(A.p - 5))"), ("ratio", "kwh / kwh")],
+            &[
+                ("kwh", "joules / 3.6e6"),
+                ("joules", "integral(A.p)"),
+                ("scaled", "k * max(abs(A.p - 5))"),
+                ("ratio", "kwh / kwh"),
+            ],
             |_| vec![1000.0],
             &["A.p"],
             3600.0,
@@ -602,7 +640,11 @@ mod tests {
         assert_eq!(v[2], 2.0 * 995.0);
         assert_eq!(v[3], 1.0);
         let bad = |e: &str| {
-            MetricSet::compile(&[("a".into(), e.into(), String::new()), ("b".into(), "a".into(), String::new())], &HashMap::new()).is_err()
+            MetricSet::compile(
+                &[("a".into(), e.into(), String::new()), ("b".into(), "a".into(), String::new())],
+                &HashMap::new(),
+            )
+            .is_err()
         };
         assert!(bad("b + 1"), "cycle");
         assert!(bad("A.x"), "output outside an aggregation");

@@ -59,7 +59,11 @@ impl Table {
         Ok(Table { names, rows })
     }
     pub fn col(&self, name: &str) -> Result<Vec<f64>> {
-        let i = self.names.iter().position(|n| n == name).ok_or_else(|| anyhow!("no column `{name}` (columns: {})", self.names.join(", ")))?;
+        let i = self
+            .names
+            .iter()
+            .position(|n| n == name)
+            .ok_or_else(|| anyhow!("no column `{name}` (columns: {})", self.names.join(", ")))?;
         Ok(self.rows.iter().map(|r| r[i]).collect())
     }
 }
@@ -160,7 +164,10 @@ pub fn main(a: PlotArgs) -> Result<()> {
                 }
                 bests.push((*c, best));
             }
-            save(&Chart::new(&title, "evaluation", &a.metric).line("evaluation", all).line("best so far", bests), &a.output)?;
+            save(
+                &Chart::new(&title, "evaluation", &a.metric).line("evaluation", all).line("best so far", bests),
+                &a.output,
+            )?;
         }
         "heatmap" => {
             let xn = a.x.as_deref().ok_or_else(|| anyhow!("--kind heatmap needs --x FACTOR"))?;

@@ -4,8 +4,8 @@
 //! attempt of each) and the same table as `results.parquet` are written from it at the end, with
 //! the study file and a manifest.
 
-use super::cases::Case;
 use super::case::CaseOutcome;
+use super::cases::Case;
 use super::spec::StudySpec;
 use anyhow::{bail, Context, Result};
 use std::collections::HashMap;
@@ -74,7 +74,10 @@ pub fn header(spec: &StudySpec) -> Vec<String> {
 
 /// Reads a table (journal or final) written for `spec`.
 pub fn read_rows(path: &Path, spec: &StudySpec) -> Result<Vec<Row>> {
-    let mut r = csv::ReaderBuilder::new().flexible(true).from_path(path).with_context(|| format!("reading {}", path.display()))?;
+    let mut r = csv::ReaderBuilder::new()
+        .flexible(true)
+        .from_path(path)
+        .with_context(|| format!("reading {}", path.display()))?;
     let want = header(spec);
     let got: Vec<String> = r.headers()?.iter().map(|s| s.to_string()).collect();
     if got != want {
@@ -245,7 +248,17 @@ pub fn write_parquet(path: &Path, spec: &StudySpec, rows: &[Row]) -> Result<()> 
             1 | 2 => {
                 let v: Vec<ByteArray> = rows
                     .iter()
-                    .map(|r| ByteArray::from(if i == 1 { if r.ok { "ok" } else { "failed" } } else { r.error.as_str() }))
+                    .map(|r| {
+                        ByteArray::from(if i == 1 {
+                            if r.ok {
+                                "ok"
+                            } else {
+                                "failed"
+                            }
+                        } else {
+                            r.error.as_str()
+                        })
+                    })
                     .collect();
                 col.typed::<ByteArrayType>().write_batch(&v, None, None)?;
             }

@@ -128,7 +128,15 @@ impl WireCase {
 
 impl WireOutcome {
     pub fn from_outcome(id: usize, o: &CaseOutcome) -> Self {
-        WireOutcome { id, metrics: to_wire(&o.metrics), error: o.error.clone(), wall_s: o.wall_s, load_s: o.load_s, init_s: o.init_s, step_s: o.step_s }
+        WireOutcome {
+            id,
+            metrics: to_wire(&o.metrics),
+            error: o.error.clone(),
+            wall_s: o.wall_s,
+            load_s: o.load_s,
+            init_s: o.init_s,
+            step_s: o.step_s,
+        }
     }
     pub fn to_outcome(&self) -> CaseOutcome {
         CaseOutcome {
@@ -185,7 +193,8 @@ pub fn python_dir(start: &Path) -> Option<PathBuf> {
 impl Dask {
     pub fn connect(spec: &StudySpec, scheduler: &str) -> Result<Dask> {
         let exe = std::env::current_exe()?;
-        let study = std::fs::canonicalize(&spec.source_path).with_context(|| format!("study file {}", spec.source_path.display()))?;
+        let study = std::fs::canonicalize(&spec.source_path)
+            .with_context(|| format!("study file {}", spec.source_path.display()))?;
         let py = std::env::var("AEROSTAT_PYTHON").unwrap_or_else(|_| "python3".into());
         let pydir = python_dir(&study).or_else(|| python_dir(&exe)).ok_or_else(|| {
             anyhow!("cannot find the aerostat Python package (python/aerostat): set AEROSTAT_PYTHONPATH")
@@ -225,7 +234,8 @@ impl Executor for Dask {
         let mut pending: HashMap<usize, Case> = cases.iter().map(|c| (c.id, c.clone())).collect();
         let stdin = self.stdin.as_mut().ok_or_else(|| anyhow!("the Dask bridge is closed"))?;
         // Written from a thread so that a full pipe in either direction cannot dead-lock.
-        let lines: Vec<String> = cases.iter().map(|c| serde_json::to_string(&WireCase::from_case(c))).collect::<Result<_, _>>()?;
+        let lines: Vec<String> =
+            cases.iter().map(|c| serde_json::to_string(&WireCase::from_case(c))).collect::<Result<_, _>>()?;
         let mut w = stdin.try_clone_fd()?;
         let writer = std::thread::spawn(move || -> std::io::Result<()> {
             for l in lines {
@@ -339,7 +349,13 @@ pub fn run_study(spec: &StudySpec, exec: &mut dyn Executor, how: &RunStudy) -> R
     let (mut dir, previous) = ResultsDir::open(&how.out, spec, how.resume, how.force)?;
     let mut report_search = None;
     let (ran, failed, split) = if spec.search.is_some() {
-        let mut sink = Sink { dir: &mut dir, bar: bar(spec.search.as_ref().map(|s| s.max_evaluations).unwrap_or(0) as u64, how.progress), ran: 0, failed: 0, split: [0.0; 3] };
+        let mut sink = Sink {
+            dir: &mut dir,
+            bar: bar(spec.search.as_ref().map(|s| s.max_evaluations).unwrap_or(0) as u64, how.progress),
+            ran: 0,
+            failed: 0,
+            split: [0.0; 3],
+        };
         report_search = Some(run_search(spec, exec, &previous, &mut sink)?);
         if let Some(b) = sink.bar.take() {
             b.finish_and_clear();
@@ -358,7 +374,8 @@ pub fn run_study(spec: &StudySpec, exec: &mut dyn Executor, how: &RunStudy) -> R
         if let Some(m) = how.max_cases {
             todo.truncate(m);
         }
-        let mut sink = Sink { dir: &mut dir, bar: bar(todo.len() as u64, how.progress), ran: 0, failed: 0, split: [0.0; 3] };
+        let mut sink =
+            Sink { dir: &mut dir, bar: bar(todo.len() as u64, how.progress), ran: 0, failed: 0, split: [0.0; 3] };
         exec.run(todo, &mut |c, o| sink.take(&c, &o))?;
         if let Some(b) = sink.bar.take() {
             b.finish_and_clear();
@@ -369,7 +386,17 @@ pub fn run_study(spec: &StudySpec, exec: &mut dyn Executor, how: &RunStudy) -> R
     let extra = serde_json::json!({ "wall_s": wall, "ran": ran, "failed_now": failed, "search": report_search });
     let rows = dir.finish(spec, &exec.name(), extra)?;
     let skipped = rows.len().saturating_sub(ran);
-    Ok(StudyReport { rows, ran, skipped, failed, wall_s: wall, load_s: split[0], init_s: split[1], step_s: split[2], search: report_search })
+    Ok(StudyReport {
+        rows,
+        ran,
+        skipped,
+        failed,
+        wall_s: wall,
+        load_s: split[0],
+        init_s: split[1],
+        step_s: split[2],
+        search: report_search,
+    })
 }
 
 fn same_values(a: &[f64], b: &[f64]) -> bool {
@@ -386,8 +413,13 @@ fn run_search(spec: &StudySpec, exec: &mut dyn Executor, previous: &[Row], sink:
     let mi = spec.metric_names().iter().position(|m| m == &s.metric).expect("checked");
     let low: Vec<f64> = spec.factors.iter().map(|f| f.bounds.expect("bounds")[0]).collect();
     let high: Vec<f64> = spec.factors.iter().map(|f| f.bounds.expect("bounds")[1]).collect();
-    let x0: Vec<f64> = spec.factors.iter().map(|f| f.initial.unwrap_or(0.5 * (f.bounds.unwrap()[0] + f.bounds.unwrap()[1]))).collect();
-    let step: Vec<f64> = spec.factors.iter().map(|f| f.initial_step.unwrap_or(0.1 * (f.bounds.unwrap()[1] - f.bounds.unwrap()[0]))).collect();
+    let x0: Vec<f64> =
+        spec.factors.iter().map(|f| f.initial.unwrap_or(0.5 * (f.bounds.unwrap()[0] + f.bounds.unwrap()[1]))).collect();
+    let step: Vec<f64> = spec
+        .factors
+        .iter()
+        .map(|f| f.initial_step.unwrap_or(0.1 * (f.bounds.unwrap()[1] - f.bounds.unwrap()[0])))
+        .collect();
     let mut cache: HashMap<Vec<u64>, (usize, f64)> = HashMap::new();
     for r in previous.iter().filter(|r| r.ok) {
         cache.insert(r.values.iter().map(|x| x.to_bits()).collect(), (r.case, r.metrics[mi]));

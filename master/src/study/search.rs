@@ -73,7 +73,8 @@ pub fn nelder_mead(
     while evals < max_eval {
         simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
         let extent = (0..n).all(|j| {
-            let (lo, hi) = simplex.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p.0[j]), hi.max(p.0[j])));
+            let (lo, hi) =
+                simplex.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p.0[j]), hi.max(p.0[j])));
             hi - lo <= tol
         });
         if extent {
@@ -177,7 +178,13 @@ pub fn pattern_search(
 
 /// Bisection for `g(x) = 0` on `[a, b]` (g(a) and g(b) of opposite signs); stops when the
 /// bracket is narrower than `tol`. Returns the end of the final bracket with the smaller |g|.
-pub fn bisection(g: &mut dyn FnMut(f64) -> Result<f64>, a: f64, b: f64, tol: f64, max_eval: usize) -> Result<SearchResult> {
+pub fn bisection(
+    g: &mut dyn FnMut(f64) -> Result<f64>,
+    a: f64,
+    b: f64,
+    tol: f64,
+    max_eval: usize,
+) -> Result<SearchResult> {
     let (mut a, mut b) = (a, b);
     let (mut ga, mut gb) = (g(a)?, g(b)?);
     let mut evals = 2;

@@ -222,11 +222,23 @@ fn default_atmosphere() -> String {
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
 pub enum Distribution {
-    Uniform { low: f64, high: f64 },
-    Normal { mean: f64, std: f64 },
+    Uniform {
+        low: f64,
+        high: f64,
+    },
+    Normal {
+        mean: f64,
+        std: f64,
+    },
     /// `ln X ~ N(mu, sigma)`.
-    Lognormal { mu: f64, sigma: f64 },
-    Weibull { shape: f64, scale: f64 },
+    Lognormal {
+        mu: f64,
+        sigma: f64,
+    },
+    Weibull {
+        shape: f64,
+        scale: f64,
+    },
 }
 
 /// How the cases are formed from the factors.
@@ -300,7 +312,10 @@ impl Target {
         match self {
             Target::Number(x) => Ok(*x),
             Target::Expr(e) => {
-                let m = super::metrics::MetricSet::compile(&[("target".into(), e.clone(), String::new())], &Default::default())?;
+                let m = super::metrics::MetricSet::compile(
+                    &[("target".into(), e.clone(), String::new())],
+                    &Default::default(),
+                )?;
                 let v = m.values()[0];
                 if !v.is_finite() {
                     bail!("search.target `{e}` is not a finite number");

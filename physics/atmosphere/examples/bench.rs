@@ -37,8 +37,10 @@ fn main() {
             worst_abs[i] = worst_abs[i].max((e[i] / v0[i]).abs());
         }
     }
-    println!("cache max rel err (Z ≤ 89°) D/S/R = {:.2e} {:.2e} {:.2e}; max err / zenith value = {:.2e} {:.2e} {:.2e}",
-        worst[0], worst[1], worst[2], worst_abs[0], worst_abs[1], worst_abs[2]);
+    println!(
+        "cache max rel err (Z ≤ 89°) D/S/R = {:.2e} {:.2e} {:.2e}; max err / zenith value = {:.2e} {:.2e} {:.2e}",
+        worst[0], worst[1], worst[2], worst_abs[0], worst_abs[1], worst_abs[2]
+    );
 
     let t3 = Instant::now();
     let env = Environment::new(EnvironmentConfig::default(), UtcDateTime::new(2026, 6, 21, 0, 0, 0.0));
@@ -70,7 +72,11 @@ fn main() {
     for k in 0..n {
         s3 += atmosphere::time::day_of_year_from_julian_date(jd0 + k as f64 * 0.1 / 86400.0);
     }
-    println!("PSA alone {:.0} ns/eval, day-of-year {:.0} ns ({s3:.0})", (t7 - t6).as_nanos() as f64 / n as f64, t7.elapsed().as_nanos() as f64 / n as f64);
+    println!(
+        "PSA alone {:.0} ns/eval, day-of-year {:.0} ns ({s3:.0})",
+        (t7 - t6).as_nanos() as f64 / n as f64,
+        t7.elapsed().as_nanos() as f64 / n as f64
+    );
     // NREL SPA: full evaluation vs interpolated geocentric part + exact topocentric part
     let obs = atmosphere::SpaObserver::new(0.9, -0.02, 6000.0);
     let n_spa = 20_000;
@@ -86,22 +92,44 @@ fn main() {
         let jd = jd0 + k as f64 * 0.1 / 86400.0;
         s4 += atmosphere::spa::spa_topocentric(&eph.at(jd).spa.unwrap(), jd, &obs).zenith;
     }
-    println!("SPA full {t_spa:.0} ns/eval; interpolated geocentric + topocentric {:.0} ns/eval ({s4:.0})",
-        t9.elapsed().as_nanos() as f64 / n as f64);
+    println!(
+        "SPA full {t_spa:.0} ns/eval; interpolated geocentric + topocentric {:.0} ns/eval ({s4:.0})",
+        t9.elapsed().as_nanos() as f64 / n as f64
+    );
     // midsummer noon at 6 km
     let site = atmosphere::Site::default();
     let jd0 = UtcDateTime::new(2026, 6, 21, 0, 0, 0.0).julian_date();
     let (mut best, mut jdb) = (f64::MIN, 0.0);
     for m in 0..1440 * 6 {
         let jd = jd0 + m as f64 / (1440.0 * 6.0);
-        let p = atmosphere::sun_position_psa(jd, site.latitude_deg.to_radians(), site.longitude_deg.to_radians(), &atmosphere::PSA_2020);
-        if p.elevation > best { best = p.elevation; jdb = jd; }
+        let p = atmosphere::sun_position_psa(
+            jd,
+            site.latitude_deg.to_radians(),
+            site.longitude_deg.to_radians(),
+            &atmosphere::PSA_2020,
+        );
+        if p.elevation > best {
+            best = p.elevation;
+            jdb = jd;
+        }
     }
-    let p = atmosphere::sun_position_psa(jdb, site.latitude_deg.to_radians(), site.longitude_deg.to_radians(), &atmosphere::PSA_2020);
+    let p = atmosphere::sun_position_psa(
+        jdb,
+        site.latitude_deg.to_radians(),
+        site.longitude_deg.to_radians(),
+        &atmosphere::PSA_2020,
+    );
     let df = orbit::distance_factor(orbit::mean_anomaly_eq_2_38(jdb - 2451545.0), orbit::ECCENTRICITY);
     let r = model.evaluate(p.zenith, df);
-    println!("21 Jun 2026 solar noon (elev {:.3}°): I_D {:.2} I_S {:.2} I_R {:.2} ETR band {:.2} I0 {:.2}",
-        p.elevation.to_degrees(), r.direct_normal, r.diffuse, r.reflected, r.extraterrestrial_band, orbit::I_AVE * df);
+    println!(
+        "21 Jun 2026 solar noon (elev {:.3}°): I_D {:.2} I_S {:.2} I_R {:.2} ETR band {:.2} I0 {:.2}",
+        p.elevation.to_degrees(),
+        r.direct_normal,
+        r.diffuse,
+        r.reflected,
+        r.extraterrestrial_band,
+        orbit::I_AVE * df
+    );
     for h in [0.0, 2000.0, 4000.0, 6000.0, 8000.0, 12000.0, 20000.0] {
         let m = ClearSkyModel::new(ClearSkyParams::default(), h);
         let r = m.evaluate(p.zenith, df);

@@ -4,7 +4,7 @@
 //! horizontal, no refraction) and the thesis' reading (centre at true elevation 0).
 //!
 //! `cargo run --release -p atmosphere --example sun_from_altitude -- [altitude_m] [yyyy-mm-dd]`
-use atmosphere::horizon::{horizon_dip, refraction_bending, grazing_apparent_zenith};
+use atmosphere::horizon::{grazing_apparent_zenith, horizon_dip, refraction_bending};
 use atmosphere::{ClearSkyParams, Environment, EnvironmentConfig, UtcDateTime};
 
 fn crossing(lo: f64, hi: f64, f: &dyn Fn(f64) -> bool) -> f64 {
@@ -44,7 +44,9 @@ fn main() {
     };
     println!("| case | sunrise UTC | sunset UTC | day length |");
     println!("|---|---|---|---|");
-    for (name, k) in [("upper limb on the geometric horizon from altitude", false), ("same, refracted slant path", true)] {
+    for (name, k) in
+        [("upper limb on the geometric horizon from altitude", false), ("same, refracted slant path", true)]
+    {
         let e = mk(k);
         let vis = |t: f64| e.evaluate(t).sun_visible_fraction > 0.0;
         let (r, s) = (crossing(0.0, 43_200.0, &vis), crossing(43_200.0, 86_399.0, &vis));

@@ -3,8 +3,8 @@
 //! (`2001`/`2020`: PSA with those coefficients; `psac`: corrected PSA (2020 coefficients);
 //! `spa`: full NREL SPA at every sample; `spa-interp`: through `Environment`, as the FMU does).
 use atmosphere::{
-    sun_position_psa, sun_position_psa_corrected, sun_position_spa, Environment, EnvironmentConfig, Site,
-    SpaObserver, SunAlgorithm, UtcDateTime, PSA_2001, PSA_2020,
+    sun_position_psa, sun_position_psa_corrected, sun_position_spa, Environment, EnvironmentConfig, Site, SpaObserver,
+    SunAlgorithm, UtcDateTime, PSA_2001, PSA_2020,
 };
 
 fn main() {

@@ -5,9 +5,7 @@
 
 use std::f64::consts::TAU;
 
-pub use physics_core::constants::{
-    G0, ISA_LAPSE, ISA_P0, ISA_T0, ISA_TROPOPAUSE, R_AIR, R_VAPOUR,
-};
+pub use physics_core::constants::{G0, ISA_LAPSE, ISA_P0, ISA_T0, ISA_TROPOPAUSE, R_AIR, R_VAPOUR};
 
 /// ISA temperature, eq 2.65: `T = T0 − hΛ` up to the tropopause (11 km), isothermal above it
 /// (ISO 2533; outside the thesis' range, kept so any altitude gives finite air).
@@ -202,7 +200,8 @@ mod tests {
         assert!((tmax - 267.5).abs() < 1e-9);
         assert!((tmax - tmin - 44.1).abs() < 1e-9);
         // Annual mean equals ISA at 6 km.
-        let mean: f64 = (0..365).map(|d| m.temperature(d as f64 + 0.5, TemperatureStatistic::Mean)).sum::<f64>() / 365.0;
+        let mean: f64 =
+            (0..365).map(|d| m.temperature(d as f64 + 0.5, TemperatureStatistic::Mean)).sum::<f64>() / 365.0;
         assert!((mean - 249.15).abs() < 0.01);
     }
 

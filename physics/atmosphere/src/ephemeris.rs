@@ -62,7 +62,6 @@ impl Clone for Ephemeris {
     }
 }
 
-
 impl Ephemeris {
     /// `spa_delta_t_s`: `Some(ΔT)` to tabulate SPA's geocentric quantities as well.
     pub fn new(spa_delta_t_s: Option<f64>) -> Self {
@@ -111,7 +110,8 @@ impl Ephemeris {
         let spa = self.spa_delta_t_s.map(|_| {
             // right ascension: unwrap the nodes around node k before interpolating
             let a1 = nodes[1][0];
-            let a = [a1 + wrap_pi(nodes[0][0] - a1), a1, a1 + wrap_pi(nodes[2][0] - a1), a1 + wrap_pi(nodes[3][0] - a1)];
+            let a =
+                [a1 + wrap_pi(nodes[0][0] - a1), a1, a1 + wrap_pi(nodes[2][0] - a1), a1 + wrap_pi(nodes[3][0] - a1)];
             SpaSlow {
                 right_ascension: w[0] * a[0] + w[1] * a[1] + w[2] * a[2] + w[3] * a[3],
                 declination: interp(1),
@@ -151,7 +151,9 @@ mod tests {
             worst_df = worst_df.max((s.distance_factor / df - 1.0).abs());
             let p = spa_topocentric(&sp, jd, &obs);
             let q = sun_position_spa(jd, &obs, 69.2);
-            worst_pos = worst_pos.max((p.elevation - q.elevation).abs()).max(wrap_pi(p.azimuth - q.azimuth).abs() * q.zenith.sin());
+            worst_pos = worst_pos
+                .max((p.elevation - q.elevation).abs())
+                .max(wrap_pi(p.azimuth - q.azimuth).abs() * q.zenith.sin());
         }
         assert!(worst_ang.to_degrees() < 1e-9, "alpha/delta/eqeq {:.3e} deg", worst_ang.to_degrees());
         assert!(worst_pos.to_degrees() < 1e-9, "position {:.3e} deg", worst_pos.to_degrees());

@@ -44,7 +44,14 @@ impl Default for GroundTemperatureModel {
 impl GroundTemperatureModel {
     /// Choose mean and seasonal amplitude so that the annual maximum is
     /// `t_max` and the minimum `t_min` for the given diurnal amplitudes.
-    pub fn fitted_to_extremes(t_max: f64, t_min: f64, a_summer: f64, a_winter: f64, peak_day: f64, peak_hour: f64) -> Self {
+    pub fn fitted_to_extremes(
+        t_max: f64,
+        t_min: f64,
+        a_summer: f64,
+        a_winter: f64,
+        peak_day: f64,
+        peak_hour: f64,
+    ) -> Self {
         let mean = 0.5 * (t_max + t_min - a_summer + a_winter);
         let a_s = t_max - mean - a_summer;
         Self {

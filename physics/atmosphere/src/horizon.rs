@@ -142,7 +142,9 @@ pub fn slant_column(species: Species, altitude_m: f64, zenith: f64, k: f64) -> O
         Species::Air | Species::Exponential { .. } => {
             let (f, h_scale): (Box<dyn Fn(f64) -> f64>, f64) = match species {
                 Species::Air => (Box::new(isa_full_density), 6000.0),
-                Species::Exponential { scale_height_m } => (Box::new(move |z: f64| (-z / scale_height_m).exp()), scale_height_m),
+                Species::Exponential { scale_height_m } => {
+                    (Box::new(move |z: f64| (-z / scale_height_m).exp()), scale_height_m)
+                }
                 Species::OzoneShell => unreachable!(),
             };
             let rtop = re + ATMOSPHERE_TOP_M;
@@ -267,7 +269,10 @@ mod tests {
     fn isa_full_matches_eqs_2_65_2_66_and_the_1976_tables() {
         for z in [0.0, 3000.0, 6000.0, 10_000.0] {
             let (p, t) = isa_full(z);
-            assert!((p / crate::air::isa_pressure(z) - 1.0).abs() < 1e-12 && (t - crate::air::isa_temperature(z)).abs() < 1e-9);
+            assert!(
+                (p / crate::air::isa_pressure(z) - 1.0).abs() < 1e-12
+                    && (t - crate::air::isa_temperature(z)).abs() < 1e-9
+            );
         }
         // US Standard Atmosphere 1976 (geopotential): 22 632 Pa at 11 km, 5474.9 Pa at 20 km,
         // 868.02 Pa at 32 km, 110.91 Pa at 47 km.
@@ -342,7 +347,9 @@ mod tests {
         assert!((m / chapman - 1.0).abs() < 2e-3, "{m} vs {chapman}");
         // Ozone shell: the airmass of a shell at 22 km is finite at the horizon.
         let mo = relative_airmass(Species::OzoneShell, 6000.0, FRAC_PI_2, 0.0).unwrap();
-        assert!((mo - 1.0 / (1.0 - ((EARTH_RADIUS_M + 6000.0) / (EARTH_RADIUS_M + 22_000.0)).powi(2)).sqrt()).abs() < 1e-9);
+        assert!(
+            (mo - 1.0 / (1.0 - ((EARTH_RADIUS_M + 6000.0) / (EARTH_RADIUS_M + 22_000.0)).powi(2)).sqrt()).abs() < 1e-9
+        );
     }
 
     #[test]
@@ -371,7 +378,11 @@ mod tests {
         // 1010 hPa / 10 °C; ISA sea level is 1013 hPa / 15 °C (factor 0.985).
         let bennett = |h: f64| 1.0 / (h + 7.31 / (h + 4.4)).to_radians().tan() * (1013.25 / 1010.0) * (283.0 / 288.15);
         for (h, tol) in [(45.0, 0.04), (10.0, 0.04), (2.0, 0.06), (0.0, 0.12)] {
-            eprintln!("h {h}: {:.3}′ (Bennett {:.3}′)", refraction_bending(0.0, (90.0f64 - h).to_radians()).unwrap().to_degrees() * 60.0, bennett(h));
+            eprintln!(
+                "h {h}: {:.3}′ (Bennett {:.3}′)",
+                refraction_bending(0.0, (90.0f64 - h).to_radians()).unwrap().to_degrees() * 60.0,
+                bennett(h)
+            );
             let r = refraction_bending(0.0, (90.0f64 - h).to_radians()).unwrap().to_degrees() * 60.0;
             assert!((r / bennett(h) - 1.0).abs() < tol, "h {h}: {r}′ vs {}′", bennett(h));
         }

@@ -12,10 +12,10 @@
 //! ```
 
 pub mod air;
+pub mod ephemeris;
 pub mod ground;
 pub mod horizon;
 pub mod infrared;
-pub mod ephemeris;
 pub mod orbit;
 pub mod rng;
 pub mod sky_cache;
@@ -27,11 +27,11 @@ pub mod sun;
 pub mod time;
 pub mod wind;
 
-pub use spectrum::{AerosolType, AirmassModel, CachedClearSky, ClearSkyIrradiance, ClearSkyModel, ClearSkyParams};
 pub use spa::{sun_position_spa, SpaObserver};
+pub use spectrum::{AerosolType, AirmassModel, CachedClearSky, ClearSkyIrradiance, ClearSkyModel, ClearSkyParams};
 pub use sun::{
-    sun_position_psa, sun_position_psa_corrected, sun_vector_global, PsaCoefficients, SunAlgorithm, SunPosition, PSA_2001,
-    PSA_2020,
+    sun_position_psa, sun_position_psa_corrected, sun_vector_global, PsaCoefficients, SunAlgorithm, SunPosition,
+    PSA_2001, PSA_2020,
 };
 pub use time::UtcDateTime;
 
@@ -199,9 +199,12 @@ impl Environment {
         let sky = sky_cache::shared_clear_sky(config.clear_sky, config.site.altitude_m, config.cache_step_deg);
         let h = config.site.altitude_m;
         let weibull = match config.wind {
-            WindModel::Weibull { seed, interval_s } => {
-                Some(WeibullWind::new(seed, config.wind_profile.mean_speed(h), config.wind_profile.sigma(h), interval_s))
-            }
+            WindModel::Weibull { seed, interval_s } => Some(WeibullWind::new(
+                seed,
+                config.wind_profile.mean_speed(h),
+                config.wind_profile.sigma(h),
+                interval_s,
+            )),
             _ => None,
         };
         let mut env = Self {
@@ -241,7 +244,11 @@ impl Environment {
         };
         if !matches!(config.air, AirModel::Seasonal { .. }) {
             let a = env.air_at(h, 1.0);
-            env.const_air = Some((a, infrared::sky_temperature(a.temperature_k, a.relative_humidity), env.ir_transmittance(a.pressure_pa)));
+            env.const_air = Some((
+                a,
+                infrared::sky_temperature(a.temperature_k, a.relative_humidity),
+                env.ir_transmittance(a.pressure_pa),
+            ));
         }
         env
     }
@@ -266,7 +273,12 @@ impl Environment {
             }
             AirModel::Fixed { temperature_k, pressure_pa } => (temperature_k, pressure_pa),
         };
-        AirState { temperature_k: t, pressure_pa: p, density: air::air_density(p, t), relative_humidity: self.config.relative_humidity }
+        AirState {
+            temperature_k: t,
+            pressure_pa: p,
+            density: air::air_density(p, t),
+            relative_humidity: self.config.relative_humidity,
+        }
     }
 
     /// Wind speed (m/s) at altitude and time (s after the epoch).
@@ -326,7 +338,11 @@ impl Environment {
             Some(c) => c,
             None => {
                 let a = self.air_at(h, doy);
-                (a, infrared::sky_temperature(a.temperature_k, a.relative_humidity), self.ir_transmittance(a.pressure_pa))
+                (
+                    a,
+                    infrared::sky_temperature(a.temperature_k, a.relative_humidity),
+                    self.ir_transmittance(a.pressure_pa),
+                )
             }
         };
         let mut elevation = sun.elevation;

@@ -26,7 +26,8 @@ fn cache() -> &'static Mutex<Vec<Entry>> {
 
 /// The table of `params` at `altitude_m` with zenith step `step_deg`, built on first use.
 pub fn shared_clear_sky(params: ClearSkyParams, altitude_m: f64, step_deg: f64) -> Arc<CachedClearSky> {
-    let key = |e: &Entry| e.params == params && e.altitude_bits == altitude_m.to_bits() && e.step_bits == step_deg.to_bits();
+    let key =
+        |e: &Entry| e.params == params && e.altitude_bits == altitude_m.to_bits() && e.step_bits == step_deg.to_bits();
     // a panic elsewhere while holding the lock leaves the list intact: keep using it
     let lock = || cache().lock().unwrap_or_else(|p| p.into_inner());
     if let Some(e) = lock().iter().find(|e| key(e)) {
@@ -39,7 +40,12 @@ pub fn shared_clear_sky(params: ClearSkyParams, altitude_m: f64, step_deg: f64) 
         if c.len() >= CAPACITY {
             c.remove(0);
         }
-        c.push(Entry { params, altitude_bits: altitude_m.to_bits(), step_bits: step_deg.to_bits(), table: table.clone() });
+        c.push(Entry {
+            params,
+            altitude_bits: altitude_m.to_bits(),
+            step_bits: step_deg.to_bits(),
+            table: table.clone(),
+        });
     }
     table
 }

@@ -79,11 +79,9 @@ pub fn mean_sidereal_time(jd_ut: f64) -> f64 {
     // for the integer part of d, so split d to keep the full precision.
     let di = d.floor();
     let df = d - di;
-    let deg = 280.460_618_37
-        + wrap_to(0.985_647_366_29 * di, 360.0)
-        + 360.985_647_366_29 * df
-        + 0.000_387_933 * jc * jc
-        - jc * jc * jc / 38_710_000.0;
+    let deg =
+        280.460_618_37 + wrap_to(0.985_647_366_29 * di, 360.0) + 360.985_647_366_29 * df + 0.000_387_933 * jc * jc
+            - jc * jc * jc / 38_710_000.0;
     wrap_to(deg, 360.0).to_radians()
 }
 
@@ -326,9 +324,9 @@ mod tests {
             let jd = 2_451_545.0 + k as f64 * 377.123_456;
             let d = jd - 2_451_545.0;
             let jc = d / 36_525.0;
-            let direct =
-                (280.460_618_37 + 360.985_647_366_29 * d + 0.000_387_933 * jc * jc - jc * jc * jc / 38_710_000.0)
-                    .rem_euclid(360.0);
+            let direct = (280.460_618_37 + 360.985_647_366_29 * d + 0.000_387_933 * jc * jc
+                - jc * jc * jc / 38_710_000.0)
+                .rem_euclid(360.0);
             let diff = (mean_sidereal_time(jd).to_degrees() - direct + 180.0).rem_euclid(360.0) - 180.0;
             assert!(diff.abs() < 1e-8, "{jd}: {diff}");
         }

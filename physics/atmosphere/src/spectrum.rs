@@ -449,12 +449,19 @@ impl ClearSkyModel {
                 if zenith_deg >= 90.0 {
                     return None;
                 }
-                Some([ac::RAYLEIGH, ac::AEROSOL, ac::WATER_VAPOUR, ac::OZONE, ac::OXYGEN].map(|c| airmass_eq_2_42(zenith_deg, &c)))
+                Some(
+                    [ac::RAYLEIGH, ac::AEROSOL, ac::WATER_VAPOUR, ac::OZONE, ac::OXYGEN]
+                        .map(|c| airmass_eq_2_42(zenith_deg, &c)),
+                )
             }
             AirmassModel::SlantPath => {
                 // The Earth's surface is taken at sea level for the ray geometry (terrain ignored).
                 let species = airmass_species(&self.params);
-                let (h, v) = if ground { (self.ground_altitude_m, &self.vertical_columns[1]) } else { (self.altitude_m, &self.vertical_columns[0]) };
+                let (h, v) = if ground {
+                    (self.ground_altitude_m, &self.vertical_columns[1])
+                } else {
+                    (self.altitude_m, &self.vertical_columns[0])
+                };
                 let z = zenith_deg.to_radians();
                 let z = if self.params.refraction { crate::horizon::apparent_zenith(h, z)? } else { z };
                 let mut m = [0.0; 5];
@@ -477,7 +484,14 @@ impl ClearSkyModel {
     /// `m` = airmasses `[Rayleigh, aerosol, water vapour, ozone, mixed]`. Below the horizontal
     /// (`cos Z ≤ 0`, possible from altitude) only the direct beam remains: the SPECTRL2 diffuse
     /// terms carry the factor `cos Z` and vanish continuously at Z = 90°.
-    fn column_sums(&self, col: &Column, zenith_deg: f64, m: [f64; 5], rg: f64, mut ghi_out: Option<&mut Vec<f64>>) -> (f64, f64) {
+    fn column_sums(
+        &self,
+        col: &Column,
+        zenith_deg: f64,
+        m: [f64; 5],
+        rg: f64,
+        mut ghi_out: Option<&mut Vec<f64>>,
+    ) -> (f64, f64) {
         let [mr, ma, mw, mo, mu] = m;
         let cosz = zenith_deg.to_radians().cos().max(0.0);
         let fs = 1.0 - 0.5 * ((self.afs + self.bfs * cosz) * cosz).exp();
@@ -581,11 +595,8 @@ impl CachedClearSky {
         let d = 1e-3;
         let a = model.evaluate((90.0 - d - 1e-9f64).to_radians(), 1.0);
         let b = model.evaluate((90.0 - 1e-9f64).to_radians(), 1.0);
-        let slope_end = [
-            (b.direct_normal - a.direct_normal) / d,
-            (b.diffuse - a.diffuse) / d,
-            (b.reflected - a.reflected) / d,
-        ];
+        let slope_end =
+            [(b.direct_normal - a.direct_normal) / d, (b.diffuse - a.diffuse) / d, (b.reflected - a.reflected) / d];
         let mut y = Vec::with_capacity(n + 1 + offset);
         for k in (1..=offset).rev() {
             y.push(base[k]);
@@ -601,7 +612,16 @@ impl CachedClearSky {
                 [r.direct_normal, r.diffuse, r.reflected]
             })
             .collect();
-        Self { step_deg, inv_step: 1.0 / step_deg, offset, y, m, etr_1au: model.extraterrestrial_band_1au(), tail, zenith_limit_deg }
+        Self {
+            step_deg,
+            inv_step: 1.0 / step_deg,
+            offset,
+            y,
+            m,
+            etr_1au: model.extraterrestrial_band_1au(),
+            tail,
+            zenith_limit_deg,
+        }
     }
 
     /// Interpolated irradiances for true zenith `zenith` (rad).
@@ -618,7 +638,12 @@ impl CachedClearSky {
             let t = (x - i as f64).min(1.0);
             let (a, b) = (&self.tail[i], &self.tail[i + 1]);
             let f = |k: usize| ((1.0 - t) * a[k] + t * b[k]).max(0.0) * distance_factor;
-            return ClearSkyIrradiance { direct_normal: f(0), diffuse: f(1), reflected: f(2), extraterrestrial_band: etr };
+            return ClearSkyIrradiance {
+                direct_normal: f(0),
+                diffuse: f(1),
+                reflected: f(2),
+                extraterrestrial_band: etr,
+            };
         }
         let x = zd * self.inv_step;
         let i = (x as usize).min(self.y.len() - self.offset - 2) + self.offset;
@@ -795,8 +820,15 @@ mod tests {
     fn effective_albedo_reproducing_table_5_4_reflected_irradiance() {
         let (z, df) = midsummer_noon();
         let at = |albedo: f64, multiple: bool| {
-            ClearSkyModel::new(ClearSkyParams { ground_albedo: albedo, sky_ground_multiple_reflection: multiple, ..Default::default() }, 6000.0)
-                .evaluate(z, df)
+            ClearSkyModel::new(
+                ClearSkyParams {
+                    ground_albedo: albedo,
+                    sky_ground_multiple_reflection: multiple,
+                    ..Default::default()
+                },
+                6000.0,
+            )
+            .evaluate(z, df)
         };
         let (mut lo, mut hi) = (0.0, 0.2);
         assert!(at(hi, true).reflected > 17.42);

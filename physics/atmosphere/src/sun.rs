@@ -119,7 +119,6 @@ impl Default for SunAlgorithm {
     }
 }
 
-
 /// PSA Sun position for Julian date `jd` (UT) at geodetic `latitude` and
 /// `longitude` (radians, East positive), with coefficients `c`
 /// (use [`PSA_2020`] for 2020–2050).
@@ -175,11 +174,8 @@ fn psa_core(jd: f64, latitude: f64, longitude: f64, c: &PsaCoefficients, correct
     let omega = c[0] + c[1] * n;
     let mean_longitude = c[2] + c[3] * n;
     let mean_anomaly = c[4] + c[5] * n;
-    let ecl_long = mean_longitude
-        + c[6] * mean_anomaly.sin()
-        + c[7] * (2.0 * mean_anomaly).sin()
-        + c[8]
-        + c[9] * omega.sin();
+    let ecl_long =
+        mean_longitude + c[6] * mean_anomaly.sin() + c[7] * (2.0 * mean_anomaly).sin() + c[8] + c[9] * omega.sin();
     let obliquity = c[10] + c[11] * n + c[12] * omega.cos();
     let t_centuries = n / 36_525.0;
     let (ecl_long, equation_of_equinoxes) = if corrected {

@@ -40,10 +40,7 @@ impl UtcDateTime {
         let m = self.month as i64;
         let d = self.day as i64;
         let a = (m - 14) / 12; // truncating division, as in C
-        (1461 * (y + 4800 + a)) / 4 + (367 * (m - 2 - 12 * a)) / 12
-            - (3 * ((y + 4900 + a) / 100)) / 4
-            + d
-            - 32075
+        (1461 * (y + 4800 + a)) / 4 + (367 * (m - 2 - 12 * a)) / 12 - (3 * ((y + 4900 + a) / 100)) / 4 + d - 32075
     }
 
     /// Decimal hours of the day (UTC).

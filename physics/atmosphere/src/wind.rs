@@ -65,11 +65,14 @@ impl Default for WindProfile {
 impl WindProfile {
     /// Mean wind speed (m/s) at altitude (m).
     pub fn mean_speed(&self, altitude_m: f64) -> f64 {
-        let pl = |h: f64| self.reference_speed * (h.max(self.surface_height_m) / self.reference_altitude_m).powf(self.exponent);
+        let pl = |h: f64| {
+            self.reference_speed * (h.max(self.surface_height_m) / self.reference_altitude_m).powf(self.exponent)
+        };
         if altitude_m <= self.jet_altitude_m {
             pl(altitude_m)
         } else {
-            pl(self.jet_altitude_m) * (1.0 - (altitude_m - self.jet_altitude_m) / self.decay_length_m).max(self.min_fraction)
+            pl(self.jet_altitude_m)
+                * (1.0 - (altitude_m - self.jet_altitude_m) / self.decay_length_m).max(self.min_fraction)
         }
     }
 

@@ -78,7 +78,8 @@ fn seasonal_air_and_variable_wind_options() {
     let no_gust = Environment::new(EnvironmentConfig { gust: None, ..cfg }, UtcDateTime::new(2026, 8, 1, 0, 0, 0.0));
     assert!((env.wind_speed_at(6000.0, 1060.0) - no_gust.wind_speed_at(6000.0, 1060.0) - 10.5).abs() < 1e-9);
     // Refraction raises the reported elevation by ~0.5'/ at high sun at 6 km.
-    let plain = Environment::new(EnvironmentConfig { apply_refraction: false, ..cfg }, UtcDateTime::new(2026, 8, 1, 0, 0, 0.0));
+    let plain =
+        Environment::new(EnvironmentConfig { apply_refraction: false, ..cfg }, UtcDateTime::new(2026, 8, 1, 0, 0, 0.0));
     let d = (o.sun_elevation - plain.evaluate(43_200.0).sun_elevation).to_degrees();
     assert!(d > 0.0 && d < 0.01, "{d}");
     // Air along the tether: density decreases with altitude.

@@ -92,7 +92,8 @@ fn sunrise_and_sunset_from_6km_match_the_dip_formula() {
     let set_sea = crossing(19.0 * 3600.0, 23.0 * 3600.0, |t| e.evaluate(t).sun_elevation > -SOLAR_ANGULAR_RADIUS);
     let gain = (set - rise) - (set_sea - day_sea);
     // Hour angle advances 360° per (solar) day.
-    let expected = 2.0 * (h_of(-dip - SOLAR_ANGULAR_RADIUS) - h_of(-SOLAR_ANGULAR_RADIUS)) / (std::f64::consts::TAU / 86_400.0);
+    let expected =
+        2.0 * (h_of(-dip - SOLAR_ANGULAR_RADIUS) - h_of(-SOLAR_ANGULAR_RADIUS)) / (std::f64::consts::TAU / 86_400.0);
     eprintln!(
         "6 km: sunrise {:.0} s ({}), sunset {:.0} s ({}), day longer by {:.0} s (formula {:.0} s)",
         rise,

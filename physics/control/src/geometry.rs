@@ -95,7 +95,7 @@ impl LocalAxes {
     pub fn from_tether(a: V3) -> Self {
         let a = normalize(a);
         let theta_x = -a[1].clamp(-1.0, 1.0).asin(); // eq 4.6
-        // eq 4.7: arcsin(a_x/√(1−a_y²)) = arccos(a_z/√(1−a_y²)); atan2 covers every quadrant.
+                                                     // eq 4.7: arcsin(a_x/√(1−a_y²)) = arccos(a_z/√(1−a_y²)); atan2 covers every quadrant.
         let theta_y = a[0].atan2(a[2]);
         Self::from_angles(theta_x, theta_y)
     }
@@ -342,7 +342,9 @@ mod tests {
             let a = rng.unit();
             let ax = LocalAxes::from_tether(a);
             assert!(close(ax.a, a, 1e-14), "{a:?} {:?}", ax.a);
-            assert!(dot(ax.a, ax.e0).abs() < 1e-15 && dot(ax.a, ax.p0).abs() < 1e-15 && dot(ax.e0, ax.p0).abs() < 1e-15);
+            assert!(
+                dot(ax.a, ax.e0).abs() < 1e-15 && dot(ax.a, ax.p0).abs() < 1e-15 && dot(ax.e0, ax.p0).abs() < 1e-15
+            );
             assert!((norm(ax.e0) - 1.0).abs() < 1e-15 && (norm(ax.p0) - 1.0).abs() < 1e-15);
             // right-handed (p0, e0, a)
             assert!(close(cross(ax.p0, ax.e0), ax.a, 1e-14));
@@ -391,7 +393,9 @@ mod tests {
             let ax = LocalAxes::from_tether(rng.tether());
             let s = rng.unit();
             let r = Actuation { azimuth: rng.range(-20.0, 20.0), elevation: rng.range(-7.0, 7.0) };
-            for sol in [exact_actuation(&ax, s), exact_actuation_near(&ax, s, r, false), exact_actuation_near(&ax, s, r, true)] {
+            for sol in
+                [exact_actuation(&ax, s), exact_actuation_near(&ax, s, r, false), exact_actuation_near(&ax, s, r, true)]
+            {
                 let p = ax.pointing_vector(sol.azimuth, sol.elevation);
                 worst = worst.max(norm(sub(p, s)));
             }
@@ -469,7 +473,11 @@ mod tests {
             }
             let (ua, ue) = (rng.range(-1.0, 1.0), rng.range(-1.0, 1.0));
             let f = |d: f64| {
-                let s = [(ap + ua * d).cos() * (ep + ue * d).cos(), (ap + ua * d).sin() * (ep + ue * d).cos(), (ep + ue * d).sin()];
+                let s = [
+                    (ap + ua * d).cos() * (ep + ue * d).cos(),
+                    (ap + ua * d).sin() * (ep + ue * d).cos(),
+                    (ep + ue * d).sin(),
+                ];
                 let ex = exact_actuation_near(&ax, s, at, false);
                 let sm = small_angle_actuation_increment(&ax, at, ua * d, ue * d);
                 ((ex.azimuth - at.azimuth) - sm.azimuth).abs() + ((ex.elevation - at.elevation) - sm.elevation).abs()

@@ -26,7 +26,9 @@
 //! The azimuth is unwrapped to within π of the reference (the measured azimuth), see
 //! [`crate::geometry::exact_actuation_near`].
 
-use crate::geometry::{add, angle_between, cross, dot, norm, normalize, scale, sub, unwrap_near, wrap_pi, Actuation, LocalAxes, V3};
+use crate::geometry::{
+    add, angle_between, cross, dot, norm, normalize, scale, sub, unwrap_near, wrap_pi, Actuation, LocalAxes, V3,
+};
 use std::f64::consts::PI;
 
 /// Earth's sidereal rotation rate (rad/s).
@@ -202,7 +204,7 @@ mod tests {
         for k in -3600..=3600 {
             let tk = k as f64 * 0.5;
             let h = EARTH_ROTATION_RATE * tk; // hour angle
-            // equatorial → horizontal
+                                              // equatorial → horizontal
             let (sd, cd) = dec.sin_cos();
             let (sl, cl) = lat.sin_cos();
             let el = (sl * sd + cl * cd * h.cos()).asin();
@@ -260,7 +262,11 @@ mod tests {
             assert!(err <= TRACKING_TOLERANCE * 1.001, "error {}", err.to_degrees());
             if miss < 0.1f64.to_radians() {
                 assert!(r.rate > 0.97 * req.rate);
-                assert!((r.acceleration / req.acceleration - 1.0).abs() < 0.25, "{}", r.acceleration / req.acceleration);
+                assert!(
+                    (r.acceleration / req.acceleration - 1.0).abs() < 0.25,
+                    "{}",
+                    r.acceleration / req.acceleration
+                );
             }
         }
         // exact tracking for the overhead pass is far faster
@@ -274,8 +280,13 @@ mod tests {
         // Table 4.1: 1.22e-1 deg/s, 1.67e-4 deg/s^2, 93.6 N m, 200 mW.
         let v = EARTH_ROTATION_RATE * 23.44f64.to_radians().cos();
         let r = azimuth_requirement_for_pass(v, TRACKING_TOLERANCE, AEROSTAT_INERTIA);
-        println!("Table 4.1 azimuth (analytic): {:.4} deg/s, {:.4e} deg/s^2, {:.1} N m, {:.0} mW",
-            r.rate.to_degrees(), r.acceleration.to_degrees(), r.torque, r.power * 1e3);
+        println!(
+            "Table 4.1 azimuth (analytic): {:.4} deg/s, {:.4e} deg/s^2, {:.1} N m, {:.0} mW",
+            r.rate.to_degrees(),
+            r.acceleration.to_degrees(),
+            r.torque,
+            r.power * 1e3
+        );
         assert!((r.rate.to_degrees() - 0.122).abs() < 0.003);
         assert!((r.acceleration.to_degrees() / 1.67e-4 - 1.0).abs() < 0.03);
         assert!((r.torque / 93.6 - 1.0).abs() < 0.03);

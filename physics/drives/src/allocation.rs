@@ -31,8 +31,10 @@ impl Default for AllocationParams {
 
 impl AllocationParams {
     pub fn validate(&self) -> Result<(), String> {
-        if !(self.wheel_only_below.is_finite() && self.fans_only_above.is_finite()
-            && self.wheel_only_below >= 0.0 && self.fans_only_above > self.wheel_only_below)
+        if !(self.wheel_only_below.is_finite()
+            && self.fans_only_above.is_finite()
+            && self.wheel_only_below >= 0.0
+            && self.fans_only_above > self.wheel_only_below)
         {
             return Err(format!(
                 "allocation thresholds {} / {} N m must satisfy 0 <= wheel_only_below < fans_only_above",
@@ -73,7 +75,11 @@ pub fn fan_setpoints(tau: f64, fan: &FanParams) -> (f64, f64) {
     } else {
         (fan.propeller.speed_for_thrust(f_min + f).min(fan.max_speed), fan.min_speed)
     };
-    if tau > 0.0 { (push, oppose) } else { (oppose, push) }
+    if tau > 0.0 {
+        (push, oppose)
+    } else {
+        (oppose, push)
+    }
 }
 
 /// Everything the allocation decides for one demand.

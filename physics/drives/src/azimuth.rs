@@ -27,8 +27,8 @@ use crate::fan::{FanParams, FanState};
 use crate::wheel::WheelParams;
 use crate::zoh::{Zoh, ZohCache};
 use nalgebra::{Matrix2, Matrix2x1, Matrix3, Matrix4, Matrix4x2, SMatrix, SVector, Vector1, Vector2, Vector3, Vector4};
-use std::sync::Arc;
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum AzimuthMode {
@@ -99,17 +99,24 @@ impl AzimuthDriveParams {
         let (km, bw, b) = (m.torque_constant, m.damping, self.damping);
         let s = 1.0 / jw + 1.0 / j;
         let a = Matrix4::new(
-            0.0, 1.0, 0.0, 0.0,
-            0.0, -b / j, bw / j, -km / j,
-            0.0, b / j, -bw * s, km * s,
-            0.0, 0.0, -m.emf_constant / m.inductance, -m.resistance / m.inductance,
+            0.0,
+            1.0,
+            0.0,
+            0.0,
+            0.0,
+            -b / j,
+            bw / j,
+            -km / j,
+            0.0,
+            b / j,
+            -bw * s,
+            km * s,
+            0.0,
+            0.0,
+            -m.emf_constant / m.inductance,
+            -m.resistance / m.inductance,
         );
-        let bm = Matrix4x2::new(
-            0.0, 0.0,
-            0.0, 1.0 / j,
-            0.0, -1.0 / j,
-            1.0 / m.inductance, 0.0,
-        );
+        let bm = Matrix4x2::new(0.0, 0.0, 0.0, 1.0 / j, 0.0, -1.0 / j, 1.0 / m.inductance, 0.0);
         (a, bm)
     }
 }
@@ -222,7 +229,12 @@ impl AzimuthDrive {
             params,
             state,
             command: AzimuthCommand::default(),
-            caches: Caches { rigid: ZohCache::default(), wheel: ZohCache::default(), fan: ZohCache::default(), linear: LinearMaps::default() },
+            caches: Caches {
+                rigid: ZohCache::default(),
+                wheel: ZohCache::default(),
+                fan: ZohCache::default(),
+                linear: LinearMaps::default(),
+            },
             linear_map: true,
             exponentials: 0,
             linear_substeps: 0,
@@ -434,9 +446,15 @@ impl AzimuthDrive {
         let g = 1.0 / (tf + hs);
         let fp = fz.phi;
         let step = Matrix3::new(
-            fp[(0, 0)], fp[(0, 1)], 0.0,
-            fp[(1, 0)], fp[(1, 1)], 0.0,
-            (fp[(0, 0)] - 1.0) * g, fp[(0, 1)] * g, tf * g,
+            fp[(0, 0)],
+            fp[(0, 1)],
+            0.0,
+            fp[(1, 0)],
+            fp[(1, 1)],
+            0.0,
+            (fp[(0, 0)] - 1.0) * g,
+            fp[(0, 1)] * g,
+            tf * g,
         );
         let mut fan = Matrix3::identity();
         for _ in 0..len {
@@ -561,7 +579,8 @@ fn wheel_voltage_coefficients(w: &WheelParams) -> (f64, f64) {
 fn fan_stays_idle(f: &FanState, p: &FanParams) -> bool {
     let m = &p.motor;
     let alpha = m.emf_constant / m.torque_constant;
-    let bound = (f.motor_speed * f.motor_speed + m.inductance * f.current * f.current / (alpha * p.total_inertia())).sqrt()
+    let bound = (f.motor_speed * f.motor_speed + m.inductance * f.current * f.current / (alpha * p.total_inertia()))
+        .sqrt()
         * (1.0 + 1e-9);
     let no_thrust = bound / p.gear_ratio < p.propeller.cut_in_speed();
     let limited = p.current_limit.is_finite() && p.current_limit > 0.0;
@@ -639,7 +658,8 @@ mod tests {
         // the wheel is accelerating in the opposite sense to the torque it gives the aerostat
         assert!(d.state.wheel_speed < 0.0);
         // the aerostat's rate follows the delivered impulse: J ω_a + J_w (ω_a + ω_w) = ∫τ_ext = 0
-        let l = d.params.inertia * d.state.rate + d.params.wheel.rotating_inertia() * (d.state.rate + d.state.wheel_speed);
+        let l =
+            d.params.inertia * d.state.rate + d.params.wheel.rotating_inertia() * (d.state.rate + d.state.wheel_speed);
         assert!(l.abs() < 1e-9 * d.params.inertia * d.state.rate.abs(), "{l}");
     }
 
@@ -676,7 +696,11 @@ mod tests {
             assert!(t - t_unload < 120.0, "never stopped");
         }
         // stopped (the restart within the same step has moved it by at most τ h / J_w)
-        assert!(d.state.wheel_speed.abs() <= wp.stop_speed + demand * h / wp.rotating_inertia(), "{}", d.state.wheel_speed);
+        assert!(
+            d.state.wheel_speed.abs() <= wp.stop_speed + demand * h / wp.rotating_inertia(),
+            "{}",
+            d.state.wheel_speed
+        );
         let stop_time = t - t_unload;
         assert!(stop_time > 5.0 && stop_time < 60.0, "{stop_time}");
         // restart: the wheel takes the demand back and spins up again
@@ -717,7 +741,17 @@ mod tests {
     fn communication_step_does_not_matter() {
         let mut a = drive(AzimuthMode::FansAndWheel);
         let mut b = a.clone();
-        let schedule = |t: f64| if t < 5.0 { 5000.0 } else if t < 10.0 { 165.0 } else if t < 20.0 { -60.0 } else { -400.0 };
+        let schedule = |t: f64| {
+            if t < 5.0 {
+                5000.0
+            } else if t < 10.0 {
+                165.0
+            } else if t < 20.0 {
+                -60.0
+            } else {
+                -400.0
+            }
+        };
         for k in 0..300 {
             let t = k as f64 * 0.1;
             let tau = schedule(t);
@@ -773,7 +807,11 @@ mod tests {
             assert_eq!(x.unloading, y.unloading, "t {t}");
             assert_eq!(x.unload_count, y.unload_count, "t {t}");
             let (c, e) = (fast.command, slow.command);
-            assert_eq!((c.wheel_torque, c.fan_torque, c.fan1_setpoint, c.fan2_setpoint), (e.wheel_torque, e.fan_torque, e.fan1_setpoint, e.fan2_setpoint), "t {t}");
+            assert_eq!(
+                (c.wheel_torque, c.fan_torque, c.fan1_setpoint, c.fan2_setpoint),
+                (e.wheel_torque, e.fan_torque, e.fan1_setpoint, e.fan2_setpoint),
+                "t {t}"
+            );
             assert!((c.wheel_voltage - e.wheel_voltage).abs() <= 1e-9 * e.wheel_voltage.abs().max(1.0), "t {t}");
             for (u, v, scale) in [
                 (x.azimuth, y.azimuth, 1.0),

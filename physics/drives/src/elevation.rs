@@ -56,20 +56,22 @@ impl ElevationDriveParams {
         let j = self.equivalent_inertia();
         let m = &self.motor;
         Matrix3::new(
-            0.0, 1.0, 0.0,
-            0.0, -self.equivalent_damping() / j, self.motor_count * self.gear_ratio * m.torque_constant / j,
-            0.0, -self.gear_ratio * m.emf_constant / m.inductance, -m.resistance / m.inductance,
+            0.0,
+            1.0,
+            0.0,
+            0.0,
+            -self.equivalent_damping() / j,
+            self.motor_count * self.gear_ratio * m.torque_constant / j,
+            0.0,
+            -self.gear_ratio * m.emf_constant / m.inductance,
+            -m.resistance / m.inductance,
         )
     }
 
     /// Input matrix of eq 4.43 for u = [v, τ_E]: the voltage drives the armature current, the
     /// external torque τ_E acts on the load in the +θ direction (the sign of eq 4.43).
     pub fn b_matrix(&self) -> Matrix3x2<f64> {
-        Matrix3x2::new(
-            0.0, 0.0,
-            0.0, 1.0 / self.equivalent_inertia(),
-            1.0 / self.motor.inductance, 0.0,
-        )
+        Matrix3x2::new(0.0, 0.0, 0.0, 1.0 / self.equivalent_inertia(), 1.0 / self.motor.inductance, 0.0)
     }
 
     /// Checks that the parameters describe a physical drive.
@@ -89,7 +91,9 @@ impl ElevationDriveParams {
                 return Err(format!("{name} = {v} must be positive"));
             }
         }
-        for (name, v) in [("motor inertia", m.inertia), ("motor damping", m.damping), ("load_damping", self.load_damping)] {
+        for (name, v) in
+            [("motor inertia", m.inertia), ("motor damping", m.damping), ("load_damping", self.load_damping)]
+        {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(format!("{name} = {v} must be non-negative"));
             }
@@ -192,7 +196,8 @@ mod tests {
                 b.step(0.01, v, 1.0e4);
             }
         }
-        for (x, y) in [(a.state.angle, b.state.angle), (a.state.rate, b.state.rate), (a.state.current, b.state.current)] {
+        for (x, y) in [(a.state.angle, b.state.angle), (a.state.rate, b.state.rate), (a.state.current, b.state.current)]
+        {
             assert!((x - y).abs() <= 1e-9 * x.abs().max(1e-12), "{x} vs {y}");
         }
     }
@@ -207,7 +212,8 @@ mod tests {
         }
         let m = p.motor;
         let kg = p.gear_ratio;
-        let w = 48.0 / (kg * m.emf_constant + m.resistance * p.equivalent_damping() / (p.motor_count * kg * m.torque_constant));
+        let w = 48.0
+            / (kg * m.emf_constant + m.resistance * p.equivalent_damping() / (p.motor_count * kg * m.torque_constant));
         assert!((d.state.rate - w).abs() / w < 1e-9, "{} vs {w}", d.state.rate);
         // about 1.28 deg/s at the load
         assert!((w.to_degrees() - 1.28).abs() < 0.02, "{}", w.to_degrees());

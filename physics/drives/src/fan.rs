@@ -172,8 +172,10 @@ impl FanParams {
         let m = &self.motor;
         let j = self.total_inertia();
         nalgebra::Matrix2::new(
-            -self.total_damping() / j, m.torque_constant / j,
-            -m.emf_constant / m.inductance, -m.resistance / m.inductance,
+            -self.total_damping() / j,
+            m.torque_constant / j,
+            -m.emf_constant / m.inductance,
+            -m.resistance / m.inductance,
         )
     }
 

@@ -72,8 +72,7 @@ impl DcMotor {
     /// Steady-state speed at voltage `v` with no load torque (rad/s): from 4.35–4.36 with
     /// di/dt = dω/dt = 0, ω = K_m v / (R b + K_m K_ε).
     pub fn no_load_speed(&self, v: f64) -> f64 {
-        self.torque_constant * v
-            / (self.resistance * self.damping + self.torque_constant * self.emf_constant)
+        self.torque_constant * v / (self.resistance * self.damping + self.torque_constant * self.emf_constant)
     }
 }
 

@@ -115,7 +115,11 @@ impl WheelParams {
                 return Err(format!("{name} = {v} must be positive"));
             }
         }
-        for (name, v) in [("wheel motor inertia", m.inertia), ("wheel motor damping", m.damping), ("wheel stop speed", self.stop_speed)] {
+        for (name, v) in [
+            ("wheel motor inertia", m.inertia),
+            ("wheel motor damping", m.damping),
+            ("wheel stop speed", self.stop_speed),
+        ] {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(format!("{name} = {v} must be non-negative"));
             }

@@ -77,7 +77,11 @@ impl<const N: usize, const M: usize> PartialEq for ZohCache<N, M> {
 
 impl<const N: usize, const M: usize> ZohCache<N, M> {
     /// The discretisation for step `h`, and whether it had to be computed (from `system()`).
-    pub fn get(&mut self, h: f64, system: impl FnOnce() -> (SMatrix<f64, N, N>, SMatrix<f64, N, M>)) -> (&Zoh<N, M>, bool) {
+    pub fn get(
+        &mut self,
+        h: f64,
+        system: impl FnOnce() -> (SMatrix<f64, N, N>, SMatrix<f64, N, M>),
+    ) -> (&Zoh<N, M>, bool) {
         let hit = |e: &Option<Zoh<N, M>>| matches!(e, Some(z) if z.step == h);
         if !hit(&self.entries[self.last]) {
             match self.entries.iter().position(hit) {

@@ -13,7 +13,14 @@ fn time(name: &str, cfg: ArrayConfig) {
     for k in 0..n {
         // Sweep β_s over [0, π] so every lighting case and shadow branch is hit.
         let b = std::f64::consts::PI * (k % 1000) as f64 / 999.0;
-        let p = g.power(black_box(1000.0), black_box(80.0), black_box(30.0), black_box(b), black_box(std::f64::consts::PI - b), T0_K);
+        let p = g.power(
+            black_box(1000.0),
+            black_box(80.0),
+            black_box(30.0),
+            black_box(b),
+            black_box(std::f64::consts::PI - b),
+            T0_K,
+        );
         acc += p.total_w;
     }
     let dt = t.elapsed().as_secs_f64() / n as f64;

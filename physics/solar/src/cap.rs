@@ -139,17 +139,13 @@ pub fn projected_lit_area_appendix(a: f64, beta: f64, rel_tol: f64) -> f64 {
             let (_, spa, u) = phi_a_parts(a, beta, sa, ca, sb, cb);
             let phia = PI - u;
             let j = remainder_integral(beta, PI - phia, PI + phia, rel_tol);
-            0.5 * (2.0 * sb * spa * (a - 0.5 * (2.0 * a).sin())
-                + 2.0 * cb * ((PI - phia) * sa * sa + phia)
-                - sb * j)
+            0.5 * (2.0 * sb * spa * (a - 0.5 * (2.0 * a).sin()) + 2.0 * cb * ((PI - phia) * sa * sa + phia) - sb * j)
         }
         LightingCase::NearSideLit => {
             let (_, spa, u) = phi_a_parts(a, beta, sa, ca, sb, cb);
             let phia = PI - u;
             let j = remainder_integral(beta, -PI + phia, PI - phia, rel_tol);
-            0.5 * (2.0 * sb * spa * (a - 0.5 * (2.0 * a).sin())
-                - 2.0 * (PI - phia) * cb * ca * ca
-                + sb * j)
+            0.5 * (2.0 * sb * spa * (a - 0.5 * (2.0 * a).sin()) - 2.0 * (PI - phia) * cb * ca * ca + sb * j)
         }
     }
 }

@@ -114,10 +114,13 @@ mod tests {
         assert_eq!(element_view_factors(-1.0), (1.0, 0.0)); // facing up: all sky
         assert_eq!(element_view_factors(1.0), (0.0, 1.0)); // facing down: all ground
         assert_eq!(element_view_factors(0.0), (0.5, 0.5)); // vertical wall
-        // Thesis clipping credits an up-facing element with half the ground light.
+                                                           // Thesis clipping credits an up-facing element with half the ground light.
         assert_eq!(element_irradiance(DiffuseModel::ViewFactor, 30.0, 100.0, -1.0), 30.0);
         assert_eq!(element_irradiance(DiffuseModel::Thesis, 30.0, 100.0, -1.0), 65.0);
-        assert_eq!(element_irradiance(DiffuseModel::Thesis, 30.0, 100.0, 0.4), element_irradiance(DiffuseModel::ViewFactor, 30.0, 100.0, 0.4));
+        assert_eq!(
+            element_irradiance(DiffuseModel::Thesis, 30.0, 100.0, 0.4),
+            element_irradiance(DiffuseModel::ViewFactor, 30.0, 100.0, 0.4)
+        );
     }
 
     #[test]
@@ -187,6 +190,9 @@ mod tests {
         }
         // Beyond it they differ, the thesis model always crediting more light when I_R > I_S.
         let b = FRAC_PI_2 - a + 0.05;
-        assert!(cap_irradiance(DiffuseModel::Thesis, a, b, 30.0, 160.0) > cap_irradiance(DiffuseModel::ViewFactor, a, b, 30.0, 160.0));
+        assert!(
+            cap_irradiance(DiffuseModel::Thesis, a, b, 30.0, 160.0)
+                > cap_irradiance(DiffuseModel::ViewFactor, a, b, 30.0, 160.0)
+        );
     }
 }

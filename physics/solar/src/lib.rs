@@ -275,7 +275,8 @@ impl ArrayGeometry {
         };
         let cap = self.r2 * diffuse::cap_irradiance_with(a, i_diffuse, i_reflected, cos_term);
         // Flat treads: one normal, ψ_g = β_g (cosψ_g = cosβ_g ≥ −1, the unclipped 3.12 in the thesis too).
-        let steps = self.steps_area_m2 * diffuse::element_irradiance(DiffuseModel::ViewFactor, i_diffuse, i_reflected, b.cos());
+        let steps =
+            self.steps_area_m2 * diffuse::element_irradiance(DiffuseModel::ViewFactor, i_diffuse, i_reflected, b.cos());
         cap + steps
     }
 

@@ -122,10 +122,11 @@ pub fn integrate_partitioned<F: FnMut(f64) -> f64>(
             return QuadResult { value: total, error: err, evaluations: evals, converged: false };
         }
         // Bisect the panel with the largest error.
-        let (imax, _) = panels
-            .iter()
-            .enumerate()
-            .fold((0, f64::NEG_INFINITY), |acc, (i, p)| if p.3 > acc.1 { (i, p.3) } else { acc });
+        let (imax, _) =
+            panels
+                .iter()
+                .enumerate()
+                .fold((0, f64::NEG_INFINITY), |acc, (i, p)| if p.3 > acc.1 { (i, p.3) } else { acc });
         let (pa, pb, pv, pe) = panels.swap_remove(imax);
         let m = 0.5 * (pa + pb);
         if !(m > pa && m < pb) {

@@ -64,7 +64,9 @@ fn step_geometry_follows_the_sphere() {
             let depth: f64 = steps.iter().map(|s| s.depth_m).sum();
             let expect = match layout {
                 StepLayout::OuterEdgeOnSphere => 32.5 * (a_c.cos() - c.cap_half_angle.cos()),
-                StepLayout::InnerEdgeOnSphere => 32.5 * (a_c.cos() - (a_c + (c.cap_half_angle - a_c) * (n - 1) as f64 / n as f64).cos()),
+                StepLayout::InnerEdgeOnSphere => {
+                    32.5 * (a_c.cos() - (a_c + (c.cap_half_angle - a_c) * (n - 1) as f64 / n as f64).cos())
+                }
             };
             assert!(rel(depth, expect) < 1e-12);
         }
@@ -90,7 +92,15 @@ fn eq_3_22_sector_area_and_tail_form() {
     for k in 0..=20 {
         let phi = FRAC_PI_2 * k as f64 / 20.0;
         // Direct polar quadrature ½∫ r(φ)² dφ.
-        let q = integrate(|t: f64| 0.5 * (a * b).powi(2) / ((a * t.sin()).powi(2) + (b * t.cos()).powi(2)), 0.0, phi, 1e-14, 1e-14, 100).value;
+        let q = integrate(
+            |t: f64| 0.5 * (a * b).powi(2) / ((a * t.sin()).powi(2) + (b * t.cos()).powi(2)),
+            0.0,
+            phi,
+            1e-14,
+            1e-14,
+            100,
+        )
+        .value;
         assert!((stepped::ellipse_sector_area(ri, li, phi) - q).abs() < 1e-11);
         if k > 0 {
             let tail = stepped::ellipse_sector_area(ri, li, FRAC_PI_2) - stepped::ellipse_sector_area(ri, li, phi);
@@ -302,18 +312,22 @@ fn diffuse_stepped_is_cap_eq_3_16_plus_steps_eq_3_12() {
     let g = geo(ArrayConfig { diffuse_model: DiffuseModel::Thesis, ..ArrayConfig::redi() });
     let (is, ir, bg) = (80.0, 30.0, 2.4f64);
     let (r, ac, eta) = (32.5f64, 15f64.to_radians(), 0.152);
-    let cap_part = eta * r * r / 2.0 * (2.0 * PI * (is + ir) * (1.0 - ac.cos()) + (ir - is) * cap::projected_lit_area(ac, bg));
+    let cap_part =
+        eta * r * r / 2.0 * (2.0 * PI * (is + ir) * (1.0 - ac.cos()) + (ir - is) * cap::projected_lit_area(ac, bg));
     let a_steps = g.steps_area_m2();
     let steps = (is + ir) * eta / 2.0 * a_steps + (ir - is) * eta / 2.0 * a_steps * bg.cos();
     let p = g.power(0.0, is, ir, 0.0, bg, T0_K).diffuse_reflected_w;
     assert!(rel(p, cap_part + steps) < 1e-13);
     // The cap array collects more diffuse light than Redi's (larger, curved area; §3.4).
-    let pc = geo(ArrayConfig { diffuse_model: DiffuseModel::Thesis, ..ArrayConfig::cap() }).power(0.0, is, ir, 0.0, bg, T0_K).diffuse_reflected_w;
+    let pc = geo(ArrayConfig { diffuse_model: DiffuseModel::Thesis, ..ArrayConfig::cap() })
+        .power(0.0, is, ir, 0.0, bg, T0_K)
+        .diffuse_reflected_w;
     assert!(pc > p);
     // Default (exact view factors): cap part π sin²a_c cosβ_g, treads unchanged.
     let gv = geo(ArrayConfig::redi());
     assert_eq!(gv.config().diffuse_model, DiffuseModel::ViewFactor);
-    let cap_vf = eta * r * r / 2.0 * (2.0 * PI * (is + ir) * (1.0 - ac.cos()) + (ir - is) * PI * ac.sin().powi(2) * bg.cos());
+    let cap_vf =
+        eta * r * r / 2.0 * (2.0 * PI * (is + ir) * (1.0 - ac.cos()) + (ir - is) * PI * ac.sin().powi(2) * bg.cos());
     let pv = gv.power(0.0, is, ir, 0.0, bg, T0_K).diffuse_reflected_w;
     assert!(rel(pv, cap_vf + steps) < 1e-13);
 }
@@ -327,12 +341,18 @@ fn sun_tracking_cap_sky_diffuse_models_agree_while_the_cap_faces_the_ground() {
     let v = geo(ArrayConfig::cap());
     for bg_deg in [0.0f64, 10.0, 20.0, 29.9, 30.0] {
         let b = bg_deg.to_radians();
-        let (pt, pv) = (t.power(0.0, 40.0, 0.0, 0.0, b, T0_K).diffuse_reflected_w, v.power(0.0, 40.0, 0.0, 0.0, b, T0_K).diffuse_reflected_w);
+        let (pt, pv) = (
+            t.power(0.0, 40.0, 0.0, 0.0, b, T0_K).diffuse_reflected_w,
+            v.power(0.0, 40.0, 0.0, 0.0, b, T0_K).diffuse_reflected_w,
+        );
         assert!(rel(pt, pv) < 1e-12, "{bg_deg}: {pt} {pv}");
     }
     for bg_deg in [31.0f64, 90.0, 150.0] {
         let b = bg_deg.to_radians();
-        let (pt, pv) = (t.power(0.0, 40.0, 0.0, 0.0, b, T0_K).diffuse_reflected_w, v.power(0.0, 40.0, 0.0, 0.0, b, T0_K).diffuse_reflected_w);
+        let (pt, pv) = (
+            t.power(0.0, 40.0, 0.0, 0.0, b, T0_K).diffuse_reflected_w,
+            v.power(0.0, 40.0, 0.0, 0.0, b, T0_K).diffuse_reflected_w,
+        );
         assert!(pt < pv, "{bg_deg}: clipping must under-count the sky, {pt} {pv}");
     }
     // A cap facing straight up (β_g = 180°) with realistic I_R: A.17 credits (I_R + I_S)/2 to

@@ -31,7 +31,11 @@ fn largest_change_per_minute(airmass: AirmassModel, diffuse: DiffuseModel) -> f6
 fn tracking_cap_power_has_no_step_at_sunrise_or_sunset() {
     let exact = largest_change_per_minute(AirmassModel::SlantPath, DiffuseModel::ViewFactor);
     let thesis = largest_change_per_minute(AirmassModel::Eq242, DiffuseModel::Thesis);
-    eprintln!("largest change of array power in one minute: slant path {:.1} kW, eq 2.42 {:.1} kW", exact / 1e3, thesis / 1e3);
+    eprintln!(
+        "largest change of array power in one minute: slant path {:.1} kW, eq 2.42 {:.1} kW",
+        exact / 1e3,
+        thesis / 1e3
+    );
     // Eq 2.42: the beam (~330 W/m²) switches off at once, ~130 kW on the 2500 m² projected cap.
     assert!(thesis > 100e3, "{thesis}");
     // Slant path: no more than the ordinary morning rise of the power (≈ 31 W/m² of DNI per minute).

@@ -12,11 +12,7 @@ use tether::*;
 
 fn arg(name: &str, default: f64) -> f64 {
     let a: Vec<String> = std::env::args().collect();
-    a.iter()
-        .position(|x| x == name)
-        .and_then(|i| a.get(i + 1))
-        .map(|v| v.parse().expect("number"))
-        .unwrap_or(default)
+    a.iter().position(|x| x == name).and_then(|i| a.get(i + 1)).map(|v| v.parse().expect("number")).unwrap_or(default)
 }
 
 /// Upward zero crossings of x − (centred moving average over `win` samples), in sample units.
@@ -89,8 +85,17 @@ fn main() {
         }
         pk_tg = pk_tg.max(o.tension_ground_n);
         if k % stride == 0 {
-            println!("{:.2},{:.4},{:.5},{:.1},{:.1},{:.3},{:.3},{:.3}", d.time(), gust.velocity(d.time()),
-                o.inclination_rad.to_degrees(), o.tension_top_n, o.tension_ground_n, o.along_track_m, o.lateral_m, o.altitude_m);
+            println!(
+                "{:.2},{:.4},{:.5},{:.1},{:.1},{:.3},{:.3},{:.3}",
+                d.time(),
+                gust.velocity(d.time()),
+                o.inclination_rad.to_degrees(),
+                o.tension_top_n,
+                o.tension_ground_n,
+                o.along_track_m,
+                o.lateral_m,
+                o.altitude_m
+            );
         }
     }
     let wall = wall.elapsed();
@@ -109,10 +114,12 @@ fn main() {
         let m = (1.0 / dt).round().max(1.0) as usize;
         let lp: Vec<f64> = x.chunks(m).map(|c| c.iter().sum::<f64>() / c.len() as f64).collect();
         let ma = |v: &[f64], w: usize| -> Vec<f64> {
-            (0..v.len()).map(|i| {
-                let (a, b) = (i.saturating_sub(w), (i + w + 1).min(v.len()));
-                v[a..b].iter().sum::<f64>() / (b - a) as f64
-            }).collect()
+            (0..v.len())
+                .map(|i| {
+                    let (a, b) = (i.saturating_sub(w), (i + w + 1).min(v.len()));
+                    v[a..b].iter().sum::<f64>() / (b - a) as f64
+                })
+                .collect()
         };
         let lp = ma(&lp, 2);
         let slow = ma(&lp, 15);
@@ -147,15 +154,40 @@ fn main() {
     let m_add = p.aerostat_added_mass_coeff * rho0 * p.aerostat_volume_m3();
     let m_t = p.linear_density_kg_m * p.length_m / 3.0;
     let tp = |m: f64| 2.0 * std::f64::consts::PI * (m / k).sqrt();
-    eprintln!("# gust: peak {} m/s, start {} s, rise {} s, hold {} s, fall {} s; N = {n}, dt = {dt} s, h = {:.2} ms",
-        gust.peak_m_s, gust.start_s, gust.rise_s, gust.hold_s, gust.fall_s, d.max_substep_s() * 1e3);
-    eprintln!("# initial: inclination {:.3} deg, T_top {:.2} kN, T_ground {:.2} kN, along {:.1} m, alt {:.1} m",
-        o0.inclination_rad.to_degrees(), o0.tension_top_n / 1e3, o0.tension_ground_n / 1e3, o0.along_track_m, o0.altitude_m);
+    eprintln!(
+        "# gust: peak {} m/s, start {} s, rise {} s, hold {} s, fall {} s; N = {n}, dt = {dt} s, h = {:.2} ms",
+        gust.peak_m_s,
+        gust.start_s,
+        gust.rise_s,
+        gust.hold_s,
+        gust.fall_s,
+        d.max_substep_s() * 1e3
+    );
+    eprintln!(
+        "# initial: inclination {:.3} deg, T_top {:.2} kN, T_ground {:.2} kN, along {:.1} m, alt {:.1} m",
+        o0.inclination_rad.to_degrees(),
+        o0.tension_top_n / 1e3,
+        o0.tension_ground_n / 1e3,
+        o0.along_track_m,
+        o0.altitude_m
+    );
     eprintln!("# peak inclination {:.3} deg at t = {:.1} s", pk_inc.to_degrees(), t_pk_inc);
-    eprintln!("# peak T_top {:.2} kN (+{:.1} %) at t = {:.1} s; peak T_ground {:.2} kN",
-        pk_t / 1e3, 100.0 * (pk_t / o0.tension_top_n - 1.0), t_pk_t, pk_tg / 1e3);
-    eprintln!("# oscillation period (DFT peak 10-60 s, 600 s after onset): altitude {:.1} s, T_top {:.1} s", p_alt, p_ten);
-    eprintln!("# ideal axial spring 2pi sqrt(m/(YA/l)): m_A {:.2} s, m_A+added {:.2} s, m_A+added+m_t/3 {:.2} s",
-        tp(m_a), tp(m_a + m_add), tp(m_a + m_add + m_t));
+    eprintln!(
+        "# peak T_top {:.2} kN (+{:.1} %) at t = {:.1} s; peak T_ground {:.2} kN",
+        pk_t / 1e3,
+        100.0 * (pk_t / o0.tension_top_n - 1.0),
+        t_pk_t,
+        pk_tg / 1e3
+    );
+    eprintln!(
+        "# oscillation period (DFT peak 10-60 s, 600 s after onset): altitude {:.1} s, T_top {:.1} s",
+        p_alt, p_ten
+    );
+    eprintln!(
+        "# ideal axial spring 2pi sqrt(m/(YA/l)): m_A {:.2} s, m_A+added {:.2} s, m_A+added+m_t/3 {:.2} s",
+        tp(m_a),
+        tp(m_a + m_add),
+        tp(m_a + m_add + m_t)
+    );
     eprintln!("# wall time {:.3?} for {t_end} s simulated", wall);
 }

@@ -24,7 +24,8 @@ fn drag(rho: f64, p: &TetherParams, u: f64) -> f64 {
 fn simulated_rate(p: TetherParams, rise: f64) -> (f64, f64) {
     let gust = DiscreteGust { peak_m_s: 10.5, start_s: 5.0, rise_s: rise, hold_s: 0.0, fall_s: rise };
     let inp0 = TetherInputs::baseline();
-    let mut d = DynamicTether::new_at_equilibrium(p, IsaAir::default(), DynamicOptions::default(), &inp0).expect("static");
+    let mut d =
+        DynamicTether::new_at_equilibrium(p, IsaAir::default(), DynamicOptions::default(), &inp0).expect("static");
     let dt = 0.1;
     let mut prev = d.outputs().inclination_rad;
     let (mut worst, mut dmax) = (0.0f64, 0.0f64);
@@ -67,24 +68,51 @@ fn main() {
             let g = 10.5 * 0.5 * (1.0 - (std::f64::consts::PI * s / rise).cos());
             (drag(rho, &p, u + g) / l).atan().to_degrees()
         };
-        (0..1000).map(|k| (th((k + 1) as f64 * rise / 1000.0) - th(k as f64 * rise / 1000.0)) * 1000.0 / rise).fold(0.0, f64::max)
+        (0..1000)
+            .map(|k| (th((k + 1) as f64 * rise / 1000.0) - th(k as f64 * rise / 1000.0)) * 1000.0 / rise)
+            .fold(0.0, f64::max)
     };
     println!("Order-of-magnitude bound (Table 2.1 aerostat, mean wind {u:.1} m/s at 6 km, ρ = {rho:.4} kg/m³, 10.5 m/s along-track gust):\n");
     println!("| quantity | value |");
     println!("|---|---|");
-    println!("| aerostat mass (B − L)/g + added mass 0.5 ρV | {:.1} t + {:.1} t = {:.1} t |", p.aerostat_mass_kg / 1e3, added / 1e3, m_eff / 1e3);
-    println!("| drag at the mean wind → at the gust peak | {:.1} kN → {:.1} kN (ΔD = {:.1} kN) |", d0 / 1e3, d1 / 1e3, dd / 1e3);
-    println!("| static top inclination atan(D/L), L = {:.1} kN | {th0:.1}° → {th1:.1}° (Fig 4.8: ≈ 14° ↔ 28°) |", l / 1e3);
+    println!(
+        "| aerostat mass (B − L)/g + added mass 0.5 ρV | {:.1} t + {:.1} t = {:.1} t |",
+        p.aerostat_mass_kg / 1e3,
+        added / 1e3,
+        m_eff / 1e3
+    );
+    println!(
+        "| drag at the mean wind → at the gust peak | {:.1} kN → {:.1} kN (ΔD = {:.1} kN) |",
+        d0 / 1e3,
+        d1 / 1e3,
+        dd / 1e3
+    );
+    println!(
+        "| static top inclination atan(D/L), L = {:.1} kN | {th0:.1}° → {th1:.1}° (Fig 4.8: ≈ 14° ↔ 28°) |",
+        l / 1e3
+    );
     println!("| transverse wave speed c = √(T/μ) | {c:.0} m/s (round trip 2L/c = {:.1} s) |", 2.0 * p.length_m / c);
     println!("| drag relaxation time m_eff/(ρ C_D A u) | {tau:.1} s |");
     println!("| largest aerostat acceleration ΔD/m_eff | {a_max:.2} m/s² |");
-    println!("| **bound on dθ/dt = a⊥/c** | **{rate_wave:.3} °/s** (Table 4.2 elevation: 1.13 °/s, {:.0}× more) |", 1.13 / rate_wave);
-    println!("| inertia-free top, 1 − cos rise 10 s / 20 s / 300 s | {:.2} / {:.2} / {:.3} °/s |", qs_rate(10.0), qs_rate(20.0), qs_rate(300.0));
+    println!(
+        "| **bound on dθ/dt = a⊥/c** | **{rate_wave:.3} °/s** (Table 4.2 elevation: 1.13 °/s, {:.0}× more) |",
+        1.13 / rate_wave
+    );
+    println!(
+        "| inertia-free top, 1 − cos rise 10 s / 20 s / 300 s | {:.2} / {:.2} / {:.3} °/s |",
+        qs_rate(10.0),
+        qs_rate(20.0),
+        qs_rate(300.0)
+    );
     // rise time at which the inertia-free top reaches Table 4.2's 1.13 °/s (rate ∝ 1/rise)
     let (mut lo, mut hi) = (1.0, 300.0);
     for _ in 0..50 {
         let m = 0.5 * (lo + hi);
-        if qs_rate(m) > 1.13 { lo = m } else { hi = m }
+        if qs_rate(m) > 1.13 {
+            lo = m
+        } else {
+            hi = m
+        }
     }
     println!("| rise giving the inertia-free top Table 4.2's 1.13 °/s | {:.1} s |", 0.5 * (lo + hi));
     let f_teth = 0.5 * rho * p.normal_drag_coeff * p.diameter_m * ((u + 10.5).powi(2) - u * u);

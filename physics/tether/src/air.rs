@@ -4,10 +4,10 @@
 //! small [`AirProfile`] trait. [`IsaAir`] is the stand-alone default: the ISA of the shared
 //! `atmosphere` crate (thesis eqs 2.65–2.67) plus a documented mean-wind profile.
 
-/// Standard gravity and the specific gas constant of air (thesis 2.6.1), shared by the suite.
-pub use physics_core::constants::{G0, R_AIR};
 /// The ISA of the shared atmosphere crate (thesis eqs 2.65–2.67; isothermal above 11 km).
 pub use atmosphere::air::{isa_density, isa_pressure, isa_temperature};
+/// Standard gravity and the specific gas constant of air (thesis 2.6.1), shared by the suite.
+pub use physics_core::constants::{G0, R_AIR};
 
 /// Vertical profile of the air: density and mean (horizontal) wind speed.
 pub trait AirProfile {
@@ -49,12 +49,7 @@ pub enum WindProfile {
 impl WindProfile {
     /// Default: power law, 20.1 m/s at 6000 m, α = 1/7, h_min = 10 m.
     pub const fn thesis_mean() -> WindProfile {
-        WindProfile::PowerLaw {
-            ref_speed_m_s: 20.1,
-            ref_altitude_m: 6000.0,
-            exponent: 1.0 / 7.0,
-            min_altitude_m: 10.0,
-        }
+        WindProfile::PowerLaw { ref_speed_m_s: 20.1, ref_altitude_m: 6000.0, exponent: 1.0 / 7.0, min_altitude_m: 10.0 }
     }
 
     /// Wind speed (m/s) at `altitude_m`.
@@ -64,8 +59,7 @@ impl WindProfile {
                 ref_speed_m_s * (altitude_m.max(min_altitude_m) / ref_altitude_m).powf(exponent)
             }
             WindProfile::Linear { ground_speed_m_s, ref_speed_m_s, ref_altitude_m } => {
-                ground_speed_m_s
-                    + (ref_speed_m_s - ground_speed_m_s) * altitude_m.max(0.0) / ref_altitude_m
+                ground_speed_m_s + (ref_speed_m_s - ground_speed_m_s) * altitude_m.max(0.0) / ref_altitude_m
             }
             WindProfile::Uniform { speed_m_s } => speed_m_s,
         }

@@ -96,7 +96,13 @@ impl<A: AirProfile + Clone> DynamicTether<A> {
         if n < 2 {
             return Err(TetherError::InvalidParameter("n_elements must be >= 2"));
         }
-        if params.length_m.is_nan() || params.length_m <= 0.0 || params.linear_density_kg_m.is_nan() || params.linear_density_kg_m <= 0.0 || params.axial_stiffness_n().is_nan() || params.axial_stiffness_n() <= 0.0 {
+        if params.length_m.is_nan()
+            || params.length_m <= 0.0
+            || params.linear_density_kg_m.is_nan()
+            || params.linear_density_kg_m <= 0.0
+            || params.axial_stiffness_n().is_nan()
+            || params.axial_stiffness_n() <= 0.0
+        {
             return Err(TetherError::InvalidParameter("length, linear density and Y·A must be > 0"));
         }
         let le = params.length_m / n as f64;

@@ -7,7 +7,8 @@ fn start(n: usize) -> (DynamicTether, TetherInputs, StaticSolution) {
     let inp = TetherInputs::baseline();
     let air = IsaAir::default();
     let s = solve_static(&p, &air, &inp, &StaticOptions { n_elements: n, ..Default::default() }).unwrap();
-    let d = DynamicTether::from_static(p, air, DynamicOptions { n_elements: n, ..Default::default() }, &s, &inp).unwrap();
+    let d =
+        DynamicTether::from_static(p, air, DynamicOptions { n_elements: n, ..Default::default() }, &s, &inp).unwrap();
     (d, inp, s)
 }
 
@@ -42,7 +43,9 @@ fn at_rest_one_hour_n50() {
 #[test]
 fn default_is_50_elements_51_nodes() {
     let p = TetherParams::baseline();
-    let d = DynamicTether::new_at_equilibrium(p, IsaAir::default(), DynamicOptions::default(), &TetherInputs::baseline()).unwrap();
+    let d =
+        DynamicTether::new_at_equilibrium(p, IsaAir::default(), DynamicOptions::default(), &TetherInputs::baseline())
+            .unwrap();
     assert_eq!(d.n_elements(), 50);
     assert_eq!(d.node_positions().len(), 51);
     assert!(d.max_substep_s() > 1e-3 && d.max_substep_s() < 0.05);
@@ -120,7 +123,9 @@ fn axial_spring_period() {
     let p = d.params();
     let k = p.axial_stiffness_n() / p.length_m;
     let rho = air::isa_density(d.outputs().altitude_m);
-    let m = p.aerostat_mass_kg + p.aerostat_added_mass_coeff * rho * p.aerostat_volume_m3() + p.linear_density_kg_m * p.length_m / 3.0;
+    let m = p.aerostat_mass_kg
+        + p.aerostat_added_mass_coeff * rho * p.aerostat_volume_m3()
+        + p.linear_density_kg_m * p.length_m / 3.0;
     let ideal = 2.0 * std::f64::consts::PI * (m / k).sqrt();
     assert!((period - ideal).abs() / ideal < 0.1, "period {period} s vs ideal {ideal} s");
 }
@@ -149,4 +154,3 @@ fn gust_response() {
     let o = d.outputs();
     assert!(o.inclination_rad.to_degrees() < pk_deg - 5.0);
 }
-

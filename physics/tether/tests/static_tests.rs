@@ -94,7 +94,8 @@ fn baseline_mean_wind() {
 #[test]
 fn hooke_stretching_eq_2_14() {
     let (p, inp, air) = baseline();
-    let s = solve_static(&p, &air, &inp, &StaticOptions { scheme: StaticScheme::ThesisEuler, ..Default::default() }).unwrap();
+    let s = solve_static(&p, &air, &inp, &StaticOptions { scheme: StaticScheme::ThesisEuler, ..Default::default() })
+        .unwrap();
     let ea = p.axial_stiffness_n();
     for i in 1..s.nodes.len() {
         let a = s.nodes[i - 1];
@@ -108,11 +109,17 @@ fn hooke_stretching_eq_2_14() {
 #[test]
 fn schemes_converge() {
     let (p, inp, air) = baseline();
-    let rk = |n| solve_static(&p, &air, &inp, &StaticOptions { n_elements: n, ..Default::default() }).unwrap().outputs();
+    let rk =
+        |n| solve_static(&p, &air, &inp, &StaticOptions { n_elements: n, ..Default::default() }).unwrap().outputs();
     let eu = |n| {
-        solve_static(&p, &air, &inp, &StaticOptions { n_elements: n, scheme: StaticScheme::ThesisEuler, ..Default::default() })
-            .unwrap()
-            .outputs()
+        solve_static(
+            &p,
+            &air,
+            &inp,
+            &StaticOptions { n_elements: n, scheme: StaticScheme::ThesisEuler, ..Default::default() },
+        )
+        .unwrap()
+        .outputs()
     };
     let (a, b) = (rk(50), rk(400));
     assert!((a.along_track_m - b.along_track_m).abs() < 1e-2);
@@ -140,7 +147,11 @@ fn wind_direction_3d() {
 #[test]
 fn wind_speed_trend() {
     let (p, inp, air) = baseline();
-    let run = |u| solve_static(&p, &air, &TetherInputs { wind_speed_ref_m_s: u, ..inp }, &StaticOptions::default()).unwrap().outputs();
+    let run = |u| {
+        solve_static(&p, &air, &TetherInputs { wind_speed_ref_m_s: u, ..inp }, &StaticOptions::default())
+            .unwrap()
+            .outputs()
+    };
     let (a, b, c) = (run(0.0), run(20.1), run(30.0));
     assert!(a.inclination_rad < 1e-9 && (a.altitude_m - 6000.0) > 0.0);
     assert!(a.inclination_rad < b.inclination_rad && b.inclination_rad < c.inclination_rad);
@@ -150,6 +161,11 @@ fn wind_speed_trend() {
 #[test]
 fn slack_is_reported() {
     let (p, inp, air) = baseline();
-    let r = solve_static(&p, &air, &TetherInputs { net_lift_n: 10e3, wind_speed_ref_m_s: 0.0, ..inp }, &StaticOptions::default());
+    let r = solve_static(
+        &p,
+        &air,
+        &TetherInputs { net_lift_n: 10e3, wind_speed_ref_m_s: 0.0, ..inp },
+        &StaticOptions::default(),
+    );
     assert!(matches!(r, Err(TetherError::Slack)), "{r:?}");
 }

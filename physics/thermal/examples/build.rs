@@ -24,7 +24,11 @@ fn main() {
         let t = std::time::Instant::now();
         let sym = [true, false].map(|upper| Enclosure::build(&g, upper, 0.9, 0.9));
         let t_sym = t.elapsed().as_secs_f64();
-        let dphi = direct.iter().zip(&sym).flat_map(|(a, b)| a.phi.iter().zip(&b.phi).map(|(x, y)| (x - y).abs())).fold(0.0, f64::max);
+        let dphi = direct
+            .iter()
+            .zip(&sym)
+            .flat_map(|(a, b)| a.phi.iter().zip(&b.phi).map(|(x, y)| (x - y).abs()))
+            .fold(0.0, f64::max);
         let t0 = std::time::Instant::now();
         let m = Model::new(&cfg, vb);
         let t1 = t0.elapsed().as_secs_f64();
@@ -32,6 +36,11 @@ fn main() {
         let t0 = std::time::Instant::now();
         m.equilibrium(&mut ws, &inp, None).unwrap();
         let t2 = t0.elapsed().as_secs_f64();
-        println!("{n},{},{t_direct:.3},{t_sym:.3},{:.1},{dphi:.2e},{t1:.3},{t2:.3},{}", m.ne, t_direct / t_sym, ws.factorizations);
+        println!(
+            "{n},{},{t_direct:.3},{t_sym:.3},{:.1},{dphi:.2e},{t1:.3},{t2:.3},{}",
+            m.ne,
+            t_direct / t_sym,
+            ws.factorizations
+        );
     }
 }

@@ -37,14 +37,36 @@ pub fn run(n: usize, h: f64, mhe: f64, dpr: f64, out: Option<&str>, quiet: bool)
 
 /// As [`run`] with the valve area (m²) and discharge coefficient of eq 5.45.
 #[allow(dead_code, clippy::too_many_arguments)]
-pub fn run_valve(n: usize, h: f64, mhe: f64, dpr: f64, valve_area: f64, valve_cd: f64, out: Option<&str>, quiet: bool) -> Day {
-    let input = std::env::var("THERMAL_DAY_INPUT").unwrap_or_else(|_| "physics/thermal/data/midsummer-atmosphere.csv".into());
+pub fn run_valve(
+    n: usize,
+    h: f64,
+    mhe: f64,
+    dpr: f64,
+    valve_area: f64,
+    valve_cd: f64,
+    out: Option<&str>,
+    quiet: bool,
+) -> Day {
+    let input =
+        std::env::var("THERMAL_DAY_INPUT").unwrap_or_else(|_| "physics/thermal/data/midsummer-atmosphere.csv".into());
     let text = std::fs::read_to_string(&input).expect("input CSV");
     let mut lines = text.lines();
     let head: Vec<&str> = lines.next().unwrap().split(',').collect();
     let col = |k: &str| head.iter().position(|h| *h == k).unwrap_or_else(|| panic!("column {k}"));
     let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
-    let ci = ["time", "direct_normal_irradiance", "diffuse_irradiance", "reflected_irradiance", "sun_elevation", "air_temperature", "air_pressure", "relative_humidity", "wind_speed", "ground_temperature"].map(col);
+    let ci = [
+        "time",
+        "direct_normal_irradiance",
+        "diffuse_irradiance",
+        "reflected_irradiance",
+        "sun_elevation",
+        "air_temperature",
+        "air_pressure",
+        "relative_humidity",
+        "wind_speed",
+        "ground_temperature",
+    ]
+    .map(col);
     let stop = rows.last().unwrap()[ci[0]];
     let at = |t: f64| -> Inputs {
         let k = rows.partition_point(|r| r[ci[0]] <= t).clamp(1, rows.len() - 1);
@@ -65,7 +87,15 @@ pub fn run_valve(n: usize, h: f64, mhe: f64, dpr: f64, valve_area: f64, valve_cd
             t_ground: v(9),
         }
     };
-    let cfg = Config { n_elements: n, max_substep: h, helium_mass: mhe, required_superpressure: dpr, valve_area, valve_cd, ..Config::default() };
+    let cfg = Config {
+        n_elements: n,
+        max_substep: h,
+        helium_mass: mhe,
+        required_superpressure: dpr,
+        valve_area,
+        valve_cd,
+        ..Config::default()
+    };
     let t0 = std::time::Instant::now();
     let (m, mut s, mut ws) = build_at_equilibrium(&cfg, &at(0.0)).unwrap();
     let t_build = t0.elapsed().as_secs_f64();
@@ -83,7 +113,26 @@ pub fn run_valve(n: usize, h: f64, mhe: f64, dpr: f64, valve_area: f64, valve_cd
         let o = m.outputs(&inp, &s);
         out_rows.push(Row { t, o, empty: s.empty, p_crit: inp.p_air + dpr });
         if let Some(f) = f.as_mut() {
-            writeln!(f, "{t},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", o.t_gas, o.t_ballonet, o.superpressure, o.ballonet_volume, o.ballonet_mass, o.valve_flow, o.env_min, o.env_mean, o.env_max, o.cell_min, o.cell_mean, o.cell_max, o.power, o.net_buoyancy, s.empty as u8).unwrap();
+            writeln!(
+                f,
+                "{t},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                o.t_gas,
+                o.t_ballonet,
+                o.superpressure,
+                o.ballonet_volume,
+                o.ballonet_mass,
+                o.valve_flow,
+                o.env_min,
+                o.env_mean,
+                o.env_max,
+                o.cell_min,
+                o.cell_mean,
+                o.cell_max,
+                o.power,
+                o.net_buoyancy,
+                s.empty as u8
+            )
+            .unwrap();
         }
         if t >= stop - 1e-9 {
             break;
@@ -92,16 +141,32 @@ pub fn run_valve(n: usize, h: f64, mhe: f64, dpr: f64, valve_area: f64, valve_cd
         t += comm;
     }
     let t_run = t1.elapsed().as_secs_f64();
-    let (tg, sp, cmax) = out_rows.iter().fold(((f64::MAX, f64::MIN), (f64::MAX, f64::MIN), f64::MIN), |(a, b, c), r| {
-        ((a.0.min(r.o.t_gas), a.1.max(r.o.t_gas)), (b.0.min(r.o.superpressure), b.1.max(r.o.superpressure)), c.max(r.o.cell_max))
-    });
+    let (tg, sp, cmax) =
+        out_rows.iter().fold(((f64::MAX, f64::MIN), (f64::MAX, f64::MIN), f64::MIN), |(a, b, c), r| {
+            (
+                (a.0.min(r.o.t_gas), a.1.max(r.o.t_gas)),
+                (b.0.min(r.o.superpressure), b.1.max(r.o.superpressure)),
+                c.max(r.o.cell_max),
+            )
+        });
     if !quiet {
         println!(
             "elements {} (+{} membrane, {} array), substep {h} s: build+equilibrium {t_build:.2} s, 24 h run {t_run:.2} s, total {:.2} s; {} steps, {} Newton iterations, {} factorisations",
             m.ne, m.nm, m.na, t_build + t_run, ws.steps, ws.newton_iterations, ws.factorizations
         );
-        println!("time in residual {:.2} s ({} evaluations), Newton solves {:.2} s, Jacobian+LU {:.2} s", ws.t_residual, ws.residuals, ws.t_update, ws.t_jacobian);
-        println!("gas {:.3} .. {:.3} K, super-pressure {:.2} .. {:.2} Pa, max cell {:.2} K, energy residual {:.2e}", tg.0, tg.1, sp.0, sp.1, cmax, s.ledger.relative_residual());
+        println!(
+            "time in residual {:.2} s ({} evaluations), Newton solves {:.2} s, Jacobian+LU {:.2} s",
+            ws.t_residual, ws.residuals, ws.t_update, ws.t_jacobian
+        );
+        println!(
+            "gas {:.3} .. {:.3} K, super-pressure {:.2} .. {:.2} Pa, max cell {:.2} K, energy residual {:.2e}",
+            tg.0,
+            tg.1,
+            sp.0,
+            sp.1,
+            cmax,
+            s.ledger.relative_residual()
+        );
     }
     Day { rows: out_rows, elements: m.ne, t_build, t_run, residual: s.ledger.relative_residual(), ws }
 }

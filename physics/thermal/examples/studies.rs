@@ -46,7 +46,11 @@ fn valve_sensitivity(n: usize) {
             let qin = d.rows.iter().map(|r| r.o.valve_flow).fold(0.0, f64::max);
             let qout = d.rows.iter().map(|r| -r.o.valve_flow).fold(0.0, f64::max);
             writeln!(f, "{area},{cd},{lo},{hi},{below},{above},{qin},{qout}").unwrap();
-            println!("| {area} | {cd} | {lo:.0} … {hi:.0} | {:.1} | {:.1} | {qin:.3} / {qout:.3} |", below / 60.0, above / 60.0);
+            println!(
+                "| {area} | {cd} | {lo:.0} … {hi:.0} | {:.1} | {:.1} | {qin:.3} / {qout:.3} |",
+                below / 60.0,
+                above / 60.0
+            );
         }
     }
 }
@@ -66,7 +70,10 @@ fn main() {
     let (m, s, _) = build_at_equilibrium(&cfg, &hot).unwrap();
     let o = m.outputs(&hot, &s);
     let dp_allow = allowable_super_pressure(15.88e3 / 0.05, 4.0, 32.5);
-    println!("elements {} (+{} membrane, {} array), raw VF defect gas {:.2e} ballonet {:.2e}", m.ne, m.nm, m.na, m.encl[0].raw_defect_max, m.encl[1].raw_defect_max);
+    println!(
+        "elements {} (+{} membrane, {} array), raw VF defect gas {:.2e} ballonet {:.2e}",
+        m.ne, m.nm, m.na, m.encl[0].raw_defect_max, m.encl[1].raw_defect_max
+    );
     println!("5.4: m_He 13368 kg: T_gas {:.2} K, super-pressure {:.1} Pa, ballonet {:.1} m3, cell max {:.2} K, env {:.2}/{:.2}/{:.2} K", o.t_gas, o.superpressure, o.ballonet_volume, o.cell_max, o.env_min, o.env_mean, o.env_max);
     println!("eq 5.66 allowable super-pressure {dp_allow:.1} Pa");
     // helium mass for the allowable super-pressure (ideal gas, fully expanded), then verify
@@ -84,8 +91,14 @@ fn main() {
     }
     let mut f = std::fs::File::create("physics/thermal/results/thermal-max-helium.csv").unwrap();
     writeln!(f, "case,helium_mass_kg,t_gas_K,superpressure_Pa,ballonet_volume_m3,cell_max_K,allowable_Pa").unwrap();
-    writeln!(f, "13368,{},{},{},{},{},{}", 13368.0, o.t_gas, o.superpressure, o.ballonet_volume, o.cell_max, dp_allow).unwrap();
-    writeln!(f, "allowable,{},{},{},{},{},{}", mhe, ov.t_gas, ov.superpressure, ov.ballonet_volume, ov.cell_max, dp_allow).unwrap();
+    writeln!(f, "13368,{},{},{},{},{},{}", 13368.0, o.t_gas, o.superpressure, o.ballonet_volume, o.cell_max, dp_allow)
+        .unwrap();
+    writeln!(
+        f,
+        "allowable,{},{},{},{},{},{}",
+        mhe, ov.t_gas, ov.superpressure, ov.ballonet_volume, ov.cell_max, dp_allow
+    )
+    .unwrap();
     // ---- 5.5 Table 5.5
     let runs = [
         (255.34, 44726.0, 0.0, 1.0, 309.82, true),
@@ -100,7 +113,14 @@ fn main() {
     let sgl = 0.6959 * m.volume * G0;
     let fl = 0.3 * sgl;
     let avail = sgl - fl - mhe * G0;
-    println!("SGL {:.1} kN, designed free lift {:.1} kN, helium weight {:.1} kN, available {:.1} kN ({:.0} kg)", sgl / 1e3, fl / 1e3, mhe * G0 / 1e3, avail / 1e3, avail / G0);
+    println!(
+        "SGL {:.1} kN, designed free lift {:.1} kN, helium weight {:.1} kN, available {:.1} kN ({:.0} kg)",
+        sgl / 1e3,
+        fl / 1e3,
+        mhe * G0 / 1e3,
+        avail / 1e3,
+        avail / G0
+    );
     let mut f = std::fs::File::create("physics/thermal/results/thermal-buoyancy-extremes.csv").unwrap();
     writeln!(f, "run,t_air_K,p_air_Pa,wind_m_s,rh,t_ground_K,sun,t_gas_K,superpressure_Pa,ballonet_volume_m3,ballonet_air_kg,net_buoyancy_kN,free_lift_kN").unwrap();
     let c5 = Config { helium_mass: mhe, ..cfg.clone() };
@@ -112,7 +132,24 @@ fn main() {
         let free = o5.net_buoyancy - avail;
         fls.push(free);
         println!("run {}: T_gas {:.2} K, super-p {:.1} Pa, ballonet {:.0} m3 / {:.1} kg, net buoyancy {:.2} kN, free lift {:.2} kN", k + 1, o5.t_gas, o5.superpressure, o5.ballonet_volume, o5.ballonet_mass, o5.net_buoyancy / 1e3, free / 1e3);
-        writeln!(f, "{},{},{},{},{},{},{},{},{},{},{},{},{}", k + 1, r.0, r.1, r.2, r.3, r.4, r.5, o5.t_gas, o5.superpressure, o5.ballonet_volume, o5.ballonet_mass, o5.net_buoyancy / 1e3, free / 1e3).unwrap();
+        writeln!(
+            f,
+            "{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            k + 1,
+            r.0,
+            r.1,
+            r.2,
+            r.3,
+            r.4,
+            r.5,
+            o5.t_gas,
+            o5.superpressure,
+            o5.ballonet_volume,
+            o5.ballonet_mass,
+            o5.net_buoyancy / 1e3,
+            free / 1e3
+        )
+        .unwrap();
     }
     let (lo, hi) = fls.iter().fold((f64::MAX, f64::MIN), |a, &b| (a.0.min(b), a.1.max(b)));
     println!("free lift range {:.2} … {:.2} kN (difference {:.2} kN)", lo / 1e3, hi / 1e3, (hi - lo) / 1e3);
@@ -123,7 +160,10 @@ fn main() {
         let c = Config { n_elements: nn, ..cfg.clone() };
         let (mm, ss, _) = build_at_equilibrium(&c, &hot).unwrap();
         let oo = mm.outputs(&hot, &ss);
-        println!("mesh {} elements: T_gas {:.3} K, super-p {:.2} Pa, cell max {:.2} K", mm.ne, oo.t_gas, oo.superpressure, oo.cell_max);
+        println!(
+            "mesh {} elements: T_gas {:.3} K, super-p {:.2} Pa, cell max {:.2} K",
+            mm.ne, oo.t_gas, oo.superpressure, oo.cell_max
+        );
         writeln!(f, "elements,{},{},{},{}", mm.ne, oo.t_gas, oo.superpressure, oo.cell_max).unwrap();
     }
     // ---- step convergence: 3 h after the Sun goes out from the hot equilibrium (valve refills)
@@ -133,7 +173,13 @@ fn main() {
         let (mm, ss, mut ws) = build_at_equilibrium(&c, &hot).unwrap();
         let s3 = mm.advance(&mut ws, &night, &ss, 3.0 * 3600.0).unwrap();
         let oo = mm.outputs(&night, &s3);
-        println!("step {h} s: after 3 h dark T_gas {:.3} K super-p {:.2} Pa ballonet {:.1} kg, energy residual {:.2e}", oo.t_gas, oo.superpressure, oo.ballonet_mass, s3.ledger.relative_residual());
+        println!(
+            "step {h} s: after 3 h dark T_gas {:.3} K super-p {:.2} Pa ballonet {:.1} kg, energy residual {:.2e}",
+            oo.t_gas,
+            oo.superpressure,
+            oo.ballonet_mass,
+            s3.ledger.relative_residual()
+        );
         writeln!(f, "step_s,{},{},{},{}", h, oo.t_gas, oo.superpressure, oo.cell_max).unwrap();
     }
     println!("wall {:.1} s", t0.elapsed().as_secs_f64());

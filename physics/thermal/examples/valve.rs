@@ -17,7 +17,8 @@ fn main() {
         let path = format!("physics/thermal/results/thermal-valve-{h}s.csv");
         let d = day::run(n, h, mhe, dpr, Some(&path), true);
         let r = &d.rows;
-        let toggles: Vec<(f64, bool)> = r.windows(2).filter(|w| w[0].empty != w[1].empty).map(|w| (w[1].t / 3600.0, w[1].empty)).collect();
+        let toggles: Vec<(f64, bool)> =
+            r.windows(2).filter(|w| w[0].empty != w[1].empty).map(|w| (w[1].t / 3600.0, w[1].empty)).collect();
         // sign changes of Δm between samples (|Δm| below 1e-6 kg counts as zero)
         let mut signs = vec![];
         for w in r.windows(2) {
@@ -27,8 +28,16 @@ fn main() {
             }
         }
         let changes = signs.windows(2).filter(|w| w[0] != w[1]).count();
-        let sp_full = r.iter().filter(|x| !x.empty).map(|x| x.o.superpressure).fold((f64::MAX, f64::MIN), |a, b| (a.0.min(b), a.1.max(b)));
-        let sp_empty = r.iter().filter(|x| x.empty).map(|x| x.o.superpressure).fold((f64::MAX, f64::MIN), |a, b| (a.0.min(b), a.1.max(b)));
+        let sp_full = r
+            .iter()
+            .filter(|x| !x.empty)
+            .map(|x| x.o.superpressure)
+            .fold((f64::MAX, f64::MIN), |a, b| (a.0.min(b), a.1.max(b)));
+        let sp_empty = r
+            .iter()
+            .filter(|x| x.empty)
+            .map(|x| x.o.superpressure)
+            .fold((f64::MAX, f64::MIN), |a, b| (a.0.min(b), a.1.max(b)));
         let mmax = r.iter().map(|x| x.o.ballonet_mass).fold(0.0, f64::max);
         println!(
             "h {h:>4} s ({} elements, {:.1} s): regime toggles {:?} (h, empty); sign changes of dm/dt {changes}; ballonet air max {mmax:.1} kg; super-pressure holding air {:.1}..{:.1} Pa, empty {:.1}..{:.1} Pa (required {dpr}, allowable {allow:.0}); energy residual {:.1e}",

@@ -71,7 +71,13 @@ impl Model {
                 s = s1;
                 continue;
             }
-            let change = s1.x.iter().zip(&s.x).enumerate().filter(|(i, _)| *i != im).map(|(_, (a, b))| (a - b).abs()).fold(0.0, f64::max);
+            let change =
+                s1.x.iter()
+                    .zip(&s.x)
+                    .enumerate()
+                    .filter(|(i, _)| *i != im)
+                    .map(|(_, (a, b))| (a - b).abs())
+                    .fold(0.0, f64::max);
             s = s1;
             if dt >= o.equilibrium_max_step && change < o.equilibrium_steady_change {
                 if !s.empty && s.x[im] < 0.0 {
@@ -117,11 +123,17 @@ impl Model {
                 }
             }
         }
-        let tm = if other.nm > 0 { (0..other.nm).map(|j| s.x[lo.membrane(j)]).sum::<f64>() / other.nm as f64 } else { s.x[lo.t_gas()] };
+        let tm = if other.nm > 0 {
+            (0..other.nm).map(|j| s.x[lo.membrane(j)]).sum::<f64>() / other.nm as f64
+        } else {
+            s.x[lo.t_gas()]
+        };
         for j in 0..self.nm {
             x[l.membrane(j)] = tm;
         }
-        for (dst, src) in [(l.t_gas(), lo.t_gas()), (l.t_ballonet(), lo.t_ballonet()), (l.m_ballonet(), lo.m_ballonet())] {
+        for (dst, src) in
+            [(l.t_gas(), lo.t_gas()), (l.t_ballonet(), lo.t_ballonet()), (l.m_ballonet(), lo.m_ballonet())]
+        {
             x[dst] = s.x[src];
         }
         State::new(x, s.empty)

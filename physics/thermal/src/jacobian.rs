@@ -133,7 +133,15 @@ impl Model {
             zinv.push(inv);
         }
         let (lu, u_diag_inv, perm) = packed_lu(&j);
-        Jac { lu, u_diag_inv, perm, ny, zinv, w, key: JacKey { x: x.to_vec(), inputs: ld.inp, dt, empty, steady: ld.steady } }
+        Jac {
+            lu,
+            u_diag_inv,
+            perm,
+            ny,
+            zinv,
+            w,
+            key: JacKey { x: x.to_vec(), inputs: ld.inp, dt, empty, steady: ld.steady },
+        }
     }
 
     /// The Newton correction dx = −J⁻¹ f: the array chains eliminated per element (3×3), the

@@ -154,7 +154,9 @@ impl Geometry {
             }
         }
         *rings.last_mut().unwrap() = PI;
-        let nearest = |x: f64| rings.iter().enumerate().min_by(|a, b| (a.1 - x).abs().partial_cmp(&(b.1 - x).abs()).unwrap()).unwrap().0;
+        let nearest = |x: f64| {
+            rings.iter().enumerate().min_by(|a, b| (a.1 - x).abs().partial_cmp(&(b.1 - x).abs()).unwrap()).unwrap().0
+        };
         let im = nearest(tm);
         let ia = nearest(cap);
         let tm = rings[im];
@@ -271,11 +273,13 @@ impl Geometry {
         let mut wsum = 0.0;
         for t in &tris {
             let (u, f) = ((t[0][0] + t[1][0] + t[2][0]) / 3.0, (t[0][1] + t[1][1] + t[2][1]) / 3.0);
-            let pa = 0.5 * ((t[1][0] - t[0][0]) * (t[2][1] - t[0][1]) - (t[2][0] - t[0][0]) * (t[1][1] - t[0][1])).abs();
-            let w = pa * match e.surface {
-                Surface::Sphere => u.sin(),
-                Surface::Disc => u,
-            };
+            let pa =
+                0.5 * ((t[1][0] - t[0][0]) * (t[2][1] - t[0][1]) - (t[2][0] - t[0][0]) * (t[1][1] - t[0][1])).abs();
+            let w = pa
+                * match e.surface {
+                    Surface::Sphere => u.sin(),
+                    Surface::Disc => u,
+                };
             wsum += w;
             out.push((self.point(e.surface, u, f), w));
         }

@@ -57,7 +57,13 @@ fn equilibrium_converges_over_a_grid_of_inputs() {
         // `cargo test --release -p thermal-physics equilibrium_converges`): 5 × 5 × 4 points
         let irr: &[f64] = if full { &[0.0, 350.0, 700.0, 1050.0, 1400.0] } else { &[0.0, 1400.0] };
         let tair: &[f64] = if full { &[220.0, 240.0, 260.0, 280.0, 300.0] } else { &[220.0, 300.0] };
-        let winds: &[f64] = if full { &[0.0, 20.0, 40.0, 60.0] } else if vbf < 0.1 { &[0.0, 60.0] } else { &[30.0] };
+        let winds: &[f64] = if full {
+            &[0.0, 20.0, 40.0, 60.0]
+        } else if vbf < 0.1 {
+            &[0.0, 60.0]
+        } else {
+            &[30.0]
+        };
         let mut cases = 0;
         for &direct in irr {
             for &t_air in tair {
@@ -73,7 +79,9 @@ fn equilibrium_converges_over_a_grid_of_inputs() {
                         ..Inputs::default()
                     };
                     let mut ws = Workspace::default();
-                    let s = m.equilibrium(&mut ws, &inp, None).unwrap_or_else(|err| panic!("{direct} W/m2, {t_air} K, {wind} m/s: {err}"));
+                    let s = m
+                        .equilibrium(&mut ws, &inp, None)
+                        .unwrap_or_else(|err| panic!("{direct} W/m2, {t_air} K, {wind} m/s: {err}"));
                     let o = m.outputs(&inp, &s);
                     let pc = inp.p_air + cfg.required_superpressure;
                     if s.empty {
@@ -110,7 +118,12 @@ fn ballonet_empties_and_refills_without_chattering() {
     let probe = Config { n_elements: 80, ..Config::default() };
     let (m0, s0, _) = build_at_equilibrium(&probe, &night).unwrap();
     let vg0 = va - m0.outputs(&night, &s0).ballonet_volume;
-    let cfg = Config { n_elements: 80, helium_mass: probe.helium_mass * 0.96 * va / vg0, max_substep: 30.0, ..Config::default() };
+    let cfg = Config {
+        n_elements: 80,
+        helium_mass: probe.helium_mass * 0.96 * va / vg0,
+        max_substep: 30.0,
+        ..Config::default()
+    };
     let (m, mut s, mut ws) = build_at_equilibrium(&cfg, &night).unwrap();
     assert!(!s.empty);
     let sun = Inputs { direct: 400.0, diffuse: 30.0, reflected: 20.0, ground: [-0.5, 0.0, -0.866], ..night };
@@ -147,7 +160,8 @@ fn kept_and_fresh_workspaces_give_the_same_bits() {
     let cfg = Config { n_elements: 80, ..Config::default() };
     let night = Inputs { t_air: 255.0, ..Inputs::default() };
     let (m, s0, ws0) = build_at_equilibrium(&cfg, &night).unwrap();
-    let inputs = |k: usize| Inputs { direct: 3.0 * k as f64, diffuse: 0.2 * k as f64, t_air: 255.0 + 0.01 * k as f64, ..night };
+    let inputs =
+        |k: usize| Inputs { direct: 3.0 * k as f64, diffuse: 0.2 * k as f64, t_air: 255.0 + 0.01 * k as f64, ..night };
     let (mut kept, mut s_kept) = (ws0, s0.clone());
     let mut s_fresh = s0.clone();
     let mut other = Workspace::default();
@@ -167,7 +181,10 @@ fn kept_and_fresh_workspaces_give_the_same_bits() {
     }
     // what keeping it saves: the fresh workspaces refactorise at every step
     let kept_factorizations = kept.factorizations - kept0;
-    assert!(kept_factorizations * 4 < fresh_factorizations, "kept {kept_factorizations} vs fresh {fresh_factorizations}");
+    assert!(
+        kept_factorizations * 4 < fresh_factorizations,
+        "kept {kept_factorizations} vs fresh {fresh_factorizations}"
+    );
 }
 
 /// Bounded work: a communication step needing more internal steps than the bound (1e10 s and

@@ -104,7 +104,24 @@ impl Model {
             g_ps[a] = ar / (m.pv.resistance() + m.substrate.resistance());
             g_se[a] = ar / (m.substrate.resistance() + m.envelope.resistance());
         }
-        Model { cfg: cfg.clone(), geom, encl, array, ne, nm, na, layout, cap, area, g_gp, g_ps, g_se, arr_of_env, volume: va, membrane_vb }
+        Model {
+            cfg: cfg.clone(),
+            geom,
+            encl,
+            array,
+            ne,
+            nm,
+            na,
+            layout,
+            cap,
+            area,
+            g_gp,
+            g_ps,
+            g_se,
+            arr_of_env,
+            volume: va,
+            membrane_vb,
+        }
     }
 
     /// Length of the state vector.
@@ -119,8 +136,11 @@ impl Model {
         let q_irs = SIGMA * sky_temperature(inp.t_air, inp.rh).powi(4); // eqs 5.24–5.26
         let s = crate::mesh::unit_or_zero(inp.sun);
         let gdir = crate::mesh::unit_or_zero(inp.ground);
-        let diffuse_model =
-            if self.cfg.diffuse_clipping { solar::diffuse::DiffuseModel::Thesis } else { solar::diffuse::DiffuseModel::ViewFactor };
+        let diffuse_model = if self.cfg.diffuse_clipping {
+            solar::diffuse::DiffuseModel::Thesis
+        } else {
+            solar::diffuse::DiffuseModel::ViewFactor
+        };
         let incident = |n: V3, a: f64| -> (f64, f64) {
             let ct = dot(n, s).max(0.0); // eq 5.13
             let cphi_raw = dot(n, gdir);
@@ -182,7 +202,16 @@ impl Model {
 
     /// Local (non-radiative) residual F (W; mass row kg/s). Also the ledger rates if asked.
     #[allow(clippy::too_many_arguments)]
-    pub(crate) fn local_residual(&self, ld: &Loads, x: &[f64], s0: &State, dt: f64, empty: bool, f: &mut [f64], rates: Option<&mut [f64; 5]>) {
+    pub(crate) fn local_residual(
+        &self,
+        ld: &Loads,
+        x: &[f64],
+        s0: &State,
+        dt: f64,
+        empty: bool,
+        f: &mut [f64],
+        rates: Option<&mut [f64; 5]>,
+    ) {
         let m = &self.cfg.materials;
         let (ne, nm, na, l) = (self.ne, self.nm, self.na, self.layout);
         let (ig, ib, im) = (l.t_gas(), l.t_ballonet(), l.m_ballonet());
@@ -292,7 +321,8 @@ impl Model {
         let l = self.layout;
         let (tg, tb, mb) = (s.x[l.t_gas()], s.x[l.t_ballonet()], s.x[l.m_ballonet()]);
         let (p, vg) = self.gas_pv(tg, tb, mb, s.empty);
-        let mut o = Outputs { t_gas: tg, t_ballonet: tb, pressure: p, superpressure: p - inp.p_air, ..Default::default() };
+        let mut o =
+            Outputs { t_gas: tg, t_ballonet: tb, pressure: p, superpressure: p - inp.p_air, ..Default::default() };
         o.ballonet_volume = if s.empty { 0.0 } else { self.volume - vg };
         o.ballonet_mass = if s.empty { 0.0 } else { mb };
         // eq 5.69: the ballonet air weight p_b V_b/(R T_b) g = m_b g

@@ -15,7 +15,15 @@ impl Model {
     /// stale. Converged when the correction is below the tolerances of [`crate::SolverOptions`].
     /// In equilibrium mode a ballonet mass driven to zero is returned as −1 kg (the ballonet
     /// empties: the caller switches regime).
-    pub(crate) fn solve(&self, ws: &mut Workspace, ld: &Loads, s0: &State, dt: f64, empty: bool, guess: Option<&[f64]>) -> Result<State, ThermalError> {
+    pub(crate) fn solve(
+        &self,
+        ws: &mut Workspace,
+        ld: &Loads,
+        s0: &State,
+        dt: f64,
+        empty: bool,
+        guess: Option<&[f64]>,
+    ) -> Result<State, ThermalError> {
         let o = &self.cfg.solver;
         let n = self.n();
         let (ib, im) = (self.layout.t_ballonet(), self.layout.m_ballonet());
@@ -35,7 +43,8 @@ impl Model {
         let mut xt = vec![0.0; n];
         // the Jacobian that produced s0, if usable for this step; rebuilt exactly if the
         // workspace holds another (restored state, other instance sharing the workspace)
-        let usable = |k: &JacKey| k.empty == empty && k.steady == ld.steady && (k.dt / dt - 1.0).abs() < o.jacobian_step_ratio;
+        let usable =
+            |k: &JacKey| k.empty == empty && k.steady == ld.steady && (k.dt / dt - 1.0).abs() < o.jacobian_step_ratio;
         match s0.jac.as_ref().filter(|k| usable(k)) {
             Some(k) => {
                 if ws.jac.as_ref().map(|j| &j.key != k).unwrap_or(true) {

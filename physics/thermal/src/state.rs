@@ -17,11 +17,16 @@ pub struct Ledger {
 impl Ledger {
     /// ΔU − (absorbed − emitted − convected − electrical + flow enthalpy), J.
     pub fn residual(&self) -> f64 {
-        self.internal_energy_change - (self.absorbed - self.emitted - self.convected - self.electrical + self.flow_enthalpy)
+        self.internal_energy_change
+            - (self.absorbed - self.emitted - self.convected - self.electrical + self.flow_enthalpy)
     }
     /// Residual relative to the gross energy through the boundary.
     pub fn relative_residual(&self) -> f64 {
-        let gross = self.absorbed.abs() + self.emitted.abs() + self.convected.abs() + self.electrical.abs() + self.flow_enthalpy.abs();
+        let gross = self.absorbed.abs()
+            + self.emitted.abs()
+            + self.convected.abs()
+            + self.electrical.abs()
+            + self.flow_enthalpy.abs();
         self.residual().abs() / gross.max(1e-300)
     }
 }

@@ -63,7 +63,15 @@ impl Model {
 
     /// `solve` from `base`, then `base` carries the Jacobian the solver now holds (so further
     /// solves from the same start reuse it).
-    fn solve_track(&self, ws: &mut Workspace, ld: &Loads, base: &mut State, dt: f64, empty: bool, guess: Option<&[f64]>) -> Result<State, ThermalError> {
+    fn solve_track(
+        &self,
+        ws: &mut Workspace,
+        ld: &Loads,
+        base: &mut State,
+        dt: f64,
+        empty: bool,
+        guess: Option<&[f64]>,
+    ) -> Result<State, ThermalError> {
         let r = self.solve(ws, ld, base, dt, empty, guess)?;
         base.jac = r.jac.clone();
         Ok(r)
@@ -83,7 +91,14 @@ impl Model {
 
     /// One internal step with the boundary constraints of §5.2.6.2 (emptying: eqs 5.53–5.56;
     /// constant volume; refill at the critical pressure located by bisection, eqs 5.57–5.62).
-    fn substep(&self, ws: &mut Workspace, ld: &Loads, s0: &State, dt: f64, depth: usize) -> Result<State, ThermalError> {
+    fn substep(
+        &self,
+        ws: &mut Workspace,
+        ld: &Loads,
+        s0: &State,
+        dt: f64,
+        depth: usize,
+    ) -> Result<State, ThermalError> {
         let (ib, im) = (self.layout.t_ballonet(), self.layout.m_ballonet());
         ws.steps += 1;
         let mut base = s0.clone();
@@ -153,7 +168,8 @@ impl Model {
             best = Some((0.0, s0.clone()));
         } else {
             for _ in 0..REFILL_ITERATIONS {
-                let tau = ((lo * ghi - hi * glo) / (ghi - glo)).clamp(lo + BRACKET_GUARD * (hi - lo), hi - BRACKET_GUARD * (hi - lo));
+                let tau = ((lo * ghi - hi * glo) / (ghi - glo))
+                    .clamp(lo + BRACKET_GUARD * (hi - lo), hi - BRACKET_GUARD * (hi - lo));
                 let s = self.solve_track(ws, ld, &mut base, tau, true, None)?;
                 let g = pc(&s);
                 if g >= 0.0 {
@@ -206,7 +222,14 @@ impl Model {
     }
 
     /// A substep, split in halves (recursively, up to 2^-max_split_levels) if Newton fails.
-    fn substep_split(&self, ws: &mut Workspace, ld: &Loads, s: &State, dt: f64, level: usize) -> Result<State, ThermalError> {
+    fn substep_split(
+        &self,
+        ws: &mut Workspace,
+        ld: &Loads,
+        s: &State,
+        dt: f64,
+        level: usize,
+    ) -> Result<State, ThermalError> {
         match self.substep(ws, ld, s, dt, 0) {
             Ok(v) => Ok(v),
             Err(e) if level >= self.cfg.solver.max_split_levels => Err(e),

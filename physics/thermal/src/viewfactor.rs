@@ -9,9 +9,9 @@
 //! quadrature (a degree-5 rule on the envelope sub-triangles; reported in `raw_defect_max`) is put
 //! on the diagonal, which keeps reciprocity exact and makes the operator conserve energy exactly.
 
-use crate::mesh::{add, cross, dot, norm, scale, sub, Geometry, V3};
 #[allow(unused_imports)]
 use crate::mesh::Surface;
+use crate::mesh::{add, cross, dot, norm, scale, sub, Geometry, V3};
 use faer::linalg::solvers::DenseSolveCore;
 use faer::Mat;
 use serde::{Deserialize, Serialize};
@@ -101,7 +101,10 @@ struct MeridianClasses {
     n_classes: usize,
 }
 
-fn meridian_classes<'a>(g: &Geometry, elements: impl Iterator<Item = &'a crate::mesh::Element>) -> Option<MeridianClasses> {
+fn meridian_classes<'a>(
+    g: &Geometry,
+    elements: impl Iterator<Item = &'a crate::mesh::Element>,
+) -> Option<MeridianClasses> {
     let nphi = g.n_meridians;
     let dphi = 2.0 * std::f64::consts::PI / nphi as f64;
     let els: Vec<&crate::mesh::Element> = elements.collect();
@@ -269,7 +272,9 @@ impl Enclosure {
         // Q_INT,i = A_i (G_i − J_i), G = Φ J (eq 5.31) ⇒ R = diag(A) (Φ − I) M⁻¹.
         let mut r = vec![0.0; n * n];
         if n > 0 {
-            let m = Mat::<f64>::from_fn(n, n, |i, k| ((if i == k { 1.0 } else { 0.0 }) - (1.0 - eps[i]) * phi[i * n + k]) / eps[i]);
+            let m = Mat::<f64>::from_fn(n, n, |i, k| {
+                ((if i == k { 1.0 } else { 0.0 }) - (1.0 - eps[i]) * phi[i * n + k]) / eps[i]
+            });
             let minv = m.partial_piv_lu().inverse();
             let pm = Mat::<f64>::from_fn(n, n, |i, k| area[i] * (phi[i * n + k] - if i == k { 1.0 } else { 0.0 }));
             let rm = &pm * &minv;

@@ -54,11 +54,8 @@ pub fn run_against_reference(fmu: &Path, reference: &Table, scale_floor: f64) ->
     let import: Fmi2Import = fmi::import::from_path(fmu).map_err(|e| format!("import: {e}"))?;
     let md = import.model_description();
     let de = md.default_experiment.as_ref().ok_or("no DefaultExperiment")?;
-    let (start, stop, step) = (
-        de.start_time.unwrap_or(0.0),
-        de.stop_time.ok_or("no stopTime")?,
-        de.step_size.ok_or("no stepSize")?,
-    );
+    let (start, stop, step) =
+        (de.start_time.unwrap_or(0.0), de.stop_time.ok_or("no stopTime")?, de.step_size.ok_or("no stepSize")?);
     // reference column -> (value reference, kind)
     let mut columns = Vec::new();
     for name in reference.names.iter().skip(1) {

@@ -28,7 +28,10 @@ fn every_fmu_runs_its_default_experiment_as_its_reference_csv() {
         let table = read_csv(r).unwrap();
         match run_against_reference(&fmu, &table, SCALE_FLOOR) {
             Ok(a) => {
-                let cell = format!("ok, {} cols x {} rows, max rel {:.1e} ({})", a.columns, a.rows, a.worst_rel, a.worst_column);
+                let cell = format!(
+                    "ok, {} cols x {} rows, max rel {:.1e} ({})",
+                    a.columns, a.rows, a.worst_rel, a.worst_column
+                );
                 println!("{id}: fmi crate vs {id}_ref.csv {cell}");
                 if a.worst_rel > TOLERANCE {
                     failures.push(format!("{id}: {cell}"));
@@ -46,7 +49,8 @@ fn every_fmu_runs_its_default_experiment_as_its_reference_csv() {
             }
         }
     }
-    let target = std::env::var("AEROSTAT_TARGET_DIR").map(std::path::PathBuf::from).unwrap_or_else(|_| root.join("target"));
+    let target =
+        std::env::var("AEROSTAT_TARGET_DIR").map(std::path::PathBuf::from).unwrap_or_else(|_| root.join("target"));
     let out = target.join("interop");
     std::fs::create_dir_all(&out).unwrap();
     std::fs::write(out.join("fmi-crate.json"), format!("{{\n  {}\n}}\n", json.join(",\n  "))).unwrap();

@@ -15,8 +15,8 @@
 //! bit against [`run_days_sequential`]).
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
-use std::time::Instant;
 use std::sync::Mutex;
+use std::time::Instant;
 
 use aerostat_master::{Algorithm, RunOptions, Simulation};
 use anyhow::{anyhow, bail, Context, Result};
@@ -242,7 +242,13 @@ pub fn run_stretch(study: &Study, days: &[(usize, Date)]) -> Result<Vec<DayResul
                 break;
             }
             let (n, date) = days[k];
-            out.push(DayResult { day_of_year: n, date, tracking: best[0], vertical: best[1], max_sun_elevation: max_el });
+            out.push(DayResult {
+                day_of_year: n,
+                date,
+                tracking: best[0],
+                vertical: best[1],
+                max_sun_elevation: max_el,
+            });
             k += 1;
             if k == days.len() {
                 break;
@@ -267,7 +273,9 @@ pub fn stretches(days: &[(usize, Date)]) -> Vec<std::ops::Range<usize>> {
     let mut out: Vec<std::ops::Range<usize>> = Vec::new();
     for (i, &(n, d)) in days.iter().enumerate() {
         match out.last_mut() {
-            Some(r) if days[i - 1].0 + 1 == n && days[i - 1].1.month == d.month && days[i - 1].1.year == d.year => r.end = i + 1,
+            Some(r) if days[i - 1].0 + 1 == n && days[i - 1].1.month == d.month && days[i - 1].1.year == d.year => {
+                r.end = i + 1
+            }
             _ => out.push(i..i + 1),
         }
     }
@@ -492,15 +500,23 @@ pub fn plots(r: &[DayResult], out_dir: &Path, stem: &str) -> Result<Vec<PathBuf>
     let charts = [
         (
             format!("{stem}-energy.png"),
-            Chart::new(&format!("Daily energy, {year}, 6 km (cf. thesis Fig 4.1)"), "Day of year (21 Mar = 80, 21 Jun = 172, 23 Sep = 266, 21 Dec = 355)", "Daily energy (MWh)")
-                .line("Tracking", pts(&|d| d.tracking.energy_j / MWH))
-                .line("Vertical", pts(&|d| d.vertical.energy_j / MWH)),
+            Chart::new(
+                &format!("Daily energy, {year}, 6 km (cf. thesis Fig 4.1)"),
+                "Day of year (21 Mar = 80, 21 Jun = 172, 23 Sep = 266, 21 Dec = 355)",
+                "Daily energy (MWh)",
+            )
+            .line("Tracking", pts(&|d| d.tracking.energy_j / MWH))
+            .line("Vertical", pts(&|d| d.vertical.energy_j / MWH)),
         ),
         (
             format!("{stem}-peak-power.png"),
-            Chart::new(&format!("Daily peak power, {year}, 6 km (cf. thesis Fig 4.1)"), "Day of year", "Peak power (kW)")
-                .line("Tracking", pts(&|d| d.tracking.peak_power_w / 1e3))
-                .line("Vertical", pts(&|d| d.vertical.peak_power_w / 1e3)),
+            Chart::new(
+                &format!("Daily peak power, {year}, 6 km (cf. thesis Fig 4.1)"),
+                "Day of year",
+                "Peak power (kW)",
+            )
+            .line("Tracking", pts(&|d| d.tracking.peak_power_w / 1e3))
+            .line("Vertical", pts(&|d| d.vertical.peak_power_w / 1e3)),
         ),
         (
             format!("{stem}-ratio.png"),

@@ -15,7 +15,9 @@ use anyhow::{Context, Result};
 use clap::Parser;
 
 #[derive(Parser)]
-#[command(about = "Annual energy of a Sun-tracking and a vertical-facing array at 6 km (Greenhalgh 2017, 4.2, Fig 4.1)")]
+#[command(
+    about = "Annual energy of a Sun-tracking and a vertical-facing array at 6 km (Greenhalgh 2017, 4.2, Fig 4.1)"
+)]
 struct Cli {
     /// System: .ssd (FMUs from --fmu-dir) or .ssp
     #[arg(long)]
@@ -83,7 +85,12 @@ fn main() -> Result<()> {
     std::fs::write(&md_path, &md)?;
     let pngs = plots(&results, &cli.out_dir, &cli.name)?;
     print!("{md}");
-    println!("\nwrote {} {} {}", csv_path.display(), md_path.display(), pngs.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(" "));
+    println!(
+        "\nwrote {} {} {}",
+        csv_path.display(),
+        md_path.display(),
+        pngs.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(" ")
+    );
     println!("wall time {wall:.2} s ({} days, {threads} threads, step {} s)", results.len(), cli.step);
     let s = |c: &std::sync::atomic::AtomicU64| c.load(std::sync::atomic::Ordering::Relaxed) as f64 * 1e-9;
     println!(

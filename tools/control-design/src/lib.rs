@@ -30,7 +30,13 @@ pub const MEAN_WIND_INCLINATION_DEG: f64 = 15.25;
 /// LQR by Newton–Kleinman: from a stabilising K, solve the Lyapunov equation
 /// `(A − BK)ᵀP + P(A − BK) + Q + KᵀRK = 0` (Kronecker form, 4×4 LU) and update `K = R⁻¹BᵀP`,
 /// until K stops changing. Returns (K, P).
-pub fn lqr_kleinman(a: Matrix2<f64>, b: Vector2<f64>, q: Matrix2<f64>, r: f64, k_init: [f64; 2]) -> Option<([f64; 2], Matrix2<f64>)> {
+pub fn lqr_kleinman(
+    a: Matrix2<f64>,
+    b: Vector2<f64>,
+    q: Matrix2<f64>,
+    r: f64,
+    k_init: [f64; 2],
+) -> Option<([f64; 2], Matrix2<f64>)> {
     let mut k = nalgebra::RowVector2::new(k_init[0], k_init[1]);
     let mut p = Matrix2::zeros();
     for _ in 0..200 {
@@ -254,7 +260,15 @@ pub struct SimResult {
 
 /// Simulate `J θ̈ = sat(−K0 (θ − θ_d) − K1 ω)` from (θ0, ω0) for `duration` s with RK4 at
 /// step ≤ `h` (reduced to keep |λ| h ≤ 0.5 for large gains); records every `record_every` steps.
-pub fn simulate(law: &AzimuthLaw, reference: &Reference, theta0: f64, omega0: f64, duration: f64, h: f64, record_every: usize) -> SimResult {
+pub fn simulate(
+    law: &AzimuthLaw,
+    reference: &Reference,
+    theta0: f64,
+    omega0: f64,
+    duration: f64,
+    h: f64,
+    record_every: usize,
+) -> SimResult {
     let j = AEROSTAT_INERTIA;
     let lam = law.k1 / j + (law.k0 / j).sqrt();
     let h = h.min(0.5 / lam.max(1e-12));
@@ -361,7 +375,15 @@ impl Gust {
 
     /// (fan energy, pointing loss) correcting the gust over 3600 s.
     pub fn correction_energy(&self, law: &AzimuthLaw) -> (f64, f64, SimResult) {
-        let r = simulate(law, &Reference::Gust { amplitude: self.amplitude, rise: self.rise, decay: self.decay }, 0.0, 0.0, 3600.0, 0.05, 10);
+        let r = simulate(
+            law,
+            &Reference::Gust { amplitude: self.amplitude, rise: self.rise, decay: self.decay },
+            0.0,
+            0.0,
+            3600.0,
+            0.05,
+            10,
+        );
         (r.fan_energy, r.energy_lost, r)
     }
 }
@@ -411,7 +433,12 @@ pub struct SearchResult {
 /// Pattern search of 4.8.1 over (Q0, Q1, R): six candidates ±Δ per parameter; move to the best
 /// if it beats the current point, else halve the deltas; converged after five consecutive
 /// halvings (or stopped at `max_iterations`). Invalid LQR inputs cost infinity.
-pub fn pattern_search(start: [f64; 3], deltas: [f64; 3], mut eval: impl FnMut([f64; 2]) -> f64, max_iterations: usize) -> SearchResult {
+pub fn pattern_search(
+    start: [f64; 3],
+    deltas: [f64; 3],
+    mut eval: impl FnMut([f64; 2]) -> f64,
+    max_iterations: usize,
+) -> SearchResult {
     let gain = |q: [f64; 3]| lqr_double_integrator(AEROSTAT_INERTIA, q[0], q[1], q[2]);
     let mut x = start;
     let mut d = deltas;

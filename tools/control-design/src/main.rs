@@ -2,7 +2,9 @@
 
 use clap::{Parser, Subcommand};
 use control::azimuth::{lqr_double_integrator, AzimuthLaw, K_CONSTRAINED, K_UNCONSTRAINED, TORQUE_LIMIT};
-use control::tracking::{azimuth_requirement_for_pass, requirement_from_series, AEROSTAT_INERTIA, EARTH_ROTATION_RATE, TRACKING_TOLERANCE};
+use control::tracking::{
+    azimuth_requirement_for_pass, requirement_from_series, AEROSTAT_INERTIA, EARTH_ROTATION_RATE, TRACKING_TOLERANCE,
+};
 use control_design::*;
 use std::f64::consts::PI;
 use std::io::Write;
@@ -82,8 +84,12 @@ fn evaluate(label: &str, law: &AzimuthLaw, day: &SunDay, gust: &Gust, out: Optio
     println!("{label}: K = [{:.4e}, {:.4e}], saturation {:?}", law.k0, law.k1, law.torque_limit);
     println!("  midsummer limit-condition tracking: max |azimuth error| {:.3} deg, energy lost {:.1} kJ, peak torque {:.1} N m",
         r.max_error.to_degrees(), r.energy_lost / 1e3, r.peak_torque);
-    println!("  180 deg step: within 1.81 deg after {:.2} s, overshoot {:.2} %, peak torque {:.4e} N m",
-        m.settling_time, 100.0 * m.overshoot, m.peak_torque);
+    println!(
+        "  180 deg step: within 1.81 deg after {:.2} s, overshoot {:.2} %, peak torque {:.4e} N m",
+        m.settling_time,
+        100.0 * m.overshoot,
+        m.peak_torque
+    );
     println!("  gust (stand-in: -29.9 deg, rise {:.1} s, return {:.1} s): peak torque {:.3e} N m, max error {:.2} deg, fan energy {:.3} MJ + pointing loss {:.3} MJ = {:.3} MJ (uncorrected {:.2} MJ)",
         gust.rise, gust.decay, g.peak_torque, g.max_error.to_degrees(), fan / 1e6, loss / 1e6, (fan + loss) / 1e6, gust.uncorrected_loss / 1e6);
     if let Some(dir) = out {
@@ -128,7 +134,13 @@ fn main() {
             println!("|---|---|---|---|---|");
             println!("| Table 4.1 azimuth | 1.22e-1 | 1.67e-4 | 93.6 | 200 |");
             let row = |n: &str, r: &control::tracking::TrackingRequirement| {
-                println!("| {n} | {:.3e} | {:.3e} | {:.1} | {:.1} |", r.rate.to_degrees(), r.acceleration.to_degrees(), r.torque * PI / PI, r.power * 1e3);
+                println!(
+                    "| {n} | {:.3e} | {:.3e} | {:.1} | {:.1} |",
+                    r.rate.to_degrees(),
+                    r.acceleration.to_degrees(),
+                    r.torque * PI / PI,
+                    r.power * 1e3
+                );
             };
             row("azimuth, analytic pass on 1.81°", &an);
             row("azimuth, demand on 1.81° (1 s samples)", &az);
@@ -165,14 +177,17 @@ fn main() {
             if constrained {
                 // A feasible start: raise Q1 by ×4 until the constraints hold (documented).
                 let mut tries = 0;
-                while eval(lqr_double_integrator(AEROSTAT_INERTIA, start[0], start[1], start[2]).unwrap()).is_infinite() && tries < 20 {
+                while eval(lqr_double_integrator(AEROSTAT_INERTIA, start[0], start[1], start[2]).unwrap()).is_infinite()
+                    && tries < 20
+                {
                     start[1] *= 4.0;
                     tries += 1;
                 }
                 println!("feasible start after {tries} x4 steps of Q1: {start:?}");
             }
             let t = std::time::Instant::now();
-            let res = pattern_search(start, [start[0] * delta, start[1] * delta, start[2] * delta], eval, max_iterations);
+            let res =
+                pattern_search(start, [start[0] * delta, start[1] * delta, start[2] * delta], eval, max_iterations);
             println!("pattern search ({}): Q0 = {:.4e}, Q1 = {:.4e}, R = {:.4e} -> K = [{:.4e}, {:.4e}], energy lost {:.2} kJ; {} iterations, {} evaluations, converged {} ({:.1} s)",
                 if constrained { "constrained" } else { "unconstrained" },
                 res.q[0], res.q[1], res.q[2], res.k[0], res.k[1], res.cost / 1e3, res.iterations, res.evaluations, res.converged, t.elapsed().as_secs_f64());
@@ -188,16 +203,38 @@ fn main() {
             let mut f = std::fs::File::create(&out).unwrap();
             writeln!(f, "time,sun_azimuth_deg,sun_elevation_deg,azimuth_demand_deg,elevation_demand_deg,exact_azimuth_deg,exact_elevation_deg").unwrap();
             for i in 0..day.time.len() {
-                writeln!(f, "{},{},{},{},{},{},{}", day.time[i], day.sun_azimuth[i].to_degrees(), day.sun_elevation[i].to_degrees(),
-                    day.azimuth[i].to_degrees(), day.elevation[i].to_degrees(), day.exact_azimuth[i].to_degrees(), day.exact_elevation[i].to_degrees()).unwrap();
+                writeln!(
+                    f,
+                    "{},{},{},{},{},{},{}",
+                    day.time[i],
+                    day.sun_azimuth[i].to_degrees(),
+                    day.sun_elevation[i].to_degrees(),
+                    day.azimuth[i].to_degrees(),
+                    day.elevation[i].to_degrees(),
+                    day.exact_azimuth[i].to_degrees(),
+                    day.exact_elevation[i].to_degrees()
+                )
+                .unwrap();
             }
-            println!("wrote {} ({} rows, sunrise {:.0} s, sunset {:.0} s UTC)", out.display(), day.time.len(), day.t0, day.time.last().unwrap());
+            println!(
+                "wrote {} ({} rows, sunrise {:.0} s, sunset {:.0} s UTC)",
+                out.display(),
+                day.time.len(),
+                day.t0,
+                day.time.last().unwrap()
+            );
         }
         Cmd::DemandAt { t, inclination_deg } => {
             let day = SunDay::new((2026, 6, 21), inclination_deg, 180.0, TRACKING_TOLERANCE, 1.0);
             let i = (((t - day.t0) / day.dt).round().max(0.0) as usize).min(day.time.len() - 1);
-            println!("t = {} s: azimuth demand {:.12} rad, elevation demand {:.12} rad (sunrise {:.1} s, sunset {:.1} s)",
-                day.time[i], control::geometry::wrap_pi(day.azimuth[i]), day.elevation[i], day.t0, day.time.last().unwrap());
+            println!(
+                "t = {} s: azimuth demand {:.12} rad, elevation demand {:.12} rad (sunrise {:.1} s, sunset {:.1} s)",
+                day.time[i],
+                control::geometry::wrap_pi(day.azimuth[i]),
+                day.elevation[i],
+                day.t0,
+                day.time.last().unwrap()
+            );
         }
     }
 }

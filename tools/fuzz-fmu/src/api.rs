@@ -76,8 +76,7 @@ impl Api {
     pub unsafe fn bind(lib: &libloading::Library) -> anyhow::Result<Api> {
         macro_rules! sym {
             ($name:literal) => {
-                *lib.get(concat!($name, "\0").as_bytes())
-                    .map_err(|e| anyhow::anyhow!("missing {}: {e}", $name))?
+                *lib.get(concat!($name, "\0").as_bytes()).map_err(|e| anyhow::anyhow!("missing {}: {e}", $name))?
             };
         }
         Ok(Api {

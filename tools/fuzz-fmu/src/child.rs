@@ -226,11 +226,7 @@ impl<'a> Fuzzer<'a> {
         if let Some(ms) = self.slow_ms {
             let took = t0.elapsed().as_secs_f64() * 1e3;
             if took > ms {
-                eprintln!(
-                    "slow call {:>8}: {took:.0} ms, status {s}: {}",
-                    self.counts.calls,
-                    what()
-                );
+                eprintln!("slow call {:>8}: {took:.0} ms, status {s}: {}", self.counts.calls, what());
             }
         }
         self.counts.calls += 1;
@@ -308,11 +304,7 @@ impl<'a> Fuzzer<'a> {
             3 => self.setup(i),
             4 => {
                 let (api, c) = (self.api, self.insts[i].c);
-                if self.call(
-                    Some(i),
-                    || "fmi2EnterInitializationMode".into(),
-                    || unsafe { (api.enter_init)(c) },
-                ) == OK
+                if self.call(Some(i), || "fmi2EnterInitializationMode".into(), || unsafe { (api.enter_init)(c) }) == OK
                 {
                     self.insts[i].in_init = true;
                 }
@@ -347,9 +339,7 @@ impl<'a> Fuzzer<'a> {
     }
 
     fn instantiate(&mut self) {
-        let log = Box::new(InstLog {
-            messages: AtomicUsize::new(0),
-        });
+        let log = Box::new(InstLog { messages: AtomicUsize::new(0) });
         let f: FixedLogger = logger;
         // SAFETY: see `logger`.
         let lg: Logger = unsafe { std::mem::transmute::<FixedLogger, Logger>(f) };
@@ -391,15 +381,7 @@ impl<'a> Fuzzer<'a> {
         // SAFETY: valid strings (or NULL where NULL is being tested) and callbacks that outlive
         // the instance (kept in `self.callbacks` / the instance).
         let c = unsafe {
-            (api.instantiate)(
-                name_p,
-                fmu_type,
-                guid_p,
-                c"file:///nonexistent".as_ptr(),
-                cb_p,
-                0,
-                logging_on,
-            )
+            (api.instantiate)(name_p, fmu_type, guid_p, c"file:///nonexistent".as_ptr(), cb_p, 0, logging_on)
         };
         self.counts.calls += 1;
         if c.is_null() {
@@ -408,25 +390,14 @@ impl<'a> Fuzzer<'a> {
         self.counts.ok += 1;
         self.callbacks.push(cb);
         // without callbacks the FMU has no logger to report to
-        self.insts.push(Inst {
-            c,
-            log,
-            t: 0.0,
-            states: vec![],
-            muted: cb_p.is_null(),
-            in_init: false,
-        });
+        self.insts.push(Inst { c, log, t: 0.0, states: vec![], muted: cb_p.is_null(), in_init: false });
     }
 
     fn free_instance(&mut self, i: usize) {
         let (api, c) = (self.api, self.insts[i].c);
         let states = std::mem::take(&mut self.insts[i].states);
         for mut s in states {
-            self.call(
-                Some(i),
-                || "fmi2FreeFMUstate".into(),
-                || unsafe { (api.free_state)(c, &mut s) },
-            );
+            self.call(Some(i), || "fmi2FreeFMUstate".into(), || unsafe { (api.free_state)(c, &mut s) });
         }
         let _ = self.beat.write_all(b".");
         if self.trace {
@@ -449,11 +420,7 @@ impl<'a> Fuzzer<'a> {
 
     fn exit_init(&mut self, i: usize) {
         let (api, c) = (self.api, self.insts[i].c);
-        self.call(
-            Some(i),
-            || "fmi2ExitInitializationMode".into(),
-            || unsafe { (api.exit_init)(c) },
-        );
+        self.call(Some(i), || "fmi2ExitInitializationMode".into(), || unsafe { (api.exit_init)(c) });
         self.insts[i].in_init = false;
     }
 
@@ -461,11 +428,7 @@ impl<'a> Fuzzer<'a> {
         let (api, c) = (self.api, self.insts[i].c);
         let start = if self.rng.chance(0.8) { 0.0 } else { self.rng.any_f64() };
         let stop_defined = self.rng.chance(0.3) as c_int;
-        let stop = if self.rng.chance(0.5) {
-            start + self.rng.step_size() * 1000.0
-        } else {
-            self.rng.any_f64()
-        };
+        let stop = if self.rng.chance(0.5) { start + self.rng.step_size() * 1000.0 } else { self.rng.any_f64() };
         let tol_defined = self.rng.chance(0.2) as c_int;
         let tol = if self.rng.chance(0.5) { 1e-6 } else { self.rng.any_f64() };
         let s = self.call(
@@ -524,20 +487,8 @@ impl<'a> Fuzzer<'a> {
         let null = !vr.is_empty() && self.rng.chance(0.01);
         self.call(
             Some(i),
-            || {
-                format!(
-                    "fmi2SetReal({vr:?}, {vals:?}){}",
-                    if null { " NULL values" } else { "" }
-                )
-            },
-            || unsafe {
-                (api.set_real)(
-                    c,
-                    vr.as_ptr(),
-                    vr.len(),
-                    if null { std::ptr::null() } else { vals.as_ptr() },
-                )
-            },
+            || format!("fmi2SetReal({vr:?}, {vals:?}){}", if null { " NULL values" } else { "" }),
+            || unsafe { (api.set_real)(c, vr.as_ptr(), vr.len(), if null { std::ptr::null() } else { vals.as_ptr() }) },
         );
     }
 
@@ -579,10 +530,7 @@ impl<'a> Fuzzer<'a> {
     fn set_string(&mut self, i: usize) {
         let strs = self.model.strings.clone();
         let vrs = self.vrs(&strs, true);
-        let vals: Vec<CString> = vrs
-            .iter()
-            .map(|_| CString::new(self.rng.string()).expect("no NUL"))
-            .collect();
+        let vals: Vec<CString> = vrs.iter().map(|_| CString::new(self.rng.string()).expect("no NUL")).collect();
         let ptrs: Vec<Str> = vals.iter().map(|s| s.as_ptr()).collect();
         let vr: Vec<Vr> = vrs.iter().map(|x| x.0).collect();
         let (api, c) = (self.api, self.insts[i].c);
@@ -683,11 +631,7 @@ impl<'a> Fuzzer<'a> {
     }
 
     fn status(&mut self, i: usize) {
-        let kind: c_int = if self.rng.chance(0.9) {
-            self.rng.below(4) as c_int
-        } else {
-            self.rng.next_u64() as c_int
-        };
+        let kind: c_int = if self.rng.chance(0.9) { self.rng.below(4) as c_int } else { self.rng.next_u64() as c_int };
         let (api, c) = (self.api, self.insts[i].c);
         match self.rng.below(5) {
             0 => {
@@ -765,19 +709,11 @@ impl<'a> Fuzzer<'a> {
         if overwrite {
             let k = self.rng.below(self.insts[i].states.len());
             let mut s = self.insts[i].states[k];
-            self.call(
-                Some(i),
-                || "fmi2GetFMUstate(existing)".into(),
-                || unsafe { (api.get_state)(c, &mut s) },
-            );
+            self.call(Some(i), || "fmi2GetFMUstate(existing)".into(), || unsafe { (api.get_state)(c, &mut s) });
             self.insts[i].states[k] = s;
         } else {
             let mut s: State = std::ptr::null_mut();
-            if self.call(
-                Some(i),
-                || "fmi2GetFMUstate(new)".into(),
-                || unsafe { (api.get_state)(c, &mut s) },
-            ) == OK
+            if self.call(Some(i), || "fmi2GetFMUstate(new)".into(), || unsafe { (api.get_state)(c, &mut s) }) == OK
                 && !s.is_null()
             {
                 self.insts[i].states.push(s);
@@ -791,12 +727,7 @@ impl<'a> Fuzzer<'a> {
         }
         let (api, c) = (self.api, self.insts[i].c);
         let s = *self.rng.pick(&self.insts[i].states);
-        if self.call(
-            Some(i),
-            || "fmi2SetFMUstate".into(),
-            || unsafe { (api.set_state)(c, s) },
-        ) == OK
-        {
+        if self.call(Some(i), || "fmi2SetFMUstate".into(), || unsafe { (api.set_state)(c, s) }) == OK {
             self.insts[i].in_init = false;
             self.learn_time(i);
         }
@@ -806,20 +737,12 @@ impl<'a> Fuzzer<'a> {
         let (api, c) = (self.api, self.insts[i].c);
         if self.insts[i].states.is_empty() || self.rng.chance(0.1) {
             let mut s: State = std::ptr::null_mut();
-            self.call(
-                Some(i),
-                || "fmi2FreeFMUstate(NULL state)".into(),
-                || unsafe { (api.free_state)(c, &mut s) },
-            );
+            self.call(Some(i), || "fmi2FreeFMUstate(NULL state)".into(), || unsafe { (api.free_state)(c, &mut s) });
             return;
         }
         let k = self.rng.below(self.insts[i].states.len());
         let mut s = self.insts[i].states.remove(k);
-        self.call(
-            Some(i),
-            || "fmi2FreeFMUstate".into(),
-            || unsafe { (api.free_state)(c, &mut s) },
-        );
+        self.call(Some(i), || "fmi2FreeFMUstate".into(), || unsafe { (api.free_state)(c, &mut s) });
     }
 
     fn serialize(&mut self, i: usize) {
@@ -829,11 +752,8 @@ impl<'a> Fuzzer<'a> {
         let (api, c) = (self.api, self.insts[i].c);
         let s = *self.rng.pick(&self.insts[i].states);
         let mut n = 0usize;
-        if self.call(
-            Some(i),
-            || "fmi2SerializedFMUstateSize".into(),
-            || unsafe { (api.serialized_size)(c, s, &mut n) },
-        ) != OK
+        if self.call(Some(i), || "fmi2SerializedFMUstateSize".into(), || unsafe { (api.serialized_size)(c, s, &mut n) })
+            != OK
         {
             return;
         }
@@ -893,21 +813,14 @@ impl<'a> Fuzzer<'a> {
         if status == OK && !s.is_null() {
             // use it right away most of the time, to reach the steps after a restored state
             if self.rng.chance(0.4)
-                && self.call(
-                    Some(i),
-                    || "fmi2SetFMUstate(deserialized)".into(),
-                    || unsafe { (api.set_state)(c, s) },
-                ) == OK
+                && self.call(Some(i), || "fmi2SetFMUstate(deserialized)".into(), || unsafe { (api.set_state)(c, s) })
+                    == OK
             {
                 self.learn_time(i);
             }
             if self.insts[i].states.len() >= MAX_STATES {
                 let mut old = self.insts[i].states.remove(0);
-                self.call(
-                    Some(i),
-                    || "fmi2FreeFMUstate".into(),
-                    || unsafe { (api.free_state)(c, &mut old) },
-                );
+                self.call(Some(i), || "fmi2FreeFMUstate".into(), || unsafe { (api.free_state)(c, &mut old) });
             }
             self.insts[i].states.push(s);
         }
@@ -934,20 +847,11 @@ impl<'a> Fuzzer<'a> {
                     c,
                     on,
                     ptrs.len(),
-                    if ptrs.is_empty() {
-                        std::ptr::null()
-                    } else {
-                        ptrs.as_ptr()
-                    },
+                    if ptrs.is_empty() { std::ptr::null() } else { ptrs.as_ptr() },
                 )
             },
         );
-        if s == OK
-            && on == 0
-            && cats
-                .iter()
-                .any(|c| matches!(c.to_bytes(), b"logStatusError" | b"logStatusWarning"))
-        {
+        if s == OK && on == 0 && cats.iter().any(|c| matches!(c.to_bytes(), b"logStatusError" | b"logStatusWarning")) {
             self.insts[i].muted = true;
         }
     }

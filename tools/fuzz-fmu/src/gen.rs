@@ -20,9 +20,7 @@ pub fn splitmix(x: &mut u64) -> u64 {
 impl Rng {
     pub fn new(seed: u64) -> Rng {
         let mut x = seed;
-        Rng {
-            s: [splitmix(&mut x), splitmix(&mut x), splitmix(&mut x), splitmix(&mut x)],
-        }
+        Rng { s: [splitmix(&mut x), splitmix(&mut x), splitmix(&mut x), splitmix(&mut x)] }
     }
 
     pub fn next_u64(&mut self) -> u64 {
@@ -164,11 +162,7 @@ impl Rng {
                 1 | 2 => {
                     // an 8-byte window (often f64-aligned after the tag) set to an absurd Real
                     if n >= 8 {
-                        let i = if self.chance(0.7) {
-                            (self.below(n / 8)) * 8
-                        } else {
-                            self.below(n - 7)
-                        };
+                        let i = if self.chance(0.7) { (self.below(n / 8)) * 8 } else { self.below(n - 7) };
                         let i = i.min(n - 8);
                         b[i..i + 8].copy_from_slice(&self.any_f64().to_le_bytes());
                     }
@@ -244,14 +238,9 @@ mod tests {
                 normal += 1
             }
         }
-        for (n, k) in [
-            ("nan", nan),
-            ("inf", inf),
-            ("subnormal", sub),
-            ("huge", huge),
-            ("zero", zero),
-            ("normal", normal),
-        ] {
+        for (n, k) in
+            [("nan", nan), ("inf", inf), ("subnormal", sub), ("huge", huge), ("zero", zero), ("normal", normal)]
+        {
             assert!(k > 200, "{n}: {k}");
         }
     }

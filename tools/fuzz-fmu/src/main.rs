@@ -80,23 +80,14 @@ struct Target {
     xml: Option<PathBuf>,
 }
 
-const MODELS: [&str; 7] = [
-    "Atmosphere",
-    "SolarArray",
-    "Thermal",
-    "Tether",
-    "ElevationDrive",
-    "AzimuthDrive",
-    "Controller",
-];
+const MODELS: [&str; 7] =
+    ["Atmosphere", "SolarArray", "Thermal", "Tether", "ElevationDrive", "AzimuthDrive", "Controller"];
 
 fn targets(args: &Args, unpack: &Path) -> Result<Vec<Target>> {
     let mut out = vec![];
     let mut fmus: Vec<PathBuf> = std::fs::read_dir(&args.fmu_dir)
         .map(|d| {
-            d.filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|p| p.extension().is_some_and(|x| x == "fmu"))
-                .collect()
+            d.filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.extension().is_some_and(|x| x == "fmu")).collect()
         })
         .unwrap_or_default();
     fmus.sort();
@@ -123,11 +114,7 @@ fn targets(args: &Args, unpack: &Path) -> Result<Vec<Target>> {
         for m in MODELS {
             let lib = args.lib_dir.join(format!("lib{m}.so"));
             if lib.exists() {
-                out.push(Target {
-                    name: m.to_string(),
-                    lib,
-                    xml: None,
-                });
+                out.push(Target { name: m.to_string(), lib, xml: None });
             }
         }
     }
@@ -169,12 +156,7 @@ fn run_child(
     slow_ms: Option<f64>,
 ) -> Result<End> {
     let mut cmd = Command::new(exe);
-    cmd.arg("--child")
-        .arg(&t.lib)
-        .arg("--seed")
-        .arg(seed.to_string())
-        .arg("--calls")
-        .arg(calls.to_string());
+    cmd.arg("--child").arg(&t.lib).arg("--seed").arg(seed.to_string()).arg("--calls").arg(calls.to_string());
     if let Some(x) = &t.xml {
         cmd.arg("--xml").arg(x);
     }
@@ -185,15 +167,10 @@ fn run_child(
         cmd.arg("--slow-ms").arg(ms.to_string());
     }
     let verbose = trace || slow_ms.is_some();
-    let mut child = cmd
-        .stdout(Stdio::piped())
-        .stderr(if verbose { Stdio::inherit() } else { Stdio::null() })
-        .spawn()?;
+    let mut child =
+        cmd.stdout(Stdio::piped()).stderr(if verbose { Stdio::inherit() } else { Stdio::null() }).spawn()?;
     let mut stdout = child.stdout.take().expect("piped");
-    let prog = Arc::new(Mutex::new(Progress {
-        last: Some(Instant::now()),
-        ..Default::default()
-    }));
+    let prog = Arc::new(Mutex::new(Progress { last: Some(Instant::now()), ..Default::default() }));
     let p2 = prog.clone();
     let reader = std::thread::spawn(move || {
         let mut buf = [0u8; 65536];
@@ -229,10 +206,7 @@ fn run_child(
             let p = prog.lock().unwrap_or_else(|e| e.into_inner());
             return Ok(match (p.result, st.success()) {
                 (Some(c), true) => End::Done(c),
-                _ => End::Died {
-                    calls: p.beats,
-                    status: st.to_string(),
-                },
+                _ => End::Died { calls: p.beats, status: st.to_string() },
             });
         }
         let (stalled, beats) = {
@@ -288,11 +262,7 @@ fn fuzz_one(args: &Args, exe: &Path, t: &Target, hang: Duration) -> Result<Row> 
         };
         // the calls of the lost child count as made; their statuses are unknown
         row.counts.calls += calls.max(1);
-        let xml = t
-            .xml
-            .as_ref()
-            .map(|x| format!(" --xml {}", x.display()))
-            .unwrap_or_default();
+        let xml = t.xml.as_ref().map(|x| format!(" --xml {}", x.display())).unwrap_or_default();
         eprintln!(
                 "  {}: child {what} at call {calls}; reproduce with: fuzz-fmu --child {}{xml} --seed {seed} --calls {} --trace",
                 t.name,
@@ -313,14 +283,7 @@ fn fuzz_one(args: &Args, exe: &Path, t: &Target, hang: Duration) -> Result<Row> 
 fn main() -> Result<()> {
     let args = Args::parse();
     if let Some(lib) = &args.child {
-        return child::child_main(
-            lib,
-            args.xml.as_deref(),
-            args.seed,
-            args.calls,
-            args.trace,
-            args.slow_ms,
-        );
+        return child::child_main(lib, args.xml.as_deref(), args.seed, args.calls, args.trace, args.slow_ms);
     }
     let exe = std::env::current_exe()?;
     let unpack = tempfile::Builder::new().prefix("fuzz-fmu-").tempdir()?;
@@ -332,11 +295,7 @@ fn main() -> Result<()> {
         args.seed,
         args.hang_secs,
         targets.len(),
-        targets[0]
-            .lib
-            .parent()
-            .map(|p| p.display().to_string())
-            .unwrap_or_default()
+        targets[0].lib.parent().map(|p| p.display().to_string()).unwrap_or_default()
     );
     let next = std::sync::atomic::AtomicUsize::new(0);
     let rows: Mutex<Vec<(usize, String, Row)>> = Mutex::new(vec![]);
@@ -346,10 +305,7 @@ fn main() -> Result<()> {
                 let k = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
                 let Some(t) = targets.get(k) else { break };
                 match fuzz_one(&args, &exe, t, hang) {
-                    Ok(row) => rows
-                        .lock()
-                        .unwrap_or_else(|e| e.into_inner())
-                        .push((k, t.name.clone(), row)),
+                    Ok(row) => rows.lock().unwrap_or_else(|e| e.into_inner()).push((k, t.name.clone(), row)),
                     Err(e) => eprintln!("  {}: {e:#}", t.name),
                 }
             });
@@ -361,7 +317,18 @@ fn main() -> Result<()> {
     println!();
     println!(
         "| {:<15} | {:>9} | {:>6} | {:>5} | {:>6} | {:>8} | {:>8} | {:>4} | {:>8} | {:>8} | {:>8} | {:>7} |",
-        "FMU", "calls", "deaths", "hangs", "fatals", "errors", "discards", "NaN", "unlogged", "steps OK", "refused", "time s"
+        "FMU",
+        "calls",
+        "deaths",
+        "hangs",
+        "fatals",
+        "errors",
+        "discards",
+        "NaN",
+        "unlogged",
+        "steps OK",
+        "refused",
+        "time s"
     );
     println!(
         "|{:-<17}|{:->11}|{:->8}|{:->7}|{:->8}|{:->10}|{:->10}|{:->6}|{:->10}|{:->10}|{:->10}|{:->9}|",

@@ -38,10 +38,7 @@ pub const PI_VALUE: f64 = 3.25;
 
 /// The test model; `vr` (generated) holds its value references.
 #[derive(Clone, Debug, Serialize, Deserialize, FmuVariables)]
-#[fmu(
-    identifier = "ConformanceTestModel",
-    description = "First-order test model of the fmi-export conformance suite"
-)]
+#[fmu(identifier = "ConformanceTestModel", description = "First-order test model of the fmi-export conformance suite")]
 pub struct TestModel {
     /// Decay rate (fixed)
     #[var(parameter, unit = "rad/s", range = 0.01..=100.0, start = DEFAULT_K)]

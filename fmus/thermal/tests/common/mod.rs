@@ -8,18 +8,50 @@ pub const DAY_INPUT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../physics/
 
 /// The outputs written per communication point.
 pub const OUTPUTS: [&str; 20] = [
-    "gas_temperature", "ballonet_temperature", "gas_pressure", "superpressure", "ballonet_volume", "ballonet_air_mass",
-    "valve_mass_flow", "net_buoyancy", "envelope_temperature_min", "envelope_temperature_mean", "envelope_temperature_max",
-    "cell_temperature_min", "cell_temperature_mean", "cell_temperature_max", "electrical_power", "stress_resultant",
-    "stress_margin", "energy_residual", "energy_residual_relative", "absorbed_energy",
+    "gas_temperature",
+    "ballonet_temperature",
+    "gas_pressure",
+    "superpressure",
+    "ballonet_volume",
+    "ballonet_air_mass",
+    "valve_mass_flow",
+    "net_buoyancy",
+    "envelope_temperature_min",
+    "envelope_temperature_mean",
+    "envelope_temperature_max",
+    "cell_temperature_min",
+    "cell_temperature_mean",
+    "cell_temperature_max",
+    "electrical_power",
+    "stress_resultant",
+    "stress_margin",
+    "energy_residual",
+    "energy_residual_relative",
+    "absorbed_energy",
 ];
 
 pub fn outputs(m: &Thermal) -> Vec<f64> {
     vec![
-        m.gas_temperature, m.ballonet_temperature, m.gas_pressure, m.superpressure, m.ballonet_volume, m.ballonet_air_mass,
-        m.valve_mass_flow, m.net_buoyancy, m.envelope_temperature_min, m.envelope_temperature_mean, m.envelope_temperature_max,
-        m.cell_temperature_min, m.cell_temperature_mean, m.cell_temperature_max, m.electrical_power, m.stress_resultant,
-        m.stress_margin, m.energy_residual, m.energy_residual_relative, m.absorbed_energy,
+        m.gas_temperature,
+        m.ballonet_temperature,
+        m.gas_pressure,
+        m.superpressure,
+        m.ballonet_volume,
+        m.ballonet_air_mass,
+        m.valve_mass_flow,
+        m.net_buoyancy,
+        m.envelope_temperature_min,
+        m.envelope_temperature_mean,
+        m.envelope_temperature_max,
+        m.cell_temperature_min,
+        m.cell_temperature_mean,
+        m.cell_temperature_max,
+        m.electrical_power,
+        m.stress_resultant,
+        m.stress_margin,
+        m.energy_residual,
+        m.energy_residual_relative,
+        m.absorbed_energy,
     ]
 }
 
@@ -36,8 +68,16 @@ impl DayInput {
         let head: Vec<&str> = lines.next().unwrap().split(',').collect();
         let col = |k: &str| head.iter().position(|h| *h == k).unwrap_or_else(|| panic!("column {k}"));
         let cols = [
-            "time", "direct_normal_irradiance", "diffuse_irradiance", "reflected_irradiance", "sun_elevation", "air_temperature",
-            "air_pressure", "relative_humidity", "wind_speed", "ground_temperature",
+            "time",
+            "direct_normal_irradiance",
+            "diffuse_irradiance",
+            "reflected_irradiance",
+            "sun_elevation",
+            "air_temperature",
+            "air_pressure",
+            "relative_humidity",
+            "wind_speed",
+            "ground_temperature",
         ]
         .map(col);
         let rows = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
