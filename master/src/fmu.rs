@@ -88,21 +88,28 @@ unsafe extern "C" fn logger(
     category: *const c_char,
     message: *const c_char,
 ) {
-    if env.is_null() {
-        return;
-    }
-    let s =
-        |p: *const c_char| if p.is_null() { String::new() } else { CStr::from_ptr(p).to_string_lossy().into_owned() };
-    let text = format!("[{}] {} {}: {}", s(name), status_name(status), s(category), s(message));
-    let buf = &*(env as *const Mutex<LogBuffer>);
-    if let Ok(mut b) = buf.lock() {
-        if b.echo || status >= WARNING {
-            eprintln!("{text}");
+    unsafe {
+        if env.is_null() {
+            return;
         }
-        b.messages.push(text);
-        let n = b.messages.len();
-        if n > 200 {
-            b.messages.drain(..n - 100);
+        let s = |p: *const c_char| {
+            if p.is_null() {
+                String::new()
+            } else {
+                CStr::from_ptr(p).to_string_lossy().into_owned()
+            }
+        };
+        let text = format!("[{}] {} {}: {}", s(name), status_name(status), s(category), s(message));
+        let buf = &*(env as *const Mutex<LogBuffer>);
+        if let Ok(mut b) = buf.lock() {
+            if b.echo || status >= WARNING {
+                eprintln!("{text}");
+            }
+            b.messages.push(text);
+            let n = b.messages.len();
+            if n > 200 {
+                b.messages.drain(..n - 100);
+            }
         }
     }
 }
@@ -587,15 +594,19 @@ impl crate::component::Model for Fmi2Model {
 }
 
 unsafe extern "C" fn alloc_memory(n: usize, size: usize) -> *mut c_void {
-    extern "C" {
-        fn calloc(n: usize, size: usize) -> *mut c_void;
+    unsafe {
+        extern "C" {
+            fn calloc(n: usize, size: usize) -> *mut c_void;
+        }
+        calloc(n, size)
     }
-    calloc(n, size)
 }
 
 unsafe extern "C" fn free_memory(p: *mut c_void) {
-    extern "C" {
-        fn free(p: *mut c_void);
+    unsafe {
+        extern "C" {
+            fn free(p: *mut c_void);
+        }
+        free(p)
     }
-    free(p)
 }

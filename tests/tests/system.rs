@@ -31,7 +31,7 @@ fn trajectory(sim: &mut Simulation, every: u64) -> Vec<Vec<f64>> {
     let mut row = Vec::new();
     let mut k = 0u64;
     loop {
-        if k % every == 0 {
+        if k.is_multiple_of(every) {
             sim.record(&mut row).unwrap();
             rows.push(row.clone());
         }

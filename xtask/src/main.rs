@@ -268,7 +268,7 @@ fn write_references(root: &Path, crates: &[FmuCrate]) -> Result<()> {
     for c in crates {
         let xml = description_from_binary(&target.join("release").join(format!("lib{}.so", c.lib_name)))?;
         let id = &model_identifier(&xml)?;
-        let (start, stop, step) = default_experiment(&xml).with_context(|| format!("{id}"))?;
+        let (start, stop, step) = default_experiment(&xml).with_context(|| id.to_string())?;
         let interval = step * ((stop - start) / step / REFERENCE_ROWS).round().max(1.0);
         let ssd = work.join(format!("{id}.ssd"));
         fs::write(

@@ -25,10 +25,12 @@ pub type Entry = (fmi2Status, String, String);
 struct LogSink(Mutex<Vec<Entry>>);
 
 unsafe fn lossy(p: *const c_char) -> String {
-    if p.is_null() {
-        String::new()
-    } else {
-        CStr::from_ptr(p).to_string_lossy().into_owned()
+    unsafe {
+        if p.is_null() {
+            String::new()
+        } else {
+            CStr::from_ptr(p).to_string_lossy().into_owned()
+        }
     }
 }
 
@@ -41,12 +43,14 @@ unsafe extern "C" fn sink_logger(
     category: fmi2String,
     message: fmi2String,
 ) {
-    if env.is_null() {
-        return;
-    }
-    let sink = &*(env as *const LogSink);
-    if let Ok(mut v) = sink.0.lock() {
-        v.push((status, lossy(category), lossy(message)));
+    unsafe {
+        if env.is_null() {
+            return;
+        }
+        let sink = &*(env as *const LogSink);
+        if let Ok(mut v) = sink.0.lock() {
+            v.push((status, lossy(category), lossy(message)));
+        }
     }
 }
 
@@ -62,6 +66,9 @@ pub struct Harness<M: FmuModel> {
     _m: PhantomData<M>,
 }
 
+// The state handles the harness takes are the ones it handed out (or deliberately foreign ones,
+// which the export layer must refuse): a test harness, not an API for arbitrary pointers.
+#[allow(clippy::not_unsafe_ptr_arg_deref)]
 impl<M: FmuModel> Harness<M> {
     /// Instantiates with the right GUID, debug logging off.
     pub fn new(table: &'static Table<M>) -> Self {
@@ -206,7 +213,7 @@ impl<M: FmuModel> Harness<M> {
     /// # Safety
     /// `st` must be a live state of this model.
     pub unsafe fn state_model(st: fmi2FMUstate) -> &'static mut M {
-        &mut (*(st as *mut Snapshot<M>)).model
+        unsafe { &mut (*(st as *mut Snapshot<M>)).model }
     }
     pub fn set_state(&mut self, st: fmi2FMUstate) -> fmi2Status {
         unsafe { api::set_fmu_state::<M>(self.c, st) }

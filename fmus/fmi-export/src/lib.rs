@@ -67,7 +67,7 @@
 //!   gaps (references must be 0..n) are compile errors;
 //! * `name = "..."` overrides the variable name (default: the field name);
 //! * field types: `f64` (Real), `i32` (Integer), `bool` (Boolean), `String`, and `[f64; 3]`, which
-//!   becomes three Reals `<name>_x`, `_y`, `_z` (descriptions "<doc>, x" … or
+//!   becomes three Reals `<name>_x`, `_y`, `_z` (descriptions "`<doc>`, x" … or
 //!   `components = ["..", "..", ".."]`; a `vr` pins `_x`, the others follow). Other types are a
 //!   compile error naming the accepted ones.
 //!

@@ -12,19 +12,13 @@
 //! cargo run --release -p solar-array-fmu --example fidelity -- [--fmu-dir target/fmu]
 //! ```
 //! Prints a markdown table (used by `scripts/fidelity-report.sh`).
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use aerostat_master::{Algorithm, RunOptions, Simulation};
 use anyhow::{bail, Context, Result};
 
 /// (peak kW, daily kWh, diffuse + reflected kWh) of one day.
-fn day(
-    ssd: &PathBuf,
-    fmu_dir: &PathBuf,
-    configuration: i32,
-    error_deg: f64,
-    model: &[&str],
-) -> Result<(f64, f64, f64)> {
+fn day(ssd: &Path, fmu_dir: &Path, configuration: i32, error_deg: f64, model: &[&str]) -> Result<(f64, f64, f64)> {
     let opts = RunOptions {
         step: 60.0,
         algorithm: Algorithm::GaussSeidel,
@@ -35,7 +29,7 @@ fn day(
         .into_iter()
         .chain(model.iter().map(|s| s.to_string()))
         .collect(),
-        fmu_dir: fmu_dir.clone(),
+        fmu_dir: fmu_dir.to_path_buf(),
         ..Default::default()
     };
     let mut sim = Simulation::load(ssd, &opts).with_context(|| format!("loading {}", ssd.display()))?;

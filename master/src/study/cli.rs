@@ -17,7 +17,7 @@ pub enum StudyCommand {
     /// Run a study file: every case, results appended to DIR/cases.csv as they finish.
     Run {
         study: PathBuf,
-        /// Results folder (default: results/studies/<study name>).
+        /// Results folder (default: `results/studies/<study name>`).
         #[arg(long)]
         out: Option<PathBuf>,
         /// Worker threads (embedded executor).

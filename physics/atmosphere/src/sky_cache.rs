@@ -36,7 +36,7 @@ pub fn shared_clear_sky(params: ClearSkyParams, altitude_m: f64, step_deg: f64) 
     // built outside the lock (two threads may both build the first one; both results are equal)
     let table = Arc::new(CachedClearSky::new(&ClearSkyModel::new(params, altitude_m), step_deg));
     let mut c = lock();
-    if !c.iter().any(|e| key(e)) {
+    if !c.iter().any(key) {
         if c.len() >= CAPACITY {
             c.remove(0);
         }

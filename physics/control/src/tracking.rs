@@ -22,6 +22,7 @@
 //!   through a, itself at most the distance between the real and the virtual Sun, `tol − |σ|`;
 //! * far from the pass (|ξ| ≳ 10 sin tol) the offset has faded out and the demand is exact;
 //! * the tether's own motion is ignored in the pass geometry (it is in the exact part).
+//!
 //! When `|σ| ≥ tol` or the Sun is more than 90° from a, the demand is the exact solution.
 //! The azimuth is unwrapped to within π of the reference (the measured azimuth), see
 //! [`crate::geometry::exact_actuation_near`].

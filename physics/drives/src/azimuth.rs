@@ -82,7 +82,7 @@ impl AzimuthDriveParams {
         self.allocation.validate()
     }
 
-    /// Pure-torque model x = [θ_a, ω_a], u = [τ]: Fig 4.21 with damping b.
+    /// Pure-torque model x = \[θ_a, ω_a\], u = \[τ\]: Fig 4.21 with damping b.
     pub fn rigid_matrices(&self) -> (Matrix2<f64>, Matrix2x1<f64>) {
         let j = self.inertia;
         (Matrix2::new(0.0, 1.0, 0.0, -self.damping / j), Matrix2x1::new(0.0, 1.0 / j))

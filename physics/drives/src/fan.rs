@@ -167,7 +167,7 @@ impl FanParams {
         self.motor.inertia + self.load_inertia
     }
 
-    /// Linear motor model x = [ω_motor, i], u = [v]: eqs 4.35–4.36 with the propeller load.
+    /// Linear motor model x = \[ω_motor, i\], u = \[v\]: eqs 4.35–4.36 with the propeller load.
     pub fn a_matrix(&self) -> nalgebra::Matrix2<f64> {
         let m = &self.motor;
         let j = self.total_inertia();

@@ -121,7 +121,7 @@ pub fn phi0_newton(ri: f64, li: f64, r_next: f64) -> f64 {
         }
         let dfp = d * (2.0 * p).sin();
         let mut next = p - fp / dfp;
-        if !(next > lo && next < hi) || !next.is_finite() {
+        if !(next > lo && next < hi && next.is_finite()) {
             next = 0.5 * (lo + hi);
         }
         if (next - p).abs() <= 1e-15 * (1.0 + p.abs()) {

@@ -7,7 +7,7 @@
 //! * first element tension, eq 2.13: S1 = L0 + D0;
 //! * Hooke, eq 2.14: l_i = |S_i|/ν_e + l_e, ν_e = Y A / l_e;
 //! * next node, eq 2.15: r_i = r_{i−1} − l_i Ŝ_i;
-//! * element lift/drag/weight, eq 2.17 (see [`crate::aero`]), angle θ_i by eq 2.16;
+//! * element lift/drag/weight, eq 2.17 (see the `aero` module), angle θ_i by eq 2.16;
 //!   next tension S_{i+1} = S_i + L_i + D_i (force balance of element i);
 //! * shooting, eq 2.18: r0 ← r0 − r_N until |r_N| < tolerance (anchor at the origin).
 //!

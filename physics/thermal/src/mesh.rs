@@ -140,7 +140,7 @@ impl Geometry {
         let nphi = 2 * nt;
         let dphi = 2.0 * PI / nphi as f64;
         let dth = PI / nt as f64;
-        let mut breaks = vec![0.0, cap.clamp(0.0, PI), tm, PI];
+        let mut breaks = [0.0, cap.clamp(0.0, PI), tm, PI];
         breaks.sort_by(|a, b| a.partial_cmp(b).unwrap());
         let mut rings: Vec<f64> = vec![0.0];
         for w in breaks.windows(2) {
@@ -182,9 +182,8 @@ impl Geometry {
                     });
                 };
                 let cell = r * r * dphi * (t1.cos() - t2.cos());
-                if band == 0 {
-                    push(vec![[t1, f1], [t2, f1], [t2, f2], [t1, f2]], cell);
-                } else if band == nr - 1 {
+                // the polar bands are quadrilaterals (one side degenerate at the pole)
+                if band == 0 || band == nr - 1 {
                     push(vec![[t1, f1], [t2, f1], [t2, f2], [t1, f2]], cell);
                 } else {
                     let (a, b) = cell_split_areas(Surface::Sphere, t1, t2, dphi, r);

@@ -179,7 +179,7 @@ impl Enclosure {
         let mut area: Vec<f64> = env.iter().map(|&i| g.envelope[i].area).collect();
         area.extend(mem.iter().map(|&j| g.membrane[j].area));
         let mut eps = vec![eps_env; n_e];
-        eps.extend(std::iter::repeat(eps_mem).take(mem.len()));
+        eps.extend(std::iter::repeat_n(eps_mem, mem.len()));
         let mut phi = vec![0.0; n * n];
         for a in 0..n_e {
             for b in 0..n_e {

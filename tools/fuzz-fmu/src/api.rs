@@ -74,45 +74,47 @@ impl Api {
     /// `lib` must be an FMI 2.0 co-simulation binary (the symbols' signatures are fixed by the
     /// standard); the returned pointers are valid while `lib` is loaded.
     pub unsafe fn bind(lib: &libloading::Library) -> anyhow::Result<Api> {
-        macro_rules! sym {
-            ($name:literal) => {
-                *lib.get(concat!($name, "\0").as_bytes()).map_err(|e| anyhow::anyhow!("missing {}: {e}", $name))?
-            };
+        unsafe {
+            macro_rules! sym {
+                ($name:literal) => {
+                    *lib.get(concat!($name, "\0").as_bytes()).map_err(|e| anyhow::anyhow!("missing {}: {e}", $name))?
+                };
+            }
+            Ok(Api {
+                instantiate: sym!("fmi2Instantiate"),
+                free_instance: sym!("fmi2FreeInstance"),
+                set_debug_logging: sym!("fmi2SetDebugLogging"),
+                setup_experiment: sym!("fmi2SetupExperiment"),
+                enter_init: sym!("fmi2EnterInitializationMode"),
+                exit_init: sym!("fmi2ExitInitializationMode"),
+                terminate: sym!("fmi2Terminate"),
+                reset: sym!("fmi2Reset"),
+                get_real: sym!("fmi2GetReal"),
+                get_integer: sym!("fmi2GetInteger"),
+                get_boolean: sym!("fmi2GetBoolean"),
+                get_string: sym!("fmi2GetString"),
+                set_real: sym!("fmi2SetReal"),
+                set_integer: sym!("fmi2SetInteger"),
+                set_boolean: sym!("fmi2SetBoolean"),
+                set_string: sym!("fmi2SetString"),
+                get_state: sym!("fmi2GetFMUstate"),
+                set_state: sym!("fmi2SetFMUstate"),
+                free_state: sym!("fmi2FreeFMUstate"),
+                serialized_size: sym!("fmi2SerializedFMUstateSize"),
+                serialize: sym!("fmi2SerializeFMUstate"),
+                deserialize: sym!("fmi2DeSerializeFMUstate"),
+                get_directional_derivative: sym!("fmi2GetDirectionalDerivative"),
+                set_real_input_derivatives: sym!("fmi2SetRealInputDerivatives"),
+                get_real_output_derivatives: sym!("fmi2GetRealOutputDerivatives"),
+                do_step: sym!("fmi2DoStep"),
+                cancel_step: sym!("fmi2CancelStep"),
+                get_status: sym!("fmi2GetStatus"),
+                get_real_status: sym!("fmi2GetRealStatus"),
+                get_integer_status: sym!("fmi2GetIntegerStatus"),
+                get_boolean_status: sym!("fmi2GetBooleanStatus"),
+                get_string_status: sym!("fmi2GetStringStatus"),
+                model_description: lib.get(b"aerostat_model_description\0").ok().map(|s| *s),
+            })
         }
-        Ok(Api {
-            instantiate: sym!("fmi2Instantiate"),
-            free_instance: sym!("fmi2FreeInstance"),
-            set_debug_logging: sym!("fmi2SetDebugLogging"),
-            setup_experiment: sym!("fmi2SetupExperiment"),
-            enter_init: sym!("fmi2EnterInitializationMode"),
-            exit_init: sym!("fmi2ExitInitializationMode"),
-            terminate: sym!("fmi2Terminate"),
-            reset: sym!("fmi2Reset"),
-            get_real: sym!("fmi2GetReal"),
-            get_integer: sym!("fmi2GetInteger"),
-            get_boolean: sym!("fmi2GetBoolean"),
-            get_string: sym!("fmi2GetString"),
-            set_real: sym!("fmi2SetReal"),
-            set_integer: sym!("fmi2SetInteger"),
-            set_boolean: sym!("fmi2SetBoolean"),
-            set_string: sym!("fmi2SetString"),
-            get_state: sym!("fmi2GetFMUstate"),
-            set_state: sym!("fmi2SetFMUstate"),
-            free_state: sym!("fmi2FreeFMUstate"),
-            serialized_size: sym!("fmi2SerializedFMUstateSize"),
-            serialize: sym!("fmi2SerializeFMUstate"),
-            deserialize: sym!("fmi2DeSerializeFMUstate"),
-            get_directional_derivative: sym!("fmi2GetDirectionalDerivative"),
-            set_real_input_derivatives: sym!("fmi2SetRealInputDerivatives"),
-            get_real_output_derivatives: sym!("fmi2GetRealOutputDerivatives"),
-            do_step: sym!("fmi2DoStep"),
-            cancel_step: sym!("fmi2CancelStep"),
-            get_status: sym!("fmi2GetStatus"),
-            get_real_status: sym!("fmi2GetRealStatus"),
-            get_integer_status: sym!("fmi2GetIntegerStatus"),
-            get_boolean_status: sym!("fmi2GetBooleanStatus"),
-            get_string_status: sym!("fmi2GetStringStatus"),
-            model_description: lib.get(b"aerostat_model_description\0").ok().map(|s| *s),
-        })
     }
 }

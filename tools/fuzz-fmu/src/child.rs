@@ -149,13 +149,15 @@ struct InstLog {
 /// compatible on x86-64 SysV, as ctypes-based importers do). Reads the strings it is given, so
 /// that a bad pointer from the FMU shows as a crash.
 unsafe extern "C" fn logger(env: *mut c_void, name: Str, _status: Status, category: Str, message: Str) {
-    for p in [name, category, message] {
-        if !p.is_null() {
-            let _ = CStr::from_ptr(p).to_bytes().len();
+    unsafe {
+        for p in [name, category, message] {
+            if !p.is_null() {
+                let _ = CStr::from_ptr(p).to_bytes().len();
+            }
         }
-    }
-    if !env.is_null() {
-        (*(env as *const InstLog)).messages.fetch_add(1, Ordering::Relaxed);
+        if !env.is_null() {
+            (*(env as *const InstLog)).messages.fetch_add(1, Ordering::Relaxed);
+        }
     }
 }
 
@@ -187,6 +189,8 @@ pub struct Fuzzer<'a> {
     /// Report calls slower than this (ms) on stderr.
     pub slow_ms: Option<f64>,
     beat: std::mem::ManuallyDrop<std::fs::File>,
+    // Boxed: the FMU keeps a pointer to its callbacks, which must not move when the Vec grows.
+    #[allow(clippy::vec_box)]
     callbacks: Vec<Box<Callbacks>>,
 }
 

@@ -147,10 +147,12 @@ pub struct LogSink {
 }
 
 unsafe fn lossy(p: *const c_char) -> String {
-    if p.is_null() {
-        "<NULL>".to_string()
-    } else {
-        CStr::from_ptr(p).to_string_lossy().into_owned()
+    unsafe {
+        if p.is_null() {
+            "<NULL>".to_string()
+        } else {
+            CStr::from_ptr(p).to_string_lossy().into_owned()
+        }
     }
 }
 
@@ -163,12 +165,14 @@ unsafe extern "C" fn test_logger(
     category: fmi2String,
     message: fmi2String,
 ) {
-    if env.is_null() {
-        return;
+    unsafe {
+        if env.is_null() {
+            return;
+        }
+        let sink = &*(env as *const LogSink);
+        let e = Entry { instance: lossy(instance_name), status, category: lossy(category), message: lossy(message) };
+        sink.entries.lock().unwrap_or_else(|p| p.into_inner()).push(e);
     }
-    let sink = &*(env as *const LogSink);
-    let e = Entry { instance: lossy(instance_name), status, category: lossy(category), message: lossy(message) };
-    sink.entries.lock().unwrap_or_else(|p| p.into_inner()).push(e);
 }
 
 type FixedLogger = unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String);
