@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Runs every test of the project on a fresh machine: Rust unit and integration tests, packaging
+# Runs every test of the project on a fresh machine: formatting, lints and docs, Rust unit and
+# integration tests, packaging
 # of all FMUs and SSPs, the `fmi` crate importer test (tests/fmi-crate, where libclang is
 # available) and the Python interop suite (fmpy, ecos, pythonfmu, pvlib) in a local venv, which
 # prints the interop matrix (also written to results/interop-matrix.md).
@@ -24,14 +25,20 @@ else
 fi
 have_libclang() { ldconfig -p 2>/dev/null | grep -q 'libclang[-.0-9]*\.so' || compgen -G "/usr/lib/llvm-*/lib/libclang*.so*" >/dev/null; }
 
+echo "== cargo fmt --check, clippy (-D warnings), rustdoc (-D warnings)"
+cargo fmt --all --check
+cargo fmt --manifest-path tests/fmi-crate/Cargo.toml --all --check
+cargo clippy --workspace --all-targets --quiet -- -D warnings
+RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --workspace --quiet
+
 echo "== cargo build (release): FMUs, master"
 cargo build --release --workspace --quiet
 echo "== cargo xtask package"
 cargo xtask package
 echo "== cargo test"
 cargo test --workspace --quiet
-echo "== fuzz-fmu: 20 000 random FMI calls per FMU (0 deaths, hangs, fatals)"
-target/release/fuzz-fmu --fmu-dir target/fmu --calls 20000 --seed 1 --jobs 2
+echo "== fuzz-fmu: 20 000 random FMI calls per FMU (0 deaths, 0 calls over 30 s, 0 fatals)"
+target/release/fuzz-fmu --fmu-dir target/fmu --calls 20000 --seed 1 --jobs 2 --hang-secs 30
 
 echo "== fmi crate (tests/fmi-crate): the seven FMUs imported by rust-fmi against their reference CSVs"
 if have_libclang; then
