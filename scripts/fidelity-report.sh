@@ -129,9 +129,9 @@ rows = []
 for name in ["thesis", "exact"]:
     r, j, e = day(f"{out}/midsummer-{name}.csv")
     rows.append((name, r, j, e))
-print("Thermal computes its own absorbed and converted power; its `diffuse_clipping` parameter is set for the thesis run, but the "
-      "Thermal FMU's `config()` does not pass it to the model yet, so Thermal uses the view-factor form in both runs and the "
-      "differences below come from the Sun model (sunrise/sunset from 6 km) and the SolarArray's diffuse model.\n")
+print("Thermal computes its own absorbed and converted power with the same diffuse law as the SolarArray "
+      "(`solar::diffuse::element_irradiance`): A.17's clipping (`Thermal.diffuse_clipping = true`) in the thesis run, the exact "
+      "view factors in the exact run; the Sun model (sunrise/sunset from 6 km) differs between the runs as well.\n")
 print("| model | super-pressure min (time) / max (time), Pa | gas temperature min / max, K | max cell temperature, K | array energy, kWh | largest power change in 60 s, kW |")
 print("|---|---|---|---|---|---|")
 for name, r, j, e in rows:
