@@ -13,20 +13,12 @@
 # the project venv .venv (tests/python/requirements.txt); ecospy's engine needs Debian's libtbb12, installed with
 # apt-get when run as root (else reported as skipped, and the ecos rows say so).
 # Honours CARGO_TARGET_DIR, RUNS. Usage: scripts/bench-peers.sh [--no-build]
-set -euo pipefail
-cd "$(dirname "$0")/.."
-T="${CARGO_TARGET_DIR:-target}"
+source "$(dirname "$0")/lib.sh"
 RUNS="${RUNS:-2}"
-if [[ "${1:-}" != "--no-build" ]]; then
-  cargo build --release -p aerostat-master
-  cargo xtask package
-fi
-if [[ ! -x .venv/bin/python ]]; then
-  python3 -m venv .venv
-fi
-.venv/bin/pip install --quiet --disable-pip-version-check -r tests/python/requirements.txt
-PY=.venv/bin/python
-A="$T/release/aerostat"
+aerostat_build "$@"
+aerostat_python
+# fmpy and ecospy must be there even in an older venv
+"$PY" -m pip install --quiet --disable-pip-version-check -r tests/python/requirements.txt
 OUT=$(mktemp -d)
 trap 'rm -rf "$OUT"' EXIT
 

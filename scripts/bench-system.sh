@@ -7,20 +7,9 @@
 #     sunrise window 1650-1950 s, h = 0.05 s, Jacobi), both timed by one Python process in one run.
 # Prints markdown rows for BENCHMARKS.md. Honours CARGO_TARGET_DIR; PYTHON (default .venv/bin/python, created as
 # scripts/test-all.sh does if missing). Usage: scripts/bench-system.sh [--no-build]
-set -euo pipefail
-cd "$(dirname "$0")/.."
-T="${CARGO_TARGET_DIR:-target}"
-if [[ "${1:-}" != "--no-build" ]]; then
-  cargo build --release -p aerostat-master
-  cargo xtask package
-fi
-PY="${PYTHON:-.venv/bin/python}"
-if [[ ! -x "$PY" ]]; then
-  python3 -m venv .venv
-  .venv/bin/pip install --quiet --disable-pip-version-check -r tests/python/requirements.txt
-  PY=.venv/bin/python
-fi
-A="$T/release/aerostat"
+source "$(dirname "$0")/lib.sh"
+aerostat_build "$@"
+aerostat_python
 OUT=$(mktemp -d)
 trap 'rm -rf "$OUT"' EXIT
 RATES=(--step 0.05 --component-step SolarArray=1 --component-step Tether=1 --component-step Thermal=20 --output-interval 5)
