@@ -122,42 +122,37 @@ fn bare_run(
         }
         let t = start + k as f64 * h;
         let step = if drifting { (start + (k + 1) as f64 * h) - t } else { h };
-        for &ci in order {
-            for j in 0..comps[ci].links.len() {
-                let (from, fp, tp) = comps[ci].links[j];
-                comps[ci].inputs[tp] = comps[from].outputs[fp];
-            }
-            let c = &mut comps[ci];
-            if !c.in_vr.is_empty() {
-                c.inst.set_real(&c.in_vr, &c.inputs)?;
-            }
-            c.inst.do_step_with(t, step, true)?;
-            if !c.out_vr.is_empty() {
-                c.inst.get_real(&c.out_vr, &mut c.outputs)?;
-            }
-        }
+        bare_macro_step(comps, order, t, step)?;
     }
     Ok((best, all.elapsed().as_secs_f64() / steps as f64))
+}
+
+/// One Gauss-Seidel macro step of the bare loop from `t` with step `step`: copy the connected
+/// values, set the inputs, step, read the outputs.
+#[inline]
+fn bare_macro_step(comps: &mut [BareComponent], order: &[usize], t: f64, step: f64) -> Result<()> {
+    for &ci in order {
+        for j in 0..comps[ci].links.len() {
+            let (from, fp, tp) = comps[ci].links[j];
+            comps[ci].inputs[tp] = comps[from].outputs[fp];
+        }
+        let c = &mut comps[ci];
+        if !c.in_vr.is_empty() {
+            c.inst.set_real(&c.in_vr, &c.inputs)?;
+        }
+        c.inst.do_step_with(t, step, true)?;
+        if !c.out_vr.is_empty() {
+            c.inst.get_real(&c.out_vr, &mut c.outputs)?;
+        }
+    }
+    Ok(())
 }
 
 /// Gauss-Seidel macro steps `k0..k1` of the bare loop at the nominal step.
 fn bare_steps(comps: &mut [BareComponent], order: &[usize], start: f64, h: f64, k0: u64, k1: u64) -> Result<()> {
     for k in k0..k1 {
         let t = start + k as f64 * h;
-        for &ci in order {
-            for j in 0..comps[ci].links.len() {
-                let (from, fp, tp) = comps[ci].links[j];
-                comps[ci].inputs[tp] = comps[from].outputs[fp];
-            }
-            let c = &mut comps[ci];
-            if !c.in_vr.is_empty() {
-                c.inst.set_real(&c.in_vr, &c.inputs)?;
-            }
-            c.inst.do_step_with(t, h, true)?;
-            if !c.out_vr.is_empty() {
-                c.inst.get_real(&c.out_vr, &mut c.outputs)?;
-            }
-        }
+        bare_macro_step(comps, order, t, h)?;
     }
     Ok(())
 }
