@@ -378,7 +378,9 @@ impl FmuModel for Thermal {
         if self.init_key.as_ref() == Some(&(cfg.clone(), inp)) && self.state.is_some() {
             return Ok(());
         }
-        let (model, s, ws) = thermal_physics::build_at_equilibrium(&cfg, &inp)
+        // Initialisation sweeps of an importer change the inputs between calls; the mesh built for
+        // the previous call is kept while it is within the rebuild tolerance.
+        let (model, s, ws) = thermal_physics::build_at_equilibrium_reusing(&cfg, &inp, self.model.as_ref())
             .map_err(|e| ModelError::Error(format!("initial equilibrium: {e}")))?;
         self.membrane_volume_used = model.membrane_vb;
         self.envelope_elements = model.ne as i32;
@@ -391,7 +393,7 @@ impl FmuModel for Thermal {
             model.geom.ballonet_volume(),
             if s.empty { "empty" } else { "holds air" }
         ));
-        self.model = Some(Arc::new(model));
+        self.model = Some(model);
         self.ws = Arc::new(Mutex::new(ws));
         self.state = Some(s);
         self.usable_inputs = Some(inp);

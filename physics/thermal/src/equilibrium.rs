@@ -9,6 +9,7 @@ use crate::network::Model;
 use crate::props::*;
 use crate::state::{Ledger, State};
 use std::f64::consts::PI;
+use std::sync::Arc;
 
 impl Model {
     /// A uniform state at temperature t with the ballonet holding the air implied by p_crit.
@@ -144,32 +145,62 @@ impl Model {
 /// equilibrium: builds with an ideal-gas estimate, solves, rebuilds once with the equilibrium
 /// ballonet volume (unless `membrane_volume` fixes it) and solves again.
 pub fn build_at_equilibrium(cfg: &Config, inp: &Inputs) -> Result<(Model, State, Workspace), ThermalError> {
+    let (model, s, ws) = build_at_equilibrium_reusing(cfg, inp, None)?;
+    // No model was offered for reuse, so this one is not shared with anyone.
+    let model = Arc::try_unwrap(model).unwrap_or_else(|shared| (*shared).clone());
+    Ok((model, s, ws))
+}
+
+/// As [`build_at_equilibrium`], starting from `previous` (a model built earlier, e.g. for the
+/// previous inputs of an importer's initialisation sweeps) instead of a new mesh when it was built
+/// for the same configuration and the equilibrium it gives needs a ballonet volume within the
+/// tolerance at which a mesh is rebuilt anyway (0.5 % of the envelope volume) — the acceptance
+/// test `build_at_equilibrium` applies to its own first mesh. The mesh depends only on the
+/// configuration and that volume, not on the Sun or the air, so a sweep that changes only the
+/// radiation inputs (the usual case) costs one equilibrium instead of two view-factor builds.
+/// Without `previous` (or when it does not qualify) the result is exactly `build_at_equilibrium`'s.
+pub fn build_at_equilibrium_reusing(
+    cfg: &Config,
+    inp: &Inputs,
+    previous: Option<&Arc<Model>>,
+) -> Result<(Arc<Model>, State, Workspace), ThermalError> {
     let va = 4.0 / 3.0 * PI * cfg.radius.powi(3);
+    let rebuild_tolerance = 0.005 * va;
     let fixed = cfg.membrane_volume > 0.0;
+    let consistent = |m: &Model, s: &State| {
+        fixed
+            || (m.outputs(inp, s).ballonet_volume.max(cfg.min_membrane_fraction * va) - m.geom.ballonet_volume()).abs()
+                <= rebuild_tolerance
+    };
+    if let Some(m) = previous.filter(|m| m.cfg == *cfg && (!fixed || m.membrane_vb == cfg.membrane_volume)) {
+        let mut ws = Workspace::default();
+        if let Ok(s) = m.equilibrium(&mut ws, inp, None) {
+            if consistent(m, &s) {
+                return Ok((Arc::clone(m), s, ws));
+            }
+        }
+    }
     let vb0 = if fixed {
         cfg.membrane_volume
     } else {
         va - cfg.helium_mass * R_HE * inp.t_air / (inp.p_air + cfg.required_superpressure)
     };
-    let mut model = Model::new(cfg, vb0);
+    let mut model = Arc::new(Model::new(cfg, vb0));
     let mut ws = Workspace::default();
     let mut s = model.equilibrium(&mut ws, inp, None)?;
-    if !fixed {
+    if !consistent(&model, &s) {
         let vb = model.outputs(inp, &s).ballonet_volume;
-        let used = model.geom.ballonet_volume();
-        if (vb.max(cfg.min_membrane_fraction * va) - used).abs() > 0.005 * va {
-            let m2 = Model::new(cfg, vb);
-            let guess = m2.map_state(&model, &s);
-            ws = Workspace::default();
-            s = match m2.equilibrium(&mut ws, inp, Some(&guess)) {
-                Ok(v) => v,
-                Err(_) => {
-                    ws = Workspace::default();
-                    m2.equilibrium(&mut ws, inp, None)?
-                }
-            };
-            model = m2;
-        }
+        let m2 = Model::new(cfg, vb);
+        let guess = m2.map_state(&model, &s);
+        ws = Workspace::default();
+        s = match m2.equilibrium(&mut ws, inp, Some(&guess)) {
+            Ok(v) => v,
+            Err(_) => {
+                ws = Workspace::default();
+                m2.equilibrium(&mut ws, inp, None)?
+            }
+        };
+        model = Arc::new(m2);
     }
     Ok((model, s, ws))
 }

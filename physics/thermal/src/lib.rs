@@ -25,7 +25,7 @@ pub mod viewfactor;
 mod model_tests;
 
 pub use config::{Config, Inputs, SolverOptions};
-pub use equilibrium::build_at_equilibrium;
+pub use equilibrium::{build_at_equilibrium, build_at_equilibrium_reusing};
 pub use error::ThermalError;
 pub use jacobian::Workspace;
 pub use layout::{ArrayLayer, StateLayout};
