@@ -18,16 +18,60 @@ use std::marker::PhantomData;
 use std::os::raw::c_char;
 use std::sync::Mutex;
 
-/// One logged message: status, category, text.
-pub type Entry = (fmi2Status, String, String);
+/// One logged message.
+#[derive(Clone, Debug)]
+pub struct Entry {
+    pub instance: String,
+    pub status: fmi2Status,
+    pub category: String,
+    pub message: String,
+}
 
+/// What `componentEnvironment` points to: the messages logged through [`callbacks`].
 #[derive(Default)]
-struct LogSink(Mutex<Vec<Entry>>);
+pub struct LogSink {
+    entries: Mutex<Vec<Entry>>,
+}
 
-unsafe fn lossy(p: *const c_char) -> String {
+impl LogSink {
+    pub fn all(&self) -> Vec<Entry> {
+        self.entries.lock().unwrap_or_else(|p| p.into_inner()).clone()
+    }
+    pub fn clear(&self) {
+        self.entries.lock().unwrap_or_else(|p| p.into_inner()).clear();
+    }
+    /// The log as text, one message a line.
+    pub fn dump(&self) -> String {
+        self.all()
+            .iter()
+            .map(|e| format!("  [{} {} {}] {}\n", e.status.name(), e.instance, e.category, e.message))
+            .collect()
+    }
+    /// Entries whose message contains every needle.
+    pub fn find(&self, needles: &[&str]) -> Vec<Entry> {
+        self.all().into_iter().filter(|e| needles.iter().all(|n| e.message.contains(n))).collect()
+    }
+    /// Asserts that some entry has `status` and contains all `needles`; returns it.
+    #[track_caller]
+    pub fn expect(&self, status: fmi2Status, needles: &[&str]) -> Entry {
+        match self.find(needles).into_iter().find(|e| e.status == status) {
+            Some(e) => e,
+            None => panic!("no {status:?} log entry containing {needles:?}; log:\n{}", self.dump()),
+        }
+    }
+    pub fn count_category(&self, cat: &str) -> usize {
+        self.all().iter().filter(|e| e.category == cat).count()
+    }
+}
+
+/// A C string as text (`<NULL>` for a null pointer).
+///
+/// # Safety
+/// `p` is null or points to a NUL-terminated string.
+pub unsafe fn lossy(p: *const c_char) -> String {
     unsafe {
         if p.is_null() {
-            String::new()
+            "<NULL>".to_string()
         } else {
             CStr::from_ptr(p).to_string_lossy().into_owned()
         }
@@ -35,10 +79,10 @@ unsafe fn lossy(p: *const c_char) -> String {
 }
 
 /// Logger with the five fixed arguments, called through the variadic pointer type (ABI
-/// compatible on x86-64 SysV; what ctypes-based importers do too).
+/// compatible on x86-64 SysV; what ctypes-based importers such as fmpy do too).
 unsafe extern "C" fn sink_logger(
     env: fmi2ComponentEnvironment,
-    _name: fmi2String,
+    instance_name: fmi2String,
     status: fmi2Status,
     category: fmi2String,
     message: fmi2String,
@@ -48,15 +92,28 @@ unsafe extern "C" fn sink_logger(
             return;
         }
         let sink = &*(env as *const LogSink);
-        if let Ok(mut v) = sink.0.lock() {
-            v.push((status, lossy(category), lossy(message)));
-        }
+        let e = Entry { instance: lossy(instance_name), status, category: lossy(category), message: lossy(message) };
+        sink.entries.lock().unwrap_or_else(|p| p.into_inner()).push(e);
     }
 }
 
 type FixedLogger = unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String);
 type VariadicLogger =
     unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
+
+/// Callbacks that log into `sink` (which must outlive every instance given them).
+pub fn callbacks(sink: &LogSink) -> fmi2CallbackFunctions {
+    let f: FixedLogger = sink_logger;
+    // SAFETY: see `sink_logger`.
+    let logger: fmi2CallbackLogger = Some(unsafe { std::mem::transmute::<FixedLogger, VariadicLogger>(f) });
+    fmi2CallbackFunctions {
+        logger,
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: sink as *const LogSink as *mut _,
+    }
+}
 
 /// One instance of `M`, freed on drop.
 pub struct Harness<M: FmuModel> {
@@ -73,16 +130,7 @@ impl<M: FmuModel> Harness<M> {
     /// Instantiates with the right GUID, debug logging off.
     pub fn new(table: &'static Table<M>) -> Self {
         let log = Box::<LogSink>::default();
-        let f: FixedLogger = sink_logger;
-        // SAFETY: see `sink_logger`.
-        let logger: fmi2CallbackLogger = Some(unsafe { std::mem::transmute::<FixedLogger, VariadicLogger>(f) });
-        let cb = fmi2CallbackFunctions {
-            logger,
-            allocate_memory: None,
-            free_memory: None,
-            step_finished: None,
-            component_environment: &*log as *const LogSink as *mut _,
-        };
+        let cb = callbacks(&log);
         let name = CString::new("harness").expect("no NUL");
         let guid = CString::new(table.guid.clone()).expect("no NUL");
         // SAFETY: valid strings and callbacks; the sink outlives the instance (freed in drop).
@@ -104,18 +152,16 @@ impl<M: FmuModel> Harness<M> {
 
     /// Every message logged so far.
     pub fn log(&self) -> Vec<Entry> {
-        self.log.0.lock().map(|v| v.clone()).unwrap_or_default()
+        self.log.all()
     }
 
     /// The log as text, one message a line.
     pub fn log_text(&self) -> String {
-        self.log().iter().map(|(s, c, m)| format!("[{} {c}] {m}\n", s.name())).collect()
+        self.log().iter().map(|e| format!("[{} {}] {}\n", e.status.name(), e.category, e.message)).collect()
     }
 
     pub fn clear_log(&self) {
-        if let Ok(mut v) = self.log.0.lock() {
-            v.clear();
-        }
+        self.log.clear();
     }
 
     /// Value reference of the variable `name` (panics if unknown).

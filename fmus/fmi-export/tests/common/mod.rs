@@ -11,8 +11,6 @@ use fmi_export::ffi::*;
 use fmi_export::{FmuModel, FmuVariables, Log, ModelError};
 use serde::{Deserialize, Serialize};
 use std::ffi::{CStr, CString};
-use std::os::raw::c_char;
-use std::sync::Mutex;
 
 pub use fmi_export::ffi::fmi2Status::{self, *};
 
@@ -132,92 +130,9 @@ pub use __fmi2_export as api;
 // Logger
 // ------------------------------------------------------------------------------------------------
 
-#[derive(Clone, Debug)]
-pub struct Entry {
-    pub instance: String,
-    pub status: fmi2Status,
-    pub category: String,
-    pub message: String,
-}
-
-/// What `componentEnvironment` points to.
-#[derive(Default)]
-pub struct LogSink {
-    pub entries: Mutex<Vec<Entry>>,
-}
-
-unsafe fn lossy(p: *const c_char) -> String {
-    unsafe {
-        if p.is_null() {
-            "<NULL>".to_string()
-        } else {
-            CStr::from_ptr(p).to_string_lossy().into_owned()
-        }
-    }
-}
-
-/// Logger with the 5 fixed arguments; cast to the variadic `fmi2CallbackLogger` (ABI compatible
-/// on x86-64 SysV, and what ctypes-based importers such as fmpy do).
-unsafe extern "C" fn test_logger(
-    env: fmi2ComponentEnvironment,
-    instance_name: fmi2String,
-    status: fmi2Status,
-    category: fmi2String,
-    message: fmi2String,
-) {
-    unsafe {
-        if env.is_null() {
-            return;
-        }
-        let sink = &*(env as *const LogSink);
-        let e = Entry { instance: lossy(instance_name), status, category: lossy(category), message: lossy(message) };
-        sink.entries.lock().unwrap_or_else(|p| p.into_inner()).push(e);
-    }
-}
-
-type FixedLogger = unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String);
-type VariadicLogger =
-    unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
-
-pub fn callbacks(sink: &LogSink) -> fmi2CallbackFunctions {
-    let f: FixedLogger = test_logger;
-    // SAFETY: see `test_logger`.
-    let logger: fmi2CallbackLogger = Some(unsafe { std::mem::transmute::<FixedLogger, VariadicLogger>(f) });
-    fmi2CallbackFunctions {
-        logger,
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: sink as *const LogSink as *mut _,
-    }
-}
-
-impl LogSink {
-    pub fn all(&self) -> Vec<Entry> {
-        self.entries.lock().unwrap().clone()
-    }
-    pub fn clear(&self) {
-        self.entries.lock().unwrap().clear();
-    }
-    pub fn dump(&self) -> String {
-        self.all().iter().map(|e| format!("  [{:?} {} {}] {}\n", e.status, e.instance, e.category, e.message)).collect()
-    }
-    /// Entries whose message contains every needle.
-    pub fn find(&self, needles: &[&str]) -> Vec<Entry> {
-        self.all().into_iter().filter(|e| needles.iter().all(|n| e.message.contains(n))).collect()
-    }
-    /// Asserts that some entry has `status` and contains all `needles`; returns it.
-    #[track_caller]
-    pub fn expect(&self, status: fmi2Status, needles: &[&str]) -> Entry {
-        match self.find(needles).into_iter().find(|e| e.status == status) {
-            Some(e) => e,
-            None => panic!("no {status:?} log entry containing {needles:?}; log:\n{}", self.dump()),
-        }
-    }
-    pub fn count_category(&self, cat: &str) -> usize {
-        self.all().iter().filter(|e| e.category == cat).count()
-    }
-}
+// One implementation, shared with the in-process harness of the FMU crates' tests.
+#[allow(unused_imports)]
+pub use fmi_export::harness::{callbacks, lossy, Entry, LogSink};
 
 // ------------------------------------------------------------------------------------------------
 // Safe wrapper around one instance
