@@ -64,19 +64,36 @@ pub trait Component: Send {
     fn do_step(&mut self, t: f64, h: f64, no_set_state_prior: bool) -> Result<StepResult, FmuError>;
     fn get_real(&mut self, vr: &[u32], out: &mut [f64]) -> Result<(), FmuError>;
     fn set_real(&mut self, vr: &[u32], values: &[f64]) -> Result<(), FmuError>;
-    fn get_integer(&mut self, vr: &[u32], out: &mut [i32]) -> Result<(), FmuError>;
-    fn set_integer(&mut self, vr: &[u32], values: &[i32]) -> Result<(), FmuError>;
-    fn get_boolean(&mut self, vr: &[u32], out: &mut [bool]) -> Result<(), FmuError>;
-    fn set_boolean(&mut self, vr: &[u32], values: &[bool]) -> Result<(), FmuError>;
-    fn get_string(&mut self, vr: u32) -> Result<String, FmuError>;
-    fn set_string(&mut self, vr: u32, value: &str) -> Result<(), FmuError>;
+    // The other types default to "not supported", for in-process models with Real variables only.
+    fn get_integer(&mut self, _vr: &[u32], _out: &mut [i32]) -> Result<(), FmuError> {
+        Err(self.not_supported("fmi2GetInteger"))
+    }
+    fn set_integer(&mut self, _vr: &[u32], _values: &[i32]) -> Result<(), FmuError> {
+        Err(self.not_supported("fmi2SetInteger"))
+    }
+    fn get_boolean(&mut self, _vr: &[u32], _out: &mut [bool]) -> Result<(), FmuError> {
+        Err(self.not_supported("fmi2GetBoolean"))
+    }
+    fn set_boolean(&mut self, _vr: &[u32], _values: &[bool]) -> Result<(), FmuError> {
+        Err(self.not_supported("fmi2SetBoolean"))
+    }
+    fn get_string(&mut self, _vr: u32) -> Result<String, FmuError> {
+        Err(self.not_supported("fmi2GetString"))
+    }
+    fn set_string(&mut self, _vr: u32, _value: &str) -> Result<(), FmuError> {
+        Err(self.not_supported("fmi2SetString"))
+    }
+    /// The error of a call this component does not support.
+    fn not_supported(&self, call: &str) -> FmuError {
+        FmuError::Load(format!("{}: {call} is not supported", self.name()))
+    }
     /// Saves the state; returns an index for [`Self::restore_state`].
     fn save_state(&mut self) -> Result<usize, FmuError>;
     /// Restores the state saved under `index`; `time` is the simulated time it was saved at.
     fn restore_state(&mut self, index: usize, time: f64) -> Result<(), FmuError>;
     /// Back to the state after instantiation (FMI 2 `fmi2Reset`), if supported.
     fn reset(&mut self) -> Result<(), FmuError> {
-        Err(FmuError::Load(format!("{}: reset is not supported", self.name())))
+        Err(self.not_supported("fmi2Reset"))
     }
     fn terminate(&mut self) -> Result<(), FmuError>;
 }

@@ -161,24 +161,6 @@ impl Component for IntegratorInstance {
         }
         Ok(())
     }
-    fn get_integer(&mut self, _: &[u32], _: &mut [i32]) -> Result<(), FmuError> {
-        unsupported(&self.name, "get_integer")
-    }
-    fn set_integer(&mut self, _: &[u32], _: &[i32]) -> Result<(), FmuError> {
-        unsupported(&self.name, "set_integer")
-    }
-    fn get_boolean(&mut self, _: &[u32], _: &mut [bool]) -> Result<(), FmuError> {
-        unsupported(&self.name, "get_boolean")
-    }
-    fn set_boolean(&mut self, _: &[u32], _: &[bool]) -> Result<(), FmuError> {
-        unsupported(&self.name, "set_boolean")
-    }
-    fn get_string(&mut self, _: u32) -> Result<String, FmuError> {
-        Err(FmuError::Load("no strings".into()))
-    }
-    fn set_string(&mut self, _: u32, _: &str) -> Result<(), FmuError> {
-        unsupported(&self.name, "set_string")
-    }
     fn save_state(&mut self) -> Result<usize, FmuError> {
         self.saved.push(self.x);
         Ok(self.saved.len() - 1)
@@ -227,24 +209,6 @@ impl Component for GainInstance {
             }
         }
         Ok(())
-    }
-    fn get_integer(&mut self, _: &[u32], _: &mut [i32]) -> Result<(), FmuError> {
-        unsupported(&self.name, "get_integer")
-    }
-    fn set_integer(&mut self, _: &[u32], _: &[i32]) -> Result<(), FmuError> {
-        unsupported(&self.name, "set_integer")
-    }
-    fn get_boolean(&mut self, _: &[u32], _: &mut [bool]) -> Result<(), FmuError> {
-        unsupported(&self.name, "get_boolean")
-    }
-    fn set_boolean(&mut self, _: &[u32], _: &[bool]) -> Result<(), FmuError> {
-        unsupported(&self.name, "set_boolean")
-    }
-    fn get_string(&mut self, _: u32) -> Result<String, FmuError> {
-        Err(FmuError::Load("no strings".into()))
-    }
-    fn set_string(&mut self, _: u32, _: &str) -> Result<(), FmuError> {
-        unsupported(&self.name, "set_string")
     }
     fn save_state(&mut self) -> Result<usize, FmuError> {
         Ok(0)
