@@ -17,10 +17,15 @@ for what in "${@:-annual scaling overhead memory}"; do
         echo "annual-energy tool:"; tm "$T/release/annual-energy" --threads 2 --out-dir "$OUT/ae" 2>&1 | tail -1
         echo "annual study:"; tm "$A" study run examples/studies/annual-energy.toml --out "$OUT/annual" --force --jobs 2 --quiet 2>&1 | grep -E "wall|case time"
       done ;;
-    scaling) # CPU-bound cases (the first 4 of Table 5.5: 1000-element Thermal equilibria), 1 and 2 threads
+    scaling) # CPU-bound cases with 1 and 2 worker threads (paired, alternating), then the machine's own
+      # ceiling: the same work as two independent single-thread processes side by side (each runs the
+      # first half of the cases), so that what the runner loses can be told from what the cores share.
+      S="${SCALING_STUDY:-examples/studies/table-5.5.toml}"; N="${SCALING_CASES:-8}"
       for j in 1 2 2 1; do
-        echo "table-5.5 x4, --jobs $j:"; tm "$A" study run examples/studies/table-5.5.toml --out "$OUT/t55-$j" --force --jobs "$j" --max-cases 4 --quiet 2>&1 | grep -E "^[0-9.]+ s wall"
-      done ;;
+        echo "$(basename "$S") x$N, --jobs $j:"; tm "$A" study run "$S" --out "$OUT/scal-$j" --force --jobs "$j" --max-cases "$N" --quiet 2>&1 | grep -E "^[0-9.]+ s wall"
+      done
+      echo "two independent processes of $((N / 2)) cases each, side by side:"
+      tm bash -c "'$A' study run '$S' --out '$OUT/scal-p1' --force --jobs 1 --max-cases $((N / 2)) --quiet >/dev/null & '$A' study run '$S' --out '$OUT/scal-p2' --force --jobs 1 --max-cases $((N / 2)) --quiet >/dev/null; wait" 2>&1 | grep -E "^[0-9.]+ s wall" ;;
     overhead) # per-case overhead: 200 one-step cases, embedded (1 thread) and Dask (LocalCluster, 1 worker)
       echo "embedded:"; tm "$A" study run examples/studies/bench-tiny.toml --out "$OUT/tiny-e" --force --jobs 1 --max-cases 200 --quiet 2>&1 | grep -E "wall|case time"
       echo "dask LocalCluster, 1 worker:"; PYTHONPATH=python AEROSTAT="$A" tm "$PY" -m aerostat.study run examples/studies/bench-tiny.toml --workers 1 --out "$OUT/tiny-d" --force --max-cases 200 --quiet 2>&1 | grep -E "wall|case time" ;;
