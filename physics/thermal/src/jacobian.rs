@@ -201,34 +201,72 @@ fn packed_lu(j: &Mat<f64>) -> (Vec<f32>, Vec<f64>, Vec<usize>) {
     (packed, u_diag_inv, perm)
 }
 
-/// x = J⁻¹ b from the packed factors: y = L⁻¹ P b, x = U⁻¹ y.
+/// x = J⁻¹ b from the packed factors: y = L⁻¹ P b, x = U⁻¹ y. Run with the widest SIMD
+/// instruction set the CPU has (AVX2 where present); the arithmetic and its order are fixed by
+/// [`dot_f32`], so every instruction set gives the same bits.
 fn lu_solve(jac: &Jac, b: &[f64], x: &mut [f64]) {
-    let ny = jac.ny;
-    for i in 0..ny {
-        let row = &jac.lu[i * ny..i * ny + i];
-        x[i] = b[jac.perm[i]] - dot_f32(row, &x[..i]);
-    }
-    for i in (0..ny).rev() {
-        let row = &jac.lu[i * ny + i + 1..(i + 1) * ny];
-        x[i] = (x[i] - dot_f32(row, &x[i + 1..])) * jac.u_diag_inv[i];
+    pulp::Arch::new().dispatch(LuSolve { jac, b, x })
+}
+
+/// [`lu_solve`] as a `pulp` kernel: `with_simd` is inlined into a function compiled for the
+/// instruction set chosen at run time, so the plain loops below are vectorised for it.
+struct LuSolve<'a> {
+    jac: &'a Jac,
+    b: &'a [f64],
+    x: &'a mut [f64],
+}
+
+impl pulp::WithSimd for LuSolve<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) {
+        let LuSolve { jac, b, x } = self;
+        let ny = jac.ny;
+        for i in 0..ny {
+            let row = &jac.lu[i * ny..i * ny + i];
+            x[i] = b[jac.perm[i]] - dot_f32(row, &x[..i]);
+        }
+        for i in (0..ny).rev() {
+            let row = &jac.lu[i * ny + i + 1..(i + 1) * ny];
+            x[i] = (x[i] - dot_f32(row, &x[i + 1..])) * jac.u_diag_inv[i];
+        }
     }
 }
 
-/// Σ a_k b_k with f32 coefficients, f64 accumulation (4 independent sums).
+/// Independent partial sums of the dot products: enough for the adds of four 4-wide vectors
+/// to overlap (a single chain of dependent adds ran at one element per cycle).
+pub(crate) const LANES: usize = 16;
+
+/// Σ a_k b_k with f32 coefficients, f64 accumulation in [`LANES`] partial sums added in a fixed
+/// tree (no fused multiply-add: the same bits on every instruction set).
+#[inline(always)]
 fn dot_f32(a: &[f32], b: &[f64]) -> f64 {
-    let mut s = [0.0f64; 4];
-    let (ac, bc) = (a.chunks_exact(4), b.chunks_exact(4));
+    let mut s = [0.0f64; LANES];
+    let (ac, bc) = (a.chunks_exact(LANES), b.chunks_exact(LANES));
     let (ar, br) = (ac.remainder(), bc.remainder());
     for (x, y) in ac.zip(bc) {
-        for l in 0..4 {
+        for l in 0..LANES {
             s[l] += x[l] as f64 * y[l];
         }
     }
-    let mut t = (s[0] + s[1]) + (s[2] + s[3]);
+    let mut t = lane_sum(s);
     for (x, y) in ar.iter().zip(br) {
         t += *x as f64 * y;
     }
     t
+}
+
+/// The partial sums added pairwise in a fixed order.
+#[inline(always)]
+pub(crate) fn lane_sum(mut s: [f64; LANES]) -> f64 {
+    let mut w = LANES;
+    while w > 1 {
+        w /= 2;
+        for l in 0..w {
+            s[l] += s[l + w];
+        }
+    }
+    s[0]
 }
 
 fn inv3(m: [[f64; 3]; 3]) -> [[f64; 3]; 3] {

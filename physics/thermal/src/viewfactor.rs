@@ -295,35 +295,10 @@ impl Enclosure {
     }
 
     /// Adds the net absorbed internal radiation Q_INT,i = Σ_k R_ik (e_k − e_i) of every member
-    /// to `q` (e_i = σT_i⁴ of member i).
+    /// to `q` (e_i = σT_i⁴ of member i). Run with the widest SIMD instruction set the CPU has;
+    /// the arithmetic and its order are fixed, so every instruction set gives the same bits.
     pub fn absorbed(&self, e: &[f64], q: &mut [f64]) {
-        let n = self.n();
-        let mut off = 0;
-        for i in 0..n {
-            let len = n - i - 1;
-            let row = &self.r_upper[off..off + len];
-            off += len;
-            let ei = e[i];
-            let (rest_e, rest_q) = (&e[i + 1..], &mut q[i + 1..]);
-            let mut acc = [0.0f64; 4];
-            let (rc, ec) = (row.chunks_exact(4), rest_e.chunks_exact(4));
-            let (rr, er) = (rc.remainder(), ec.remainder());
-            let mut qc = rest_q.chunks_exact_mut(4);
-            for ((r4, e4), q4) in rc.zip(ec).zip(&mut qc) {
-                for l in 0..4 {
-                    let d = r4[l] as f64 * (e4[l] - ei);
-                    acc[l] += d;
-                    q4[l] -= d;
-                }
-            }
-            let mut t = (acc[0] + acc[1]) + (acc[2] + acc[3]);
-            for ((r1, e1), q1) in rr.iter().zip(er).zip(qc.into_remainder()) {
-                let d = *r1 as f64 * (e1 - ei);
-                t += d;
-                *q1 -= d;
-            }
-            q[i] += t;
-        }
+        pulp::Arch::new().dispatch(Absorbed { r_upper: &self.r_upper, e, q })
     }
 
     /// Largest reciprocity error |A_i Φ_ik − A_k Φ_ki| / max(A_i Φ_ik).
@@ -344,6 +319,50 @@ impl Enclosure {
     pub fn summation_error(&self) -> f64 {
         let n = self.n();
         (0..n).map(|i| (1.0 - self.phi[i * n..(i + 1) * n].iter().sum::<f64>()).abs()).fold(0.0, f64::max)
+    }
+}
+
+/// [`Enclosure::absorbed`] as a `pulp` kernel (inlined into a function compiled for the
+/// instruction set chosen at run time).
+struct Absorbed<'a> {
+    r_upper: &'a [f32],
+    e: &'a [f64],
+    q: &'a mut [f64],
+}
+
+impl pulp::WithSimd for Absorbed<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) {
+        use crate::jacobian::{lane_sum, LANES};
+        let Absorbed { r_upper, e, q } = self;
+        let n = e.len();
+        let mut off = 0;
+        for i in 0..n {
+            let len = n - i - 1;
+            let row = &r_upper[off..off + len];
+            off += len;
+            let ei = e[i];
+            let (rest_e, rest_q) = (&e[i + 1..], &mut q[i + 1..]);
+            let mut acc = [0.0f64; LANES];
+            let (rc, ec) = (row.chunks_exact(LANES), rest_e.chunks_exact(LANES));
+            let (rr, er) = (rc.remainder(), ec.remainder());
+            let mut qc = rest_q.chunks_exact_mut(LANES);
+            for ((r4, e4), q4) in rc.zip(ec).zip(&mut qc) {
+                for l in 0..LANES {
+                    let d = r4[l] as f64 * (e4[l] - ei);
+                    acc[l] += d;
+                    q4[l] -= d;
+                }
+            }
+            let mut t = lane_sum(acc);
+            for ((r1, e1), q1) in rr.iter().zip(er).zip(qc.into_remainder()) {
+                let d = *r1 as f64 * (e1 - ei);
+                t += d;
+                *q1 -= d;
+            }
+            q[i] += t;
+        }
     }
 }
 
