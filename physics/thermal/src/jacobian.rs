@@ -205,55 +205,126 @@ fn packed_lu(j: &Mat<f64>) -> (Vec<f32>, Vec<f64>, Vec<usize>) {
 /// instruction set the CPU has (AVX2 where present); the arithmetic and its order are fixed by
 /// [`dot_f32`], so every instruction set gives the same bits.
 fn lu_solve(jac: &Jac, b: &[f64], x: &mut [f64]) {
-    pulp::Arch::new().dispatch(LuSolve { jac, b, x })
+    let mut xs = vec![0.0f32; jac.ny];
+    #[cfg(target_arch = "x86_64")]
+    if let Some(simd) = pulp::x86::V3::try_new() {
+        return pulp::Simd::vectorize(simd, LuSolve { simd: Some(simd), jac, b, x, xs: &mut xs });
+    }
+    pulp::Arch::new().dispatch(LuSolve {
+        #[cfg(target_arch = "x86_64")]
+        simd: None,
+        jac,
+        b,
+        x,
+        xs: &mut xs,
+    })
 }
 
 /// [`lu_solve`] as a `pulp` kernel: `with_simd` is inlined into a function compiled for the
-/// instruction set chosen at run time, so the plain loops below are vectorised for it.
+/// instruction set chosen at run time (with AVX2: the explicit 8-wide kernel [`dot_f32_v3`]).
 struct LuSolve<'a> {
+    #[cfg(target_arch = "x86_64")]
+    simd: Option<pulp::x86::V3>,
     jac: &'a Jac,
     b: &'a [f64],
     x: &'a mut [f64],
+    /// The solution so far rounded to f32, the operand of the f32 dot products.
+    xs: &'a mut [f32],
 }
 
 impl pulp::WithSimd for LuSolve<'_> {
     type Output = ();
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _: S) {
-        let LuSolve { jac, b, x } = self;
+        #[cfg(target_arch = "x86_64")]
+        let LuSolve { simd, jac, b, x, xs } = self;
+        #[cfg(not(target_arch = "x86_64"))]
+        let LuSolve { jac, b, x, xs } = self;
+        let dot = |a: &[f32], v: &[f32]| -> f64 {
+            #[cfg(target_arch = "x86_64")]
+            if let Some(simd) = simd {
+                return dot_f32_v3(simd, a, v);
+            }
+            dot_f32(a, v)
+        };
         let ny = jac.ny;
         for i in 0..ny {
             let row = &jac.lu[i * ny..i * ny + i];
-            x[i] = b[jac.perm[i]] - dot_f32(row, &x[..i]);
+            x[i] = b[jac.perm[i]] - dot(row, &xs[..i]);
+            xs[i] = x[i] as f32;
         }
         for i in (0..ny).rev() {
             let row = &jac.lu[i * ny + i + 1..(i + 1) * ny];
-            x[i] = (x[i] - dot_f32(row, &x[i + 1..])) * jac.u_diag_inv[i];
+            x[i] = (x[i] - dot(row, &xs[i + 1..])) * jac.u_diag_inv[i];
+            xs[i] = x[i] as f32;
         }
     }
+}
+
+/// [`dot_f32`] with AVX2: the 16 partial sums as two 8-wide vectors, added in the same tree
+/// (the same bits as the scalar code).
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn dot_f32_v3(simd: pulp::x86::V3, a: &[f32], b: &[f32]) -> f64 {
+    use pulp::{cast, f32x8};
+    let (ac, ar) = pulp::as_arrays::<LANES, f32>(a);
+    let (bc, br) = pulp::as_arrays::<LANES, f32>(&b[..a.len()]);
+    let z = simd.splat_f32x8(0.0);
+    let mut acc = [z; 2];
+    for (x, y) in ac.iter().zip(bc) {
+        for j in 0..2 {
+            let xv: f32x8 = cast(<[f32; 8]>::try_from(&x[8 * j..8 * j + 8]).unwrap());
+            let yv: f32x8 = cast(<[f32; 8]>::try_from(&y[8 * j..8 * j + 8]).unwrap());
+            acc[j] = simd.add_f32x8(acc[j], simd.mul_f32x8(xv, yv));
+        }
+    }
+    let s: [f32; 8] = cast(simd.add_f32x8(acc[0], acc[1]));
+    let mut t = lane_sum_f32_8(s);
+    for (x, y) in ar.iter().zip(br) {
+        t += x * y;
+    }
+    t as f64
+}
+
+/// The last three levels of the pairwise tree of 16 f32 partial sums.
+#[inline(always)]
+fn lane_sum_f32_8(mut s: [f32; 8]) -> f32 {
+    let mut w = 8;
+    while w > 1 {
+        w /= 2;
+        for l in 0..w {
+            s[l] += s[l + w];
+        }
+    }
+    s[0]
 }
 
 /// Independent partial sums of the dot products: enough for the adds of four 4-wide vectors
 /// to overlap (a single chain of dependent adds ran at one element per cycle).
 pub(crate) const LANES: usize = 16;
 
-/// Σ a_k b_k with f32 coefficients, f64 accumulation in [`LANES`] partial sums added in a fixed
-/// tree (no fused multiply-add: the same bits on every instruction set).
+/// Σ a_k b_k in f32 (the modified-Newton iteration converges to the f64 residual: the f32
+/// factors and products only set its contraction rate), in [`LANES`] partial sums added in a
+/// fixed tree (no fused multiply-add: the same bits on every instruction set).
 #[inline(always)]
-fn dot_f32(a: &[f32], b: &[f64]) -> f64 {
-    let mut s = [0.0f64; LANES];
+fn dot_f32(a: &[f32], b: &[f32]) -> f64 {
+    let mut s = [0.0f32; LANES];
     let (ac, bc) = (a.chunks_exact(LANES), b.chunks_exact(LANES));
     let (ar, br) = (ac.remainder(), bc.remainder());
     for (x, y) in ac.zip(bc) {
         for l in 0..LANES {
-            s[l] += x[l] as f64 * y[l];
+            s[l] += x[l] * y[l];
         }
     }
-    let mut t = lane_sum(s);
-    for (x, y) in ar.iter().zip(br) {
-        t += *x as f64 * y;
+    let mut h = [0.0f32; 8];
+    for l in 0..8 {
+        h[l] = s[l] + s[l + 8];
     }
-    t
+    let mut t = lane_sum_f32_8(h);
+    for (x, y) in ar.iter().zip(br) {
+        t += x * y;
+    }
+    t as f64
 }
 
 /// The partial sums added pairwise in a fixed order.
@@ -284,6 +355,19 @@ fn inv3(m: [[f64; 3]; 3]) -> [[f64; 3]; 3] {
 mod tests {
     use super::*;
     use faer::linalg::solvers::Solve;
+
+    /// The AVX2 dot product gives the bits of the portable one (lengths around the lane count).
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn simd_dot_product_gives_the_portable_bits() {
+        let Some(simd) = pulp::x86::V3::try_new() else { return };
+        for len in [0usize, 1, 15, 16, 17, 47, 1000] {
+            let a: Vec<f32> = (0..len).map(|i| ((i * 37 % 101) as f32 - 50.0) * 1.37e-3).collect();
+            let b: Vec<f32> = (0..len + 3).map(|i| (i as f32 * 0.71).sin() * 300.0).collect();
+            let v = pulp::Simd::vectorize(simd, || dot_f32_v3(simd, &a, &b[..len]));
+            assert_eq!(v.to_bits(), dot_f32(&a, &b[..len]).to_bits(), "len {len}");
+        }
+    }
 
     /// The packed f32 factors solve like faer's f64 LU to f32 accuracy, pivoting included.
     #[test]

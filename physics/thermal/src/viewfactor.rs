@@ -298,7 +298,17 @@ impl Enclosure {
     /// to `q` (e_i = σT_i⁴ of member i). Run with the widest SIMD instruction set the CPU has;
     /// the arithmetic and its order are fixed, so every instruction set gives the same bits.
     pub fn absorbed(&self, e: &[f64], q: &mut [f64]) {
-        pulp::Arch::new().dispatch(Absorbed { r_upper: &self.r_upper, e, q })
+        #[cfg(target_arch = "x86_64")]
+        if let Some(simd) = pulp::x86::V3::try_new() {
+            return pulp::Simd::vectorize(simd, Absorbed { simd: Some(simd), r_upper: &self.r_upper, e, q });
+        }
+        pulp::Arch::new().dispatch(Absorbed {
+            #[cfg(target_arch = "x86_64")]
+            simd: None,
+            r_upper: &self.r_upper,
+            e,
+            q,
+        })
     }
 
     /// Largest reciprocity error |A_i Φ_ik − A_k Φ_ki| / max(A_i Φ_ik).
@@ -325,6 +335,8 @@ impl Enclosure {
 /// [`Enclosure::absorbed`] as a `pulp` kernel (inlined into a function compiled for the
 /// instruction set chosen at run time).
 struct Absorbed<'a> {
+    #[cfg(target_arch = "x86_64")]
+    simd: Option<pulp::x86::V3>,
     r_upper: &'a [f32],
     e: &'a [f64],
     q: &'a mut [f64],
@@ -335,6 +347,9 @@ impl pulp::WithSimd for Absorbed<'_> {
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _: S) {
         use crate::jacobian::{lane_sum, LANES};
+        #[cfg(target_arch = "x86_64")]
+        let Absorbed { simd, r_upper, e, q } = self;
+        #[cfg(not(target_arch = "x86_64"))]
         let Absorbed { r_upper, e, q } = self;
         let n = e.len();
         let mut off = 0;
@@ -344,6 +359,11 @@ impl pulp::WithSimd for Absorbed<'_> {
             off += len;
             let ei = e[i];
             let (rest_e, rest_q) = (&e[i + 1..], &mut q[i + 1..]);
+            #[cfg(target_arch = "x86_64")]
+            if let Some(simd) = simd {
+                q[i] += pair_exchange_v3(simd, row, ei, rest_e, rest_q);
+                continue;
+            }
             let mut acc = [0.0f64; LANES];
             let (rc, ec) = (row.chunks_exact(LANES), rest_e.chunks_exact(LANES));
             let (rr, er) = (rc.remainder(), ec.remainder());
@@ -366,11 +386,69 @@ impl pulp::WithSimd for Absorbed<'_> {
     }
 }
 
+/// One row of [`Absorbed`] with AVX2: the 16 partial sums as four 4-wide vectors, added in the
+/// same tree (the same bits as the scalar code). Returns Σ_k r_k (e_k − e_i), subtracting each
+/// term from q_k.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn pair_exchange_v3(simd: pulp::x86::V3, row: &[f32], ei: f64, e: &[f64], q: &mut [f64]) -> f64 {
+    use crate::jacobian::LANES;
+    use pulp::{cast, f32x4, f64x4};
+    let (rc, rr) = pulp::as_arrays::<LANES, f32>(row);
+    let (ec, er) = pulp::as_arrays::<LANES, f64>(&e[..row.len()]);
+    let (qc, qr) = pulp::as_arrays_mut::<LANES, f64>(&mut q[..row.len()]);
+    let z = simd.splat_f64x4(0.0);
+    let eiv = simd.splat_f64x4(ei);
+    let mut acc = [z; 4];
+    for ((r, ek), qk) in rc.iter().zip(ec).zip(qc.iter_mut()) {
+        for j in 0..4 {
+            let rv: f32x4 = cast([r[4 * j], r[4 * j + 1], r[4 * j + 2], r[4 * j + 3]]);
+            let ev: f64x4 = cast([ek[4 * j], ek[4 * j + 1], ek[4 * j + 2], ek[4 * j + 3]]);
+            let qv: f64x4 = cast([qk[4 * j], qk[4 * j + 1], qk[4 * j + 2], qk[4 * j + 3]]);
+            let d = simd.mul_f64x4(simd.convert_f32x4_to_f64x4(rv), simd.sub_f64x4(ev, eiv));
+            acc[j] = simd.add_f64x4(acc[j], d);
+            let qn: [f64; 4] = cast(simd.sub_f64x4(qv, d));
+            qk[4 * j..4 * j + 4].copy_from_slice(&qn);
+        }
+    }
+    let v = simd.add_f64x4(simd.add_f64x4(acc[0], acc[2]), simd.add_f64x4(acc[1], acc[3]));
+    let s: [f64; 4] = cast(v);
+    let mut t = (s[0] + s[2]) + (s[1] + s[3]);
+    for ((r1, e1), q1) in rr.iter().zip(er).zip(qr.iter_mut()) {
+        let d = *r1 as f64 * (e1 - ei);
+        t += d;
+        *q1 -= d;
+    }
+    t
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::mesh::membrane_height;
     use std::f64::consts::PI;
+
+    /// The AVX2 radiosity product gives the bits of the portable one.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn simd_radiosity_product_gives_the_portable_bits() {
+        if pulp::x86::V3::try_new().is_none() {
+            return;
+        }
+        let r = 32.5;
+        let zm = membrane_height(r, 0.2 * 4.0 / 3.0 * PI * r.powi(3));
+        let g = Geometry::new(r, 150, PI / 3.0, zm);
+        let enc = Enclosure::build(&g, true, 0.9, 0.8);
+        let e: Vec<f64> = (0..enc.n()).map(|i| 5.67e-8 * (250.0 + (i as f64 * 0.37).sin() * 30.0).powi(4)).collect();
+        let mut q_simd = vec![1.0; enc.n()];
+        enc.absorbed(&e, &mut q_simd);
+        let mut q_portable = vec![1.0; enc.n()];
+        pulp::Simd::vectorize(
+            pulp::Scalar::new(),
+            Absorbed { simd: None, r_upper: &enc.r_upper, e: &e, q: &mut q_portable },
+        );
+        assert!(q_simd.iter().zip(&q_portable).all(|(a, b)| a.to_bits() == b.to_bits()));
+    }
 
     #[test]
     fn lambert_formula_matches_a_coaxial_disc() {
