@@ -10,11 +10,20 @@ use faer::Mat;
 /// Stale Jacobian (modified Newton).
 pub(crate) struct Jac {
     /// LU factors of the condensed Jacobian with partial pivoting, P J = L U (faer, f64, single
-    /// thread), stored packed row-major in f32: row i holds L_i0 … L_i,i−1 (unit diagonal implied)
-    /// then U_ii … U_i,ny−1. The Newton update is one forward and one back substitution, ny²
-    /// f32 reads like a matrix–vector product (f64 accumulation; the modified-Newton iteration
-    /// converges to the f64 residual, the f32 factors only set its contraction rate, ~1e-7).
-    lu: Vec<f32>,
+    /// thread), packed row-major: row i holds L_i0 … L_i,i−1 (unit diagonal implied) then
+    /// U_ii … U_i,ny−1. The Newton update is one forward and one back substitution, ny² reads
+    /// like a matrix–vector product: bound by memory traffic, so the bulk (rows and columns
+    /// before the last [`GAS_TAIL`], the element temperatures) is kept in bfloat16 (the upper
+    /// half of an f32: 8 significant bits, the f32 exponent range) with f32 products; the last
+    /// rows and columns (the gas temperatures and the ballonet mass: large finite-difference
+    /// couplings) in f32 with f64 products, `tail_rows` and `tail_cols`. The modified-Newton
+    /// iteration converges to the f64 residual; the rounded factors only set its contraction
+    /// rate (`rounded_factors_refine_to_the_f64_solution`).
+    lu: Vec<u16>,
+    /// The last `GAS_TAIL` packed rows in full, f32, row-major.
+    tail_rows: Vec<f32>,
+    /// Columns ny − GAS_TAIL … ny − 1 of the other rows (U entries), f32, row-major.
+    tail_cols: Vec<f32>,
     /// 1/U_ii in f64.
     u_diag_inv: Vec<f64>,
     /// Row i of P b is b[perm[i]].
@@ -132,9 +141,11 @@ impl Model {
             j[(e, e)] -= g3 * g3 * inv[2][2];
             zinv.push(inv);
         }
-        let (lu, u_diag_inv, perm) = packed_lu(&j);
+        let PackedLu { lu, tail_rows, tail_cols, u_diag_inv, perm } = packed_lu(&j);
         Jac {
             lu,
+            tail_rows,
+            tail_cols,
             u_diag_inv,
             perm,
             ny,
@@ -181,24 +192,45 @@ impl Model {
     }
 }
 
+/// Rows and columns at the end of the coupled block (the gas temperatures and the ballonet
+/// mass) whose factors are kept in f32 rather than bfloat16.
+const GAS_TAIL: usize = 3;
+
+/// The parts of [`Jac`] that hold the factors.
+struct PackedLu {
+    lu: Vec<u16>,
+    tail_rows: Vec<f32>,
+    tail_cols: Vec<f32>,
+    u_diag_inv: Vec<f64>,
+    perm: Vec<usize>,
+}
+
 /// Factors `j` (P j = L U, partial pivoting) and packs the factors as [`Jac`] keeps them.
-fn packed_lu(j: &Mat<f64>) -> (Vec<f32>, Vec<f64>, Vec<usize>) {
+fn packed_lu(j: &Mat<f64>) -> PackedLu {
     let ny = j.nrows();
+    let g = GAS_TAIL.min(ny);
+    let nb = ny - g;
     let lu: PartialPivLu<f64> = j.partial_piv_lu();
     let (l, u) = (lu.L(), lu.U());
-    let mut packed = vec![0.0f32; ny * ny];
+    let factor = |r: usize, c: usize| if c < r { l[(r, c)] } else { u[(r, c)] };
+    let mut packed = vec![0u16; nb * ny];
+    let mut tail_rows = vec![0.0f32; g * ny];
+    let mut tail_cols = vec![0.0f32; nb * g];
     let mut u_diag_inv = vec![0.0; ny];
     for r in 0..ny {
-        for c in 0..r {
-            packed[r * ny + c] = l[(r, c)] as f32;
-        }
-        for c in r..ny {
-            packed[r * ny + c] = u[(r, c)] as f32;
+        for c in 0..ny {
+            if r >= nb {
+                tail_rows[(r - nb) * ny + c] = factor(r, c) as f32;
+            } else if c >= nb {
+                tail_cols[r * g + c - nb] = factor(r, c) as f32;
+            } else {
+                packed[r * ny + c] = to_bf16(factor(r, c));
+            }
         }
         u_diag_inv[r] = 1.0 / u[(r, r)];
     }
     let perm = lu.P().arrays().0.to_vec();
-    (packed, u_diag_inv, perm)
+    PackedLu { lu: packed, tail_rows, tail_cols, u_diag_inv, perm }
 }
 
 /// x = J⁻¹ b from the packed factors: y = L⁻¹ P b, x = U⁻¹ y. Run with the widest SIMD
@@ -240,7 +272,7 @@ impl pulp::WithSimd for LuSolve<'_> {
         let LuSolve { simd, jac, b, x, xs } = self;
         #[cfg(not(target_arch = "x86_64"))]
         let LuSolve { jac, b, x, xs } = self;
-        let dot = |a: &[f32], v: &[f32]| -> f64 {
+        let dot = |a: &[u16], v: &[f32]| -> f64 {
             #[cfg(target_arch = "x86_64")]
             if let Some(simd) = simd {
                 return dot_f32_v3(simd, a, v);
@@ -248,14 +280,26 @@ impl pulp::WithSimd for LuSolve<'_> {
             dot_f32(a, v)
         };
         let ny = jac.ny;
+        let g = GAS_TAIL.min(ny);
+        let nb = ny - g;
+        let dot64 = |a: &[f32], v: &[f64]| a.iter().zip(v).fold(0.0, |s, (a, v)| s + *a as f64 * v);
         for i in 0..ny {
-            let row = &jac.lu[i * ny..i * ny + i];
-            x[i] = b[jac.perm[i]] - dot(row, &xs[..i]);
+            x[i] = b[jac.perm[i]]
+                - if i < nb {
+                    dot(&jac.lu[i * ny..i * ny + i], &xs[..i])
+                } else {
+                    dot64(&jac.tail_rows[(i - nb) * ny..(i - nb) * ny + i], &x[..i])
+                };
             xs[i] = x[i] as f32;
         }
         for i in (0..ny).rev() {
-            let row = &jac.lu[i * ny + i + 1..(i + 1) * ny];
-            x[i] = (x[i] - dot(row, &xs[i + 1..])) * jac.u_diag_inv[i];
+            let s = if i < nb {
+                dot(&jac.lu[i * ny + i + 1..i * ny + nb], &xs[i + 1..nb])
+                    + dot64(&jac.tail_cols[i * g..(i + 1) * g], &x[nb..])
+            } else {
+                dot64(&jac.tail_rows[(i - nb) * ny + i + 1..(i - nb + 1) * ny], &x[i + 1..])
+            };
+            x[i] = (x[i] - s) * jac.u_diag_inv[i];
             xs[i] = x[i] as f32;
         }
     }
@@ -265,15 +309,16 @@ impl pulp::WithSimd for LuSolve<'_> {
 /// (the same bits as the scalar code).
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
-fn dot_f32_v3(simd: pulp::x86::V3, a: &[f32], b: &[f32]) -> f64 {
-    use pulp::{cast, f32x8};
-    let (ac, ar) = pulp::as_arrays::<LANES, f32>(a);
+fn dot_f32_v3(simd: pulp::x86::V3, a: &[u16], b: &[f32]) -> f64 {
+    use pulp::{cast, f32x8, u16x8};
+    let (ac, ar) = pulp::as_arrays::<LANES, u16>(a);
     let (bc, br) = pulp::as_arrays::<LANES, f32>(&b[..a.len()]);
     let z = simd.splat_f32x8(0.0);
     let mut acc = [z; 2];
     for (x, y) in ac.iter().zip(bc) {
         for j in 0..2 {
-            let xv: f32x8 = cast(<[f32; 8]>::try_from(&x[8 * j..8 * j + 8]).unwrap());
+            let xh: u16x8 = cast(<[u16; 8]>::try_from(&x[8 * j..8 * j + 8]).unwrap());
+            let xv: f32x8 = cast(simd.shl_const_u32x8::<16>(simd.convert_u16x8_to_u32x8(xh)));
             let yv: f32x8 = cast(<[f32; 8]>::try_from(&y[8 * j..8 * j + 8]).unwrap());
             acc[j] = simd.add_f32x8(acc[j], simd.mul_f32x8(xv, yv));
         }
@@ -281,9 +326,21 @@ fn dot_f32_v3(simd: pulp::x86::V3, a: &[f32], b: &[f32]) -> f64 {
     let s: [f32; 8] = cast(simd.add_f32x8(acc[0], acc[1]));
     let mut t = lane_sum_f32_8(s);
     for (x, y) in ar.iter().zip(br) {
-        t += x * y;
+        t += from_bf16(*x) * y;
     }
     t as f64
+}
+
+/// bfloat16 of a value: its f32 rounded to the upper 16 bits (nearest, ties to even; the
+/// factors are finite).
+fn to_bf16(v: f64) -> u16 {
+    let b = (v as f32).to_bits();
+    ((b + 0x7fff + ((b >> 16) & 1)) >> 16) as u16
+}
+
+#[inline(always)]
+fn from_bf16(h: u16) -> f32 {
+    f32::from_bits((h as u32) << 16)
 }
 
 /// The last three levels of the pairwise tree of 16 f32 partial sums.
@@ -307,13 +364,13 @@ pub(crate) const LANES: usize = 16;
 /// factors and products only set its contraction rate), in [`LANES`] partial sums added in a
 /// fixed tree (no fused multiply-add: the same bits on every instruction set).
 #[inline(always)]
-fn dot_f32(a: &[f32], b: &[f32]) -> f64 {
+fn dot_f32(a: &[u16], b: &[f32]) -> f64 {
     let mut s = [0.0f32; LANES];
     let (ac, bc) = (a.chunks_exact(LANES), b.chunks_exact(LANES));
     let (ar, br) = (ac.remainder(), bc.remainder());
     for (x, y) in ac.zip(bc) {
         for l in 0..LANES {
-            s[l] += x[l] * y[l];
+            s[l] += from_bf16(x[l]) * y[l];
         }
     }
     let mut h = [0.0f32; 8];
@@ -322,7 +379,7 @@ fn dot_f32(a: &[f32], b: &[f32]) -> f64 {
     }
     let mut t = lane_sum_f32_8(h);
     for (x, y) in ar.iter().zip(br) {
-        t += x * y;
+        t += from_bf16(*x) * y;
     }
     t as f64
 }
@@ -362,32 +419,46 @@ mod tests {
     fn simd_dot_product_gives_the_portable_bits() {
         let Some(simd) = pulp::x86::V3::try_new() else { return };
         for len in [0usize, 1, 15, 16, 17, 47, 1000] {
-            let a: Vec<f32> = (0..len).map(|i| ((i * 37 % 101) as f32 - 50.0) * 1.37e-3).collect();
+            let a: Vec<u16> = (0..len).map(|i| to_bf16(((i * 37 % 101) as f64 - 50.0) * 1.37e-3)).collect();
             let b: Vec<f32> = (0..len + 3).map(|i| (i as f32 * 0.71).sin() * 300.0).collect();
             let v = pulp::Simd::vectorize(simd, || dot_f32_v3(simd, &a, &b[..len]));
             assert_eq!(v.to_bits(), dot_f32(&a, &b[..len]).to_bits(), "len {len}");
         }
     }
 
-    /// The packed f32 factors solve like faer's f64 LU to f32 accuracy, pivoting included.
+    /// The packed bfloat16 factors solve like faer's f64 LU to their precision, pivoting
+    /// included, and as the modified-Newton iteration uses them (the f64 residual, the rounded
+    /// factors) they refine to the f64 solution: contraction ≤ 0.05 per iteration on this
+    /// pivoting matrix, 1e-13 after 12 iterations.
     #[test]
-    fn packed_lu_solves_like_the_f64_factorisation() {
+    fn rounded_factors_refine_to_the_f64_solution() {
         let n = 37;
         // diagonally weak, non-symmetric: pivoting is needed
         let a = Mat::<f64>::from_fn(n, n, |i, k| ((i * 7 + k * 13) % 17) as f64 - 8.0 + if i == k { 0.5 } else { 0.0 });
         let b: Vec<f64> = (0..n).map(|i| (i as f64).sin()).collect();
-        let (lu, u_diag_inv, perm) = packed_lu(&a);
+        let PackedLu { lu, tail_rows, tail_cols, u_diag_inv, perm } = packed_lu(&a);
         let key = JacKey { x: vec![], inputs: Default::default(), dt: 0.0, empty: false, steady: false };
-        let jac = Jac { lu, u_diag_inv, perm, ny: n, zinv: vec![], w: vec![], key };
-        let mut x = vec![0.0; n];
-        lu_solve(&jac, &b, &mut x);
+        let jac = Jac { lu, tail_rows, tail_cols, u_diag_inv, perm, ny: n, zinv: vec![], w: vec![], key };
         let exact = a.partial_piv_lu().solve(Mat::<f64>::from_fn(n, 1, |i, _| b[i]));
         let scale = (0..n).map(|i| exact[(i, 0)].abs()).fold(0.0, f64::max);
-        for i in 0..n {
-            assert!((x[i] - exact[(i, 0)]).abs() < 1e-4 * scale, "{i}: {} vs {}", x[i], exact[(i, 0)]);
+        let err = |x: &[f64]| (0..n).map(|i| (x[i] - exact[(i, 0)]).abs()).fold(0.0, f64::max) / scale;
+        let mut x = vec![0.0; n];
+        lu_solve(&jac, &b, &mut x);
+        let mut e = err(&x);
+        println!("one solve: relative error {e:.2e}");
+        assert!(e < 2e-2, "{e}");
+        let mut dx = vec![0.0; n];
+        for it in 0..12 {
+            let r: Vec<f64> = (0..n).map(|i| b[i] - (0..n).map(|k| a[(i, k)] * x[k]).sum::<f64>()).collect();
+            lu_solve(&jac, &r, &mut dx);
+            for i in 0..n {
+                x[i] += dx[i];
+            }
+            let e1 = err(&x);
+            println!("refinement {it}: relative error {e1:.2e}");
+            assert!(e1 < 0.05 * e || e1 < 1e-13, "{it}: {e1} after {e}");
+            e = e1;
         }
-        // residual of the f64 system
-        let r = (0..n).map(|i| ((0..n).map(|k| a[(i, k)] * x[k]).sum::<f64>() - b[i]).abs()).fold(0.0, f64::max);
-        assert!(r < 1e-4 * scale, "{r}");
+        assert!(e < 1e-13, "{e}");
     }
 }
