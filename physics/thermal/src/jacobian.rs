@@ -4,7 +4,6 @@
 use crate::network::{Loads, Model};
 use crate::props::*;
 use crate::state::{JacKey, State};
-use faer::linalg::solvers::PartialPivLu;
 use faer::Mat;
 
 /// Stale Jacobian (modified Newton).
@@ -205,31 +204,48 @@ struct PackedLu {
     perm: Vec<usize>,
 }
 
-/// Factors `j` (P j = L U, partial pivoting) and packs the factors as [`Jac`] keeps them.
+/// Factors `j` (P j = L U, partial pivoting) and packs the factors as [`Jac`] keeps them. The
+/// factorisation runs in f32 (faer, in place, single thread): its rounding (~1e-6 relative) is
+/// far below the bfloat16 of the stored bulk, and it halves the factorisation time. The packing
+/// reads the column-major factors in tiles so that both sides stay in cache.
 fn packed_lu(j: &Mat<f64>) -> PackedLu {
+    use faer::dyn_stack::{MemBuffer, MemStack};
+    use faer::linalg::lu::partial_pivoting::factor::{lu_in_place, lu_in_place_scratch};
     let ny = j.nrows();
     let g = GAS_TAIL.min(ny);
     let nb = ny - g;
-    let lu: PartialPivLu<f64> = j.partial_piv_lu();
-    let (l, u) = (lu.L(), lu.U());
-    let factor = |r: usize, c: usize| if c < r { l[(r, c)] } else { u[(r, c)] };
+    let mut a = Mat::<f32>::from_fn(ny, ny, |r, c| j[(r, c)] as f32);
+    let mut perm = vec![0usize; ny];
+    let mut perm_inv = vec![0usize; ny];
+    let par = faer::Par::Seq;
+    let mut buf = MemBuffer::new(lu_in_place_scratch::<usize, f32>(ny, ny, par, Default::default()));
+    lu_in_place(a.as_mut(), &mut perm, &mut perm_inv, par, MemStack::new(&mut buf), Default::default());
+    // row r, column c of the factors: L below the diagonal (unit diagonal implied), U on and above
     let mut packed = vec![0u16; nb * ny];
     let mut tail_rows = vec![0.0f32; g * ny];
     let mut tail_cols = vec![0.0f32; nb * g];
     let mut u_diag_inv = vec![0.0; ny];
-    for r in 0..ny {
-        for c in 0..ny {
-            if r >= nb {
-                tail_rows[(r - nb) * ny + c] = factor(r, c) as f32;
-            } else if c >= nb {
-                tail_cols[r * g + c - nb] = factor(r, c) as f32;
-            } else {
-                packed[r * ny + c] = to_bf16(factor(r, c));
+    const TILE: usize = 64;
+    for r0 in (0..ny).step_by(TILE) {
+        for c0 in (0..ny).step_by(TILE) {
+            for c in c0..(c0 + TILE).min(ny) {
+                let col = a.col(c);
+                for r in r0..(r0 + TILE).min(ny) {
+                    let v = col[r];
+                    if r >= nb {
+                        tail_rows[(r - nb) * ny + c] = v;
+                    } else if c >= nb {
+                        tail_cols[r * g + c - nb] = v;
+                    } else {
+                        packed[r * ny + c] = to_bf16(v);
+                    }
+                }
             }
         }
-        u_diag_inv[r] = 1.0 / u[(r, r)];
     }
-    let perm = lu.P().arrays().0.to_vec();
+    for r in 0..ny {
+        u_diag_inv[r] = 1.0 / a[(r, r)] as f64;
+    }
     PackedLu { lu: packed, tail_rows, tail_cols, u_diag_inv, perm }
 }
 
@@ -333,8 +349,8 @@ fn dot_f32_v3(simd: pulp::x86::V3, a: &[u16], b: &[f32]) -> f64 {
 
 /// bfloat16 of a value: its f32 rounded to the upper 16 bits (nearest, ties to even; the
 /// factors are finite).
-fn to_bf16(v: f64) -> u16 {
-    let b = (v as f32).to_bits();
+fn to_bf16(v: f32) -> u16 {
+    let b = v.to_bits();
     ((b + 0x7fff + ((b >> 16) & 1)) >> 16) as u16
 }
 
@@ -419,7 +435,7 @@ mod tests {
     fn simd_dot_product_gives_the_portable_bits() {
         let Some(simd) = pulp::x86::V3::try_new() else { return };
         for len in [0usize, 1, 15, 16, 17, 47, 1000] {
-            let a: Vec<u16> = (0..len).map(|i| to_bf16(((i * 37 % 101) as f64 - 50.0) * 1.37e-3)).collect();
+            let a: Vec<u16> = (0..len).map(|i| to_bf16(((i * 37 % 101) as f32 - 50.0) * 1.37e-3)).collect();
             let b: Vec<f32> = (0..len + 3).map(|i| (i as f32 * 0.71).sin() * 300.0).collect();
             let v = pulp::Simd::vectorize(simd, || dot_f32_v3(simd, &a, &b[..len]));
             assert_eq!(v.to_bits(), dot_f32(&a, &b[..len]).to_bits(), "len {len}");
