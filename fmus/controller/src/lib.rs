@@ -5,10 +5,10 @@
 //! the first (elevation-only) version are appended, so the first nine value references stay.
 #![allow(non_snake_case)]
 
-use control::azimuth::{AzimuthLaw, K_UNCONSTRAINED, TORQUE_LIMIT};
+use control::azimuth::{lqr_double_integrator, AzimuthLaw, K_UNCONSTRAINED, TORQUE_LIMIT};
 use control::elevation::ElevationLaw;
 use control::geometry::{body_view, sun_vector, tether_vector, wrap_pi, Actuation, LocalAxes};
-use control::tracking::{tracking_demand, TRACKING_TOLERANCE};
+use control::tracking::{tracking_demand, AEROSTAT_INERTIA, TRACKING_TOLERANCE};
 use drives::allocation::{allocate, AllocationParams};
 use drives::{FanParams, WheelParams};
 use fmi_export::{FmuEnum, FmuModel, FmuVariables, Log, ModelError};
@@ -218,6 +218,23 @@ pub struct Controller {
     /// Propeller speed set-point of fan 2 (thrust in -azimuth)
     #[var(output, ty = AngularVelocity, depends_on = [ALLOC_INPUTS])]
     pub fan2_speed_setpoint: f64,
+    // LQR design of the azimuth gains (4.8.1, appended): a search over the weights (Q0, Q1, R)
+    // runs the FMU with the gain they give, from the same closed form as `tools/control-design`.
+    /// At initialisation set azimuth_K0, azimuth_K1 to the LQR gain of J θ̈ = τ for the weights below (4.8.1)
+    #[var(parameter, start = false)]
+    pub azimuth_gains_from_lqr: bool,
+    /// LQR weight on the squared azimuth error (4.8.1 initial guess 1e5)
+    #[var(parameter, range = 0.0..=1e30, start = 1e5)]
+    pub azimuth_lqr_Q0: f64,
+    /// LQR weight on the squared azimuth rate (4.8.1 initial guess 1e7)
+    #[var(parameter, range = 0.0..=1e30, start = 1e7)]
+    pub azimuth_lqr_Q1: f64,
+    /// LQR weight on the squared torque (4.8.1 initial guess 1e-9)
+    #[var(parameter, range = 0.0..=1e30, start = 1e-9)]
+    pub azimuth_lqr_R: f64,
+    /// Moment of inertia J of the design model J θ̈ = τ (4.5.1: 3.21e7 kg m²)
+    #[var(parameter, unit = "kg.m2", range = 0.0..=1e12, start = AEROSTAT_INERTIA)]
+    pub azimuth_lqr_inertia: f64,
 }
 
 /// How the demands are made: the values of the `pointing_mode` parameter (an FMI Integer).
@@ -327,6 +344,18 @@ impl Controller {
 
 impl FmuModel for Controller {
     fn initialize(&mut self, _t0: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
+        if self.azimuth_gains_from_lqr {
+            let (q0, q1, r, j) =
+                (self.azimuth_lqr_Q0, self.azimuth_lqr_Q1, self.azimuth_lqr_R, self.azimuth_lqr_inertia);
+            let [k0, k1] = lqr_double_integrator(j, q0, q1, r).ok_or_else(|| {
+                ModelError::Error(format!(
+                    "azimuth_gains_from_lqr: no LQR gain for azimuth_lqr_Q0 = {q0:e}, azimuth_lqr_Q1 = {q1:e}, \
+                     azimuth_lqr_R = {r:e}, azimuth_lqr_inertia = {j:e} (needs Q0 > 0, Q1 >= 0, R > 0, J > 0)"
+                ))
+            })?;
+            self.azimuth_K0 = k0;
+            self.azimuth_K1 = k1;
+        }
         self.evaluate();
         Ok(())
     }

@@ -42,7 +42,12 @@ pub enum StudyCommand {
     /// List the cases of a study (CSV on stdout) without running them.
     Cases { study: PathBuf },
     /// Worker process: read cases as JSON lines on stdin, write outcomes on stdout.
-    Serve { study: PathBuf },
+    Serve {
+        study: PathBuf,
+        /// Use this system file instead of the study's (a copy shipped to the worker).
+        #[arg(long)]
+        system: Option<PathBuf>,
+    },
     /// Plot a study's results table.
     Plot(super::plot::PlotArgs),
 }
@@ -85,7 +90,13 @@ pub fn main(args: StudyArgs) -> Result<()> {
             w.flush()?;
             Ok(())
         }
-        StudyCommand::Serve { study } => serve(&StudySpec::from_file(&study)?),
+        StudyCommand::Serve { study, system } => {
+            let mut spec = StudySpec::from_file(&study)?;
+            if let Some(system) = system {
+                spec.system.path = std::path::absolute(system)?;
+            }
+            serve(&spec)
+        }
         StudyCommand::Plot(a) => super::plot::main(a),
     }
 }

@@ -5,7 +5,7 @@
 use super::case::{CaseOutcome, CaseRunner};
 use super::cases::{case_seed, generate, Case};
 use super::results::{ResultsDir, Row};
-use super::search::{bisection, nelder_mead, pattern_search, Box_};
+use super::search::{bisection, complete_pattern_search, nelder_mead, pattern_search, Box_, PollStop};
 use super::spec::StudySpec;
 use anyhow::{anyhow, bail, Context, Result};
 use std::collections::HashMap;
@@ -203,18 +203,39 @@ impl Dask {
         if let Ok(old) = std::env::var("PYTHONPATH") {
             pythonpath = format!("{pythonpath}:{old}");
         }
-        let mut child = std::process::Command::new(&py)
-            .args(["-m", "aerostat.study_bridge", "--scheduler", scheduler, "--study"])
+        let mut cmd = std::process::Command::new(&py);
+        cmd.args(["-m", "aerostat.study_bridge", "--scheduler", scheduler, "--study"])
             .arg(&study)
             .arg("--aerostat")
-            .arg(&exe)
+            .arg(&exe);
+        // An .ssp carries its FMUs: the bridge sends it and the study file to every worker, so
+        // the workers need not see this machine's files.
+        let system = spec.system_path();
+        if system.extension().is_some_and(|e| e.eq_ignore_ascii_case("ssp")) {
+            let system = std::fs::canonicalize(&system).with_context(|| format!("system {}", system.display()))?;
+            cmd.arg("--ship").arg(system);
+        }
+        let mut child = cmd
             .env("PYTHONPATH", pythonpath)
             .stdin(std::process::Stdio::piped())
             .stdout(std::process::Stdio::piped())
             .spawn()
             .with_context(|| format!("starting the Dask bridge with {py}"))?;
         let stdin = child.stdin.take();
-        let stdout = BufReader::new(child.stdout.take().expect("piped"));
+        let mut stdout = BufReader::new(child.stdout.take().expect("piped"));
+        // The bridge says when it is connected (and the study shipped), before any case.
+        let mut line = String::new();
+        loop {
+            line.clear();
+            if stdout.read_line(&mut line)? == 0 {
+                let status = child.wait().ok();
+                bail!("the Dask bridge could not reach the scheduler {scheduler} ({status:?})");
+            }
+            match serde_json::from_str::<serde_json::Value>(line.trim()) {
+                Ok(v) if v.get("ready").is_some() => break,
+                _ => eprintln!("dask bridge: {}", line.trim_end()),
+            }
+        }
         Ok(Dask { scheduler: scheduler.to_string(), n_metrics: spec.metrics.len(), child, stdin, stdout })
     }
 }
@@ -426,28 +447,48 @@ fn run_search(spec: &StudySpec, exec: &mut dyn Executor, previous: &[Row], sink:
     }
     let target = s.target.value()?;
     let mut next_id = previous.iter().map(|r| r.case + 1).max().unwrap_or(0);
-    let mut evals = 0usize;
-    let mut eval = |x: &[f64]| -> Result<f64> {
-        evals += 1;
-        let k: Vec<u64> = x.iter().map(|v| v.to_bits()).collect();
-        if let Some(&(_, f)) = cache.get(&k) {
-            return Ok(f - target);
+    // Each batch of points is one call of the executor, so the points of a complete poll run in
+    // parallel; a point already evaluated (or in the results) is not run again.
+    let mut eval_batch = |xs: &[Vec<f64>]| -> Result<Vec<f64>> {
+        let keys: Vec<Vec<u64>> = xs.iter().map(|x| x.iter().map(|v| v.to_bits()).collect()).collect();
+        let mut cases = Vec::new();
+        let mut ids: HashMap<Vec<u64>, usize> = HashMap::new();
+        for (x, k) in xs.iter().zip(&keys) {
+            if cache.contains_key(k) || ids.contains_key(k) {
+                continue;
+            }
+            let id = next_id;
+            next_id += 1;
+            ids.insert(k.clone(), id);
+            cases.push(Case { id, values: x.clone(), seed: case_seed(spec.design.seed, id) });
         }
-        let id = next_id;
-        next_id += 1;
-        let case = Case { id, values: x.to_vec(), seed: case_seed(spec.design.seed, id) };
-        let mut got = f64::NAN;
-        exec.run(vec![case], &mut |c, o| {
-            got = o.metrics.get(mi).copied().unwrap_or(f64::NAN);
+        let mut got: HashMap<usize, f64> = HashMap::new();
+        exec.run(cases, &mut |c, o| {
+            got.insert(c.id, o.metrics.get(mi).copied().unwrap_or(f64::NAN));
             sink.take(&c, &o)
         })?;
-        cache.insert(k, (id, got));
-        Ok(got - target)
+        for (k, id) in ids {
+            cache.insert(k, (id, got.get(&id).copied().unwrap_or(f64::NAN)));
+        }
+        Ok(keys.iter().map(|k| cache[k].1 - target).collect())
     };
+    let mut eval = |x: &[f64]| -> Result<f64> { Ok(eval_batch(&[x.to_vec()])?[0]) };
     let bounds = Box_ { low: low.clone(), high: high.clone() };
     let r = match s.method.as_str() {
         "nelder-mead" => nelder_mead(&mut eval, &x0, &step, &bounds, s.tolerance, s.max_evaluations)?,
-        "pattern" => pattern_search(&mut eval, &x0, &step, &bounds, s.tolerance, s.max_evaluations)?,
+        "pattern" => match s.poll.as_deref().unwrap_or("first") {
+            "first" => pattern_search(&mut eval, &x0, &step, &bounds, s.tolerance, s.max_evaluations)?,
+            "complete" => {
+                let stop = PollStop {
+                    tol: s.tolerance,
+                    halvings: s.halvings,
+                    max_iterations: s.max_iterations.unwrap_or(usize::MAX),
+                    max_eval: s.max_evaluations,
+                };
+                complete_pattern_search(&mut eval_batch, &x0, &step, &bounds, stop)?
+            }
+            p => bail!("search.poll `{p}`: first or complete"),
+        },
         "bisection" => {
             if spec.factors.len() != 1 {
                 bail!("bisection searches one factor");
@@ -460,7 +501,7 @@ fn run_search(spec: &StudySpec, exec: &mut dyn Executor, previous: &[Row], sink:
     Ok(format!(
         "{} {}: {} ({} {} = {}), {} evaluations",
         s.method,
-        if r.converged { "converged" } else { "stopped (max_evaluations)" },
+        if r.converged { "converged" } else { "stopped (max_evaluations or max_iterations)" },
         names.join(", "),
         s.metric,
         if s.method == "bisection" { "- target" } else { "" },

@@ -176,6 +176,83 @@ pub fn pattern_search(
     Ok(SearchResult { x, f: fx, evaluations: evals, converged })
 }
 
+/// When a complete-poll pattern search stops.
+#[derive(Clone, Copy, Debug)]
+pub struct PollStop {
+    /// Converged when every step is at most this.
+    pub tol: f64,
+    /// Converged after this many consecutive halvings (`None`: by `tol` only).
+    pub halvings: Option<usize>,
+    /// Stopped after this many polls.
+    pub max_iterations: usize,
+    /// Stopped once this many points have been evaluated.
+    pub max_eval: usize,
+}
+
+/// Pattern search with a complete poll (the search of thesis 4.8.1): evaluate the 2n points
+/// x ± Δ_j together (`eval_batch`, in the order j = 0, 1, …, + before −, so an executor can run
+/// them in parallel), move to the best if it beats x (the first of equals), else halve every Δ.
+pub fn complete_pattern_search(
+    eval_batch: &mut dyn FnMut(&[Vec<f64>]) -> Result<Vec<f64>>,
+    x0: &[f64],
+    step: &[f64],
+    bounds: &Box_,
+    stop: PollStop,
+) -> Result<SearchResult> {
+    let n = x0.len();
+    let mut x = x0.to_vec();
+    bounds.clamp(&mut x);
+    let mut fx = key(eval_batch(std::slice::from_ref(&x))?[0]);
+    let mut evals = 1;
+    let mut h = step.to_vec();
+    let (mut halvings, mut iterations) = (0usize, 0usize);
+    let mut converged = false;
+    while iterations < stop.max_iterations && evals < stop.max_eval {
+        if stop.halvings.is_some_and(|m| halvings >= m) || h.iter().all(|&s| s <= stop.tol) {
+            converged = true;
+            break;
+        }
+        iterations += 1;
+        let mut poll = Vec::with_capacity(2 * n);
+        for j in 0..n {
+            for sign in [1.0, -1.0] {
+                let mut y = x.clone();
+                y[j] += sign * h[j];
+                bounds.clamp(&mut y);
+                if y != x {
+                    poll.push(y);
+                }
+            }
+        }
+        let values = eval_batch(&poll)?;
+        evals += poll.len();
+        let mut best: Option<(f64, usize)> = None;
+        for (i, &v) in values.iter().enumerate() {
+            let v = key(v);
+            if v < best.map_or(fx, |b| b.0) {
+                best = Some((v, i));
+            }
+        }
+        match best {
+            Some((v, i)) => {
+                fx = v;
+                x = poll.swap_remove(i);
+                halvings = 0;
+            }
+            None => {
+                for s in &mut h {
+                    *s *= 0.5;
+                }
+                halvings += 1;
+            }
+        }
+    }
+    if !converged {
+        converged = stop.halvings.is_some_and(|m| halvings >= m) || h.iter().all(|&s| s <= stop.tol);
+    }
+    Ok(SearchResult { x, f: fx, evaluations: evals, converged })
+}
+
 /// Bisection for `g(x) = 0` on `[a, b]` (g(a) and g(b) of opposite signs); stops when the
 /// bracket is narrower than `tol`. Returns the end of the final bracket with the smaller |g|.
 pub fn bisection(
@@ -239,6 +316,39 @@ mod tests {
         let r = pattern_search(&mut f, &[1.0, 1.0], &[0.5, 0.5], &b, 1e-7, 1000).unwrap();
         assert!(r.converged);
         assert!((r.x[0] - 2.0).abs() < 1e-7 && (r.x[1] + 1.0).abs() < 1e-6, "{r:?}");
+    }
+
+    #[test]
+    fn complete_poll_takes_the_best_of_all_directions() {
+        // From (0, 0) with steps 1: f falls more along +y than +x, so the first poll moves to
+        // (0, 1) (a first-improvement search would have moved to (1, 0)).
+        let f = |x: &[f64]| (x[0] - 1.0).powi(2) + 4.0 * (x[1] - 1.0).powi(2);
+        let mut batches = Vec::new();
+        let mut eval = |pts: &[Vec<f64>]| {
+            batches.push(pts.len());
+            Ok(pts.iter().map(|p| f(p)).collect())
+        };
+        let b = Box_ { low: vec![-10.0, -10.0], high: vec![10.0, 10.0] };
+        let stop = PollStop { tol: 0.0, halvings: Some(5), max_iterations: 1, max_eval: 100 };
+        let r = complete_pattern_search(&mut eval, &[0.0, 0.0], &[1.0, 1.0], &b, stop).unwrap();
+        assert_eq!(r.x, vec![0.0, 1.0]);
+        assert_eq!(batches, vec![1, 4]);
+        assert!(!r.converged);
+        // Run on: the minimum (1, 1) is on the grid; five halvings without a move end it.
+        let stop = PollStop { max_iterations: 100, ..stop };
+        let r = complete_pattern_search(
+            &mut |p: &[Vec<f64>]| Ok(p.iter().map(|p| f(p)).collect()),
+            &[0.0, 0.0],
+            &[1.0, 1.0],
+            &b,
+            stop,
+        )
+        .unwrap();
+        assert!(r.converged);
+        assert_eq!(r.x, vec![1.0, 1.0]);
+        assert_eq!(r.f, 0.0);
+        // 1 + 2 moves x 4 + 5 polls of 4 without a move.
+        assert_eq!(r.evaluations, 1 + 2 * 4 + 5 * 4);
     }
 
     #[test]

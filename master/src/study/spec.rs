@@ -292,6 +292,16 @@ pub struct SearchSpec {
     pub tolerance: f64,
     #[serde(default = "default_max_eval")]
     pub max_evaluations: usize,
+    /// Pattern search: `"first"` (default: move to the first point that improves) or
+    /// `"complete"` (evaluate all 2n points of a poll together, move to the best; thesis 4.8.1).
+    #[serde(default)]
+    pub poll: Option<String>,
+    /// Complete poll: converged after this many consecutive halvings of the steps (4.8.1: 5).
+    #[serde(default)]
+    pub halvings: Option<usize>,
+    /// Complete poll: stop after this many polls.
+    #[serde(default)]
+    pub max_iterations: Option<usize>,
 }
 
 #[derive(Clone, Debug, Deserialize, PartialEq)]

@@ -1,11 +1,14 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Controller" guid="{dc3ae547-e787-1207-428e-243ab7a00154}" description="Pointing controller of the solar aerostat: elevation law (4.7.3), pointing geometry (4.4) and azimuth LQR law (4.8.1) of Greenhalgh (2017)" author="aerostat-fmi contributors" version="0.1.0" generationTool="aerostat fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Controller" guid="{90253969-ae3b-1f52-b277-af7ab25af3dd}" description="Pointing controller of the solar aerostat: elevation law (4.7.3), pointing geometry (4.4) and azimuth LQR law (4.8.1) of Greenhalgh (2017)" author="aerostat-fmi contributors" version="0.1.0" generationTool="aerostat fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Controller" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false">
   </CoSimulation>
   <UnitDefinitions>
     <Unit name="1">
       <BaseUnit/>
       <DisplayUnit name="%" factor="100.0"/>
+    </Unit>
+    <Unit name="kg.m2">
+      <BaseUnit kg="1" m="2"/>
     </Unit>
     <Unit name="V">
       <BaseUnit kg="1" m="2" s="-3" A="-1"/>
@@ -236,6 +239,21 @@
     </ScalarVariable>
     <ScalarVariable name="fan2_speed_setpoint" valueReference="60" description="Propeller speed set-point of fan 2 (thrust in -azimuth)" causality="output" variability="continuous">
       <Real declaredType="AngularVelocity" unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="azimuth_gains_from_lqr" valueReference="61" description="At initialisation set azimuth_K0, azimuth_K1 to the LQR gain of J θ̈ = τ for the weights below (4.8.1)" causality="parameter" variability="fixed">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="azimuth_lqr_Q0" valueReference="62" description="LQR weight on the squared azimuth error (4.8.1 initial guess 1e5)" causality="parameter" variability="fixed">
+      <Real min="0.0" max="1e30" start="100000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="azimuth_lqr_Q1" valueReference="63" description="LQR weight on the squared azimuth rate (4.8.1 initial guess 1e7)" causality="parameter" variability="fixed">
+      <Real min="0.0" max="1e30" start="10000000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="azimuth_lqr_R" valueReference="64" description="LQR weight on the squared torque (4.8.1 initial guess 1e-9)" causality="parameter" variability="fixed">
+      <Real min="0.0" max="1e30" start="1e-9"/>
+    </ScalarVariable>
+    <ScalarVariable name="azimuth_lqr_inertia" valueReference="65" description="Moment of inertia J of the design model J θ̈ = τ (4.5.1: 3.21e7 kg m²)" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="0.0" max="1000000000000.0" start="32100000.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
