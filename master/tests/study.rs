@@ -29,8 +29,12 @@ fn run(
     max_cases: Option<usize>,
 ) -> aerostat_master::study::StudyReport {
     let mut exec = Embedded::new(spec, jobs, None).unwrap();
-    run_study(spec, &mut exec, &RunStudy { out: out.to_path_buf(), resume, force: !resume, progress: false, max_cases })
-        .unwrap()
+    run_study(
+        spec,
+        &mut exec,
+        &RunStudy { out: out.to_path_buf(), resume, force: !resume, progress: false, max_cases, keep_rows: true },
+    )
+    .unwrap()
 }
 
 /// Rows without the wall time (the only column allowed to differ between runs).
@@ -173,7 +177,14 @@ fn an_interrupted_study_resumes_to_the_uninterrupted_table() {
     let e = run_study(
         &s,
         &mut exec,
-        &RunStudy { out: part.path().to_path_buf(), resume: false, force: false, progress: false, max_cases: None },
+        &RunStudy {
+            out: part.path().to_path_buf(),
+            resume: false,
+            force: false,
+            progress: false,
+            max_cases: None,
+            keep_rows: true,
+        },
     )
     .unwrap_err();
     assert!(e.to_string().contains("--resume"), "{e}");
@@ -219,7 +230,14 @@ fn time_series_are_written_per_case_at_their_interval() {
     let r = run_study(
         &s,
         &mut exec,
-        &RunStudy { out: out.path().to_path_buf(), resume: false, force: true, progress: false, max_cases: None },
+        &RunStudy {
+            out: out.path().to_path_buf(),
+            resume: false,
+            force: true,
+            progress: false,
+            max_cases: None,
+            keep_rows: true,
+        },
     )
     .unwrap();
     assert_eq!(r.rows.len(), 1);

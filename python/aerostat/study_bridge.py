@@ -2,13 +2,23 @@
 cases and writes the results) and a Dask scheduler: reads cases as JSON lines on stdin, submits
 each to the cluster, and writes each outcome as a JSON line on stdout as soon as it is done.
 
+With ``--ship SYSTEM`` (the driver passes it when the system is an ``.ssp``) the study file's
+text and the ``.ssp``'s bytes go to every worker once, as a worker plugin
+(``aerostat.worker.ShippedStudy``), and the workers run the cases from their own copies: only the
+``aerostat`` binary and this Python package must be found on the workers.
+
+Once the cluster is ready (and the study shipped) the bridge writes one line
+``{"ready": true, ...}`` before any outcome.
+
 A worker that dies takes its running tasks with it; the scheduler gives them to another worker
 (Dask's own retry of lost tasks), so the study still completes with every case. A task that
 fails anyway is reported as a failed case with Dask's message, never as a lost one.
 """
 
 import argparse
+import hashlib
 import json
+import os
 import queue
 import sys
 import threading
@@ -16,16 +26,29 @@ import uuid
 
 from distributed import Client
 
-from aerostat.worker import run_case
+from aerostat.worker import ShippedStudy, run_case
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="python -m aerostat.study_bridge")
     ap.add_argument("--scheduler", required=True, help="Dask scheduler address, e.g. tcp://127.0.0.1:8786")
-    ap.add_argument("--study", required=True, help="study file (same path on every worker)")
+    ap.add_argument("--study", required=True, help="study file (the same path on every worker, unless shipped)")
     ap.add_argument("--aerostat", required=True, help="aerostat binary (same path on every worker)")
+    ap.add_argument("--ship", metavar="SYSTEM", help="send the study file and this .ssp to the workers")
     a = ap.parse_args(argv)
     client = Client(a.scheduler, timeout="30s")
+    shipped = None
+    ready = {"ready": True, "workers": len(client.scheduler_info(n_workers=-1).get("workers", {}))}
+    if a.ship:
+        with open(a.study, encoding="utf-8") as f:
+            text = f.read()
+        with open(a.ship, "rb") as f:
+            data = f.read()
+        shipped = hashlib.sha256(text.encode() + b"\0" + data).hexdigest()[:16]
+        client.register_plugin(ShippedStudy(shipped, text, os.path.basename(a.ship), data))
+        ready.update(shipped=os.path.basename(a.ship), bytes=len(data))
+    sys.stdout.write(json.dumps(ready) + "\n")
+    sys.stdout.flush()
     done = queue.Queue()
     state = {"submitted": 0, "eof": False}
     futures = {}
@@ -41,7 +64,10 @@ def main(argv=None):
             if not line:
                 continue
             case_id = json.loads(line)["id"]
-            fut = client.submit(run_case, a.aerostat, a.study, line, key=f"aerostat-case-{run}-{case_id}", pure=False, retries=2)
+            study = os.path.basename(a.study) if shipped else a.study
+            fut = client.submit(
+                run_case, a.aerostat, study, line, shipped, key=f"aerostat-case-{run}-{case_id}", pure=False, retries=2
+            )
             with lock:
                 futures[fut.key] = (case_id, fut)
                 state["submitted"] += 1

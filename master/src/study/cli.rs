@@ -61,17 +61,13 @@ pub fn main(args: StudyArgs) -> Result<()> {
                 Some(addr) => Box::new(Dask::connect(&spec, addr)?),
                 None => Box::new(Embedded::new(&spec, jobs, spec.timeseries.as_ref().map(|_| out.join("timeseries")))?),
             };
-            let how = RunStudy { out: out.clone(), resume, force, progress: !quiet, max_cases };
+            let how = RunStudy { out: out.clone(), resume, force, progress: !quiet, max_cases, keep_rows: false };
             let r = run_study(&spec, exec.as_mut(), &how)?;
             drop(exec);
             eprintln!("{}", summary(&spec, &r));
             eprintln!("aerostat: wrote {}", out.join(super::results::TABLE).display());
-            if r.rows.iter().any(|row| !row.ok) {
-                eprintln!(
-                    "aerostat: {} of {} cases failed (see the error column)",
-                    r.rows.iter().filter(|r| !r.ok).count(),
-                    r.rows.len()
-                );
+            if r.table.failed > 0 {
+                eprintln!("aerostat: {} of {} cases failed (see the error column)", r.table.failed, r.table.cases);
             }
             Ok(())
         }
@@ -105,12 +101,7 @@ pub fn main(args: StudyArgs) -> Result<()> {
 pub fn summary(spec: &StudySpec, r: &super::StudyReport) -> String {
     let mut s = format!(
         "study {}: {} cases in the table ({} run now, {} from before), {} failed now; {:.2} s wall",
-        spec.name,
-        r.rows.len(),
-        r.ran,
-        r.skipped,
-        r.failed,
-        r.wall_s
+        spec.name, r.table.cases, r.ran, r.skipped, r.failed, r.wall_s
     );
     if r.ran > 0 {
         s.push_str(&format!(
@@ -121,20 +112,16 @@ pub fn summary(spec: &StudySpec, r: &super::StudyReport) -> String {
     if let Some(x) = &r.search {
         s.push_str(&format!("\n  search: {x}"));
     }
-    let names = spec.metric_names();
-    for (i, n) in names.iter().enumerate() {
-        let v: Vec<f64> = r.rows.iter().filter(|r| r.ok).map(|r| r.metrics[i]).filter(|x| !x.is_nan()).collect();
-        if v.is_empty() {
+    for (n, m) in spec.metric_names().iter().zip(&r.table.metrics) {
+        if m.count == 0 {
             continue;
         }
-        let mean = v.iter().sum::<f64>() / v.len() as f64;
-        let lo = v.iter().cloned().fold(f64::INFINITY, f64::min);
-        let hi = v.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
         let unit = spec.metrics[n].unit();
-        s.push_str(&format!("\n  {n} [{unit}]: min {lo:.6e}, mean {mean:.6e}, max {hi:.6e} ({} values)", v.len()));
+        let (lo, mean, hi) = (m.min, m.sum / m.count as f64, m.max);
+        s.push_str(&format!("\n  {n} [{unit}]: min {lo:.6e}, mean {mean:.6e}, max {hi:.6e} ({} values)", m.count));
     }
-    for row in r.rows.iter().filter(|r| !r.ok).take(5) {
-        s.push_str(&format!("\n  case {} failed: {}", row.case, row.error));
+    for (case, error) in &r.table.first_failures {
+        s.push_str(&format!("\n  case {case} failed: {error}"));
     }
     s
 }

@@ -8,7 +8,6 @@ use super::case::CaseOutcome;
 use super::cases::Case;
 use super::spec::StudySpec;
 use anyhow::{bail, Context, Result};
-use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 pub const JOURNAL: &str = "cases.csv";
@@ -88,27 +87,87 @@ pub fn read_rows(path: &Path, spec: &StudySpec) -> Result<Vec<Row>> {
             want.join(",")
         );
     }
-    let nf = spec.factors.len();
     let mut rows = Vec::new();
     for rec in r.records() {
         // A row cut short by a crash is ignored (its case runs again).
         let Ok(rec) = rec else { continue };
-        if rec.len() != want.len() {
-            continue;
+        if let Some(row) = parse_row(&rec, spec.factors.len(), want.len()) {
+            rows.push(row);
         }
-        let Ok(case) = rec[0].parse() else { continue };
-        rows.push(Row {
-            case,
-            ok: &rec[1] == "ok",
-            error: rec[2].to_string(),
-            wall_s: parse_num(&rec[3]),
-            seed: rec[4].parse().unwrap_or(0),
-            values: (0..nf).map(|i| parse_num(&rec[5 + i])).collect(),
-            metrics: (5 + nf..rec.len()).map(|i| parse_num(&rec[i])).collect(),
-        });
     }
     Ok(rows)
 }
+
+/// A journal record as a row, or `None` for a row cut short by a crash.
+fn parse_row(rec: &csv::StringRecord, nf: usize, width: usize) -> Option<Row> {
+    if rec.len() != width {
+        return None;
+    }
+    let case = rec[0].parse().ok()?;
+    Some(Row {
+        case,
+        ok: &rec[1] == "ok",
+        error: rec[2].to_string(),
+        wall_s: parse_num(&rec[3]),
+        seed: rec[4].parse().unwrap_or(0),
+        values: (0..nf).map(|i| parse_num(&rec[5 + i])).collect(),
+        metrics: (5 + nf..rec.len()).map(|i| parse_num(&rec[i])).collect(),
+    })
+}
+
+/// Count, min, max and sum of a metric's finite values over the table.
+#[derive(Clone, Copy, Debug)]
+pub struct MetricStats {
+    pub count: usize,
+    pub min: f64,
+    pub max: f64,
+    pub sum: f64,
+}
+
+impl Default for MetricStats {
+    fn default() -> Self {
+        MetricStats { count: 0, min: f64::INFINITY, max: f64::NEG_INFINITY, sum: 0.0 }
+    }
+}
+
+/// What the final table holds, gathered while it is written (the rows are not kept).
+#[derive(Clone, Debug, Default)]
+pub struct TableSummary {
+    pub cases: usize,
+    pub failed: usize,
+    /// Per metric, over the cases that succeeded.
+    pub metrics: Vec<MetricStats>,
+    /// The first few failed cases: (case, error).
+    pub first_failures: Vec<(usize, String)>,
+}
+
+impl TableSummary {
+    fn add(&mut self, r: &Row) {
+        self.cases += 1;
+        if self.metrics.len() < r.metrics.len() {
+            self.metrics.resize(r.metrics.len(), MetricStats::default());
+        }
+        if !r.ok {
+            self.failed += 1;
+            if self.first_failures.len() < 5 {
+                self.first_failures.push((r.case, r.error.clone()));
+            }
+            return;
+        }
+        for (s, &v) in self.metrics.iter_mut().zip(&r.metrics) {
+            if v.is_nan() {
+                continue;
+            }
+            s.count += 1;
+            s.min = s.min.min(v);
+            s.max = s.max.max(v);
+            s.sum += v;
+        }
+    }
+}
+
+/// Rows per Parquet row group: the final table is written group by group.
+const ROW_GROUP: usize = 4096;
 
 /// The results folder of a run.
 pub struct ResultsDir {
@@ -133,10 +192,13 @@ impl ResultsDir {
         let append = exists && resume;
         // A crash may leave a partial last line: end it so the next row starts clean.
         if append {
-            let text = std::fs::read(&jpath)?;
-            if text.last() != Some(&b'\n') {
-                use std::io::Write;
-                std::fs::OpenOptions::new().append(true).open(&jpath)?.write_all(b"\n")?;
+            use std::io::{Read, Seek, SeekFrom, Write};
+            let mut f = std::fs::OpenOptions::new().read(true).append(true).open(&jpath)?;
+            let mut last = [0u8; 1];
+            f.seek(SeekFrom::End(-1))?;
+            f.read_exact(&mut last)?;
+            if last[0] != b'\n' {
+                f.write_all(b"\n")?;
             }
         }
         let file = std::fs::OpenOptions::new()
@@ -162,27 +224,81 @@ impl ResultsDir {
         Ok(())
     }
 
-    /// Writes `results.csv` (the last row of each case, in case order) and `manifest.json`.
-    pub fn finish(&mut self, spec: &StudySpec, executor: &str, extra: serde_json::Value) -> Result<Vec<Row>> {
+    /// Writes `results.csv` and `results.parquet` (the last row of each case, in case order) and
+    /// `manifest.json`, streaming: one pass over the journal notes where each case's last row
+    /// is (8 bytes per case id), a second reads the rows back in case order and writes them out,
+    /// so no row is held. Returns what the table holds, and its rows if `keep_rows`.
+    pub fn finish(
+        &mut self,
+        spec: &StudySpec,
+        executor: &str,
+        extra: serde_json::Value,
+        keep_rows: bool,
+    ) -> Result<(TableSummary, Vec<Row>)> {
         self.journal.flush()?;
-        let rows = read_rows(&self.dir.join(JOURNAL), spec)?;
-        let mut last: HashMap<usize, Row> = HashMap::new();
-        for r in rows {
-            last.insert(r.case, r);
+        let jpath = self.dir.join(JOURNAL);
+        let (nf, width) = (spec.factors.len(), header(spec).len());
+        let mut reader = csv::ReaderBuilder::new()
+            .flexible(true)
+            .from_path(&jpath)
+            .with_context(|| format!("reading {}", jpath.display()))?;
+        // Byte offset of the last row of each case id (u64::MAX: none).
+        let mut last: Vec<u64> = Vec::new();
+        let mut rec = csv::StringRecord::new();
+        loop {
+            match reader.read_record(&mut rec) {
+                Ok(false) => break,
+                Ok(true) => {}
+                Err(_) => continue,
+            }
+            if rec.len() != width {
+                continue;
+            }
+            let (Ok(case), Some(pos)) = (rec[0].parse::<usize>(), rec.position()) else { continue };
+            if last.len() <= case {
+                last.resize(case + 1, u64::MAX);
+            }
+            last[case] = pos.byte();
         }
-        let mut rows: Vec<Row> = last.into_values().collect();
-        rows.sort_by_key(|r| r.case);
         let tmp = self.dir.join(format!("{TABLE}.tmp"));
+        let ptmp = self.dir.join(format!("{PARQUET}.tmp"));
+        let mut summary = TableSummary::default();
+        let mut kept = Vec::new();
         {
             let mut w = csv::Writer::from_path(&tmp)?;
             w.write_record(header(spec))?;
-            for r in &rows {
-                w.write_record(r.record())?;
+            let mut parquet = ParquetTable::create(&ptmp, spec)?;
+            let mut group = Vec::with_capacity(ROW_GROUP.min(last.len()));
+            for &at in last.iter().filter(|&&at| at != u64::MAX) {
+                let mut p = csv::Position::new();
+                p.set_byte(at);
+                reader.seek(p)?;
+                if !reader.read_record(&mut rec)? {
+                    bail!("{}: a row vanished while the table was written", jpath.display());
+                }
+                let row = parse_row(&rec, nf, width).ok_or_else(|| anyhow::anyhow!("{}: bad row", jpath.display()))?;
+                w.write_record(row.record())?;
+                summary.add(&row);
+                group.push(row);
+                if group.len() == ROW_GROUP {
+                    parquet.write_group(&group)?;
+                    if keep_rows {
+                        kept.append(&mut group);
+                    }
+                    group.clear();
+                }
             }
+            if !group.is_empty() || summary.cases == 0 {
+                parquet.write_group(&group)?;
+            }
+            if keep_rows {
+                kept.append(&mut group);
+            }
+            parquet.close()?;
             w.flush()?;
         }
         std::fs::rename(&tmp, self.dir.join(TABLE))?;
-        write_parquet(&self.dir.join(PARQUET), spec, &rows)?;
+        std::fs::rename(&ptmp, self.dir.join(PARQUET))?;
         let units: serde_json::Map<String, serde_json::Value> = spec
             .factors
             .iter()
@@ -199,88 +315,105 @@ impl ResultsDir {
             "aerostat_version": env!("CARGO_PKG_VERSION"),
             "git_commit": option_env!("AEROSTAT_GIT_COMMIT").unwrap_or("unknown"),
             "executor": executor,
-            "cases": rows.len(),
-            "failed": rows.iter().filter(|r| !r.ok).count(),
+            "cases": summary.cases,
+            "failed": summary.failed,
             "factors": spec.factors.iter().map(|f| f.name.clone()).collect::<Vec<_>>(),
             "metrics": spec.metric_names(),
             "units": units,
             "run": extra,
         });
         std::fs::write(self.dir.join("manifest.json"), serde_json::to_string_pretty(&manifest)?)?;
-        Ok(rows)
+        Ok((summary, kept))
     }
 }
 
-/// Writes `rows` as a Parquet file with the same columns as the CSV table (`case` and `seed`
-/// as 64-bit integers, `status` and `error` as strings, factors, metrics and `wall_s` as doubles).
-pub fn write_parquet(path: &Path, spec: &StudySpec, rows: &[Row]) -> Result<()> {
-    use parquet::basic::{LogicalType, Repetition, Type as Physical};
-    use parquet::data_type::{ByteArray, ByteArrayType, DoubleType, Int64Type};
-    use parquet::file::properties::WriterProperties;
-    use parquet::file::writer::SerializedFileWriter;
-    use parquet::schema::types::Type;
-    use std::sync::Arc;
-    let names = header(spec);
-    let mut fields = Vec::new();
-    for (i, n) in names.iter().enumerate() {
-        let b = match i {
-            0 => Type::primitive_type_builder(n, Physical::INT64),
-            1 | 2 => Type::primitive_type_builder(n, Physical::BYTE_ARRAY).with_logical_type(Some(LogicalType::String)),
-            4 => Type::primitive_type_builder(n, Physical::INT64)
-                .with_logical_type(Some(LogicalType::Integer { bit_width: 64, is_signed: false })),
-            _ => Type::primitive_type_builder(n, Physical::DOUBLE),
-        };
-        fields.push(Arc::new(b.with_repetition(Repetition::REQUIRED).build()?));
-    }
-    let schema = Arc::new(Type::group_type_builder("study").with_fields(fields).build()?);
-    let tmp = path.with_extension("parquet.tmp");
-    let file = std::fs::File::create(&tmp).with_context(|| format!("creating {}", tmp.display()))?;
-    let mut w = SerializedFileWriter::new(file, schema, Arc::new(WriterProperties::builder().build()))?;
-    let mut rg = w.next_row_group()?;
-    let nf = spec.factors.len();
-    let mut i = 0;
-    while let Some(mut col) = rg.next_column()? {
-        match i {
-            0 => {
-                let v: Vec<i64> = rows.iter().map(|r| r.case as i64).collect();
-                col.typed::<Int64Type>().write_batch(&v, None, None)?;
-            }
-            1 | 2 => {
-                let v: Vec<ByteArray> = rows
-                    .iter()
-                    .map(|r| {
-                        ByteArray::from(if i == 1 {
-                            if r.ok {
-                                "ok"
-                            } else {
-                                "failed"
-                            }
-                        } else {
-                            r.error.as_str()
-                        })
-                    })
-                    .collect();
-                col.typed::<ByteArrayType>().write_batch(&v, None, None)?;
-            }
-            3 => {
-                let v: Vec<f64> = rows.iter().map(|r| r.wall_s).collect();
-                col.typed::<DoubleType>().write_batch(&v, None, None)?;
-            }
-            4 => {
-                let v: Vec<i64> = rows.iter().map(|r| r.seed as i64).collect();
-                col.typed::<Int64Type>().write_batch(&v, None, None)?;
-            }
-            k => {
-                let j = k - FIXED.len();
-                let v: Vec<f64> = rows.iter().map(|r| if j < nf { r.values[j] } else { r.metrics[j - nf] }).collect();
-                col.typed::<DoubleType>().write_batch(&v, None, None)?;
-            }
+/// The table as a Parquet file with the same columns as the CSV table (`case` and `seed` as
+/// 64-bit integers, `status` and `error` as strings, factors, metrics and `wall_s` as
+/// doubles), written one row group at a time.
+pub struct ParquetTable {
+    writer: parquet::file::writer::SerializedFileWriter<std::fs::File>,
+    nf: usize,
+}
+
+impl ParquetTable {
+    pub fn create(path: &Path, spec: &StudySpec) -> Result<ParquetTable> {
+        use parquet::basic::{LogicalType, Repetition, Type as Physical};
+        use parquet::file::properties::WriterProperties;
+        use parquet::file::writer::SerializedFileWriter;
+        use parquet::schema::types::Type;
+        use std::sync::Arc;
+        let names = header(spec);
+        let mut fields = Vec::new();
+        for (i, n) in names.iter().enumerate() {
+            let b = match i {
+                0 => Type::primitive_type_builder(n, Physical::INT64),
+                1 | 2 => {
+                    Type::primitive_type_builder(n, Physical::BYTE_ARRAY).with_logical_type(Some(LogicalType::String))
+                }
+                4 => Type::primitive_type_builder(n, Physical::INT64)
+                    .with_logical_type(Some(LogicalType::Integer { bit_width: 64, is_signed: false })),
+                _ => Type::primitive_type_builder(n, Physical::DOUBLE),
+            };
+            fields.push(Arc::new(b.with_repetition(Repetition::REQUIRED).build()?));
         }
-        col.close()?;
-        i += 1;
+        let schema = Arc::new(Type::group_type_builder("study").with_fields(fields).build()?);
+        let file = std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?;
+        let writer = SerializedFileWriter::new(file, schema, Arc::new(WriterProperties::builder().build()))?;
+        Ok(ParquetTable { writer, nf: spec.factors.len() })
     }
-    rg.close()?;
-    w.close()?;
-    std::fs::rename(&tmp, path)?;
-    Ok(())
+
+    pub fn write_group(&mut self, rows: &[Row]) -> Result<()> {
+        use parquet::data_type::{ByteArray, ByteArrayType, DoubleType, Int64Type};
+        let nf = self.nf;
+        let mut rg = self.writer.next_row_group()?;
+        let mut i = 0;
+        while let Some(mut col) = rg.next_column()? {
+            match i {
+                0 => {
+                    let v: Vec<i64> = rows.iter().map(|r| r.case as i64).collect();
+                    col.typed::<Int64Type>().write_batch(&v, None, None)?;
+                }
+                1 | 2 => {
+                    let v: Vec<ByteArray> = rows
+                        .iter()
+                        .map(|r| {
+                            ByteArray::from(if i == 1 {
+                                if r.ok {
+                                    "ok"
+                                } else {
+                                    "failed"
+                                }
+                            } else {
+                                r.error.as_str()
+                            })
+                        })
+                        .collect();
+                    col.typed::<ByteArrayType>().write_batch(&v, None, None)?;
+                }
+                3 => {
+                    let v: Vec<f64> = rows.iter().map(|r| r.wall_s).collect();
+                    col.typed::<DoubleType>().write_batch(&v, None, None)?;
+                }
+                4 => {
+                    let v: Vec<i64> = rows.iter().map(|r| r.seed as i64).collect();
+                    col.typed::<Int64Type>().write_batch(&v, None, None)?;
+                }
+                k => {
+                    let j = k - FIXED.len();
+                    let v: Vec<f64> =
+                        rows.iter().map(|r| if j < nf { r.values[j] } else { r.metrics[j - nf] }).collect();
+                    col.typed::<DoubleType>().write_batch(&v, None, None)?;
+                }
+            }
+            col.close()?;
+            i += 1;
+        }
+        rg.close()?;
+        Ok(())
+    }
+
+    pub fn close(self) -> Result<()> {
+        self.writer.close()?;
+        Ok(())
+    }
 }

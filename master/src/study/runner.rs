@@ -4,7 +4,7 @@
 
 use super::case::{CaseOutcome, CaseRunner};
 use super::cases::{case_seed, generate, Case};
-use super::results::{ResultsDir, Row};
+use super::results::{ResultsDir, Row, TableSummary};
 use super::search::{bisection, complete_pattern_search, nelder_mead, pattern_search, Box_, PollStop};
 use super::spec::StudySpec;
 use anyhow::{anyhow, bail, Context, Result};
@@ -310,12 +310,18 @@ pub struct RunStudy {
     pub progress: bool,
     /// Stop after this many new cases (to test interruption); `None` = all.
     pub max_cases: Option<usize>,
+    /// Return the final table's rows in the report (else only its summary: a study of any
+    /// size runs in flat memory).
+    pub keep_rows: bool,
 }
 
 /// What a run did.
 #[derive(Debug)]
 pub struct StudyReport {
+    /// The final table's rows if [`RunStudy::keep_rows`], else empty.
     pub rows: Vec<Row>,
+    /// Cases in the final table, failures, metric statistics.
+    pub table: TableSummary,
     pub ran: usize,
     pub skipped: usize,
     pub failed: usize,
@@ -405,10 +411,11 @@ pub fn run_study(spec: &StudySpec, exec: &mut dyn Executor, how: &RunStudy) -> R
     };
     let wall = t0.elapsed().as_secs_f64();
     let extra = serde_json::json!({ "wall_s": wall, "ran": ran, "failed_now": failed, "search": report_search });
-    let rows = dir.finish(spec, &exec.name(), extra)?;
-    let skipped = rows.len().saturating_sub(ran);
+    let (table, rows) = dir.finish(spec, &exec.name(), extra, how.keep_rows)?;
+    let skipped = table.cases.saturating_sub(ran);
     Ok(StudyReport {
         rows,
+        table,
         ran,
         skipped,
         failed,

@@ -176,6 +176,9 @@ pub fn pattern_search(
     Ok(SearchResult { x, f: fx, evaluations: evals, converged })
 }
 
+/// Evaluates a batch of points (a failed point is NaN).
+pub type BatchEval<'a> = dyn FnMut(&[Vec<f64>]) -> Result<Vec<f64>> + 'a;
+
 /// When a complete-poll pattern search stops.
 #[derive(Clone, Copy, Debug)]
 pub struct PollStop {
@@ -193,7 +196,7 @@ pub struct PollStop {
 /// x ± Δ_j together (`eval_batch`, in the order j = 0, 1, …, + before −, so an executor can run
 /// them in parallel), move to the best if it beats x (the first of equals), else halve every Δ.
 pub fn complete_pattern_search(
-    eval_batch: &mut dyn FnMut(&[Vec<f64>]) -> Result<Vec<f64>>,
+    eval_batch: &mut BatchEval,
     x0: &[f64],
     step: &[f64],
     bounds: &Box_,

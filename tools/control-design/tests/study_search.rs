@@ -44,7 +44,14 @@ fn study_search(stop: Option<f64>, iterations: usize) -> (Found, Vec<Row>) {
     spec.search.as_mut().unwrap().max_iterations = Some(iterations);
     let out = tempfile::tempdir().unwrap();
     let mut exec = Embedded::new(&spec, 2, None).unwrap();
-    let how = RunStudy { out: out.path().to_path_buf(), resume: false, force: true, progress: false, max_cases: None };
+    let how = RunStudy {
+        out: out.path().to_path_buf(),
+        resume: false,
+        force: true,
+        progress: false,
+        max_cases: None,
+        keep_rows: true,
+    };
     let report = run_study(&spec, &mut exec, &how).unwrap();
     println!("study: {}", report.search.as_deref().unwrap_or(""));
     let best = report
