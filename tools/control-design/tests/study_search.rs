@@ -111,13 +111,17 @@ fn compare(stop: Option<f64>, iterations: usize, cost_rtol: f64) {
     }
 }
 
+// The loss differs by the co-simulation's sampling (state read every 0.1 s, torque held: exact
+// ZOH step of the drive) against control-design's continuous RK4 loop, and by the demand computed
+// at every step against one interpolated from a 1 s grid: 5.3e-4 on the half hour, within 6e-5 over
+// the day (measured); 0.5 % leaves room for neither to matter to the search's path.
 #[test]
 fn lqr_search_study_agrees_with_control_design_on_half_an_hour() {
-    compare(Some(1800.0), 3, 0.02);
+    compare(Some(1800.0), 3, 5e-3);
 }
 
 #[test]
 #[ignore = "the full day: ~10 polls of 6 day-long co-simulations (minutes in release)"]
 fn lqr_search_study_agrees_with_control_design_over_the_day() {
-    compare(None, 10, 0.02);
+    compare(None, 10, 5e-3);
 }
