@@ -48,6 +48,17 @@ fn sweep_metrics_equal_a_direct_simulation_bit_for_bit() {
     let out = tempfile::tempdir().unwrap();
     let r = run(&s, 2, out.path(), false, None);
     assert_eq!(r.rows.len(), 12);
+    // The summary gathered while the table is streamed out agrees with the rows, and the file
+    // holds the same rows.
+    assert_eq!((r.table.cases, r.table.failed), (12, 0));
+    for (i, m) in r.table.metrics.iter().enumerate() {
+        let v: Vec<f64> = r.rows.iter().map(|row| row.metrics[i]).collect();
+        assert_eq!(m.count, 12);
+        assert_eq!(m.min, v.iter().cloned().fold(f64::INFINITY, f64::min));
+        assert_eq!(m.max, v.iter().cloned().fold(f64::NEG_INFINITY, f64::max));
+        assert_eq!(m.sum, v.iter().sum::<f64>());
+    }
+    assert_eq!(read_rows(&out.path().join("results.csv"), &s).unwrap(), r.rows);
     assert!(r.rows.iter().all(|r| r.ok), "{:?}", r.rows.iter().find(|r| !r.ok));
     // Case 10 = configuration 2, 10°: run it by hand and reduce the recorded rows.
     let row = &r.rows[10];
