@@ -10,7 +10,16 @@ use std::sync::{Arc, Mutex};
 use fmi_export::{FmuModel, FmuVariables, Log, ModelError};
 use serde::{Deserialize, Serialize};
 use thermal_physics::props::{allowable_super_pressure, Layer, Materials};
-use thermal_physics::{Config, Inputs, Model, State, Workspace};
+use thermal_physics::{Config, Inputs, Model, SolverOptions, State, Workspace};
+
+/// Largest `n_elements`: the initialisation (two mesh builds and equilibrium searches) of the
+/// default parameters at 1200 target elements takes ≈ 1.7 s of CPU on the reference machine.
+const MAX_ELEMENTS: i32 = 1200;
+/// Work bounds (estimated CPU seconds, `thermal_physics::work`) of one initialisation and one
+/// `fmi2DoStep`: with the cost estimates ≈ 10 % above the measured CPU times, no call exceeds
+/// 2 s of CPU on the reference machine (BENCHMARKS.md, "Thermal: work per call").
+const INITIALISATION_WORK: f64 = 1.9;
+const STEP_WORK: f64 = 1.8;
 
 #[derive(Clone, Serialize, Deserialize, FmuVariables)]
 #[fmu(
@@ -34,8 +43,8 @@ pub struct Thermal {
     /// Valve discharge coefficient C_v (eq 5.45; not given in the thesis)
     #[var(parameter, unit = "1", range = 0.0..=2.0, start = c.valve_cd)]
     pub valve_discharge_coefficient: f64,
-    /// Target number of envelope triangles (latitude-longitude mesh; the actual count is envelope_elements)
-    #[var(parameter, range = 20..=2000, start = 1000)]
+    /// Target number of envelope triangles (latitude-longitude mesh; the actual count is envelope_elements). At most 1200: the initialisation must fit its work bound of 2 s of CPU
+    #[var(parameter, range = 20..=1200, start = 1000)]
     pub n_elements: i32,
     /// Largest internal implicit-Euler step
     #[var(parameter, unit = "s", range = 0.01..=3600.0, start = c.max_substep)]
@@ -253,7 +262,7 @@ impl Thermal {
         m.eta_ct = self.cell_temperature_coefficient;
         Config {
             radius: self.radius,
-            n_elements: self.n_elements.clamp(20, 2000) as usize,
+            n_elements: self.n_elements.clamp(20, MAX_ELEMENTS) as usize,
             cap_half_angle: self.cap_half_angle,
             materials: m,
             helium_mass: self.helium_mass,
@@ -264,6 +273,11 @@ impl Thermal {
             membrane_volume: self.membrane_volume,
             clamp_ir_transmittance: self.clamp_ir_transmittance,
             diffuse_clipping: self.diffuse_clipping,
+            solver: SolverOptions {
+                equilibrium_work_limit: Some(INITIALISATION_WORK),
+                advance_work_limit: Some(STEP_WORK),
+                ..SolverOptions::default()
+            },
             ..Config::default()
         }
     }
@@ -332,10 +346,19 @@ impl Thermal {
     }
 
     fn model(&mut self) -> Arc<Model> {
+        self.model_and_build_cost().0
+    }
+
+    /// The model, rebuilt if needed (after deserialisation), with the estimated CPU seconds the
+    /// rebuild took (0 if none).
+    fn model_and_build_cost(&mut self) -> (Arc<Model>, f64) {
+        let mut cost = 0.0;
         if self.model.is_none() {
-            self.model = Some(Arc::new(Model::new(&self.config(), self.membrane_volume_used)));
+            let m = Model::new(&self.config(), self.membrane_volume_used);
+            cost = m.build_cost();
+            self.model = Some(Arc::new(m));
         }
-        self.model.clone().unwrap()
+        (self.model.clone().unwrap(), cost)
     }
 
     fn publish(&mut self) {
@@ -412,9 +435,11 @@ impl FmuModel for Thermal {
     /// the first step after initialisation, which then holds the initialisation's inputs with a
     /// warning: importers that propagate connections only after stepping (fmpy's
     /// `simulate_ssp`) present every connected input as 0 there. Bounded work: a step that
-    /// needs more internal steps than the solver's bound (10 000) is refused with fmi2Discard.
+    /// needs more internal steps than the solver's bound (10 000), or whose internal steps would
+    /// cost more than `STEP_WORK` (with a model rebuilt after deserialisation, less its cost), is
+    /// refused with fmi2Discard, and so is a step whose Newton work reaches that bound.
     fn do_step(&mut self, _t: f64, h: f64, log: &mut dyn Log) -> Result<(), ModelError> {
-        let model = self.model();
+        let (model, build_cost) = self.model_and_build_cost();
         let inp = match (self.unusable_input(), self.usable_inputs) {
             (None, _) => self.inputs(),
             (Some(why), Some(held)) if !self.stepped => {
@@ -426,7 +451,9 @@ impl FmuModel for Thermal {
         let s = self.state.as_ref().ok_or_else(|| ModelError::Error("not initialised".into()))?;
         let ws = self.ws.clone();
         let mut ws = ws.lock().unwrap_or_else(|e| e.into_inner());
-        let s1 = model.advance(&mut ws, &inp, s, h).map_err(|e| ModelError::Discard(e.to_string()))?;
+        let s1 = model
+            .advance_within(&mut ws, &inp, s, h, STEP_WORK - build_cost)
+            .map_err(|e| ModelError::Discard(e.to_string()))?;
         self.state = Some(s1);
         self.usable_inputs = Some(inp);
         self.stepped = true;

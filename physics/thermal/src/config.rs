@@ -94,6 +94,14 @@ pub struct SolverOptions {
     /// Most internal steps one `Model::advance` may take (the work bound of one communication
     /// step; a longer step is refused with `ThermalError::WorkBound`).
     pub max_substeps_per_advance: usize,
+    /// Work bound of one `Model::advance`, estimated CPU seconds (`crate::work`; None: no bound):
+    /// a step whose internal steps would cost more is refused before any work
+    /// (`ThermalError::StepWorkBound`), and the Newton work of the step stops there
+    /// (`ThermalError::AdvanceWorkBound`).
+    pub advance_work_limit: Option<f64>,
+    /// Work bound of `build_at_equilibrium` (the model builds and equilibrium searches),
+    /// estimated CPU seconds (None: no bound; `ThermalError::EquilibriumWorkBound`).
+    pub equilibrium_work_limit: Option<f64>,
     /// Equilibrium: first pseudo-time step, growth per converged step, largest step, cut per
     /// failure, smallest step, attempts, regime switches, and the steady criterion (largest
     /// temperature change of a step at the largest step, K).
@@ -125,6 +133,8 @@ impl Default for SolverOptions {
             fd_relative_step: 1e-6,
             max_split_levels: 6,
             max_substeps_per_advance: 10_000,
+            advance_work_limit: None,
+            equilibrium_work_limit: None,
             equilibrium_first_step: 1e2,
             equilibrium_growth: 10.0,
             equilibrium_max_step: 1e12,

@@ -40,9 +40,21 @@ impl Model {
         let (mut refilled, mut boundary) = (false, false);
         let mut dt = o.equilibrium_first_step;
         let mut last_err = None;
+        let mut last_change = f64::NAN;
         for _ in 0..o.equilibrium_attempts {
             let mut s1 = match self.solve(ws, &ld, &s, dt, s.empty, None) {
                 Ok(v) => v,
+                Err(ThermalError::WorkExhausted { limit }) => {
+                    let l = self.layout;
+                    return Err(ThermalError::EquilibriumWorkBound {
+                        limit,
+                        elements: self.ne + self.nm,
+                        dt,
+                        change: last_change,
+                        t_gas: s.x[l.t_gas()],
+                        m_ballonet: s.x[im],
+                    });
+                }
                 Err(e) => {
                     last_err = Some(Box::new(e));
                     dt *= o.equilibrium_cut;
@@ -79,6 +91,7 @@ impl Model {
                     .map(|(_, (a, b))| (a - b).abs())
                     .fold(0.0, f64::max);
             s = s1;
+            last_change = change;
             if dt >= o.equilibrium_max_step && change < o.equilibrium_steady_change {
                 if !s.empty && s.x[im] < 0.0 {
                     s.x[im] = 0.0;
@@ -142,8 +155,10 @@ impl Model {
 
 /// A model with the membrane placed at the initial equilibrium ballonet volume (5.2.4.3), and that
 /// equilibrium: builds with an ideal-gas estimate, solves, rebuilds once with the equilibrium
-/// ballonet volume (unless `membrane_volume` fixes it) and solves again.
+/// ballonet volume (unless `membrane_volume` fixes it) and solves again. The builds and searches
+/// together stay within `cfg.solver.equilibrium_work_limit` (`ThermalError::EquilibriumWorkBound`).
 pub fn build_at_equilibrium(cfg: &Config, inp: &Inputs) -> Result<(Model, State, Workspace), ThermalError> {
+    let limit = cfg.solver.equilibrium_work_limit.unwrap_or(f64::INFINITY);
     let va = 4.0 / 3.0 * PI * cfg.radius.powi(3);
     let fixed = cfg.membrane_volume > 0.0;
     let vb0 = if fixed {
@@ -152,20 +167,41 @@ pub fn build_at_equilibrium(cfg: &Config, inp: &Inputs) -> Result<(Model, State,
         va - cfg.helium_mass * R_HE * inp.t_air / (inp.p_air + cfg.required_superpressure)
     };
     let mut model = Model::new(cfg, vb0);
+    let mut spent = model.build_cost();
+    // out of work before a search: nothing converged yet (the uniform start at T_air)
+    let out_of_work = |m: &Model| ThermalError::EquilibriumWorkBound {
+        limit,
+        elements: m.ne + m.nm,
+        dt: 0.0,
+        change: f64::NAN,
+        t_gas: inp.t_air,
+        m_ballonet: 0.0,
+    };
+    if spent >= limit {
+        return Err(out_of_work(&model));
+    }
     let mut ws = Workspace::default();
-    let mut s = model.equilibrium(&mut ws, inp, None)?;
+    let mut s = model.with_work_limit(&mut ws, limit - spent, |ws| model.equilibrium(ws, inp, None))?;
+    spent += model.work_done(&ws);
     if !fixed {
         let vb = model.outputs(inp, &s).ballonet_volume;
         let used = model.geom.ballonet_volume();
         if (vb.max(cfg.min_membrane_fraction * va) - used).abs() > 0.005 * va {
+            // the rebuilt mesh has the same element counts as this one
+            if spent + model.build_cost() >= limit {
+                return Err(out_of_work(&model));
+            }
             let m2 = Model::new(cfg, vb);
+            spent += m2.build_cost();
             let guess = m2.map_state(&model, &s);
             ws = Workspace::default();
-            s = match m2.equilibrium(&mut ws, inp, Some(&guess)) {
+            s = match m2.with_work_limit(&mut ws, limit - spent, |ws| m2.equilibrium(ws, inp, Some(&guess))) {
                 Ok(v) => v,
+                Err(e @ ThermalError::EquilibriumWorkBound { .. }) => return Err(e),
                 Err(_) => {
+                    spent += m2.work_done(&ws);
                     ws = Workspace::default();
-                    m2.equilibrium(&mut ws, inp, None)?
+                    m2.with_work_limit(&mut ws, limit - spent, |ws| m2.equilibrium(ws, inp, None))?
                 }
             };
             model = m2;

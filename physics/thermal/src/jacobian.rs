@@ -41,6 +41,9 @@ pub struct Workspace {
     pub t_residual: f64,
     pub t_update: f64,
     pub t_jacobian: f64,
+    /// The Newton loop stops with `ThermalError::WorkExhausted` once `Model::work_done` reaches
+    /// this (estimated CPU seconds; set by the equilibrium search and `advance`, see `work.rs`).
+    pub work_limit: Option<f64>,
 }
 
 impl Model {

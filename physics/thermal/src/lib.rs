@@ -20,6 +20,7 @@ pub mod props;
 pub mod state;
 pub mod stepping;
 pub mod viewfactor;
+pub mod work;
 
 #[cfg(test)]
 mod model_tests;

@@ -66,6 +66,7 @@ impl Model {
         let mut fresh = false;
         let mut last_corr = 0.0f64;
         for _ in 0..o.max_iterations {
+            self.check_work(ws)?;
             if ws.jac.is_none() {
                 let c = std::time::Instant::now();
                 ws.jac = Some(self.jacobian(ld, &x, dt, empty));

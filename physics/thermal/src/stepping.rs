@@ -197,9 +197,24 @@ impl Model {
 
     /// Advances by `h` seconds with constant inputs, in equal internal steps ≤ max_substep.
     /// Bounded work: more than `max_substeps_per_advance` internal steps are refused
-    /// (`ThermalError::WorkBound`, nothing computed); each internal step is itself bounded (Newton
-    /// iterations, regime-change searches and step splitting all have fixed limits).
+    /// (`ThermalError::WorkBound`, nothing computed), and so are internal steps whose estimated
+    /// cost exceeds `advance_work_limit` (`ThermalError::StepWorkBound`); the Newton work of the
+    /// step as a whole (its failing solves, step splitting and regime searches included) stops at
+    /// that limit (`ThermalError::AdvanceWorkBound`).
     pub fn advance(&self, ws: &mut Workspace, inp: &Inputs, s: &State, h: f64) -> Result<State, ThermalError> {
+        self.advance_within(ws, inp, s, h, self.cfg.solver.advance_work_limit.unwrap_or(f64::INFINITY))
+    }
+
+    /// [`Model::advance`] with the work bound `limit` (estimated CPU seconds) instead of the
+    /// configured one (a caller that has already spent part of its budget, e.g. on a rebuild).
+    pub fn advance_within(
+        &self,
+        ws: &mut Workspace,
+        inp: &Inputs,
+        s: &State,
+        h: f64,
+        limit: f64,
+    ) -> Result<State, ThermalError> {
         if !(h >= 0.0 && h.is_finite()) {
             return Err(ThermalError::InvalidStep { h });
         }
@@ -211,14 +226,27 @@ impl Model {
         if substeps.is_nan() || substeps > bound as f64 {
             return Err(ThermalError::WorkBound { h, substeps, max_substep: self.cfg.max_substep, bound });
         }
+        let cost = substeps * self.substep_cost();
+        if !(cost <= limit) {
+            let fit = (limit / self.substep_cost()).floor().max(0.0);
+            return Err(ThermalError::StepWorkBound { h, substeps, cost, limit, max_step: fit * self.cfg.max_substep });
+        }
         let ld = self.loads(inp);
         let k = substeps as usize;
         let dt = h / k as f64;
-        let mut st = s.clone();
-        for _ in 0..k {
-            st = self.substep_split(ws, &ld, &st, dt, 0)?;
-        }
-        Ok(st)
+        let mut done = 0;
+        self.with_work_limit(ws, limit, |ws| {
+            let mut st = s.clone();
+            for _ in 0..k {
+                st = self.substep_split(ws, &ld, &st, dt, 0)?;
+                done += 1;
+            }
+            Ok(st)
+        })
+        .map_err(|e| match e {
+            ThermalError::WorkExhausted { limit } => ThermalError::AdvanceWorkBound { h, limit, done, substeps: k },
+            e => e,
+        })
     }
 
     /// A substep, split in halves (recursively, up to 2^-max_split_levels) if Newton fails.
@@ -232,6 +260,7 @@ impl Model {
     ) -> Result<State, ThermalError> {
         match self.substep(ws, ld, s, dt, 0) {
             Ok(v) => Ok(v),
+            Err(e @ ThermalError::WorkExhausted { .. }) => Err(e),
             Err(e) if level >= self.cfg.solver.max_split_levels => Err(e),
             Err(_) => {
                 let h = self.substep_split(ws, ld, s, 0.5 * dt, level + 1)?;

@@ -12,6 +12,18 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Marker that starts the result line on stdout.
 pub const RESULT_MARK: u8 = 0x01;
+/// Marker that starts a progress line (the counts so far) on stdout.
+pub const PROGRESS_MARK: u8 = 0x02;
+/// Calls between progress lines.
+const PROGRESS_EVERY: u64 = 5_000;
+
+/// CPU time of the calling thread, µs (Linux `/proc/thread-self/schedstat`; 0 elsewhere).
+fn thread_cpu_us() -> u64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next().and_then(|x| x.parse::<u64>().ok()))
+        .map_or(0, |ns| ns / 1000)
+}
 
 /// Counts of one fuzzing run.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -33,10 +45,13 @@ pub struct Counts {
     pub steps_ok: u64,
     /// fmi2DeSerializeFMUstate calls that refused a corrupted blob (fmi2Error).
     pub states_refused: u64,
+    /// The slowest single call: wall time and CPU time of the child's thread, µs (maxima, not sums).
+    pub max_call_us: u64,
+    pub max_call_cpu_us: u64,
 }
 
 impl Counts {
-    pub fn values(&self) -> [u64; 12] {
+    pub fn values(&self) -> [u64; 14] {
         [
             self.calls,
             self.ok,
@@ -50,6 +65,8 @@ impl Counts {
             self.unlogged,
             self.steps_ok,
             self.states_refused,
+            self.max_call_us,
+            self.max_call_cpu_us,
         ]
     }
 
@@ -68,13 +85,18 @@ impl Counts {
             unlogged: g(9),
             steps_ok: g(10),
             states_refused: g(11),
+            max_call_us: g(12),
+            max_call_cpu_us: g(13),
         }
     }
 
     pub fn add(&mut self, o: &Counts) {
         let (a, b) = (self.values(), o.values());
         let s: Vec<u64> = a.iter().zip(b).map(|(x, y)| x + y).collect();
+        let (wall, cpu) = (self.max_call_us.max(o.max_call_us), self.max_call_cpu_us.max(o.max_call_cpu_us));
         *self = Counts::from_values(&s);
+        self.max_call_us = wall;
+        self.max_call_cpu_us = cpu;
     }
 
     /// The line the child prints at the end (after [`RESULT_MARK`]).
@@ -226,13 +248,23 @@ impl<'a> Fuzzer<'a> {
         }
         let before = inst.map(|i| self.insts[i].log.messages.load(Ordering::Relaxed));
         let t0 = std::time::Instant::now();
+        let c0 = thread_cpu_us();
         let s = f();
+        let cpu_us = thread_cpu_us().saturating_sub(c0);
+        let wall_us = t0.elapsed().as_micros() as u64;
         if let Some(ms) = self.slow_ms {
-            let took = t0.elapsed().as_secs_f64() * 1e3;
-            if took > ms {
-                eprintln!("slow call {:>8}: {took:.0} ms, status {s}: {}", self.counts.calls, what());
+            if wall_us as f64 > ms * 1e3 {
+                eprintln!(
+                    "slow call {:>8}: {:.0} ms ({:.0} ms CPU), status {s}: {}",
+                    self.counts.calls,
+                    wall_us as f64 * 1e-3,
+                    cpu_us as f64 * 1e-3,
+                    what()
+                );
             }
         }
+        self.counts.max_call_us = self.counts.max_call_us.max(wall_us);
+        self.counts.max_call_cpu_us = self.counts.max_call_cpu_us.max(cpu_us);
         self.counts.calls += 1;
         match s {
             OK => self.counts.ok += 1,
@@ -256,8 +288,16 @@ impl<'a> Fuzzer<'a> {
     }
 
     pub fn run(&mut self) {
+        let mut next_progress = PROGRESS_EVERY;
         while self.counts.calls < self.limit {
             self.action();
+            if self.counts.calls >= next_progress {
+                next_progress = self.counts.calls + PROGRESS_EVERY;
+                let mut line = vec![PROGRESS_MARK];
+                line.extend_from_slice(self.counts.line().as_bytes());
+                line.push(b'\n');
+                let _ = self.beat.write_all(&line);
+            }
         }
         let insts: Vec<usize> = (0..self.insts.len()).rev().collect();
         for i in insts {
@@ -957,6 +997,8 @@ mod tests {
             unlogged: 5,
             steps_ok: 6,
             states_refused: 7,
+            max_call_us: 9,
+            max_call_cpu_us: 8,
         };
         assert_eq!(Counts::parse(&c.line()), Some(c));
         assert_eq!(Counts::parse("garbage"), None);
@@ -964,5 +1006,7 @@ mod tests {
         s.add(&c);
         assert_eq!(s.calls, 20);
         assert_eq!(s.unlogged, 10);
+        // the slowest call is a maximum over children, not a sum
+        assert_eq!((s.max_call_us, s.max_call_cpu_us), (9, 8));
     }
 }

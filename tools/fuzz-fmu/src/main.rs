@@ -21,7 +21,7 @@ mod child;
 mod gen;
 
 use anyhow::{bail, Context, Result};
-use child::{Counts, RESULT_MARK};
+use child::{Counts, PROGRESS_MARK, RESULT_MARK};
 use clap::Parser;
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -65,6 +65,10 @@ struct Args {
     /// Print calls slower than this many milliseconds to stderr.
     #[arg(long)]
     slow_ms: Option<f64>,
+    /// Print a progress line per FMU (calls so far, deaths, hangs, fatals, NaN reads, slowest
+    /// call) to stderr this often, s (0: never).
+    #[arg(long, default_value_t = 60.0)]
+    progress_secs: f64,
     /// Internal: run as the child fuzzing this shared library.
     #[arg(long, hide = true)]
     child: Option<PathBuf>,
@@ -137,6 +141,9 @@ struct Progress {
     last: Option<Instant>,
     result: Option<Counts>,
     tail: Vec<u8>,
+    /// The child's last progress line, and the one being read.
+    partial: Option<Counts>,
+    progress_line: Option<Vec<u8>>,
 }
 
 /// How one child ended.
@@ -146,15 +153,29 @@ enum End {
     Hung { calls: u64 },
 }
 
-fn run_child(
-    exe: &Path,
-    t: &Target,
-    seed: u64,
-    calls: u64,
-    hang: Duration,
-    trace: bool,
-    slow_ms: Option<f64>,
-) -> Result<End> {
+/// Prints the progress of one FMU: the finished children's `row` plus the running child's counts.
+fn print_progress(name: &str, row: &Row, partial: Option<Counts>, beats: u64, t0: Instant) {
+    let mut c = row.counts;
+    match partial {
+        Some(p) => c.add(&p),
+        None => c.calls += beats,
+    }
+    eprintln!(
+        "  {name}: {} calls so far, {} deaths, {} hangs, {} fatals, {} NaN reads, {} invalid; slowest call {:.3} s ({:.3} s CPU); {:.0} s",
+        c.calls.max(row.counts.calls + beats),
+        row.deaths,
+        row.hangs,
+        c.fatal,
+        c.nan,
+        c.invalid,
+        c.max_call_us as f64 * 1e-6,
+        c.max_call_cpu_us as f64 * 1e-6,
+        t0.elapsed().as_secs_f64()
+    );
+}
+
+fn run_child(args: &Args, exe: &Path, t: &Target, seed: u64, calls: u64, row: &Row, t0: Instant) -> Result<End> {
+    let (hang, trace, slow_ms) = (Duration::from_secs_f64(args.hang_secs), args.trace, args.slow_ms);
     let mut cmd = Command::new(exe);
     cmd.arg("--child").arg(&t.lib).arg("--seed").arg(seed.to_string()).arg("--calls").arg(calls.to_string());
     if let Some(x) = &t.xml {
@@ -184,10 +205,21 @@ fn run_child(
             for &b in &buf[..n] {
                 if in_result {
                     p.tail.push(b);
+                } else if let Some(line) = p.progress_line.as_mut() {
+                    if b == b'\n' {
+                        let line = p.progress_line.take().unwrap_or_default();
+                        if let Some(c) = Counts::parse(&String::from_utf8_lossy(&line)) {
+                            p.partial = Some(c);
+                        }
+                    } else {
+                        line.push(b);
+                    }
                 } else if b == b'.' {
                     p.beats += 1;
                 } else if b == RESULT_MARK {
                     in_result = true;
+                } else if b == PROGRESS_MARK {
+                    p.progress_line = Some(vec![]);
                 }
             }
             p.last = Some(Instant::now());
@@ -199,8 +231,17 @@ fn run_child(
             }
         }
     });
+    let mut next_report = Instant::now() + Duration::from_secs_f64(args.progress_secs.max(1.0));
     loop {
         std::thread::sleep(Duration::from_millis(20));
+        if args.progress_secs > 0.0 && Instant::now() >= next_report {
+            next_report += Duration::from_secs_f64(args.progress_secs);
+            let (partial, beats) = {
+                let p = prog.lock().unwrap_or_else(|e| e.into_inner());
+                (p.partial, p.beats)
+            };
+            print_progress(&t.name, row, partial, beats, t0);
+        }
         if let Some(st) = child.try_wait()? {
             let _ = reader.join();
             let p = prog.lock().unwrap_or_else(|e| e.into_inner());
@@ -238,14 +279,14 @@ fn segment_seed(seed: u64, name: &str, segment: u32) -> u64 {
     gen::splitmix(&mut x)
 }
 
-fn fuzz_one(args: &Args, exe: &Path, t: &Target, hang: Duration) -> Result<Row> {
+fn fuzz_one(args: &Args, exe: &Path, t: &Target) -> Result<Row> {
     let t0 = Instant::now();
     let mut row = Row::default();
     let mut segment = 0u32;
     while row.counts.calls < args.calls {
         let seed = segment_seed(args.seed, &t.name, segment);
         let left = args.calls - row.counts.calls;
-        let end = run_child(exe, t, seed, left, hang, args.trace, args.slow_ms)?;
+        let end = run_child(args, exe, t, seed, left, &row, t0)?;
         let (calls, what) = match end {
             End::Done(c) => {
                 row.counts.add(&c);
@@ -288,7 +329,6 @@ fn main() -> Result<()> {
     let exe = std::env::current_exe()?;
     let unpack = tempfile::Builder::new().prefix("fuzz-fmu-").tempdir()?;
     let targets = targets(&args, unpack.path())?;
-    let hang = Duration::from_secs_f64(args.hang_secs);
     println!(
         "fuzz-fmu: {} calls per FMU, seed {}, hang bound {} s per call, {} FMU(s) from {}",
         args.calls,
@@ -304,7 +344,7 @@ fn main() -> Result<()> {
             scope.spawn(|| loop {
                 let k = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
                 let Some(t) = targets.get(k) else { break };
-                match fuzz_one(&args, &exe, t, hang) {
+                match fuzz_one(&args, &exe, t) {
                     Ok(row) => rows.lock().unwrap_or_else(|e| e.into_inner()).push((k, t.name.clone(), row)),
                     Err(e) => eprintln!("  {}: {e:#}", t.name),
                 }
@@ -316,7 +356,7 @@ fn main() -> Result<()> {
     let rows: Vec<(String, Row)> = rows.into_iter().map(|(_, n, r)| (n, r)).collect();
     println!();
     println!(
-        "| {:<15} | {:>9} | {:>6} | {:>5} | {:>6} | {:>8} | {:>8} | {:>4} | {:>8} | {:>8} | {:>8} | {:>7} |",
+        "| {:<15} | {:>9} | {:>6} | {:>5} | {:>6} | {:>8} | {:>8} | {:>4} | {:>8} | {:>8} | {:>8} | {:>7} | {:>10} | {:>9} |",
         "FMU",
         "calls",
         "deaths",
@@ -328,17 +368,19 @@ fn main() -> Result<()> {
         "unlogged",
         "steps OK",
         "refused",
-        "time s"
+        "time s",
+        "max call s",
+        "(CPU s)"
     );
     println!(
-        "|{:-<17}|{:->11}|{:->8}|{:->7}|{:->8}|{:->10}|{:->10}|{:->6}|{:->10}|{:->10}|{:->10}|{:->9}|",
-        "", "", "", "", "", "", "", "", "", "", "", ""
+        "|{:-<17}|{:->11}|{:->8}|{:->7}|{:->8}|{:->10}|{:->10}|{:->6}|{:->10}|{:->10}|{:->10}|{:->9}|{:->12}|{:->11}|",
+        "", "", "", "", "", "", "", "", "", "", "", "", "", ""
     );
     let mut bad = false;
     for (name, r) in &rows {
         let c = &r.counts;
         println!(
-            "| {:<15} | {:>9} | {:>6} | {:>5} | {:>6} | {:>8} | {:>8} | {:>4} | {:>8} | {:>8} | {:>8} | {:>7.1} |",
+            "| {:<15} | {:>9} | {:>6} | {:>5} | {:>6} | {:>8} | {:>8} | {:>4} | {:>8} | {:>8} | {:>8} | {:>7.1} | {:>10.3} | {:>9.3} |",
             name,
             c.calls,
             r.deaths,
@@ -350,7 +392,9 @@ fn main() -> Result<()> {
             c.unlogged,
             c.steps_ok,
             c.states_refused,
-            r.secs
+            r.secs,
+            c.max_call_us as f64 * 1e-6,
+            c.max_call_cpu_us as f64 * 1e-6
         );
         bad |= r.deaths > 0 || r.hangs > 0 || c.fatal > 0 || c.nan > 0 || c.invalid > 0;
     }
