@@ -432,8 +432,18 @@ impl<M: FmuModel> Instance<M> {
         if vrs.len() != out.len() {
             return self.error(&format!("{fname}: {} value references but {} values", vrs.len(), out.len()));
         }
-        if let Err(s) = self.refresh() {
-            return s;
+        // parameters and inputs read back what was set: only computed values need the model
+        // brought up to date (in initialization mode that is a whole initialisation)
+        let computed = vrs.iter().any(|&vr| {
+            self.table
+                .vars
+                .get(vr as usize)
+                .is_some_and(|v| !matches!(v.meta.causality, Causality::Parameter | Causality::Input))
+        });
+        if computed {
+            if let Err(s) = self.refresh() {
+                return s;
+            }
         }
         for (k, &vr) in vrs.iter().enumerate() {
             let i = match self.lookup(vr, ty, fname) {

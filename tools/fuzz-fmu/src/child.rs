@@ -15,7 +15,7 @@ pub const RESULT_MARK: u8 = 0x01;
 /// Marker that starts a progress line (the counts so far) on stdout.
 pub const PROGRESS_MARK: u8 = 0x02;
 /// Calls between progress lines.
-const PROGRESS_EVERY: u64 = 5_000;
+const PROGRESS_EVERY: u64 = 1_000;
 
 /// CPU time of the calling thread, µs (Linux `/proc/thread-self/schedstat`; 0 elsewhere).
 fn thread_cpu_us() -> u64 {
