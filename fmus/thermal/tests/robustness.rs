@@ -52,3 +52,25 @@ fn a_step_over_the_work_bound_is_discarded_with_the_last_successful_time() {
     assert_eq!(f.do_step(0.02, 0.05), fmi2OK, "{}", f.log_text());
     assert!(f.real("gas_temperature").is_finite());
 }
+
+/// In initialization mode an fmi2Get* of computed values runs the initialisation (mesh and
+/// equilibrium); reading back parameters and inputs does not: with an input the model cannot
+/// use, the parameter reads answer fmi2OK with the values set, the output read is the
+/// initialisation's fmi2Error naming the input.
+#[test]
+fn reading_parameters_in_initialization_mode_does_not_initialise() {
+    let mut f = instance();
+    assert_eq!(f.set_integer("n_elements", 60), fmi2OK);
+    assert_eq!(f.setup(0.0, None), fmi2OK);
+    assert_eq!(f.enter_init(), fmi2OK);
+    assert_eq!(f.set_real("helium_mass", 12_000.0), fmi2OK);
+    assert_eq!(f.set_real("air_pressure", 0.0), fmi2OK);
+    f.clear_log();
+    assert_eq!(f.get_real("helium_mass"), (fmi2OK, 12_000.0));
+    assert_eq!(f.get_real("air_pressure"), (fmi2OK, 0.0));
+    assert_eq!(f.log_text(), "", "no initialisation ran");
+    let (status, _) = f.get_real("gas_temperature");
+    assert_eq!(status, fmi2Error);
+    let log = f.log_text();
+    assert!(log.contains("initialization failed") && log.contains("air_pressure = 0"), "{log}");
+}

@@ -8,8 +8,11 @@
 //!
 //! * deaths: the child ended without its result line (signal, abort, panic across the C ABI);
 //!   the fuzzing of that FMU then goes on in a new child with the next seed;
-//! * hangs: no FMI call may take longer than `--hang-secs` (a per-call watchdog in the parent,
-//!   fed by one byte the child writes before each call); the child is killed and replaced;
+//! * hangs: no FMI call may use more than `--hang-secs` of CPU time (the child's user + system
+//!   time from /proc, so that the load of a shared machine does not turn a slow call into a
+//!   hang), nor take more than `--hang-wall-secs` of wall time (default 6 × `--hang-secs`: a
+//!   deadlock uses no CPU); a per-call watchdog in the parent, fed by one byte the child writes
+//!   before each call; the child is killed and replaced;
 //! * fatals: calls returning fmi2Fatal;
 //!
 //! plus errors, discards, fmi2OK reads of NaN/inf, and fmi2Error/fmi2Discard returns without a
@@ -50,9 +53,14 @@ struct Args {
     /// Fuzz only these FMUs (model identifiers; repeatable).
     #[arg(long)]
     only: Vec<String>,
-    /// A call that takes longer than this is a hang (s).
+    /// A call that uses more CPU time than this is a hang (s; the child's CPU time, so that the
+    /// load of a shared machine does not count).
     #[arg(long, default_value_t = 10.0)]
     hang_secs: f64,
+    /// A call that takes longer than this wall time is a hang too, whatever CPU it used (a
+    /// deadlock or a sleep uses none); default 6 × --hang-secs.
+    #[arg(long)]
+    hang_wall_secs: Option<f64>,
     /// FMUs fuzzed at the same time (one child process each).
     #[arg(long, default_value_t = 1)]
     jobs: usize,
@@ -174,8 +182,20 @@ fn print_progress(name: &str, row: &Row, partial: Option<Counts>, beats: u64, t0
     );
 }
 
+/// CPU time (user + system) of process `pid`, s, from `/proc/<pid>/stat` (in clock ticks of
+/// 1/100 s, the USER_HZ of Linux on x86-64); 0 if unreadable.
+fn cpu_secs(pid: u32) -> f64 {
+    let Ok(stat) = std::fs::read_to_string(format!("/proc/{pid}/stat")) else { return 0.0 };
+    // the fields after the command name, which is in parentheses and may hold spaces
+    let Some(rest) = stat.rfind(')').map(|i| &stat[i + 1..]) else { return 0.0 };
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let tick = |i: usize| f.get(i).and_then(|x| x.parse::<f64>().ok()).unwrap_or(0.0);
+    (tick(11) + tick(12)) / 100.0
+}
+
 fn run_child(args: &Args, exe: &Path, t: &Target, seed: u64, calls: u64, row: &Row, t0: Instant) -> Result<End> {
-    let (hang, trace, slow_ms) = (Duration::from_secs_f64(args.hang_secs), args.trace, args.slow_ms);
+    let (hang_cpu, trace, slow_ms) = (args.hang_secs, args.trace, args.slow_ms);
+    let hang_wall = Duration::from_secs_f64(args.hang_wall_secs.unwrap_or(6.0 * args.hang_secs));
     let mut cmd = Command::new(exe);
     cmd.arg("--child").arg(&t.lib).arg("--seed").arg(seed.to_string()).arg("--calls").arg(calls.to_string());
     if let Some(x) = &t.xml {
@@ -232,6 +252,7 @@ fn run_child(args: &Args, exe: &Path, t: &Target, seed: u64, calls: u64, row: &R
         }
     });
     let mut next_report = Instant::now() + Duration::from_secs_f64(args.progress_secs.max(1.0));
+    let mut cpu_mark = (0u64, 0.0f64);
     loop {
         std::thread::sleep(Duration::from_millis(20));
         if args.progress_secs > 0.0 && Instant::now() >= next_report {
@@ -250,11 +271,16 @@ fn run_child(args: &Args, exe: &Path, t: &Target, seed: u64, calls: u64, row: &R
                 _ => End::Died { calls: p.beats, status: st.to_string() },
             });
         }
-        let (stalled, beats) = {
+        let (since, beats) = {
             let p = prog.lock().unwrap_or_else(|e| e.into_inner());
-            (p.last.is_some_and(|l| l.elapsed() > hang), p.beats)
+            (p.last.map(|l| l.elapsed()), p.beats)
         };
-        if stalled {
+        // CPU time of the child since its last heartbeat
+        if beats != cpu_mark.0 {
+            cpu_mark = (beats, cpu_secs(child.id()));
+        }
+        let cpu = cpu_secs(child.id()) - cpu_mark.1;
+        if since.is_some_and(|w| w > hang_wall) || cpu > hang_cpu {
             let _ = child.kill();
             let _ = child.wait();
             let _ = reader.join();
@@ -298,7 +324,14 @@ fn fuzz_one(args: &Args, exe: &Path, t: &Target) -> Result<Row> {
             }
             End::Hung { calls } => {
                 row.hangs += 1;
-                (calls, format!("hung (a call took more than {} s)", args.hang_secs))
+                (
+                    calls,
+                    format!(
+                        "hung (a call took more than {} s of CPU or {} s of wall time)",
+                        args.hang_secs,
+                        args.hang_wall_secs.unwrap_or(6.0 * args.hang_secs)
+                    ),
+                )
             }
         };
         // the calls of the lost child count as made; their statuses are unknown
@@ -330,10 +363,11 @@ fn main() -> Result<()> {
     let unpack = tempfile::Builder::new().prefix("fuzz-fmu-").tempdir()?;
     let targets = targets(&args, unpack.path())?;
     println!(
-        "fuzz-fmu: {} calls per FMU, seed {}, hang bound {} s per call, {} FMU(s) from {}",
+        "fuzz-fmu: {} calls per FMU, seed {}, hang bound {} s of CPU ({} s of wall time) per call, {} FMU(s) from {}",
         args.calls,
         args.seed,
         args.hang_secs,
+        args.hang_wall_secs.unwrap_or(6.0 * args.hang_secs),
         targets.len(),
         targets[0].lib.parent().map(|p| p.display().to_string()).unwrap_or_default()
     );
