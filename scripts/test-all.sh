@@ -37,8 +37,8 @@ echo "== cargo xtask package"
 cargo xtask package
 echo "== cargo test"
 cargo test --workspace --quiet
-echo "== fuzz-fmu: 20 000 random FMI calls per FMU (0 deaths, 0 calls over 30 s, 0 fatals)"
-target/release/fuzz-fmu --fmu-dir target/fmu --calls 20000 --seed 1 --jobs 2 --hang-secs 30
+echo "== fuzz-fmu: 20 000 random FMI calls per FMU (0 deaths, 0 calls over 10 s of CPU or 60 s of wall time, 0 fatals)"
+target/release/fuzz-fmu --fmu-dir target/fmu --calls 20000 --seed 1 --jobs 2 --hang-secs 10
 
 echo "== fmi crate (tests/fmi-crate): the seven FMUs imported by rust-fmi against their reference CSVs"
 if have_libclang; then

@@ -424,6 +424,28 @@ impl FmuModel for Thermal {
         Ok(())
     }
 
+    /// A restored state (possibly a corrupted blob) must fit the model its parameters build:
+    /// the unknowns' count, finite values in range, a solver history of the same size, and the
+    /// held inputs finite; otherwise it is refused naming the field.
+    fn validate_state(&self) -> Result<(), ModelError> {
+        if let Some(s) = &self.state {
+            self.config()
+                .check_state(self.membrane_volume_used, s)
+                .map_err(|why| ModelError::Error(format!("restored state: {why}")))?;
+        }
+        if let Some(i) = &self.usable_inputs {
+            let finite = [i.direct, i.diffuse, i.reflected, i.t_air, i.p_air, i.rh, i.wind, i.t_ground]
+                .into_iter()
+                .chain(i.sun)
+                .chain(i.ground)
+                .all(f64::is_finite);
+            if !finite {
+                return Err(ModelError::Error(format!("restored state: held inputs {i:?} are not finite")));
+            }
+        }
+        Ok(())
+    }
+
     fn update_outputs(&mut self, _t: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
         if self.state.is_some() {
             self.publish();
@@ -611,6 +633,35 @@ mod robustness_tests {
         m.sun_body_z = 1.0;
         m.do_step(60.0, 60.0, &mut NoLog).unwrap();
         assert!(m.gas_temperature.is_finite());
+    }
+
+    /// A restored state that does not fit the model its parameters build made the next step
+    /// or output read index out of bounds (a panic, fmi2Fatal, found by the fuzzer after 109 103
+    /// calls of seed 2026): now refused on restore, naming what does not fit.
+    #[test]
+    fn restored_states_that_do_not_fit_the_model_are_refused() {
+        let mut m = small();
+        m.initialize(0.0, &mut NoLog).unwrap();
+        m.do_step(0.0, 60.0, &mut NoLog).unwrap();
+        assert_eq!(m.validate_state(), Ok(()));
+        let refused = |f: &dyn Fn(&mut Thermal), what: &str| {
+            let mut r = m.clone();
+            f(&mut r);
+            match r.validate_state() {
+                Err(ModelError::Error(msg)) => assert!(msg.contains("restored state") && msg.contains(what), "{msg}"),
+                other => panic!("{what}: {other:?}"),
+            }
+        };
+        refused(&|r| r.state.as_mut().unwrap().x.truncate(10), "10 unknowns, the model has");
+        refused(&|r| r.state.as_mut().unwrap().x[0] = f64::NAN, "unknown 0 = NaN");
+        refused(&|r| r.state.as_mut().unwrap().x[1] = -5.0, "unknown 1 = -5");
+        refused(&|r| r.state.as_mut().unwrap().prev.truncate(3), "previous internal step has 3 unknowns");
+        refused(
+            &|r| r.state.as_mut().unwrap().jac.as_mut().unwrap().x.truncate(7),
+            "Jacobian linearisation point with 7",
+        );
+        refused(&|r| r.membrane_volume_used = 1e300, "membrane volume 1000000");
+        refused(&|r| r.usable_inputs.as_mut().unwrap().p_air = f64::INFINITY, "held inputs");
     }
 
     /// At initialisation the model must use its inputs: an unusable one is an error naming it.

@@ -180,3 +180,69 @@ impl Default for Inputs {
         }
     }
 }
+
+impl Config {
+    /// The state layout of the model `Model::new(self, membrane_vb)` would build, from the mesh
+    /// alone (no view factors: cheap), to check a restored state before anything uses it.
+    pub fn state_layout(&self, membrane_vb: f64) -> crate::StateLayout {
+        let va = 4.0 / 3.0 * PI * self.radius.powi(3);
+        let zm = crate::mesh::membrane_height(self.radius, membrane_vb.max(self.min_membrane_fraction * va));
+        let geom = crate::Geometry::new(self.radius, self.n_elements, self.cap_half_angle, zm);
+        let na = geom.envelope.iter().filter(|e| e.array).count();
+        crate::StateLayout { ne: geom.envelope.len(), nm: geom.membrane.len(), na }
+    }
+
+    /// Why `s` cannot be a state of the model built with this configuration and `membrane_vb`
+    /// (a restored, possibly corrupted FMU state), if it cannot: the unknowns' count, finite
+    /// temperatures within the solver's band, a non-negative ballonet mass, and a solver history
+    /// (previous step, Jacobian linearisation point) of the same size with finite values.
+    pub fn check_state(&self, membrane_vb: f64, s: &crate::State) -> Result<(), String> {
+        let va = 4.0 / 3.0 * PI * self.radius.powi(3);
+        if !(membrane_vb.is_finite() && (0.0..=va).contains(&membrane_vb)) {
+            return Err(format!("membrane volume {membrane_vb} m3 is not within 0 … {va} m3"));
+        }
+        let l = self.state_layout(membrane_vb);
+        let n = l.len();
+        if s.x.len() != n {
+            return Err(format!("{} unknowns, the model has {n}", s.x.len()));
+        }
+        // (the solver clamps its trial iterates to this band; its last correction is < 1 K)
+        let (lo, hi) = (self.solver.temperature_min - 1.0, self.solver.temperature_max + 1.0);
+        let im = l.m_ballonet();
+        for (i, &v) in s.x.iter().enumerate() {
+            let ok = if i == im { v.is_finite() && v >= 0.0 } else { v.is_finite() && (lo..=hi).contains(&v) };
+            if !ok {
+                return Err(format!("unknown {i} = {v} is out of range"));
+            }
+        }
+        if !(s.prev.is_empty() || s.prev.len() == n) || !s.prev.iter().all(|v| v.is_finite()) {
+            return Err(format!("previous internal step has {} unknowns or non-finite values", s.prev.len()));
+        }
+        if !(s.prev_dt.is_finite() && s.prev_dt >= 0.0) {
+            return Err(format!("previous internal step length {} s", s.prev_dt));
+        }
+        if let Some(k) = &s.jac {
+            let i = &k.inputs;
+            let finite = [i.direct, i.diffuse, i.reflected, i.t_air, i.p_air, i.rh, i.wind, i.t_ground]
+                .into_iter()
+                .chain(i.sun)
+                .chain(i.ground)
+                .all(f64::is_finite);
+            if k.x.len() != n || !k.x.iter().all(|v| v.is_finite()) || !(k.dt.is_finite() && k.dt > 0.0) || !finite {
+                return Err(format!(
+                    "Jacobian linearisation point with {} unknowns, dt = {} s or non-finite values",
+                    k.x.len(),
+                    k.dt
+                ));
+            }
+        }
+        let g = &s.ledger;
+        if ![g.absorbed, g.emitted, g.convected, g.electrical, g.flow_enthalpy, g.internal_energy_change]
+            .iter()
+            .all(|v| v.is_finite())
+        {
+            return Err("non-finite energy ledger".into());
+        }
+        Ok(())
+    }
+}

@@ -263,6 +263,9 @@ impl<'a> Fuzzer<'a> {
                 );
             }
         }
+        if s == FATAL && (self.trace || self.slow_ms.is_some()) {
+            eprintln!("fatal call {:>8}: status {s}: {}", self.counts.calls, what());
+        }
         self.counts.max_call_us = self.counts.max_call_us.max(wall_us);
         self.counts.max_call_cpu_us = self.counts.max_call_cpu_us.max(cpu_us);
         self.counts.calls += 1;
