@@ -228,7 +228,7 @@ impl Config {
                 .chain(i.sun)
                 .chain(i.ground)
                 .all(f64::is_finite);
-            if k.x.len() != n || !k.x.iter().all(|v| v.is_finite()) || !(k.dt.is_finite() && k.dt > 0.0) || !finite {
+            if !(k.x.len() == n && k.x.iter().all(|v| v.is_finite()) && k.dt.is_finite() && k.dt > 0.0 && finite) {
                 return Err(format!(
                     "Jacobian linearisation point with {} unknowns, dt = {} s or non-finite values",
                     k.x.len(),
