@@ -29,8 +29,12 @@ fn run(
     max_cases: Option<usize>,
 ) -> aerostat_master::study::StudyReport {
     let mut exec = Embedded::new(spec, jobs, None).unwrap();
-    run_study(spec, &mut exec, &RunStudy { out: out.to_path_buf(), resume, force: !resume, progress: false, max_cases })
-        .unwrap()
+    run_study(
+        spec,
+        &mut exec,
+        &RunStudy { out: out.to_path_buf(), resume, force: !resume, progress: false, max_cases, keep_rows: true },
+    )
+    .unwrap()
 }
 
 /// Rows without the wall time (the only column allowed to differ between runs).
@@ -44,6 +48,17 @@ fn sweep_metrics_equal_a_direct_simulation_bit_for_bit() {
     let out = tempfile::tempdir().unwrap();
     let r = run(&s, 2, out.path(), false, None);
     assert_eq!(r.rows.len(), 12);
+    // The summary gathered while the table is streamed out agrees with the rows, and the file
+    // holds the same rows.
+    assert_eq!((r.table.cases, r.table.failed), (12, 0));
+    for (i, m) in r.table.metrics.iter().enumerate() {
+        let v: Vec<f64> = r.rows.iter().map(|row| row.metrics[i]).collect();
+        assert_eq!(m.count, 12);
+        assert_eq!(m.min, v.iter().cloned().fold(f64::INFINITY, f64::min));
+        assert_eq!(m.max, v.iter().cloned().fold(f64::NEG_INFINITY, f64::max));
+        assert_eq!(m.sum, v.iter().sum::<f64>());
+    }
+    assert_eq!(read_rows(&out.path().join("results.csv"), &s).unwrap(), r.rows);
     assert!(r.rows.iter().all(|r| r.ok), "{:?}", r.rows.iter().find(|r| !r.ok));
     // Case 10 = configuration 2, 10°: run it by hand and reduce the recorded rows.
     let row = &r.rows[10];
@@ -173,7 +188,14 @@ fn an_interrupted_study_resumes_to_the_uninterrupted_table() {
     let e = run_study(
         &s,
         &mut exec,
-        &RunStudy { out: part.path().to_path_buf(), resume: false, force: false, progress: false, max_cases: None },
+        &RunStudy {
+            out: part.path().to_path_buf(),
+            resume: false,
+            force: false,
+            progress: false,
+            max_cases: None,
+            keep_rows: true,
+        },
     )
     .unwrap_err();
     assert!(e.to_string().contains("--resume"), "{e}");
@@ -219,7 +241,14 @@ fn time_series_are_written_per_case_at_their_interval() {
     let r = run_study(
         &s,
         &mut exec,
-        &RunStudy { out: out.path().to_path_buf(), resume: false, force: true, progress: false, max_cases: None },
+        &RunStudy {
+            out: out.path().to_path_buf(),
+            resume: false,
+            force: true,
+            progress: false,
+            max_cases: None,
+            keep_rows: true,
+        },
     )
     .unwrap();
     assert_eq!(r.rows.len(), 1);

@@ -9,6 +9,7 @@ use crate::network::Model;
 use crate::props::*;
 use crate::state::{Ledger, State};
 use std::f64::consts::PI;
+use std::sync::Arc;
 
 impl Model {
     /// A uniform state at temperature t with the ballonet holding the air implied by p_crit.
@@ -158,54 +159,88 @@ impl Model {
 /// ballonet volume (unless `membrane_volume` fixes it) and solves again. The builds and searches
 /// together stay within `cfg.solver.equilibrium_work_limit` (`ThermalError::EquilibriumWorkBound`).
 pub fn build_at_equilibrium(cfg: &Config, inp: &Inputs) -> Result<(Model, State, Workspace), ThermalError> {
+    let (model, s, ws) = build_at_equilibrium_reusing(cfg, inp, None)?;
+    // No model was offered for reuse, so this one is not shared with anyone.
+    let model = Arc::try_unwrap(model).unwrap_or_else(|shared| (*shared).clone());
+    Ok((model, s, ws))
+}
+
+/// As [`build_at_equilibrium`], starting from `previous` (a model built earlier, e.g. for the
+/// previous inputs of an importer's initialisation sweeps) instead of a new mesh when it was built
+/// for the same configuration and the equilibrium it gives needs a ballonet volume within the
+/// tolerance at which a mesh is rebuilt anyway (0.5 % of the envelope volume) — the acceptance
+/// test `build_at_equilibrium` applies to its own first mesh. The mesh depends only on the
+/// configuration and that volume, not on the Sun or the air, so a sweep that changes only the
+/// radiation inputs (the usual case) costs one equilibrium instead of two view-factor builds.
+/// Without `previous` (or when it does not qualify) the result is exactly `build_at_equilibrium`'s.
+/// The work of the attempt with `previous`, the builds and the searches together stays within
+/// `cfg.solver.equilibrium_work_limit`.
+pub fn build_at_equilibrium_reusing(
+    cfg: &Config,
+    inp: &Inputs,
+    previous: Option<&Arc<Model>>,
+) -> Result<(Arc<Model>, State, Workspace), ThermalError> {
     let limit = cfg.solver.equilibrium_work_limit.unwrap_or(f64::INFINITY);
     let va = 4.0 / 3.0 * PI * cfg.radius.powi(3);
+    let rebuild_tolerance = 0.005 * va;
     let fixed = cfg.membrane_volume > 0.0;
+    let consistent = |m: &Model, s: &State| {
+        fixed
+            || (m.outputs(inp, s).ballonet_volume.max(cfg.min_membrane_fraction * va) - m.geom.ballonet_volume()).abs()
+                <= rebuild_tolerance
+    };
+    let mut spent = 0.0;
+    if let Some(m) = previous.filter(|m| m.cfg == *cfg && (!fixed || m.membrane_vb == cfg.membrane_volume)) {
+        let mut ws = Workspace::default();
+        match m.with_work_limit(&mut ws, limit, |ws| m.equilibrium(ws, inp, None)) {
+            Ok(s) if consistent(m, &s) => return Ok((Arc::clone(m), s, ws)),
+            Err(e @ ThermalError::EquilibriumWorkBound { .. }) => return Err(e),
+            _ => {}
+        }
+        spent += m.work_done(&ws);
+    }
     let vb0 = if fixed {
         cfg.membrane_volume
     } else {
         va - cfg.helium_mass * R_HE * inp.t_air / (inp.p_air + cfg.required_superpressure)
     };
-    let mut model = Model::new(cfg, vb0);
-    let mut spent = model.build_cost();
     // out of work before a search: nothing converged yet (the uniform start at T_air)
-    let out_of_work = |m: &Model| ThermalError::EquilibriumWorkBound {
+    let out_of_work = |elements: usize| ThermalError::EquilibriumWorkBound {
         limit,
-        elements: m.ne + m.nm,
+        elements,
         dt: 0.0,
         change: f64::NAN,
         t_gas: inp.t_air,
         m_ballonet: 0.0,
     };
+    let mut model = Model::new(cfg, vb0);
+    spent += model.build_cost();
     if spent >= limit {
-        return Err(out_of_work(&model));
+        return Err(out_of_work(model.ne + model.nm));
     }
     let mut ws = Workspace::default();
     let mut s = model.with_work_limit(&mut ws, limit - spent, |ws| model.equilibrium(ws, inp, None))?;
     spent += model.work_done(&ws);
-    if !fixed {
-        let vb = model.outputs(inp, &s).ballonet_volume;
-        let used = model.geom.ballonet_volume();
-        if (vb.max(cfg.min_membrane_fraction * va) - used).abs() > 0.005 * va {
-            // the rebuilt mesh has the same element counts as this one
-            if spent + model.build_cost() >= limit {
-                return Err(out_of_work(&model));
-            }
-            let m2 = Model::new(cfg, vb);
-            spent += m2.build_cost();
-            let guess = m2.map_state(&model, &s);
-            ws = Workspace::default();
-            s = match m2.with_work_limit(&mut ws, limit - spent, |ws| m2.equilibrium(ws, inp, Some(&guess))) {
-                Ok(v) => v,
-                Err(e @ ThermalError::EquilibriumWorkBound { .. }) => return Err(e),
-                Err(_) => {
-                    spent += m2.work_done(&ws);
-                    ws = Workspace::default();
-                    m2.with_work_limit(&mut ws, limit - spent, |ws| m2.equilibrium(ws, inp, None))?
-                }
-            };
-            model = m2;
+    if !consistent(&model, &s) {
+        // the rebuilt mesh has the same element counts as this one
+        if spent + model.build_cost() >= limit {
+            return Err(out_of_work(model.ne + model.nm));
         }
+        let vb = model.outputs(inp, &s).ballonet_volume;
+        let m2 = Model::new(cfg, vb);
+        spent += m2.build_cost();
+        let guess = m2.map_state(&model, &s);
+        ws = Workspace::default();
+        s = match m2.with_work_limit(&mut ws, limit - spent, |ws| m2.equilibrium(ws, inp, Some(&guess))) {
+            Ok(v) => v,
+            Err(e @ ThermalError::EquilibriumWorkBound { .. }) => return Err(e),
+            Err(_) => {
+                spent += m2.work_done(&ws);
+                ws = Workspace::default();
+                m2.with_work_limit(&mut ws, limit - spent, |ws| m2.equilibrium(ws, inp, None))?
+            }
+        };
+        model = m2;
     }
-    Ok((model, s, ws))
+    Ok((Arc::new(model), s, ws))
 }
