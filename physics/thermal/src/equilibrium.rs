@@ -41,9 +41,21 @@ impl Model {
         let (mut refilled, mut boundary) = (false, false);
         let mut dt = o.equilibrium_first_step;
         let mut last_err = None;
+        let mut last_change = f64::NAN;
         for _ in 0..o.equilibrium_attempts {
             let mut s1 = match self.solve(ws, &ld, &s, dt, s.empty, None) {
                 Ok(v) => v,
+                Err(ThermalError::WorkExhausted { limit }) => {
+                    let l = self.layout;
+                    return Err(ThermalError::EquilibriumWorkBound {
+                        limit,
+                        elements: self.ne + self.nm,
+                        dt,
+                        change: last_change,
+                        t_gas: s.x[l.t_gas()],
+                        m_ballonet: s.x[im],
+                    });
+                }
                 Err(e) => {
                     last_err = Some(Box::new(e));
                     dt *= o.equilibrium_cut;
@@ -80,6 +92,7 @@ impl Model {
                     .map(|(_, (a, b))| (a - b).abs())
                     .fold(0.0, f64::max);
             s = s1;
+            last_change = change;
             if dt >= o.equilibrium_max_step && change < o.equilibrium_steady_change {
                 if !s.empty && s.x[im] < 0.0 {
                     s.x[im] = 0.0;
@@ -143,7 +156,8 @@ impl Model {
 
 /// A model with the membrane placed at the initial equilibrium ballonet volume (5.2.4.3), and that
 /// equilibrium: builds with an ideal-gas estimate, solves, rebuilds once with the equilibrium
-/// ballonet volume (unless `membrane_volume` fixes it) and solves again.
+/// ballonet volume (unless `membrane_volume` fixes it) and solves again. The builds and searches
+/// together stay within `cfg.solver.equilibrium_work_limit` (`ThermalError::EquilibriumWorkBound`).
 pub fn build_at_equilibrium(cfg: &Config, inp: &Inputs) -> Result<(Model, State, Workspace), ThermalError> {
     let (model, s, ws) = build_at_equilibrium_reusing(cfg, inp, None)?;
     // No model was offered for reuse, so this one is not shared with anyone.
@@ -159,11 +173,14 @@ pub fn build_at_equilibrium(cfg: &Config, inp: &Inputs) -> Result<(Model, State,
 /// configuration and that volume, not on the Sun or the air, so a sweep that changes only the
 /// radiation inputs (the usual case) costs one equilibrium instead of two view-factor builds.
 /// Without `previous` (or when it does not qualify) the result is exactly `build_at_equilibrium`'s.
+/// The work of the attempt with `previous`, the builds and the searches together stays within
+/// `cfg.solver.equilibrium_work_limit`.
 pub fn build_at_equilibrium_reusing(
     cfg: &Config,
     inp: &Inputs,
     previous: Option<&Arc<Model>>,
 ) -> Result<(Arc<Model>, State, Workspace), ThermalError> {
+    let limit = cfg.solver.equilibrium_work_limit.unwrap_or(f64::INFINITY);
     let va = 4.0 / 3.0 * PI * cfg.radius.powi(3);
     let rebuild_tolerance = 0.005 * va;
     let fixed = cfg.membrane_volume > 0.0;
@@ -172,35 +189,58 @@ pub fn build_at_equilibrium_reusing(
             || (m.outputs(inp, s).ballonet_volume.max(cfg.min_membrane_fraction * va) - m.geom.ballonet_volume()).abs()
                 <= rebuild_tolerance
     };
+    let mut spent = 0.0;
     if let Some(m) = previous.filter(|m| m.cfg == *cfg && (!fixed || m.membrane_vb == cfg.membrane_volume)) {
         let mut ws = Workspace::default();
-        if let Ok(s) = m.equilibrium(&mut ws, inp, None) {
-            if consistent(m, &s) {
-                return Ok((Arc::clone(m), s, ws));
-            }
+        match m.with_work_limit(&mut ws, limit, |ws| m.equilibrium(ws, inp, None)) {
+            Ok(s) if consistent(m, &s) => return Ok((Arc::clone(m), s, ws)),
+            Err(e @ ThermalError::EquilibriumWorkBound { .. }) => return Err(e),
+            _ => {}
         }
+        spent += m.work_done(&ws);
     }
     let vb0 = if fixed {
         cfg.membrane_volume
     } else {
         va - cfg.helium_mass * R_HE * inp.t_air / (inp.p_air + cfg.required_superpressure)
     };
-    let mut model = Arc::new(Model::new(cfg, vb0));
+    // out of work before a search: nothing converged yet (the uniform start at T_air)
+    let out_of_work = |elements: usize| ThermalError::EquilibriumWorkBound {
+        limit,
+        elements,
+        dt: 0.0,
+        change: f64::NAN,
+        t_gas: inp.t_air,
+        m_ballonet: 0.0,
+    };
+    let mut model = Model::new(cfg, vb0);
+    spent += model.build_cost();
+    if spent >= limit {
+        return Err(out_of_work(model.ne + model.nm));
+    }
     let mut ws = Workspace::default();
-    let mut s = model.equilibrium(&mut ws, inp, None)?;
+    let mut s = model.with_work_limit(&mut ws, limit - spent, |ws| model.equilibrium(ws, inp, None))?;
+    spent += model.work_done(&ws);
     if !consistent(&model, &s) {
+        // the rebuilt mesh has the same element counts as this one
+        if spent + model.build_cost() >= limit {
+            return Err(out_of_work(model.ne + model.nm));
+        }
         let vb = model.outputs(inp, &s).ballonet_volume;
         let m2 = Model::new(cfg, vb);
+        spent += m2.build_cost();
         let guess = m2.map_state(&model, &s);
         ws = Workspace::default();
-        s = match m2.equilibrium(&mut ws, inp, Some(&guess)) {
+        s = match m2.with_work_limit(&mut ws, limit - spent, |ws| m2.equilibrium(ws, inp, Some(&guess))) {
             Ok(v) => v,
+            Err(e @ ThermalError::EquilibriumWorkBound { .. }) => return Err(e),
             Err(_) => {
+                spent += m2.work_done(&ws);
                 ws = Workspace::default();
-                m2.equilibrium(&mut ws, inp, None)?
+                m2.with_work_limit(&mut ws, limit - spent, |ws| m2.equilibrium(ws, inp, None))?
             }
         };
-        model = Arc::new(m2);
+        model = m2;
     }
-    Ok((model, s, ws))
+    Ok((Arc::new(model), s, ws))
 }
