@@ -16,9 +16,11 @@ use thermal_physics::{Config, Inputs, Model, SolverOptions, State, Workspace};
 /// default parameters at 1200 target elements takes ≈ 1.7 s of CPU on the reference machine.
 const MAX_ELEMENTS: i32 = 1200;
 /// Work bounds (estimated CPU seconds, `thermal_physics::work`) of one initialisation and one
-/// `fmi2DoStep`: with the cost estimates ≈ 10 % above the measured CPU times, no call exceeds
-/// 2 s of CPU on the reference machine (BENCHMARKS.md, "Thermal: work per call").
-const INITIALISATION_WORK: f64 = 1.9;
+/// `fmi2DoStep` (BENCHMARKS.md, "Thermal: work per call"). The initialisation's bound leaves room
+/// for two mesh builds and a slow equilibrium search at 1200 elements (an importer that
+/// initialises at the FMU's start values rather than propagated ones, as fmpy, needs ≈ 2 estimated
+/// CPU-s there); it stays well inside the 10 s of CPU the fuzzer calls a hang.
+const INITIALISATION_WORK: f64 = 5.0;
 const STEP_WORK: f64 = 1.8;
 
 #[derive(Clone, Serialize, Deserialize, FmuVariables)]

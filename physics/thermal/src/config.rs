@@ -198,8 +198,12 @@ impl Config {
     /// (previous step, Jacobian linearisation point) of the same size with finite values.
     pub fn check_state(&self, membrane_vb: f64, s: &crate::State) -> Result<(), String> {
         let va = 4.0 / 3.0 * PI * self.radius.powi(3);
-        if !(membrane_vb.is_finite() && (0.0..=va).contains(&membrane_vb)) {
-            return Err(format!("membrane volume {membrane_vb} m3 is not within 0 … {va} m3"));
+        // (a volume below the ballonet's minimum is legitimate: the ideal-gas estimate of a
+        // full envelope can be negative, and `Model::new` places the membrane at the minimum)
+        if !(membrane_vb.is_finite() && membrane_vb <= va) {
+            return Err(format!(
+                "membrane volume {membrane_vb} m3 is not a finite volume up to the envelope's {va} m3"
+            ));
         }
         let l = self.state_layout(membrane_vb);
         let n = l.len();
