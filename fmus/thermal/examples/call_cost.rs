@@ -5,15 +5,8 @@
 //! `MIDSUMMER=1` uses the parameters and first inputs of examples/thermal-midsummer.ssd
 //! (helium 11 386.5 kg, perfect tracking, the midnight atmosphere at 6 km).
 use fmi_export::{FmuModel, NoLog};
+use thermal_physics::work::thread_cpu_seconds;
 use Thermal::Thermal;
-
-/// CPU time of the calling thread, s (Linux `/proc/thread-self/schedstat`; 0 elsewhere).
-fn thread_cpu() -> f64 {
-    std::fs::read_to_string("/proc/thread-self/schedstat")
-        .ok()
-        .and_then(|s| s.split_whitespace().next().and_then(|x| x.parse::<f64>().ok()))
-        .map_or(0.0, |ns| ns * 1e-9)
-}
 
 fn main() {
     let ns: Vec<i32> = std::env::args().skip(1).map(|s| s.parse().expect("an element count")).collect();
@@ -33,12 +26,12 @@ fn main() {
             m.wind_speed = 20.1;
             m.ground_temperature = 283.4148488866583;
         }
-        let c = thread_cpu();
+        let c = thread_cpu_seconds();
         let r = m.initialize(0.0, &mut NoLog);
-        let t_init = thread_cpu() - c;
-        let c = thread_cpu();
+        let t_init = thread_cpu_seconds() - c;
+        let c = thread_cpu_seconds();
         let s = if r.is_ok() { format!("{:?}", m.do_step(0.0, 1e6, &mut NoLog).map(|_| ())) } else { "-".into() };
-        let t_step = thread_cpu() - c;
+        let t_step = thread_cpu_seconds() - c;
         println!("{n},{},{t_init:.3},{:?},{t_step:.3},{s}", m.envelope_elements, r.map(|_| ()));
     }
 }

@@ -2,14 +2,8 @@
 //! bisection on the work bound, next to the CPU time it takes unbounded.
 //! `cargo run --release -p thermal-fmu --example init_work -- [n_elements …]` (`MIDSUMMER=1`: the
 //! helium mass and first inputs of examples/thermal-midsummer.ssd)
+use thermal_physics::work::thread_cpu_seconds;
 use thermal_physics::{build_at_equilibrium, Config, Inputs};
-
-fn thread_cpu() -> f64 {
-    std::fs::read_to_string("/proc/thread-self/schedstat")
-        .ok()
-        .and_then(|s| s.split_whitespace().next().and_then(|x| x.parse::<f64>().ok()))
-        .map_or(0.0, |ns| ns * 1e-9)
-}
 
 fn main() {
     let ns: Vec<usize> = std::env::args().skip(1).map(|s| s.parse().expect("an element count")).collect();
@@ -32,9 +26,9 @@ fn main() {
     println!("n_elements,unbounded_cpu_s,estimated_work_s");
     for n in ns {
         let mut c = Config { n_elements: n, ..cfg.clone() };
-        let t = thread_cpu();
+        let t = thread_cpu_seconds();
         build_at_equilibrium(&c, &inp).expect("unbounded");
-        let cpu = thread_cpu() - t;
+        let cpu = thread_cpu_seconds() - t;
         let (mut lo, mut hi) = (0.0, 20.0);
         while hi - lo > 0.01 {
             let mid = 0.5 * (lo + hi);

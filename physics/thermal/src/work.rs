@@ -72,6 +72,15 @@ impl Model {
     }
 }
 
+/// CPU time of the calling thread, s (Linux `/proc/thread-self/schedstat`; 0 elsewhere): what the
+/// costs above are fitted to, since wall time on a shared machine measures its load.
+pub fn thread_cpu_seconds() -> f64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next().and_then(|x| x.parse::<f64>().ok()))
+        .map_or(0.0, |ns| ns * 1e-9)
+}
+
 #[cfg(test)]
 mod tests {
     use crate::*;
