@@ -14,7 +14,7 @@ H=0.000277777778
 X=(--x-scale $H --xlabel "time (h after 03:30 UTC)")
 P() { "$A" plot "$@" > /dev/null; }
 P results/aerostat-limit.csv --y Controller.pointing_error_deg --y Controller.azimuth_error_deg "${X[@]}" --ylabel "deg" --title "Limit condition (tether 27.47 deg S): pointing and azimuth error (cf. Fig 4.48)" -o results/aerostat-limit-error.png
-P results/aerostat-limit.csv --y AzimuthDrive.wheel_speed --y-scale 9.5492966 "${X[@]}" --ylabel "wheel speed (rpm)" --title "Limit condition: reaction-wheel saturation and unloading (cf. Fig 4.49)" -o results/aerostat-limit-wheel.png
+P results/aerostat-limit.csv --y AzimuthDrive.wheel_speed --y-scale 9.5492966 "${X[@]}" --ylabel "wheel speed (rpm)" --title "Limit condition: azimuth actuators, reaction-wheel saturation and unloading (cf. Fig 4.49)" -o results/aerostat-limit-wheel.png
 P results/aerostat-limit.csv --y AzimuthDrive.fan1_speed --y AzimuthDrive.fan2_speed --y-scale 9.5492966 "${X[@]}" --ylabel "fan speed (rpm)" --title "Limit condition: fans" -o results/aerostat-limit-fans.png
 P results/aerostat-limit.csv --y Controller.azimuth_demand --y AzimuthDrive.azimuth --y-scale 57.2957795 "${X[@]}" --ylabel "deg" --title "Limit condition: azimuth demand and angle" -o results/aerostat-limit-azimuth.png
 P results/aerostat-limit.csv --y SolarArray.total_power --y-scale 0.001 "${X[@]}" --ylabel "power (kW)" --title "Limit condition: array power" -o results/aerostat-limit-power.png

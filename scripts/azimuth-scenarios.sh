@@ -19,11 +19,11 @@ run azimuth-pure-torque-k2-step $K2 $STEP --stop 300 --step 0.01
 
 P() { "$A" plot "$@"; }
 H=0.000277777778
-P results/azimuth-pure-torque-k1-tracking.csv --y Controller.azimuth_error_deg --x-scale $H --xlabel "time (h after sunrise)" --ylabel "tracking error (deg)" --title "Pure torque, K = [13.75e6, 75.5e6]: midsummer limit condition (Fig 4.22)" -o results/azimuth-pure-torque-k1-tracking.png
+P results/azimuth-pure-torque-k1-tracking.csv --y Controller.azimuth_error_deg --x-scale $H --xlabel "time (h after sunrise)" --ylabel "tracking error (deg)" --title "Pure torque, K = [13.75e6, 75.5e6]: tracking error, midsummer limit condition (Fig 4.22)" -o results/azimuth-pure-torque-k1-tracking.png
 P results/azimuth-pure-torque-k2-tracking.csv --y Controller.azimuth_error_deg --x-scale $H --xlabel "time (h after sunrise)" --ylabel "tracking error (deg)" --title "Pure torque, K = [13e6, 306e6], 71.5 kN m: midsummer limit condition (Fig 4.27)" -o results/azimuth-pure-torque-k2-tracking.png
 P results/azimuth-pure-torque-k1-step.csv --y Controller.azimuth_error_deg --xlabel "time (s)" --ylabel "error (deg)" --title "Pure torque, K = [13.75e6, 75.5e6]: 180 deg step (Fig 4.23)" -o results/azimuth-pure-torque-k1-step.png
 P results/azimuth-pure-torque-k2-step.csv --y Controller.azimuth_error_deg --xlabel "time (s)" --ylabel "error (deg)" --title "Pure torque, K = [13e6, 306e6], 71.5 kN m: 180 deg step (Fig 4.28)" -o results/azimuth-pure-torque-k2-step.png
-P results/azimuth-fans-wheel.csv --y Controller.azimuth_error_deg --y Controller.pointing_error_deg --x-scale $H --xlabel "time (h after sunrise)" --ylabel "deg" --title "Fans + wheel: midsummer limit condition from 180 deg (Figs 4.37-4.38)" -o results/azimuth-fans-wheel-error.png
+P results/azimuth-fans-wheel.csv --y Controller.azimuth_error_deg --y Controller.pointing_error_deg --x-scale $H --xlabel "time (h after sunrise)" --ylabel "deg" --title "Fans + wheel: azimuth in the midsummer limit condition from 180 deg (Figs 4.37-4.38)" -o results/azimuth-fans-wheel-error.png
 P results/azimuth-fans-wheel.csv --y AzimuthDrive.wheel_speed --y-scale 9.5492966 --x-scale $H --xlabel "time (h after sunrise)" --ylabel "wheel speed (rpm)" --title "Fans + wheel: reaction wheel (Fig 4.42)" -o results/azimuth-fans-wheel-wheel.png
 P results/azimuth-fans-wheel.csv --y AzimuthDrive.fan1_speed --y AzimuthDrive.fan2_speed --y-scale 9.5492966 --x-scale $H --xlabel "time (h after sunrise)" --ylabel "fan speed (rpm)" --title "Fans + wheel: fans (Fig 4.43)" -o results/azimuth-fans-wheel-fans.png
 echo "wrote results/azimuth-*.csv, results/azimuth-*.png"

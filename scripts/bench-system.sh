@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Whole-aerostat speed:
-#  1. the full midsummer day (examples/aerostat-midsummer.ssd, 7 FMUs, 03:30-20:30 UTC) with the scenario's
+#  1. the full midsummer day (examples/aerostat-midsummer.ssd, 7 FMUs, 03:30-20:50 UTC) with the scenario's
 #     multirate steps (base 0.05 s: Atmosphere, Controller, drives; SolarArray and static Tether 1 s; Thermal 20 s),
 #     CSV every 5 s, Gauss-Seidel, and the same with 2 Jacobi threads;
 #  2. aerostat against fmpy's SSP loop on the same system, window and single step (target/ssp/aerostat-midsummer.ssp,

@@ -9,19 +9,21 @@ cd "$(dirname "$0")/.."
 TARGET="${CARGO_TARGET_DIR:-$PWD/target}"
 
 # System libraries of two independent importers: ecos (PyPI ecospy) links Debian's libtbb12; the
-# `fmi` crate's bindgen needs libclang (libclang-dev). Installed when we can, else skipped plainly.
+# `fmi` crate's bindgen needs libclang (libclang-dev); the study report is opened in Debian's
+# chromium (headless, driven by Playwright from PyPI). Installed when we can, else skipped plainly.
 SKIPPED=()
 if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
   missing=()
   dpkg -s libtbb12 >/dev/null 2>&1 || missing+=(libtbb12)
   dpkg -s libclang-dev >/dev/null 2>&1 || missing+=(libclang-dev)
+  dpkg -s chromium >/dev/null 2>&1 || missing+=(chromium)
   if [ ${#missing[@]} -gt 0 ]; then
     echo "== apt-get install ${missing[*]}"
     apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}" >/dev/null \
       || echo "!! apt-get install ${missing[*]} failed; the tests that need them are skipped"
   fi
 else
-  echo "!! not root or no apt-get: libtbb12 and libclang-dev are not installed by this script"
+  echo "!! not root or no apt-get: libtbb12, libclang-dev and chromium are not installed by this script"
 fi
 have_libclang() { ldconfig -p 2>/dev/null | grep -q 'libclang[-.0-9]*\.so' || compgen -G "/usr/lib/llvm-*/lib/libclang*.so*" >/dev/null; }
 
@@ -58,6 +60,10 @@ fi
 if ! .venv/bin/python -c "import ecospy" 2>/dev/null; then
   echo "!! ecospy cannot load (Debian's libtbb12 missing?): the ecos columns of the interop suite are skipped"
   SKIPPED+=("ecos interop tests (ecospy cannot load)")
+fi
+if ! command -v chromium >/dev/null; then
+  echo "!! chromium not found: the study report's browser test is skipped"
+  SKIPPED+=("study report in headless Chromium (no chromium)")
 fi
 echo "== pytest"
 .venv/bin/python -m pytest -q tests/python

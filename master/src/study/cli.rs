@@ -50,6 +50,15 @@ pub enum StudyCommand {
     },
     /// Plot a study's results table.
     Plot(super::plot::PlotArgs),
+    /// Write one self-contained HTML page of a results folder: the cases' factors and metrics in a
+    /// sortable table, the study's figures as inline SVG, the failed cases with their errors.
+    Report {
+        /// Results folder of a finished study (holding results.csv, manifest.json, study.toml).
+        dir: PathBuf,
+        /// Where to write the page [default: DIR/report.html].
+        #[arg(long, short)]
+        output: Option<PathBuf>,
+    },
 }
 
 pub fn main(args: StudyArgs) -> Result<()> {
@@ -94,6 +103,11 @@ pub fn main(args: StudyArgs) -> Result<()> {
             serve(&spec)
         }
         StudyCommand::Plot(a) => super::plot::main(a),
+        StudyCommand::Report { dir, output } => {
+            let path = super::report::write_report(&dir, output.as_deref())?;
+            eprintln!("aerostat: wrote {}", path.display());
+            Ok(())
+        }
     }
 }
 

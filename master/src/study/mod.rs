@@ -10,6 +10,7 @@ pub mod expr;
 pub mod metrics;
 pub mod observer;
 pub mod plot;
+pub mod report;
 pub mod results;
 pub mod runner;
 pub mod search;

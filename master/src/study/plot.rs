@@ -180,8 +180,20 @@ pub fn main(a: PlotArgs) -> Result<()> {
     Ok(())
 }
 
-/// A heat map of `z` over the grid of distinct `x` and `y` values (blue low, red high).
+/// A heat map of `z` over the grid of distinct `x` and `y` values (blue low, red high), to `out`
+/// (`.png` or `.svg`).
 pub fn heatmap(title: &str, xn: &str, yn: &str, x: &[f64], y: &[f64], z: &[f64], out: &Path) -> Result<()> {
+    let svg = heatmap_svg(title, xn, yn, x, y, z)?;
+    match out.extension().and_then(|e| e.to_str()) {
+        Some("svg") => std::fs::write(out, svg)?,
+        Some("png") => svg_to_png(&svg, out)?,
+        _ => bail!("{}: chart files end in .png or .svg", out.display()),
+    }
+    Ok(())
+}
+
+/// The heat map of [`heatmap`] as SVG text.
+pub fn heatmap_svg(title: &str, xn: &str, yn: &str, x: &[f64], y: &[f64], z: &[f64]) -> Result<String> {
     let xs = distinct(x);
     let ys = distinct(y);
     if xs.is_empty() || ys.is_empty() {
@@ -229,12 +241,7 @@ pub fn heatmap(title: &str, xn: &str, yn: &str, x: &[f64], y: &[f64], z: &[f64],
         c.draw_series(cells).map_err(|e| anyhow!("{e}"))?;
         root.present().map_err(|e| anyhow!("{e}"))?;
     }
-    match out.extension().and_then(|e| e.to_str()) {
-        Some("svg") => std::fs::write(out, svg)?,
-        Some("png") => svg_to_png(&svg, out)?,
-        _ => bail!("{}: chart files end in .png or .svg", out.display()),
-    }
-    Ok(())
+    Ok(svg)
 }
 
 #[cfg(test)]
