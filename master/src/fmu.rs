@@ -118,10 +118,9 @@ impl Fmu {
     /// Unpacks `path` (a `.fmu` archive) and binds its linux64 binary.
     pub fn load(path: &Path) -> Result<Arc<Fmu>, FmuError> {
         let err = |m: String| FmuError::Load(format!("{}: {m}", path.display()));
-        let file = std::fs::File::open(path).map_err(|e| err(format!("cannot open: {e}")))?;
-        let mut zip = zip::ZipArchive::new(file).map_err(|e| err(format!("not a zip archive: {e}")))?;
         let unpacked = crate::cleanup::TempFolder::new("aerostat-fmu-").map_err(|e| err(e.to_string()))?;
-        zip.extract(unpacked.path()).map_err(|e| err(format!("cannot unpack: {e}")))?;
+        let bound = crate::archive::max_unpacked_bytes().map_err(err)?;
+        crate::archive::unpack(path, unpacked.path(), bound).map_err(|e| err(format!("cannot unpack: {e}")))?;
         let xml = std::fs::read_to_string(unpacked.path().join("modelDescription.xml"))
             .map_err(|e| err(format!("no modelDescription.xml: {e}")))?;
         let description = model_description::parse(&xml).map_err(|e| err(format!("modelDescription.xml: {e}")))?;

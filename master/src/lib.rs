@@ -12,6 +12,7 @@
 //! * [`execution`]: one instantiated system, one algorithm and a list of observers.
 
 pub mod algorithm;
+pub mod archive;
 pub mod bench;
 pub mod cleanup;
 pub mod component;

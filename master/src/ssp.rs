@@ -224,10 +224,9 @@ impl SystemSource {
         let file = path.display().to_string();
         let err = |m: String| SspError { file: file.clone(), msg: m };
         if path.extension().is_some_and(|e| e == "ssp") {
-            let f = std::fs::File::open(path).map_err(|e| err(e.to_string()))?;
-            let mut z = zip::ZipArchive::new(f).map_err(|e| err(format!("not a zip archive: {e}")))?;
             let dir = crate::cleanup::TempFolder::new("aerostat-ssp-").map_err(|e| err(e.to_string()))?;
-            z.extract(dir.path()).map_err(|e| err(e.to_string()))?;
+            let bound = crate::archive::max_unpacked_bytes().map_err(err)?;
+            crate::archive::unpack(path, dir.path(), bound).map_err(|e| err(format!("cannot unpack: {e}")))?;
             let xml = std::fs::read_to_string(dir.path().join("SystemStructure.ssd"))
                 .map_err(|e| err(format!("no SystemStructure.ssd: {e}")))?;
             let root = dir.path().to_path_buf();
