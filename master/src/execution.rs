@@ -8,9 +8,15 @@
 use crate::algorithm::{CouplingAlgorithm, GaussSeidel, Jacobi};
 use crate::component::{Component, FmuError, StepResult};
 use crate::observer::Observer;
-use crate::system::{Algorithm, LoadedSystem, RunOptions, Value};
+use crate::system::{Algorithm, InitOrder, InitPattern, LoadedSystem, RunOptions, Value};
 use anyhow::{anyhow, bail, Context, Result};
 use model_description::VarType;
+
+/// Most initialization sweeps of [`InitPattern::Iterate`]: the project's systems settle in 2–7.
+pub const INIT_SWEEPS: usize = 20;
+/// Initialization has settled when no connected input moved by more than this, relative to its
+/// size (absolute below 1), in the last sweep.
+pub const INIT_TOLERANCE: f64 = 1e-12;
 
 /// Value references and value buffers of one group of variables of a component, by type.
 #[derive(Clone, Debug, Default)]
@@ -169,6 +175,8 @@ impl std::fmt::Display for Interruption {
 pub struct CoupledSystem {
     pub(crate) slots: Vec<Slot>,
     order: Vec<usize>,
+    init: InitPattern,
+    init_order: Vec<usize>,
     start: f64,
     stop: f64,
     h: f64,
@@ -528,9 +536,17 @@ impl Execution {
         let total = (steps - 1e-9).ceil().max(1.0) as u64;
         let full = ((steps + 1e-9).floor() as u64).min(total);
         let threads = opts.threads.max(1);
+        let order = sys.gauss_seidel_order();
+        let init_order = match opts.init_order {
+            InitOrder::Graph => order.clone(),
+            InitOrder::Declared => (0..order.len()).collect(),
+            InitOrder::Reverse => order.iter().rev().copied().collect(),
+        };
         let system = CoupledSystem {
             slots,
-            order: sys.gauss_seidel_order(),
+            order,
+            init: opts.init,
+            init_order,
             start,
             stop,
             h: opts.step,
@@ -647,8 +663,10 @@ impl Execution {
         Ok(())
     }
 
-    /// Initialization mode with output propagation until the connected values are consistent
-    /// (at most 20 sweeps in Gauss-Seidel order), then exit; the observers see the initial values.
+    /// Initialization mode with output propagation as [`RunOptions::init`] says (by default until
+    /// the connected values are consistent: at most [`INIT_SWEEPS`] sweeps in the initialization
+    /// order, settled when no input moves by more than [`INIT_TOLERANCE`] relative), then exit;
+    /// the observers see the initial values.
     pub fn initialize(&mut self) -> Result<()> {
         if self.state != Phase::Instantiated {
             bail!("initialize: the system is already initialized");
@@ -657,7 +675,12 @@ impl Execution {
         for s in sys.slots.iter_mut() {
             s.component.enter_initialization_mode()?;
         }
-        let order = sys.order.clone();
+        let order = sys.init_order.clone();
+        let sweeps = match sys.init {
+            InitPattern::Iterate => INIT_SWEEPS,
+            InitPattern::Once => 1,
+            InitPattern::None => 0,
+        };
         let snapshot = |sys: &CoupledSystem| -> Vec<f64> {
             let mut v = Vec::new();
             for s in &sys.slots {
@@ -668,7 +691,7 @@ impl Execution {
             v
         };
         let mut previous = vec![f64::NAN; snapshot(sys).len()];
-        for _sweep in 0..20 {
+        for _sweep in 0..sweeps {
             for &ci in &order {
                 for pi in 0..sys.slots[ci].producers.len() {
                     let p = sys.slots[ci].producers[pi];
@@ -677,7 +700,8 @@ impl Execution {
                 sys.transfer_inputs(ci)?;
             }
             let now = snapshot(sys);
-            let settled = now.iter().zip(&previous).all(|(a, b)| a == b || (a - b).abs() <= 1e-12 * a.abs().max(1.0));
+            let settled =
+                now.iter().zip(&previous).all(|(a, b)| a == b || (a - b).abs() <= INIT_TOLERANCE * a.abs().max(1.0));
             previous = now;
             if settled {
                 break;

@@ -28,4 +28,4 @@ pub mod system;
 pub use execution::{Execution, RunEnd};
 pub use observer::{ColumnStats, Observer, Summary};
 pub use simulation::{run, run_with_summary, Simulation};
-pub use system::{Algorithm, LoadedSystem, RunOptions};
+pub use system::{Algorithm, InitOrder, InitPattern, LoadedSystem, RunOptions};

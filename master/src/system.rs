@@ -50,6 +50,58 @@ impl std::str::FromStr for Algorithm {
     }
 }
 
+/// How initialization mode propagates the connected values. FMI 2.0 leaves the sequence to the
+/// master; these are the three a conformant master may follow.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum InitPattern {
+    /// Sweeps in the initialization order, each reading the producers' outputs and setting the
+    /// connected inputs, until the inputs no longer change (this master's default).
+    #[default]
+    Iterate,
+    /// One sweep: each component, in the initialization order, gets its connected inputs from
+    /// its producers' outputs once (an early component reads outputs of producers that have not
+    /// seen their own inputs yet).
+    Once,
+    /// No propagation: every input keeps its start value until the first step.
+    None,
+}
+
+impl std::str::FromStr for InitPattern {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "iterate" => Ok(InitPattern::Iterate),
+            "once" => Ok(InitPattern::Once),
+            "none" => Ok(InitPattern::None),
+            _ => Err(format!("unknown initialization pattern `{s}` (iterate, once or none)")),
+        }
+    }
+}
+
+/// The order of the components in the initialization sweeps.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum InitOrder {
+    /// The Gauss-Seidel order from the connection graph (producers before consumers).
+    #[default]
+    Graph,
+    /// The order the components are declared in the SSD.
+    Declared,
+    /// The Gauss-Seidel order reversed (consumers before their producers).
+    Reverse,
+}
+
+impl std::str::FromStr for InitOrder {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "graph" => Ok(InitOrder::Graph),
+            "declared" => Ok(InitOrder::Declared),
+            "reverse" => Ok(InitOrder::Reverse),
+            _ => Err(format!("unknown initialization order `{s}` (graph, declared or reverse)")),
+        }
+    }
+}
+
 /// Options of a run. [`LoadedSystem::load`] uses `fmu_dir`; [`LoadedSystem::instantiate`] uses
 /// the rest.
 #[derive(Clone, Debug)]
@@ -77,6 +129,10 @@ pub struct RunOptions {
     pub profile: bool,
     /// Run even when the run takes more than [`MAX_STEPS`] macro steps.
     pub force: bool,
+    /// How initialization propagates the connected values.
+    pub init: InitPattern,
+    /// The order of the components in the initialization sweeps.
+    pub init_order: InitOrder,
 }
 
 /// Macro steps a run may take without [`RunOptions::force`] (a step too small by mistake would
@@ -99,6 +155,8 @@ impl Default for RunOptions {
             parallel_threshold_ns: 2.0e5,
             profile: false,
             force: false,
+            init: InitPattern::Iterate,
+            init_order: InitOrder::Graph,
         }
     }
 }
