@@ -56,7 +56,8 @@ extern "C" {
     fn raise(signum: std::ffi::c_int) -> std::ffi::c_int;
 }
 const SIG_DFL: usize = 0;
-const SIGABRT: std::ffi::c_int = 6;
+/// SIGABRT's number in the C runtime: 6 in POSIX systems, 22 in Microsoft's.
+const SIGABRT: std::ffi::c_int = if cfg!(windows) { 22 } else { 6 };
 
 extern "C" fn on_abort(_sig: std::ffi::c_int) {
     // Best effort while the process dies (an FMU aborted it), then die of the signal.

@@ -114,8 +114,18 @@ unsafe extern "C" fn logger(
     }
 }
 
+/// The FMI 2.0 platform folder under `binaries/` and the shared-library suffix of this build.
+pub const PLATFORM: (&str, &str) = if cfg!(target_os = "windows") {
+    ("win64", "dll")
+} else if cfg!(target_os = "macos") {
+    ("darwin64", "dylib")
+} else {
+    ("linux64", "so")
+};
+
 impl Fmu {
-    /// Unpacks `path` (a `.fmu` archive) and binds its linux64 binary.
+    /// Unpacks `path` (a `.fmu` archive) and binds its binary for this platform
+    /// (`binaries/linux64/*.so`, `binaries/win64/*.dll` or `binaries/darwin64/*.dylib`).
     pub fn load(path: &Path) -> Result<Arc<Fmu>, FmuError> {
         let err = |m: String| FmuError::Load(format!("{}: {m}", path.display()));
         let unpacked = crate::cleanup::TempFolder::new("aerostat-fmu-").map_err(|e| err(e.to_string()))?;
@@ -128,7 +138,17 @@ impl Fmu {
             .cs_model_identifier
             .clone()
             .ok_or_else(|| err("the FMU does not support co-simulation".into()))?;
-        let so = unpacked.path().join("binaries").join("linux64").join(format!("{id}.so"));
+        let (platform, suffix) = PLATFORM;
+        let so = unpacked.path().join("binaries").join(platform).join(format!("{id}.{suffix}"));
+        if !so.exists() {
+            let have: Vec<String> = std::fs::read_dir(unpacked.path().join("binaries"))
+                .map(|d| d.filter_map(|e| e.ok()).map(|e| e.file_name().to_string_lossy().into_owned()).collect())
+                .unwrap_or_default();
+            return Err(err(format!(
+                "no binary for this platform: binaries/{platform}/{id}.{suffix} missing (the FMU has binaries for: {})",
+                if have.is_empty() { "none".to_string() } else { have.join(", ") }
+            )));
+        }
         // SAFETY: loading a shared library runs its initialisers; FMUs are trusted code here.
         let lib =
             unsafe { libloading::Library::new(&so) }.map_err(|e| err(format!("cannot load {}: {e}", so.display())))?;

@@ -1,4 +1,6 @@
-//! Build tasks: `cargo xtask package` builds every FMU in release mode, writes
+//! Build tasks: `cargo xtask package` builds every FMU in release mode for linux64 and for each
+//! other platform whose toolchain is present (win64: the mingw-w64 cross compiler; darwin64: a
+//! universal x86_64 + arm64 library through cargo-zigbuild), saying which it skipped, writes
 //! `target/fmu/<ModelIdentifier>.fmu`, and assembles every `examples/<name>.ssd` into
 //! `target/ssp/<name>.ssp` with the FMUs it names. `cargo xtask reference` also runs each FMU's
 //! default experiment alone in the master, at its start values, and writes the reference output
@@ -103,6 +105,106 @@ fn documentation_html(identifier: &str, readme: &str) -> String {
     )
 }
 
+/// A platform the FMUs are built for besides this machine's linux64: its FMI 2.0 folder under
+/// `binaries/`, how cargo builds for it, and where the library lands.
+struct CrossPlatform {
+    /// FMI 2.0 platform folder (`win64`, `darwin64`).
+    fmi_dir: &'static str,
+    /// Cargo target triple (`universal2-apple-darwin` is cargo-zigbuild's x86_64 + arm64 build).
+    triple: &'static str,
+    /// The rustup targets it needs.
+    rust_targets: &'static [&'static str],
+    /// `cargo zigbuild` (zig as the cross linker) instead of `cargo build`.
+    zig: bool,
+    /// The library's file name for a cdylib named `lib`.
+    file: fn(&str) -> String,
+}
+
+const CROSS: [CrossPlatform; 2] = [
+    CrossPlatform {
+        fmi_dir: "win64",
+        triple: "x86_64-pc-windows-gnu",
+        rust_targets: &["x86_64-pc-windows-gnu"],
+        zig: false,
+        file: |lib| format!("{lib}.dll"),
+    },
+    CrossPlatform {
+        fmi_dir: "darwin64",
+        triple: "universal2-apple-darwin",
+        rust_targets: &["x86_64-apple-darwin", "aarch64-apple-darwin"],
+        zig: true,
+        file: |lib| format!("lib{lib}.dylib"),
+    },
+];
+
+fn on_path(program: &str) -> bool {
+    Command::new(program).arg("--version").output().is_ok_and(|o| o.status.success())
+}
+
+/// Why a cross platform cannot be built here, or `None` when its toolchain is present.
+fn missing_toolchain(p: &CrossPlatform) -> Option<String> {
+    let installed = Command::new("rustup").args(["target", "list", "--installed"]).output();
+    let installed = installed.map(|o| String::from_utf8_lossy(&o.stdout).into_owned()).unwrap_or_default();
+    let absent: Vec<&str> =
+        p.rust_targets.iter().copied().filter(|t| !installed.lines().any(|l| l.trim() == *t)).collect();
+    if !absent.is_empty() {
+        return Some(format!(
+            "rust target(s) {} not installed (rustup target add {})",
+            absent.join(", "),
+            absent.join(" ")
+        ));
+    }
+    if p.zig {
+        if !on_path("cargo-zigbuild") {
+            return Some(
+                "cargo-zigbuild not found (pip install ziglang cargo-zigbuild, and put its bin folder on PATH)".into(),
+            );
+        }
+    } else if !on_path("x86_64-w64-mingw32-gcc") {
+        return Some("x86_64-w64-mingw32-gcc not found (Debian: apt-get install gcc-mingw-w64-x86-64)".into());
+    }
+    None
+}
+
+/// The cross platforms to build: `$AEROSTAT_PLATFORMS` (comma-separated FMI folders, e.g.
+/// `linux64,win64`) restricts them; by default every one whose toolchain is present.
+fn cross_platforms() -> Vec<&'static CrossPlatform> {
+    let wanted = std::env::var("AEROSTAT_PLATFORMS").ok();
+    let mut out = Vec::new();
+    for p in &CROSS {
+        if let Some(w) = &wanted {
+            if !w.split(',').any(|x| x.trim() == p.fmi_dir) {
+                println!("platform {}: skipped (not in AEROSTAT_PLATFORMS={w})", p.fmi_dir);
+                continue;
+            }
+        }
+        match missing_toolchain(p) {
+            Some(why) => println!("platform {}: SKIPPED, {why}", p.fmi_dir),
+            None => out.push(p),
+        }
+    }
+    out
+}
+
+fn build_cross(root: &Path, crates: &[FmuCrate], p: &CrossPlatform) -> Result<()> {
+    let mut cmd = Command::new(cargo());
+    cmd.current_dir(root).args([
+        if p.zig { "zigbuild" } else { "build" },
+        "--release",
+        "--quiet",
+        "--target",
+        p.triple,
+    ]);
+    for c in crates {
+        cmd.args(["-p", &c.package]);
+    }
+    let status = cmd.status().with_context(|| format!("running cargo for {}", p.triple))?;
+    if !status.success() {
+        bail!("cargo build --release --target {} of the FMU crates failed", p.triple);
+    }
+    Ok(())
+}
+
 /// A built FMU crate with the identifier its binary declares.
 struct FmuCrateBuilt<'a> {
     dir: &'a Path,
@@ -120,6 +222,14 @@ fn package_fmus(root: &Path, crates: &[FmuCrate]) -> Result<Vec<PathBuf>> {
         bail!("cargo build --release of the FMU crates failed");
     }
     let target = std::env::var("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|_| root.join("target"));
+    let mut platforms = vec!["linux64"];
+    let mut cross = Vec::new();
+    for p in cross_platforms() {
+        build_cross(root, crates, p)?;
+        platforms.push(p.fmi_dir);
+        cross.push(p);
+    }
+    println!("platforms packaged: {}", platforms.join(", "));
     let out_dir = target.join("fmu");
     fs::create_dir_all(&out_dir)?;
     let mut written = Vec::new();
@@ -141,6 +251,12 @@ fn package_fmus(root: &Path, crates: &[FmuCrate]) -> Result<Vec<PathBuf>> {
         zip.write_all(xml.as_bytes())?;
         zip.start_file(format!("binaries/linux64/{}.so", c.identifier), opts)?;
         zip.write_all(&fs::read(&so)?)?;
+        for p in &cross {
+            let lib = target.join(p.triple).join("release").join((p.file)(&c.identifier));
+            let ext = lib.extension().and_then(|e| e.to_str()).unwrap_or_default().to_string();
+            zip.start_file(format!("binaries/{}/{}.{ext}", p.fmi_dir, c.identifier), opts)?;
+            zip.write_all(&fs::read(&lib).with_context(|| format!("{}: not built", lib.display()))?)?;
+        }
         zip.start_file("documentation/index.html", opts)?;
         zip.write_all(documentation_html(&c.identifier, &readme).as_bytes())?;
         zip.start_file("documentation/README.md", opts)?;

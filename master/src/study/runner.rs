@@ -296,9 +296,15 @@ trait TryCloneFd {
     fn try_clone_fd(&self) -> Result<std::fs::File>;
 }
 impl TryCloneFd for std::process::ChildStdin {
+    #[cfg(unix)]
     fn try_clone_fd(&self) -> Result<std::fs::File> {
         use std::os::fd::AsFd;
         Ok(std::fs::File::from(self.as_fd().try_clone_to_owned()?))
+    }
+    #[cfg(windows)]
+    fn try_clone_fd(&self) -> Result<std::fs::File> {
+        use std::os::windows::io::AsHandle;
+        Ok(std::fs::File::from(self.as_handle().try_clone_to_owned()?))
     }
 }
 

@@ -1,0 +1,176 @@
+"""The FMUs' other platforms. win64: the Windows `aerostat.exe` (cross-built with mingw-w64) runs
+under Wine every packaged system with the win64 binaries and agrees with the Linux run, and each
+win64 FMU alone reproduces its reference CSV. darwin64 cannot run here: each dylib's structure is
+checked (a universal x86_64 + arm64 Mach-O, every FMI 2.0 co-simulation function exported, only
+the system's libraries linked). Results go into the interop matrix.
+
+Wine 8 lacks bcryptprimitives.dll, whose ProcessPrng Rust's std imports: a test-only stand-in
+(tests/wine/bcryptprimitives.c) is built into a scratch folder beside a copy of aerostat.exe.
+"""
+import glob
+import os
+import re
+import shutil
+import subprocess
+import zipfile
+
+import numpy as np
+import pytest
+
+import interop as I
+from conftest import FMU_DIR, ROOT, TARGET, all_fmus
+
+WINE = shutil.which("wine")
+MINGW = shutil.which("x86_64-w64-mingw32-gcc")
+EXE = TARGET / "x86_64-pc-windows-gnu" / "release" / "aerostat.exe"
+FMUS = [f.stem for f in all_fmus()]
+SYSTEMS = I.packaged_systems()
+
+# Windows against Linux, relative to each column's largest magnitude: the same Rust code, but the
+# mingw-w64 C runtime's libm (sin, cos, atan2, exp, pow ...) may round differently in the last bit,
+# and the closed loops carry such differences along. Measured (Wine 8.0, mingw-w64 10): see the
+# interop matrix; the bound below is what the systems must meet.
+WIN64_TOL = 1e-6
+# FMUs alone at their start values against the reference CSV written on Linux.
+WIN64_REFERENCE_TOL = 1e-6
+
+# The FMI 2.0 co-simulation functions every FMU must export (FMI 2.0.4, sections 2.1 and 4.2).
+FMI2_CS_FUNCTIONS = """fmi2GetTypesPlatform fmi2GetVersion fmi2SetDebugLogging fmi2Instantiate fmi2FreeInstance
+fmi2SetupExperiment fmi2EnterInitializationMode fmi2ExitInitializationMode fmi2Terminate fmi2Reset
+fmi2GetReal fmi2GetInteger fmi2GetBoolean fmi2GetString fmi2SetReal fmi2SetInteger fmi2SetBoolean
+fmi2SetString fmi2GetFMUstate fmi2SetFMUstate fmi2FreeFMUstate fmi2SerializedFMUstateSize
+fmi2SerializeFMUstate fmi2DeSerializeFMUstate fmi2GetDirectionalDerivative
+fmi2SetRealInputDerivatives fmi2GetRealOutputDerivatives fmi2DoStep fmi2CancelStep fmi2GetStatus
+fmi2GetRealStatus fmi2GetIntegerStatus fmi2GetBooleanStatus fmi2GetStringStatus""".split()
+# Libraries a macOS FMU may link: the system's own.
+DARWIN_SYSTEM_LIBS = re.compile(r"^/usr/lib/(libSystem\.B|libiconv\.2|libresolv\.9|libc\+\+\.1|libobjc\.A)\.dylib$|^/System/Library/")
+
+
+def llvm(tool):
+    found = shutil.which(tool) or next(iter(sorted(glob.glob(f"/usr/lib/llvm-*/bin/{tool}"), reverse=True)), None)
+    if found is None:
+        pytest.skip(f"{tool} not found (Debian: llvm, pulled in by libclang-dev)")
+    return found
+
+
+@pytest.fixture(scope="session")
+def wine_bin(tmp_path_factory):
+    """A scratch folder with aerostat.exe and the test-only bcryptprimitives.dll, and Wine's env."""
+    if WINE is None:
+        pytest.skip("no wine (Debian: apt-get install wine, as root; scripts/test-all.sh does)")
+    if not EXE.exists():
+        pytest.skip(f"{EXE} not built (cargo build --release --target x86_64-pc-windows-gnu -p aerostat-master)")
+    if MINGW is None:
+        pytest.skip("no x86_64-w64-mingw32-gcc to build the Wine shim")
+    d = tmp_path_factory.mktemp("wine-bin")
+    shutil.copy(EXE, d / "aerostat.exe")
+    subprocess.run([MINGW, "-O2", "-shared", "-o", str(d / "bcryptprimitives.dll"),
+                    str(ROOT / "tests" / "wine" / "bcryptprimitives.c"), "-ladvapi32"], check=True)
+    env = dict(os.environ, WINEDEBUG="-all", WINEPREFIX=str(TARGET / "wine-prefix"))
+    return d, env
+
+
+def run_windows(wine_bin, args):
+    d, env = wine_bin
+    r = subprocess.run([WINE, str(d / "aerostat.exe"), *map(str, args)], capture_output=True, text=True,
+                       env=env, cwd=ROOT, timeout=600)
+    assert r.returncode == 0, f"aerostat.exe {' '.join(map(str, args))}: {r.stderr[-3000:]}"
+    return r
+
+
+def has_binary(fmu_path, platform):
+    with zipfile.ZipFile(fmu_path) as z:
+        return any(n.startswith(f"binaries/{platform}/") for n in z.namelist())
+
+
+def worst_relative(a, b, columns):
+    out = (0.0, "")
+    for c in columns:
+        x, y = np.asarray(a[c], dtype=float), np.asarray(b[c], dtype=float)
+        scale = max(float(np.max(np.abs(x))), 1e-300)
+        d = float(np.max(np.abs(x - y))) / scale if len(x) else 0.0
+        if d > out[0]:
+            out = (d, c)
+    return out
+
+
+@pytest.mark.parametrize("system", SYSTEMS)
+def test_win64_aerostat_exe_runs_the_system_as_linux(system, wine_bin, tmp_path, aerostat):
+    ssp = I.ssp_path(system)
+    with zipfile.ZipFile(ssp) as z:
+        fmus = [n for n in z.namelist() if n.endswith(".fmu")]
+        if not all(any(m.startswith("binaries/win64/") for m in zipfile.ZipFile(z.open(f)).namelist()) for f in fmus):
+            pytest.skip(f"{system}.ssp has FMUs without win64 binaries (cargo xtask package skipped win64)")
+    start, stop, h = I.WINDOWS[system]
+    args = ["run", ssp, "--start", start, "--stop", stop, "--step", h]
+    linux = tmp_path / "linux.csv"
+    windows = tmp_path / "windows.csv"
+    r = subprocess.run([str(aerostat), *map(str, args), "--output", str(linux)], capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 0, r.stderr
+    run_windows(wine_bin, [*args, "--output", windows])
+    a, b = I.read_csv(linux), I.read_csv(windows)
+    assert list(a) == list(b), "different columns"
+    assert len(a["time"]) == len(b["time"])
+    d, col = worst_relative(a, b, [c for c in a if c != "time"])
+    I.note("system", system, "aerostat.exe win64 (Wine)", "equal" if d == 0 else f"{d:.1e} ({col})")
+    print(f"\n{system}: win64 vs linux64 worst {d:.3e} ({col})")
+    assert d <= WIN64_TOL, (col, d)
+
+
+@pytest.mark.parametrize("fmu", FMUS)
+def test_win64_fmu_alone_reproduces_its_reference_csv(fmu, wine_bin, tmp_path):
+    if not has_binary(FMU_DIR / f"{fmu}.fmu", "win64"):
+        pytest.skip(f"{fmu}.fmu has no win64 binary")
+    path = next(ROOT.glob(f"fmus/*/{fmu}_ref.csv"))
+    ref = I.read_csv(path)
+    md = I.model_description(fmu)
+    de = md.defaultExperiment
+    start, stop, h = float(de.startTime), float(de.stopTime), float(de.stepSize)
+    interval = ref["time"][1] - ref["time"][0]
+    ssd = tmp_path / f"{fmu}.ssd"
+    ssd.write_text(
+        '<?xml version="1.0" encoding="UTF-8"?>\n<ssd:SystemStructureDescription '
+        'xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" version="1.0" name="r">'
+        f'<ssd:System name="R"><ssd:Elements><ssd:Component name="{fmu}" source="resources/{fmu}.fmu"/>'
+        "</ssd:Elements></ssd:System></ssd:SystemStructureDescription>\n")
+    out = tmp_path / "out.csv"
+    run_windows(wine_bin, ["run", ssd, "--fmu-dir", FMU_DIR, "--start", start, "--stop", stop, "--step", h,
+                           "--output-interval", interval, "--output", out])
+    got = {k.split(".", 1)[-1]: v for k, v in I.read_csv(out).items()}
+    assert len(got["time"]) == len(ref["time"])
+    d, col = worst_relative(ref, got, [c for c in ref if c != "time"])
+    I.note("fmu", fmu, "win64 (Wine)", "equal" if d == 0 else f"{d:.1e} ({col})")
+    print(f"\n{fmu}: win64 vs {fmu}_ref.csv worst {d:.3e} ({col})")
+    assert d <= WIN64_REFERENCE_TOL, (col, d)
+
+
+@pytest.mark.parametrize("fmu", FMUS)
+def test_darwin64_dylib_is_universal_exports_fmi2_and_links_only_system_libraries(fmu, tmp_path):
+    fmu_path = FMU_DIR / f"{fmu}.fmu"
+    if not has_binary(fmu_path, "darwin64"):
+        pytest.skip(f"{fmu}.fmu has no darwin64 binary (cargo xtask package skipped darwin64)")
+    with zipfile.ZipFile(fmu_path) as z:
+        names = z.namelist()
+        assert f"binaries/darwin64/{fmu}.dylib" in names, names
+        lib = tmp_path / f"{fmu}.dylib"
+        lib.write_bytes(z.read(f"binaries/darwin64/{fmu}.dylib"))
+    objdump, nm = llvm("llvm-objdump"), llvm("llvm-nm")
+    headers = subprocess.run([objdump, "--macho", "--universal-headers", str(lib)], capture_output=True, text=True, check=True).stdout
+    archs = set(re.findall(r"cputype CPU_TYPE_(\w+)", headers))
+    assert archs == {"X86_64", "ARM64"}, headers
+    problems = []
+    for arch in ("x86_64", "arm64"):
+        syms = subprocess.run([nm, "--extern-only", "--defined-only", f"--arch={arch}", str(lib)],
+                              capture_output=True, text=True, check=True).stdout
+        exported = {line.split()[-1].lstrip("_") for line in syms.splitlines() if line.strip()}
+        missing = [f for f in FMI2_CS_FUNCTIONS if f not in exported]
+        if missing:
+            problems.append(f"{arch}: missing exports {missing}")
+        used = subprocess.run([objdump, "--macho", "--dylibs-used", f"--arch={arch}", str(lib)],
+                              capture_output=True, text=True, check=True).stdout
+        libs = [line.split(" (")[0].strip() for line in used.splitlines()[1:] if line.strip()]
+        foreign = [l for l in libs if not DARWIN_SYSTEM_LIBS.match(l)]
+        if foreign:
+            problems.append(f"{arch}: links non-system libraries {foreign}")
+    I.note("fmu", fmu, "darwin64 (structure)", "; ".join(problems) if problems else "x86_64+arm64, fmi2* exported, system libs only")
+    assert not problems, problems
