@@ -1,13 +1,26 @@
 //! `aerostat` command line.
 
+mod info;
+mod validate;
+
 use aerostat_master::{run_with_summary, Algorithm, RunOptions};
 use anyhow::Result;
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, Parser, Subcommand};
 use std::path::PathBuf;
 use std::time::Instant;
 
+/// `aerostat study run` exits with this code when any case failed (its results are still written).
+const EXIT_CASES_FAILED: i32 = aerostat_master::study::cli::EXIT_CASES_FAILED;
+/// `aerostat validate` exits with this code when it has findings.
+const EXIT_FINDINGS: i32 = 2;
+
 #[derive(Parser)]
-#[command(name = "aerostat", version, about = "Co-simulation master for the solar-aerostat FMUs (FMI 2.0 CS, SSP 1.0)")]
+#[command(
+    name = "aerostat",
+    version = concat!(env!("CARGO_PKG_VERSION"), " (commit ", env!("AEROSTAT_COMMIT"), ")"),
+    about = "Co-simulation master for the solar-aerostat FMUs (FMI 2.0 CS, SSP 1.0)",
+    after_help = "Exit status: 0 success, 1 error, 2 `validate` found problems, 3 `study run` had failed cases."
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -17,18 +30,25 @@ struct Cli {
 enum Command {
     /// Run a system (.ssd with FMUs in --fmu-dir, or .ssp) and write a CSV of all outputs.
     Run {
+        /// System to run: an SSP archive (.ssp) or a system structure description (.ssd).
         system: PathBuf,
+        /// End time in seconds (default: the system's DefaultExperiment stopTime).
         #[arg(long)]
         stop: Option<f64>,
+        /// Start time in seconds (default: the system's DefaultExperiment startTime, else 0).
         #[arg(long)]
         start: Option<f64>,
+        /// Communication (macro) step in seconds.
         #[arg(long, default_value_t = 0.01)]
         step: f64,
+        /// Master algorithm: gauss-seidel (sequential, uses each output as soon as it is computed)
+        /// or jacobi (every component from the previous step's outputs).
         #[arg(long, default_value = "gauss-seidel")]
         algorithm: Algorithm,
-        /// Folder holding the FMUs an .ssd names (by file name).
+        /// Folder holding the FMUs an .ssd names (by file name); unused for an .ssp.
         #[arg(long, default_value = "target/fmu")]
         fmu_dir: PathBuf,
+        /// CSV file written with time and every output, one row per recorded step.
         #[arg(long, default_value = "results.csv")]
         output: PathBuf,
         /// Record every so many seconds (default: every step).
@@ -59,6 +79,7 @@ enum Command {
     },
     /// Plot columns of a CSV (e.g. a run's results) as a line chart, PNG or SVG.
     Plot {
+        /// CSV file with a header row (e.g. the output of `aerostat run`).
         csv: PathBuf,
         /// Column on the x axis.
         #[arg(long, default_value = "time")]
@@ -72,48 +93,110 @@ enum Command {
         /// Multiply every y by this (e.g. 57.29578 for radians as degrees).
         #[arg(long, default_value_t = 1.0)]
         y_scale: f64,
+        /// Chart title (default: none).
         #[arg(long, default_value = "")]
         title: String,
+        /// Label of the x axis (default: the --x column's name).
         #[arg(long)]
         xlabel: Option<String>,
+        /// Label of the y axis (default: none).
         #[arg(long, default_value = "")]
         ylabel: String,
         /// Legend names, one per --y (default: the column names).
         #[arg(long = "label")]
         labels: Vec<String>,
+        /// Image written: .png or .svg, by its extension.
         #[arg(long, short)]
         output: PathBuf,
     },
     /// Measure master overhead: steps a system without recording and prints ns per FMU step.
     Bench {
+        /// System to step: an .ssp or an .ssd (FMUs in --fmu-dir).
         system: PathBuf,
+        /// Communication (macro) step in seconds.
         #[arg(long, default_value_t = 0.01)]
         step: f64,
+        /// Number of macro steps per round.
         #[arg(long, default_value_t = 200_000)]
         steps: u64,
+        /// Master algorithm: gauss-seidel or jacobi.
         #[arg(long, default_value = "gauss-seidel")]
         algorithm: Algorithm,
+        /// Folder holding the FMUs an .ssd names (by file name).
         #[arg(long, default_value = "target/fmu")]
         fmu_dir: PathBuf,
         /// Alternating rounds of the master and the bare loop; the best of each is reported.
         #[arg(long, default_value_t = 5)]
         rounds: usize,
     },
+    /// Describe an .fmu (variables, default experiment, platforms), an .ssp/.ssd (components,
+    /// connections, parameter bindings) or a study file (.toml: factors, cases, metrics).
+    Info {
+        /// The file described: .fmu, .ssp, .ssd or a study file (.toml).
+        file: PathBuf,
+        /// Folder holding the FMUs an .ssd names (default: as `aerostat study run` finds them:
+        /// $AEROSTAT_FMU_DIR, else target/fmu); only used to list an .ssd's FMU files.
+        #[arg(long)]
+        fmu_dir: Option<PathBuf>,
+    },
+    /// Run the checks the master applies before a run, and list every problem found; exits with
+    /// status 2 when there is any.
+    Validate {
+        /// The file checked: .fmu, .ssp, .ssd or a study file (.toml).
+        file: PathBuf,
+        /// Folder holding the FMUs an .ssd names (default: $AEROSTAT_FMU_DIR, else target/fmu).
+        #[arg(long)]
+        fmu_dir: Option<PathBuf>,
+    },
+    /// Print a shell completion script on stdout, e.g. `aerostat completions bash > ~/.local/share/bash-completion/completions/aerostat`.
+    Completions {
+        /// Shell the script is for.
+        shell: clap_complete::Shell,
+    },
     /// Sweeps, Monte Carlo and searches described by a study file (see `aerostat study --help`).
     Study(aerostat_master::study::cli::StudyArgs),
 }
 
 fn main() {
-    if let Err(e) = real_main() {
-        eprintln!("aerostat: error: {e:#}");
-        std::process::exit(1);
+    match real_main() {
+        Ok(0) => {}
+        Ok(code) => std::process::exit(code),
+        Err(e) => {
+            eprintln!("aerostat: error: {e:#}");
+            std::process::exit(1);
+        }
     }
 }
 
-fn real_main() -> Result<()> {
+/// Runs the command; `Ok` carries the exit status.
+fn real_main() -> Result<i32> {
     aerostat_master::cleanup::install_signal_handlers();
     match Cli::parse().command {
-        Command::Study(args) => aerostat_master::study::cli::main(args),
+        Command::Study(args) => {
+            let outcome = aerostat_master::study::cli::main(args)?;
+            Ok(if outcome.failed_cases > 0 { EXIT_CASES_FAILED } else { 0 })
+        }
+        Command::Info { file, fmu_dir } => {
+            print!("{}", info::describe(&file, fmu_dir.as_deref())?);
+            Ok(0)
+        }
+        Command::Validate { file, fmu_dir } => {
+            let findings = validate::check(&file, fmu_dir.as_deref());
+            if findings.is_empty() {
+                println!("{}: no problems found", file.display());
+                Ok(0)
+            } else {
+                println!("{}: {} problem(s):", file.display(), findings.len());
+                for f in &findings {
+                    println!("  - {f}");
+                }
+                Ok(EXIT_FINDINGS)
+            }
+        }
+        Command::Completions { shell } => {
+            clap_complete::generate(shell, &mut Cli::command(), "aerostat", &mut std::io::stdout());
+            Ok(0)
+        }
         Command::Run {
             system,
             stop,
@@ -185,7 +268,7 @@ fn real_main() -> Result<()> {
                 t0.elapsed().as_secs_f64(),
                 output.display()
             );
-            Ok(())
+            Ok(0)
         }
         Command::Plot { csv, x, ys, x_scale, y_scale, title, xlabel, ylabel, labels, output } => {
             let (xs, yv) = aerostat_master::plot::read_columns(&csv, &x, &ys)?;
@@ -196,7 +279,7 @@ fn real_main() -> Result<()> {
             }
             aerostat_master::plot::save(&chart, &output)?;
             eprintln!("aerostat: wrote {}", output.display());
-            Ok(())
+            Ok(0)
         }
         Command::Bench { system, step, steps, algorithm, fmu_dir, rounds } => {
             let r = aerostat_master::bench::bench(&system, step, steps, algorithm, &fmu_dir, rounds)?;
@@ -227,7 +310,54 @@ fn real_main() -> Result<()> {
                 "writing one CSV row of {} outputs: {:.0} ns (with format!(\"{{x:?}}\") and the csv crate: {:.0} ns)",
                 r.columns, r.csv_row_ns, r.csv_fmt_row_ns
             );
-            Ok(())
+            Ok(0)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Cli;
+    use clap::CommandFactory;
+
+    /// Every argument of every subcommand, as `path: argument`, that has no help text.
+    fn undocumented(cmd: &clap::Command, path: &str, out: &mut Vec<String>) {
+        let path = format!("{path} {}", cmd.get_name());
+        for a in cmd.get_arguments() {
+            let id = a.get_id().as_str();
+            if matches!(id, "help" | "version") {
+                continue;
+            }
+            let help = a.get_help().map(|h| h.to_string()).unwrap_or_default();
+            if help.trim().is_empty() {
+                out.push(format!("{path}: {id}"));
+            }
+        }
+        for s in cmd.get_subcommands() {
+            if s.get_about().is_none() && s.get_name() != "help" {
+                out.push(format!("{path} {}: no about", s.get_name()));
+            }
+            undocumented(s, &path, out);
+        }
+    }
+
+    #[test]
+    fn every_argument_of_every_subcommand_has_help() {
+        let cmd = Cli::command();
+        cmd.clone().debug_assert();
+        let mut missing = Vec::new();
+        undocumented(&cmd, "", &mut missing);
+        assert!(missing.is_empty(), "arguments without help:\n{}", missing.join("\n"));
+    }
+
+    /// The walk sees the whole tree (so an empty `missing` above means something).
+    #[test]
+    fn the_walk_reaches_nested_study_arguments() {
+        let cmd = Cli::command();
+        let study = cmd.find_subcommand("study").expect("study");
+        let run = study.find_subcommand("run").expect("study run");
+        assert!(run.get_arguments().any(|a| a.get_id() == "dask"));
+        let plot = study.find_subcommand("plot").expect("study plot");
+        assert!(plot.get_arguments().any(|a| a.get_id() == "bins"));
     }
 }

@@ -26,7 +26,7 @@ use crate::component::{Model, ModelInterface};
 use crate::execution::Execution;
 use crate::fmu::{Fmi2Model, Fmu};
 use crate::ssp::{SystemDescription, SystemSource};
-use anyhow::{anyhow, bail, Context, Result};
+use anyhow::{anyhow, bail, Result};
 use model_description::{Causality, VarType};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -190,27 +190,43 @@ impl LoadedSystem {
     /// Reads the system at `path` (`.ssd` with FMUs in `opts.fmu_dir`, or `.ssp`), loads every
     /// FMU it names once and resolves its connections and parameters.
     pub fn load(path: &Path, opts: &RunOptions) -> Result<LoadedSystem> {
-        let (source, description) = SystemSource::open(path, &opts.fmu_dir)?;
+        let mut loaded = Self::load_unresolved(path, opts).map_err(|f| anyhow!("{}", f.join("\n")))?;
+        loaded.resolve()?;
+        Ok(loaded)
+    }
+
+    /// As [`Self::load`] without resolving connections and parameters (see
+    /// [`Self::check_structure`]); the error lists every FMU that could not be loaded.
+    pub fn load_unresolved(path: &Path, opts: &RunOptions) -> std::result::Result<LoadedSystem, Vec<String>> {
+        let (source, description) = SystemSource::open(path, &opts.fmu_dir).map_err(|e| vec![e.to_string()])?;
         let mut by_file: HashMap<PathBuf, usize> = HashMap::new();
         let mut models: Vec<Arc<dyn Model>> = Vec::new();
         let mut fmus = Vec::new();
         let mut components = Vec::new();
+        let mut failures = Vec::new();
         for c in &description.components {
             let file = source.resolve(&c.source);
             let model = match by_file.get(&file) {
                 Some(&m) => m,
-                None => {
-                    let fmu = Fmu::load(&file)
-                        .with_context(|| format!("{}: component {} (source {})", path.display(), c.name, c.source))?;
-                    models.push(Arc::new(Fmi2Model::new(fmu.clone())));
-                    fmus.push(Some(fmu));
-                    by_file.insert(file.clone(), models.len() - 1);
-                    models.len() - 1
-                }
+                None => match Fmu::load(&file) {
+                    Ok(fmu) => {
+                        models.push(Arc::new(Fmi2Model::new(fmu.clone())));
+                        fmus.push(Some(fmu));
+                        by_file.insert(file.clone(), models.len() - 1);
+                        models.len() - 1
+                    }
+                    Err(e) => {
+                        failures.push(format!("{}: component {} (source {}): {e}", path.display(), c.name, c.source));
+                        continue;
+                    }
+                },
             };
             components.push(ComponentDecl { name: c.name.clone(), model });
         }
-        let mut loaded = LoadedSystem {
+        if !failures.is_empty() {
+            return Err(failures);
+        }
+        Ok(LoadedSystem {
             path: path.to_path_buf(),
             source: Some(source),
             structure: SystemStructure {
@@ -223,9 +239,7 @@ impl LoadedSystem {
             description,
             models,
             fmus,
-        };
-        loaded.resolve()?;
-        Ok(loaded)
+        })
     }
 
     /// A system of models already in memory (e.g. in-process Rust models): `description` names
@@ -284,24 +298,37 @@ impl LoadedSystem {
     }
 
     fn resolve(&mut self) -> Result<()> {
+        let (connections, parameters, findings) = self.check_structure();
+        if !findings.is_empty() {
+            bail!("{}", findings.join("\n"));
+        }
+        self.structure.connections = connections;
+        self.structure.parameters = parameters;
+        Ok(())
+    }
+
+    /// Checks the description against the loaded models (unique component names, connectors,
+    /// connections, parameter bindings): the resolved connections and parameters, and every
+    /// problem found, each one message naming the file and the culprit.
+    pub fn check_structure(&self) -> (Vec<Connection>, Vec<ParameterValue>, Vec<String>) {
         let path = self.path.display().to_string();
+        let mut findings = Vec::new();
         let mut names = std::collections::HashSet::new();
         for c in &self.description.components {
             if !names.insert(c.name.as_str()) {
-                bail!("{path}: two components are named `{}` (component names must be unique)", c.name);
+                findings.push(format!("{path}: two components are named `{}` (component names must be unique)", c.name));
             }
         }
         for (ci, c) in self.description.components.iter().enumerate() {
             let iface = self.interface(ci);
             for k in &c.connectors {
-                let v = iface.variable(&k.name).ok_or_else(|| {
-                    anyhow!(
+                let Some(v) = iface.variable(&k.name) else {
+                    findings.push(format!(
                         "{path}: component {} declares connector `{}`, which {} has no variable of",
-                        c.name,
-                        k.name,
-                        iface.identifier
-                    )
-                })?;
+                        c.name, k.name, iface.identifier
+                    ));
+                    continue;
+                };
                 let kind_ok = match k.kind.as_str() {
                     "input" => v.causality == Causality::Input,
                     "output" => v.causality == Causality::Output,
@@ -310,23 +337,23 @@ impl LoadedSystem {
                     _ => false,
                 };
                 if !kind_ok {
-                    bail!(
+                    findings.push(format!(
                         "{path}: connector {}.{} is declared kind=\"{}\" but the FMU's variable has causality {}",
                         c.name,
                         k.name,
                         k.kind,
                         v.causality.as_str()
-                    );
+                    ));
                 }
                 if let Some(t) = &k.type_name {
                     let type_ok = t == v.var_type.as_str() || (t == "Enumeration" && v.var_type == VarType::Integer);
                     if !type_ok {
-                        bail!(
+                        findings.push(format!(
                             "{path}: connector {}.{} is declared {t} but the FMU's variable is {}",
                             c.name,
                             k.name,
                             v.var_type.as_str()
-                        );
+                        ));
                     }
                 }
             }
@@ -347,10 +374,19 @@ impl LoadedSystem {
                 }
                 Ok((ci, v.value_reference, v.var_type))
             };
-            let (from, from_vr, from_ty) = find(&conn.start_element, &conn.start_connector, Causality::Output)?;
-            let (to, to_vr, to_ty) = find(&conn.end_element, &conn.end_connector, Causality::Input)?;
+            let ends = (
+                find(&conn.start_element, &conn.start_connector, Causality::Output),
+                find(&conn.end_element, &conn.end_connector, Causality::Input),
+            );
+            let ((from, from_vr, from_ty), (to, to_vr, to_ty)) = match ends {
+                (Ok(a), Ok(b)) => (a, b),
+                (a, b) => {
+                    findings.extend(a.err().into_iter().chain(b.err()).map(|e| e.to_string()));
+                    continue;
+                }
+            };
             if from_ty != to_ty {
-                bail!(
+                findings.push(format!(
                     "{path}: connection {}.{} -> {}.{} joins a {} output to a {} input",
                     conn.start_element,
                     conn.start_connector,
@@ -358,31 +394,33 @@ impl LoadedSystem {
                     conn.end_connector,
                     from_ty.as_str(),
                     to_ty.as_str()
-                );
+                ));
+                continue;
             }
             if from_ty == VarType::String {
-                bail!(
+                findings.push(format!(
                     "{path}: connection {}.{}: String connections are not supported",
-                    conn.start_element,
-                    conn.start_connector
-                );
+                    conn.start_element, conn.start_connector
+                ));
+                continue;
             }
             if !fed.insert((to, to_vr)) {
-                bail!(
+                findings.push(format!(
                     "{path}: input {}.{} has more than one incoming connection (at most one is allowed)",
-                    conn.end_element,
-                    conn.end_connector
-                );
+                    conn.end_element, conn.end_connector
+                ));
+                continue;
             }
             connections.push(Connection { from, from_vr, to, to_vr, var_type: from_ty });
         }
         let mut parameters = Vec::new();
         for p in &self.description.parameters {
-            parameters.push(self.parameter(&p.name, &p.value).with_context(|| format!("{path}: parameter binding"))?);
+            match self.parameter(&p.name, &p.value) {
+                Ok(v) => parameters.push(v),
+                Err(e) => findings.push(format!("{path}: parameter binding: {e}")),
+            }
         }
-        self.structure.connections = connections;
-        self.structure.parameters = parameters;
-        Ok(())
+        (connections, parameters, findings)
     }
 
     /// Gauss-Seidel order: topological order of the connection graph without the edges that

@@ -6,6 +6,17 @@ use anyhow::Result;
 use clap::{Args, Subcommand};
 use std::path::PathBuf;
 
+/// `aerostat study run` exits with this status when any case of the results table failed (every
+/// result, failed or not, is still written).
+pub const EXIT_CASES_FAILED: i32 = 3;
+
+/// What a study subcommand leaves for the exit status.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct StudyOutcome {
+    /// Failed cases in the results table (`study run`); 0 for the other subcommands.
+    pub failed_cases: usize,
+}
+
 #[derive(Args, Debug)]
 pub struct StudyArgs {
     #[command(subcommand)]
@@ -15,12 +26,14 @@ pub struct StudyArgs {
 #[derive(Subcommand, Debug)]
 pub enum StudyCommand {
     /// Run a study file: every case, results appended to DIR/cases.csv as they finish.
+    /// Exits with status 3 when any case failed (every result is still written).
     Run {
+        /// Study file (TOML): system, factors, metrics (see README, Studies).
         study: PathBuf,
-        /// Results folder (default: `results/studies/<study name>`).
+        /// Results folder DIR (default: `results/studies/<study name>`).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Worker threads (embedded executor).
+        /// Worker threads running cases on this machine (ignored with --dask).
         #[arg(long, default_value_t = 1)]
         jobs: usize,
         /// Run only the cases missing from DIR or failed there.
@@ -29,10 +42,12 @@ pub enum StudyCommand {
         /// Start over in a DIR that already holds results.
         #[arg(long)]
         force: bool,
-        /// Run the cases on a Dask cluster (scheduler address, e.g. tcp://127.0.0.1:8786).
+        /// Run the cases on a Dask cluster: the scheduler's address, e.g. tcp://127.0.0.1:8786
+        /// (default: run on this machine). Needs a Python with `dask.distributed` ($AEROSTAT_PYTHON,
+        /// default python3) and the `aerostat` Python package importable on every worker.
         #[arg(long)]
         dask: Option<String>,
-        /// Stop after this many cases (the rest stay for --resume).
+        /// Stop after this many cases (default: run all; the rest stay for --resume).
         #[arg(long)]
         max_cases: Option<usize>,
         /// No progress bar.
@@ -40,11 +55,16 @@ pub enum StudyCommand {
         quiet: bool,
     },
     /// List the cases of a study (CSV on stdout) without running them.
-    Cases { study: PathBuf },
+    Cases {
+        /// Study file (TOML).
+        study: PathBuf,
+    },
     /// Worker process: read cases as JSON lines on stdin, write outcomes on stdout.
     Serve {
+        /// Study file (TOML) whose cases are run.
         study: PathBuf,
-        /// Use this system file instead of the study's (a copy shipped to the worker).
+        /// Use this system file instead of the study's (a copy shipped to the worker; default:
+        /// the study's `system.path`).
         #[arg(long)]
         system: Option<PathBuf>,
     },
@@ -52,7 +72,7 @@ pub enum StudyCommand {
     Plot(super::plot::PlotArgs),
 }
 
-pub fn main(args: StudyArgs) -> Result<()> {
+pub fn main(args: StudyArgs) -> Result<StudyOutcome> {
     match args.command {
         StudyCommand::Run { study, out, jobs, resume, force, dask, max_cases, quiet } => {
             let spec = StudySpec::from_file(&study)?;
@@ -67,9 +87,12 @@ pub fn main(args: StudyArgs) -> Result<()> {
             eprintln!("{}", summary(&spec, &r));
             eprintln!("aerostat: wrote {}", out.join(super::results::TABLE).display());
             if r.table.failed > 0 {
-                eprintln!("aerostat: {} of {} cases failed (see the error column)", r.table.failed, r.table.cases);
+                eprintln!(
+                    "aerostat: {} of {} cases failed (see the error column); exit status {EXIT_CASES_FAILED}",
+                    r.table.failed, r.table.cases
+                );
             }
-            Ok(())
+            Ok(StudyOutcome { failed_cases: r.table.failed })
         }
         StudyCommand::Cases { study } => {
             let spec = StudySpec::from_file(&study)?;
@@ -84,16 +107,20 @@ pub fn main(args: StudyArgs) -> Result<()> {
                 w.write_record(&r)?;
             }
             w.flush()?;
-            Ok(())
+            Ok(StudyOutcome::default())
         }
         StudyCommand::Serve { study, system } => {
             let mut spec = StudySpec::from_file(&study)?;
             if let Some(system) = system {
                 spec.system.path = std::path::absolute(system)?;
             }
-            serve(&spec)
+            serve(&spec)?;
+            Ok(StudyOutcome::default())
         }
-        StudyCommand::Plot(a) => super::plot::main(a),
+        StudyCommand::Plot(a) => {
+            super::plot::main(a)?;
+            Ok(StudyOutcome::default())
+        }
     }
 }
 

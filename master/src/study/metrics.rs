@@ -1,7 +1,8 @@
 //! Metrics of a case, computed from its outputs as they are produced (nothing is stored but the
 //! running state of each aggregation): `min`, `max`, `mean`, `initial`, `final`, `integral`,
 //! `argmin`, `argmax`, `time_above`, `time_below`, `time_where`, `first_time`, `last_time`, each
-//! optionally over a window (`from = t0`, `to = t1`, seconds), combined with arithmetic.
+//! optionally over a window (`from = t0`, `to = t1`, seconds: keywords of the call, or keys of the
+//! metric's table in the study file for all its aggregations), combined with arithmetic.
 //!
 //! Between two samples a signal is taken as linear (the trapezium rule for `integral` and
 //! `mean`; exact crossing times for `time_above`/`time_below` and for `first_time`/`last_time`
@@ -206,6 +207,19 @@ enum MExpr {
     Func(String, Vec<MExpr>),
 }
 
+/// A time window `[from, to]` in seconds; infinite ends are unbounded.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Window {
+    pub from: f64,
+    pub to: f64,
+}
+
+impl Default for Window {
+    fn default() -> Self {
+        Window { from: f64::NEG_INFINITY, to: f64::INFINITY }
+    }
+}
+
 /// The compiled metrics of a study: which columns they read and how to combine them.
 #[derive(Clone, Debug)]
 pub struct MetricSet {
@@ -227,6 +241,8 @@ struct Compiler<'a> {
     factors: &'a HashMap<String, f64>,
     needed: Vec<String>,
     aggs: Vec<Agg>,
+    /// Window of the metric being compiled: the default of its aggregations.
+    window: Window,
 }
 
 impl Compiler<'_> {
@@ -320,13 +336,16 @@ impl Compiler<'_> {
                 if args.len() != want {
                     bail!("{name}() takes {want} positional argument(s)");
                 }
-                let (mut from, mut to) = (f64::NEG_INFINITY, f64::INFINITY);
+                let (mut from, mut to) = (self.window.from, self.window.to);
                 for (k, v) in kwargs {
                     match k.as_str() {
                         "from" => from = self.constant(v)?,
                         "to" => to = self.constant(v)?,
                         _ => bail!("{name}(): unknown keyword `{k}` (from, to)"),
                     }
+                }
+                if from.is_nan() || to.is_nan() || from >= to {
+                    bail!("{name}(): the window from = {from} to = {to} s is empty (from must be before to)");
                 }
                 let mut crossing = None;
                 let signal = match (kind, name.as_str()) {
@@ -390,11 +409,28 @@ impl MetricSet {
     /// Compiles `(name, expression, unit)` metrics; `factors` are the case's factor values
     /// (usable as constants in expressions).
     pub fn compile(metrics: &[(String, String, String)], factors: &HashMap<String, f64>) -> Result<MetricSet> {
+        Self::compile_windowed(metrics, &vec![Window::default(); metrics.len()], factors)
+    }
+
+    /// As [`Self::compile`], each metric's aggregations over `windows[i]` unless they give
+    /// their own `from`/`to`.
+    pub fn compile_windowed(
+        metrics: &[(String, String, String)],
+        windows: &[Window],
+        factors: &HashMap<String, f64>,
+    ) -> Result<MetricSet> {
         let metric_index: HashMap<String, usize> = metrics.iter().enumerate().map(|(i, m)| (m.0.clone(), i)).collect();
-        let mut c = Compiler { metric_index: &metric_index, factors, needed: Vec::new(), aggs: Vec::new() };
+        let mut c = Compiler {
+            metric_index: &metric_index,
+            factors,
+            needed: Vec::new(),
+            aggs: Vec::new(),
+            window: Window::default(),
+        };
         let mut exprs = Vec::new();
         let mut deps = Vec::new();
-        for (name, text, _) in metrics {
+        for ((name, text, _), window) in metrics.iter().zip(windows) {
+            c.window = *window;
             let ast = parse(text).map_err(|e| anyhow!("metric `{name}`: {e}"))?;
             let mut d = Vec::new();
             exprs.push(c.metric(&ast, &mut d).map_err(|e| anyhow!("metric `{name}` = `{text}`: {e}"))?);
@@ -450,9 +486,10 @@ impl MetricSet {
                 (n, m.expr().to_string(), m.unit().to_string())
             })
             .collect();
+        let windows: Vec<Window> = spec.metrics.0.iter().map(|(_, m)| m.window()).collect();
         let factors: HashMap<String, f64> =
             spec.factors.iter().map(|f| f.name.clone()).zip(factor_values.iter().copied()).collect();
-        MetricSet::compile(&list, &factors)
+        MetricSet::compile_windowed(&list, &windows, &factors)
     }
 
     /// Binds the metrics to a run's columns (names without `time`).

@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 pub struct PlotArgs {
     /// A results table (results.csv) or the results folder holding it.
     pub results: PathBuf,
-    /// line | heatmap | hist | cdf | trace
+    /// Chart kind: line | heatmap | hist | cdf | trace.
     #[arg(long)]
     pub kind: String,
     /// Metric (or any numeric column) plotted.
@@ -24,14 +24,16 @@ pub struct PlotArgs {
     /// Second factor: one line per value (line) or the y axis (heatmap).
     #[arg(long)]
     pub by: Option<String>,
-    /// Histogram bins.
+    /// Number of histogram bins (hist only).
     #[arg(long, default_value_t = 30)]
     pub bins: usize,
     /// Multiply the metric by this (e.g. to change units).
     #[arg(long, default_value_t = 1.0)]
     pub scale: f64,
+    /// Chart title (default: none).
     #[arg(long, default_value = "")]
     pub title: String,
+    /// Image written: .png or .svg, by its extension.
     #[arg(long, short)]
     pub output: PathBuf,
 }

@@ -26,7 +26,8 @@ pub struct StudySpec {
     /// How the factor values are combined into cases.
     #[serde(default)]
     pub design: DesignSpec,
-    /// Metrics: `name = "expression"` or `name = { expr = "...", unit = "kWh" }`, in file order.
+    /// Metrics: `name = "expression"` or `name = { expr = "...", unit = "kWh", from = t0, to = t1 }`,
+    /// in file order.
     #[serde(default, deserialize_with = "ordered_metrics")]
     pub metrics: Metrics,
     #[serde(default)]
@@ -100,7 +101,7 @@ fn ordered_metrics<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Metrics, D:
     let t = toml::Table::deserialize(d)?;
     let mut out = Vec::new();
     for (k, v) in t {
-        let m: MetricSpec = v.try_into().map_err(|e| serde::de::Error::custom(format!("metric `{k}`: {e}")))?;
+        let m = MetricSpec::from_value(&k, v).map_err(serde::de::Error::custom)?;
         out.push((k, m));
     }
     Ok(Metrics(out))
@@ -110,32 +111,69 @@ fn default_algorithm() -> String {
     "gauss-seidel".into()
 }
 
-/// A metric: an expression, with its unit for the table's documentation.
-#[derive(Clone, Debug, Deserialize)]
-#[serde(untagged)]
-pub enum MetricSpec {
-    Expr(String),
-    Full {
-        expr: String,
-        #[serde(default)]
-        unit: String,
-        #[serde(default)]
-        description: String,
-    },
+/// A metric: an expression, its unit for the table's documentation, and an optional time
+/// window (s) applied to every aggregation of the expression that does not give its own.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct MetricSpec {
+    pub expr: String,
+    pub unit: String,
+    pub description: String,
+    /// Window start (s): `from = t0` of the metric's table.
+    pub from: Option<f64>,
+    /// Window end (s): `to = t1` of the metric's table.
+    pub to: Option<f64>,
+}
+
+/// The keys a metric's table may hold (`name = { expr = "...", ... }`).
+pub const METRIC_KEYS: &str = "expr, unit, description, from, to";
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MetricTable {
+    expr: String,
+    #[serde(default)]
+    unit: String,
+    #[serde(default)]
+    description: String,
+    #[serde(default)]
+    from: Option<f64>,
+    #[serde(default)]
+    to: Option<f64>,
 }
 
 impl MetricSpec {
-    pub fn expr(&self) -> &str {
-        match self {
-            MetricSpec::Expr(e) => e,
-            MetricSpec::Full { expr, .. } => expr,
+    /// Reads `name = "expression"` or `name = { expr = "...", unit = "...", from = t0, to = t1 }`,
+    /// refusing any other key with its name.
+    fn from_value(name: &str, v: toml::Value) -> Result<MetricSpec, String> {
+        match v {
+            toml::Value::String(expr) => Ok(MetricSpec { expr, ..Default::default() }),
+            toml::Value::Table(t) => {
+                if let Some(k) = t.keys().find(|k| !METRIC_KEYS.split(", ").any(|a| a == k.as_str())) {
+                    return Err(format!(
+                        "unknown key `{k}` in metric `{name}` (a metric's table takes {METRIC_KEYS}; a \
+                         window is `from = t0, to = t1` in seconds, or inside the expression, e.g. \
+                         mean(x, from = t0, to = t1))"
+                    ));
+                }
+                let m: MetricTable = toml::Value::Table(t).try_into().map_err(|e| format!("metric `{name}`: {e}"))?;
+                Ok(MetricSpec { expr: m.expr, unit: m.unit, description: m.description, from: m.from, to: m.to })
+            }
+            other => Err(format!(
+                "metric `{name}`: expected an expression (a string) or a table {{ expr = \"...\", unit = \"...\" }}, \
+                 found a {}",
+                other.type_str()
+            )),
         }
     }
+    pub fn expr(&self) -> &str {
+        &self.expr
+    }
     pub fn unit(&self) -> &str {
-        match self {
-            MetricSpec::Expr(_) => "",
-            MetricSpec::Full { unit, .. } => unit,
-        }
+        &self.unit
+    }
+    /// The metric's window, `[from, to]` in seconds (unbounded ends where not given).
+    pub fn window(&self) -> super::metrics::Window {
+        super::metrics::Window { from: self.from.unwrap_or(f64::NEG_INFINITY), to: self.to.unwrap_or(f64::INFINITY) }
     }
 }
 
@@ -343,6 +381,32 @@ fn default_max_eval() -> usize {
     200
 }
 
+/// Where a TOML error is, as `in [table]: ` (the table header above it, and the inline table it is
+/// written in, if any), so that an unknown key's message says where it was found.
+fn toml_error_place(text: &str, e: &toml::de::Error) -> String {
+    let Some(span) = e.span() else { return String::new() };
+    let at = span.start.min(text.len());
+    let before = &text[..at];
+    let line_start = before.rfind('\n').map(|i| i + 1).unwrap_or(0);
+    let header = before[..line_start]
+        .lines()
+        .rev()
+        .map(str::trim)
+        .find(|l| l.starts_with('['))
+        .map(|l| l.split('#').next().unwrap_or(l).trim().to_string());
+    let table = match header {
+        Some(h) => format!("table {h}"),
+        None => "the top level".to_string(),
+    };
+    // An inline table on the same line: `key = { ... }` before the error.
+    let this_line = &before[line_start..];
+    let inline = this_line.rfind('{').and_then(|b| this_line[..b].trim_end().strip_suffix('=')).map(|k| k.trim());
+    match inline {
+        Some(k) if !k.is_empty() => format!("in `{k} = {{ ... }}` of {table}: "),
+        _ => format!("in {table}: "),
+    }
+}
+
 impl StudySpec {
     pub fn from_file(path: &Path) -> Result<StudySpec> {
         let text = std::fs::read_to_string(path).with_context(|| format!("reading study file {}", path.display()))?;
@@ -356,7 +420,7 @@ impl StudySpec {
     }
 
     pub fn from_str(text: &str, base_dir: &Path) -> Result<StudySpec> {
-        let mut s: StudySpec = toml::from_str(text)?;
+        let mut s: StudySpec = toml::from_str(text).map_err(|e| anyhow::anyhow!("{}{e}", toml_error_place(text, &e)))?;
         s.base_dir = base_dir.to_path_buf();
         s.source_text = text.to_string();
         s.check()?;
@@ -390,9 +454,13 @@ impl StudySpec {
                 bail!("factor `{}`: say which variable it sets (`set = \"Component.variable\"`)", f.name);
             }
         }
-        for m in self.metrics.keys() {
+        for (m, spec) in &self.metrics.0 {
             if names.contains(m.as_str()) {
                 bail!("`{m}` is both a factor and a metric");
+            }
+            let w = spec.window();
+            if w.from.is_nan() || w.to.is_nan() || w.from >= w.to {
+                bail!("metric `{m}`: the window from = {} to = {} s is empty (from must be before to)", w.from, w.to);
             }
         }
         for g in &self.design.zip {
