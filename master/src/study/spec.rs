@@ -386,21 +386,23 @@ fn default_max_eval() -> usize {
 fn toml_error_place(text: &str, e: &toml::de::Error) -> String {
     let Some(span) = e.span() else { return String::new() };
     let at = span.start.min(text.len());
-    let before = &text[..at];
-    let line_start = before.rfind('\n').map(|i| i + 1).unwrap_or(0);
-    let header = before[..line_start]
+    let line_start = text[..at].rfind('\n').map(|i| i + 1).unwrap_or(0);
+    let line_end = text[at..].find('\n').map(|i| at + i).unwrap_or(text.len());
+    // The header of the error's line (a table's own error) or the last one above it.
+    let header = text[..line_end]
         .lines()
         .rev()
         .map(str::trim)
-        .find(|l| l.starts_with('['))
-        .map(|l| l.split('#').next().unwrap_or(l).trim().to_string());
+        .map(|l| l.split('#').next().unwrap_or(l).trim())
+        .find(|l| l.starts_with('[') && l.ends_with(']') && !l.contains(','))
+        .map(str::to_string);
     let table = match header {
         Some(h) => format!("table {h}"),
         None => "the top level".to_string(),
     };
-    // An inline table on the same line: `key = { ... }` before the error.
-    let this_line = &before[line_start..];
-    let inline = this_line.rfind('{').and_then(|b| this_line[..b].trim_end().strip_suffix('=')).map(|k| k.trim());
+    // An inline table on the same line: `key = { ... }` at or before the error.
+    let upto = &text[line_start..(at + 1).min(line_end).max(line_start)];
+    let inline = upto.rfind('{').and_then(|b| upto[..b].trim_end().strip_suffix('=')).map(|k| k.trim());
     match inline {
         Some(k) if !k.is_empty() => format!("in `{k} = {{ ... }}` of {table}: "),
         _ => format!("in {table}: "),
