@@ -8,7 +8,11 @@ text and the ``.ssp``'s bytes go to every worker once, as a worker plugin
 ``aerostat`` binary and this Python package must be found on the workers.
 
 Once the cluster is ready (and the study shipped) the bridge writes one line
-``{"ready": true, ...}`` before any outcome.
+``{"ready": true, ...}`` before any outcome. Before that, it checks what would otherwise make
+every case fail: that this Python has ``dask.distributed``, that the scheduler answers, and (a
+probe run once on every worker) that the workers can import the ``aerostat`` package and run
+the ``aerostat`` binary; a failed check is one line ``{"fatal": "what failed, what to do"}``
+and exit status 2.
 
 A worker that dies takes its running tasks with it; the scheduler gives them to another worker
 (Dask's own retry of lost tasks), so the study still completes with every case. A task that
@@ -24,9 +28,43 @@ import sys
 import threading
 import uuid
 
-from distributed import Client
 
-from aerostat.worker import ShippedStudy, run_case
+def fatal(message):
+    """Tells the driver what failed (one JSON line it reports as the error) and exits."""
+    sys.stdout.write(json.dumps({"fatal": message}) + "\n")
+    sys.stdout.flush()
+    sys.exit(2)
+
+
+def probe_workers(client, aerostat_binary):
+    """Runs a check on every worker: import aerostat.worker, find the aerostat binary. The probe
+    is a local function so that it is sent by value (a worker that cannot import this package
+    can still run it and say why)."""
+
+    def probe(binary):
+        import os as _os
+        import sys as _sys
+
+        try:
+            import aerostat.worker  # noqa: F401
+        except Exception as e:  # noqa: BLE001 - reported to the driver
+            return {"python": _sys.executable, "import": f"{type(e).__name__}: {e}"}
+        return {"python": _sys.executable, "import": None, "binary": _os.access(binary, _os.X_OK)}
+
+    answers = client.run(probe, aerostat_binary)
+    for worker, a in sorted(answers.items()):
+        if a["import"]:
+            fatal(
+                f"the Dask worker {worker} ({a['python']}) cannot import the `aerostat` Python package "
+                f"({a['import']}): install it on every worker (pip install the aerostat wheel, or put the "
+                f"project's python/ folder on the workers' PYTHONPATH) and start the workers again"
+            )
+        if not a["binary"]:
+            fatal(
+                f"the Dask worker {worker} cannot run the aerostat binary {aerostat_binary} (missing or not "
+                f"executable there): install it at the same path on every worker"
+            )
+    return len(answers)
 
 
 def main(argv=None):
@@ -36,9 +74,26 @@ def main(argv=None):
     ap.add_argument("--aerostat", required=True, help="aerostat binary (same path on every worker)")
     ap.add_argument("--ship", metavar="SYSTEM", help="send the study file and this .ssp to the workers")
     a = ap.parse_args(argv)
-    client = Client(a.scheduler, timeout="30s")
+    try:
+        from distributed import Client
+    except ImportError as e:
+        fatal(
+            f"no `dask.distributed` in the Python {sys.executable} ({type(e).__name__}: {e}): install it there "
+            f"(pip install 'dask[distributed]') or set AEROSTAT_PYTHON to a Python that has it"
+        )
+    try:
+        from aerostat.worker import ShippedStudy, run_case
+    except ImportError as e:
+        fatal(f"the driver's Python {sys.executable} cannot import aerostat.worker ({type(e).__name__}: {e})")
+    try:
+        client = Client(a.scheduler, timeout="30s")
+    except Exception as e:  # noqa: BLE001 - OSError, TimeoutError, bad address...
+        fatal(f"could not reach the Dask scheduler {a.scheduler} within 30 s ({type(e).__name__}: {e})")
+    workers = probe_workers(client, a.aerostat)
+    if workers == 0:
+        print("dask bridge: no workers yet; the cases wait for workers to join", file=sys.stderr)
     shipped = None
-    ready = {"ready": True, "workers": len(client.scheduler_info(n_workers=-1).get("workers", {}))}
+    ready = {"ready": True, "workers": workers}
     if a.ship:
         with open(a.study, encoding="utf-8") as f:
             text = f.read()

@@ -220,7 +220,9 @@ impl Dask {
             .stdin(std::process::Stdio::piped())
             .stdout(std::process::Stdio::piped())
             .spawn()
-            .with_context(|| format!("starting the Dask bridge with {py}"))?;
+            .with_context(|| {
+                format!("starting the Dask bridge with `{py}` (set AEROSTAT_PYTHON to a Python that has dask.distributed)")
+            })?;
         let stdin = child.stdin.take();
         let mut stdout = BufReader::new(child.stdout.take().expect("piped"));
         // The bridge says when it is connected (and the study shipped), before any case.
@@ -229,10 +231,18 @@ impl Dask {
             line.clear();
             if stdout.read_line(&mut line)? == 0 {
                 let status = child.wait().ok();
-                bail!("the Dask bridge could not reach the scheduler {scheduler} ({status:?})");
+                bail!(
+                    "the Dask bridge (`{py} -m aerostat.study_bridge`) ended before it was connected to {scheduler} \
+                     ({status:?}; its messages are above)"
+                );
             }
             match serde_json::from_str::<serde_json::Value>(line.trim()) {
                 Ok(v) if v.get("ready").is_some() => break,
+                // The bridge's own checks (dask.distributed, the scheduler, the workers' imports).
+                Ok(v) if v.get("fatal").is_some() => {
+                    let _ = child.wait();
+                    bail!("Dask: {}", v["fatal"].as_str().unwrap_or("the bridge failed"));
+                }
                 _ => eprintln!("dask bridge: {}", line.trim_end()),
             }
         }
