@@ -164,12 +164,7 @@ fn describe_system(file: &Path, fmu_dir: &Path) -> Result<String> {
     let (source, d) = SystemSource::open(file, fmu_dir)?;
     let mut s = String::new();
     writeln!(s, "System:           {} ({})", d.name, file.display())?;
-    writeln!(
-        s,
-        "Default experiment: start {} s, stop {} s",
-        opt(d.start_time),
-        opt(d.stop_time)
-    )?;
+    writeln!(s, "Default experiment: start {} s, stop {} s", opt(d.start_time), opt(d.stop_time))?;
     writeln!(s, "\nComponents ({}):", d.components.len())?;
     let rows: Vec<Vec<String>> = d
         .components
@@ -177,7 +172,9 @@ fn describe_system(file: &Path, fmu_dir: &Path) -> Result<String> {
         .map(|c| {
             let path = source.resolve(&c.source);
             let model = match read_fmu(&path) {
-                Ok((md, platforms, _)) => format!("{} (FMI {}; {})", md.model_name, md.fmi_version, platforms.join(", ")),
+                Ok((md, platforms, _)) => {
+                    format!("{} (FMI {}; {})", md.model_name, md.fmi_version, platforms.join(", "))
+                }
                 Err(_) => format!("not found ({})", path.display()),
             };
             vec![c.name.clone(), c.source.clone(), c.connectors.len().to_string(), model]
@@ -277,12 +274,7 @@ fn describe_study(file: &Path) -> Result<String> {
         writeln!(s, "Zipped:           {:?}", d.zip)?;
     }
     if let Some(n) = d.samples {
-        writeln!(
-            s,
-            "Random draws:     {n} ({}, seed {})",
-            d.sampling.as_deref().unwrap_or("random"),
-            d.seed
-        )?;
+        writeln!(s, "Random draws:     {n} ({}, seed {})", d.sampling.as_deref().unwrap_or("random"), d.seed)?;
     }
     match &spec.search {
         Some(x) => {

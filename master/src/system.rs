@@ -316,7 +316,8 @@ impl LoadedSystem {
         let mut names = std::collections::HashSet::new();
         for c in &self.description.components {
             if !names.insert(c.name.as_str()) {
-                findings.push(format!("{path}: two components are named `{}` (component names must be unique)", c.name));
+                findings
+                    .push(format!("{path}: two components are named `{}` (component names must be unique)", c.name));
             }
         }
         for (ci, c) in self.description.components.iter().enumerate() {

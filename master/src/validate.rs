@@ -31,7 +31,9 @@ fn check_fmu(file: &Path) -> Vec<String> {
         findings.push(format!("{}: fmiVersion is {}, the master runs FMI 2.0", file.display(), md.fmi_version));
     }
     match &md.cs_model_identifier {
-        None => findings.push(format!("{}: no <CoSimulation>: the master runs co-simulation FMUs only", file.display())),
+        None => {
+            findings.push(format!("{}: no <CoSimulation>: the master runs co-simulation FMUs only", file.display()))
+        }
         Some(id) => {
             let so = format!("binaries/{PLATFORM}/{id}.so");
             if !entries.contains(&so) {
@@ -76,10 +78,7 @@ fn check_study(file: &Path) -> Vec<String> {
     // A case to check the settings and metrics with: the first enumerated one, else (a search)
     // every factor at its initial value or the middle of its bounds.
     let values: Vec<f64> = if spec.search.is_some() {
-        spec.factors
-            .iter()
-            .map(|f| f.initial.or(f.bounds.map(|[lo, hi]| 0.5 * (lo + hi))).unwrap_or(0.0))
-            .collect()
+        spec.factors.iter().map(|f| f.initial.or(f.bounds.map(|[lo, hi]| 0.5 * (lo + hi))).unwrap_or(0.0)).collect()
     } else {
         match aerostat_master::study::generate(&spec) {
             Ok(c) if !c.is_empty() => c[0].values.clone(),
@@ -118,7 +117,8 @@ fn check_study(file: &Path) -> Vec<String> {
     let components: Vec<&str> = loaded.structure.components.iter().map(|c| c.name.as_str()).collect();
     for c in spec.system.component_steps.keys() {
         if !components.contains(&c.as_str()) {
-            findings.push(format!("system.component_steps: no component `{c}` (components: {})", components.join(", ")));
+            findings
+                .push(format!("system.component_steps: no component `{c}` (components: {})", components.join(", ")));
         }
     }
     // Outputs the metrics and time series read.

@@ -32,10 +32,8 @@ fn text(o: &Output) -> String {
 /// A study file in a temporary folder whose system is examples/solar-midsummer.ssd.
 fn study_file(dir: &Path, body: &str) -> PathBuf {
     let system = root().join("examples/solar-midsummer.ssd");
-    let head = format!(
-        "[system]\npath = {:?}\nstart = 39600.0\nstop = 46800.0\nstep = 60.0\n\n",
-        system.to_str().unwrap()
-    );
+    let head =
+        format!("[system]\npath = {:?}\nstart = 39600.0\nstop = 46800.0\nstep = 60.0\n\n", system.to_str().unwrap());
     let p = dir.join("study.toml");
     std::fs::write(&p, format!("{head}{body}")).unwrap();
     p
@@ -163,19 +161,24 @@ fn unknown_keys_are_refused_in_every_table_with_the_key_and_the_table() {
         }
     }
     // The same files without the unknown key are accepted (the refusals above are about the key).
-    let (code, out) = cases(&format!("{FACTOR}[metrics]\nx = {{ expr = \"mean(SolarArray.total_power)\", from = 60.0 }}\n"));
+    let (code, out) =
+        cases(&format!("{FACTOR}[metrics]\nx = {{ expr = \"mean(SolarArray.total_power)\", from = 60.0 }}\n"));
     assert_eq!(code, Some(0), "{out}");
     assert_eq!(out.lines().count(), 3, "{out}");
 }
 
 #[test]
 fn an_empty_metric_window_is_refused() {
-    let (code, out) = cases(&format!("{FACTOR}[metrics]\nx = {{ expr = \"mean(SolarArray.total_power)\", from = 150, to = 60 }}\n"));
+    let (code, out) =
+        cases(&format!("{FACTOR}[metrics]\nx = {{ expr = \"mean(SolarArray.total_power)\", from = 150, to = 60 }}\n"));
     assert_eq!(code, Some(1), "{out}");
     assert!(out.contains("metric `x`") && out.contains("from = 150 to = 60"), "{out}");
     // Inside the expression: found when the metrics are compiled (validate, or each case of a run).
     let dir = tempfile::tempdir().unwrap();
-    let p = study_file(dir.path(), &format!("{FACTOR}[metrics]\nx = \"mean(SolarArray.total_power, from = 150, to = 60)\"\n"));
+    let p = study_file(
+        dir.path(),
+        &format!("{FACTOR}[metrics]\nx = \"mean(SolarArray.total_power, from = 150, to = 60)\"\n"),
+    );
     let o = aerostat(&["validate", p.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
     assert!(text(&o).contains("mean(): the window from = 150 to = 60 s is empty"), "{}", text(&o));
@@ -215,12 +218,16 @@ fn info_of_an_fmu_shows_the_variable_rows_of_its_model_description() {
     // The XML read here by plain text search, not by the master's parser.
     let mut xml = String::new();
     let f = std::fs::File::open(&fmu).unwrap();
-    std::io::Read::read_to_string(&mut zip::ZipArchive::new(f).unwrap().by_name("modelDescription.xml").unwrap(), &mut xml)
-        .unwrap();
+    std::io::Read::read_to_string(
+        &mut zip::ZipArchive::new(f).unwrap().by_name("modelDescription.xml").unwrap(),
+        &mut xml,
+    )
+    .unwrap();
     let at = xml.find("name=\"n_elements\"").expect("n_elements in the XML");
     let sv = &xml[xml[..at].rfind("<ScalarVariable").unwrap()..];
     let typed = &sv[sv.find("<Integer").expect("n_elements is an Integer")..];
-    let (start, min, max) = (xml_attr(typed, "start").unwrap(), xml_attr(typed, "min").unwrap(), xml_attr(typed, "max").unwrap());
+    let (start, min, max) =
+        (xml_attr(typed, "start").unwrap(), xml_attr(typed, "min").unwrap(), xml_attr(typed, "max").unwrap());
     let row: Vec<&str> = out
         .lines()
         .map(str::split_whitespace)
@@ -234,7 +241,12 @@ fn info_of_an_fmu_shows_the_variable_rows_of_its_model_description() {
     assert_eq!((start.as_str(), min.as_str(), max.as_str()), ("1000", "20", "1200"));
     let count = xml.matches("<ScalarVariable").count();
     assert!(out.contains(&format!("Variables ({count}):")), "{out}");
-    for needle in ["Model name:       Thermal", "FMI version:      2.0", "Platforms:        linux64", "Default experiment: start 0 s"] {
+    for needle in [
+        "Model name:       Thermal",
+        "FMI version:      2.0",
+        "Platforms:        linux64",
+        "Default experiment: start 0 s",
+    ] {
         assert!(out.contains(needle), "`{needle}` missing from:\n{out}");
     }
 }
@@ -297,12 +309,23 @@ fn validate_lists_every_fault_of_a_system_and_passes_a_good_one() {
     let o = aerostat(&["validate", bp.to_str().unwrap(), "--fmu-dir", fd.to_str().unwrap()]);
     let out = text(&o);
     assert_eq!(o.status.code(), Some(2), "{out}");
-    for needle in ["3 problem(s)", "initial_anglex", "no variable `volts`", "ElevationDrive.current is declared kind=\"input\""] {
+    for needle in
+        ["3 problem(s)", "initial_anglex", "no variable `volts`", "ElevationDrive.current is declared kind=\"input\""]
+    {
         assert!(out.contains(needle), "`{needle}` missing from:\n{out}");
     }
     // A run refuses the same file, and names every fault too.
     let csv = dir.path().join("out.csv");
-    let o = aerostat(&["run", bp.to_str().unwrap(), "--fmu-dir", fd.to_str().unwrap(), "--stop", "1", "--output", csv.to_str().unwrap()]);
+    let o = aerostat(&[
+        "run",
+        bp.to_str().unwrap(),
+        "--fmu-dir",
+        fd.to_str().unwrap(),
+        "--stop",
+        "1",
+        "--output",
+        csv.to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(1));
     assert!(text(&o).contains("initial_anglex") && text(&o).contains("volts"), "{}", text(&o));
 }

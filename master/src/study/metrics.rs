@@ -630,6 +630,38 @@ mod tests {
     }
 
     #[test]
+    fn a_metric_window_applies_to_every_aggregation_without_its_own() {
+        // x = t on [0, 10], 7 samples: windows cut between samples.
+        let list: Vec<(String, String, String)> = [
+            ("w", "integral(A.x)"),
+            ("m", "mean(A.x) * 2"),
+            ("own", "integral(A.x, from = 0) + max(A.x)"),
+            ("none", "integral(A.x)"),
+        ]
+        .iter()
+        .map(|(a, b)| (a.to_string(), b.to_string(), String::new()))
+        .collect();
+        let w = Window { from: 2.0, to: 4.5 };
+        let windows = [w, w, w, Window::default()];
+        let mut m = MetricSet::compile_windowed(&list, &windows, &HashMap::new()).unwrap();
+        m.bind(&["A.x".to_string()]).unwrap();
+        for i in 0..=7 {
+            let t = 10.0 * i as f64 / 7.0;
+            m.sample(t, &[t]);
+        }
+        let v = m.values();
+        // ∫_2^4.5 t dt = 8.125; the mean over the window is (2 + 4.5) / 2.
+        assert!((v[0] - 8.125).abs() < 1e-12, "{v:?}");
+        assert!((v[1] - 6.5).abs() < 1e-12, "{v:?}");
+        // from = 0 in the call wins over the window's 2 (∫_0^4.5 t dt = 10.125); max keeps the
+        // window: the largest sample inside [2, 4.5] is 30/7.
+        assert!((v[2] - (10.125 + 30.0 / 7.0)).abs() < 1e-12, "{v:?}");
+        assert!((v[3] - 50.0).abs() < 1e-12, "{v:?}");
+        let empty = MetricSet::compile_windowed(&list[..1], &[Window { from: 5.0, to: 5.0 }], &HashMap::new());
+        assert!(empty.unwrap_err().to_string().contains("is empty"));
+    }
+
+    #[test]
     fn time_above_below_and_first_time_interpolate_crossings() {
         // x = sin t on [0, 2π]: above 0.5 for t in (π/6, 5π/6): 2π/3; linear pieces make the
         // error O(h²).

@@ -221,7 +221,9 @@ impl Dask {
             .stdout(std::process::Stdio::piped())
             .spawn()
             .with_context(|| {
-                format!("starting the Dask bridge with `{py}` (set AEROSTAT_PYTHON to a Python that has dask.distributed)")
+                format!(
+                    "starting the Dask bridge with `{py}` (set AEROSTAT_PYTHON to a Python that has dask.distributed)"
+                )
             })?;
         let stdin = child.stdin.take();
         let mut stdout = BufReader::new(child.stdout.take().expect("piped"));

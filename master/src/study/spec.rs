@@ -422,7 +422,8 @@ impl StudySpec {
     }
 
     pub fn from_str(text: &str, base_dir: &Path) -> Result<StudySpec> {
-        let mut s: StudySpec = toml::from_str(text).map_err(|e| anyhow::anyhow!("{}{e}", toml_error_place(text, &e)))?;
+        let mut s: StudySpec =
+            toml::from_str(text).map_err(|e| anyhow::anyhow!("{}{e}", toml_error_place(text, &e)))?;
         s.base_dir = base_dir.to_path_buf();
         s.source_text = text.to_string();
         s.check()?;
