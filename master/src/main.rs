@@ -67,7 +67,8 @@ enum Command {
         /// Step components in parallel threads (Jacobi only).
         #[arg(long, default_value_t = 1)]
         threads: usize,
-        /// Print min/max/final of every output at the end; with a path, also write it as markdown.
+        /// Print min/max/final of every output at the end; with a path, also write it as markdown
+        /// (default: no summary).
         #[arg(long, num_args = 0..=1, default_missing_value = "")]
         summary: Option<String>,
         /// Measure each component's step time and print the table at the end.
@@ -331,6 +332,15 @@ mod tests {
             let help = a.get_help().map(|h| h.to_string()).unwrap_or_default();
             if help.trim().is_empty() {
                 out.push(format!("{path}: {id}"));
+            }
+            // An optional value without a default clap can show must say what happens without it.
+            let optional_value = a.get_action().takes_values()
+                && !a.is_required_set()
+                && !a.is_positional()
+                && a.get_default_values().is_empty()
+                && !matches!(a.get_action(), clap::ArgAction::Append);
+            if optional_value && !help.contains("default") {
+                out.push(format!("{path}: {id} (optional, its help does not say the default)"));
             }
         }
         for s in cmd.get_subcommands() {

@@ -428,3 +428,33 @@ fn version_names_the_commit_it_was_built_from() {
         _ => assert!(v.contains("(commit unknown)"), "{v}"),
     }
 }
+
+/// The issue's own example: the elevation step's mean pointing error from 60 s to 150 s, against
+/// the whole run's (the window used to be ignored, giving the second for the first).
+#[test]
+fn the_issue_window_example_gives_the_windowed_mean() {
+    let dir = tempfile::tempdir().unwrap();
+    let system = root().join("examples/elevation-step.ssd");
+    let study = dir.path().join("study.toml");
+    std::fs::write(
+        &study,
+        format!(
+            "[system]\npath = {:?}\nstart = 0.0\nstop = 150.0\nstep = 0.01\n[metrics]\n\
+             windowed = {{ expr = \"mean(abs(Controller.elevation_error_deg))\", from = 60.0, to = 150.0 }}\n\
+             inside = \"mean(abs(Controller.elevation_error_deg), from = 60, to = 150)\"\n\
+             whole = \"mean(abs(Controller.elevation_error_deg))\"\n",
+            system.to_str().unwrap()
+        ),
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    let o = aerostat(&["study", "run", study.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let (h, rows) = results(&out);
+    let (w, i, whole) =
+        (column(&h, &rows, "windowed")[0], column(&h, &rows, "inside")[0], column(&h, &rows, "whole")[0]);
+    assert_eq!(w, i);
+    // The 90° step has settled by 60 s: under a degree after it, tens of degrees over the run.
+    assert!(w > 0.0 && w < 1.0, "windowed {w}");
+    assert!(whole > 20.0 * w, "whole {whole} vs windowed {w}");
+}

@@ -18,10 +18,11 @@ pub struct PlotArgs {
     /// Metric (or any numeric column) plotted.
     #[arg(long)]
     pub metric: String,
-    /// Factor on the x axis (line, heatmap).
+    /// Factor on the x axis (line, heatmap: required there; no default).
     #[arg(long)]
     pub x: Option<String>,
-    /// Second factor: one line per value (line) or the y axis (heatmap).
+    /// Second factor: one line per value (line; default: a single line) or the y axis (heatmap,
+    /// required there).
     #[arg(long)]
     pub by: Option<String>,
     /// Number of histogram bins (hist only).
