@@ -386,6 +386,9 @@ fn default_max_eval() -> usize {
 fn toml_error_place(text: &str, e: &toml::de::Error) -> String {
     let Some(span) = e.span() else { return String::new() };
     let at = span.start.min(text.len());
+    if !text.is_char_boundary(at) {
+        return String::new();
+    }
     let line_start = text[..at].rfind('\n').map(|i| i + 1).unwrap_or(0);
     let line_end = text[at..].find('\n').map(|i| at + i).unwrap_or(text.len());
     // The header of the error's line (a table's own error) or the last one above it.
@@ -394,14 +397,16 @@ fn toml_error_place(text: &str, e: &toml::de::Error) -> String {
         .rev()
         .map(str::trim)
         .map(|l| l.split('#').next().unwrap_or(l).trim())
-        .find(|l| l.starts_with('[') && l.ends_with(']') && !l.contains(','))
+        // (not a line of a multi-line array such as `["a", "b"]`)
+        .find(|l| l.starts_with('[') && l.ends_with(']') && !l.contains(',') && !l.contains('"'))
         .map(str::to_string);
     let table = match header {
         Some(h) => format!("table {h}"),
         None => "the top level".to_string(),
     };
     // An inline table on the same line: `key = { ... }` at or before the error.
-    let upto = &text[line_start..(at + 1).min(line_end).max(line_start)];
+    let next = at + text[at..].chars().next().map_or(0, char::len_utf8);
+    let upto = &text[line_start..next.min(line_end).max(line_start)];
     let inline = upto.rfind('{').and_then(|b| upto[..b].trim_end().strip_suffix('=')).map(|k| k.trim());
     match inline {
         Some(k) if !k.is_empty() => format!("in `{k} = {{ ... }}` of {table}: "),
@@ -514,5 +519,34 @@ impl StudySpec {
     /// Metric names in column order (the file's).
     pub fn metric_names(&self) -> Vec<String> {
         self.metrics.keys().cloned().collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn err(text: &str) -> String {
+        format!("{:#}", StudySpec::from_str(text, Path::new(".")).unwrap_err())
+    }
+
+    #[test]
+    fn errors_name_the_table_they_are_in() {
+        let sys = "[system]\npath = \"a.ssd\"\nstep = 1.0\n";
+        let e = err(&format!("{sys}[design]\n\"°\" = 1\n"));
+        assert!(e.contains("in table [design]") && e.contains("unknown field `°`"), "{e}");
+        let e = err(&format!(
+            "{sys}[[factor]]\nname = \"A.x\"\ndistribution = {{ kind = \"normal\", mean = 0, std = 1, sd = 2 }}\n"
+        ));
+        assert!(e.contains("in `distribution = { ... }` of table [[factor]]") && e.contains("`sd`"), "{e}");
+        let e = err(&format!("x = 1\n{sys}"));
+        assert!(e.contains("in the top level") && e.contains("`x`"), "{e}");
+        // A multi-line array's lines are not table headers.
+        let e = err(&format!("{sys}[design]\nzip = [\n  [\"a\"]\n]\nsamplez = 3\n"));
+        assert!(e.contains("in table [design]") && e.contains("`samplez`"), "{e}");
+        let e = err(&format!("{sys}[metrics]\nm = {{ expr = \"max(A.x)\", window = [0, 1] }}\n"));
+        assert!(e.contains("in table [metrics]") && e.contains("unknown key `window` in metric `m`"), "{e}");
+        let e = err(&format!("{sys}[metrics]\nm = 3\n"));
+        assert!(e.contains("metric `m`: expected an expression (a string) or a table"), "{e}");
     }
 }
