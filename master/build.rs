@@ -15,8 +15,22 @@ fn git(args: &[&str]) -> Option<String> {
     (!s.is_empty()).then_some(s)
 }
 
+/// Whether the repository git finds is this project's (a tarball unpacked inside some other
+/// repository must not take that repository's commit).
+fn in_own_repository() -> bool {
+    let (Some(top), Ok(dir)) = (git(&["rev-parse", "--show-toplevel"]), std::env::var("CARGO_MANIFEST_DIR")) else {
+        return false;
+    };
+    let workspace = Path::new(&dir).parent().map(Path::to_path_buf);
+    match (std::fs::canonicalize(top), workspace.and_then(|w| std::fs::canonicalize(w).ok())) {
+        (Ok(a), Some(b)) => a == b,
+        _ => false,
+    }
+}
+
 fn main() {
-    let commit = git(&["rev-parse", "--short", "HEAD"]).unwrap_or_else(|| "unknown".into());
+    let commit = if in_own_repository() { git(&["rev-parse", "--short", "HEAD"]) } else { None }
+        .unwrap_or_else(|| "unknown".into());
     println!("cargo:rustc-env=AEROSTAT_COMMIT={commit}");
     println!("cargo:rerun-if-changed=build.rs");
     // Rebuild the stamp when HEAD moves: HEAD itself (a checkout), the branch it names (a
