@@ -26,7 +26,8 @@ pub struct StudySpec {
     /// How the factor values are combined into cases.
     #[serde(default)]
     pub design: DesignSpec,
-    /// Metrics: `name = "expression"` or `name = { expr = "...", unit = "kWh" }`, in file order.
+    /// Metrics: `name = "expression"` or `name = { expr = "...", unit = "kWh", from = t0, to = t1 }`,
+    /// in file order.
     #[serde(default, deserialize_with = "ordered_metrics")]
     pub metrics: Metrics,
     #[serde(default)]
@@ -100,7 +101,7 @@ fn ordered_metrics<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Metrics, D:
     let t = toml::Table::deserialize(d)?;
     let mut out = Vec::new();
     for (k, v) in t {
-        let m: MetricSpec = v.try_into().map_err(|e| serde::de::Error::custom(format!("metric `{k}`: {e}")))?;
+        let m = MetricSpec::from_value(&k, v).map_err(serde::de::Error::custom)?;
         out.push((k, m));
     }
     Ok(Metrics(out))
@@ -110,32 +111,69 @@ fn default_algorithm() -> String {
     "gauss-seidel".into()
 }
 
-/// A metric: an expression, with its unit for the table's documentation.
-#[derive(Clone, Debug, Deserialize)]
-#[serde(untagged)]
-pub enum MetricSpec {
-    Expr(String),
-    Full {
-        expr: String,
-        #[serde(default)]
-        unit: String,
-        #[serde(default)]
-        description: String,
-    },
+/// A metric: an expression, its unit for the table's documentation, and an optional time
+/// window (s) applied to every aggregation of the expression that does not give its own.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct MetricSpec {
+    pub expr: String,
+    pub unit: String,
+    pub description: String,
+    /// Window start (s): `from = t0` of the metric's table.
+    pub from: Option<f64>,
+    /// Window end (s): `to = t1` of the metric's table.
+    pub to: Option<f64>,
+}
+
+/// The keys a metric's table may hold (`name = { expr = "...", ... }`).
+pub const METRIC_KEYS: &str = "expr, unit, description, from, to";
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MetricTable {
+    expr: String,
+    #[serde(default)]
+    unit: String,
+    #[serde(default)]
+    description: String,
+    #[serde(default)]
+    from: Option<f64>,
+    #[serde(default)]
+    to: Option<f64>,
 }
 
 impl MetricSpec {
-    pub fn expr(&self) -> &str {
-        match self {
-            MetricSpec::Expr(e) => e,
-            MetricSpec::Full { expr, .. } => expr,
+    /// Reads `name = "expression"` or `name = { expr = "...", unit = "...", from = t0, to = t1 }`,
+    /// refusing any other key with its name.
+    fn from_value(name: &str, v: toml::Value) -> Result<MetricSpec, String> {
+        match v {
+            toml::Value::String(expr) => Ok(MetricSpec { expr, ..Default::default() }),
+            toml::Value::Table(t) => {
+                if let Some(k) = t.keys().find(|k| !METRIC_KEYS.split(", ").any(|a| a == k.as_str())) {
+                    return Err(format!(
+                        "unknown key `{k}` in metric `{name}` (a metric's table takes {METRIC_KEYS}; a \
+                         window is `from = t0, to = t1` in seconds, or inside the expression, e.g. \
+                         mean(x, from = t0, to = t1))"
+                    ));
+                }
+                let m: MetricTable = toml::Value::Table(t).try_into().map_err(|e| format!("metric `{name}`: {e}"))?;
+                Ok(MetricSpec { expr: m.expr, unit: m.unit, description: m.description, from: m.from, to: m.to })
+            }
+            other => Err(format!(
+                "metric `{name}`: expected an expression (a string) or a table {{ expr = \"...\", unit = \"...\" }}, \
+                 found a {}",
+                other.type_str()
+            )),
         }
     }
+    pub fn expr(&self) -> &str {
+        &self.expr
+    }
     pub fn unit(&self) -> &str {
-        match self {
-            MetricSpec::Expr(_) => "",
-            MetricSpec::Full { unit, .. } => unit,
-        }
+        &self.unit
+    }
+    /// The metric's window, `[from, to]` in seconds (unbounded ends where not given).
+    pub fn window(&self) -> super::metrics::Window {
+        super::metrics::Window { from: self.from.unwrap_or(f64::NEG_INFINITY), to: self.to.unwrap_or(f64::INFINITY) }
     }
 }
 
@@ -343,6 +381,39 @@ fn default_max_eval() -> usize {
     200
 }
 
+/// Where a TOML error is, as `in [table]: ` (the table header above it, and the inline table it is
+/// written in, if any), so that an unknown key's message says where it was found.
+fn toml_error_place(text: &str, e: &toml::de::Error) -> String {
+    let Some(span) = e.span() else { return String::new() };
+    let at = span.start.min(text.len());
+    if !text.is_char_boundary(at) {
+        return String::new();
+    }
+    let line_start = text[..at].rfind('\n').map(|i| i + 1).unwrap_or(0);
+    let line_end = text[at..].find('\n').map(|i| at + i).unwrap_or(text.len());
+    // The header of the error's line (a table's own error) or the last one above it.
+    let header = text[..line_end]
+        .lines()
+        .rev()
+        .map(str::trim)
+        .map(|l| l.split('#').next().unwrap_or(l).trim())
+        // (not a line of a multi-line array such as `["a", "b"]`)
+        .find(|l| l.starts_with('[') && l.ends_with(']') && !l.contains(',') && !l.contains('"'))
+        .map(str::to_string);
+    let table = match header {
+        Some(h) => format!("table {h}"),
+        None => "the top level".to_string(),
+    };
+    // An inline table on the same line: `key = { ... }` at or before the error.
+    let next = at + text[at..].chars().next().map_or(0, char::len_utf8);
+    let upto = &text[line_start..next.min(line_end).max(line_start)];
+    let inline = upto.rfind('{').and_then(|b| upto[..b].trim_end().strip_suffix('=')).map(|k| k.trim());
+    match inline {
+        Some(k) if !k.is_empty() => format!("in `{k} = {{ ... }}` of {table}: "),
+        _ => format!("in {table}: "),
+    }
+}
+
 impl StudySpec {
     pub fn from_file(path: &Path) -> Result<StudySpec> {
         let text = std::fs::read_to_string(path).with_context(|| format!("reading study file {}", path.display()))?;
@@ -356,7 +427,8 @@ impl StudySpec {
     }
 
     pub fn from_str(text: &str, base_dir: &Path) -> Result<StudySpec> {
-        let mut s: StudySpec = toml::from_str(text)?;
+        let mut s: StudySpec =
+            toml::from_str(text).map_err(|e| anyhow::anyhow!("{}{e}", toml_error_place(text, &e)))?;
         s.base_dir = base_dir.to_path_buf();
         s.source_text = text.to_string();
         s.check()?;
@@ -390,9 +462,13 @@ impl StudySpec {
                 bail!("factor `{}`: say which variable it sets (`set = \"Component.variable\"`)", f.name);
             }
         }
-        for m in self.metrics.keys() {
+        for (m, spec) in &self.metrics.0 {
             if names.contains(m.as_str()) {
                 bail!("`{m}` is both a factor and a metric");
+            }
+            let w = spec.window();
+            if w.from.is_nan() || w.to.is_nan() || w.from >= w.to {
+                bail!("metric `{m}`: the window from = {} to = {} s is empty (from must be before to)", w.from, w.to);
             }
         }
         for g in &self.design.zip {
@@ -443,5 +519,34 @@ impl StudySpec {
     /// Metric names in column order (the file's).
     pub fn metric_names(&self) -> Vec<String> {
         self.metrics.keys().cloned().collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn err(text: &str) -> String {
+        format!("{:#}", StudySpec::from_str(text, Path::new(".")).unwrap_err())
+    }
+
+    #[test]
+    fn errors_name_the_table_they_are_in() {
+        let sys = "[system]\npath = \"a.ssd\"\nstep = 1.0\n";
+        let e = err(&format!("{sys}[design]\n\"°\" = 1\n"));
+        assert!(e.contains("in table [design]") && e.contains("unknown field `°`"), "{e}");
+        let e = err(&format!(
+            "{sys}[[factor]]\nname = \"A.x\"\ndistribution = {{ kind = \"normal\", mean = 0, std = 1, sd = 2 }}\n"
+        ));
+        assert!(e.contains("in `distribution = { ... }` of table [[factor]]") && e.contains("`sd`"), "{e}");
+        let e = err(&format!("x = 1\n{sys}"));
+        assert!(e.contains("in the top level") && e.contains("`x`"), "{e}");
+        // A multi-line array's lines are not table headers.
+        let e = err(&format!("{sys}[design]\nzip = [\n  [\"a\"]\n]\nsamplez = 3\n"));
+        assert!(e.contains("in table [design]") && e.contains("`samplez`"), "{e}");
+        let e = err(&format!("{sys}[metrics]\nm = {{ expr = \"max(A.x)\", window = [0, 1] }}\n"));
+        assert!(e.contains("in table [metrics]") && e.contains("unknown key `window` in metric `m`"), "{e}");
+        let e = err(&format!("{sys}[metrics]\nm = 3\n"));
+        assert!(e.contains("metric `m`: expected an expression (a string) or a table"), "{e}");
     }
 }
