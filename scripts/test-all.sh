@@ -2,8 +2,9 @@
 # Runs every test of the project on a fresh machine: formatting, lints and docs, Rust unit and
 # integration tests, packaging
 # of all FMUs and SSPs, the `fmi` crate importer test (tests/fmi-crate, where libclang is
-# available) and the Python interop suite (fmpy, ecos, pythonfmu, pvlib) in a local venv, which
-# prints the interop matrix (also written to results/interop-matrix.md).
+# available), the Python interop suite (fmpy, ecos, pythonfmu, pvlib) in a local venv, which
+# prints the interop matrix (also written to results/interop-matrix.md), and the Python wheel
+# installed into a fresh venv (scripts/test-wheel.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 TARGET="${CARGO_TARGET_DIR:-$PWD/target}"
@@ -61,6 +62,11 @@ if ! .venv/bin/python -c "import ecospy" 2>/dev/null; then
 fi
 echo "== pytest"
 .venv/bin/python -m pytest -q tests/python
+
+echo "== Python wheel: clippy of the PyO3 crate, maturin build, fresh venv, tests/wheel (README snippets, CLI CSV bit for bit, studies, notebook)"
+cargo clippy -p aerostat-py --features python --all-targets --quiet -- -D warnings
+scripts/test-wheel.sh --no-build
+
 if [ ${#SKIPPED[@]} -gt 0 ]; then
   printf '!! skipped: %s\n' "${SKIPPED[@]}"
 fi

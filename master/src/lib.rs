@@ -15,6 +15,7 @@ pub mod algorithm;
 pub mod bench;
 pub mod cleanup;
 pub mod component;
+pub mod embed;
 pub mod execution;
 pub mod fmu;
 pub mod observer;

@@ -23,6 +23,9 @@ def find_aerostat():
         p = os.path.join(d, "aerostat")
         if os.path.exists(p):
             return os.path.abspath(p)
+    packaged = os.path.join(here, "data", "bin", "aerostat")  # the wheel's copy
+    if os.path.isfile(packaged):
+        return packaged
     return shutil.which("aerostat") or "aerostat"
 
 
@@ -33,7 +36,7 @@ def main(argv=None):
     r.add_argument("study")
     r.add_argument("--scheduler", help="Dask scheduler address (default: a LocalCluster started here)")
     r.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="LocalCluster worker processes")
-    r.add_argument("--aerostat", default=None, help="aerostat binary (default: $AEROSTAT, target/release, PATH)")
+    r.add_argument("--aerostat", default=None, help="aerostat binary (default: $AEROSTAT, target/release, the wheel's, PATH)")
     a, rest = ap.parse_known_args(argv)
     exe = a.aerostat or find_aerostat()
     cluster = None

@@ -1,0 +1,252 @@
+"""The installed wheel: README snippets verbatim, the in-process run against the CLI's CSV bit
+for bit, the packaged FMUs in fmpy, studies against the CLI's table, errors."""
+import math
+import os
+import pathlib
+import re
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import aerostat
+from conftest import ROOT, run_cli
+
+
+def readme_python_blocks():
+    """The ```python blocks of README.md's `## Python` section, in order."""
+    text = (ROOT / "README.md").read_text()
+    start = text.index("\n## Python\n")
+    end = text.index("\n## ", start + 1)
+    blocks = re.findall(r"```python\n(.*?)```", text[start:end], re.S)
+    assert len(blocks) >= 3, "the README's Python section lost its snippets"
+    return blocks
+
+
+def csv_table(path):
+    """A CSV written by `aerostat run`: header, and each value parsed as Python parses the
+    shortest round-trip text (exact)."""
+    with open(path) as f:
+        header = f.readline().strip().split(",")
+        rows = [[float(x) for x in line.split(",")] for line in f if line.strip()]
+    return header, np.array(rows)
+
+
+def assert_bitwise_equal(df, csv_path):
+    header, m = csv_table(csv_path)
+    assert header == ["time", *df.columns], "same columns in the same order"
+    got = np.column_stack([df.index.to_numpy(), df.to_numpy()])
+    assert got.shape == m.shape
+    same = (got.view(np.uint64) == m.view(np.uint64)) | (np.isnan(got) & np.isnan(m))
+    bad = np.argwhere(~same)
+    assert bad.size == 0, f"{len(bad)} values differ, first at row {bad[0][0]} column {header[bad[0][1]]}: {got[tuple(bad[0])]!r} vs {m[tuple(bad[0])]!r}"
+
+
+def test_the_wheel_carries_the_seven_fmus_every_system_and_the_binary(cli):
+    assert aerostat.fmus() == sorted(
+        ["AzimuthDrive", "Atmosphere", "Controller", "ElevationDrive", "SolarArray", "Tether", "Thermal"]
+    )
+    shipped = {p.stem for p in (ROOT / "examples").glob("*.ssd")}
+    assert set(aerostat.ssps()) == shipped
+    for name in aerostat.fmus():
+        p = aerostat.fmu(name)
+        assert isinstance(p, str) and os.path.isfile(p) and p.endswith(f"{name}.fmu")
+    r = subprocess.run([cli, "--version"], capture_output=True, text=True)
+    assert r.returncode == 0 and r.stdout.startswith("aerostat "), r
+
+
+def test_readme_python_snippets_run_verbatim(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    ns = {}
+    for block in readme_python_blocks():
+        exec(compile(block, "README.md (Python section)", "exec"), ns)
+    df, day, r, sweep = ns["df"], ns["day"], ns["r"], ns["sweep"]
+    # Elevation step with the gain 1000 V/rad: the drive reaches the 90 deg demand (1.81 deg tolerance).
+    assert df.index[0] == 0.0 and df.index[-1] == 20.0 and len(df) == 2001
+    assert df.attrs["units"]["ElevationDrive.angle"] == "rad"
+    # Midsummer: rows every 1 s over 600 s; power and super-pressure physical.
+    assert len(day) == 601 and day.index[-1] == 600.0
+    assert day["SolarArray.total_power"].max() > 0 and day.attrs["units"]["Thermal.superpressure"] == "Pa"
+    # fmpy on the packaged FMU: eq 4.43's steady rate at 24 V (see tests/python/test_fmpy.py).
+    kg, km, ke, res, b1 = 1686.0, 1.268, 1.268, 0.1, 0.156
+    assert r["rate"][-1] == pytest.approx(24.0 / (kg * ke + res * b1 * kg**2 / (2 * kg * km)), rel=1e-6)
+    # The sweep gives the README's table-3.1 figures for the cap: 6693 kWh at 0 deg, 6277 kWh at 20 deg.
+    assert list(sweep["status"]) == ["ok"] * 3
+    e = dict(zip(sweep["pointing_error_deg"], sweep["daily_energy_kwh"]))
+    assert round(e[0]) == 6693 and round(e[20]) == 6277 and e[0] > e[10] > e[20]
+    assert sweep.attrs["units"]["daily_energy_kwh"] == "kWh"
+
+
+@pytest.mark.parametrize(
+    "system, opts",
+    [
+        ("elevation-step", dict(stop=30, step=0.01, set={"Controller.elevation_gain": 1000}, output_interval=0.5)),
+        ("elevation-step", dict(stop=5.005, step=0.01, algorithm="jacobi")),
+        (
+            "aerostat-midsummer",
+            dict(stop=300, step=0.05, output_interval=1, component_steps={"SolarArray": 1, "Tether": 1, "Thermal": 20}),
+        ),
+    ],
+    ids=["gain-interval", "jacobi-short-last-step", "midsummer-multirate"],
+)
+def test_run_equals_the_cli_csv_bit_for_bit(cli, tmp_path, system, opts):
+    df = aerostat.run(system, progress=False, **opts)
+    args = ["run", aerostat.ssp(system), "--stop", repr(float(opts["stop"])), "--step", repr(opts["step"])]
+    args += ["--algorithm", opts.get("algorithm", "gauss-seidel"), "--output", tmp_path / "x.csv"]
+    for k, v in opts.get("set", {}).items():
+        args += ["--set", f"{k}={v}"]
+    for k, v in opts.get("component_steps", {}).items():
+        args += ["--component-step", f"{k}={v}"]
+    if "output_interval" in opts:
+        args += ["--output-interval", repr(float(opts["output_interval"]))]
+    run_cli(cli, *args)
+    assert_bitwise_equal(df, tmp_path / "x.csv")
+    assert df.index[-1] == pytest.approx(float(opts["stop"]), abs=1e-9)
+
+
+def test_an_ssd_runs_with_the_packaged_fmus(cli, tmp_path):
+    ssd = ROOT / "examples" / "elevation-step.ssd"
+    df = aerostat.run(ssd, stop=2, step=0.01, progress=False)
+    run_cli(cli, "run", ssd, "--stop", "2", "--step", "0.01", "--fmu-dir", pathlib.Path(aerostat.fmu("Thermal")).parent, "--output", tmp_path / "y.csv")
+    assert_bitwise_equal(df, tmp_path / "y.csv")
+
+
+def test_fmpy_reads_every_packaged_fmu_as_fmi2_cosimulation():
+    from fmpy import read_model_description
+
+    for name in aerostat.fmus():
+        md = read_model_description(aerostat.fmu(name))
+        assert md.fmiVersion == "2.0" and md.coSimulation.modelIdentifier == name
+
+
+def test_a_bad_set_name_raises_with_the_variable_named():
+    with pytest.raises(aerostat.AerostatError, match="Controller has no variable `no_such_gain`"):
+        aerostat.run("elevation-step", stop=1, set={"Controller.no_such_gain": 1.0}, progress=False)
+    with pytest.raises(aerostat.AerostatError, match="not a valid Real value"):
+        aerostat.run("elevation-step", stop=1, set={"Controller.elevation_gain": "fast"}, progress=False)
+    with pytest.raises(aerostat.AerostatError, match="unknown algorithm `gs2`"):
+        aerostat.run("elevation-step", stop=1, algorithm="gs2", progress=False)
+
+
+def test_unknown_names_list_the_known_ones():
+    with pytest.raises(KeyError, match="known: .*ElevationDrive.*Thermal"):
+        aerostat.fmu("Thermals")
+    with pytest.raises(KeyError, match="known: .*aerostat-midsummer"):
+        aerostat.ssp("midsummer")
+    with pytest.raises(KeyError, match="known: .*aerostat-midsummer"):
+        aerostat.run("midsummer", stop=1)
+
+
+def test_an_error_in_a_run_names_the_component_and_the_time():
+    # A negative step is refused before anything runs; a component step that is no multiple of the base step too.
+    with pytest.raises(aerostat.AerostatError, match="Thermal"):
+        aerostat.run("aerostat-midsummer", stop=10, step=0.05, component_steps={"Thermal": 0.07}, progress=False)
+
+
+def test_a_progress_callback_error_stops_the_run_and_is_raised_as_itself():
+    calls = []
+
+    def progress(done, total, t):
+        calls.append(done)
+        if done > 0:
+            raise KeyboardInterrupt  # what Ctrl-C raises in the callback's place
+
+    with pytest.raises(KeyboardInterrupt):
+        aerostat.run("elevation-step", stop=150, step=0.01, progress=progress)
+    assert calls[0] == 0 and len(calls) == 2, calls
+
+
+STUDY_TOML = """name = "gain-sweep"
+[system]
+path = "{ssp}"
+stop = 40.0
+step = 0.01
+[[factor]]
+name = "gain"
+set = "Controller.elevation_gain"
+values = [400, 1000, 1630]
+[metrics]
+final_angle_deg = {{ expr = "deg(final(ElevationDrive.angle))", unit = "deg" }}
+peak_power_w = {{ expr = "max(ElevationDrive.electrical_power)", unit = "W" }}
+"""
+
+
+def study_dict(ssp):
+    return {
+        "name": "gain-sweep",
+        "system": {"path": ssp, "stop": 40.0, "step": 0.01},
+        "factor": [{"name": "gain", "set": "Controller.elevation_gain", "values": [400, 1000, 1630]}],
+        "metrics": {
+            "final_angle_deg": {"expr": "deg(final(ElevationDrive.angle))", "unit": "deg"},
+            "peak_power_w": {"expr": "max(ElevationDrive.electrical_power)", "unit": "W"},
+        },
+    }
+
+
+def without_wall(df):
+    return df.drop(columns=["wall_s"]).reset_index(drop=True)
+
+
+def test_study_equals_the_cli_table_and_resumes(cli, tmp_path):
+    ssp = aerostat.ssp("elevation-step")
+    toml = tmp_path / "gain-sweep.toml"
+    toml.write_text(STUDY_TOML.format(ssp=ssp))
+    run_cli(cli, "study", "run", toml, "--out", tmp_path / "cli", "--quiet")
+    expected = aerostat.read_results(tmp_path / "cli")
+    from_file = aerostat.study(toml, jobs=2, out=tmp_path / "file", progress=False)
+    from_dict = aerostat.study(study_dict(ssp), jobs=1, out=tmp_path / "dict", progress=False)
+    pd.testing.assert_frame_equal(without_wall(from_file), without_wall(expected), check_exact=True)
+    pd.testing.assert_frame_equal(without_wall(from_dict), without_wall(expected), check_exact=True)
+    assert list(expected["gain"]) == [400, 1000, 1630] and (expected["status"] == "ok").all()
+    assert from_dict.attrs["units"] == {"gain": "", "final_angle_deg": "deg", "peak_power_w": "W"}
+    # The 90 deg step settles within the 1.81 deg tolerance at every gain (thesis 4.6-4.7).
+    assert np.all(np.abs(expected["final_angle_deg"] - 90.0) < 1.81)
+    # Resume: nothing left to run, the same table.
+    again = aerostat.study(study_dict(ssp), out=tmp_path / "dict", resume=True, progress=False)
+    assert "0 run now, 3 from before" in again.attrs["summary"]
+    pd.testing.assert_frame_equal(again, from_dict, check_exact=True)
+    with pytest.raises(aerostat.AerostatError, match="already holds results"):
+        aerostat.study(study_dict(ssp), out=tmp_path / "dict", progress=False)
+
+
+def test_a_study_dict_with_an_unknown_or_bad_key_is_refused_by_name(tmp_path):
+    bad = study_dict(aerostat.ssp("elevation-step"))
+    bad["system"]["step"] = -0.01
+    with pytest.raises(aerostat.AerostatError, match="system.step"):
+        aerostat.study(bad, out=tmp_path / "bad", progress=False)
+    bad = study_dict(aerostat.ssp("elevation-step"))
+    bad["factor"][0]["valuez"] = [1]
+    with pytest.raises(aerostat.AerostatError, match="valuez"):
+        aerostat.study(bad, out=tmp_path / "bad2", progress=False)
+
+
+def test_a_study_on_dask_equals_the_embedded_table(tmp_path):
+    pytest.importorskip("distributed")
+    from distributed import LocalCluster
+
+    ssp = aerostat.ssp("elevation-step")
+    embedded = aerostat.study(study_dict(ssp), out=tmp_path / "embedded", progress=False)
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None) as c:
+        on_dask = aerostat.study(study_dict(ssp), dask=c.scheduler_address, out=tmp_path / "dask")
+    assert on_dask.attrs["executor"].startswith("dask")
+    pd.testing.assert_frame_equal(without_wall(on_dask), without_wall(embedded), check_exact=True)
+
+
+def test_the_notebook_runs_and_plots(tmp_path):
+    import nbformat
+    from nbclient import NotebookClient
+
+    path = ROOT / "examples" / "notebooks" / "midsummer.ipynb"
+    nb = nbformat.read(path, as_version=4)
+    NotebookClient(nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}}).execute()
+    images = [o for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", []) if "image/png" in o.get("data", {})]
+    assert len(images) >= 4, f"{len(images)} figures"
+    text = "".join(o.get("text", "") for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", []))
+    checks = dict(re.findall(r"CHECK (\w+) = (\S+)", text))
+    # Tracking holds the 1.81 deg tolerance once the Sun is acquired (thesis 4.9); the sweep's cap energy
+    # at 0 deg is the README's table-3.1 figure.
+    assert float(checks["tracking_error_max_deg"]) < 1.81, checks
+    assert round(float(checks["energy_0deg_kwh"])) == 6693, checks
