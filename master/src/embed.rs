@@ -122,6 +122,9 @@ pub fn column_units(loaded: &LoadedSystem, columns: &[String]) -> Vec<String> {
         .collect()
 }
 
+/// A progress report `(steps done, total steps, time)`; an error stops the run.
+pub type ProgressFn = Box<dyn FnMut(u64, u64, f64) -> Result<()> + Send>;
+
 /// Runs the system at `path` with `opts`, recording the rows `aerostat run` would write to its
 /// CSV (every `output_every(opts)` macro steps, and the last). `progress`, if given, is called
 /// about 500 times a run and may stop it by returning an error; the error is returned as is
@@ -129,7 +132,7 @@ pub fn column_units(loaded: &LoadedSystem, columns: &[String]) -> Vec<String> {
 pub fn run_recorded(
     path: &Path,
     opts: &RunOptions,
-    progress: Option<Box<dyn FnMut(u64, u64, f64) -> Result<()> + Send>>,
+    progress: Option<ProgressFn>,
 ) -> Result<RecordedRun> {
     let loaded = LoadedSystem::load(path, opts)?;
     let mut execution = loaded.instantiate(opts)?;

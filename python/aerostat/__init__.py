@@ -173,7 +173,8 @@ def run(
     (``{"Component.variable": value}``), ``component_steps`` (``{"Component": seconds}``, multirate),
     ``output_interval`` (s between rows; default every step), ``fmu_dir`` (where an ``.ssd``'s FMUs are;
     default the packaged FMUs), ``threads`` (Jacobi), ``force`` (more than 10^8 steps),
-    ``progress`` (a tqdm bar if tqdm is installed).
+    ``progress`` (True: a tqdm bar if tqdm is installed; or a function ``f(steps_done, total_steps, time)``
+    called about 500 times a run).
 
     Raises ``aerostat.AerostatError`` with the master's message; Ctrl-C stops the run
     (KeyboardInterrupt)."""
@@ -184,7 +185,7 @@ def run(
     path = _system_path(system)
     sets = [f"{k}={_set_text(v)}" for k, v in _pairs(set, "set")]
     steps = [(str(k), float(v)) for k, v in _pairs(component_steps, "component_steps")]
-    bar = _Progress(progress, "step")
+    bar = progress if callable(progress) else _Progress(progress, "step")
     try:
         columns, units, rows, early_end, t0, t1, h, n = ext.run(
             str(path),
@@ -201,7 +202,7 @@ def run(
             progress=bar,
         )
     finally:
-        bar.close()
+        getattr(bar, "close", lambda: None)()
     m = np.frombuffer(rows, dtype="<f8").reshape(-1, 1 + len(columns))
     df = pd.DataFrame(m[:, 1:], index=pd.Index(m[:, 0], name="time"), columns=columns, copy=True)
     df.attrs["units"] = dict(zip(columns, units))

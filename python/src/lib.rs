@@ -10,7 +10,7 @@
 //! builds, tests and lints without a Python installation.
 #![cfg(feature = "python")]
 
-use aerostat_master::embed::{run_recorded, study_from_json, Interruptible, RecordedRun};
+use aerostat_master::embed::{run_recorded, study_from_json, Interruptible, ProgressFn, RecordedRun};
 use aerostat_master::study::{run_study, RunStudy, StudySpec};
 use aerostat_master::{Algorithm, RunOptions};
 use pyo3::create_exception;
@@ -107,8 +107,7 @@ fn run<'py>(
     };
     let pending: Pending = Arc::default();
     let p = pending.clone();
-    let report: Box<dyn FnMut(u64, u64, f64) -> anyhow::Result<()> + Send> =
-        Box::new(move |done, total, time| call_back(&p, |py| report(py, progress.as_ref(), (done, total, time))));
+    let report: ProgressFn = Box::new(move |done, total, time| call_back(&p, |py| report(py, progress.as_ref(), (done, total, time))));
     let r: RecordedRun = detached(py, &pending, || run_recorded(&system, &opts, Some(report)))?;
     let bytes: Vec<u8> = r.rows.iter().flat_map(|x| x.to_le_bytes()).collect();
     Ok((r.columns, r.units, PyBytes::new(py, &bytes), r.early_end, r.start, r.end, r.step, r.steps))

@@ -15,7 +15,8 @@ fn workspace_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("xtask lives in the workspace").to_path_buf()
 }
 
-/// An FMU crate: a workspace package with a `cdylib` target. Its model identifier is read from
+/// An FMU crate: a workspace package with a `cdylib` target (unless its manifest has
+/// `[package.metadata.aerostat] fmu = false`). Its model identifier is read from
 /// the built binary (the `modelIdentifier` of the description it declares), not assumed from the
 /// library name.
 struct FmuCrate {
@@ -44,6 +45,10 @@ fn fmu_crates(root: &Path) -> Result<Vec<FmuCrate>> {
             .flatten()
             .find(|t| t["crate_types"].as_array().is_some_and(|k| k.iter().any(|k| k == "cdylib")));
         let Some(target) = cdylib else { continue };
+        // A cdylib that is no FMU (the Python extension module) says so in its manifest.
+        if pkg["metadata"]["aerostat"]["fmu"] == serde_json::Value::Bool(false) {
+            continue;
+        }
         let manifest = pkg["manifest_path"].as_str().context("cargo metadata: package without manifest_path")?;
         crates.push(FmuCrate {
             dir: Path::new(manifest).parent().context("manifest path has a parent")?.to_path_buf(),
