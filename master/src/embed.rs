@@ -11,8 +11,8 @@ use crate::study::case::{CaseOutcome, CaseRunner};
 use crate::study::{Case, Executor, StudySpec};
 use crate::system::{LoadedSystem, RunOptions};
 use anyhow::{Context, Result};
-use std::path::Path;
 use std::collections::VecDeque;
+use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{mpsc, Arc, Mutex};
 
@@ -129,11 +129,7 @@ pub type ProgressFn = Box<dyn FnMut(u64, u64, f64) -> Result<()> + Send>;
 /// CSV (every `output_every(opts)` macro steps, and the last). `progress`, if given, is called
 /// about 500 times a run and may stop it by returning an error; the error is returned as is
 /// (its message or downcast tells the caller why).
-pub fn run_recorded(
-    path: &Path,
-    opts: &RunOptions,
-    progress: Option<ProgressFn>,
-) -> Result<RecordedRun> {
+pub fn run_recorded(path: &Path, opts: &RunOptions, progress: Option<ProgressFn>) -> Result<RecordedRun> {
     let loaded = LoadedSystem::load(path, opts)?;
     let mut execution = loaded.instantiate(opts)?;
     let recorder = RowRecorder { every: output_every(opts), columns: Arc::default(), rows: Arc::default() };

@@ -46,14 +46,14 @@ def ssps():
 def _find(kind, ext, name):
     p = data_dir() / kind / (name + ext)
     if p.is_file():
-        return p
+        return str(p)
     known = _names(kind, ext)
     hint = ", ".join(known) if known else f"none: {data_dir() / kind} is empty (a source checkout? build the wheel)"
     raise KeyError(f"no packaged {kind.upper()} named {name!r}; known: {hint}")
 
 
 def fmu(name):
-    """Path of the packaged FMU ``name`` (e.g. ``"Thermal"``), a :class:`pathlib.Path` fmpy takes as is.
+    """Path of the packaged FMU ``name`` (e.g. ``"Thermal"``), a str fmpy (or any FMI tool) takes as is.
     Raises KeyError with the known names."""
     return _find("fmu", ".fmu", name)
 
@@ -123,10 +123,9 @@ class _Progress:
                 self.enabled = False
                 return
             self.bar = tqdm(total=total, unit=self.unit, leave=False)
-        self.bar.n = done
         if time:
             self.bar.set_postfix_str(f"t = {time[0]:.1f} s", refresh=False)
-        self.bar.refresh()
+        self.bar.update(done - self.bar.n)  # redrawn at most every tqdm's mininterval
 
     def close(self):
         if self.bar is not None:
@@ -236,7 +235,8 @@ def read_results(out):
     import pandas as pd
 
     out = pathlib.Path(out)
-    df = pd.read_csv(out / "results.csv", keep_default_na=False, na_values=["NaN"], float_precision="round_trip")
+    exact = {} if int(pd.__version__.split(".")[0]) >= 3 else {"float_precision": "round_trip"}  # pandas 3 parses exactly
+    df = pd.read_csv(out / "results.csv", keep_default_na=False, na_values=["NaN"], **exact)
     df["error"] = df["error"].astype(str)
     manifest = out / "manifest.json"
     if manifest.is_file():

@@ -21,7 +21,12 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
-create_exception!(aerostat, AerostatError, PyException, "An error of the aerostat master (its message names the file, FMU, call and simulated time).");
+create_exception!(
+    aerostat,
+    AerostatError,
+    PyException,
+    "An error of the aerostat master (its message names the file, FMU, call and simulated time)."
+);
 
 /// A Python error raised inside a callback (Ctrl-C, or the progress function failing), kept to
 /// be raised again as itself once the master has stopped.
@@ -44,7 +49,9 @@ fn detached<T: Send>(py: Python<'_>, pending: &Pending, f: impl FnOnce() -> anyh
     match r {
         Ok(Ok(v)) => Ok(v),
         Ok(Err(e)) => Err(AerostatError::new_err(format!("{e:#}"))),
-        Err(p) => Err(AerostatError::new_err(format!("internal error in the aerostat master (panic): {}", panic_message(p)))),
+        Err(p) => {
+            Err(AerostatError::new_err(format!("internal error in the aerostat master (panic): {}", panic_message(p))))
+        }
     }
 }
 
@@ -91,7 +98,8 @@ fn run<'py>(
     force: bool,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<(Vec<String>, Vec<String>, Bound<'py, PyBytes>, Option<String>, f64, f64, f64, u64)> {
-    let algorithm: Algorithm = algorithm.parse().map_err(|e: String| AerostatError::new_err(format!("algorithm: {e}")))?;
+    let algorithm: Algorithm =
+        algorithm.parse().map_err(|e: String| AerostatError::new_err(format!("algorithm: {e}")))?;
     let opts = RunOptions {
         start,
         stop,
@@ -107,7 +115,8 @@ fn run<'py>(
     };
     let pending: Pending = Arc::default();
     let p = pending.clone();
-    let report: ProgressFn = Box::new(move |done, total, time| call_back(&p, |py| report(py, progress.as_ref(), (done, total, time))));
+    let report: ProgressFn =
+        Box::new(move |done, total, time| call_back(&p, |py| report(py, progress.as_ref(), (done, total, time))));
     let r: RecordedRun = detached(py, &pending, || run_recorded(&system, &opts, Some(report)))?;
     let bytes: Vec<u8> = r.rows.iter().flat_map(|x| x.to_le_bytes()).collect();
     Ok((r.columns, r.units, PyBytes::new(py, &bytes), r.early_end, r.start, r.end, r.step, r.steps))
@@ -118,7 +127,8 @@ fn run<'py>(
 #[pyfunction]
 #[pyo3(signature = (path, json, base_dir))]
 fn study_spec(path: Option<PathBuf>, json: Option<String>, base_dir: PathBuf) -> PyResult<(String, String)> {
-    let spec = load_spec(path.as_deref(), json.as_deref(), &base_dir).map_err(|e| AerostatError::new_err(format!("{e:#}")))?;
+    let spec =
+        load_spec(path.as_deref(), json.as_deref(), &base_dir).map_err(|e| AerostatError::new_err(format!("{e:#}")))?;
     Ok((spec.name, spec.source_text))
 }
 

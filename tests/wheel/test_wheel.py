@@ -162,7 +162,7 @@ def test_a_progress_callback_error_stops_the_run_and_is_raised_as_itself():
 STUDY_TOML = """name = "gain-sweep"
 [system]
 path = "{ssp}"
-stop = 40.0
+stop = 120.0
 step = 0.01
 [[factor]]
 name = "gain"
@@ -170,18 +170,18 @@ set = "Controller.elevation_gain"
 values = [400, 1000, 1630]
 [metrics]
 final_angle_deg = {{ expr = "deg(final(ElevationDrive.angle))", unit = "deg" }}
-peak_power_w = {{ expr = "max(ElevationDrive.electrical_power)", unit = "W" }}
+settle_s = {{ expr = "first_time(abs(deg(ElevationDrive.angle) - 90) < 1.81)", unit = "s" }}
 """
 
 
 def study_dict(ssp):
     return {
         "name": "gain-sweep",
-        "system": {"path": ssp, "stop": 40.0, "step": 0.01},
+        "system": {"path": ssp, "stop": 120.0, "step": 0.01},
         "factor": [{"name": "gain", "set": "Controller.elevation_gain", "values": [400, 1000, 1630]}],
         "metrics": {
             "final_angle_deg": {"expr": "deg(final(ElevationDrive.angle))", "unit": "deg"},
-            "peak_power_w": {"expr": "max(ElevationDrive.electrical_power)", "unit": "W"},
+            "settle_s": {"expr": "first_time(abs(deg(ElevationDrive.angle) - 90) < 1.81)", "unit": "s"},
         },
     }
 
@@ -201,9 +201,11 @@ def test_study_equals_the_cli_table_and_resumes(cli, tmp_path):
     pd.testing.assert_frame_equal(without_wall(from_file), without_wall(expected), check_exact=True)
     pd.testing.assert_frame_equal(without_wall(from_dict), without_wall(expected), check_exact=True)
     assert list(expected["gain"]) == [400, 1000, 1630] and (expected["status"] == "ok").all()
-    assert from_dict.attrs["units"] == {"gain": "", "final_angle_deg": "deg", "peak_power_w": "W"}
-    # The 90 deg step settles within the 1.81 deg tolerance at every gain (thesis 4.6-4.7).
+    assert from_dict.attrs["units"] == {"gain": "", "final_angle_deg": "deg", "settle_s": "s"}
+    # The 90 deg step (48 V saturation) ends within the 1.81 deg tolerance at every gain, sooner
+    # at a higher gain (thesis 4.6-4.7, Fig 4.18).
     assert np.all(np.abs(expected["final_angle_deg"] - 90.0) < 1.81)
+    assert expected["settle_s"].is_monotonic_decreasing and expected["settle_s"].iloc[-1] < expected["settle_s"].iloc[0]
     # Resume: nothing left to run, the same table.
     again = aerostat.study(study_dict(ssp), out=tmp_path / "dict", resume=True, progress=False)
     assert "0 run now, 3 from before" in again.attrs["summary"]
