@@ -260,12 +260,14 @@ def study(path_or_dict, jobs=1, dask=None, out=None, resume=False, force=False, 
     packaged system (``"aerostat-midsummer"``).
 
     Failed cases are rows with ``status == "failed"`` and their error (a warning says how
-    many). Ctrl-C stops starting new cases; the finished ones stay for ``resume``."""
+    many). Ctrl-C stops starting new cases (KeyboardInterrupt once the running ones finish); the
+    finished ones stay for ``resume``. ``progress``: True for a tqdm bar, or a function
+    ``f(cases_done, cases_to_run)``."""
     is_dict = isinstance(path_or_dict, dict)
     if dask is not None:
         return _study_dask(path_or_dict, dask, out, resume, force)
     ext = _ext()
-    bar = _Progress(progress, "case")
+    bar = progress if callable(progress) else _Progress(progress, "case")
     try:
         out_dir, summary, failed = ext.study(
             None if is_dict else os.fspath(path_or_dict),
@@ -278,7 +280,7 @@ def study(path_or_dict, jobs=1, dask=None, out=None, resume=False, force=False, 
             bar,
         )
     finally:
-        bar.close()
+        getattr(bar, "close", lambda: None)()
     df = read_results(out_dir)
     df.attrs["summary"] = summary
     if failed:

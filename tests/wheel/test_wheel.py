@@ -252,3 +252,59 @@ def test_the_notebook_runs_and_plots(tmp_path):
     # at 0 deg is the README's table-3.1 figure.
     assert float(checks["tracking_error_max_deg"]) < 1.81, checks
     assert round(float(checks["energy_0deg_kwh"])) == 6693, checks
+
+
+def test_ctrl_c_interrupts_a_run_with_keyboard_interrupt():
+    import signal
+
+    code = """
+import sys, aerostat
+def progress(done, total, t):
+    if done == 0:
+        print("started", flush=True)
+try:
+    aerostat.run("aerostat-midsummer", step=0.05, progress=progress)
+except KeyboardInterrupt:
+    print("interrupted", flush=True)
+    sys.exit(3)
+print("not interrupted", flush=True)
+"""
+    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        assert p.stdout.readline().strip() == "started"
+        p.send_signal(signal.SIGINT)
+        out, err = p.communicate(timeout=300)
+    finally:
+        p.kill()
+    assert p.returncode == 3 and out.strip() == "interrupted", (p.returncode, out, err)
+
+
+def test_ctrl_c_stops_a_study_and_resume_completes_it(tmp_path):
+    import signal
+
+    spec = study_dict(aerostat.ssp("elevation-step"))
+    spec["factor"][0]["values"] = list(range(400, 2000, 40))  # 40 cases
+    code = f"""
+import sys, aerostat
+def progress(done, total):
+    print("case", done, flush=True)
+try:
+    aerostat.study({spec!r}, out={str(tmp_path / "s")!r}, progress=progress)
+except KeyboardInterrupt:
+    print("interrupted", flush=True)
+    sys.exit(3)
+"""
+    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        assert p.stdout.readline().strip() == "case 1"
+        p.send_signal(signal.SIGINT)
+        out, err = p.communicate(timeout=300)
+    finally:
+        p.kill()
+    assert p.returncode == 3 and out.strip().endswith("interrupted"), (p.returncode, out, err)
+    journal = pd.read_csv(tmp_path / "s" / "cases.csv")
+    assert 1 <= len(journal) < 40, len(journal)
+    done = aerostat.study(spec, out=tmp_path / "s", resume=True, progress=False)
+    assert len(done) == 40 and (done["status"] == "ok").all()
+    assert f"{40 - len(journal)} run now, {len(journal)} from before" in done.attrs["summary"]
+    assert list(done["gain"]) == spec["factor"][0]["values"]
