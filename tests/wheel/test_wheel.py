@@ -140,9 +140,14 @@ def test_unknown_names_list_the_known_ones():
         aerostat.run("midsummer", stop=1)
 
 
-def test_an_error_in_a_run_names_the_component_and_the_time():
-    # A negative step is refused before anything runs; a component step that is no multiple of the base step too.
-    with pytest.raises(aerostat.AerostatError, match="Thermal"):
+def test_an_error_in_a_run_names_the_fmu_the_call_and_the_time():
+    # The Thermal FMU refuses a helium mass below its declared minimum (1 kg): the master's message.
+    with pytest.raises(aerostat.AerostatError) as e:
+        aerostat.run("aerostat-midsummer", stop=10, step=0.05, set={"Thermal.helium_mass": -5.0}, progress=False)
+    msg = str(e.value)
+    assert "Thermal.helium_mass" in msg and "fmi2SetReal returned fmi2Error at t = 0 s" in msg, msg
+    assert "rejected helium_mass = -5.0: below min = 1" in msg, msg
+    with pytest.raises(aerostat.AerostatError, match="component step Thermal=0.07: must be a positive integer multiple of the base step 0.05"):
         aerostat.run("aerostat-midsummer", stop=10, step=0.05, component_steps={"Thermal": 0.07}, progress=False)
 
 
