@@ -16,6 +16,7 @@ pub mod archive;
 pub mod bench;
 pub mod cleanup;
 pub mod component;
+pub mod embed;
 pub mod execution;
 pub mod fmu;
 pub mod observer;
