@@ -96,9 +96,24 @@ pub fn run_valve(
         valve_cd,
         ..Config::default()
     };
-    let t0 = std::time::Instant::now();
+    let mut cfg = cfg;
+    // THERMAL_SOLVER=dense: the dense reference solver; THERMAL_KRYLOV_TOL: the GMRES tolerance
+    if std::env::var("THERMAL_SOLVER").is_ok_and(|v| v == "dense") {
+        cfg.solver.radiosity = Radiosity::Dense;
+    }
+    if let Some(t) = std::env::var("THERMAL_KRYLOV_TOL").ok().and_then(|v| v.parse().ok()) {
+        cfg.solver.krylov_tolerance = t;
+    }
+    if std::env::var("THERMAL_KRYLOV_TRANSIENT").is_ok() {
+        cfg.solver.krylov_transient = true;
+    }
+    if let Some(t) = std::env::var("THERMAL_KRYLOV_MAX").ok().and_then(|v| v.parse().ok()) {
+        cfg.solver.krylov_max_iterations = t;
+    }
+    // thread CPU time: wall time on the shared machine measures its load
+    let t0 = thermal_physics::work::thread_cpu_seconds();
     let (m, mut s, mut ws) = build_at_equilibrium(&cfg, &at(0.0)).unwrap();
-    let t_build = t0.elapsed().as_secs_f64();
+    let t_build = thermal_physics::work::thread_cpu_seconds() - t0;
     let mut f = out.map(|p| std::fs::File::create(p).unwrap());
     if let Some(f) = f.as_mut() {
         writeln!(f, "time,gas_temperature,ballonet_temperature,superpressure,ballonet_volume,ballonet_air_mass,valve_mass_flow,envelope_temperature_min,envelope_temperature_mean,envelope_temperature_max,cell_temperature_min,cell_temperature_mean,cell_temperature_max,electrical_power,net_buoyancy,empty").unwrap();
@@ -106,7 +121,7 @@ pub fn run_valve(
     let comm = 60.0;
     let mut t = 0.0;
     let mut out_rows = vec![];
-    let t1 = std::time::Instant::now();
+    let t1 = thermal_physics::work::thread_cpu_seconds();
     loop {
         // inputs sampled at the start of the step (as a co-simulation master does)
         let inp = at(t);
@@ -140,7 +155,7 @@ pub fn run_valve(
         s = m.advance(&mut ws, &inp, &s, comm).unwrap_or_else(|e| panic!("t = {t}: {e}"));
         t += comm;
     }
-    let t_run = t1.elapsed().as_secs_f64();
+    let t_run = thermal_physics::work::thread_cpu_seconds() - t1;
     let (tg, sp, cmax) =
         out_rows.iter().fold(((f64::MAX, f64::MIN), (f64::MAX, f64::MIN), f64::MIN), |(a, b, c), r| {
             (

@@ -89,6 +89,21 @@ pub struct SolverOptions {
     pub jacobian_step_ratio: f64,
     /// Relative finite-difference step of the gas columns of the Jacobian.
     pub fd_relative_step: f64,
+    /// How the radiosity operators are held and the Newton system solved: `Structured` (the
+    /// rotation-symmetric operator and GMRES preconditioned by the bordered diagonal of the
+    /// Jacobian, O(n^1.5)) or `Dense` (the n×n operator and the dense LU: the reference).
+    pub radiosity: crate::viewfactor::Radiosity,
+    /// GMRES (structured solver): stop when the preconditioned residual has fallen by this factor.
+    pub krylov_tolerance: f64,
+    /// GMRES: most iterations per Newton correction (0: the preconditioner alone), and the restart length.
+    pub krylov_max_iterations: usize,
+    pub krylov_restart: usize,
+    /// GMRES in the time steps too. Off: a time step's Newton correction is P⁻¹ f alone (the
+    /// preconditioner as the modified-Newton Jacobian: the implicit-Euler capacities dominate its
+    /// diagonal, and a GMRES-accurate solve of a Jacobian kept from earlier steps bought no
+    /// fewer iterations at two to three times the cost); the equilibrium search (no capacities)
+    /// always uses GMRES.
+    pub krylov_transient: bool,
     /// A failing internal step is halved up to this many times.
     pub max_split_levels: usize,
     /// Most internal steps one `Model::advance` may take (the work bound of one communication
@@ -131,6 +146,11 @@ impl Default for SolverOptions {
             temperature_max: 3000.0,
             jacobian_step_ratio: 0.5,
             fd_relative_step: 1e-6,
+            radiosity: crate::viewfactor::Radiosity::Structured,
+            krylov_tolerance: 1e-3,
+            krylov_max_iterations: 200,
+            krylov_restart: 40,
+            krylov_transient: false,
             max_split_levels: 6,
             max_substeps_per_advance: 10_000,
             advance_work_limit: None,

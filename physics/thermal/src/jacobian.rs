@@ -31,7 +31,45 @@ pub(crate) struct Jac {
     zinv: Vec<[[f64; 3]; 3]>,
     /// Row weights of the merit function, 1/|J_ii|.
     w: Vec<f64>,
+    /// The structured solver's Jacobian (the dense factors above are then empty).
+    krylov: Option<Box<KrylovJac>>,
     pub key: JacKey,
+}
+
+/// The condensed Jacobian of the structured solver, never formed:
+/// J = [[diag(d) − R̄ diag(c), U], [V, G]] over (element temperatures | the three gas unknowns),
+/// R̄ the radiosity operators of both enclosures (applied through their [`crate::Circulant`]),
+/// c = 4σT³ at the linearisation point, U and G the finite-difference gas columns, V the
+/// analytic gas rows. Solved by GMRES, preconditioned by the bordered diagonal
+/// P = [[diag(d − diag(R̄) c), U], [V, G]] (exact by a 3×3 Schur complement).
+pub(crate) struct KrylovJac {
+    /// Local part of the element diagonal (capacity, convection, exterior losses, the condensed
+    /// array chains).
+    d: Vec<f64>,
+    /// 4σT³ of every element.
+    c: Vec<f64>,
+    /// Gas columns of every row (ny × 3) and gas rows at the element columns (3 × nb).
+    u: Vec<[f64; 3]>,
+    v: [Vec<f64>; 3],
+    /// P⁻¹'s pieces: P_EE⁻¹ U (nb × 3) and the inverse of the Schur complement.
+    dinv_u: Vec<[f64; 3]>,
+    /// The element block of P, P_EE = diag(d_axi) − X M Xᵀ diag(c): the diagonal without the
+    /// axisymmetric self terms, and the axisymmetric (mode-0) radiative coupling of both
+    /// enclosures, M = blockdiag(R̃(0)/N), X the class indicator. Inverted by Woodbury:
+    /// P_EE⁻¹ = D⁻¹ + D⁻¹ X M K⁻¹ Xᵀ diag(c) D⁻¹, K = I − Xᵀ diag(c) D⁻¹ X M (classes × classes).
+    d_axi: Vec<f64>,
+    /// Global class of each member of the two enclosures, and the enclosures' class offsets.
+    class_of: [Vec<usize>; 2],
+    class_off: [usize; 2],
+    /// M and K⁻¹, row-major (classes × classes).
+    m0: Vec<f64>,
+    kinv: Vec<f64>,
+    schur_inv: [[f64; 3]; 3],
+    /// Weight of the ballonet mass in the GMRES norm (K per kg: temperature tolerance / mass tolerance).
+    mass_weight: f64,
+    /// Linearised for the equilibrium search (GMRES) rather than a time step (P alone, unless
+    /// `krylov_transient`).
+    steady: bool,
 }
 
 /// Solver workspace (not part of the state).
@@ -42,6 +80,8 @@ pub struct Workspace {
     pub newton_iterations: usize,
     pub steps: usize,
     pub residuals: usize,
+    /// GMRES iterations of the structured solver (each one product with the radiosity operators).
+    pub krylov_iterations: usize,
     /// The last equilibrium lies on the regime boundary: empty with p < p_crit, while holding
     /// air would need a negative air mass.
     pub equilibrium_on_boundary: bool,
@@ -58,6 +98,9 @@ impl Model {
     /// The Jacobian at `x` (the gas columns by finite differences of the local residual taken
     /// about the previous state x itself, so the Jacobian depends on its `JacKey` alone).
     pub(crate) fn jacobian(&self, ld: &Loads, x: &[f64], dt: f64, empty: bool) -> Jac {
+        if self.encl.iter().any(|e| e.circ.is_some()) {
+            return self.jacobian_structured(ld, x, dt, empty);
+        }
         let s0 = &State::new(x.to_vec(), empty);
         let m = &self.cfg.materials;
         let (ne, nm, na, l) = (self.ne, self.nm, self.na, self.layout);
@@ -153,13 +196,396 @@ impl Model {
             ny,
             zinv,
             w,
+            krylov: None,
             key: JacKey { x: x.to_vec(), inputs: ld.inp, dt, empty, steady: ld.steady },
         }
     }
 
+    /// The structured solver's Jacobian at `x`: the same terms as [`Model::jacobian`]'s dense
+    /// one (the same analytic element rows, finite-difference gas columns and condensed array
+    /// chains), with the radiosity part left as the operator.
+    fn jacobian_structured(&self, ld: &Loads, x: &[f64], dt: f64, empty: bool) -> Jac {
+        let s0 = &State::new(x.to_vec(), empty);
+        let m = &self.cfg.materials;
+        let (ne, nm, na, l) = (self.ne, self.nm, self.na, self.layout);
+        let (ig, ib, im) = (l.t_gas(), l.t_ballonet(), l.m_ballonet());
+        let ny = l.coupled();
+        let nb = ne + nm;
+        let (tg, tb, mb) = (x[ig], x[ib], x[im]);
+        let (p, _) = self.gas_pv(tg, tb, mb, empty);
+        let kg = free_convection_k(k_helium(tg), p / (R_HE * tg), mu_helium(tg), tg);
+        let kb = if empty { 0.0 } else { free_convection_k(k_air(tb), p / (R_AIR * tb), mu_air(tb), tb) };
+        let mut d = vec![0.0; nb];
+        let mut v = [vec![0.0; nb], vec![0.0; nb], vec![0.0; nb]];
+        for i in 0..nb {
+            let t = x[i];
+            let a = self.area[i];
+            let mut di = self.cap[i] / dt;
+            let sides: &[(f64, usize)] = if i >= ne {
+                &[(kg, ig), (kb, ib)]
+            } else if self.geom.envelope[i].above {
+                &[(kg, ig)]
+            } else {
+                &[(kb, ib)]
+            };
+            for &(k, col) in sides {
+                let dc = a * k * conv_f(t - x[col]).1;
+                di += dc;
+                v[col - nb][i] -= dc;
+            }
+            if i < ne {
+                let ai = self.arr_of_env[i];
+                if ai == usize::MAX {
+                    di += 4.0 * m.eps_env_ext * SIGMA * a * t.powi(3) + a * ld.h_ext;
+                } else {
+                    di += self.g_se[ai];
+                }
+            }
+            d[i] = di;
+        }
+        let c: Vec<f64> = (0..nb).map(|i| 4.0 * SIGMA * x[i].powi(3)).collect();
+        let mut d_prec = d.clone();
+        for e in &self.encl {
+            for (a, &k) in e.nodes.iter().enumerate() {
+                d_prec[k] -= e.self_term(a) * c[k];
+            }
+        }
+        let n = self.n();
+        let mut f0 = vec![0.0; n];
+        let mut f1 = vec![0.0; n];
+        self.local_residual(ld, x, s0, dt, empty, &mut f0, None);
+        let mut xp = x.to_vec();
+        let mut u = vec![[0.0; 3]; ny];
+        for (g, col) in [ig, ib, im].into_iter().enumerate() {
+            let h = self.cfg.solver.fd_relative_step * x[col].abs().max(1.0);
+            xp[col] = x[col] + h;
+            self.local_residual(ld, &xp, s0, dt, empty, &mut f1, None);
+            xp[col] = x[col];
+            for r in 0..ny {
+                u[r][g] = (f1[r] - f0[r]) / h;
+            }
+        }
+        let mut w = vec![0.0; n];
+        for i in 0..nb {
+            w[i] = 1.0 / d_prec[i].abs().max(1e-300);
+        }
+        for g in 0..3 {
+            w[nb + g] = 1.0 / u[nb + g][g].abs().max(1e-300);
+        }
+        let mut zinv = Vec::with_capacity(na);
+        for a in 0..na {
+            let [gl, pv, su] = l.array_chain(a);
+            let ar = self.area[gl];
+            let (g1, g2, g3) = (self.g_gp[a], self.g_ps[a], self.g_se[a]);
+            let z = [
+                [self.cap[gl] / dt + 4.0 * m.eps_glass * SIGMA * ar * x[gl].powi(3) + ar * ld.h_ext + g1, -g1, 0.0],
+                [-g1, self.cap[pv] / dt + g1 + g2 - ld.q_tr[a] * m.eta0 * m.eta_ct, -g2],
+                [0.0, -g2, self.cap[su] / dt + g2 + g3],
+            ];
+            for (k, &row) in l.array_chain(a).iter().enumerate() {
+                w[row] = 1.0 / z[k][k].abs().max(1e-300);
+            }
+            let inv = inv3(z);
+            let e = l.envelope(self.array[a]);
+            d[e] -= g3 * g3 * inv[2][2];
+            d_prec[e] -= g3 * g3 * inv[2][2];
+            zinv.push(inv);
+        }
+        // the axisymmetric coupling: d_axi, M, K
+        let mut d_axi = d.clone();
+        let mut class_of = [vec![], vec![]];
+        let mut class_off = [0; 2];
+        let mut nct = 0;
+        for (q, e) in self.encl.iter().enumerate() {
+            let circ = e.circ.as_ref();
+            class_off[q] = nct;
+            class_of[q] = circ.map_or_else(Vec::new, |c| c.class_of());
+            if let Some(circ) = circ {
+                let m0 = circ.mode0();
+                let cc = circ.n_classes;
+                for (a, &k) in e.nodes.iter().enumerate() {
+                    let cl = class_of[q][a];
+                    d_axi[k] -= (e.self_term(a) - m0[cl * cc + cl]) * c[k];
+                }
+                nct += cc;
+            }
+        }
+        let mut m0 = vec![0.0; nct * nct];
+        for (q, e) in self.encl.iter().enumerate() {
+            if let Some(circ) = &e.circ {
+                let (cc, off) = (circ.n_classes, class_off[q]);
+                let b = circ.mode0();
+                for i in 0..cc {
+                    m0[(off + i) * nct + off..(off + i) * nct + off + cc].copy_from_slice(&b[i * cc..(i + 1) * cc]);
+                }
+            }
+        }
+        // W = Xᵀ diag(c) D⁻¹ X: W_pq = Σ c_i / d_i over the elements in class p and class q
+        let mut gcls: Vec<[usize; 2]> = vec![[usize::MAX; 2]; nb];
+        for (q, e) in self.encl.iter().enumerate() {
+            for (a, &k) in e.nodes.iter().enumerate() {
+                if !class_of[q].is_empty() {
+                    gcls[k][q] = class_off[q] + class_of[q][a];
+                }
+            }
+        }
+        let mut wmat = vec![0.0; nct * nct];
+        for i in 0..nb {
+            let r = c[i] / d_axi[i];
+            for p in gcls[i].iter().filter(|&&p| p != usize::MAX) {
+                for q in gcls[i].iter().filter(|&&q| q != usize::MAX) {
+                    wmat[p * nct + q] += r;
+                }
+            }
+        }
+        let kmat = faer::Mat::<f64>::from_fn(nct, nct, |p, q| {
+            let wm: f64 = (0..nct).map(|r| wmat[p * nct + r] * m0[r * nct + q]).sum();
+            (if p == q { 1.0 } else { 0.0 }) - wm
+        });
+        let kinv_m =
+            if nct > 0 { faer::linalg::solvers::DenseSolveCore::inverse(&kmat.partial_piv_lu()) } else { kmat };
+        let kinv: Vec<f64> = (0..nct * nct).map(|i| kinv_m[(i / nct, i % nct)]).collect();
+        let mut krylov = KrylovJac {
+            d,
+            c,
+            u: vec![],
+            v: [vec![], vec![], vec![]],
+            dinv_u: vec![],
+            schur_inv: [[0.0; 3]; 3],
+            mass_weight: 0.0,
+            steady: ld.steady,
+            d_axi,
+            class_of,
+            class_off,
+            m0,
+            kinv,
+        };
+        let mut dinv_u = vec![[0.0; 3]; nb];
+        let mut col = vec![0.0; nb];
+        let mut out = vec![0.0; nb];
+        for g in 0..3 {
+            for i in 0..nb {
+                col[i] = u[i][g];
+            }
+            self.precondition_elements(&krylov, &col, &mut out);
+            for i in 0..nb {
+                dinv_u[i][g] = out[i];
+            }
+        }
+        let mut s = [[0.0; 3]; 3];
+        for (g, sg) in s.iter_mut().enumerate() {
+            for (h, sgh) in sg.iter_mut().enumerate() {
+                let vdu: f64 = (0..nb).map(|i| v[g][i] * dinv_u[i][h]).sum();
+                *sgh = u[nb + g][h] - vdu;
+            }
+        }
+        let o = &self.cfg.solver;
+        let mtol = o.mass_tolerance + o.mass_tolerance_relative * x[im].abs();
+        let mass_weight = o.temperature_tolerance / mtol;
+        krylov.u = u;
+        krylov.v = v;
+        krylov.dinv_u = dinv_u;
+        krylov.schur_inv = inv3(s);
+        krylov.mass_weight = mass_weight;
+        Jac {
+            lu: vec![],
+            tail_rows: vec![],
+            tail_cols: vec![],
+            u_diag_inv: vec![],
+            perm: vec![],
+            ny,
+            zinv,
+            w,
+            krylov: Some(Box::new(krylov)),
+            key: JacKey { x: x.to_vec(), inputs: ld.inp, dt, empty, steady: ld.steady },
+        }
+    }
+
+    /// y = J v for the structured Jacobian (condensed: element temperatures then the gas unknowns).
+    fn krylov_apply(&self, k: &KrylovJac, v: &[f64], y: &mut [f64]) {
+        let nb = k.d.len();
+        let vg = [v[nb], v[nb + 1], v[nb + 2]];
+        for i in 0..nb {
+            y[i] = k.d[i] * v[i] + k.u[i][0] * vg[0] + k.u[i][1] * vg[1] + k.u[i][2] * vg[2];
+        }
+        for g in 0..3 {
+            let s: f64 = k.v[g].iter().zip(&v[..nb]).map(|(a, b)| a * b).sum();
+            y[nb + g] = s + k.u[nb + g][0] * vg[0] + k.u[nb + g][1] * vg[1] + k.u[nb + g][2] * vg[2];
+        }
+        for e in &self.encl {
+            let cv: Vec<f64> = e.nodes.iter().map(|&i| k.c[i] * v[i]).collect();
+            let mut q = vec![0.0; e.n()];
+            e.apply_operator(&cv, &mut q);
+            for (&i, q) in e.nodes.iter().zip(&q) {
+                y[i] -= q;
+            }
+        }
+    }
+
+    /// z = P_EE⁻¹ r on the element temperatures (Woodbury, see [`KrylovJac::d_axi`]).
+    fn precondition_elements(&self, k: &KrylovJac, r: &[f64], z: &mut [f64]) {
+        let nb = k.d.len();
+        let nct = (k.kinv.len() as f64).sqrt().round() as usize;
+        for i in 0..nb {
+            z[i] = r[i] / k.d_axi[i];
+        }
+        if nct == 0 {
+            return;
+        }
+        let mut s = vec![0.0; nct];
+        for (q, e) in self.encl.iter().enumerate() {
+            for (a, &i) in e.nodes.iter().enumerate() {
+                if let Some(cl) = k.class_of[q].get(a) {
+                    s[k.class_off[q] + cl] += k.c[i] * z[i];
+                }
+            }
+        }
+        let t: Vec<f64> =
+            (0..nct).map(|p| k.kinv[p * nct..(p + 1) * nct].iter().zip(&s).map(|(a, b)| a * b).sum()).collect();
+        let w: Vec<f64> =
+            (0..nct).map(|p| k.m0[p * nct..(p + 1) * nct].iter().zip(&t).map(|(a, b)| a * b).sum()).collect();
+        for (q, e) in self.encl.iter().enumerate() {
+            for (a, &i) in e.nodes.iter().enumerate() {
+                if let Some(cl) = k.class_of[q].get(a) {
+                    z[i] += w[k.class_off[q] + cl] / k.d_axi[i];
+                }
+            }
+        }
+    }
+
+    /// z = P⁻¹ r, the bordered preconditioner (exact: P_EE⁻¹, then the 3×3 Schur complement).
+    fn krylov_precondition(&self, k: &KrylovJac, r: &[f64], z: &mut [f64]) {
+        let nb = k.d.len();
+        let mut rg = [r[nb], r[nb + 1], r[nb + 2]];
+        self.precondition_elements(k, &r[..nb], &mut z[..nb]);
+        for i in 0..nb {
+            let t = z[i];
+            for (g, rgg) in rg.iter_mut().enumerate() {
+                *rgg -= k.v[g][i] * t;
+            }
+        }
+        let zg: [f64; 3] =
+            std::array::from_fn(|g| k.schur_inv[g][0] * rg[0] + k.schur_inv[g][1] * rg[1] + k.schur_inv[g][2] * rg[2]);
+        for i in 0..nb {
+            z[i] -= k.dinv_u[i][0] * zg[0] + k.dinv_u[i][1] * zg[1] + k.dinv_u[i][2] * zg[2];
+        }
+        z[nb..nb + 3].copy_from_slice(&zg);
+    }
+
+    /// Solves J x = b (structured Jacobian) by restarted GMRES, left-preconditioned by P: minimises
+    /// ‖S P⁻¹ (b − J x)‖₂ (S: 1 per temperature, the mass weight for the ballonet mass, so the
+    /// norm is in kelvin) until it falls by `krylov_tolerance`. Deterministic: the same bits
+    /// for the same Jacobian and right-hand side. Returns the iterations taken.
+    fn krylov_solve(&self, k: &KrylovJac, b: &[f64], x: &mut [f64]) -> usize {
+        let o = &self.cfg.solver;
+        let ny = b.len();
+        let nb = k.d.len();
+        if o.krylov_max_iterations == 0 || !(k.steady || o.krylov_transient) {
+            // the preconditioner alone (a modified Newton with the approximate Jacobian P)
+            self.krylov_precondition(k, b, x);
+            return 0;
+        }
+        let sw = |i: usize| if i == nb + 2 { k.mass_weight } else { 1.0 };
+        let norm = |v: &[f64]| v.iter().map(|a| a * a).sum::<f64>().sqrt();
+        let restart = o.krylov_restart.max(1);
+        let mut tmp = vec![0.0; ny];
+        let mut jv = vec![0.0; ny];
+        // r = S P⁻¹ (b − J x), x = S⁻¹ u
+        let mut u = vec![0.0; ny];
+        let mut r = vec![0.0; ny];
+        self.krylov_precondition(k, b, &mut r);
+        for (i, ri) in r.iter_mut().enumerate() {
+            *ri *= sw(i);
+        }
+        let beta0 = norm(&r);
+        let target = o.krylov_tolerance * beta0;
+        let mut its = 0;
+        let mut beta = beta0;
+        let mut basis: Vec<Vec<f64>> = Vec::with_capacity(restart + 1);
+        while beta > target && beta.is_finite() && its < o.krylov_max_iterations {
+            basis.clear();
+            basis.push(r.iter().map(|a| a / beta).collect());
+            let mut h = vec![vec![0.0; restart]; restart + 1];
+            let (mut cs, mut sn) = (vec![0.0; restart], vec![0.0; restart]);
+            let mut gv = vec![0.0; restart + 1];
+            gv[0] = beta;
+            let mut j = 0;
+            while j < restart && its < o.krylov_max_iterations {
+                // w = S P⁻¹ J S⁻¹ v_j
+                for (i, t) in tmp.iter_mut().enumerate() {
+                    *t = basis[j][i] / sw(i);
+                }
+                self.krylov_apply(k, &tmp, &mut jv);
+                let mut w = vec![0.0; ny];
+                self.krylov_precondition(k, &jv, &mut w);
+                for (i, wi) in w.iter_mut().enumerate() {
+                    *wi *= sw(i);
+                }
+                for (i, bi) in basis.iter().enumerate() {
+                    let hij: f64 = w.iter().zip(bi).map(|(a, b)| a * b).sum();
+                    h[i][j] = hij;
+                    for (wk, bk) in w.iter_mut().zip(bi) {
+                        *wk -= hij * bk;
+                    }
+                }
+                let hn = norm(&w);
+                h[j + 1][j] = hn;
+                for i in 0..j {
+                    let t = cs[i] * h[i][j] + sn[i] * h[i + 1][j];
+                    h[i + 1][j] = -sn[i] * h[i][j] + cs[i] * h[i + 1][j];
+                    h[i][j] = t;
+                }
+                let den = h[j][j].hypot(h[j + 1][j]);
+                (cs[j], sn[j]) = if den > 0.0 { (h[j][j] / den, h[j + 1][j] / den) } else { (1.0, 0.0) };
+                h[j][j] = den;
+                h[j + 1][j] = 0.0;
+                gv[j + 1] = -sn[j] * gv[j];
+                gv[j] *= cs[j];
+                its += 1;
+                j += 1;
+                if gv[j].abs() <= target || hn == 0.0 || !hn.is_finite() {
+                    break;
+                }
+                basis.push(w.iter().map(|a| a / hn).collect());
+            }
+            // u += V y, H y = g (upper triangular j×j)
+            let mut y = vec![0.0; j];
+            for i in (0..j).rev() {
+                let s: f64 = (i + 1..j).map(|l| h[i][l] * y[l]).sum();
+                y[i] = (gv[i] - s) / h[i][i];
+            }
+            for (yi, bi) in y.iter().zip(&basis) {
+                for (uk, bk) in u.iter_mut().zip(bi) {
+                    *uk += yi * bk;
+                }
+            }
+            if gv[j].abs() <= target || its >= o.krylov_max_iterations {
+                break;
+            }
+            // true residual of the restart
+            for (i, t) in tmp.iter_mut().enumerate() {
+                *t = u[i] / sw(i);
+            }
+            self.krylov_apply(k, &tmp, &mut jv);
+            for i in 0..ny {
+                jv[i] = b[i] - jv[i];
+            }
+            self.krylov_precondition(k, &jv, &mut r);
+            for (i, ri) in r.iter_mut().enumerate() {
+                *ri *= sw(i);
+            }
+            beta = norm(&r);
+        }
+        for i in 0..ny {
+            x[i] = u[i] / sw(i);
+        }
+        its
+    }
+
     /// The Newton correction dx = −J⁻¹ f: the array chains eliminated per element (3×3), the
     /// coupled block by the stored inverse, then the chains back-substituted.
-    pub(crate) fn newton_update(&self, jac: &Jac, f: &[f64], dx: &mut [f64]) {
+    /// Returns the GMRES iterations taken (0 with the dense factors).
+    pub(crate) fn newton_update(&self, jac: &Jac, f: &[f64], dx: &mut [f64]) -> usize {
         let (na, l) = (self.na, self.layout);
         let ny = l.coupled();
         let mut rhs = vec![0.0; ny];
@@ -177,7 +603,13 @@ impl Model {
             rhs[l.envelope(self.array[a])] -= self.g_se[a] * w[a][2];
         }
         debug_assert_eq!(jac.ny, ny);
-        lu_solve(jac, &rhs, &mut dx[..ny]);
+        let its = match &jac.krylov {
+            Some(k) => self.krylov_solve(k, &rhs, &mut dx[..ny]),
+            None => {
+                lu_solve(jac, &rhs, &mut dx[..ny]);
+                0
+            }
+        };
         for a in 0..na {
             let de = dx[l.envelope(self.array[a])];
             let inv = &jac.zinv[a];
@@ -185,6 +617,7 @@ impl Model {
                 dx[row] = -w[a][r] + self.g_se[a] * de * inv[r][2];
             }
         }
+        its
     }
 
     /// Merit of a residual for the line search: ‖W f‖₂ with W = 1/|diag J| (a temperature- or
@@ -457,7 +890,7 @@ mod tests {
         let b: Vec<f64> = (0..n).map(|i| (i as f64).sin()).collect();
         let PackedLu { lu, tail_rows, tail_cols, u_diag_inv, perm } = packed_lu(&a);
         let key = JacKey { x: vec![], inputs: Default::default(), dt: 0.0, empty: false, steady: false };
-        let jac = Jac { lu, tail_rows, tail_cols, u_diag_inv, perm, ny: n, zinv: vec![], w: vec![], key };
+        let jac = Jac { lu, tail_rows, tail_cols, u_diag_inv, perm, ny: n, zinv: vec![], w: vec![], krylov: None, key };
         let exact = a.partial_piv_lu().solve(Mat::<f64>::from_fn(n, 1, |i, _| b[i]));
         let scale = (0..n).map(|i| exact[(i, 0)].abs()).fold(0.0, f64::max);
         let err = |x: &[f64]| (0..n).map(|i| (x[i] - exact[(i, 0)]).abs()).fold(0.0, f64::max) / scale;

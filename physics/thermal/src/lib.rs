@@ -8,6 +8,7 @@
 //! * [`jacobian`], [`newton`]: the modified-Newton solve of one implicit-Euler step;
 //! * [`stepping`]: sub-stepping with the ballonet regime changes (§5.2.6.2);
 //! * [`equilibrium`]: the initial equilibrium (§5.2.6.3).
+pub mod circulant;
 pub mod config;
 pub mod equilibrium;
 pub mod error;
@@ -34,3 +35,4 @@ pub use mesh::Geometry;
 pub use network::Model;
 pub use props::Materials;
 pub use state::{JacKey, Ledger, Outputs, State};
+pub use viewfactor::Radiosity;

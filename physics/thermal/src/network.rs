@@ -64,9 +64,10 @@ impl Model {
         let zm = membrane_height(r, vb);
         let geom = Geometry::new(r, cfg.n_elements, cfg.cap_half_angle, zm);
         let m = &cfg.materials;
+        let how = cfg.solver.radiosity;
         let encl = [
-            Enclosure::build(&geom, true, m.eps_env_int, m.eps_membrane),
-            Enclosure::build(&geom, false, m.eps_env_int, m.eps_membrane),
+            Enclosure::build_as(&geom, true, m.eps_env_int, m.eps_membrane, how),
+            Enclosure::build_as(&geom, false, m.eps_env_int, m.eps_membrane, how),
         ];
         let ne = geom.envelope.len();
         let nm = geom.membrane.len();

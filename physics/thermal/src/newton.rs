@@ -77,7 +77,7 @@ impl Model {
             let jac = ws.jac.as_ref().unwrap();
             let phi0 = Self::merit(jac, &f);
             let c = std::time::Instant::now();
-            self.newton_update(jac, &f, &mut dx);
+            ws.krylov_iterations += self.newton_update(jac, &f, &mut dx);
             ws.t_update += c.elapsed().as_secs_f64();
             ws.newton_iterations += 1;
             let dtmax = dx.iter().enumerate().filter(|&(i, _)| i != im).fold(0.0f64, |m, (_, d)| m.max(d.abs()));

@@ -9,6 +9,7 @@
 //! quadrature (a degree-5 rule on the envelope sub-triangles; reported in `raw_defect_max`) is put
 //! on the diagonal, which keeps reciprocity exact and makes the operator conserve energy exactly.
 
+pub use crate::circulant::Circulant;
 #[allow(unused_imports)]
 use crate::mesh::Surface;
 use crate::mesh::{add, cross, dot, norm, scale, sub, Geometry, V3};
@@ -96,6 +97,7 @@ pub fn sphere_quadrature_d5(g: &Geometry, e: &crate::mesh::Element, level: u32, 
 /// Rotation classes of a list of mesh elements: for each element its class (band and position
 /// within the meridian step) and its meridian k, if the elements are the meridian-k copies of
 /// their class (so a rotation by k meridian steps maps the class's meridian-0 element onto it).
+#[derive(Clone)]
 struct MeridianClasses {
     of: Vec<(usize, usize)>,
     n_classes: usize,
@@ -135,6 +137,50 @@ fn meridian_classes<'a>(
     Some(MeridianClasses { of, n_classes: classes.len() })
 }
 
+/// The view factors from envelope element `el` to each membrane polygon of `polys`: quadrature
+/// over the envelope patch (points on the sphere, inward normal) of the point-to-polygon factor,
+/// refined near the membrane ring.
+fn envelope_to_membrane_row(
+    g: &Geometry,
+    upper: bool,
+    el: &crate::mesh::Element,
+    polys: &[Vec<V3>],
+    pts: &mut Vec<(V3, f64)>,
+    row: &mut [f64],
+) {
+    let im = g.membrane_ring;
+    // distance in bands from the membrane ring
+    let d = if upper { im as isize - 1 - el.band as isize } else { el.band as isize - im as isize };
+    // degree-5 rule per sub-triangle: the far bands are converged to ~1e-8 at level 0; the
+    // ring band (the rim membrane cells' near-singular integrand) needs the refinement
+    let level = match d {
+        0 => 3,
+        1 => 2,
+        2 => 1,
+        _ => 0,
+    };
+    sphere_quadrature_d5(g, el, level, pts);
+    for (jm, v) in row.iter_mut().enumerate() {
+        let mut f = 0.0;
+        for &(p, w) in pts.iter() {
+            let nin = scale(p, -1.0 / g.radius);
+            f += w * point_to_polygon(p, nin, &polys[jm]);
+        }
+        *v = f / el.area;
+    }
+}
+
+/// How an enclosure's radiosity operator is held and applied.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Radiosity {
+    /// In the mesh's rotation symmetry, one dense block per Fourier mode ([`Circulant`]):
+    /// O(n^1.5) time and memory.
+    #[default]
+    Structured,
+    /// The dense n×n view factors and operator (the reference; O(n²) memory, O(n³) build).
+    Dense,
+}
+
 /// One radiation enclosure.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Enclosure {
@@ -154,6 +200,10 @@ pub struct Enclosure {
     /// exchange is booked with opposite signs, so the operator conserves energy to rounding).
     #[serde(skip)]
     pub r_upper: Vec<f32>,
+    /// The operator in the rotation symmetry ([`Radiosity::Structured`]; `phi`, `r` and
+    /// `r_upper` are then empty).
+    #[serde(skip)]
+    pub circ: Option<Circulant>,
 }
 
 impl Enclosure {
@@ -188,7 +238,6 @@ impl Enclosure {
         }
         // envelope→membrane by quadrature over the envelope patch (points on the sphere, inward
         // normal) of the point-to-polygon factor; membrane→envelope by reciprocity
-        let im = g.membrane_ring;
         let polys: Vec<Vec<V3>> = mem
             .iter()
             .map(|&j| {
@@ -206,26 +255,7 @@ impl Enclosure {
         let mut pts = Vec::new();
         let mut row = vec![0.0; mem.len()];
         let mut integrate = |ie: usize, row: &mut [f64]| {
-            let el = &g.envelope[env[ie]];
-            // distance in bands from the membrane ring
-            let d = if upper { im as isize - 1 - el.band as isize } else { el.band as isize - im as isize };
-            // degree-5 rule per sub-triangle: the far bands are converged to ~1e-8 at level 0; the
-            // ring band (the rim membrane cells' near-singular integrand) needs the refinement
-            let level = match d {
-                0 => 3,
-                1 => 2,
-                2 => 1,
-                _ => 0,
-            };
-            sphere_quadrature_d5(g, el, level, &mut pts);
-            for (jm, v) in row.iter_mut().enumerate() {
-                let mut f = 0.0;
-                for &(p, w) in &pts {
-                    let nin = scale(p, -1.0 / g.radius);
-                    f += w * point_to_polygon(p, nin, &polys[jm]);
-                }
-                *v = f / el.area;
-            }
+            envelope_to_membrane_row(g, upper, &g.envelope[env[ie]], &polys, &mut pts, row)
         };
         match (&env_sym, &mem_sym) {
             (Some(es), Some(ms)) => {
@@ -291,13 +321,102 @@ impl Enclosure {
                 r_upper.push((0.5 * (r[i * n + k] + r[k * n + i])) as f32);
             }
         }
-        Enclosure { nodes, area, eps, phi, raw_defect_max: raw, r, r_upper }
+        Enclosure { nodes, area, eps, phi, raw_defect_max: raw, r, r_upper, circ: None }
+    }
+
+    /// Builds the gas (`upper = true`) or ballonet enclosure with its operator held as `how` says.
+    /// The structured operator needs the mesh's rotation symmetry (every mesh of
+    /// [`Geometry::new`] has it); without it the dense one is built.
+    pub fn build_as(g: &Geometry, upper: bool, eps_env: f64, eps_mem: f64, how: Radiosity) -> Enclosure {
+        if how == Radiosity::Dense {
+            return Self::build(g, upper, eps_env, eps_mem);
+        }
+        let ne = g.envelope.len();
+        let env: Vec<usize> = (0..ne).filter(|&i| g.envelope[i].above == upper).collect();
+        let mem: Vec<usize> = if env.is_empty() { vec![] } else { (0..g.membrane.len()).collect() };
+        let n_e = env.len();
+        let mut nodes: Vec<usize> = env.clone();
+        nodes.extend(mem.iter().map(|&j| ne + j));
+        let mut area: Vec<f64> = env.iter().map(|&i| g.envelope[i].area).collect();
+        area.extend(mem.iter().map(|&j| g.membrane[j].area));
+        let mut eps = vec![eps_env; n_e];
+        eps.extend(std::iter::repeat_n(eps_mem, mem.len()));
+        let (Some(es), Some(ms)) = (
+            meridian_classes(g, env.iter().map(|&i| &g.envelope[i])),
+            meridian_classes(g, mem.iter().map(|&j| &g.membrane[j])),
+        ) else {
+            return Self::build(g, upper, eps_env, eps_mem);
+        };
+        let polys: Vec<Vec<V3>> = mem
+            .iter()
+            .map(|&j| {
+                let mut p = Vec::new();
+                g.polygon(&g.membrane[j], crate::mesh::DISC_RIM_SAMPLES, &mut p);
+                p
+            })
+            .collect();
+        // the envelope→membrane factors of each class's meridian-0 element
+        let mut rows = vec![Vec::new(); es.n_classes];
+        let mut pts = Vec::new();
+        for (ie, &(c, k)) in es.of.iter().enumerate() {
+            if k == 0 {
+                let mut row = vec![0.0; mem.len()];
+                envelope_to_membrane_row(g, upper, &g.envelope[env[ie]], &polys, &mut pts, &mut row);
+                rows[c] = row;
+            }
+        }
+        let mut classes = es.of.clone();
+        classes.extend(ms.of.iter().map(|&(c, k)| (es.n_classes + c, k)));
+        let circ = Circulant::build(g, &area, &eps, n_e, &classes, es.n_classes, es.n_classes + ms.n_classes, &rows);
+        let Some(circ) = circ else {
+            return Self::build(g, upper, eps_env, eps_mem);
+        };
+        Enclosure {
+            nodes,
+            area,
+            eps,
+            phi: vec![],
+            raw_defect_max: circ.raw_defect_max,
+            r: vec![],
+            r_upper: vec![],
+            circ: Some(circ),
+        }
+    }
+
+    /// R_ii of member i (the self term of the operator).
+    pub fn self_term(&self, i: usize) -> f64 {
+        match &self.circ {
+            Some(c) => c.diag[i],
+            None => self.r[i * self.n() + i],
+        }
+    }
+
+    /// Bytes held by the operator (view factors and radiosity operator).
+    pub fn operator_bytes(&self) -> usize {
+        8 * (self.phi.len() + self.r.len()) + 4 * self.r_upper.len() + self.circ.as_ref().map_or(0, |c| c.bytes())
+    }
+
+    /// Adds R v to `q` with the full (non-symmetrised) operator: the Jacobian's radiative part
+    /// (−R diag(4σT³)) applied to a vector.
+    pub fn apply_operator(&self, v: &[f64], q: &mut [f64]) {
+        match &self.circ {
+            Some(c) => c.apply(v, q),
+            None => {
+                let n = self.n();
+                for i in 0..n {
+                    q[i] += self.r[i * n..(i + 1) * n].iter().zip(v).map(|(a, b)| a * b).sum::<f64>();
+                }
+            }
+        }
     }
 
     /// Adds the net absorbed internal radiation Q_INT,i = Σ_k R_ik (e_k − e_i) of every member
     /// to `q` (e_i = σT_i⁴ of member i). Run with the widest SIMD instruction set the CPU has;
     /// the arithmetic and its order are fixed, so every instruction set gives the same bits.
     pub fn absorbed(&self, e: &[f64], q: &mut [f64]) {
+        if let Some(c) = &self.circ {
+            return c.apply(e, q);
+        }
         #[cfg(target_arch = "x86_64")]
         if let Some(simd) = pulp::x86::V3::try_new() {
             return pulp::Simd::vectorize(simd, Absorbed { simd: Some(simd), r_upper: &self.r_upper, e, q });

@@ -21,26 +21,84 @@ const SUBSTEP_COST: f64 = 5.4e-9;
 /// … of `Model::new` (mesh, view factors, radiosity operators), per (envelope + membrane elements)².
 const BUILD_COST: f64 = 2.7e-7;
 
+/// The structured solver (`Radiosity::Structured`): estimated CPU seconds per counted operation
+/// of [`Model::operation_counts`] (the transforms and blocks of the radiosity products, the local
+/// residual terms, the GMRES vector work, the view-factor quadrature and the mode blocks' solves).
+const STRUCTURED_OP_COST: f64 = 1.0e-9;
+/// Operations of the local residual (properties, convection, exterior loads) per unknown.
+const LOCAL_OPS_PER_UNKNOWN: f64 = 60.0;
+/// GMRES vector operations per unknown and iteration (orthogonalisation against the ~10 basis
+/// vectors of a typical solve, the preconditioner, the scalings).
+const KRYLOV_OPS_PER_UNKNOWN: f64 = 40.0;
+
 impl Model {
     /// Unknowns of the condensed Newton system.
     fn condensed(&self) -> f64 {
         self.layout.coupled() as f64
     }
 
+    fn structured(&self) -> bool {
+        self.encl.iter().any(|e| e.circ.is_some())
+    }
+
+    /// Counted operations (multiply–adds) of the structured solver's units of work:
+    /// (one residual, one GMRES iteration, one Jacobian, `Model::new`).
+    pub fn operation_counts(&self) -> [f64; 4] {
+        let mut radiosity = 0.0;
+        let mut build = 0.0;
+        for e in &self.encl {
+            if let Some(c) = &e.circ {
+                let (nphi, cc) = (c.n_meridians as f64, c.n_classes as f64);
+                let modes = (nphi / 2.0).floor() + 1.0;
+                // two transforms of 2·N multiply–adds per class and mode, 4·C² per mode
+                radiosity += 4.0 * cc * nphi * modes + 4.0 * modes * cc * cc;
+                // per mode: Φ̃ from the class rows (C_E·C_M·N) and an LU, a solve and a product
+                // of C×C complex matrices (≈ 4 · 8/3 C³ real)
+                build += modes * (cc * cc * nphi + 11.0 * cc * cc * cc);
+            }
+        }
+        let n = self.n() as f64;
+        let local = LOCAL_OPS_PER_UNKNOWN * n;
+        // the view-factor quadrature: ~20 points × ~20 polygon edges × 30 operations per
+        // envelope class and membrane element (≈ 2 √(n/4) classes)
+        let classes = 2.0 * (self.ne as f64 / 4.0).sqrt();
+        build += 12_000.0 * classes * self.nm as f64 + 2_000.0 * n;
+        [radiosity + local, radiosity + KRYLOV_OPS_PER_UNKNOWN * n, 6.0 * local, build]
+    }
+
     /// Estimated CPU seconds of the solver work `ws` has counted so far.
     pub fn work_done(&self, ws: &Workspace) -> f64 {
         let ny = self.condensed();
+        if self.structured() {
+            let [res, kry, jac, _] = self.operation_counts();
+            // a Newton iteration's own vector work is a fraction of a residual's local terms; each
+            // solve starts with one residual (not counted in `residuals`)
+            let it = 0.2 * LOCAL_OPS_PER_UNKNOWN * self.n() as f64;
+            return STRUCTURED_OP_COST
+                * ((ws.residuals + ws.steps) as f64 * res
+                    + ws.krylov_iterations as f64 * kry
+                    + ws.factorizations as f64 * jac
+                    + ws.newton_iterations as f64 * it);
+        }
         ws.factorizations as f64 * FACTORISATION_COST * ny.powi(3)
             + (ws.newton_iterations as f64 * ITERATION_COST + ws.residuals as f64 * RESIDUAL_COST) * ny * ny
     }
 
     /// Estimated CPU seconds of one internal step of `advance`.
     pub fn substep_cost(&self) -> f64 {
+        if self.structured() {
+            // typical: 4 Newton iterations with a residual and 3 GMRES iterations each
+            let [res, kry, _, _] = self.operation_counts();
+            return STRUCTURED_OP_COST * 4.0 * (2.0 * res + 3.0 * kry);
+        }
         SUBSTEP_COST * self.condensed().powi(2)
     }
 
     /// Estimated CPU seconds of `Model::new` for this mesh.
     pub fn build_cost(&self) -> f64 {
+        if self.structured() {
+            return STRUCTURED_OP_COST * self.operation_counts()[3];
+        }
         BUILD_COST * ((self.ne + self.nm) as f64).powi(2)
     }
 

@@ -1,0 +1,307 @@
+//! The radiosity operator of an enclosure in the mesh's rotation symmetry (the structured solver).
+//!
+//! The mesh is invariant under a rotation by one meridian step about z, and so are the view
+//! factors, the emissivities and hence R = diag(A)(Φ − I)(I − diag(1 − ε)Φ)⁻¹ diag(ε) (the net
+//! absorbed internal radiation Q = R σT⁴, eqs 5.29–5.35). Numbering the members by (class c,
+//! meridian k), R[(c,k),(c',k')] depends on k' − k only: R is block-circulant, and the discrete
+//! Fourier transform over the meridians turns it into one dense C×C block per mode (C = members
+//! per meridian ≈ √n): products and inverses of such operators are products and inverses of their
+//! blocks. Φ̃(m) is assembled from the same view factors as the dense operator — envelope to
+//! envelope A_k/(4πr²) (rank one: mode 0 only), envelope to membrane by quadrature, membrane to
+//! envelope by reciprocity, the row-sum defect on the diagonal — without ever forming the n×n
+//! matrices. Storage: (N/2 + 1)·C² complex numbers (N meridians) instead of n²; one product
+//! Q = R e costs the two transforms (2·n·(N/2 + 1) multiply–adds each) and the blocks
+//! ((N/2 + 1)·C² complex multiply–adds): O(n^1.5) instead of O(n²).
+
+use crate::mesh::Geometry;
+use faer::linalg::solvers::Solve;
+use faer::{c64, Mat};
+
+/// Block-circulant form of one enclosure's radiosity operator.
+#[derive(Clone, Debug, Default)]
+pub struct Circulant {
+    /// Meridians N (the rotation's order) and member classes C.
+    pub n_meridians: usize,
+    pub n_classes: usize,
+    /// Enclosure member of class c on meridian k: `member[c * N + k]`.
+    member: Vec<usize>,
+    /// Area of each enclosure member, m² (for the energy-conserving correction).
+    member_area: Vec<f64>,
+    total_area: f64,
+    /// cos and sin of 2π m k / N for m = 0 ..= N/2, k < N: `[m * N + k]`.
+    cos: Vec<f64>,
+    sin: Vec<f64>,
+    /// The blocks R̃(m), m = 0 ..= N/2, row-major C×C, real and imaginary parts: `[(m * C + c) * C + c']`.
+    re: Vec<f64>,
+    im: Vec<f64>,
+    /// R_ii of each enclosure member (the self term, for the Jacobian's diagonal).
+    pub diag: Vec<f64>,
+    /// Largest |1 − Σ_k Φ_ik| before the diagonal correction.
+    pub raw_defect_max: f64,
+}
+
+impl Circulant {
+    /// Number of Fourier modes kept (the others are their complex conjugates).
+    fn modes(&self) -> usize {
+        self.n_meridians / 2 + 1
+    }
+
+    /// Weight of mode m in the inverse transform of a real sequence.
+    fn mode_weight(&self, m: usize) -> f64 {
+        let n = self.n_meridians;
+        if m == 0 || 2 * m == n {
+            1.0
+        } else {
+            2.0
+        }
+    }
+
+    /// Builds the operator of the enclosure whose members are `env` (envelope indices) then the
+    /// membrane elements `mem`, with the envelope→membrane factors `rows[c]` of each envelope
+    /// class's meridian-0 element (`rows[c][jm]`, jm the membrane member). `classes` gives the
+    /// (class, meridian) of every member, envelope classes first. None if a class misses a meridian.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn build(
+        g: &Geometry,
+        area: &[f64],
+        eps: &[f64],
+        n_env: usize,
+        classes: &[(usize, usize)],
+        n_env_classes: usize,
+        n_classes: usize,
+        rows: &[Vec<f64>],
+    ) -> Option<Circulant> {
+        use std::f64::consts::PI;
+        let nphi = g.n_meridians;
+        let n = area.len();
+        let s_sphere = 4.0 * PI * g.radius * g.radius;
+        let cc = n_classes;
+        let mut member = vec![usize::MAX; cc * nphi];
+        for (a, &(c, k)) in classes.iter().enumerate() {
+            if c >= cc || k >= nphi || member[c * nphi + k] != usize::MAX {
+                return None;
+            }
+            member[c * nphi + k] = a;
+        }
+        if member.iter().any(|&a| a == usize::MAX) {
+            return None;
+        }
+        let n_mem = n - n_env;
+        let cm_n = cc - n_env_classes;
+        // membrane member of membrane class cm on meridian k
+        let mem_at = |cm: usize, k: usize| member[(n_env_classes + cm) * nphi + k] - n_env;
+        let class_area: Vec<f64> = (0..cc).map(|c| area[member[c * nphi]]).collect();
+        let class_eps: Vec<f64> = (0..cc).map(|c| eps[member[c * nphi]]).collect();
+        // row-sum defects, summed as the dense build does
+        let env_sum: f64 = area[..n_env].iter().map(|a| a / s_sphere).sum();
+        let mut corr = vec![0.0; cc];
+        for c in 0..n_env_classes {
+            corr[c] = 1.0 - (env_sum + rows[c].iter().sum::<f64>());
+        }
+        for cm in 0..cm_n {
+            let mut s = 0.0;
+            for ie in 0..n_env {
+                let (c, k) = classes[ie];
+                s += area[ie] * rows[c][mem_at(cm, (nphi - k) % nphi)];
+            }
+            corr[n_env_classes + cm] = 1.0 - s / class_area[n_env_classes + cm];
+        }
+        debug_assert!(rows.iter().all(|r| r.len() == n_mem));
+        let raw_defect_max = corr.iter().fold(0.0f64, |m, c| m.max(c.abs()));
+        let nmodes = nphi / 2 + 1;
+        let mut cos = vec![0.0; nmodes * nphi];
+        let mut sin = vec![0.0; nmodes * nphi];
+        for m in 0..nmodes {
+            for k in 0..nphi {
+                // reduce m k mod N first: exact arguments in [0, 2π)
+                let ang = 2.0 * PI * ((m * k) % nphi) as f64 / nphi as f64;
+                cos[m * nphi + k] = ang.cos();
+                sin[m * nphi + k] = ang.sin();
+            }
+        }
+        let mut re = vec![0.0; nmodes * cc * cc];
+        let mut im = vec![0.0; nmodes * cc * cc];
+        for m in 0..nmodes {
+            let mut phi = Mat::<c64>::zeros(cc, cc);
+            if m == 0 {
+                for c in 0..n_env_classes {
+                    for c2 in 0..n_env_classes {
+                        phi[(c, c2)] = c64::new(nphi as f64 * class_area[c2] / s_sphere, 0.0);
+                    }
+                }
+            }
+            for c in 0..n_env_classes {
+                for cm in 0..cm_n {
+                    let (mut br, mut bi) = (0.0, 0.0);
+                    for d in 0..nphi {
+                        let v = rows[c][mem_at(cm, d)];
+                        br += v * cos[m * nphi + d];
+                        bi += v * sin[m * nphi + d];
+                    }
+                    let c2 = n_env_classes + cm;
+                    phi[(c, c2)] = c64::new(br, bi);
+                    let s = class_area[c] / class_area[c2];
+                    phi[(c2, c)] = c64::new(s * br, -s * bi);
+                }
+            }
+            for c in 0..cc {
+                phi[(c, c)] += c64::new(corr[c], 0.0);
+            }
+            // R̃ = diag(A)(Φ̃ − I)(I − diag(1 − ε)Φ̃)⁻¹ diag(ε)
+            let lhs = Mat::<c64>::from_fn(cc, cc, |i, k| {
+                let id = if i == k { 1.0 } else { 0.0 };
+                c64::new(id, 0.0) - phi[(i, k)] * (1.0 - class_eps[i])
+            });
+            let rhs = Mat::<c64>::from_fn(cc, cc, |i, k| c64::new(if i == k { class_eps[i] } else { 0.0 }, 0.0));
+            let x = lhs.partial_piv_lu().solve(&rhs);
+            let p = Mat::<c64>::from_fn(cc, cc, |i, k| {
+                let id = if i == k { 1.0 } else { 0.0 };
+                (phi[(i, k)] - c64::new(id, 0.0)) * class_area[i]
+            });
+            let r = &p * &x;
+            for i in 0..cc {
+                for k in 0..cc {
+                    re[(m * cc + i) * cc + k] = r[(i, k)].re;
+                    im[(m * cc + i) * cc + k] = r[(i, k)].im;
+                }
+            }
+        }
+        let mut out = Circulant {
+            n_meridians: nphi,
+            n_classes: cc,
+            member,
+            member_area: area.to_vec(),
+            total_area: area.iter().sum(),
+            cos,
+            sin,
+            re,
+            im,
+            diag: vec![0.0; n],
+            raw_defect_max,
+        };
+        for c in 0..cc {
+            let mut d = 0.0;
+            for m in 0..nmodes {
+                d += out.mode_weight(m) * out.re[(m * cc + c) * cc + c];
+            }
+            d /= nphi as f64;
+            for k in 0..nphi {
+                out.diag[out.member[c * nphi + k]] = d;
+            }
+        }
+        Some(out)
+    }
+
+    /// The class of every enclosure member.
+    pub fn class_of(&self) -> Vec<usize> {
+        let mut of = vec![0; self.member.len()];
+        for (i, &a) in self.member.iter().enumerate() {
+            of[a] = i / self.n_meridians;
+        }
+        of
+    }
+
+    /// The axisymmetric part of the operator: R̃(0)/N (C×C, row-major), the coupling
+    /// R_ik = block[class(i)][class(k)] of a sequence constant along the meridians.
+    pub fn mode0(&self) -> Vec<f64> {
+        let cc = self.n_classes;
+        self.re[..cc * cc].iter().map(|r| r / self.n_meridians as f64).collect()
+    }
+
+    /// Bytes held by the operator.
+    pub fn bytes(&self) -> usize {
+        8 * (self.re.len() + self.im.len() + self.cos.len() + self.sin.len() + self.diag.len() + self.member_area.len())
+            + std::mem::size_of::<usize>() * self.member.len()
+    }
+
+    /// Adds Q = R e to `q` (e_i = σT_i⁴ of member i, Q_i the net absorbed internal radiation, W).
+    /// The global imbalance Σ Q (rounding of the transforms, ~1e-13 of the exchanged power) is
+    /// taken out in proportion to the areas, so the operator conserves energy to rounding.
+    pub fn apply(&self, e: &[f64], q: &mut [f64]) {
+        let (nphi, cc, nmodes) = (self.n_meridians, self.n_classes, self.modes());
+        if cc == 0 {
+            return;
+        }
+        let mut er = vec![0.0; nmodes * cc];
+        let mut ei = vec![0.0; nmodes * cc];
+        let mut eg = vec![0.0; nphi];
+        for c in 0..cc {
+            for (k, v) in eg.iter_mut().enumerate() {
+                *v = e[self.member[c * nphi + k]];
+            }
+            for m in 0..nmodes {
+                let (cs, sn) = (&self.cos[m * nphi..(m + 1) * nphi], &self.sin[m * nphi..(m + 1) * nphi]);
+                er[m * cc + c] = dot4(&eg, cs);
+                ei[m * cc + c] = -dot4(&eg, sn);
+            }
+        }
+        let mut out = vec![0.0; nphi];
+        let mut qr = vec![0.0; nmodes * cc];
+        let mut qi = vec![0.0; nmodes * cc];
+        for m in 0..nmodes {
+            let (xr, xi) = (&er[m * cc..(m + 1) * cc], &ei[m * cc..(m + 1) * cc]);
+            for c in 0..cc {
+                let row = (m * cc + c) * cc;
+                let (rr, ri) = (&self.re[row..row + cc], &self.im[row..row + cc]);
+                qr[m * cc + c] = dot4(rr, xr) - dot4(ri, xi);
+                qi[m * cc + c] = dot4(rr, xi) + dot4(ri, xr);
+            }
+        }
+        let mut total = 0.0;
+        for c in 0..cc {
+            out.fill(0.0);
+            for m in 0..nmodes {
+                let w = self.mode_weight(m) / nphi as f64;
+                let (a, b) = (w * qr[m * cc + c], w * qi[m * cc + c]);
+                let (cs, sn) = (&self.cos[m * nphi..(m + 1) * nphi], &self.sin[m * nphi..(m + 1) * nphi]);
+                for ((o, x), y) in out.iter_mut().zip(cs).zip(sn) {
+                    *o += a * x - b * y;
+                }
+            }
+            for (k, v) in out.iter().enumerate() {
+                q[self.member[c * nphi + k]] += v;
+                total += v;
+            }
+        }
+        let s = total / self.total_area;
+        for (qa, a) in q.iter_mut().zip(&self.member_area) {
+            *qa -= s * a;
+        }
+    }
+
+    /// The dense n×n operator (row-major), for tests against the dense build.
+    pub fn to_dense(&self) -> Vec<f64> {
+        let n = self.member_area.len();
+        let mut r = vec![0.0; n * n];
+        let mut e = vec![0.0; n];
+        let mut q = vec![0.0; n];
+        for k in 0..n {
+            e.fill(0.0);
+            e[k] = 1.0;
+            q.fill(0.0);
+            self.apply(&e, &mut q);
+            for i in 0..n {
+                r[i * n + k] = q[i];
+            }
+        }
+        r
+    }
+}
+
+/// Σ a_k b_k in four partial sums (independent adds that the compiler can vectorise).
+#[inline(always)]
+fn dot4(a: &[f64], b: &[f64]) -> f64 {
+    let mut s = [0.0f64; 4];
+    let (ac, bc) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ar, br) = (ac.remainder(), bc.remainder());
+    for (x, y) in ac.zip(bc) {
+        for l in 0..4 {
+            s[l] += x[l] * y[l];
+        }
+    }
+    let mut t = (s[0] + s[2]) + (s[1] + s[3]);
+    for (x, y) in ar.iter().zip(br) {
+        t += x * y;
+    }
+    t
+}
