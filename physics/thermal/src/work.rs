@@ -87,9 +87,13 @@ impl Model {
     /// Estimated CPU seconds of one internal step of `advance`.
     pub fn substep_cost(&self) -> f64 {
         if self.structured() {
-            // typical: 4 Newton iterations with a residual and 3 GMRES iterations each
+            // typical (the midsummer day: 14 600 iterations, 11 500 trial residuals in 2880
+            // steps): 5 Newton iterations of one residual each (and 3 GMRES iterations each
+            // with `krylov_transient`)
             let [res, kry, _, _] = self.operation_counts();
-            return STRUCTURED_OP_COST * 4.0 * (2.0 * res + 3.0 * kry);
+            let it = 0.2 * LOCAL_OPS_PER_UNKNOWN * self.n() as f64;
+            let gmres = if self.cfg.solver.krylov_transient { 3.0 * kry } else { 0.0 };
+            return STRUCTURED_OP_COST * 5.0 * (res + it + gmres);
         }
         SUBSTEP_COST * self.condensed().powi(2)
     }
