@@ -13,8 +13,9 @@ use thermal_physics::props::{allowable_super_pressure, Layer, Materials};
 use thermal_physics::{Config, Inputs, Model, SolverOptions, State, Workspace};
 
 /// Largest `n_elements`: the initialisation (two mesh builds and equilibrium searches) of the
-/// default parameters at 1200 target elements takes ≈ 1.7 s of CPU on the reference machine.
-const MAX_ELEMENTS: i32 = 1200;
+/// default parameters at 19 200 target elements fits the initialisation's work bound with the
+/// structured solver (BENCHMARKS.md, "Thermal at any resolution").
+const MAX_ELEMENTS: i32 = 19_200;
 /// Work bounds (estimated CPU seconds, `thermal_physics::work`) of one initialisation and one
 /// `fmi2DoStep` (BENCHMARKS.md, "Thermal: work per call"). The initialisation's bound leaves room
 /// for two mesh builds and a slow equilibrium search at 1200 elements (an importer that
@@ -45,8 +46,8 @@ pub struct Thermal {
     /// Valve discharge coefficient C_v (eq 5.45; not given in the thesis)
     #[var(parameter, unit = "1", range = 0.0..=2.0, start = c.valve_cd)]
     pub valve_discharge_coefficient: f64,
-    /// Target number of envelope triangles (latitude-longitude mesh; the actual count is envelope_elements). At most 1200: the initialisation must fit its work bound of 2 s of CPU
-    #[var(parameter, range = 20..=1200, start = 1000)]
+    /// Target number of envelope triangles (latitude-longitude mesh; the actual count is envelope_elements). At most 19200: the initialisation must fit its work bound of 5 s of CPU
+    #[var(parameter, range = 20..=19200, start = 1000)]
     pub n_elements: i32,
     /// Largest internal implicit-Euler step
     #[var(parameter, unit = "s", range = 0.01..=3600.0, start = c.max_substep)]

@@ -10,35 +10,35 @@ fn instance() -> Harness<Model> {
     Harness::new(Thermal::__fmi2_export::table())
 }
 
-/// 2000 elements took 5 s of CPU to initialise at the defaults (12 s with fuzzed parameters,
-/// from fmi2GetReal in initialization mode): the declared range now ends at 1200, and a larger
-/// value is refused by fmi2SetInteger naming the variable, before any work.
+/// The declared range ends at 19 200 elements (the largest mesh whose initialisation fits the
+/// bound with the structured solver), and a larger value is refused by fmi2SetInteger naming the
+/// variable, before any work.
 #[test]
 fn meshes_beyond_the_bounded_initialisation_are_refused() {
     let mut f = instance();
-    assert_eq!(f.set_integer("n_elements", 2000), fmi2Error);
+    assert_eq!(f.set_integer("n_elements", 20_000), fmi2Error);
     let log = f.log_text();
-    assert!(log.contains("n_elements") && log.contains("2000") && log.contains("1200"), "{log}");
+    assert!(log.contains("n_elements") && log.contains("20000") && log.contains("19200"), "{log}");
     f.clear_log();
-    assert_eq!(f.set_integer("n_elements", 1200), fmi2OK, "{}", f.log_text());
+    assert_eq!(f.set_integer("n_elements", 19_200), fmi2OK, "{}", f.log_text());
 }
 
-/// A step of 1e6 s at the largest internal step (3600 s: 278 internal steps) costs about
-/// 5e-9 s × ny² each; at 300 target elements with 0.01 s internal steps, a 50 s step needs
-/// 5000 of them, ≈ 3.5 s of CPU: discarded at once naming the bound and the largest step that
-/// fits, fmi2LastSuccessfulTime at the step's start, the outputs those of the last good state,
-/// and, with the state restored, a step that fits works.
+/// At 600 target elements with 0.01 s internal steps (≈ 0.4 estimated CPU-ms each with the
+/// structured solver, `Model::substep_cost`), a 60 s step needs 6000 of them, ≈ 2.5 s of CPU, and
+/// a step of 1e6 s more than the 10 000 allowed per call: discarded at once naming the bound and
+/// the largest step that fits, fmi2LastSuccessfulTime at the step's start, the outputs those of
+/// the last good state, and, with the state restored, a step that fits works.
 #[test]
 fn a_step_over_the_work_bound_is_discarded_with_the_last_successful_time() {
     let mut f = instance();
-    assert_eq!(f.set_integer("n_elements", 300), fmi2OK);
+    assert_eq!(f.set_integer("n_elements", 600), fmi2OK);
     assert_eq!(f.set_real("max_substep", 0.01), fmi2OK);
     f.init(0.0);
     assert_eq!(f.do_step(0.0, 0.02), fmi2OK, "{}", f.log_text());
     let t_gas = f.real("gas_temperature");
     let good = f.get_state();
     f.clear_log();
-    for (h, why) in [(50.0, "CPU seconds of work"), (1e6, "more than the bound of 10000 per call")] {
+    for (h, why) in [(60.0, "CPU seconds of work"), (1e6, "more than the bound of 10000 per call")] {
         assert_eq!(f.do_step(0.02, h), fmi2Discard, "h = {h}: {}", f.log_text());
         let log = f.log_text();
         assert!(log.contains("internal steps") && log.contains(why) && log.contains("at most"), "{log}");

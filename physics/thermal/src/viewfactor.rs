@@ -145,7 +145,7 @@ fn envelope_to_membrane_row(
     upper: bool,
     el: &crate::mesh::Element,
     polys: &[Vec<V3>],
-    pts: &mut Vec<(V3, f64)>,
+    pts: &mut [Vec<(V3, f64)>; 4],
     row: &mut [f64],
 ) {
     let im = g.membrane_ring;
@@ -159,10 +159,38 @@ fn envelope_to_membrane_row(
         2 => 1,
         _ => 0,
     };
-    sphere_quadrature_d5(g, el, level, pts);
+    // the same rule per membrane polygon: refined only for the polygons within three band
+    // heights of the element (the others are as far from it as the far bands are from the rim)
+    let band_height = g.radius * (g.rings[el.band + 1] - g.rings[el.band]);
+    let verts: Vec<V3> = {
+        let mut v = Vec::new();
+        g.polygon(el, 1, &mut v);
+        v
+    };
+    for (l, p) in pts.iter_mut().enumerate().take(level + 1) {
+        sphere_quadrature_d5(g, el, l as u32, p);
+    }
     for (jm, v) in row.iter_mut().enumerate() {
+        let mut near = f64::INFINITY;
+        for a in &verts {
+            for b in &polys[jm] {
+                let dv = sub(*a, *b);
+                near = near.min(dot(dv, dv));
+            }
+        }
+        // vertex-to-vertex: overestimates the distance by up to about one band height
+        let bands = near.sqrt() / band_height - 1.0;
+        let lp = if bands < 1.0 {
+            3
+        } else if bands < 2.0 {
+            2
+        } else if bands < 3.0 {
+            1
+        } else {
+            0
+        };
         let mut f = 0.0;
-        for &(p, w) in pts.iter() {
+        for &(p, w) in pts[lp.min(level)].iter() {
             let nin = scale(p, -1.0 / g.radius);
             f += w * point_to_polygon(p, nin, &polys[jm]);
         }
@@ -252,7 +280,7 @@ impl Enclosure {
         // meridian-0 elements of each band are integrated (`direct` integrates every element).
         let env_sym = if direct { None } else { meridian_classes(g, env.iter().map(|&i| &g.envelope[i])) };
         let mem_sym = if direct { None } else { meridian_classes(g, mem.iter().map(|&j| &g.membrane[j])) };
-        let mut pts = Vec::new();
+        let mut pts: [Vec<(V3, f64)>; 4] = Default::default();
         let mut row = vec![0.0; mem.len()];
         let mut integrate = |ie: usize, row: &mut [f64]| {
             envelope_to_membrane_row(g, upper, &g.envelope[env[ie]], &polys, &mut pts, row)
@@ -357,7 +385,7 @@ impl Enclosure {
             .collect();
         // the envelope→membrane factors of each class's meridian-0 element
         let mut rows = vec![Vec::new(); es.n_classes];
-        let mut pts = Vec::new();
+        let mut pts: [Vec<(V3, f64)>; 4] = Default::default();
         for (ie, &(c, k)) in es.of.iter().enumerate() {
             if k == 0 {
                 let mut row = vec![0.0; mem.len()];

@@ -23,8 +23,9 @@ const BUILD_COST: f64 = 2.7e-7;
 
 /// The structured solver (`Radiosity::Structured`): estimated CPU seconds per counted operation
 /// of [`Model::operation_counts`] (the transforms and blocks of the radiosity products, the local
-/// residual terms, the GMRES vector work, the view-factor quadrature and the mode blocks' solves).
-const STRUCTURED_OP_COST: f64 = 1.0e-9;
+/// residual terms, the GMRES vector work, the build). Fitted to the midsummer day's internal steps
+/// at 300 … 9600 elements (0.42e-9 s per operation measured at load average 4–6; 30 % to spare).
+const STRUCTURED_OP_COST: f64 = 0.55e-9;
 /// Operations of the local residual (properties, convection, exterior loads) per unknown.
 const LOCAL_OPS_PER_UNKNOWN: f64 = 60.0;
 /// GMRES vector operations per unknown and iteration (orthogonalisation against the ~10 basis
@@ -52,17 +53,16 @@ impl Model {
                 let modes = (nphi / 2.0).floor() + 1.0;
                 // two transforms of 2·N multiply–adds per class and mode, 4·C² per mode
                 radiosity += 4.0 * cc * nphi * modes + 4.0 * modes * cc * cc;
-                // per mode: Φ̃ from the class rows (C_E·C_M·N) and an LU, a solve and a product
-                // of C×C complex matrices (≈ 4 · 8/3 C³ real)
-                build += modes * (cc * cc * nphi + 11.0 * cc * cc * cc);
             }
         }
         let n = self.n() as f64;
         let local = LOCAL_OPS_PER_UNKNOWN * n;
-        // the view-factor quadrature: ~20 points × ~20 polygon edges × 30 operations per
-        // envelope class and membrane element (≈ 2 √(n/4) classes)
+        // the build, fitted (with 30 % to spare) to 0.04 / 0.17 / 0.99 CPU-s at 1200 / 4800 /
+        // 19 200 elements: per element (the mesh, the refined quadrature of the bands at the
+        // membrane ring, the mode blocks) and per envelope class × membrane element (the
+        // quadrature of the far bands; ≈ 2 √(n/4) classes)
         let classes = 2.0 * (self.ne as f64 / 4.0).sqrt();
-        build += 12_000.0 * classes * self.nm as f64 + 2_000.0 * n;
+        build += 37_000.0 * (self.ne + self.nm) as f64 + 2_000.0 * classes * self.nm as f64;
         [radiosity + local, radiosity + KRYLOV_OPS_PER_UNKNOWN * n, 6.0 * local, build]
     }
 

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Thermal" guid="{e5ca0fd2-28ae-7e6c-2741-e52f63333dbd}" description="Thermal model of the ballonet solar aerostat (Greenhalgh 2017 ch 5): meshed envelope, three-layer array, ballonet membrane, helium and ballonet air, valve" author="aerostat-fmi contributors" version="0.1.0" generationTool="aerostat fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Thermal" guid="{bccdf6c5-81f7-743c-afb2-a5094c29192a}" description="Thermal model of the ballonet solar aerostat (Greenhalgh 2017 ch 5): meshed envelope, three-layer array, ballonet membrane, helium and ballonet air, valve" author="aerostat-fmi contributors" version="0.1.0" generationTool="aerostat fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Thermal" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false">
   </CoSimulation>
   <UnitDefinitions>
@@ -102,8 +102,8 @@
     <ScalarVariable name="valve_discharge_coefficient" valueReference="3" description="Valve discharge coefficient C_v (eq 5.45; not given in the thesis)" causality="parameter" variability="fixed">
       <Real unit="1" min="0.0" max="2.0" start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="n_elements" valueReference="4" description="Target number of envelope triangles (latitude-longitude mesh; the actual count is envelope_elements). At most 1200: the initialisation must fit its work bound of 2 s of CPU" causality="parameter" variability="fixed">
-      <Integer min="20" max="1200" start="1000"/>
+    <ScalarVariable name="n_elements" valueReference="4" description="Target number of envelope triangles (latitude-longitude mesh; the actual count is envelope_elements). At most 19200: the initialisation must fit its work bound of 5 s of CPU" causality="parameter" variability="fixed">
+      <Integer min="20" max="19200" start="1000"/>
     </ScalarVariable>
     <ScalarVariable name="max_substep" valueReference="5" description="Largest internal implicit-Euler step" causality="parameter" variability="fixed">
       <Real unit="s" min="0.01" max="3600.0" start="30.0"/>
