@@ -83,7 +83,7 @@ impl Circulant {
             }
             member[c * nphi + k] = a;
         }
-        if member.iter().any(|&a| a == usize::MAX) {
+        if member.contains(&usize::MAX) {
             return None;
         }
         let n_mem = n - n_env;
@@ -202,7 +202,7 @@ impl Circulant {
     }
 
     /// The axisymmetric part of the operator: R̃(0)/N (C×C, row-major), the coupling
-    /// R_ik = block[class(i)][class(k)] of a sequence constant along the meridians.
+    /// R_ik = `block[class(i)][class(k)]` of a sequence constant along the meridians.
     pub fn mode0(&self) -> Vec<f64> {
         let cc = self.n_classes;
         self.re[..cc * cc].iter().map(|r| r / self.n_meridians as f64).collect()
