@@ -18,7 +18,7 @@ use faer::linalg::solvers::Solve;
 use faer::{c64, Mat};
 
 /// Block-circulant form of one enclosure's radiosity operator.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct Circulant {
     /// Meridians N (the rotation's order) and member classes C.
     pub n_meridians: usize,
@@ -31,6 +31,10 @@ pub struct Circulant {
     /// cos and sin of 2π m k / N for m = 0 ..= N/2, k < N: `[m * N + k]`.
     cos: Vec<f64>,
     sin: Vec<f64>,
+    /// The forward transform as a matrix, N × 2M (M = N/2 + 1 modes): columns cos(2π m k/N),
+    /// then −sin(2π m k/N); and the inverse, 2M × N: rows w_m cos / N, then −w_m sin / N.
+    forward: Mat<f64>,
+    inverse: Mat<f64>,
     /// The blocks R̃(m), m = 0 ..= N/2, row-major C×C, real and imaginary parts: `[(m * C + c) * C + c']`.
     re: Vec<f64>,
     im: Vec<f64>,
@@ -166,6 +170,21 @@ impl Circulant {
                 }
             }
         }
+        let weight = |m: usize| if m == 0 || 2 * m == nphi { 1.0 } else { 2.0 };
+        let forward = Mat::<f64>::from_fn(nphi, 2 * nmodes, |k, j| {
+            if j < nmodes {
+                cos[j * nphi + k]
+            } else {
+                -sin[(j - nmodes) * nphi + k]
+            }
+        });
+        let inverse = Mat::<f64>::from_fn(2 * nmodes, nphi, |j, k| {
+            if j < nmodes {
+                weight(j) * cos[j * nphi + k] / nphi as f64
+            } else {
+                -weight(j - nmodes) * sin[(j - nmodes) * nphi + k] / nphi as f64
+            }
+        });
         let mut out = Circulant {
             n_meridians: nphi,
             n_classes: cc,
@@ -174,6 +193,8 @@ impl Circulant {
             total_area: area.iter().sum(),
             cos,
             sin,
+            forward,
+            inverse,
             re,
             im,
             diag: vec![0.0; n],
@@ -210,7 +231,13 @@ impl Circulant {
 
     /// Bytes held by the operator.
     pub fn bytes(&self) -> usize {
-        8 * (self.re.len() + self.im.len() + self.cos.len() + self.sin.len() + self.diag.len() + self.member_area.len())
+        8 * (self.re.len()
+            + self.im.len()
+            + self.cos.len()
+            + self.sin.len()
+            + self.diag.len()
+            + self.member_area.len()
+            + 2 * self.forward.nrows() * self.forward.ncols())
             + std::mem::size_of::<usize>() * self.member.len()
     }
 
@@ -222,43 +249,26 @@ impl Circulant {
         if cc == 0 {
             return;
         }
-        let mut er = vec![0.0; nmodes * cc];
-        let mut ei = vec![0.0; nmodes * cc];
-        let mut eg = vec![0.0; nphi];
-        for c in 0..cc {
-            for (k, v) in eg.iter_mut().enumerate() {
-                *v = e[self.member[c * nphi + k]];
-            }
-            for m in 0..nmodes {
-                let (cs, sn) = (&self.cos[m * nphi..(m + 1) * nphi], &self.sin[m * nphi..(m + 1) * nphi]);
-                er[m * cc + c] = dot4(&eg, cs);
-                ei[m * cc + c] = -dot4(&eg, sn);
-            }
-        }
-        let mut out = vec![0.0; nphi];
-        let mut qr = vec![0.0; nmodes * cc];
-        let mut qi = vec![0.0; nmodes * cc];
+        // the transforms as matrix products (faer): ê = E F (C × 2M), Q = Q̂ F⁻¹ (C × N)
+        let gathered = Mat::<f64>::from_fn(cc, nphi, |c, k| e[self.member[c * nphi + k]]);
+        let spectrum = &gathered * &self.forward;
+        let mut qhat = Mat::<f64>::zeros(cc, 2 * nmodes);
         for m in 0..nmodes {
-            let (xr, xi) = (&er[m * cc..(m + 1) * cc], &ei[m * cc..(m + 1) * cc]);
+            let (xr, xi) =
+                (spectrum.col(m).try_as_col_major().unwrap(), spectrum.col(nmodes + m).try_as_col_major().unwrap());
+            let (xr, xi) = (xr.as_slice(), xi.as_slice());
             for c in 0..cc {
                 let row = (m * cc + c) * cc;
                 let (rr, ri) = (&self.re[row..row + cc], &self.im[row..row + cc]);
-                qr[m * cc + c] = dot4(rr, xr) - dot4(ri, xi);
-                qi[m * cc + c] = dot4(rr, xi) + dot4(ri, xr);
+                qhat[(c, m)] = dot4(rr, xr) - dot4(ri, xi);
+                qhat[(c, nmodes + m)] = dot4(rr, xi) + dot4(ri, xr);
             }
         }
+        let back = &qhat * &self.inverse;
         let mut total = 0.0;
         for c in 0..cc {
-            out.fill(0.0);
-            for m in 0..nmodes {
-                let w = self.mode_weight(m) / nphi as f64;
-                let (a, b) = (w * qr[m * cc + c], w * qi[m * cc + c]);
-                let (cs, sn) = (&self.cos[m * nphi..(m + 1) * nphi], &self.sin[m * nphi..(m + 1) * nphi]);
-                for ((o, x), y) in out.iter_mut().zip(cs).zip(sn) {
-                    *o += a * x - b * y;
-                }
-            }
-            for (k, v) in out.iter().enumerate() {
+            for k in 0..nphi {
+                let v = back[(c, k)];
                 q[self.member[c * nphi + k]] += v;
                 total += v;
             }

@@ -134,8 +134,7 @@ pub const DT_REG: f64 = 1e-2;
 /// f(x) = x (x² + δ²)^{1/6} ≈ x |x|^{1/3}, and f'(x).
 pub fn conv_f(x: f64) -> (f64, f64) {
     let s = x * x + DT_REG * DT_REG;
-    // s^(1/6) as cbrt(√s): a third of the time of powf, within an ulp
-    let a = s.sqrt().cbrt();
+    let a = s.powf(1.0 / 6.0);
     (x * a, a + x * x / (3.0 * s) * a)
 }
 
