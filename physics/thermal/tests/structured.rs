@@ -51,7 +51,9 @@ fn envelope_view_factors_are_the_rank_one_sphere_identity() {
 /// entry, to 1e-10 of its largest entry (gas and ballonet enclosures, two meshes and membranes).
 #[test]
 fn circulant_operator_equals_the_dense_one() {
-    for (n, vbf) in [(120usize, 0.1), (300, 0.3)] {
+    let full = !cfg!(debug_assertions);
+    let cases: &[(usize, f64)] = if full { &[(120, 0.1), (300, 0.3)] } else { &[(120, 0.1)] };
+    for &(n, vbf) in cases {
         let g = geometry(n, vbf);
         for upper in [true, false] {
             let dense = Enclosure::build(&g, upper, 0.9, 0.8);
@@ -101,10 +103,12 @@ fn config(n: usize, how: Radiosity) -> Config {
 
 /// The equilibrium at dawn and two hours into sunlight (60 s communication steps): the structured
 /// solver gives the dense solver's temperatures within 1e-5 K and pressures within 1e-3 Pa (the
-/// reference day's tolerances), at 150 and 300 elements.
+/// reference day's tolerances), at 150 and 300 elements (debug builds: 150 elements, 20 minutes).
 #[test]
 fn structured_solver_matches_the_dense_one() {
-    for n in [150usize, 300] {
+    let full = !cfg!(debug_assertions);
+    let (meshes, steps): (&[usize], usize) = if full { (&[150, 300], 120) } else { (&[150], 20) };
+    for &n in meshes {
         let dawn = Inputs::default();
         let (md, mut sd, mut wd) = build_at_equilibrium(&config(n, Radiosity::Dense), &dawn).unwrap();
         let (ms, mut ss, mut wsx) = build_at_equilibrium(&config(n, Radiosity::Structured), &dawn).unwrap();
@@ -119,11 +123,11 @@ fn structured_solver_matches_the_dense_one() {
             assert_eq!(sd.empty, ss.empty);
         };
         cmp(&sd, &ss, "equilibrium");
-        for _ in 0..120 {
+        for _ in 0..steps {
             sd = md.advance(&mut wd, &noon(), &sd, 60.0).unwrap();
             ss = ms.advance(&mut wsx, &noon(), &ss, 60.0).unwrap();
         }
-        cmp(&sd, &ss, "after 2 h of sun");
+        cmp(&sd, &ss, "in sunlight");
     }
 }
 
