@@ -37,41 +37,77 @@ fn figures(d: &day::Day) -> [f64; 8] {
     f
 }
 
+/// The observed order p of f(h) = f∞ + C h^p through three meshes of sizes h1 < h2 < h3 (any
+/// ratios): the root of (f2 − f3)/(f1 − f2) = (h2^p − h3^p)/(h1^p − h2^p), by bisection on
+/// 0.05 … 8; None when the differences do not shrink (not in the asymptotic range).
+fn observed_order(h: [f64; 3], f: [f64; 3]) -> Option<f64> {
+    let (d12, d23) = (f[0] - f[1], f[1] - f[2]);
+    if d12 == 0.0 || d23 / d12 <= 0.0 {
+        return None;
+    }
+    let target = d23 / d12;
+    let g = |p: f64| (h[1].powf(p) - h[2].powf(p)) / (h[0].powf(p) - h[1].powf(p)) - target;
+    let (mut lo, mut hi) = (0.05, 8.0);
+    if g(lo) * g(hi) > 0.0 {
+        return None;
+    }
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if g(lo) * g(mid) <= 0.0 {
+            hi = mid
+        } else {
+            lo = mid
+        }
+    }
+    Some(0.5 * (lo + hi))
+}
+
 fn main() {
-    let ns: Vec<usize> = std::env::args().skip(1).map(|s| s.parse().expect("an element count")).collect();
-    let ns = if ns.is_empty() { vec![300, 600, 1200, 2400, 4800, 9600, 19200] } else { ns };
-    let mut rows = Vec::new();
-    println!("target,elements,cpu_s,{}", NAMES.join(","));
-    for &n in &ns {
-        let d = day::run(n, 30.0, 11_386.5, 1430.0, None, true);
-        let f = figures(&d);
-        let v: Vec<String> = f.iter().map(|x| format!("{x:.6}")).collect();
-        println!("{n},{},{:.2},{}", d.elements, d.t_build + d.t_run, v.join(","));
-        rows.push((d.elements, f));
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    // `--from study.csv`: the analysis of a saved run's first table
+    let mut rows: Vec<(usize, [f64; 8])> = Vec::new();
+    if args.first().map(String::as_str) == Some("--from") {
+        let text = std::fs::read_to_string(args.get(1).expect("a CSV file")).expect("the CSV file");
+        for line in text.lines().skip(1).take_while(|l| !l.trim().is_empty()) {
+            let v: Vec<f64> = line.split(',').map(|x| x.parse().expect("a number")).collect();
+            let mut f = [0.0; 8];
+            f.copy_from_slice(&v[3..11]);
+            rows.push((v[1] as usize, f));
+        }
+    } else {
+        let ns: Vec<usize> = args.iter().map(|s| s.parse().expect("an element count")).collect();
+        let ns = if ns.is_empty() { vec![300, 600, 1200, 2400, 4800, 9600, 19200] } else { ns };
+        println!("target,elements,cpu_s,{}", NAMES.join(","));
+        for &n in &ns {
+            let d = day::run(n, 30.0, 11_386.5, 1430.0, None, true);
+            let f = figures(&d);
+            let v: Vec<String> = f.iter().map(|x| format!("{x:.6}")).collect();
+            println!("{n},{},{:.2},{}", d.elements, d.t_build + d.t_run, v.join(","));
+            rows.push((d.elements, f));
+        }
     }
     if rows.len() < 3 {
         return;
     }
-    // Richardson from the three finest meshes; h ∝ 1/√(elements), so the ratio of successive
-    // element sizes is √(n_fine/n_coarse)
+    // generalised Richardson from the three finest meshes, element size h ∝ 1/√(elements);
+    // outside the asymptotic range the finest mesh is the estimate
     let k = rows.len();
-    let (n1, f1) = rows[k - 1];
-    let (n2, f2) = rows[k - 2];
-    let (n3, f3) = rows[k - 3];
-    let r12 = (n1 as f64 / n2 as f64).sqrt();
-    let r23 = (n2 as f64 / n3 as f64).sqrt();
+    let h = |i: usize| 1.0 / (rows[i].0 as f64).sqrt();
     println!();
     println!(
         "figure,observed_order,extrapolated,{}",
         rows.iter().map(|r| format!("error_{}", r.0)).collect::<Vec<_>>().join(",")
     );
     for (i, name) in NAMES.iter().enumerate() {
-        let (d12, d23) = (f1[i] - f2[i], f2[i] - f3[i]);
-        // the order from the two differences (equal refinement ratios assumed: r12 ≈ r23)
-        let p = if d12 != 0.0 && d23 != 0.0 && d12 / d23 > 0.0 { (d23 / d12).ln() / r12.ln() } else { f64::NAN };
-        let _ = r23;
-        let ext = if p.is_finite() && p > 0.0 { f1[i] + d12 / (r12.powf(p) - 1.0) } else { f1[i] };
+        let f = [rows[k - 1].1[i], rows[k - 2].1[i], rows[k - 3].1[i]];
+        let hs = [h(k - 1), h(k - 2), h(k - 3)];
+        let p = observed_order(hs, f);
+        let ext = match p {
+            Some(p) => f[0] + (f[0] - f[1]) * hs[0].powf(p) / (hs[1].powf(p) - hs[0].powf(p)),
+            None => f[0],
+        };
         let errs: Vec<String> = rows.iter().map(|r| format!("{:.4}", r.1[i] - ext)).collect();
-        println!("{name},{p:.2},{ext:.4},{}", errs.join(","));
+        let ps = p.map_or("n/a".to_string(), |p| format!("{p:.2}"));
+        println!("{name},{ps},{ext:.4},{}", errs.join(","));
     }
 }
