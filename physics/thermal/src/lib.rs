@@ -2,10 +2,12 @@
 //! See README.md for the equations as rebuilt here.
 //!
 //! * [`mesh`], [`viewfactor`]: geometry, view factors and radiosity operators (§5.2.1, 5.2.4.8);
+//!   [`circulant`]: the radiosity operator in the mesh's rotation symmetry (the structured solver);
 //! * [`props`]: materials and heat-transfer correlations (§5.2.4);
 //! * [`network`]: the model, its loads, residual and outputs (§5.2.2–5.2.5), with the state
 //!   vector laid out by [`layout`];
-//! * [`jacobian`], [`newton`]: the modified-Newton solve of one implicit-Euler step;
+//! * [`jacobian`], [`newton`]: the modified-Newton solve of one implicit-Euler step (dense LU, or
+//!   the structured solver's O(n) preconditioner and GMRES);
 //! * [`stepping`]: sub-stepping with the ballonet regime changes (§5.2.6.2);
 //! * [`equilibrium`]: the initial equilibrium (§5.2.6.3).
 pub mod circulant;

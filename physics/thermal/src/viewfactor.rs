@@ -439,8 +439,9 @@ impl Enclosure {
     }
 
     /// Adds the net absorbed internal radiation Q_INT,i = Σ_k R_ik (e_k − e_i) of every member
-    /// to `q` (e_i = σT_i⁴ of member i). Run with the widest SIMD instruction set the CPU has;
-    /// the arithmetic and its order are fixed, so every instruction set gives the same bits.
+    /// to `q` (e_i = σT_i⁴ of member i): by the structured operator ([`Circulant::apply`]) if the
+    /// enclosure holds one, else by the dense pair exchange, run with the widest SIMD instruction
+    /// set the CPU has (its arithmetic and order are fixed: every instruction set gives the same bits).
     pub fn absorbed(&self, e: &[f64], q: &mut [f64]) {
         if let Some(c) = &self.circ {
             return c.apply(e, q);
