@@ -18,13 +18,18 @@ if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
   dpkg -s libtbb12 >/dev/null 2>&1 || missing+=(libtbb12)
   dpkg -s libclang-dev >/dev/null 2>&1 || missing+=(libclang-dev)
   dpkg -s chromium >/dev/null 2>&1 || missing+=(chromium)
+  # Cross platforms: mingw-w64 links the win64 FMUs and aerostat.exe, Wine runs them, llvm's
+  # objdump/nm read the darwin64 Mach-O files.
+  dpkg -s gcc-mingw-w64-x86-64 >/dev/null 2>&1 || missing+=(gcc-mingw-w64-x86-64)
+  dpkg -s wine >/dev/null 2>&1 || missing+=(wine)
+  dpkg -s llvm >/dev/null 2>&1 || missing+=(llvm)
   if [ ${#missing[@]} -gt 0 ]; then
     echo "== apt-get install ${missing[*]}"
     apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}" >/dev/null \
       || echo "!! apt-get install ${missing[*]} failed; the tests that need them are skipped"
   fi
 else
-  echo "!! not root or no apt-get: libtbb12, libclang-dev and chromium are not installed by this script"
+  echo "!! not root or no apt-get: libtbb12, libclang-dev, chromium, mingw-w64, wine and llvm are not installed by this script"
 fi
 have_libclang() { ldconfig -p 2>/dev/null | grep -q 'libclang[-.0-9]*\.so' || compgen -G "/usr/lib/llvm-*/lib/libclang*.so*" >/dev/null; }
 
@@ -36,8 +41,31 @@ RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --workspace --quiet
 
 echo "== cargo build (release): FMUs, master"
 cargo build --release --workspace --quiet
-echo "== cargo xtask package"
-cargo xtask package
+
+echo "== Python venv (.venv) with fmpy, ecospy, pythonfmu, pvlib, pytest, playwright, ziglang, cargo-zigbuild"
+if [ ! -x .venv/bin/python ]; then
+  python3 -m venv .venv
+fi
+.venv/bin/pip install --quiet --disable-pip-version-check -r tests/python/requirements.txt
+
+echo "== cross targets: win64 (mingw-w64) and darwin64 (universal x86_64 + arm64, cargo-zigbuild)"
+CROSS_TARGETS=(x86_64-pc-windows-gnu x86_64-apple-darwin aarch64-apple-darwin)
+if command -v rustup >/dev/null; then
+  rustup target add "${CROSS_TARGETS[@]}" >/dev/null 2>&1 \
+    || echo "!! rustup target add ${CROSS_TARGETS[*]} failed: the platforms without their target are skipped"
+fi
+echo "== cargo xtask package (linux64 and every platform whose toolchain is present)"
+# cargo-zigbuild and zig (PyPI ziglang, run as `python3 -m ziglang`) come from .venv.
+PATH="$PWD/.venv/bin:$PATH" cargo xtask package | tee "$TARGET/package.log" | { grep -v '^wrote ' || true; }
+grep -q 'SKIPPED' "$TARGET/package.log" && SKIPPED+=("$(grep SKIPPED "$TARGET/package.log" | tr '\n' ' ')")
+if command -v x86_64-w64-mingw32-gcc >/dev/null && rustup target list --installed 2>/dev/null | grep -q x86_64-pc-windows-gnu; then
+  echo "== aerostat.exe (the master for Windows, run under Wine by tests/python/test_platforms.py)"
+  cargo build --release --quiet --target x86_64-pc-windows-gnu -p aerostat-master
+else
+  echo "!! SKIPPED: aerostat.exe (no mingw-w64 or no x86_64-pc-windows-gnu target)"
+  SKIPPED+=("aerostat.exe and the Wine tests")
+fi
+command -v wine >/dev/null || SKIPPED+=("Wine tests of the win64 binaries (no wine)")
 echo "== cargo test"
 cargo test --workspace --quiet
 echo "== fuzz-fmu: 20 000 random FMI calls per FMU (0 deaths, 0 calls over 10 s of CPU or 60 s of wall time, 0 fatals)"
@@ -53,11 +81,6 @@ else
   rm -f "$TARGET/interop/fmi-crate.json"
 fi
 
-echo "== Python venv (.venv) with fmpy, ecospy, pythonfmu, pvlib, pytest"
-if [ ! -x .venv/bin/python ]; then
-  python3 -m venv .venv
-fi
-.venv/bin/pip install --quiet --disable-pip-version-check -r tests/python/requirements.txt
 if ! .venv/bin/python -c "import ecospy" 2>/dev/null; then
   echo "!! ecospy cannot load (Debian's libtbb12 missing?): the ecos columns of the interop suite are skipped"
   SKIPPED+=("ecos interop tests (ecospy cannot load)")
