@@ -8,8 +8,7 @@ use aerostat_master::study::StudySpec;
 use aerostat_master::{Algorithm, LoadedSystem, RunOptions};
 use std::path::Path;
 
-/// The platform folder of `binaries/` this build of the master loads.
-const PLATFORM: &str = "linux64";
+use aerostat_master::fmu::PLATFORM;
 
 /// Every problem found in `file`; empty when it passes.
 pub fn check(file: &Path, fmu_dir_arg: Option<&Path>) -> Vec<String> {
@@ -35,7 +34,8 @@ fn check_fmu(file: &Path) -> Vec<String> {
             findings.push(format!("{}: no <CoSimulation>: the master runs co-simulation FMUs only", file.display()))
         }
         Some(id) => {
-            let so = format!("binaries/{PLATFORM}/{id}.so");
+            let (platform, suffix) = PLATFORM;
+            let so = format!("binaries/{platform}/{id}.{suffix}");
             if !entries.contains(&so) {
                 findings.push(format!(
                     "{}: no {so} for this platform (binaries for: {})",

@@ -201,6 +201,20 @@ fn a_study_with_failed_cases_exits_3_and_keeps_every_result() {
     assert!(help.contains("status 3"), "{help}");
 }
 
+/// The platform folders under `binaries/` of an FMU archive, sorted (read here from the zip's
+/// entry names, not by the master).
+fn platforms_in(fmu: &std::path::Path) -> Vec<String> {
+    let z = zip::ZipArchive::new(std::fs::File::open(fmu).unwrap()).unwrap();
+    let mut p: Vec<String> = z
+        .file_names()
+        .filter_map(|n| n.strip_prefix("binaries/")?.split('/').next().map(str::to_string))
+        .filter(|p| !p.is_empty())
+        .collect();
+    p.sort();
+    p.dedup();
+    p
+}
+
 /// The attribute `name="..."` of the XML element that starts at `elem` (up to its `>`).
 fn xml_attr(elem: &str, name: &str) -> Option<String> {
     let e = &elem[..elem.find('>')?];
@@ -238,15 +252,15 @@ fn info_of_an_fmu_shows_the_variable_rows_of_its_model_description() {
         .take(8)
         .collect();
     assert_eq!(row, ["n_elements", "parameter", "fixed", "Integer", "-", &start, &min, &max], "{out}");
-    assert_eq!((start.as_str(), min.as_str(), max.as_str()), ("1000", "20", "1200"));
+    assert_eq!((start.as_str(), min.as_str(), max.as_str()), ("1000", "20", "19200"));
     let count = xml.matches("<ScalarVariable").count();
     assert!(out.contains(&format!("Variables ({count}):")), "{out}");
-    for needle in [
-        "Model name:       Thermal",
-        "FMI version:      2.0",
-        "Platforms:        linux64",
-        "Default experiment: start 0 s",
-    ] {
+    let platforms = platforms_in(&fmu);
+    assert!(platforms.contains(&"linux64".to_string()), "{platforms:?}");
+    let platforms_line = format!("Platforms:        {}", platforms.join(", "));
+    for needle in
+        ["Model name:       Thermal", "FMI version:      2.0", platforms_line.as_str(), "Default experiment: start 0 s"]
+    {
         assert!(out.contains(needle), "`{needle}` missing from:\n{out}");
     }
 }
@@ -268,7 +282,8 @@ fn info_of_a_system_counts_what_the_ssd_parser_reads() {
         let line = format!("{}.{} -> {}.{}", c.start_element, c.start_connector, c.end_element, c.end_connector);
         assert!(out.contains(&line), "`{line}` missing");
     }
-    assert!(out.contains("Thermal (FMI 2.0; linux64)"), "{out}");
+    let platforms = platforms_in(&fmu_dir().join("Thermal.fmu")).join(", ");
+    assert!(out.contains(&format!("Thermal (FMI 2.0; {platforms})")), "{out}");
 }
 
 #[test]
