@@ -16,6 +16,7 @@ import zipfile
 
 import numpy as np
 import pytest
+from fmpy import read_model_description
 
 import interop as I
 from conftest import FMU_DIR, ROOT, TARGET, all_fmus
@@ -26,10 +27,12 @@ EXE = TARGET / "x86_64-pc-windows-gnu" / "release" / "aerostat.exe"
 FMUS = [f.stem for f in all_fmus()]
 SYSTEMS = I.packaged_systems()
 
-# Windows against Linux, relative to each column's largest magnitude: the same Rust code, but the
-# mingw-w64 C runtime's libm (sin, cos, atan2, exp, pow ...) may round differently in the last bit,
-# and the closed loops carry such differences along. Measured (Wine 8.0, mingw-w64 10): see the
-# interop matrix; the bound below is what the systems must meet.
+# Windows against Linux, relative to each column's largest magnitude (see `scale`): the same Rust
+# code, but the mingw-w64 C runtime's libm (sin, cos, atan2, exp, pow ...) may round differently in
+# the last bit, and the closed loops carry such differences along. Measured (Wine 8.0, mingw-w64 10,
+# 2026-12-24): at most 8.7e-8 (Thermal.valve_mass_flow in aerostat-gust, a flow that switches on
+# from ~0), 7.5e-9 (Tether.position_y, 1e-13 m lateral drift), elsewhere <= 8e-11; 6 of 14 systems
+# within 1e-15. The bound is what the systems must meet.
 WIN64_TOL = 1e-6
 # FMUs alone at their start values against the reference CSV written on Linux.
 WIN64_REFERENCE_TOL = 1e-6
@@ -42,8 +45,9 @@ fmi2SetString fmi2GetFMUstate fmi2SetFMUstate fmi2FreeFMUstate fmi2SerializedFMU
 fmi2SerializeFMUstate fmi2DeSerializeFMUstate fmi2GetDirectionalDerivative
 fmi2SetRealInputDerivatives fmi2GetRealOutputDerivatives fmi2DoStep fmi2CancelStep fmi2GetStatus
 fmi2GetRealStatus fmi2GetIntegerStatus fmi2GetBooleanStatus fmi2GetStringStatus""".split()
-# Libraries a macOS FMU may link: the system's own.
-DARWIN_SYSTEM_LIBS = re.compile(r"^/usr/lib/(libSystem\.B|libiconv\.2|libresolv\.9|libc\+\+\.1|libobjc\.A)\.dylib$|^/System/Library/")
+# Libraries a macOS FMU may link: the system's own (/usr/lib holds only Apple's, e.g. libSystem.B,
+# libiconv.2, libcharset.1; /System/Library its frameworks).
+DARWIN_SYSTEM_LIBS = re.compile(r"^/usr/lib/[^/]+\.dylib$|^/System/Library/")
 
 
 def llvm(tool):
@@ -83,12 +87,29 @@ def has_binary(fmu_path, platform):
         return any(n.startswith(f"binaries/{platform}/") for n in z.namelist())
 
 
+# Below this magnitude (SI units) a column is numerically zero: a unit vector's component of
+# 1e-16 that differs in its last bit is no disagreement.
+ZERO = 1e-9
+
+
+def scale(a, c):
+    """What a column's difference is measured against: its largest magnitude, at least ZERO. Thermal's
+    energy-ledger residual is rounding noise itself; it is measured against the energy the ledger
+    balances (`absorbed_energy`), and its relative form against 1."""
+    name = c.rsplit(".", 1)[-1]
+    if name == "energy_residual_relative":
+        return 1.0
+    if name == "energy_residual":
+        c = c[: -len(name)] + "absorbed_energy"
+    x = np.asarray(a[c], dtype=float)
+    return max(float(np.max(np.abs(x))) if len(x) else 0.0, ZERO)
+
+
 def worst_relative(a, b, columns):
     out = (0.0, "")
     for c in columns:
         x, y = np.asarray(a[c], dtype=float), np.asarray(b[c], dtype=float)
-        scale = max(float(np.max(np.abs(x))), 1e-300)
-        d = float(np.max(np.abs(x - y))) / scale if len(x) else 0.0
+        d = float(np.max(np.abs(x - y))) / scale(a, c) if len(x) else 0.0
         if d > out[0]:
             out = (d, c)
     return out
@@ -123,8 +144,7 @@ def test_win64_fmu_alone_reproduces_its_reference_csv(fmu, wine_bin, tmp_path):
         pytest.skip(f"{fmu}.fmu has no win64 binary")
     path = next(ROOT.glob(f"fmus/*/{fmu}_ref.csv"))
     ref = I.read_csv(path)
-    md = I.model_description(fmu)
-    de = md.defaultExperiment
+    de = read_model_description(str(FMU_DIR / f"{fmu}.fmu")).defaultExperiment
     start, stop, h = float(de.startTime), float(de.stopTime), float(de.stepSize)
     interval = ref["time"][1] - ref["time"][0]
     ssd = tmp_path / f"{fmu}.ssd"
@@ -168,7 +188,12 @@ def test_darwin64_dylib_is_universal_exports_fmi2_and_links_only_system_librarie
             problems.append(f"{arch}: missing exports {missing}")
         used = subprocess.run([objdump, "--macho", "--dylibs-used", f"--arch={arch}", str(lib)],
                               capture_output=True, text=True, check=True).stdout
+        own = subprocess.run([objdump, "--macho", "--dylib-id", f"--arch={arch}", str(lib)],
+                             capture_output=True, text=True, check=True).stdout.splitlines()[1:]
+        # The list starts with the library's own install name (LC_ID_DYLIB), which is no dependency.
+        own = {line.strip() for line in own if line.strip()}
         libs = [line.split(" (")[0].strip() for line in used.splitlines()[1:] if line.strip()]
+        libs = [l for l in libs if l not in own]
         foreign = [l for l in libs if not DARWIN_SYSTEM_LIBS.match(l)]
         if foreign:
             problems.append(f"{arch}: links non-system libraries {foreign}")
