@@ -12,7 +12,29 @@ DATA=python/aerostat/data
 rm -rf "$DATA"
 mkdir -p "$DATA/fmu" "$DATA/ssp" "$DATA/bin"
 cp "$FMU"/*.fmu "$DATA/fmu/"
-cp "$T"/ssp/*.ssp "$DATA/ssp/"
+# The wheel runs on linux64: its .ssp copies keep the linux64 binaries of their FMUs only (each
+# .ssp repeats its FMUs; with every platform the 14 would be 133 MB). The FMUs in data/fmu keep
+# every platform the packaging built, for users who take them to another tool or machine.
+"$PY" - "$T/ssp" "$DATA/ssp" >&2 <<'PYEOF'
+import io, pathlib, sys, zipfile
+
+src, dst = map(pathlib.Path, sys.argv[1:])
+
+def linux_only(fmu_bytes):
+    out = io.BytesIO()
+    with zipfile.ZipFile(io.BytesIO(fmu_bytes)) as fz, zipfile.ZipFile(out, "w", zipfile.ZIP_DEFLATED) as oz:
+        for item in fz.infolist():
+            if item.filename.startswith("binaries/") and not item.filename.startswith("binaries/linux64/"):
+                continue
+            oz.writestr(item, fz.read(item))
+    return out.getvalue()
+
+for ssp in sorted(src.glob("*.ssp")):
+    with zipfile.ZipFile(ssp) as z, zipfile.ZipFile(dst / ssp.name, "w", zipfile.ZIP_DEFLATED) as o:
+        for item in z.infolist():
+            data = z.read(item)
+            o.writestr(item, linux_only(data) if item.filename.endswith(".fmu") else data)
+PYEOF
 install -m 755 "$A" "$DATA/bin/aerostat"
 rm -f "$T"/wheels/aerostat-*.whl
 # maturin finds the workspace's target dir itself; the wheel goes to $T/wheels.
