@@ -174,6 +174,17 @@ def connections(ssd):
 
 # ---------------------------------------------------------------------------- runs
 
+def single_fmu_ssd(path, fmu):
+    """Writes an SSD at `path` holding the FMU `fmu` alone (inputs and parameters at their start
+    values, as its reference CSV was written); returns the path."""
+    path.write_text(
+        '<?xml version="1.0" encoding="UTF-8"?>\n<ssd:SystemStructureDescription '
+        'xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" version="1.0" name="r">'
+        f'<ssd:System name="R"><ssd:Elements><ssd:Component name="{fmu}" source="resources/{fmu}.fmu"/>'
+        "</ssd:Elements></ssd:System></ssd:SystemStructureDescription>\n")
+    return path
+
+
 def read_csv(path):
     with open(path) as f:
         rows = list(csv.DictReader(f))

@@ -210,12 +210,7 @@ def test_aerostat_reruns_the_reference_csv(fmu, tmp_path, aerostat):
     start, stop, h = default_experiment(fmu)
     ref = reference(fmu)
     interval = ref["time"][1] - ref["time"][0]
-    ssd = tmp_path / f"{fmu}.ssd"
-    ssd.write_text(
-        '<?xml version="1.0" encoding="UTF-8"?>\n<ssd:SystemStructureDescription '
-        'xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" version="1.0" name="r">'
-        f'<ssd:System name="R"><ssd:Elements><ssd:Component name="{fmu}" source="resources/{fmu}.fmu"/>'
-        "</ssd:Elements></ssd:System></ssd:SystemStructureDescription>\n")
+    ssd = I.single_fmu_ssd(tmp_path / f"{fmu}.ssd", fmu)
     out = I.run_master(ssd, start, stop, h, tmp_path / "out.csv", ["--fmu-dir", FMU_DIR, "--output-interval", interval])
     out = {k.split(".", 1)[-1]: v for k, v in out.items()}
     compare_to_reference("aerostat", fmu, out["time"], out)

@@ -147,12 +147,7 @@ def test_win64_fmu_alone_reproduces_its_reference_csv(fmu, wine_bin, tmp_path):
     de = read_model_description(str(FMU_DIR / f"{fmu}.fmu")).defaultExperiment
     start, stop, h = float(de.startTime), float(de.stopTime), float(de.stepSize)
     interval = ref["time"][1] - ref["time"][0]
-    ssd = tmp_path / f"{fmu}.ssd"
-    ssd.write_text(
-        '<?xml version="1.0" encoding="UTF-8"?>\n<ssd:SystemStructureDescription '
-        'xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" version="1.0" name="r">'
-        f'<ssd:System name="R"><ssd:Elements><ssd:Component name="{fmu}" source="resources/{fmu}.fmu"/>'
-        "</ssd:Elements></ssd:System></ssd:SystemStructureDescription>\n")
+    ssd = I.single_fmu_ssd(tmp_path / f"{fmu}.ssd", fmu)
     out = tmp_path / "out.csv"
     run_windows(wine_bin, ["run", ssd, "--fmu-dir", FMU_DIR, "--start", start, "--stop", stop, "--step", h,
                            "--output-interval", interval, "--output", out])
