@@ -189,6 +189,13 @@ pub struct Tether {
     static_key: Option<[u64; 4]>,
     /// Inputs at initialisation (to rebuild the dynamic model object after deserialisation).
     init_inputs: [f64; 4],
+    /// Dynamic mode: a step has been taken since initialisation.
+    #[serde(default)]
+    stepped: bool,
+    /// The outputs are those of the start values' equilibrium (the inputs at initialisation
+    /// admitted none); a step needs usable inputs.
+    #[serde(default)]
+    provisional: bool,
     #[serde(skip)]
     dynamic: Option<DynamicTether<Air>>,
 }
@@ -326,6 +333,11 @@ impl Tether {
     /// every connected input to 0 for its first step). At initialisation it stays an error.
     fn evaluate_static(&mut self, t: f64, log: &mut dyn Log) -> Result<(), String> {
         let inp = self.inputs_at(t);
+        self.evaluate_static_for(&inp, t, log)
+    }
+
+    fn evaluate_static_for(&mut self, inp: &TetherInputs, t: f64, log: &mut dyn Log) -> Result<(), String> {
+        let inp = *inp;
         let key = Self::key(&inp);
         if self.static_key == Some(key) {
             return Ok(());
@@ -335,9 +347,10 @@ impl Tether {
             Ok(s) => {
                 self.publish(&s.outputs(), inp.gust_along_m_s);
                 self.static_key = Some(key);
+                self.provisional = false;
                 Ok(())
             }
-            Err(TetherError::Slack) if self.static_key.is_some() => {
+            Err(TetherError::Slack) if self.static_key.is_some() && !self.provisional => {
                 log.warning(&format!(
                     "net_lift = {} N (net lift used {} N) at t = {t}: no static equilibrium (slack tether); \
                      the outputs keep the last equilibrium",
@@ -369,6 +382,19 @@ impl Tether {
         Ok(self.dynamic.as_mut().expect("just built"))
     }
 
+    /// Dynamic mode: the state at rest on the static solution for `inp` (the initial state).
+    fn rest_on_static(&mut self, inp: &TetherInputs) -> Result<(), String> {
+        let m = self.build_dynamic(inp)?;
+        self.init_inputs = [inp.net_lift_n, inp.wind_speed_ref_m_s, inp.wind_from_azimuth_rad, inp.gust_along_m_s];
+        self.dynamic_state = m.to_vec();
+        self.stepped = false;
+        self.provisional = false;
+        let o = m.outputs();
+        self.dynamic = Some(m);
+        self.publish(&o, inp.gust_along_m_s);
+        Ok(())
+    }
+
     /// Node positions (m, global axes), node 0 = aerostat … last = anchor, of the current state
     /// (dynamic mode) or of the static solution for the current inputs at time t (static mode).
     pub fn node_positions(&mut self, t: f64) -> Result<Vec<[f64; 3]>, String> {
@@ -388,22 +414,45 @@ impl FmuModel for Tether {
         self.dynamic_state.clear();
         self.internal_step = 0.0;
         let inp = self.inputs_at(t0);
-        if self.mode == 0 {
-            self.evaluate_static(t0, log).map_err(ModelError::Error)
-        } else {
-            let m = self.build_dynamic(&inp).map_err(ModelError::Error)?;
-            self.init_inputs = [inp.net_lift_n, inp.wind_speed_ref_m_s, inp.wind_from_azimuth_rad, inp.gust_along_m_s];
-            self.dynamic_state = m.to_vec();
-            let o = m.outputs();
-            self.dynamic = Some(m);
-            self.publish(&o, inp.gust_along_m_s);
-            Ok(())
+        let initial = |m: &mut Self, inp: &TetherInputs, log: &mut dyn Log| {
+            if m.mode == 0 {
+                m.evaluate_static_for(inp, t0, log)
+            } else {
+                m.rest_on_static(inp)
+            }
+        };
+        match initial(self, &inp, log) {
+            Ok(()) => Ok(()),
+            Err(why) => {
+                // A master may initialise before it propagates its connections (FMI 2.0 leaves
+                // the sequence to it): the inputs at hand are then no state the tether can be in.
+                let d = Tether::default();
+                let fallback = TetherInputs {
+                    net_lift_n: d.net_lift - self.lift_offset,
+                    wind_speed_ref_m_s: d.wind_speed,
+                    wind_from_azimuth_rad: d.wind_direction,
+                    ..inp
+                };
+                log.warning(&format!(
+                    "initialisation: {why} at net_lift = {} N, wind_speed = {} m/s; the initial state uses the declared start \
+                     values (net_lift = {} N, wind_speed = {} m/s) until the first step, which needs usable inputs",
+                    self.net_lift, self.wind_speed, d.net_lift, d.wind_speed
+                ));
+                initial(self, &fallback, log)
+                    .map_err(|e| ModelError::Error(format!("initialisation: {why}; with the start values: {e}")))?;
+                self.provisional = true;
+                Ok(())
+            }
         }
     }
 
     fn update_outputs(&mut self, t: f64, log: &mut dyn Log) -> Result<(), ModelError> {
         if self.mode == 0 {
-            self.evaluate_static(t, log).map_err(ModelError::Discard)
+            match self.evaluate_static(t, log) {
+                // initialised on the start values: the outputs stay theirs until a step
+                Err(_) if self.provisional => Ok(()),
+                r => r.map_err(ModelError::Discard),
+            }
         } else {
             // the state does not depend on the inputs; only the along-track/lateral split follows
             // the direction of the last step
@@ -442,6 +491,27 @@ impl FmuModel for Tether {
         if self.mode == 0 {
             return self.evaluate_static(t + h, log).map_err(ModelError::Discard);
         }
+        let now = self.inputs_at(t);
+        let now_bits = [now.net_lift_n, now.wind_speed_ref_m_s, now.wind_from_azimuth_rad, now.gust_along_m_s];
+        if !self.stepped && now_bits != self.init_inputs {
+            // The master set other inputs at the start time than it initialised with (it did not
+            // propagate its connections during initialisation, or did so in another order): the
+            // run starts at rest on the static solution for these, whatever the sequence was.
+            log.event(&format!(
+                "first step: the inputs {now_bits:?} differ from those at initialisation {:?}; the tether starts at rest on their static solution",
+                self.init_inputs
+            ));
+            match self.rest_on_static(&now) {
+                Ok(()) => {}
+                Err(why) if self.provisional => return Err(ModelError::Error(format!("first step: {why}"))),
+                // fmpy's SSP loop steps once with every connected input at 0 before it
+                // propagates: the run starts from the initialisation's state
+                Err(why) => log.warning(&format!(
+                    "first step: {why} at net_lift = {} N; the tether starts from its state at initialisation",
+                    self.net_lift
+                )),
+            }
+        }
         let chunks = (h / INPUT_HOLD_S - 1e-9).ceil().max(1.0);
         let dt = h / chunks;
         let m = self.dynamic_model().map_err(ModelError::Error)?;
@@ -461,6 +531,7 @@ impl FmuModel for Tether {
             return Err(ModelError::Error(format!("tether state became non-finite at t = {}", t + h)));
         }
         self.dynamic_state = state;
+        self.stepped = true;
         self.internal_step = dt / nsub;
         let g = inputs.last().map_or(0.0, |i| i.gust_along_m_s);
         self.publish(&o, g);

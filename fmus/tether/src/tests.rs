@@ -117,12 +117,15 @@ fn lateral_wind_tilts_the_tether_west_east() {
     // downwind direction (lateral > 0), swings East (-y) towards it (3-D model)
     let mut d = Tether { mode: 1, element_count: 10, ..Default::default() };
     init(&mut d);
-    d.wind_direction = std::f64::consts::PI + 0.3;
-    d.update_outputs(0.0, &mut NoLog).unwrap();
+    // one step at the initial wind (a change before the first step is no change: the tether then
+    // starts at rest in the new wind, see `an_input_change_before_the_first_step_restarts_at_rest`)
     d.do_step(0.0, 0.1, &mut NoLog).unwrap();
+    d.wind_direction = std::f64::consts::PI + 0.3;
+    d.update_outputs(0.1, &mut NoLog).unwrap();
+    d.do_step(0.1, 0.1, &mut NoLog).unwrap();
     let lat0 = d.lateral;
     assert!((lat0 - d.position_x * 0.3f64.sin()).abs() < 1.0, "lateral {lat0}");
-    for k in 1..300 {
+    for k in 2..300 {
         d.do_step(k as f64 * 0.1, 0.1, &mut NoLog).unwrap();
     }
     for k in 30..300 {
@@ -211,9 +214,37 @@ fn invalid_parameters_are_refused() {
         let mut m = m;
         assert!(matches!(m.initialize(0.0, &mut NoLog), Err(ModelError::Error(_))));
     }
-    // a net lift too small to hold the tether up: slack, reported as an error at initialisation
-    let mut m = Tether { mode: 0, net_lift: 10e3, ..Default::default() };
-    assert!(m.initialize(0.0, &mut NoLog).is_err());
+}
+
+/// A net lift too small to hold the tether up at initialisation (a master that has not yet
+/// propagated the Thermal FMU's net buoyancy): a warning naming it, the start values' state, and
+/// an error (static: discard) at the first step if the inputs are still unusable then; usable
+/// inputs at the first step start the run at rest on their equilibrium.
+#[test]
+fn slack_inputs_at_initialisation_fall_back_to_the_start_values() {
+    for mode in [0, 1] {
+        let mut m = Tether { mode, element_count: 10, net_lift: 10e3, ..Default::default() };
+        let mut log = Warnings::default();
+        m.initialize(0.0, &mut log).unwrap();
+        assert!(log.0.len() == 1 && log.0[0].contains("net_lift = 10000 N"), "{:?}", log.0);
+        let fallback = Tether { mode, element_count: 10, ..Default::default() };
+        let mut f = fallback.clone();
+        init(&mut f);
+        assert_eq!(m.tension_top.to_bits(), f.tension_top.to_bits(), "mode {mode}");
+        m.update_outputs(0.0, &mut NoLog).unwrap();
+        let mut still_slack = m.clone();
+        match still_slack.do_step(0.0, 0.1, &mut NoLog) {
+            Err(ModelError::Error(msg)) | Err(ModelError::Discard(msg)) => assert!(msg.contains("slack"), "{msg}"),
+            other => panic!("mode {mode}: {:?}", other.map(|_| ())),
+        }
+        m.net_lift = fallback.net_lift * 1.01;
+        m.do_step(0.0, 0.1, &mut NoLog).unwrap();
+        let mut direct = Tether { net_lift: m.net_lift, ..fallback.clone() };
+        init(&mut direct);
+        direct.do_step(0.0, 0.1, &mut NoLog).unwrap();
+        assert_eq!(m.tension_top.to_bits(), direct.tension_top.to_bits(), "mode {mode}");
+        assert_eq!(m.position_x.to_bits(), direct.position_x.to_bits(), "mode {mode}");
+    }
 }
 
 #[test]

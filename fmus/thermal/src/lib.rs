@@ -239,6 +239,10 @@ pub struct Thermal {
     /// A step has been taken since initialisation.
     #[serde(default)]
     stepped: bool,
+    /// The inputs the current state is the initial equilibrium of (`None` if it is that of the
+    /// fallback values); the first step compares the inputs it gets with these (see `do_step`).
+    #[serde(default)]
+    equilibrium_inputs: Option<Inputs>,
     membrane_volume_used: f64,
     #[serde(skip)]
     model: Option<Arc<Model>>,
@@ -364,6 +368,40 @@ impl Thermal {
         (self.model.clone().unwrap(), cost)
     }
 
+    /// Finds the initial equilibrium at `inp` on a mesh built for `inp` alone and makes it the
+    /// state. The master's initialisation sweeps change the inputs between calls; a mesh kept
+    /// from an earlier sweep would make the result depend on the sweeps' history (and so on the
+    /// master's initialisation order), so each change builds anew (0.06 CPU-s at 1200 elements).
+    fn solve_equilibrium(
+        &mut self,
+        cfg: Config,
+        inp: Inputs,
+        fallback: bool,
+        log: &mut dyn Log,
+    ) -> Result<(), ModelError> {
+        let (model, s, ws) = thermal_physics::build_at_equilibrium_reusing(&cfg, &inp, None)
+            .map_err(|e| ModelError::Error(format!("initial equilibrium: {e}")))?;
+        self.equilibrium_inputs = (!fallback).then_some(inp);
+        self.membrane_volume_used = model.membrane_vb;
+        self.envelope_elements = model.ne as i32;
+        self.membrane_elements = model.nm as i32;
+        self.view_factor_defect = model.encl[0].raw_defect_max.max(model.encl[1].raw_defect_max);
+        log.event(&format!(
+            "mesh {} envelope + {} membrane elements, membrane volume {:.0} m3, ballonet {}",
+            model.ne,
+            model.nm,
+            model.geom.ballonet_volume(),
+            if s.empty { "empty" } else { "holds air" }
+        ));
+        self.model = Some(model);
+        self.ws = Arc::new(Mutex::new(ws));
+        self.state = Some(s);
+        self.usable_inputs = Some(inp);
+        self.stepped = false;
+        self.init_key = Some((cfg, inp));
+        Ok(())
+    }
+
     fn publish(&mut self) {
         let model = self.model();
         let inp = self.effective_inputs();
@@ -393,38 +431,29 @@ impl Thermal {
 }
 
 impl FmuModel for Thermal {
+    /// The initial equilibrium of the inputs at hand (§5.2.6.3). A master may initialise without
+    /// having propagated its connections (FMI 2.0 leaves the sequence to it): an unusable input is
+    /// then replaced by the declared start values of the environment inputs (the midsummer
+    /// operating point) with a warning naming it, and the state is provisional: the first step
+    /// re-solves the equilibrium at the inputs it gets.
     fn initialize(&mut self, _t0: f64, log: &mut dyn Log) -> Result<(), ModelError> {
-        if let Some(why) = self.unusable_input() {
-            return Err(ModelError::Error(format!("initialisation: {why}")));
-        }
         let cfg = self.config();
-        let inp = self.inputs();
+        let inp = match self.unusable_input() {
+            None => self.inputs(),
+            Some(why) => {
+                log.warning(&format!(
+                    "initialisation: {why}; the initial equilibrium uses the declared start values of the environment inputs until the first step"
+                ));
+                Thermal { perfect_tracking: self.perfect_tracking, ..Thermal::default() }.inputs()
+            }
+        };
         self.allowable_superpressure =
             allowable_super_pressure(self.material_strength, self.safety_factor, self.radius);
         if self.init_key.as_ref() == Some(&(cfg.clone(), inp)) && self.state.is_some() {
             return Ok(());
         }
-        // Initialisation sweeps of an importer change the inputs between calls; the mesh built for
-        // the previous call is kept while it is within the rebuild tolerance.
-        let (model, s, ws) = thermal_physics::build_at_equilibrium_reusing(&cfg, &inp, self.model.as_ref())
-            .map_err(|e| ModelError::Error(format!("initial equilibrium: {e}")))?;
-        self.membrane_volume_used = model.membrane_vb;
-        self.envelope_elements = model.ne as i32;
-        self.membrane_elements = model.nm as i32;
-        self.view_factor_defect = model.encl[0].raw_defect_max.max(model.encl[1].raw_defect_max);
-        log.event(&format!(
-            "mesh {} envelope + {} membrane elements, membrane volume {:.0} m3, ballonet {}",
-            model.ne,
-            model.nm,
-            model.geom.ballonet_volume(),
-            if s.empty { "empty" } else { "holds air" }
-        ));
-        self.model = Some(model);
-        self.ws = Arc::new(Mutex::new(ws));
-        self.state = Some(s);
-        self.usable_inputs = Some(inp);
-        self.stepped = false;
-        self.init_key = Some((cfg, inp));
+        let fallback = self.unusable_input().is_some();
+        self.solve_equilibrium(cfg, inp, fallback, log)?;
         self.publish();
         Ok(())
     }
@@ -466,6 +495,15 @@ impl FmuModel for Thermal {
     /// cost more than `STEP_WORK` (with a model rebuilt after deserialisation, less its cost), is
     /// refused with fmi2Discard, and so is a step whose Newton work reaches that bound.
     fn do_step(&mut self, _t: f64, h: f64, log: &mut dyn Log) -> Result<(), ModelError> {
+        if !self.stepped && self.unusable_input().is_none() && self.equilibrium_inputs != Some(self.inputs()) {
+            // The state is the equilibrium of other inputs than the ones the master now sets at
+            // the start time (it initialised without propagating, or in a different order, or from
+            // fallback values): re-solve it for these, on a mesh built for them, so that the run
+            // starts from the same state whatever the initialisation sequence was.
+            let inp = self.inputs();
+            log.event("first step: the inputs differ from those of the initial equilibrium; it is re-solved for them");
+            self.solve_equilibrium(self.config(), inp, false, log)?;
+        }
         let (model, build_cost) = self.model_and_build_cost();
         let inp = match (self.unusable_input(), self.usable_inputs) {
             (None, _) => self.inputs(),
@@ -669,15 +707,60 @@ mod robustness_tests {
         refused(&|r| r.usable_inputs.as_mut().unwrap().p_air = f64::INFINITY, "held inputs");
     }
 
-    /// At initialisation the model must use its inputs: an unusable one is an error naming it.
+    /// A master may initialise before propagating its connections: an unusable input at
+    /// initialisation is a warning naming it, the provisional equilibrium uses the declared start
+    /// values, and the first step with usable inputs starts from the equilibrium a fresh
+    /// initialisation at those inputs gives, bit for bit.
     #[test]
-    fn unusable_inputs_at_initialisation_are_an_error_naming_the_variable() {
-        let mut m = Thermal { air_pressure: 0.0, ..small() };
-        match m.initialize(0.0, &mut NoLog) {
-            Err(ModelError::Error(msg)) => assert!(msg.contains("air_pressure = 0"), "{msg}"),
-            other => panic!("{:?}", other.map(|_| ())),
+    fn unusable_inputs_at_initialisation_fall_back_and_the_first_step_re_solves() {
+        let coupled = Thermal { direct_normal_irradiance: 500.0, air_temperature: 252.0, ..small() };
+        let mut reference = coupled.clone();
+        reference.initialize(0.0, &mut NoLog).unwrap();
+        reference.do_step(0.0, 60.0, &mut NoLog).unwrap();
+        for unusable in [
+            Thermal { air_pressure: 0.0, ..small() },
+            Thermal { ground_body_x: 0.0, ground_body_y: 0.0, ground_body_z: 0.0, ..small() },
+        ] {
+            let mut m = unusable;
+            let mut log = Warnings::default();
+            m.initialize(0.0, &mut log).unwrap();
+            assert_eq!(log.0.len(), 1, "{:?}", log.0);
+            assert!(log.0[0].contains("air_pressure = 0") || log.0[0].contains("ground_body"), "{:?}", log.0);
+            assert!(m.gas_temperature.is_finite() && m.superpressure.is_finite());
+            // the master now propagates: the environment of `coupled`
+            m.air_pressure = coupled.air_pressure;
+            m.air_temperature = coupled.air_temperature;
+            m.direct_normal_irradiance = coupled.direct_normal_irradiance;
+            (m.ground_body_x, m.ground_body_y, m.ground_body_z) =
+                (coupled.ground_body_x, coupled.ground_body_y, coupled.ground_body_z);
+            m.do_step(0.0, 60.0, &mut NoLog).unwrap();
+            assert_eq!(m.gas_temperature.to_bits(), reference.gas_temperature.to_bits());
+            assert_eq!(m.superpressure.to_bits(), reference.superpressure.to_bits());
+            assert_eq!(m.cell_temperature_max.to_bits(), reference.cell_temperature_max.to_bits());
         }
-        let mut m = Thermal { ground_body_x: 0.0, ground_body_y: 0.0, ground_body_z: 0.0, ..small() };
-        assert!(matches!(m.initialize(0.0, &mut NoLog), Err(ModelError::Error(msg)) if msg.contains("ground_body")));
+    }
+
+    /// Initialisation sweeps that reuse the mesh of an earlier sweep depend on the sweeps'
+    /// history; the first step re-solves on a mesh built for its inputs, so two histories that
+    /// end at the same inputs give the same step, equal to a single initialisation at them.
+    #[test]
+    fn the_first_step_does_not_depend_on_the_initialisation_sweeps() {
+        let target = Thermal { direct_normal_irradiance: 700.0, air_temperature: 250.0, ..small() };
+        let mut single = target.clone();
+        single.initialize(0.0, &mut NoLog).unwrap();
+        single.do_step(0.0, 60.0, &mut NoLog).unwrap();
+        for history in [[0.0, 300.0], [900.0, 680.0]] {
+            let mut m = small();
+            for dni in history {
+                m.direct_normal_irradiance = dni;
+                m.initialize(0.0, &mut NoLog).unwrap();
+            }
+            m.direct_normal_irradiance = target.direct_normal_irradiance;
+            m.air_temperature = target.air_temperature;
+            m.initialize(0.0, &mut NoLog).unwrap();
+            m.do_step(0.0, 60.0, &mut NoLog).unwrap();
+            assert_eq!(m.gas_temperature.to_bits(), single.gas_temperature.to_bits(), "{history:?}");
+            assert_eq!(m.envelope_temperature_max.to_bits(), single.envelope_temperature_max.to_bits());
+        }
     }
 }

@@ -55,8 +55,8 @@ fn a_step_over_the_work_bound_is_discarded_with_the_last_successful_time() {
 
 /// In initialization mode an fmi2Get* of computed values runs the initialisation (mesh and
 /// equilibrium); reading back parameters and inputs does not: with an input the model cannot
-/// use, the parameter reads answer fmi2OK with the values set, the output read is the
-/// initialisation's fmi2Error naming the input.
+/// use, the parameter reads answer fmi2OK with the values set, the output read runs the
+/// initialisation, which warns naming the input and falls back to the start values.
 #[test]
 fn reading_parameters_in_initialization_mode_does_not_initialise() {
     let mut f = instance();
@@ -69,8 +69,9 @@ fn reading_parameters_in_initialization_mode_does_not_initialise() {
     assert_eq!(f.get_real("helium_mass"), (fmi2OK, 12_000.0));
     assert_eq!(f.get_real("air_pressure"), (fmi2OK, 0.0));
     assert_eq!(f.log_text(), "", "no initialisation ran");
-    let (status, _) = f.get_real("gas_temperature");
-    assert_eq!(status, fmi2Error);
+    let (status, t_gas) = f.get_real("gas_temperature");
+    assert_eq!(status, fmi2OK);
+    assert!(t_gas > 200.0 && t_gas < 400.0, "{t_gas}");
     let log = f.log_text();
-    assert!(log.contains("initialization failed") && log.contains("air_pressure = 0"), "{log}");
+    assert!(log.contains("air_pressure = 0") && log.contains("start values"), "{log}");
 }
