@@ -18,10 +18,12 @@
 //! A round-trip test checks that what we write `fmi-schema` reads back unchanged.
 
 mod generate;
+mod generate3;
 mod parse;
 pub mod units;
 
 pub use generate::{generate, guid_of};
+pub use generate3::{element_name, generate3, instantiation_token_of, TIME_VALUE_REFERENCE};
 pub use parse::{parse, ParseError, ParsedDescription, ParsedVariable};
 
 /// FMI 2.0 causality (spec 2.2.7).
