@@ -66,8 +66,10 @@ else
   SKIPPED+=("aerostat.exe and the Wine tests")
 fi
 command -v wine >/dev/null || SKIPPED+=("Wine tests of the win64 binaries (no wine)")
-echo "== cargo test"
-cargo test --workspace --quiet
+# Release: the dependencies are those of the release build above (no second, debug build of them),
+# and the heavy variants of the Thermal solver tests run.
+echo "== cargo test --release"
+cargo test --workspace --release --quiet
 echo "== fuzz-fmu: 20 000 random FMI calls per FMU (0 deaths, 0 calls over 10 s of CPU or 60 s of wall time, 0 fatals)"
 target/release/fuzz-fmu --fmu-dir target/fmu --calls 20000 --seed 1 --jobs 2 --hang-secs 10
 
