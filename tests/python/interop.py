@@ -258,7 +258,7 @@ class Agreement:
     rows: int
     worst_column: str
     worst_abs: float
-    worst_rel: float             # largest |a - b| / max(max |b|, SCALE_FLOOR) over the window and columns
+    worst_rel: float             # largest |a - b| over the compared rows / max(max |b| over the run, SCALE_FLOOR)
     per_column: dict
 
 
@@ -270,7 +270,8 @@ def agreement(tool_cols, master, pairs, rows):
         a = tool_cols[tc][ti]
         b = master[mc][mi]
         d = float(np.max(np.abs(a - b))) if len(a) else 0.0
-        scale = max(float(np.max(np.abs(b))) if len(b) else 0.0, SCALE_FLOOR)
+        whole = master[mc]
+        scale = max(float(np.max(np.abs(whole))) if len(whole) else 0.0, SCALE_FLOOR)
         per[tc] = (d, d / scale)
     worst = max(per, key=lambda k: per[k][1])
     return Agreement(len(per), len(ti), worst, per[worst][0], per[worst][1], per)
@@ -303,6 +304,81 @@ def compare_ecos(ssd, ec, master):
 
 # ---------------------------------------------------------------------------- the matrix
 
+# What a cell must meet to read "ok", per comparison kind: the largest |tool - reference| over the
+# compared rows and columns, relative to the reference column's largest magnitude over the whole
+# run (floored at SCALE_FLOOR). Anything else reads "differs (figure)" and fails its test unless
+# tests/python/known_differences.toml lists it, with its reason, as a known difference of that tool.
+TOLERANCE = {
+    # a tool's run of a packaged system against `aerostat run --algorithm jacobi` (same window,
+    # same step; the issue's bound for an importer of the coupled systems)
+    "system": 1e-6,
+    # win64 aerostat.exe under Wine against linux64 aerostat (another C runtime's libm, see
+    # test_platforms.py)
+    "system-platform": 1e-6,
+    # an FMU alone at its start values against its reference CSV on linux64 (the same binary and
+    # calls: the CSV text's rounding only)
+    "fmu": 1e-9,
+    # a win64 FMU under Wine against the reference CSV written on linux64
+    "fmu-platform": 1e-6,
+}
+
+# Column order of the platform x importer matrix.
+COLUMNS = {
+    "system": ["linux64 aerostat.fmpy", "linux64 fmpy simulate_ssp", "linux64 ecos", "win64 aerostat.exe (Wine)"],
+    "fmu": ["linux64 aerostat", "linux64 fmpy", "linux64 ecos", "linux64 fmi crate", "win64 aerostat.exe (Wine)",
+            "darwin64 (structure)"],
+}
+
+KNOWN_DIFFERENCES_FILE = pathlib.Path(__file__).with_name("known_differences.toml")
+
+
+def known_differences():
+    """{(tool, system or FMU): entry} from known_differences.toml; each entry has `reason` and
+    `max_rel` (the largest figure accepted: a known difference that grows is a regression)."""
+    import tomllib
+
+    data = tomllib.loads(KNOWN_DIFFERENCES_FILE.read_text())
+    out = {}
+    for e in data.get("difference", []):
+        missing = [k for k in ("tool", "row", "reason", "max_rel") if k not in e]
+        assert not missing, f"{KNOWN_DIFFERENCES_FILE.name}: entry {e} lacks {missing}"
+        key = (e["tool"], e["row"])
+        assert key not in out, f"{KNOWN_DIFFERENCES_FILE.name}: {key} listed twice"
+        out[key] = e
+    return out
+
+
+KNOWN = known_differences()
+
+
+def verdict(kind, row, tool, worst_rel, detail):
+    """Notes the cell for `row` x `tool` and returns None if it passes, else why it fails. "ok" when
+    `worst_rel` is within TOLERANCE[kind]; otherwise "differs (figure)", which passes only as a
+    listed known difference within its `max_rel`. A listed difference that now agrees fails too
+    (the entry is stale)."""
+    tol = TOLERANCE[kind]
+    known = KNOWN.get((tool, row))
+    if worst_rel <= tol:
+        note(kind.split("-")[0], row, tool, f"ok ({detail})")
+        if known:
+            return f"{tool} x {row} agrees ({worst_rel:.1e} <= {tol:.0e}) but is listed in {KNOWN_DIFFERENCES_FILE.name}: remove the entry"
+        return None
+    text = f"differs ({worst_rel:.1e}; {detail})"
+    if known is None:
+        note(kind.split("-")[0], row, tool, text + ", NOT a known difference")
+        return f"{tool} x {row}: {worst_rel:.2e} > {tol:.0e} ({detail}); not in {KNOWN_DIFFERENCES_FILE.name}"
+    note(kind.split("-")[0], row, tool, text + ", known difference (see below)")
+    if worst_rel > known["max_rel"]:
+        return f"{tool} x {row}: known difference grew: {worst_rel:.2e} > max_rel {known['max_rel']:.1e} ({detail})"
+    return None
+
+
+def check(kind, row, tool, worst_rel, detail):
+    """`verdict`, asserting it."""
+    why = verdict(kind, row, tool, worst_rel, detail)
+    assert why is None, why
+
+
 MATRIX = {"system": {}, "fmu": {}}
 
 
@@ -311,23 +387,39 @@ def note(kind, row, tool, text):
 
 
 def matrix_markdown():
-    lines = ["# Interop matrix", "",
-             "Produced by `pytest tests/python/test_interop.py` (after `cargo xtask package`): every packaged "
-             "system and FMU run unmodified in each tool and compared with `aerostat run` (systems, Jacobi, "
-             "same step) or with the FMU's reference CSV `fmus/<name>/<Id>_ref.csv` (FMUs). Each cell: "
-             "status, columns compared, largest difference relative to the column's largest magnitude "
-             "(worst column).", ""]
-    for kind, title in (("system", "Tool x system"), ("fmu", "Tool x FMU")):
+    lines = ["# Interop matrix (platform x importer)", "",
+             "Produced by `scripts/test-all.sh` (`pytest tests/python`, after `cargo xtask package`): every packaged "
+             "system and FMU run unmodified in each tool on each platform. Systems are compared with linux64 "
+             "`aerostat run --algorithm jacobi` on the same window and step (interop.WINDOWS); FMUs alone at their "
+             "start values with their reference CSV `fmus/<name>/<Id>_ref.csv`; darwin64 binaries cannot run here "
+             "and get a structural check (universal x86_64 + arm64 Mach-O, every fmi2* function exported, "
+             "system libraries only, install name @rpath/<Id>.dylib).", "",
+             "A figure is the largest |tool - reference| over the compared rows and columns relative to the "
+             "reference column's largest magnitude over the run (floored at 1e-6), with its column. A cell "
+             "reads \"ok\" only within the tolerance of its kind; otherwise \"differs\", which fails the test "
+             "unless listed with its reason in tests/python/known_differences.toml (listed below).", "",
+             "| comparison | tolerance |", "|---|---|",
+             f"| system, a tool against linux64 aerostat (Jacobi) | {TOLERANCE['system']:.0e} |",
+             f"| system, win64 aerostat.exe (Wine) against linux64 aerostat | {TOLERANCE['system-platform']:.0e} |",
+             f"| FMU against its reference CSV, linux64 | {TOLERANCE['fmu']:.0e} |",
+             f"| FMU against its reference CSV, win64 (Wine) | {TOLERANCE['fmu-platform']:.0e} |",
+             "| FMU, darwin64 | structure as above |", ""]
+    for kind, title in (("system", "Systems"), ("fmu", "FMUs")):
         rows = MATRIX[kind]
         if not rows:
             continue
-        tools = sorted({t for r in rows.values() for t in r})
+        seen = {t for r in rows.values() for t in r}
+        tools = [t for t in COLUMNS[kind] if t in seen] + sorted(seen - set(COLUMNS[kind]))
         lines += [f"## {title}", "", "| | " + " | ".join(tools) + " |", "|---|" + "---|" * len(tools)]
         for r in sorted(rows):
             lines.append(f"| {r} | " + " | ".join(rows[r].get(t, "not run") for t in tools) + " |")
         lines.append("")
+    lines += ["## Known differences", "", "| tool | system / FMU | accepted up to | reason |", "|---|---|---|---|"]
+    for (tool, row), e in sorted(KNOWN.items()):
+        lines.append(f"| {tool} | {row} | {e['max_rel']:.1e} | {' '.join(e['reason'].split())} |")
+    lines.append("")
     return "\n".join(lines)
 
 
 def describe(a: Agreement):
-    return f"ok, {a.compared} cols x {a.rows} rows, max rel {a.worst_rel:.1e} ({a.worst_column})"
+    return f"{a.compared} cols x {a.rows} rows, max rel {a.worst_rel:.1e} ({a.worst_column}, abs {a.worst_abs:.3g})"

@@ -79,12 +79,12 @@ def test_driver_agrees_with_aerostat_jacobi(name, tmp_path, aerostat):
                            component_steps=COMPONENT_STEPS.get(name))
     m = run_master(name, start, stop, h, tmp_path / "m.csv")
     worst, col, exact = worst_difference(r, m)
-    cell = f"{'ok' if worst <= AGREEMENT_TOL else 'differs'}, {len(m)} cols x {len(r)} rows, max rel {worst:.1e}"
-    cell += " (bit for bit)" if exact == len(m) else f" ({col}; {exact}/{len(m)} cols bit for bit)"
-    I.note("system", name, "aerostat.fmpy", cell)
-    print(f"\n{name}: aerostat.fmpy vs aerostat jacobi: {cell}")
+    detail = f"{len(m)} cols x {len(r)} rows, max rel {worst:.1e}"
+    detail += ", bit for bit" if exact == len(m) else f" ({col}); {exact}/{len(m)} cols bit for bit"
+    print(f"\n{name}: aerostat.fmpy vs aerostat jacobi: {detail}")
     assert r["time"][-1] == stop
-    assert worst <= AGREEMENT_TOL, (col, worst)
+    assert I.TOLERANCE["system"] == AGREEMENT_TOL
+    I.check("system", name, "linux64 aerostat.fmpy", worst, detail)
 
 
 # The case: the coupled day to 600 s with step 0.05 s.

@@ -20,52 +20,10 @@ from conftest import FMU_DIR, ROOT, TARGET, all_fmus
 SYSTEMS = I.packaged_systems()
 FMUS = [f.stem for f in all_fmus()]
 
-# ecos against the master (largest difference relative to the column's largest magnitude). ecos
-# and the master make the same FMI calls with the same values, so they agree bit for bit, except
-# where ecos's initialisation ends before the connected values have settled: it makes one
-# propagation sweep per FMU (7), the master sweeps until they no longer change. In the gust case
-# the loop Tether -> Controller (tether vector) -> Thermal (attitude) -> Tether (net buoyancy)
-# is still 0.014 N / 6e-7 apart after 7 sweeps, which moves the Controller's demands by ~1 %; at
-# night (aerostat-midsummer) the same loop leaves 0.0075 N of net lift, 6e-7 relative at most.
-# The gust case starts with the azimuth torque demand close to the fans' switch-on threshold
-# (`fans_only_above`): that ~1 % is enough for ecos's run to switch the fans on at t = 3.9 s and the
-# master's not, so the fans' on/off columns are compared only for staying within the range of
-# the other run (relative difference ≤ 1: no sign flip, no runaway), the continuous columns at 2 %.
-ECOS_TOL = {"aerostat-gust": 2e-2, "aerostat-midsummer": 2e-6}
-ECOS_COLUMN_TOL = {
-    "aerostat-gust": {"AzimuthDrive.total_power": 1.0, "AzimuthDrive.fan1_speed": 1.0, "AzimuthDrive.fan2_speed": 1.0},
-}
-ECOS_DEFAULT_TOL = 1e-12
-
-# fmpy against the master, over the last quarter of the window. fmpy steps once with every
-# connected input at 0 before its first propagation; where that step leaves no trace (algebraic
-# components, or one that the closed loop has forgotten) the runs agree to rounding. Where it does:
-# integrals keep the first step's missing energy, and a switching law (wheel/fans) whose switch
-# times moved by a step keeps a shifted history.
-FMPY_LATE_TOL = {
-    "annual-energy": 3e-2,         # array energies miss the first 120 s step of power
-    "azimuth-fans-wheel": 1.0,     # fan/wheel switching shifted by the lost first step: runs, finite
-    "azimuth-pure-torque": 1e-2,   # the lost first step of torque still shows in the settling demand (1.4e-3)
-    "elevation-step": 5e-3,        # angle offset = one step at the no-load rate, 0.0224 rad/s x 0.0625 s
-    # Thermal systems: fmpy's first step also gives Thermal zero irradiance and zero Sun vectors (a
-    # dark step; its unusable zero air inputs are held from initialisation with a warning), which
-    # leaves a thermal trace with time constants of hours: the gas temperature keeps 0.6 K of it,
-    # and the super-pressure (a small difference of large pressures) and the net lift that feeds
-    # the Tether keep it relatively larger over these short windows.
-    # thermal-midsummer: superpressure 385 Pa (0.27), ballonet 6.2 K, gas 0.61 K apart, and the valve
-    # opens in one run and not the other (mass flow 0.71 kg/s vs ~0): runs, finite, no agreement asserted.
-    "thermal-midsummer": None,
-    "aerostat-midsummer": 1.0,     # measured 0.56 (Thermal.superpressure), net lift 3.0e-2
-    "aerostat-limit": 1.0,         # measured 0.56 (Thermal.superpressure), net lift 3.0e-2
-    # The dynamic Tether is also released from zero net lift for fmpy's first step: the tether
-    # swings from there, and the fans switch on that swing, so the gust window is another run.
-    # It must run to the end with finite outputs; no agreement is asserted.
-    "aerostat-gust": None,
-}
-FMPY_DEFAULT_TOL = 1e-9
-
-# FMUs against their reference CSV (same binary, same calls: rounding of the CSV text only).
-REFERENCE_TOL = 1e-9
+# What each cell must meet (interop.TOLERANCE per comparison kind) and the differences accepted
+# with their reasons (known_differences.toml) are interop.verdict's; the figures are in the matrix.
+ECOS = "linux64 ecos"
+FMPY = "linux64 fmpy simulate_ssp"
 
 
 def require_ecos(kind, row):
@@ -73,7 +31,7 @@ def require_ecos(kind, row):
     try:
         import ecospy  # noqa: F401
     except (ImportError, OSError) as e:
-        I.note(kind, row, "ecos", f"not run: ecospy cannot load ({e})")
+        I.note(kind, row, ECOS, f"not run: ecospy cannot load ({e})")
         pytest.skip(f"ecospy cannot load: {e}")
 
 
@@ -131,17 +89,15 @@ def test_ecos_runs_the_packaged_system_as_shipped(name, master_runs):
     try:
         ec = I.run_ecos(ssp, start, stop, h, after_init=[(k, t) for k, (_, t) in bound.items()])
     except Exception as e:
-        I.note("system", name, "ecos", f"FAILS: {e}")
+        I.note("system", name, ECOS, f"FAILS: {e}")
         raise
     for k, (v, _) in bound.items():
         assert ec["after_init"][k] == v, (k, ec["after_init"][k], v)
     master = master_runs(name)
     a = I.compare_ecos(ssd, ec, master)
-    I.note("system", name, "ecos", I.describe(a) + f"; {len(bound)} bound parameters applied")
     print(f"\n{name}: ecos vs aerostat {I.describe(a)}; {len(bound)} bound parameters applied")
     assert a.rows == int(round((stop - start) / h)) + 1
-    for col, (d, r) in a.per_column.items():
-        assert r <= ECOS_COLUMN_TOL.get(name, {}).get(col, ECOS_TOL.get(name, ECOS_DEFAULT_TOL)), (col, d, r)
+    I.check("system", name, ECOS, a.worst_rel, I.describe(a) + f"; {len(bound)} bound parameters applied")
 
 
 # Systems with Thermal: fmpy's first step sets Thermal's air temperature, pressure and ground
@@ -152,28 +108,26 @@ FMPY_SYSTEMS = SYSTEMS
 
 @pytest.mark.parametrize("name", FMPY_SYSTEMS)
 def test_fmpy_runs_the_packaged_system_as_shipped(name, master_runs):
+    """fmpy's own SSP loop (`fmpy.ssp.simulation.simulate_ssp`, the bindings given as
+    `parameter_set`) against the master, over every row after fmpy's first. The supported call,
+    `aerostat.fmpy.simulate_ssp`, is test_fmpy_driver.py's column."""
     ssp = I.ssp_path(name)
     ssd = read_ssd(str(ssp))
     start, stop, h = I.WINDOWS[name]
     try:
         fm = I.run_fmpy(ssp, start, stop, h)
     except Exception as e:
-        I.note("system", name, "fmpy", f"FAILS: {type(e).__name__}: {e}")
+        I.note("system", name, FMPY, f"FAILS: {type(e).__name__}: {e}")
         raise
     master = master_runs(name)
     n = len(fm["time"])
     assert n == int(round((stop - start) / h))
     a = I.compare_fmpy(ssd, fm, master)
     late = I.compare_fmpy(ssd, fm, master, first_row=n - n // 4)
-    I.note("system", name, "fmpy", I.describe(a) + f"; last quarter {late.worst_rel:.1e}")
     print(f"\n{name}: fmpy vs aerostat {I.describe(a)}; last quarter {late.worst_rel:.1e} ({late.worst_column})")
     for col in fm:
         assert np.all(np.isfinite(fm[col])), col
-    tol = FMPY_LATE_TOL.get(name, FMPY_DEFAULT_TOL)
-    if tol is None:
-        return
-    for col, (d, r) in late.per_column.items():
-        assert r <= tol, (col, d, r)
+    I.check("system", name, FMPY, a.worst_rel, I.describe(a) + f"; last quarter {late.worst_rel:.1e} ({late.worst_column})")
 
 
 # ---------------------------------------------------------------------------- FMUs
@@ -193,10 +147,8 @@ def compare_to_reference(tool, fmu, times, cols):
     missing = [k for k, _ in pairs if k not in cols]
     assert not missing, missing
     a = I.agreement(cols, ref, pairs, (np.arange(len(times)), np.arange(len(times))))
-    I.note("fmu", fmu, tool, I.describe(a))
     print(f"\n{fmu}: {tool} vs {fmu}_ref.csv {I.describe(a)}")
-    for col, (d, r) in a.per_column.items():
-        assert r <= REFERENCE_TOL, (col, d, r)
+    I.check("fmu", fmu, tool, a.worst_rel, I.describe(a))
 
 
 def default_experiment(fmu):
@@ -213,7 +165,7 @@ def test_aerostat_reruns_the_reference_csv(fmu, tmp_path, aerostat):
     ssd = I.single_fmu_ssd(tmp_path / f"{fmu}.ssd", fmu)
     out = I.run_master(ssd, start, stop, h, tmp_path / "out.csv", ["--fmu-dir", FMU_DIR, "--output-interval", interval])
     out = {k.split(".", 1)[-1]: v for k, v in out.items()}
-    compare_to_reference("aerostat", fmu, out["time"], out)
+    compare_to_reference("linux64 aerostat", fmu, out["time"], out)
 
 
 def sample(times, cols, at):
@@ -230,7 +182,7 @@ def test_fmpy_simulate_fmu_matches_the_reference_csv(fmu):
     r = simulate_fmu(str(FMU_DIR / f"{fmu}.fmu"), start_time=start, stop_time=stop, output_interval=h, output=outputs)
     cols = {k: r[k] for k in r.dtype.names}
     s = sample(np.asarray(r["time"], dtype=float), cols, ref["time"])
-    compare_to_reference("fmpy", fmu, ref["time"], s)
+    compare_to_reference("linux64 fmpy", fmu, ref["time"], s)
 
 
 @pytest.mark.parametrize("fmu", FMUS)
@@ -262,7 +214,7 @@ def test_ecos_runs_each_fmu_at_its_start_values_as_the_reference_csv(fmu):
     a = np.array(rows)
     cols = {o: a[:, i + 1] for i, o in enumerate(outputs)}
     s = sample(a[:, 0], cols, ref["time"])
-    compare_to_reference("ecos", fmu, ref["time"], s)
+    compare_to_reference(ECOS, fmu, ref["time"], s)
 
 
 def test_fmi_crate_results_are_in_the_matrix_when_it_ran():
@@ -271,11 +223,10 @@ def test_fmi_crate_results_are_in_the_matrix_when_it_ran():
     path = TARGET / "interop" / "fmi-crate.json"
     if not path.exists():
         for fmu in FMUS:
-            I.note("fmu", fmu, "fmi crate", "not run (tests/fmi-crate needs libclang; see scripts/test-all.sh)")
+            I.note("fmu", fmu, "linux64 fmi crate", "not run (tests/fmi-crate needs libclang; see scripts/test-all.sh)")
         pytest.skip(f"{path} not written: the fmi-crate test did not run")
     results = json.loads(path.read_text())
-    for fmu, r in results.items():
-        I.note("fmu", fmu, "fmi crate", r["cell"])
     assert set(results) == set(FMUS), set(results) ^ set(FMUS)
-    for fmu, r in results.items():
-        assert r["ok"] and r["worst_rel"] <= REFERENCE_TOL, (fmu, r)
+    failures = [why for fmu, r in results.items()
+                if (why := I.verdict("fmu", fmu, "linux64 fmi crate", r["worst_rel"], r["cell"].removeprefix("ok, ")))]
+    assert not failures, failures

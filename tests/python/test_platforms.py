@@ -32,10 +32,8 @@ SYSTEMS = I.packaged_systems()
 # the last bit, and the closed loops carry such differences along. Measured (Wine 8.0, mingw-w64 10,
 # 2026-12-24): at most 8.7e-8 (Thermal.valve_mass_flow in aerostat-gust, a flow that switches on
 # from ~0), 7.5e-9 (Tether.position_y, 1e-13 m lateral drift), elsewhere <= 8e-11; 6 of 14 systems
-# within 1e-15. The bound is what the systems must meet.
-WIN64_TOL = 1e-6
-# FMUs alone at their start values against the reference CSV written on Linux.
-WIN64_REFERENCE_TOL = 1e-6
+# within 1e-15. The bound the systems must meet is interop.TOLERANCE["system-platform"] (1e-6), and
+# ["fmu-platform"] for each FMU alone at its start values against the reference CSV written on Linux.
 
 # The FMI 2.0 co-simulation functions every FMU must export (FMI 2.0.4, sections 2.1 and 4.2).
 FMI2_CS_FUNCTIONS = """fmi2GetTypesPlatform fmi2GetVersion fmi2SetDebugLogging fmi2Instantiate fmi2FreeInstance
@@ -133,9 +131,9 @@ def test_win64_aerostat_exe_runs_the_system_as_linux(system, wine_bin, tmp_path,
     assert list(a) == list(b), "different columns"
     assert len(a["time"]) == len(b["time"])
     d, col = worst_relative(a, b, [c for c in a if c != "time"])
-    I.note("system", system, "aerostat.exe win64 (Wine)", "equal" if d == 0 else f"{d:.1e} ({col})")
     print(f"\n{system}: win64 vs linux64 worst {d:.3e} ({col})")
-    assert d <= WIN64_TOL, (col, d)
+    I.check("system-platform", system, "win64 aerostat.exe (Wine)", d,
+            f"{len(a) - 1} cols x {len(a['time'])} rows, " + ("bit for bit" if d == 0 else f"max rel {d:.1e} ({col})"))
 
 
 @pytest.mark.parametrize("fmu", FMUS)
@@ -154,9 +152,9 @@ def test_win64_fmu_alone_reproduces_its_reference_csv(fmu, wine_bin, tmp_path):
     got = {k.split(".", 1)[-1]: v for k, v in I.read_csv(out).items()}
     assert len(got["time"]) == len(ref["time"])
     d, col = worst_relative(ref, got, [c for c in ref if c != "time"])
-    I.note("fmu", fmu, "win64 (Wine)", "equal" if d == 0 else f"{d:.1e} ({col})")
     print(f"\n{fmu}: win64 vs {fmu}_ref.csv worst {d:.3e} ({col})")
-    assert d <= WIN64_REFERENCE_TOL, (col, d)
+    I.check("fmu-platform", fmu, "win64 aerostat.exe (Wine)", d,
+            f"{len(ref) - 1} cols x {len(ref['time'])} rows, " + ("bit for bit" if d == 0 else f"max rel {d:.1e} ({col})"))
 
 
 @pytest.mark.parametrize("fmu", FMUS)
@@ -192,5 +190,6 @@ def test_darwin64_dylib_is_universal_exports_fmi2_and_links_only_system_librarie
         foreign = [l for l in libs if not DARWIN_SYSTEM_LIBS.match(l)]
         if foreign:
             problems.append(f"{arch}: links non-system libraries {foreign}")
-    I.note("fmu", fmu, "darwin64 (structure)", "; ".join(problems) if problems else "x86_64+arm64, fmi2* exported, system libs only")
+    I.note("fmu", fmu, "darwin64 (structure)",
+           f"FAILS: {'; '.join(problems)}" if problems else "ok (x86_64+arm64, fmi2* exported, system libs only)")
     assert not problems, problems
