@@ -322,8 +322,8 @@ def _positive(name, x):
 
 def simulate_ssp(path, stop_time=None, step_size=None, start_time=None, component_steps=None, parameters=None,
                  output_interval=None, init_sweeps=INIT_SWEEPS, init_tolerance=INIT_TOLERANCE):
-    """Runs the system ``path`` (an ``.ssp``, or an ``.ssd`` with its FMUs beside it or under the
-    paths its components name) through fmpy's ``FMU2Slave`` objects with the master's Jacobi
+    """Runs the system ``path`` (an ``.ssp``, an ``.ssd`` with its FMUs beside it or under the
+    paths its components name, or a packaged system's name as :func:`aerostat.ssp` takes) through fmpy's ``FMU2Slave`` objects with the master's Jacobi
     scheme, and returns fmpy's kind of structured array (``time`` and ``Component.variable`` for
     every output).
 
@@ -340,9 +340,7 @@ def simulate_ssp(path, stop_time=None, step_size=None, start_time=None, componen
     from fmpy import read_model_description
     from fmpy.fmi2 import FMU2Slave
 
-    path = pathlib.Path(path)
-    if not path.is_file():
-        raise SimulationError(f"{path}: no such file")
+    path = _system_path(path)
     work = pathlib.Path(tempfile.mkdtemp(prefix="aerostat-fmpy-"))
     slots = []
     try:
@@ -521,6 +519,21 @@ def simulate_ssp(path, stop_time=None, step_size=None, start_time=None, componen
             except Exception:  # noqa: BLE001 - freeing what is left after a failure must not mask it
                 pass
         shutil.rmtree(work, ignore_errors=True)
+
+
+def _system_path(path):
+    """A file, or the name of a packaged system (``aerostat.ssp(name)``)."""
+    p = pathlib.Path(path)
+    if p.is_file():
+        return p
+    if isinstance(path, str) and p.suffix not in (".ssp", ".ssd") and os.sep not in path and "/" not in path:
+        from . import ssp
+
+        try:
+            return pathlib.Path(ssp(path))
+        except KeyError as e:
+            raise SimulationError(f"{path}: no such file, and {e.args[0]}") from None
+    raise SimulationError(f"{p}: no such file")
 
 
 def _call(slot, what, t, f, *args):

@@ -63,7 +63,7 @@ def test_readme_python_snippets_run_verbatim(tmp_path, monkeypatch):
     ns = {}
     for block in readme_python_blocks():
         exec(compile(block, "README.md (Python section)", "exec"), ns)
-    df, day, r, sweep = ns["df"], ns["day"], ns["r"], ns["sweep"]
+    df, day, r, sweep, fm = ns["df"], ns["day"], ns["r"], ns["sweep"], ns["fm"]
     # Elevation step with the gain 1000 V/rad: the drive reaches the 90 deg demand (1.81 deg tolerance).
     assert df.index[0] == 0.0 and df.index[-1] == 20.0 and len(df) == 2001
     assert df.attrs["units"]["ElevationDrive.angle"] == "rad"
@@ -73,6 +73,8 @@ def test_readme_python_snippets_run_verbatim(tmp_path, monkeypatch):
     # fmpy on the packaged FMU: eq 4.43's steady rate at 24 V (see tests/python/test_fmpy.py).
     kg, km, ke, res, b1 = 1686.0, 1.268, 1.268, 0.1, 0.156
     assert r["rate"][-1] == pytest.approx(24.0 / (kg * ke + res * b1 * kg**2 / (2 * kg * km)), rel=1e-6)
+    # The coupled day through fmpy's FMU objects: the master's 43.06 kW at 600 s (03:40 UTC, tracking).
+    assert fm["time"][-1] == 600.0 and fm["SolarArray.total_power"][-1] == pytest.approx(43.06e3, rel=1e-3)
     # The sweep gives the README's table-3.1 figures for the cap: 6693 kWh at 0 deg, 6277 kWh at 20 deg.
     assert list(sweep["status"]) == ["ok"] * 3
     e = dict(zip(sweep["pointing_error_deg"], sweep["daily_energy_kwh"]))
@@ -112,6 +114,27 @@ def test_an_ssd_runs_with_the_packaged_fmus(cli, tmp_path):
     df = aerostat.run(ssd, stop=2, step=0.01, progress=False)
     run_cli(cli, "run", ssd, "--stop", "2", "--step", "0.01", "--fmu-dir", pathlib.Path(aerostat.fmu("Thermal")).parent, "--output", tmp_path / "y.csv")
     assert_bitwise_equal(df, tmp_path / "y.csv")
+
+
+@pytest.mark.parametrize("system, opts", [
+    ("aerostat-midsummer", dict(stop_time=120, step_size=0.05, output_interval=1,
+                                component_steps={"SolarArray": 1, "Tether": 1, "Thermal": 20})),
+    ("elevation-step", dict(stop_time=5.005, step_size=0.01)),
+], ids=["midsummer-multirate", "short-last-step"])
+def test_the_fmpy_driver_equals_the_in_process_jacobi_run_bit_for_bit(system, opts):
+    """aerostat.fmpy.simulate_ssp (fmpy's FMU2Slave objects) against aerostat.run(algorithm="jacobi")
+    on the same packaged system: the same FMI calls with the same values give the same bits."""
+    import aerostat.fmpy
+
+    fm = aerostat.fmpy.simulate_ssp(system, **opts)
+    df = aerostat.run(system, stop=opts["stop_time"], step=opts["step_size"], algorithm="jacobi",
+                      component_steps=opts.get("component_steps", {}), output_interval=opts.get("output_interval"),
+                      progress=False)
+    assert list(fm.dtype.names) == ["time", *df.columns]
+    got = np.column_stack([fm[c].astype(float) for c in fm.dtype.names])
+    want = np.column_stack([df.index.to_numpy(), df.to_numpy(dtype=float)])
+    assert got.shape == want.shape
+    assert np.array_equal(got.view(np.uint64), want.view(np.uint64))
 
 
 def test_fmpy_reads_every_packaged_fmu_as_fmi2_cosimulation():
