@@ -479,7 +479,7 @@ def simulate_ssp(path, stop_time=None, step_size=None, start_time=None, componen
             for t, vs in s.recorded:
                 for v in vs:
                     dtype.append((f"{s.name}.{v.name}", {"Real": np.float64, "Integer": np.int32, "Boolean": np.bool_}[t]))
-        every = max(round(float(output_interval) / h), 1) if output_interval else 1
+        every = max(round(_positive("output_interval", output_interval) / h), 1) if output_interval is not None else 1
         rows = []
 
         def record(t):

@@ -146,6 +146,7 @@ def test_the_supported_call_gives_the_master_s_aerostat(defect_runs):
     ({"component_steps": {"Nobody": 1.0}}, "no component `Nobody`"),
     ({"parameters": {"Tether.no_such": 1.0}}, "Tether has no variable `no_such`"),
     ({"parameters": {"Atmosphere.start_year": "soon"}}, "`Atmosphere.start_year=soon`: not a valid Integer"),
+    ({"output_interval": -1.0}, "output_interval = -1.0"),
 ])
 def test_bad_arguments_are_named(kwargs, needle):
     args = {"stop_time": 1.0, "step_size": 0.05, **kwargs}

@@ -183,13 +183,17 @@ def test_darwin64_dylib_is_universal_exports_fmi2_and_links_only_system_librarie
                               capture_output=True, text=True, check=True).stdout
         own = subprocess.run([objdump, "--macho", "--dylib-id", f"--arch={arch}", str(lib)],
                              capture_output=True, text=True, check=True).stdout.splitlines()[1:]
-        # The list starts with the library's own install name (LC_ID_DYLIB), which is no dependency.
+        # The list starts with the library's own install name (LC_ID_DYLIB), which is no dependency;
+        # it must not be the build machine's path (a host linking against it would record that).
         own = {line.strip() for line in own if line.strip()}
+        if own != {f"@rpath/{fmu}.dylib"}:
+            problems.append(f"{arch}: install name {sorted(own)}, expected @rpath/{fmu}.dylib")
         libs = [line.split(" (")[0].strip() for line in used.splitlines()[1:] if line.strip()]
         libs = [l for l in libs if l not in own]
         foreign = [l for l in libs if not DARWIN_SYSTEM_LIBS.match(l)]
         if foreign:
             problems.append(f"{arch}: links non-system libraries {foreign}")
     I.note("fmu", fmu, "darwin64 (structure)",
-           f"FAILS: {'; '.join(problems)}" if problems else "ok (x86_64+arm64, fmi2* exported, system libs only)")
+           f"FAILS: {'; '.join(problems)}" if problems
+           else f"ok (x86_64+arm64, fmi2* exported, system libs only, @rpath/{fmu}.dylib)")
     assert not problems, problems

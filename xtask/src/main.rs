@@ -115,11 +115,13 @@ fn documentation_html(identifier: &str, readme: &str) -> String {
 struct CrossPlatform {
     /// FMI 2.0 platform folder (`win64`, `darwin64`).
     fmi_dir: &'static str,
-    /// Cargo target triple (`universal2-apple-darwin` is cargo-zigbuild's x86_64 + arm64 build).
+    /// Cargo target triple; for darwin64 (`universal2-apple-darwin`, as cargo-zigbuild names its
+    /// x86_64 + arm64 build) the folder the universal library is written to.
     triple: &'static str,
     /// The rustup targets it needs.
     rust_targets: &'static [&'static str],
-    /// `cargo zigbuild` (zig as the cross linker) instead of `cargo build`.
+    /// cargo-zigbuild (zig as the cross linker; one `rustc` per crate and architecture, see
+    /// [`build_darwin`]) instead of `cargo build`.
     zig: bool,
     /// The library's file name for a cdylib named `lib`.
     file: fn(&str) -> String,
@@ -192,14 +194,11 @@ fn cross_platforms() -> Vec<&'static CrossPlatform> {
 }
 
 fn build_cross(root: &Path, crates: &[FmuCrate], p: &CrossPlatform) -> Result<()> {
+    if p.zig {
+        return build_darwin(root, crates, p);
+    }
     let mut cmd = Command::new(cargo());
-    cmd.current_dir(root).args([
-        if p.zig { "zigbuild" } else { "build" },
-        "--release",
-        "--quiet",
-        "--target",
-        p.triple,
-    ]);
+    cmd.current_dir(root).args(["build", "--release", "--quiet", "--target", p.triple]);
     for c in crates {
         cmd.args(["-p", &c.package]);
     }
@@ -208,6 +207,69 @@ fn build_cross(root: &Path, crates: &[FmuCrate], p: &CrossPlatform) -> Result<()
         bail!("cargo build --release --target {} of the FMU crates failed", p.triple);
     }
     Ok(())
+}
+
+/// darwin64: each FMU's cdylib linked for each architecture by `cargo-zigbuild rustc`, with its
+/// own install name `@rpath/<Id>.dylib` (the linker would record the build path; a Mach-O library
+/// cannot be renamed after linking without breaking the arm64 code signature), then joined into
+/// one universal Mach-O at `target/<p.triple>/release/lib<Id>.dylib`.
+fn build_darwin(root: &Path, crates: &[FmuCrate], p: &CrossPlatform) -> Result<()> {
+    let target = std::env::var("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|_| root.join("target"));
+    let out_dir = target.join(p.triple).join("release");
+    fs::create_dir_all(&out_dir)?;
+    for c in crates {
+        let mut slices = Vec::new();
+        for arch in p.rust_targets {
+            let install_name = format!("-Wl,-install_name,@rpath/{}.dylib", c.lib_name);
+            let status = Command::new("cargo-zigbuild")
+                .current_dir(root)
+                .args(["rustc", "--release", "--quiet", "--target", arch, "-p", &c.package, "--lib"])
+                .args(["--crate-type", "cdylib", "--", "-C", &format!("link-arg={install_name}")])
+                .status()
+                .with_context(|| format!("running cargo-zigbuild rustc for {arch}"))?;
+            if !status.success() {
+                bail!("cargo-zigbuild rustc --release --target {arch} -p {} failed", c.package);
+            }
+            let lib = target.join(arch).join("release").join((p.file)(&c.lib_name));
+            slices.push(fs::read(&lib).with_context(|| format!("{}: not built", lib.display()))?);
+        }
+        let fat = universal_macho(&slices).with_context(|| format!("{}: joining the darwin slices", c.package))?;
+        fs::write(out_dir.join((p.file)(&c.lib_name)), fat)?;
+    }
+    Ok(())
+}
+
+/// A universal ("fat") Mach-O holding the thin 64-bit Mach-O files `slices`, each at a 16 KiB
+/// aligned offset (the arm64 page size), as `lipo -create` writes it (mach-o/fat.h, big-endian).
+fn universal_macho(slices: &[Vec<u8>]) -> Result<Vec<u8>> {
+    const ALIGN_LOG2: u32 = 14;
+    let align = 1usize << ALIGN_LOG2;
+    let header_len = 8 + 20 * slices.len();
+    let mut offsets = Vec::with_capacity(slices.len());
+    let mut end = header_len;
+    for s in slices {
+        if s.len() < 12 || s[..4] != 0xfeed_facf_u32.to_le_bytes() {
+            bail!("a slice is not a little-endian 64-bit Mach-O file");
+        }
+        let offset = end.div_ceil(align) * align;
+        offsets.push(offset);
+        end = offset + s.len();
+    }
+    let mut out = vec![0u8; end];
+    out[..4].copy_from_slice(&0xcafe_babe_u32.to_be_bytes());
+    out[4..8].copy_from_slice(&(slices.len() as u32).to_be_bytes());
+    for (i, (s, &offset)) in slices.iter().zip(&offsets).enumerate() {
+        let cputype = u32::from_le_bytes(s[4..8].try_into()?);
+        let cpusubtype = u32::from_le_bytes(s[8..12].try_into()?);
+        let at = 8 + 20 * i;
+        for (k, v) in
+            [cputype, cpusubtype, u32::try_from(offset)?, u32::try_from(s.len())?, ALIGN_LOG2].iter().enumerate()
+        {
+            out[at + 4 * k..at + 4 * k + 4].copy_from_slice(&v.to_be_bytes());
+        }
+        out[offset..offset + s.len()].copy_from_slice(s);
+    }
+    Ok(out)
 }
 
 /// A built FMU crate with the identifier its binary declares.
