@@ -2,15 +2,18 @@
 under Wine every packaged system with the win64 binaries and agrees with the Linux run, and each
 win64 FMU alone reproduces its reference CSV. darwin64 cannot run here: each dylib's structure is
 checked (a universal x86_64 + arm64 Mach-O, every FMI 2.0 co-simulation function exported, only
-the system's libraries linked). Results go into the interop matrix.
+the system's libraries linked, its own install name @rpath/<Id>.dylib, the arm64 slice's ad-hoc code
+signature matching its bytes). Results go into the interop matrix.
 
 Wine 8 lacks bcryptprimitives.dll, whose ProcessPrng Rust's std imports: a test-only stand-in
 (tests/wine/bcryptprimitives.c) is built into a scratch folder beside a copy of aerostat.exe.
 """
 import glob
+import hashlib
 import os
 import re
 import shutil
+import struct
 import subprocess
 import zipfile
 
@@ -157,6 +160,58 @@ def test_win64_fmu_alone_reproduces_its_reference_csv(fmu, wine_bin, tmp_path):
             f"{len(ref) - 1} cols x {len(ref['time'])} rows, " + ("bit for bit" if d == 0 else f"max rel {d:.1e} ({col})"))
 
 
+def macho_slices(data):
+    """{cputype: bytes} of a universal Mach-O (mach-o/fat.h, big-endian header)."""
+    magic, n = struct.unpack_from(">II", data, 0)
+    assert magic == 0xCAFEBABE, f"not a universal Mach-O (magic {magic:#x})"
+    out = {}
+    for i in range(n):
+        cputype, _, offset, size, _ = struct.unpack_from(">iiIII", data, 8 + 20 * i)
+        out[cputype] = data[offset:offset + size]
+    return out
+
+
+def code_signature_problems(macho):
+    """Why the ad-hoc code signature of a thin 64-bit Mach-O does not cover its bytes (empty when
+    every page hash of its CodeDirectory matches); Apple silicon loads no arm64 library whose
+    signature does not. None when it has no LC_CODE_SIGNATURE."""
+    magic, _, _, _, ncmds = struct.unpack_from("<IiiII", macho, 0)
+    assert magic == 0xFEEDFACF, f"not a 64-bit Mach-O (magic {magic:#x})"
+    at, sig = 32, None
+    for _ in range(ncmds):
+        cmd, size = struct.unpack_from("<II", macho, at)
+        if cmd == 0x1D:  # LC_CODE_SIGNATURE
+            sig = struct.unpack_from("<II", macho, at + 8)
+        at += size
+    if sig is None:
+        return None
+    off, _ = sig
+    smagic, _, count = struct.unpack_from(">III", macho, off)
+    if smagic != 0xFADE0CC0:
+        return [f"signature superblob magic {smagic:#x}"]
+    problems = []
+    for i in range(count):
+        slot, boff = struct.unpack_from(">II", macho, off + 12 + 8 * i)
+        if slot != 0:  # the CodeDirectory
+            continue
+        cd = off + boff
+        cmagic, _, _, _, hash_off, _, _, n_code, code_limit, hash_size, hash_type, _, page_log2 = \
+            struct.unpack_from(">IIIIIIIIIBBBB", macho, cd)
+        if cmagic != 0xFADE0C02:
+            return [f"code directory magic {cmagic:#x}"]
+        algo = {1: "sha1", 2: "sha256"}.get(hash_type)
+        if algo is None:
+            return [f"code directory hash type {hash_type}"]
+        page = 1 << page_log2
+        for k in range(n_code):
+            chunk = macho[k * page:min((k + 1) * page, code_limit)]
+            want = macho[cd + hash_off + k * hash_size:cd + hash_off + (k + 1) * hash_size]
+            if hashlib.new(algo, chunk).digest()[:hash_size] != want:
+                problems.append(f"page {k} of {n_code} does not match its hash")
+                break
+    return problems
+
+
 @pytest.mark.parametrize("fmu", FMUS)
 def test_darwin64_dylib_is_universal_exports_fmi2_and_links_only_system_libraries(fmu, tmp_path):
     fmu_path = FMU_DIR / f"{fmu}.fmu"
@@ -193,7 +248,12 @@ def test_darwin64_dylib_is_universal_exports_fmi2_and_links_only_system_librarie
         foreign = [l for l in libs if not DARWIN_SYSTEM_LIBS.match(l)]
         if foreign:
             problems.append(f"{arch}: links non-system libraries {foreign}")
+    # CPU_TYPE_ARM64: the linker's ad-hoc signature must still cover the slice as shipped.
+    arm64 = macho_slices(lib.read_bytes()).get(0x0100000C)
+    signature = code_signature_problems(arm64) if arm64 is not None else ["no arm64 slice"]
+    if signature is None or signature:
+        problems.append(f"arm64: code signature {'missing' if signature is None else signature}")
     I.note("fmu", fmu, "darwin64 (structure)",
            f"FAILS: {'; '.join(problems)}" if problems
-           else f"ok (x86_64+arm64, fmi2* exported, system libs only, @rpath/{fmu}.dylib)")
+           else f"ok (x86_64+arm64, fmi2* exported, system libs only, @rpath/{fmu}.dylib, arm64 signature covers it)")
     assert not problems, problems
