@@ -455,15 +455,14 @@ def simulate_ssp(path, stop_time=None, step_size=None, start_time=None, componen
         order = _graph_order(len(slots), links, feedthrough)
         for s in slots:
             _call(s, "fmi2EnterInitializationMode", start, s.fmu.enterInitializationMode)
-        previous = None
+        previous = [math.nan] * sum(len(s.inputs.as_floats()) for s in slots)
         for _ in range(init_sweeps):
             for ci in order:
                 for p in slots[ci].producers:
                     _call(slots[p], "fmi2Get*", start, slots[p].outputs.get, slots[p].fmu)
                 _call(slots[ci], "fmi2Set*", start, fill_and_set, ci)
             now = [x for s in slots for x in s.inputs.as_floats()]
-            settled = previous is not None and all(
-                a == b or abs(a - b) <= init_tolerance * max(abs(a), 1.0) for a, b in zip(now, previous))
+            settled = all(a == b or abs(a - b) <= init_tolerance * max(abs(a), 1.0) for a, b in zip(now, previous))
             previous = now
             if settled:
                 break

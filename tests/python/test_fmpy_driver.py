@@ -174,3 +174,15 @@ def test_a_failing_fmi_call_names_the_component_and_time():
         afmpy.simulate_ssp(I.ssp_path("elevation-step"), stop_time=1.0, step_size=0.1,
                            parameters={"ElevationDrive.gear_ratio": float("nan")})
     assert "ElevationDrive" in str(e.value) and "gear_ratio" in str(e.value), str(e.value)
+
+
+def test_the_initialisation_constants_are_the_master_s():
+    """The driver's sweep count and tolerance are the master's (read from its source, wherever under
+    master/ the execution module lives)."""
+    import re
+
+    src = "\n".join(p.read_text() for p in sorted((ROOT / "master").rglob("*.rs")))
+    sweeps = re.search(r"pub const INIT_SWEEPS: usize = (\d+);", src)
+    tol = re.search(r"pub const INIT_TOLERANCE: f64 = ([0-9.eE+-]+);", src)
+    assert sweeps and tol, "INIT_SWEEPS / INIT_TOLERANCE not found under master/"
+    assert (afmpy.INIT_SWEEPS, afmpy.INIT_TOLERANCE) == (int(sweeps.group(1)), float(tol.group(1)))
