@@ -73,8 +73,10 @@ def test_readme_python_snippets_run_verbatim(tmp_path, monkeypatch):
     # fmpy on the packaged FMU: eq 4.43's steady rate at 24 V (see tests/python/test_fmpy.py).
     kg, km, ke, res, b1 = 1686.0, 1.268, 1.268, 0.1, 0.156
     assert r["rate"][-1] == pytest.approx(24.0 / (kg * ke + res * b1 * kg**2 / (2 * kg * km)), rel=1e-6)
-    # The coupled day through fmpy's FMU objects: the master's 43.06 kW at 600 s (03:40 UTC, tracking).
-    assert fm["time"][-1] == 600.0 and fm["SolarArray.total_power"][-1] == pytest.approx(43.06e3, rel=1e-3)
+    # The coupled day through fmpy's FMU objects (Jacobi) against the master's Gauss-Seidel run of the
+    # same day: 43.0 kW at 600 s (03:40 UTC, tracking) within the two schemes' 1 %.
+    assert fm["time"][-1] == 600.0 and fm["SolarArray.total_power"][-1] > 40e3
+    assert fm["SolarArray.total_power"][-1] == pytest.approx(day["SolarArray.total_power"].iloc[-1], rel=1e-2)
     # The sweep gives the README's table-3.1 figures for the cap: 6693 kWh at 0 deg, 6277 kWh at 20 deg.
     assert list(sweep["status"]) == ["ok"] * 3
     e = dict(zip(sweep["pointing_error_deg"], sweep["daily_energy_kwh"]))
