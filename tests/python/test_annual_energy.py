@@ -2,7 +2,7 @@
 target/ssp/annual-energy.ssp against `aerostat` on a short window, 21 June 2026 09:00-15:00 UTC
 at 60 s, single step size.
 
-Alignment (see README "Running an FMU from fmpy"): fmpy starts every connector at 0, steps all
+Alignment (see README "Running an FMU or a system from fmpy"): fmpy starts every connector at 0, steps all
 components from the previous step's connector values, and labels row k with the step's start
 time t_k while holding the outputs after the step. So fmpy's Atmosphere row k is aerostat's row
 k+1 (outputs at t_{k+1}); the arrays in fmpy row k have the Atmosphere values of t_k as inputs,
