@@ -253,17 +253,14 @@ impl Circulant {
         let gathered = Mat::<f64>::from_fn(cc, nphi, |c, k| e[self.member[c * nphi + k]]);
         let spectrum = &gathered * &self.forward;
         let mut qhat = Mat::<f64>::zeros(cc, 2 * nmodes);
-        for m in 0..nmodes {
-            let (xr, xi) =
-                (spectrum.col(m).try_as_col_major().unwrap(), spectrum.col(nmodes + m).try_as_col_major().unwrap());
-            let (xr, xi) = (xr.as_slice(), xi.as_slice());
-            for c in 0..cc {
-                let row = (m * cc + c) * cc;
-                let (rr, ri) = (&self.re[row..row + cc], &self.im[row..row + cc]);
-                qhat[(c, m)] = dot4(rr, xr) - dot4(ri, xi);
-                qhat[(c, nmodes + m)] = dot4(rr, xi) + dot4(ri, xr);
-            }
-        }
+        pulp::Arch::new().dispatch(ModeBlocks {
+            cc,
+            nmodes,
+            re: &self.re,
+            im: &self.im,
+            spectrum: &spectrum,
+            qhat: &mut qhat,
+        });
         let back = &qhat * &self.inverse;
         let mut total = 0.0;
         for c in 0..cc {
@@ -298,20 +295,109 @@ impl Circulant {
     }
 }
 
-/// Σ a_k b_k in four partial sums (independent adds that the compiler can vectorise).
-#[inline(always)]
-fn dot4(a: &[f64], b: &[f64]) -> f64 {
-    let mut s = [0.0f64; 4];
-    let (ac, bc) = (a.chunks_exact(4), b.chunks_exact(4));
-    let (ar, br) = (ac.remainder(), bc.remainder());
-    for (x, y) in ac.zip(bc) {
-        for l in 0..4 {
-            s[l] += x[l] * y[l];
+/// The mode blocks' products Q̂(m) = R̃(m) Ê(m) (complex C×C times C), compiled for the widest
+/// instruction set the CPU has (`pulp`). Each of the four real products of a row (Re R·Re ê,
+/// Im R·Im ê, Re R·Im ê, Im R·Re ê) is summed in four partial sums, added as (s0 + s2) + (s1 + s3),
+/// then the remainder in order, without fused multiply-adds: the same bits on every instruction set;
+/// the four share one pass over the row.
+struct ModeBlocks<'a> {
+    cc: usize,
+    nmodes: usize,
+    re: &'a [f64],
+    im: &'a [f64],
+    spectrum: &'a Mat<f64>,
+    qhat: &'a mut Mat<f64>,
+}
+
+impl pulp::WithSimd for ModeBlocks<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) {
+        let ModeBlocks { cc, nmodes, re, im, spectrum, qhat } = self;
+        #[cfg(target_arch = "x86_64")]
+        let v3 = pulp::x86::V3::try_new();
+        for m in 0..nmodes {
+            let (xr, xi) =
+                (spectrum.col(m).try_as_col_major().unwrap(), spectrum.col(nmodes + m).try_as_col_major().unwrap());
+            let (xr, xi) = (xr.as_slice(), xi.as_slice());
+            for c in 0..cc {
+                let row = (m * cc + c) * cc;
+                let (a, a2) = (&re[row..row + cc], &im[row..row + cc]);
+                #[cfg(target_arch = "x86_64")]
+                let [rr_xr, ri_xi, rr_xi, ri_xr] = match v3 {
+                    Some(simd) => dot4x4_v3(simd, a, a2, xr, xi),
+                    None => dot4x4(a, a2, xr, xi),
+                };
+                #[cfg(not(target_arch = "x86_64"))]
+                let [rr_xr, ri_xi, rr_xi, ri_xr] = dot4x4(a, a2, xr, xi);
+                qhat[(c, m)] = rr_xr - ri_xi;
+                qhat[(c, nmodes + m)] = rr_xi + ri_xr;
+            }
         }
     }
-    let mut t = (s[0] + s[2]) + (s[1] + s[3]);
-    for (x, y) in ar.iter().zip(br) {
-        t += x * y;
+}
+
+/// [`dot4x4`] with AVX2: the four partial sums of each product as one 4-wide vector (the same
+/// operations in the same order: the same bits).
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn dot4x4_v3(simd: pulp::x86::V3, a: &[f64], a2: &[f64], b: &[f64], b2: &[f64]) -> [f64; 4] {
+    use pulp::{cast, f64x4};
+    let n = a.len();
+    let (a2, b, b2) = (&a2[..n], &b[..n], &b2[..n]);
+    let (ac, _) = pulp::as_arrays::<4, f64>(a);
+    let (a2c, _) = pulp::as_arrays::<4, f64>(a2);
+    let (bc, _) = pulp::as_arrays::<4, f64>(b);
+    let (b2c, _) = pulp::as_arrays::<4, f64>(b2);
+    let z = simd.splat_f64x4(0.0);
+    let mut s = [z; 4];
+    for (((x, x2), y), y2) in ac.iter().zip(a2c).zip(bc).zip(b2c) {
+        let (x, x2, y, y2): (f64x4, f64x4, f64x4, f64x4) = (cast(*x), cast(*x2), cast(*y), cast(*y2));
+        s[0] = simd.add_f64x4(s[0], simd.mul_f64x4(x, y));
+        s[1] = simd.add_f64x4(s[1], simd.mul_f64x4(x2, y2));
+        s[2] = simd.add_f64x4(s[2], simd.mul_f64x4(x, y2));
+        s[3] = simd.add_f64x4(s[3], simd.mul_f64x4(x2, y));
+    }
+    let mut t = s.map(|v| {
+        let v: [f64; 4] = cast(v);
+        (v[0] + v[2]) + (v[1] + v[3])
+    });
+    for k in n - n % 4..n {
+        let (x, x2, y, y2) = (a[k], a2[k], b[k], b2[k]);
+        t[0] += x * y;
+        t[1] += x2 * y2;
+        t[2] += x * y2;
+        t[3] += x2 * y;
+    }
+    t
+}
+
+/// (Σ a b, Σ a' b', Σ a b', Σ a' b) of equal-length slices, each in four partial sums
+/// (independent adds that vectorise), added as (s0 + s2) + (s1 + s3), then the remainder in order.
+#[inline(always)]
+fn dot4x4(a: &[f64], a2: &[f64], b: &[f64], b2: &[f64]) -> [f64; 4] {
+    let n = a.len();
+    let (a2, b, b2) = (&a2[..n], &b[..n], &b2[..n]);
+    let mut s = [[0.0f64; 4]; 4];
+    let full = n - n % 4;
+    let mut k = 0;
+    while k < full {
+        for l in 0..4 {
+            let (x, x2, y, y2) = (a[k + l], a2[k + l], b[k + l], b2[k + l]);
+            s[0][l] += x * y;
+            s[1][l] += x2 * y2;
+            s[2][l] += x * y2;
+            s[3][l] += x2 * y;
+        }
+        k += 4;
+    }
+    let mut t = s.map(|s| (s[0] + s[2]) + (s[1] + s[3]));
+    for k in full..n {
+        let (x, x2, y, y2) = (a[k], a2[k], b[k], b2[k]);
+        t[0] += x * y;
+        t[1] += x2 * y2;
+        t[2] += x * y2;
+        t[3] += x2 * y;
     }
     t
 }

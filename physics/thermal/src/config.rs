@@ -242,6 +242,12 @@ impl Config {
         if !(s.prev.is_empty() || s.prev.len() == n) || !s.prev.iter().all(|v| v.is_finite()) {
             return Err(format!("previous internal step has {} unknowns or non-finite values", s.prev.len()));
         }
+        if !(s.prev2.is_empty() || s.prev2.len() == n) || !s.prev2.iter().all(|v| v.is_finite()) {
+            return Err(format!(
+                "the internal step before the previous one has {} unknowns or non-finite values",
+                s.prev2.len()
+            ));
+        }
         if !(s.prev_dt.is_finite() && s.prev_dt >= 0.0) {
             return Err(format!("previous internal step length {} s", s.prev_dt));
         }

@@ -623,7 +623,17 @@ impl Model {
     /// Merit of a residual for the line search: ‖W f‖₂ with W = 1/|diag J| (a temperature- or
     /// mass-equivalent size of each row; the Newton direction −J⁻¹f descends ‖W f‖ for any W).
     pub(crate) fn merit(jac: &Jac, f: &[f64]) -> f64 {
-        f.iter().zip(&jac.w).map(|(a, w)| (a * w) * (a * w)).sum::<f64>().sqrt()
+        // four partial sums: a dependent add chain would cost more than the products
+        let mut s = [0.0f64; 4];
+        let (fc, wc) = (f.chunks_exact(4), jac.w.chunks_exact(4));
+        let (fr, wr) = (fc.remainder(), wc.remainder());
+        for (a, w) in fc.zip(wc) {
+            for l in 0..4 {
+                s[l] += (a[l] * w[l]) * (a[l] * w[l]);
+            }
+        }
+        let tail: f64 = fr.iter().zip(wr).map(|(a, w)| (a * w) * (a * w)).sum();
+        ((s[0] + s[2]) + (s[1] + s[3]) + tail).sqrt()
     }
 }
 

@@ -9,6 +9,48 @@ use crate::state::{Outputs, State};
 use crate::viewfactor::Enclosure;
 use std::f64::consts::PI;
 
+/// f(x) = x (x² + δ²)^{1/6} of [`conv_f`] (the free-convection law of eq 5.40), its value only,
+/// without `powf` (26 ns a call on the reference machine, a quarter of the day's residual work):
+/// within 2 ulp of `conv_f(x).0`.
+#[inline(always)]
+pub(crate) fn conv_value(x: f64) -> f64 {
+    x * sixth_root(x * x + DT_REG * DT_REG)
+}
+
+/// `conv_value` of every entry, in place, compiled for the widest instruction set the CPU has
+/// (`pulp`: the same operations, no fused multiply-adds, hence the same bits on every one).
+pub(crate) fn conv_values(v: &mut [f64]) {
+    struct Pass<'a>(&'a mut [f64]);
+    impl pulp::WithSimd for Pass<'_> {
+        type Output = ();
+        #[inline(always)]
+        fn with_simd<S: pulp::Simd>(self, _: S) {
+            for x in self.0.iter_mut() {
+                *x = conv_value(*x);
+            }
+        }
+    }
+    pulp::Arch::new().dispatch(Pass(v));
+}
+
+/// s^{1/6} for a positive normal s, within 2 ulp of `s.powf(1.0 / 6.0)` (NaN for NaN): z ≈ s^{−1/6}
+/// from the exponent bits (bits(z) ≈ 7/6 · bits(1) − bits(s)/6, within 3.2 %), three
+/// division-free Newton steps on z⁻⁶ = s (relative error 3e-2 → 3.5e-3 → 4e-5 → 6e-9), then one
+/// Newton step on y⁶ = s for y = 1/z (error squared again, to rounding).
+#[inline(always)]
+pub(crate) fn sixth_root(s: f64) -> f64 {
+    // 7/6 of the bits of 1.0, less the offset that minimises the guess's largest error
+    const GUESS: u64 = (1023u64 << 52) / 6 * 7 - 0xe000_0000_0000;
+    let mut z = f64::from_bits(GUESS.wrapping_sub(s.to_bits() / 6));
+    for _ in 0..3 {
+        let z2 = z * z;
+        z += z * (1.0 - s * (z2 * z2 * z2)) * (1.0 / 6.0);
+    }
+    let y = 1.0 / z;
+    let y2 = y * y;
+    y - (y - s / (y2 * y2 * y)) * (1.0 / 6.0)
+}
+
 /// Per-step constant loads derived from the inputs.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Loads {
@@ -25,6 +67,8 @@ pub(crate) struct Loads {
     pub rho_air: f64,
     /// Equilibrium mode: the mass row is the no-flow condition p = p_crit.
     pub steady: bool,
+    /// Internal steps per communication step (`Model::advance`; 0 elsewhere): chooses the predictor.
+    pub substeps: usize,
     pub inp: Inputs,
 }
 
@@ -177,6 +221,7 @@ impl Model {
             p_crit: inp.p_air + self.cfg.required_superpressure,
             rho_air: inp.p_air / (R_AIR * inp.t_air),
             steady: false,
+            substeps: 0,
             inp: *inp,
         }
     }
@@ -222,14 +267,28 @@ impl Model {
         let kb = if empty { 0.0 } else { free_convection_k(k_air(tb), p / (R_AIR * tb), mu_air(tb), tb) };
         let (mut qgas, mut qb) = (0.0, 0.0);
         let (mut absorbed, mut emitted, mut convected, mut elec) = (0.0, 0.0, 0.0, 0.0);
+        // the free-convection laws first, in one vectorised pass: conv[e] = f(T_e − T_gas on its side)
+        let mut conv = vec![0.0; ne + 2 * nm];
+        for e in 0..ne {
+            let ti = if self.geom.envelope[e].above { tg } else { tb };
+            conv[e] = x[l.envelope(e)] - ti;
+        }
+        for j in 0..nm {
+            let t = x[l.membrane(j)];
+            conv[ne + j] = t - tg;
+            conv[ne + nm + j] = t - tb;
+        }
+        // an empty ballonet has no air film (kb = 0): its membrane terms are zero
+        let used = if kb == 0.0 { ne + nm } else { ne + 2 * nm };
+        conv_values(&mut conv[..used]);
         for e in 0..ne {
             let i = l.envelope(e);
             let t = x[i];
             let a = self.area[i];
             let mut q = 0.0;
             let above = self.geom.envelope[e].above;
-            let (k, ti) = if above { (kg, tg) } else { (kb, tb) };
-            let c = a * k * conv_f(t - ti).0;
+            let k = if above { kg } else { kb };
+            let c = a * k * conv[e];
             if above {
                 qgas += c
             } else {
@@ -253,8 +312,8 @@ impl Model {
             let i = l.membrane(j);
             let t = x[i];
             let a = self.area[i];
-            let c1 = a * kg * conv_f(t - tg).0;
-            let c2 = a * kb * conv_f(t - tb).0;
+            let c1 = a * kg * conv[ne + j];
+            let c2 = if kb == 0.0 { 0.0 } else { a * kb * conv[ne + nm + j] };
             qgas += c1;
             qb += c2;
             f[i] = self.cap[i] * (t - s0.x[i]) / dt + c1 + c2;
@@ -360,6 +419,23 @@ impl Model {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn sixth_root_is_powf_to_two_ulp() {
+        // the residual's range (s = ΔT² + δ², |ΔT| ≤ 3000 K) and well beyond, log-spaced
+        let mut worst = 0.0f64;
+        for k in 0..200_001 {
+            let s = 10f64.powf(-6.0 + 14.0 * k as f64 / 200_000.0);
+            let p = s.powf(1.0 / 6.0);
+            worst = worst.max(((sixth_root(s) - p) / p).abs() / f64::EPSILON);
+        }
+        for x in [0.0, 1e-3, -0.5, 2.0, -40.0, 300.0, 2980.0] {
+            let p = conv_f(x).0;
+            assert!((conv_value(x) - p).abs() <= 2.0 * f64::EPSILON * p.abs(), "{x}: {} vs {p}", conv_value(x));
+        }
+        assert!(worst <= 2.0, "largest difference {worst} ulp");
+        assert!(sixth_root(f64::NAN).is_nan());
+    }
 
     #[test]
     fn isothermal_dark_body_in_equilibrium_with_itself_has_no_net_flux() {

@@ -80,7 +80,7 @@ impl Model {
             ws.krylov_iterations += self.newton_update(jac, &f, &mut dx);
             ws.t_update += c.elapsed().as_secs_f64();
             ws.newton_iterations += 1;
-            let dtmax = dx.iter().enumerate().filter(|&(i, _)| i != im).fold(0.0f64, |m, (_, d)| m.max(d.abs()));
+            let dtmax = abs_max(&dx[..im]).max(abs_max(&dx[im + 1..]));
             let dm = if empty { 0.0 } else { dx[im] };
             if !dtmax.is_finite() || !dm.is_finite() {
                 if fresh {
@@ -105,7 +105,7 @@ impl Model {
                     x[im] = 0.0;
                 }
                 let jac = ws.jac.as_ref().map(|j| j.key.clone());
-                return Ok(State { x, empty, ledger: s0.ledger, jac, prev: vec![], prev_dt: 0.0 });
+                return Ok(State { x, empty, ledger: s0.ledger, jac, prev: vec![], prev_dt: 0.0, prev2: vec![] });
             }
             // step bounds
             let mut lam = (o.max_temperature_change / dtmax).min(1.0);
@@ -114,19 +114,17 @@ impl Model {
                     // the no-flow equilibrium has no air in the ballonet
                     x[im] = -1.0;
                     let jac = ws.jac.as_ref().map(|j| j.key.clone());
-                    return Ok(State { x, empty, ledger: s0.ledger, jac, prev: vec![], prev_dt: 0.0 });
+                    return Ok(State { x, empty, ledger: s0.ledger, jac, prev: vec![], prev_dt: 0.0, prev2: vec![] });
                 }
                 lam = 0.9 * x[im] / -dm;
             }
             let mut accepted = false;
             let mut phi1 = f64::INFINITY;
             for _ in 0..o.line_search_halvings {
-                for i in 0..n {
-                    xt[i] = x[i] + lam * dx[i];
-                    if i != im {
-                        xt[i] = xt[i].clamp(o.temperature_min, o.temperature_max);
-                    }
+                for ((t, a), d) in xt.iter_mut().zip(&x).zip(&dx) {
+                    *t = (a + lam * d).clamp(o.temperature_min, o.temperature_max);
                 }
+                xt[im] = x[im] + lam * dx[im];
                 let c = std::time::Instant::now();
                 self.residual(ld, &xt, s0, dt, empty, &mut ft);
                 ws.t_residual += c.elapsed().as_secs_f64();
@@ -161,4 +159,17 @@ impl Model {
         }
         Err(ThermalError::NotConverged { dt })
     }
+}
+
+/// max |v_i| (0 for none), in four lanes (the maximum does not depend on the order).
+fn abs_max(v: &[f64]) -> f64 {
+    let mut m = [0.0f64; 4];
+    let c = v.chunks_exact(4);
+    let r = c.remainder();
+    for x in c {
+        for l in 0..4 {
+            m[l] = m[l].max(x[l].abs());
+        }
+    }
+    r.iter().fold(m[0].max(m[1]).max(m[2].max(m[3])), |a, x| a.max(x.abs()))
 }

@@ -49,12 +49,17 @@ pub struct State {
     pub prev: Vec<f64>,
     #[serde(default)]
     pub prev_dt: f64,
+    /// The state two internal steps earlier, when both steps had the length `prev_dt` in one
+    /// regime (else empty): with two internal steps per communication step the predictor
+    /// repeats the increment of the step at the same place in the previous communication step.
+    #[serde(default)]
+    pub prev2: Vec<f64>,
 }
 
 impl State {
     /// A state without solver history.
     pub fn new(x: Vec<f64>, empty: bool) -> State {
-        State { x, empty, ledger: Ledger::default(), jac: None, prev: vec![], prev_dt: 0.0 }
+        State { x, empty, ledger: Ledger::default(), jac: None, prev: vec![], prev_dt: 0.0, prev2: vec![] }
     }
 }
 

@@ -77,16 +77,38 @@ impl Model {
         Ok(r)
     }
 
-    /// Linear extrapolation from the previous internal step (same regime) as the Newton start.
-    fn predict(&self, s0: &State, dt: f64) -> Option<Vec<f64>> {
+    /// The Newton start of an internal step from the previous ones (same regime): the linear
+    /// extrapolation x₀ + (x₀ − x₋₁)·dt/dt₋₁. The inputs are held over each communication step
+    /// and change at its start, so the element temperatures move in a sawtooth: with two equal
+    /// internal steps per communication step, their increment at the same place one
+    /// communication step earlier, x₀ + (x₋₁ − x₋₂), predicts them better (first Newton
+    /// corrections ≈ 1e-4 K instead of 7e-3 K on the midsummer day at 1200 elements).
+    fn predict(&self, ld: &Loads, s0: &State, dt: f64) -> Option<Vec<f64>> {
         if s0.prev.len() != s0.x.len() || s0.prev_dt <= 0.0 {
             return None;
         }
-        let r = dt / s0.prev_dt;
         let im = self.layout.m_ballonet();
+        let r = dt / s0.prev_dt;
         let mut g: Vec<f64> = s0.x.iter().zip(&s0.prev).map(|(a, b)| a + r * (a - b)).collect();
+        if ld.substeps == 2 && s0.prev_dt == dt && s0.prev2.len() == s0.x.len() {
+            // the element temperatures (fast, they follow the held inputs); the gases (slow,
+            // smooth: their extrapolation error sets the step's energy residual) stay linear
+            let gas = self.layout.t_gas()..=im;
+            for (i, g) in g.iter_mut().enumerate() {
+                if !gas.contains(&i) {
+                    *g = s0.x[i] + (s0.prev[i] - s0.prev2[i]);
+                }
+            }
+        }
         g[im] = g[im].max(0.5 * s0.x[im]);
         Some(g)
+    }
+
+    /// The predictor history of a state that follows `s0` by a step of length `dt` in its regime.
+    fn follow(s0: &State, s1: &mut State, dt: f64) {
+        s1.prev = s0.x.clone();
+        s1.prev_dt = dt;
+        s1.prev2 = if s0.prev_dt == dt && s0.prev.len() == s0.x.len() { s0.prev.clone() } else { vec![] };
     }
 
     /// One internal step with the boundary constraints of §5.2.6.2 (emptying: eqs 5.53–5.56;
@@ -102,13 +124,12 @@ impl Model {
         let (ib, im) = (self.layout.t_ballonet(), self.layout.m_ballonet());
         ws.steps += 1;
         let mut base = s0.clone();
-        let guess = self.predict(s0, dt);
+        let guess = self.predict(ld, s0, dt);
         if !s0.empty {
             let mut s1 = self.solve_track(ws, ld, &mut base, dt, false, guess.as_deref())?;
             if s1.x[im] >= 0.0 {
                 self.book(ld, s0, &mut s1, dt);
-                s1.prev = s0.x.clone();
-                s1.prev_dt = dt;
+                Self::follow(s0, &mut s1, dt);
                 return Ok(s1);
             }
             if s0.x[im] <= REFILL_JUST_BEGAN || depth > MAX_REGIME_CHANGES {
@@ -155,8 +176,7 @@ impl Model {
         let p1 = self.empty_pressure(&s1);
         if p1 >= ld.p_crit || depth > MAX_REGIME_CHANGES {
             self.book(ld, s0, &mut s1, dt);
-            s1.prev = s0.x.clone();
-            s1.prev_dt = dt;
+            Self::follow(s0, &mut s1, dt);
             return Ok(s1);
         }
         // pressure falls below critical: bisection for the crossing time (within 0.01 Pa)
@@ -231,8 +251,9 @@ impl Model {
             let fit = (limit / self.substep_cost()).floor().max(0.0);
             return Err(ThermalError::StepWorkBound { h, substeps, cost, limit, max_step: fit * self.cfg.max_substep });
         }
-        let ld = self.loads(inp);
+        let mut ld = self.loads(inp);
         let k = substeps as usize;
+        ld.substeps = k;
         let dt = h / k as f64;
         let mut done = 0;
         self.with_work_limit(ws, limit, |ws| {
