@@ -35,9 +35,16 @@ pub struct Circulant {
     /// then −sin(2π m k/N); and the inverse, 2M × N: rows w_m cos / N, then −w_m sin / N.
     forward: Mat<f64>,
     inverse: Mat<f64>,
-    /// The blocks R̃(m), m = 0 ..= N/2, row-major C×C, real and imaginary parts: `[(m * C + c) * C + c']`.
+    /// The blocks R̃(m), m = 0 ..= N/2, Hermitian (R is symmetric: reciprocity), so only their
+    /// upper triangles, row by row (row c holds c' = c … C − 1: `[m * P + c C − c(c − 1)/2 + c' − c]`,
+    /// P = C(C + 1)/2), real and imaginary parts: half the bytes that every product reads.
     re: Vec<f64>,
     im: Vec<f64>,
+    /// R̃(0) in full, row-major C×C (real), for [`Circulant::mode0`].
+    mode0_full: Vec<f64>,
+    /// Largest |R̃_cc'(m) − conj R̃_c'c(m)| of the built blocks relative to their largest entry
+    /// (the stored triangles are the mean of the two).
+    pub hermitian_defect: f64,
     /// R_ii of each enclosure member (the self term, for the Jacobian's diagonal).
     pub diag: Vec<f64>,
     /// Largest |1 − Σ_k Φ_ik| before the diagonal correction.
@@ -48,16 +55,6 @@ impl Circulant {
     /// Number of Fourier modes kept (the others are their complex conjugates).
     fn modes(&self) -> usize {
         self.n_meridians / 2 + 1
-    }
-
-    /// Weight of mode m in the inverse transform of a real sequence.
-    fn mode_weight(&self, m: usize) -> f64 {
-        let n = self.n_meridians;
-        if m == 0 || 2 * m == n {
-            1.0
-        } else {
-            2.0
-        }
     }
 
     /// Builds the operator of the enclosure whose members are `env` (envelope indices) then the
@@ -123,8 +120,12 @@ impl Circulant {
                 sin[m * nphi + k] = ang.sin();
             }
         }
-        let mut re = vec![0.0; nmodes * cc * cc];
-        let mut im = vec![0.0; nmodes * cc * cc];
+        let packed = cc * (cc + 1) / 2;
+        let mut re = vec![0.0; nmodes * packed];
+        let mut im = vec![0.0; nmodes * packed];
+        let mut mode0_full = vec![0.0; cc * cc];
+        let mut diag_sum = vec![0.0; cc];
+        let (mut defect, mut biggest) = (0.0f64, 0.0f64);
         for m in 0..nmodes {
             let mut phi = Mat::<c64>::zeros(cc, cc);
             if m == 0 {
@@ -163,10 +164,21 @@ impl Circulant {
                 (phi[(i, k)] - c64::new(id, 0.0)) * class_area[i]
             });
             let r = &p * &x;
+            let w = if m == 0 || 2 * m == nphi { 1.0 } else { 2.0 };
             for i in 0..cc {
-                for k in 0..cc {
-                    re[(m * cc + i) * cc + k] = r[(i, k)].re;
-                    im[(m * cc + i) * cc + k] = r[(i, k)].im;
+                diag_sum[i] += w * r[(i, i)].re;
+                let row = m * packed + i * cc - i * i.saturating_sub(1) / 2;
+                for k in i..cc {
+                    let (a, b) = (r[(i, k)], r[(k, i)]);
+                    defect = defect.max((a.re - b.re).abs()).max((a.im + b.im).abs());
+                    biggest = biggest.max(a.re.abs()).max(a.im.abs());
+                    re[row + k - i] = 0.5 * (a.re + b.re);
+                    im[row + k - i] = 0.5 * (a.im - b.im);
+                }
+                if m == 0 {
+                    for k in 0..cc {
+                        mode0_full[i * cc + k] = r[(i, k)].re;
+                    }
                 }
             }
         }
@@ -197,15 +209,13 @@ impl Circulant {
             inverse,
             re,
             im,
+            mode0_full,
+            hermitian_defect: defect / biggest.max(1e-300),
             diag: vec![0.0; n],
             raw_defect_max,
         };
         for c in 0..cc {
-            let mut d = 0.0;
-            for m in 0..nmodes {
-                d += out.mode_weight(m) * out.re[(m * cc + c) * cc + c];
-            }
-            d /= nphi as f64;
+            let d = diag_sum[c] / nphi as f64;
             for k in 0..nphi {
                 out.diag[out.member[c * nphi + k]] = d;
             }
@@ -226,13 +236,15 @@ impl Circulant {
     /// R_ik = `block[class(i)][class(k)]` of a sequence constant along the meridians.
     pub fn mode0(&self) -> Vec<f64> {
         let cc = self.n_classes;
-        self.re[..cc * cc].iter().map(|r| r / self.n_meridians as f64).collect()
+        debug_assert_eq!(self.mode0_full.len(), cc * cc);
+        self.mode0_full.iter().map(|r| r / self.n_meridians as f64).collect()
     }
 
     /// Bytes held by the operator.
     pub fn bytes(&self) -> usize {
         8 * (self.re.len()
             + self.im.len()
+            + self.mode0_full.len()
             + self.cos.len()
             + self.sin.len()
             + self.diag.len()
@@ -295,11 +307,12 @@ impl Circulant {
     }
 }
 
-/// The mode blocks' products Q̂(m) = R̃(m) Ê(m) (complex C×C times C), compiled for the widest
-/// instruction set the CPU has (`pulp`). Each of the four real products of a row (Re R·Re ê,
-/// Im R·Im ê, Re R·Im ê, Im R·Re ê) is summed in four partial sums, added as (s0 + s2) + (s1 + s3),
-/// then the remainder in order, without fused multiply-adds: the same bits on every instruction set;
-/// the four share one pass over the row.
+/// The mode blocks' products Q̂(m) = R̃(m) Ê(m) (complex Hermitian C×C, upper triangle, times
+/// C), compiled for the widest instruction set the CPU has (`pulp`). Row c adds its part right of
+/// the diagonal to Q̂_c (four real dot products, each in four partial sums added as
+/// (s0 + s2) + (s1 + s3), then the remainder in order) and its conjugate to Q̂_c' below the
+/// diagonal (element by element): the same operations in the same order, without fused
+/// multiply-adds, with and without AVX2 (the same bits on every instruction set).
 struct ModeBlocks<'a> {
     cc: usize,
     nmodes: usize,
@@ -316,88 +329,136 @@ impl pulp::WithSimd for ModeBlocks<'_> {
         let ModeBlocks { cc, nmodes, re, im, spectrum, qhat } = self;
         #[cfg(target_arch = "x86_64")]
         let v3 = pulp::x86::V3::try_new();
+        let packed = cc * (cc + 1) / 2;
+        let (mut qr, mut qi) = (vec![0.0; cc], vec![0.0; cc]);
         for m in 0..nmodes {
-            let (xr, xi) =
+            let (u, v) =
                 (spectrum.col(m).try_as_col_major().unwrap(), spectrum.col(nmodes + m).try_as_col_major().unwrap());
-            let (xr, xi) = (xr.as_slice(), xi.as_slice());
+            let (u, v) = (u.as_slice(), v.as_slice());
+            qr.fill(0.0);
+            qi.fill(0.0);
             for c in 0..cc {
-                let row = (m * cc + c) * cc;
-                let (a, a2) = (&re[row..row + cc], &im[row..row + cc]);
+                let row = m * packed + c * cc - c * c.saturating_sub(1) / 2;
+                let len = cc - c;
+                let (a, b) = (&re[row + 1..row + len], &im[row + 1..row + len]);
+                let (a0, uc, vc) = (re[row], u[c], v[c]);
+                let (ur, vr) = (&u[c + 1..], &v[c + 1..]);
+                let (qrr, qir) = (&mut qr[c + 1..], &mut qi[c + 1..]);
                 #[cfg(target_arch = "x86_64")]
-                let [rr_xr, ri_xi, rr_xi, ri_xr] = match v3 {
-                    Some(simd) => dot4x4_v3(simd, a, a2, xr, xi),
-                    None => dot4x4(a, a2, xr, xi),
+                let [au, bv, av, bu] = match v3 {
+                    Some(simd) => hermitian_row_v3(simd, a, b, ur, vr, uc, vc, qrr, qir),
+                    None => hermitian_row(a, b, ur, vr, uc, vc, qrr, qir),
                 };
                 #[cfg(not(target_arch = "x86_64"))]
-                let [rr_xr, ri_xi, rr_xi, ri_xr] = dot4x4(a, a2, xr, xi);
-                qhat[(c, m)] = rr_xr - ri_xi;
-                qhat[(c, nmodes + m)] = rr_xi + ri_xr;
+                let [au, bv, av, bu] = hermitian_row(a, b, ur, vr, uc, vc, qrr, qir);
+                qr[c] += a0 * uc + (au - bv);
+                qi[c] += a0 * vc + (av + bu);
+            }
+            for c in 0..cc {
+                qhat[(c, m)] = qr[c];
+                qhat[(c, nmodes + m)] = qi[c];
             }
         }
     }
 }
 
-/// [`dot4x4`] with AVX2: the four partial sums of each product as one 4-wide vector (the same
-/// operations in the same order: the same bits).
-#[cfg(target_arch = "x86_64")]
+/// One row right of the diagonal of a Hermitian block (a + ib against x = u + iv): returns
+/// (Σ a u, Σ b v, Σ a v, Σ b u), each in four partial sums, and adds conj(a + ib)(u_c + i v_c)
+/// to (qr, qi), element by element.
+#[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn dot4x4_v3(simd: pulp::x86::V3, a: &[f64], a2: &[f64], b: &[f64], b2: &[f64]) -> [f64; 4] {
-    use pulp::{cast, f64x4};
+fn hermitian_row(
+    a: &[f64],
+    b: &[f64],
+    u: &[f64],
+    v: &[f64],
+    uc: f64,
+    vc: f64,
+    qr: &mut [f64],
+    qi: &mut [f64],
+) -> [f64; 4] {
     let n = a.len();
-    let (a2, b, b2) = (&a2[..n], &b[..n], &b2[..n]);
-    let (ac, _) = pulp::as_arrays::<4, f64>(a);
-    let (a2c, _) = pulp::as_arrays::<4, f64>(a2);
-    let (bc, _) = pulp::as_arrays::<4, f64>(b);
-    let (b2c, _) = pulp::as_arrays::<4, f64>(b2);
-    let z = simd.splat_f64x4(0.0);
-    let mut s = [z; 4];
-    for (((x, x2), y), y2) in ac.iter().zip(a2c).zip(bc).zip(b2c) {
-        let (x, x2, y, y2): (f64x4, f64x4, f64x4, f64x4) = (cast(*x), cast(*x2), cast(*y), cast(*y2));
-        s[0] = simd.add_f64x4(s[0], simd.mul_f64x4(x, y));
-        s[1] = simd.add_f64x4(s[1], simd.mul_f64x4(x2, y2));
-        s[2] = simd.add_f64x4(s[2], simd.mul_f64x4(x, y2));
-        s[3] = simd.add_f64x4(s[3], simd.mul_f64x4(x2, y));
-    }
-    let mut t = s.map(|v| {
-        let v: [f64; 4] = cast(v);
-        (v[0] + v[2]) + (v[1] + v[3])
-    });
-    for k in n - n % 4..n {
-        let (x, x2, y, y2) = (a[k], a2[k], b[k], b2[k]);
-        t[0] += x * y;
-        t[1] += x2 * y2;
-        t[2] += x * y2;
-        t[3] += x2 * y;
-    }
-    t
-}
-
-/// (Σ a b, Σ a' b', Σ a b', Σ a' b) of equal-length slices, each in four partial sums
-/// (independent adds that vectorise), added as (s0 + s2) + (s1 + s3), then the remainder in order.
-#[inline(always)]
-fn dot4x4(a: &[f64], a2: &[f64], b: &[f64], b2: &[f64]) -> [f64; 4] {
-    let n = a.len();
-    let (a2, b, b2) = (&a2[..n], &b[..n], &b2[..n]);
+    let (b, u, v, qr, qi) = (&b[..n], &u[..n], &v[..n], &mut qr[..n], &mut qi[..n]);
     let mut s = [[0.0f64; 4]; 4];
     let full = n - n % 4;
     let mut k = 0;
     while k < full {
         for l in 0..4 {
-            let (x, x2, y, y2) = (a[k + l], a2[k + l], b[k + l], b2[k + l]);
-            s[0][l] += x * y;
-            s[1][l] += x2 * y2;
-            s[2][l] += x * y2;
-            s[3][l] += x2 * y;
+            let (x, y, p, q) = (a[k + l], b[k + l], u[k + l], v[k + l]);
+            s[0][l] += x * p;
+            s[1][l] += y * q;
+            s[2][l] += x * q;
+            s[3][l] += y * p;
+            qr[k + l] += x * uc + y * vc;
+            qi[k + l] += x * vc - y * uc;
         }
         k += 4;
     }
     let mut t = s.map(|s| (s[0] + s[2]) + (s[1] + s[3]));
     for k in full..n {
-        let (x, x2, y, y2) = (a[k], a2[k], b[k], b2[k]);
-        t[0] += x * y;
-        t[1] += x2 * y2;
-        t[2] += x * y2;
-        t[3] += x2 * y;
+        let (x, y, p, q) = (a[k], b[k], u[k], v[k]);
+        t[0] += x * p;
+        t[1] += y * q;
+        t[2] += x * q;
+        t[3] += y * p;
+        qr[k] += x * uc + y * vc;
+        qi[k] += x * vc - y * uc;
+    }
+    t
+}
+
+/// [`hermitian_row`] with AVX2 (4-wide vectors for the four lanes: the same bits).
+#[cfg(target_arch = "x86_64")]
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn hermitian_row_v3(
+    simd: pulp::x86::V3,
+    a: &[f64],
+    b: &[f64],
+    u: &[f64],
+    v: &[f64],
+    uc: f64,
+    vc: f64,
+    qr: &mut [f64],
+    qi: &mut [f64],
+) -> [f64; 4] {
+    use pulp::{cast, f64x4};
+    let n = a.len();
+    let (b, u, v, qr, qi) = (&b[..n], &u[..n], &v[..n], &mut qr[..n], &mut qi[..n]);
+    let (ac, _) = pulp::as_arrays::<4, f64>(a);
+    let (bc, _) = pulp::as_arrays::<4, f64>(b);
+    let (uc4, _) = pulp::as_arrays::<4, f64>(u);
+    let (vc4, _) = pulp::as_arrays::<4, f64>(v);
+    let (qrc, _) = pulp::as_arrays_mut::<4, f64>(qr);
+    let (qic, _) = pulp::as_arrays_mut::<4, f64>(qi);
+    let z = simd.splat_f64x4(0.0);
+    let (us, vs) = (simd.splat_f64x4(uc), simd.splat_f64x4(vc));
+    let mut s = [z; 4];
+    for (((((x, y), p), q), qr4), qi4) in ac.iter().zip(bc).zip(uc4).zip(vc4).zip(qrc.iter_mut()).zip(qic.iter_mut()) {
+        let (x, y, p, q): (f64x4, f64x4, f64x4, f64x4) = (cast(*x), cast(*y), cast(*p), cast(*q));
+        s[0] = simd.add_f64x4(s[0], simd.mul_f64x4(x, p));
+        s[1] = simd.add_f64x4(s[1], simd.mul_f64x4(y, q));
+        s[2] = simd.add_f64x4(s[2], simd.mul_f64x4(x, q));
+        s[3] = simd.add_f64x4(s[3], simd.mul_f64x4(y, p));
+        let r: f64x4 = cast(*qr4);
+        let i: f64x4 = cast(*qi4);
+        let r = simd.add_f64x4(r, simd.add_f64x4(simd.mul_f64x4(x, us), simd.mul_f64x4(y, vs)));
+        let i = simd.add_f64x4(i, simd.sub_f64x4(simd.mul_f64x4(x, vs), simd.mul_f64x4(y, us)));
+        *qr4 = cast(r);
+        *qi4 = cast(i);
+    }
+    let mut t = s.map(|w| {
+        let w: [f64; 4] = cast(w);
+        (w[0] + w[2]) + (w[1] + w[3])
+    });
+    for k in n - n % 4..n {
+        let (x, y, p, q) = (a[k], b[k], u[k], v[k]);
+        t[0] += x * p;
+        t[1] += y * q;
+        t[2] += x * q;
+        t[3] += y * p;
+        qr[k] += x * uc + y * vc;
+        qi[k] += x * vc - y * uc;
     }
     t
 }

@@ -68,6 +68,14 @@ fn circulant_operator_equals_the_dense_one() {
                 c.n_classes, c.n_meridians
             );
             assert!(diff < 1e-10 * big, "n={n} upper={upper}: {diff:e} of {big:e}");
+            // the mode blocks are Hermitian (R symmetric by reciprocity): only their upper
+            // triangles are kept, so the built blocks must be so to rounding
+            assert!(c.hermitian_defect < 1e-12, "n={n} upper={upper}: Hermitian to {:e}", c.hermitian_defect);
+            let sym = (0..dense.n())
+                .flat_map(|i| (0..dense.n()).map(move |k| (i, k)))
+                .map(|(i, k)| (dense.r[i * dense.n() + k] - dense.r[k * dense.n() + i]).abs())
+                .fold(0.0, f64::max);
+            assert!(sym < 1e-12 * big, "the dense R is symmetric to {sym:e} of {big:e}");
             assert!((circ.raw_defect_max - dense.raw_defect_max).abs() < 1e-12);
             let m = dense.n();
             for i in 0..m {
