@@ -53,14 +53,15 @@ pub(crate) struct KrylovJac {
     v: [Vec<f64>; 3],
     /// P⁻¹'s pieces: P_EE⁻¹ U (nb × 3) and the inverse of the Schur complement.
     dinv_u: Vec<[f64; 3]>,
-    /// The element block of P, P_EE = diag(d_axi) − X M Xᵀ diag(c): the diagonal without the
-    /// axisymmetric self terms, and the axisymmetric (mode-0) radiative coupling of both
+    /// The element block of P, P_EE = D − X M Xᵀ diag(c), D = diag(d_axi): the diagonal without
+    /// the axisymmetric self terms, and the axisymmetric (mode-0) radiative coupling of both
     /// enclosures, M = blockdiag(R̃(0)/N), X the class indicator. Inverted by Woodbury:
     /// P_EE⁻¹ = D⁻¹ + D⁻¹ X M K⁻¹ Xᵀ diag(c) D⁻¹, K = I − Xᵀ diag(c) D⁻¹ X M (classes × classes).
-    d_axi: Vec<f64>,
-    /// Global class of each member of the two enclosures, and the enclosures' class offsets.
-    class_of: [Vec<usize>; 2],
-    class_off: [usize; 2],
+    /// Kept: D⁻¹ (the preconditioner multiplies: it runs at every Newton iteration).
+    d_axi_inv: Vec<f64>,
+    /// X: the global class of every element row in the gas and the ballonet enclosure
+    /// (usize::MAX: not a member; membrane elements are members of both).
+    class_of_row: Vec<[usize; 2]>,
     /// M and K⁻¹, row-major (classes × classes).
     m0: Vec<f64>,
     kinv: Vec<f64>,
@@ -354,9 +355,8 @@ impl Model {
             schur_inv: [[0.0; 3]; 3],
             mass_weight: 0.0,
             steady: ld.steady,
-            d_axi,
-            class_of,
-            class_off,
+            d_axi_inv: d_axi.iter().map(|d| 1.0 / d).collect(),
+            class_of_row: gcls,
             m0,
             kinv,
         };
@@ -422,21 +422,21 @@ impl Model {
         }
     }
 
-    /// z = P_EE⁻¹ r on the element temperatures (Woodbury, see [`KrylovJac::d_axi`]).
+    /// z = P_EE⁻¹ r on the element temperatures (Woodbury, see [`KrylovJac::d_axi_inv`]).
     fn precondition_elements(&self, k: &KrylovJac, r: &[f64], z: &mut [f64]) {
         let nb = k.d.len();
         let nct = (k.kinv.len() as f64).sqrt().round() as usize;
-        for i in 0..nb {
-            z[i] = r[i] / k.d_axi[i];
+        for ((z, r), di) in z[..nb].iter_mut().zip(&r[..nb]).zip(&k.d_axi_inv) {
+            *z = r * di;
         }
         if nct == 0 {
             return;
         }
         let mut s = vec![0.0; nct];
-        for (q, e) in self.encl.iter().enumerate() {
-            for (a, &i) in e.nodes.iter().enumerate() {
-                if let Some(cl) = k.class_of[q].get(a) {
-                    s[k.class_off[q] + cl] += k.c[i] * z[i];
+        for (i, cls) in k.class_of_row.iter().enumerate() {
+            for &cl in cls {
+                if cl != usize::MAX {
+                    s[cl] += k.c[i] * z[i];
                 }
             }
         }
@@ -444,10 +444,10 @@ impl Model {
             (0..nct).map(|p| k.kinv[p * nct..(p + 1) * nct].iter().zip(&s).map(|(a, b)| a * b).sum()).collect();
         let w: Vec<f64> =
             (0..nct).map(|p| k.m0[p * nct..(p + 1) * nct].iter().zip(&t).map(|(a, b)| a * b).sum()).collect();
-        for (q, e) in self.encl.iter().enumerate() {
-            for (a, &i) in e.nodes.iter().enumerate() {
-                if let Some(cl) = k.class_of[q].get(a) {
-                    z[i] += w[k.class_off[q] + cl] / k.d_axi[i];
+        for (i, cls) in k.class_of_row.iter().enumerate() {
+            for &cl in cls {
+                if cl != usize::MAX {
+                    z[i] += w[cl] * k.d_axi_inv[i];
                 }
             }
         }

@@ -92,6 +92,9 @@ pub struct Model {
     pub(crate) g_se: Vec<f64>,
     /// array index of each envelope element (usize::MAX if none)
     pub(crate) arr_of_env: Vec<usize>,
+    /// Envelope element above the membrane (in the helium), per element (the residual's loop
+    /// reads these instead of the mesh's elements).
+    pub(crate) env_above: Vec<bool>,
     pub volume: f64,
     /// The ballonet volume this model was built with (`Model::new(cfg, membrane_vb)` rebuilds it
     /// bit for bit).
@@ -149,6 +152,7 @@ impl Model {
             g_ps[a] = ar / (m.pv.resistance() + m.substrate.resistance());
             g_se[a] = ar / (m.substrate.resistance() + m.envelope.resistance());
         }
+        let env_above = geom.envelope.iter().map(|e| e.above).collect();
         Model {
             cfg: cfg.clone(),
             geom,
@@ -163,6 +167,7 @@ impl Model {
             g_gp,
             g_ps,
             g_se,
+            env_above,
             arr_of_env,
             volume: va,
             membrane_vb,
@@ -270,7 +275,7 @@ impl Model {
         // the free-convection laws first, in one vectorised pass: conv[e] = f(T_e − T_gas on its side)
         let mut conv = vec![0.0; ne + 2 * nm];
         for e in 0..ne {
-            let ti = if self.geom.envelope[e].above { tg } else { tb };
+            let ti = if self.env_above[e] { tg } else { tb };
             conv[e] = x[l.envelope(e)] - ti;
         }
         for j in 0..nm {
@@ -286,7 +291,7 @@ impl Model {
             let t = x[i];
             let a = self.area[i];
             let mut q = 0.0;
-            let above = self.geom.envelope[e].above;
+            let above = self.env_above[e];
             let k = if above { kg } else { kb };
             let c = a * k * conv[e];
             if above {
