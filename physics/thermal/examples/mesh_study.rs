@@ -2,7 +2,11 @@
 //! the observed order of convergence from the three finest meshes (element size h ∝ n^-1/2),
 //! the Richardson-extrapolated value and each mesh's error against it.
 //! `cargo run --release -p thermal-physics --example mesh_study -- [n1 n2 …]`
-//! (default 300 600 1200 2400 4800 9600 19200; the counts should double)
+//! (default 300 600 1200 2400 4800 9600 19200; the counts should double);
+//! `… --example mesh_study -- equilibrium [n1 n2 …]`: the same for the equilibrium studies of
+//! `examples/studies.rs` (the 5.4 hot case at 13 368 kg, the helium mass whose equilibrium
+//! reaches the allowable super-pressure of eq 5.66, the eight Table 5.5 cases' net buoyancy);
+//! `… -- --from study.csv` / `… -- equilibrium --from study.csv`: the analysis of a saved run.
 #[path = "day.rs"]
 mod day;
 
@@ -18,6 +22,90 @@ const NAMES: [&str; 8] = [
     "net_buoyancy_max_N",
     "electrical_energy_kWh",
 ];
+
+/// The equilibrium studies' figures (see [`equilibrium_figures`]).
+const EQUILIBRIUM_NAMES: [&str; 8] = [
+    "hot_gas_temperature_K",
+    "hot_superpressure_Pa",
+    "hot_hottest_cell_K",
+    "allowable_helium_mass_kg",
+    "table55_net_buoyancy_min_kN",
+    "table55_net_buoyancy_max_kN",
+    "table55_run1_gas_temperature_K",
+    "table55_run5_gas_temperature_K",
+];
+
+/// Inputs of a steady case of §5.4–5.5 (as `examples/studies.rs`): air temperature, pressure,
+/// wind, relative humidity, ground temperature, Sun up (the midsummer-noon irradiances) or not,
+/// Sun elevation.
+fn steady_inputs(
+    t_air: f64,
+    p_air: f64,
+    wind: f64,
+    rh: f64,
+    tg: f64,
+    sun: bool,
+    elev_deg: f64,
+) -> thermal_physics::Inputs {
+    let e = elev_deg.to_radians();
+    thermal_physics::Inputs {
+        direct: if sun { 1163.25 } else { 0.0 },
+        diffuse: if sun { 26.34 } else { 0.0 },
+        reflected: if sun { 17.42 } else { 0.0 },
+        sun: [0.0, 0.0, 1.0],
+        ground: [-e.cos(), 0.0, -e.sin()],
+        t_air,
+        p_air,
+        rh,
+        wind,
+        t_ground: tg,
+    }
+}
+
+/// The equilibrium studies at `n` target elements: the 5.4 hot case (13 368 kg) — gas
+/// temperature, super-pressure, hottest cell; the helium mass whose hot equilibrium reaches the
+/// allowable super-pressure (eq 5.66; fixed point m = (p + Δp_allow) V / (R_He T_gas(m)) to
+/// 0.01 Pa); the Table 5.5 cases at that mass — smallest and largest net buoyancy, the gas
+/// temperature of run 1 (Sun, cold air, no wind) and run 5 (night). Returns the element count too.
+fn equilibrium_figures(n: usize) -> (usize, [f64; 8]) {
+    use thermal_physics::props::{allowable_super_pressure, R_HE};
+    use thermal_physics::{build_at_equilibrium, Config};
+    let elev = 62.5;
+    let hot = steady_inputs(267.5, 46776.0, 0.0, 1.0, 309.82, true, elev);
+    let cfg = Config { n_elements: n, helium_mass: 13_368.0, ..Config::default() };
+    let (m, s, _) = build_at_equilibrium(&cfg, &hot).expect("the 5.4 equilibrium");
+    let o = m.outputs(&hot, &s);
+    let dp_allow = allowable_super_pressure(15.88e3 / 0.05, 4.0, 32.5);
+    let mut mhe = (hot.p_air + dp_allow) * m.volume / (R_HE * o.t_gas);
+    for _ in 0..20 {
+        let (m2, s2, _) = build_at_equilibrium(&Config { helium_mass: mhe, ..cfg.clone() }, &hot).expect("5.4 root");
+        let t = m2.outputs(&hot, &s2);
+        if (t.superpressure - dp_allow).abs() < 0.01 {
+            break;
+        }
+        mhe = (hot.p_air + dp_allow) * m.volume / (R_HE * t.t_gas);
+    }
+    let runs = [
+        (255.34, 44726.0, 0.0, 1.0, 309.82, true),
+        (255.34, 44726.0, 57.0, 1.0, 309.82, true),
+        (237.93, 48403.0, 0.0, 1.0, 309.82, true),
+        (237.93, 48403.0, 57.0, 1.0, 309.82, true),
+        (255.34, 44726.0, 0.0, 0.0, 272.59, false),
+        (255.34, 44726.0, 57.0, 0.0, 272.59, false),
+        (237.93, 48403.0, 0.0, 0.0, 272.59, false),
+        (237.93, 48403.0, 57.0, 0.0, 272.59, false),
+    ];
+    let (mut lo, mut hi, mut tg) = (f64::MAX, f64::MIN, [0.0; 8]);
+    for (k, r) in runs.iter().enumerate() {
+        let inp = steady_inputs(r.0, r.1, r.2, r.3, r.4, r.5, elev);
+        let (m5, s5, _) = build_at_equilibrium(&Config { helium_mass: mhe, ..cfg.clone() }, &inp).expect("Table 5.5");
+        let o5 = m5.outputs(&inp, &s5);
+        lo = lo.min(o5.net_buoyancy / 1e3);
+        hi = hi.max(o5.net_buoyancy / 1e3);
+        tg[k] = o5.t_gas;
+    }
+    (m.ne, [o.t_gas, o.superpressure, o.cell_max, mhe, lo, hi, tg[0], tg[4]])
+}
 
 fn figures(d: &day::Day) -> [f64; 8] {
     let mut f = [f64::MAX, f64::MIN, f64::MAX, f64::MIN, f64::MIN, f64::MAX, f64::MIN, 0.0];
@@ -63,7 +151,12 @@ fn observed_order(h: [f64; 3], f: [f64; 3]) -> Option<f64> {
 }
 
 fn main() {
-    let args: Vec<String> = std::env::args().skip(1).collect();
+    let mut args: Vec<String> = std::env::args().skip(1).collect();
+    let equilibrium = args.first().map(String::as_str) == Some("equilibrium");
+    if equilibrium {
+        args.remove(0);
+    }
+    let names = if equilibrium { EQUILIBRIUM_NAMES } else { NAMES };
     // `--from study.csv`: the analysis of a saved run's first table
     let mut rows: Vec<(usize, [f64; 8])> = Vec::new();
     if args.first().map(String::as_str) == Some("--from") {
@@ -77,13 +170,19 @@ fn main() {
     } else {
         let ns: Vec<usize> = args.iter().map(|s| s.parse().expect("an element count")).collect();
         let ns = if ns.is_empty() { vec![300, 600, 1200, 2400, 4800, 9600, 19200] } else { ns };
-        println!("target,elements,cpu_s,{}", NAMES.join(","));
+        println!("target,elements,cpu_s,{}", names.join(","));
         for &n in &ns {
-            let d = day::run(n, 30.0, 11_386.5, 1430.0, None, true);
-            let f = figures(&d);
+            let t0 = thermal_physics::work::thread_cpu_seconds();
+            let (elements, f) = if equilibrium {
+                equilibrium_figures(n)
+            } else {
+                let d = day::run(n, 30.0, 11_386.5, 1430.0, None, true);
+                (d.elements, figures(&d))
+            };
+            let cpu = thermal_physics::work::thread_cpu_seconds() - t0;
             let v: Vec<String> = f.iter().map(|x| format!("{x:.6}")).collect();
-            println!("{n},{},{:.2},{}", d.elements, d.t_build + d.t_run, v.join(","));
-            rows.push((d.elements, f));
+            println!("{n},{elements},{cpu:.2},{}", v.join(","));
+            rows.push((elements, f));
         }
     }
     if rows.len() < 3 {
@@ -98,7 +197,7 @@ fn main() {
         "figure,observed_order,extrapolated,{}",
         rows.iter().map(|r| format!("error_{}", r.0)).collect::<Vec<_>>().join(",")
     );
-    for (i, name) in NAMES.iter().enumerate() {
+    for (i, name) in names.iter().enumerate() {
         let f = [rows[k - 1].1[i], rows[k - 2].1[i], rows[k - 3].1[i]];
         let hs = [h(k - 1), h(k - 2), h(k - 3)];
         let p = observed_order(hs, f);

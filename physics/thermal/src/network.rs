@@ -272,6 +272,8 @@ impl Model {
         let kb = if empty { 0.0 } else { free_convection_k(k_air(tb), p / (R_AIR * tb), mu_air(tb), tb) };
         let (mut qgas, mut qb) = (0.0, 0.0);
         let (mut absorbed, mut emitted, mut convected, mut elec) = (0.0, 0.0, 0.0, 0.0);
+        // (a product per row: a division per element was a tenth of this function's time)
+        let inv_dt = 1.0 / dt;
         // the free-convection laws first, in one vectorised pass: conv[e] = f(T_e − T_gas on its side)
         let mut conv = vec![0.0; ne + 2 * nm];
         for e in 0..ne {
@@ -311,7 +313,7 @@ impl Model {
             } else {
                 q += self.g_se[ai] * (x[l.substrate(ai)] - t);
             }
-            f[i] = self.cap[i] * (t - s0.x[i]) / dt - q;
+            f[i] = self.cap[i] * (t - s0.x[i]) * inv_dt - q;
         }
         for j in 0..nm {
             let i = l.membrane(j);
@@ -321,7 +323,7 @@ impl Model {
             let c2 = if kb == 0.0 { 0.0 } else { a * kb * conv[ne + nm + j] };
             qgas += c1;
             qb += c2;
-            f[i] = self.cap[i] * (t - s0.x[i]) / dt + c1 + c2;
+            f[i] = self.cap[i] * (t - s0.x[i]) * inv_dt + c1 + c2;
         }
         for a in 0..na {
             let [gl, pv, su] = l.array_chain(a);
@@ -333,9 +335,9 @@ impl Model {
             let qps = self.g_ps[a] * (x[pv] - x[su]);
             let qse = self.g_se[a] * (x[su] - x[e]);
             let ppv = ld.q_tr[a] * m.eta0 * (1.0 - m.eta_ct * (x[pv] - m.eta_t0)); // eq 5.42 on the transmitted flux
-            f[gl] = self.cap[gl] * (x[gl] - s0.x[gl]) / dt - (ld.q_glass[a] - em - cv - qgp);
-            f[pv] = self.cap[pv] * (x[pv] - s0.x[pv]) / dt - (ld.q_pv[a] - ppv + qgp - qps);
-            f[su] = self.cap[su] * (x[su] - s0.x[su]) / dt - (qps - qse);
+            f[gl] = self.cap[gl] * (x[gl] - s0.x[gl]) * inv_dt - (ld.q_glass[a] - em - cv - qgp);
+            f[pv] = self.cap[pv] * (x[pv] - s0.x[pv]) * inv_dt - (ld.q_pv[a] - ppv + qgp - qps);
+            f[su] = self.cap[su] * (x[su] - s0.x[su]) * inv_dt - (qps - qse);
             absorbed += ld.q_glass[a] + ld.q_pv[a];
             emitted += em;
             convected += cv;
