@@ -44,8 +44,8 @@ impl Air {
     pub fn from_choice(choice: i32) -> Result<Air, String> {
         match choice {
             0 => Ok(Air::Shared(SharedAtmosphereAir::default())),
-            1 => Ok(Air::TetherCrate(IsaAir { wind: WindProfile::thesis_mean() })),
-            2 => Ok(Air::TetherCrate(IsaAir { wind: WindProfile::Uniform { speed_m_s: 1.0 } })),
+            1 => Ok(Air::TetherCrate(IsaAir::default())),
+            2 => Ok(Air::TetherCrate(IsaAir { wind: WindProfile::uniform(1.0) })),
             k => Err(format!(
                 "wind_profile = {k}: must be 0 shared atmosphere (power law 0.3), 1 tether crate (power law 1/7), 2 uniform"
             )),

@@ -1,4 +1,4 @@
-//! Ambient air: ISA (thesis §2.6.1, eqs 2.65–2.67), the south-of-England
+//! Ambient air: ISA (thesis §2.6.1, eqs 2.65–2.67, with the layers of the 1976 standard above 11 km), the south-of-England
 //! site model at 6 km (§2.6.2, Fig 2.20, eq 2.68), humidity, density and
 //! dynamic pressure (eq 2.69). Every function takes its parameters
 //! explicitly so any quantity can be overridden.
@@ -7,10 +7,53 @@ use std::f64::consts::TAU;
 
 pub use physics_core::constants::{G0, ISA_LAPSE, ISA_P0, ISA_T0, ISA_TROPOPAUSE, R_AIR, R_VAPOUR};
 
-/// ISA temperature, eq 2.65: `T = T0 − hΛ` up to the tropopause (11 km), isothermal above it
-/// (ISO 2533; outside the thesis' range, kept so any altitude gives finite air).
+/// The layers of the International Standard Atmosphere to 84.852 km (U.S. Standard Atmosphere
+/// 1976 = ISO 2533:1975, Table 4; geometric altitude taken as geopotential): base altitude (m),
+/// base temperature (K) and lapse rate Λ = −dT/dh (K/m), the sign of thesis eq 2.65.
+pub const ISA_LAYERS: [(f64, f64, f64); 7] = [
+    (0.0, ISA_T0, ISA_LAPSE),
+    (ISA_TROPOPAUSE, 216.65, 0.0),
+    (20_000.0, 216.65, -1.0e-3),
+    (32_000.0, 228.65, -2.8e-3),
+    (47_000.0, 270.65, 0.0),
+    (51_000.0, 270.65, 2.8e-3),
+    (71_000.0, 214.65, 2.0e-3),
+];
+
+/// Top of the tabulated ISA layers, m (86 km geometric in the 1976 tables).
+pub const ISA_TOP_M: f64 = 84_852.0;
+
+/// ISA temperature (K) and pressure (Pa) at `altitude_m`: eqs 2.65–2.66 (`T = T_b − Λ(h − h_b)`,
+/// `p = p_b (T_b/T)^(−g/(R_air Λ))`) in each constant-lapse layer of [`ISA_LAYERS`], and
+/// `p = p_b exp(−g (h − h_b)/(R_air T_b))` in the isothermal ones. Below sea level the first layer
+/// continues (the 1976 tables start at −5 km); above [`ISA_TOP_M`] the air is taken isothermal
+/// at the top temperature so that any altitude gives finite, decreasing pressure.
+pub fn isa_temperature_pressure(altitude_m: f64) -> (f64, f64) {
+    let mut p = ISA_P0;
+    for (i, &(h_base, t_base, lapse)) in ISA_LAYERS.iter().enumerate() {
+        let h_top = ISA_LAYERS.get(i + 1).map_or(ISA_TOP_M, |next| next.0);
+        let dh = altitude_m.min(h_top) - h_base;
+        let t = t_base - lapse * dh;
+        let p_here = if lapse == 0.0 {
+            p * (-G0 * dh / (R_AIR * t_base)).exp()
+        } else {
+            lapse_pressure(p, t_base, t, lapse)
+        };
+        if altitude_m <= h_top {
+            return (t, p_here);
+        }
+        if i + 1 == ISA_LAYERS.len() {
+            return (t, p_here * (-G0 * (altitude_m - h_top) / (R_AIR * t)).exp());
+        }
+        p = p_here;
+    }
+    unreachable!("ISA_LAYERS is not empty")
+}
+
+/// ISA temperature (K), eq 2.65 in the troposphere and the 1976 layers above
+/// ([`isa_temperature_pressure`]).
 pub fn isa_temperature(altitude_m: f64) -> f64 {
-    ISA_T0 - altitude_m.min(ISA_TROPOPAUSE) * ISA_LAPSE
+    isa_temperature_pressure(altitude_m).0
 }
 
 /// Pressure of a constant-lapse-rate layer, eq 2.66 generalised to any base:
@@ -19,16 +62,10 @@ pub fn lapse_pressure(p_base: f64, t_base: f64, t: f64, lapse: f64) -> f64 {
     p_base * (t_base / t).powf(-G0 / (R_AIR * lapse))
 }
 
-/// ISA pressure, eq 2.66: `p = p0 (T0/T)^(−g/(R_air Λ))`; above the tropopause the
-/// isothermal layer's `p = p_11 exp(−g (h − 11 km)/(R_air T_11))` (ISO 2533).
+/// ISA pressure (Pa), eq 2.66 in the troposphere and the 1976 layers above
+/// ([`isa_temperature_pressure`]).
 pub fn isa_pressure(altitude_m: f64) -> f64 {
-    let t = isa_temperature(altitude_m);
-    let p = lapse_pressure(ISA_P0, ISA_T0, t, ISA_LAPSE);
-    if altitude_m > ISA_TROPOPAUSE {
-        p * (-G0 * (altitude_m - ISA_TROPOPAUSE) / (R_AIR * t)).exp()
-    } else {
-        p
-    }
+    isa_temperature_pressure(altitude_m).1
 }
 
 /// Dry-air density from the ideal gas law, eq 2.67: `ρ = p/(R_air T)`.
@@ -38,22 +75,12 @@ pub fn air_density(pressure_pa: f64, temperature_k: f64) -> f64 {
 
 /// ISA density at altitude (eqs 2.65–2.67).
 pub fn isa_density(altitude_m: f64) -> f64 {
-    air_density(isa_pressure(altitude_m), isa_temperature(altitude_m))
+    let (t, p) = isa_temperature_pressure(altitude_m);
+    air_density(p, t)
 }
 
-/// Saturation vapour pressure (Pa) over water, the Magnus–Tetens form used by
-/// thesis eq 5.26: `e_s = 611 · 10^(7.5 T/(237.7 + T))`, T in °C.
-pub fn saturation_vapour_pressure(temperature_k: f64) -> f64 {
-    let t = temperature_k - 273.15;
-    611.0 * 10f64.powf(7.5 * t / (237.7 + t))
-}
-
-/// Vapour pressure p_w in kPa, thesis eq 5.26:
-/// `p_w = 0.1 (6.11 × 10^(7.5T/(237.7+T))) · RH`, T in °C, RH as a fraction
-/// (0–1). (The 0.1 converts hPa to kPa.)
-pub fn vapour_pressure_kpa(temperature_k: f64, relative_humidity: f64) -> f64 {
-    saturation_vapour_pressure(temperature_k) * 1e-3 * relative_humidity
-}
+/// Eq 5.26's saturation and vapour pressures (the physics core's, shared with the thermal model).
+pub use physics_core::infrared::{saturation_vapour_pressure, vapour_pressure_kpa};
 
 /// Humid-air density (kg/m³): dry-air partial pressure plus vapour,
 /// `ρ = (p − e)/(R_d T) + e/(R_v T)`. The thesis itself uses the dry form
@@ -171,6 +198,32 @@ mod tests {
     }
 
     use super::*;
+
+    #[test]
+    fn isa_above_20km_follows_the_1976_tables() {
+        // U.S. Standard Atmosphere 1976 (geopotential): 20 km 216.65 K, 5474.89 Pa; 32 km
+        // 228.65 K, 868.019 Pa; 47 km 270.65 K, 110.906 Pa; 71 km 214.65 K, 3.95642 Pa.
+        for (h, t_table, p_table) in [
+            (20_000.0, 216.65, 5474.89),
+            (32_000.0, 228.65, 868.019),
+            (47_000.0, 270.65, 110.906),
+            (71_000.0, 214.65, 3.95642),
+        ] {
+            let (t, p) = isa_temperature_pressure(h);
+            assert!((t - t_table).abs() < 1e-9, "{h}: {t}");
+            assert!((p / p_table - 1.0).abs() < 2e-4, "{h}: {p}");
+        }
+        // 25 km lies in the +1 K/km layer: 221.65 K (not the 216.65 K of an isothermal extrapolation).
+        assert!((isa_temperature(25_000.0) - 221.65).abs() < 1e-9);
+        // Above the table: isothermal, pressure still falling and finite.
+        assert_eq!(isa_temperature(100_000.0), isa_temperature(ISA_TOP_M));
+        assert!(isa_pressure(100_000.0) < isa_pressure(ISA_TOP_M) && isa_pressure(1e7) >= 0.0);
+        // Continuous at every layer boundary.
+        for &(h, _, _) in &ISA_LAYERS[1..] {
+            let (a, b) = (isa_pressure(h - 1e-6), isa_pressure(h + 1e-6));
+            assert!((a - b).abs() < 1e-4 * a.max(1.0), "{h}");
+        }
+    }
 
     #[test]
     fn isa_at_6km_matches_thesis() {

@@ -24,11 +24,12 @@
 //!   curve into the denser air); from 6 km the grazing ray is bent by 0.86°, so the refracted Sun
 //!   stays visible to a true elevation of −3.35°.
 //!
-//! Profiles ([`Species`]): ISA density (layers to 84.85 km) for Rayleigh scattering and the mixed
-//! gases; exponential profiles for aerosol (the 6.63 km scale height implied by eq 2.63) and water
-//! vapour (the clear-sky parameter, 2 km by default); ozone as a thin shell at 22 km.
+//! Profiles ([`Species`]): ISA density ([`crate::air::isa_density`], layers to 84.85 km) for
+//! Rayleigh scattering and the mixed gases; exponential profiles for aerosol (the 6.63 km scale
+//! height implied by eq 2.63) and water vapour (the clear-sky parameter, 2 km by default); ozone
+//! as a thin shell at 22 km.
 
-use crate::air::{G0, ISA_P0, ISA_T0, R_AIR};
+use crate::air::isa_density;
 
 /// Mean Earth radius, m.
 pub const EARTH_RADIUS_M: f64 = 6_371_000.0;
@@ -42,41 +43,6 @@ pub const ATMOSPHERE_TOP_M: f64 = 84_000.0;
 pub const OZONE_SHELL_HEIGHT_M: f64 = 22_000.0;
 /// Aerosol extinction scale height implied by eq 2.63 (`ln γ550` falls 0.15078 per km), m.
 pub const AEROSOL_SCALE_HEIGHT_M: f64 = 1000.0 / 0.15078;
-
-/// ISA layers up to 84.85 km: (base altitude m, base temperature K, lapse K/m).
-const ISA_LAYERS: [(f64, f64, f64); 7] = [
-    (0.0, ISA_T0, -6.5e-3),
-    (11_000.0, 216.65, 0.0),
-    (20_000.0, 216.65, 1.0e-3),
-    (32_000.0, 228.65, 2.8e-3),
-    (47_000.0, 270.65, 0.0),
-    (51_000.0, 270.65, -2.8e-3),
-    (71_000.0, 214.65, -2.0e-3),
-];
-
-/// ISA (1976 standard atmosphere, geometric ≈ geopotential altitude) pressure and temperature at
-/// `z` (m), all seven layers to 84.85 km; equals eqs 2.65–2.66 below 11 km.
-pub fn isa_full(z: f64) -> (f64, f64) {
-    let z = z.clamp(0.0, 84_852.0);
-    let mut p = ISA_P0;
-    for (i, &(zb, tb, l)) in ISA_LAYERS.iter().enumerate() {
-        let top = ISA_LAYERS.get(i + 1).map_or(f64::INFINITY, |n| n.0);
-        let dz = z.min(top) - zb;
-        let t = tb + l * dz;
-        let pz = if l == 0.0 { p * (-G0 * dz / (R_AIR * tb)).exp() } else { p * (tb / t).powf(G0 / (R_AIR * l)) };
-        if z <= top {
-            return (pz, t);
-        }
-        p = pz;
-    }
-    unreachable!()
-}
-
-/// ISA density (kg/m³) of [`isa_full`].
-pub fn isa_full_density(z: f64) -> f64 {
-    let (p, t) = isa_full(z);
-    p / (R_AIR * t)
-}
 
 /// Horizon dip below the horizontal (rad) for an observer at `altitude_m`, with terrestrial
 /// refraction coefficient `k` (0: geometric): `arccos(R_e/(R_e + h))`, `R_e = R/(1 − k)`.
@@ -141,7 +107,7 @@ pub fn slant_column(species: Species, altitude_m: f64, zenith: f64, k: f64) -> O
         }
         Species::Air | Species::Exponential { .. } => {
             let (f, h_scale): (Box<dyn Fn(f64) -> f64>, f64) = match species {
-                Species::Air => (Box::new(isa_full_density), 6000.0),
+                Species::Air => (Box::new(isa_density), 6000.0),
                 Species::Exponential { scale_height_m } => {
                     (Box::new(move |z: f64| (-z / scale_height_m).exp()), scale_height_m)
                 }
@@ -190,12 +156,12 @@ pub fn refraction_bending(altitude_m: f64, apparent_zenith: f64) -> Option<f64> 
     if x0 < 0.0 && rt <= EARTH_RADIUS_M {
         return None;
     }
-    let rho0 = isa_full_density(0.0);
+    let rho0 = isa_density(0.0);
     let rtop = EARTH_RADIUS_M + ATMOSPHERE_TOP_M;
     let x1 = (rtop * rtop - rt * rt).max(0.0).sqrt();
     let slope = |z: f64| {
         let d = 5.0;
-        (isa_full_density((z - d).max(0.0)) - isa_full_density(z + d)) / (2.0 * d)
+        (isa_density((z - d).max(0.0)) - isa_density(z + d)) / (2.0 * d)
     };
     let g = 0.5 / 3f64.sqrt();
     let (mut x, mut sum, mut n) = (x0, 0.0, 0);
@@ -263,23 +229,6 @@ mod tests {
     /// Kasten & Young (1989) airmass, Z in degrees (ISO 1962 atmosphere, sea level).
     fn kasten_young(z_deg: f64) -> f64 {
         1.0 / (z_deg.to_radians().cos() + 0.50572 * (96.07995 - z_deg).powf(-1.6364))
-    }
-
-    #[test]
-    fn isa_full_matches_eqs_2_65_2_66_and_the_1976_tables() {
-        for z in [0.0, 3000.0, 6000.0, 10_000.0] {
-            let (p, t) = isa_full(z);
-            assert!(
-                (p / crate::air::isa_pressure(z) - 1.0).abs() < 1e-12
-                    && (t - crate::air::isa_temperature(z)).abs() < 1e-9
-            );
-        }
-        // US Standard Atmosphere 1976 (geopotential): 22 632 Pa at 11 km, 5474.9 Pa at 20 km,
-        // 868.02 Pa at 32 km, 110.91 Pa at 47 km.
-        for (z, pe) in [(11_000.0, 22_632.1), (20_000.0, 5474.89), (32_000.0, 868.019), (47_000.0, 110.906)] {
-            let (p, _) = isa_full(z);
-            assert!((p / pe - 1.0).abs() < 2e-4, "{z}: {p}");
-        }
     }
 
     #[test]

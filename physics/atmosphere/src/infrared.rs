@@ -1,21 +1,11 @@
 //! Infrared environment, thesis §5.2.4.7, eqs 5.20–5.21 and 5.24–5.26.
 
-use crate::air::vapour_pressure_kpa;
-
+/// Eqs 5.21, 5.25 and 5.26, shared with the thermal model through the physics core.
+pub use physics_core::infrared::{ir_transmittance_eq_5_21, sky_temperature, vapour_pressure_kpa};
 /// Stefan–Boltzmann constant, W/(m²·K⁴).
 pub use physics_core::constants::STEFAN_BOLTZMANN;
 /// Ground emissivity ε_g (thesis §5.2.4.7).
 pub const GROUND_EMISSIVITY: f64 = 0.95;
-
-/// Atmospheric IR transmittance between ground and altitude, eq 5.21
-/// (Farley 2005): `τ = 1.716 − 0.5 (exp(−0.65 p/p0) + exp(−0.95 p/p0))`.
-///
-/// Note: implemented exactly as printed. It exceeds 1 for p/p0 ≳ 0.4
-/// (τ = 1.262 at sea level, 1.025 at 6 km ISA) — see README; use
-/// [`ir_transmittance_clamped`] if a physical bound is wanted.
-pub fn ir_transmittance_eq_5_21(pressure_ratio: f64) -> f64 {
-    1.716 - 0.5 * ((-0.65 * pressure_ratio).exp() + (-0.95 * pressure_ratio).exp())
-}
 
 /// Eq 5.21 clamped to [0, 1].
 pub fn ir_transmittance_clamped(pressure_ratio: f64) -> f64 {
@@ -25,14 +15,6 @@ pub fn ir_transmittance_clamped(pressure_ratio: f64) -> f64 {
 /// Ground IR flux reaching altitude, eq 5.20: `q_IR,g = ε_g σ T_g⁴ τ` (W/m²).
 pub fn ground_ir_flux(ground_temperature_k: f64, emissivity: f64, transmittance: f64) -> f64 {
     emissivity * STEFAN_BOLTZMANN * ground_temperature_k.powi(4) * transmittance
-}
-
-/// Effective sky temperature, eq 5.25 (Dai et al. 2012):
-/// `T_sky = T_air (0.51 + 0.208 √p_w)^0.25`, p_w in kPa from eq 5.26.
-/// `relative_humidity` is a fraction 0–1.
-pub fn sky_temperature(air_temperature_k: f64, relative_humidity: f64) -> f64 {
-    let pw = vapour_pressure_kpa(air_temperature_k, relative_humidity);
-    air_temperature_k * (0.51 + 0.208 * pw.sqrt()).powf(0.25)
 }
 
 /// Sky IR flux, eq 5.24: `q_IR,s = σ T_sky⁴`.

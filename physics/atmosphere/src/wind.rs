@@ -34,7 +34,8 @@ pub const MEAN_PLUS_3SIGMA_6KM: f64 = 57.0;
 /// Along-track gust amplitude, m/s (§4.5.2).
 pub const GUST_AMPLITUDE: f64 = 10.5;
 
-/// Mean wind profile parameters.
+/// Mean wind profile parameters: the one mean-wind profile of the suite (the Atmosphere FMU's,
+/// and the tether's through `tether::IsaAir`, which only chooses another exponent).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WindProfile {
     pub reference_speed: f64,
@@ -63,6 +64,24 @@ impl Default for WindProfile {
 }
 
 impl WindProfile {
+    /// The default profile with power-law exponent `exponent` (20.1 m/s at 6 km, jet at 11 km).
+    pub fn power_law(exponent: f64) -> Self {
+        Self { exponent, ..Self::default() }
+    }
+
+    /// The same speed `speed` (m/s) at every altitude (exponent 0, no jet), with the default
+    /// turbulence intensity σ/ū.
+    pub fn uniform(speed: f64) -> Self {
+        let d = Self::default();
+        Self {
+            reference_speed: speed,
+            reference_sigma: d.reference_sigma / d.reference_speed * speed,
+            exponent: 0.0,
+            jet_altitude_m: f64::INFINITY,
+            ..d
+        }
+    }
+
     /// Mean wind speed (m/s) at altitude (m).
     pub fn mean_speed(&self, altitude_m: f64) -> f64 {
         let pl = |h: f64| {
@@ -208,6 +227,11 @@ mod tests {
 
     #[test]
     fn profile_anchors() {
+        let uniform = WindProfile::uniform(7.0);
+        assert_eq!(uniform.mean_speed(0.0), 7.0);
+        assert_eq!(uniform.mean_speed(30_000.0), 7.0);
+        let seventh = WindProfile::power_law(1.0 / 7.0);
+        assert!((seventh.mean_speed(3000.0) - 20.1 * 0.5f64.powf(1.0 / 7.0)).abs() < 1e-12);
         let p = WindProfile::default();
         assert!((p.mean_speed(6000.0) - 20.1).abs() < 1e-12);
         assert!((p.mean_speed(6000.0) + 3.0 * p.sigma(6000.0) - 57.0).abs() < 1e-12);

@@ -6,7 +6,23 @@
 //! stderr: summary (inclination, tensions, offsets), wind-profile sensitivity, catenary check and,
 //! with `--dynamic`, the one-hour at-rest drift of the dynamic model (CSV on stdout after a blank
 //! line: time_s, inclination_deg, tension_top_n, tension_ground_n).
+use tether::air::isa_density;
 use tether::*;
+
+/// ISA air with a wind rising linearly from `ground_speed_m_s` at the ground to 20.1 m/s at 6 km
+/// (a sensitivity case of this example only).
+struct LinearWindAir {
+    ground_speed_m_s: f64,
+}
+
+impl AirProfile for LinearWindAir {
+    fn density(&self, altitude_m: f64) -> f64 {
+        isa_density(altitude_m)
+    }
+    fn wind_speed(&self, altitude_m: f64) -> f64 {
+        self.ground_speed_m_s + (20.1 - self.ground_speed_m_s) * altitude_m.max(0.0) / 6000.0
+    }
+}
 
 fn deg(x: f64) -> f64 {
     x.to_degrees()
@@ -75,19 +91,15 @@ fn main() {
     }
     // wind-profile sensitivity (all profiles give 20.1 m/s at 6 km)
     eprintln!("# wind-profile sensitivity (20.1 m/s at 6000 m):");
-    let profiles = [
-        ("uniform", WindProfile::Uniform { speed_m_s: 20.1 }),
-        ("power 1/7", WindProfile::thesis_mean()),
-        (
-            "power 0.3",
-            WindProfile::PowerLaw { ref_speed_m_s: 20.1, ref_altitude_m: 6000.0, exponent: 0.3, min_altitude_m: 10.0 },
-        ),
-        ("linear 5->20.1", WindProfile::Linear { ground_speed_m_s: 5.0, ref_speed_m_s: 20.1, ref_altitude_m: 6000.0 }),
-        ("linear 0->20.1", WindProfile::Linear { ground_speed_m_s: 0.0, ref_speed_m_s: 20.1, ref_altitude_m: 6000.0 }),
+    let profiles: [(&str, Box<dyn AirProfile>); 5] = [
+        ("uniform", Box::new(IsaAir { wind: WindProfile::uniform(20.1) })),
+        ("power 1/7", Box::new(IsaAir::default())),
+        ("power 0.3", Box::new(IsaAir { wind: WindProfile::power_law(0.3) })),
+        ("linear 5->20.1", Box::new(LinearWindAir { ground_speed_m_s: 5.0 })),
+        ("linear 0->20.1", Box::new(LinearWindAir { ground_speed_m_s: 0.0 })),
     ];
-    for (name, w) in profiles {
-        let a = IsaAir { wind: w };
-        let x = solve_static(&p, &a, &inp, &StaticOptions::default()).unwrap().outputs();
+    for (name, a) in profiles {
+        let x = solve_static(&p, a.as_ref(), &inp, &StaticOptions::default()).unwrap().outputs();
         eprintln!(
             "#   {name:>15}: incl {:.3} deg, along {:.1} m, alt {:.1} m, T_top {:.2} kN, T_ground {:.2} kN",
             deg(x.inclination_rad),

@@ -4,7 +4,7 @@
 //! small [`AirProfile`] trait. [`IsaAir`] is the stand-alone default: the ISA of the shared
 //! `atmosphere` crate (thesis eqs 2.65–2.67) plus a documented mean-wind profile.
 
-/// The ISA of the shared atmosphere crate (thesis eqs 2.65–2.67; isothermal above 11 km).
+/// The ISA of the shared atmosphere crate (thesis eqs 2.65–2.67; the 1976 layers above 11 km).
 pub use atmosphere::air::{isa_density, isa_pressure, isa_temperature};
 /// Standard gravity and the specific gas constant of air (thesis 2.6.1), shared by the suite.
 pub use physics_core::constants::{G0, R_AIR};
@@ -27,54 +27,30 @@ impl<T: AirProfile + ?Sized> AirProfile for &T {
     }
 }
 
-/// Mean-wind speed profile shapes.
+/// The suite's one mean-wind profile (`atmosphere::wind::WindProfile`).
+pub use atmosphere::wind::WindProfile;
+
+/// Power-law exponent of the tether crate's stand-alone air, 1/7.
 ///
 /// The thesis (2.6.3, Fig 2.23) uses Redi's Weibull fit of Aberystwyth MST-radar data; the only
 /// number quoted in the text is the mean at the operating altitude, **20.1 m/s at 6 km** (sec. 4.8.2,
 /// "20.1 m/s which is the mean wind speed at 6 km altitude"). The curve itself cannot be recovered
-/// from the text, so a power law anchored at that point is the default; the exponent is a
-/// documented assumption (1/7, the classical neutral-boundary-layer value, giving ≈ 15.5 m/s at
-/// 1 km and ≈ 11 m/s at 100 m). The tether solution's sensitivity to this choice is reported in
-/// the README.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum WindProfile {
-    /// u(h) = u_ref (max(h, h_min)/h_ref)^α.
-    PowerLaw { ref_speed_m_s: f64, ref_altitude_m: f64, exponent: f64, min_altitude_m: f64 },
-    /// u(h) = u_0 + (u_ref − u_0) h / h_ref (clamped at 0 below ground).
-    Linear { ground_speed_m_s: f64, ref_speed_m_s: f64, ref_altitude_m: f64 },
-    /// u(h) = u_ref everywhere.
-    Uniform { speed_m_s: f64 },
-}
+/// from the text, so the exponent is a documented assumption: 1/7, the classical
+/// neutral-boundary-layer value, giving ≈ 15.5 m/s at 1 km and ≈ 11 m/s at 100 m (the atmosphere
+/// crate's default is 0.3). The tether solution's sensitivity to this choice is reported in the
+/// README.
+pub const TETHER_WIND_EXPONENT: f64 = 1.0 / 7.0;
 
-impl WindProfile {
-    /// Default: power law, 20.1 m/s at 6000 m, α = 1/7, h_min = 10 m.
-    pub const fn thesis_mean() -> WindProfile {
-        WindProfile::PowerLaw { ref_speed_m_s: 20.1, ref_altitude_m: 6000.0, exponent: 1.0 / 7.0, min_altitude_m: 10.0 }
-    }
-
-    /// Wind speed (m/s) at `altitude_m`.
-    pub fn speed(&self, altitude_m: f64) -> f64 {
-        match *self {
-            WindProfile::PowerLaw { ref_speed_m_s, ref_altitude_m, exponent, min_altitude_m } => {
-                ref_speed_m_s * (altitude_m.max(min_altitude_m) / ref_altitude_m).powf(exponent)
-            }
-            WindProfile::Linear { ground_speed_m_s, ref_speed_m_s, ref_altitude_m } => {
-                ground_speed_m_s + (ref_speed_m_s - ground_speed_m_s) * altitude_m.max(0.0) / ref_altitude_m
-            }
-            WindProfile::Uniform { speed_m_s } => speed_m_s,
-        }
-    }
-}
-
-/// Default stand-alone air: ISA troposphere density (eqs 2.65–2.67) and a [`WindProfile`].
+/// Default stand-alone air: the ISA density (eqs 2.65–2.67) and a [`WindProfile`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct IsaAir {
     pub wind: WindProfile,
 }
 
 impl Default for IsaAir {
+    /// ISA and the shared profile with exponent [`TETHER_WIND_EXPONENT`] (20.1 m/s at 6 km).
     fn default() -> Self {
-        IsaAir { wind: WindProfile::thesis_mean() }
+        IsaAir { wind: WindProfile::power_law(TETHER_WIND_EXPONENT) }
     }
 }
 
@@ -83,7 +59,7 @@ impl AirProfile for IsaAir {
         isa_density(altitude_m)
     }
     fn wind_speed(&self, altitude_m: f64) -> f64 {
-        self.wind.speed(altitude_m)
+        self.wind.mean_speed(altitude_m)
     }
 }
 

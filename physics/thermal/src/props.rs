@@ -13,8 +13,10 @@ pub const CV_AIR: f64 = CP_AIR - R_AIR;
 pub const CP_HE: f64 = 5193.2;
 pub const CV_HE: f64 = 3120.0;
 pub const R_HE: f64 = CP_HE - CV_HE;
-/// Sea-level standard pressure p0 of eq 5.21, Pa.
-pub const P0: f64 = 101_325.0;
+/// Sea-level standard pressure p0 of eq 5.21 (the ISA's), Pa.
+pub use physics_core::constants::ISA_P0;
+/// Eqs 5.25 and 5.26 (the physics core's, shared with the atmosphere crate).
+pub use physics_core::infrared::{sky_temperature, vapour_pressure_kpa};
 
 /// One solid layer: thickness, conductivity, heat capacity, density (Tables 5.1, 5.2).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -138,27 +140,15 @@ pub fn conv_f(x: f64) -> (f64, f64) {
     (x * a, a + x * x / (3.0 * s) * a)
 }
 
-/// IR transmittance of the atmosphere, eq 5.21 as printed (exceeds 1 above p/p0 ≈ 0.4);
-/// `clamp` bounds it to [0, 1].
+/// IR transmittance of the atmosphere at air pressure `p` (Pa), eq 5.21 as printed (the physics
+/// core's; exceeds 1 above p/p0 ≈ 0.4); `clamp` bounds it to [0, 1].
 pub fn ir_transmittance(p: f64, clamp: bool) -> f64 {
-    let x = p / P0;
-    let t = 1.716 - 0.5 * ((-0.65 * x).exp() + (-0.95 * x).exp());
+    let t = physics_core::infrared::ir_transmittance_eq_5_21(p / ISA_P0);
     if clamp {
         t.clamp(0.0, 1.0)
     } else {
         t
     }
-}
-
-/// Water vapour pressure in kPa, eq 5.26 (T in K, RH a fraction).
-pub fn vapour_pressure_kpa(t_air: f64, rh: f64) -> f64 {
-    let tc = t_air - 273.15;
-    0.1 * 6.11 * 10f64.powf(7.5 * tc / (237.7 + tc)) * rh.clamp(0.0, 1.0)
-}
-
-/// Effective sky temperature, eq 5.25.
-pub fn sky_temperature(t_air: f64, rh: f64) -> f64 {
-    t_air * (0.51 + 0.208 * vapour_pressure_kpa(t_air, rh).sqrt()).powf(0.25)
 }
 
 /// Valve mass flow, eq 5.45: ṁ = C_v A_v √(2ρ|Δp|) sign(Δp), Δp > 0 into the ballonet.

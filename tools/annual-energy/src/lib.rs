@@ -35,9 +35,8 @@ impl std::fmt::Display for Date {
     }
 }
 
-pub fn is_leap(year: i32) -> bool {
-    (year % 4 == 0 && year % 100 != 0) || year % 400 == 0
-}
+/// The Gregorian leap-year rule, the study runner's (one definition in the workspace).
+pub use aerostat_master::study::cases::is_leap;
 
 pub fn days_in_month(year: i32, month: u32) -> u32 {
     match month {
