@@ -11,6 +11,8 @@
 //! time, `gust_speed`).
 #![allow(non_snake_case)]
 
+pub mod modes;
+
 use std::sync::Arc;
 
 use atmosphere::air::{SeasonalAirTemperature, TemperatureStatistic};
@@ -20,7 +22,7 @@ use atmosphere::{
     AerosolType, AirModel, ClearSkyParams, Environment, EnvironmentConfig, EnvironmentOutputs, Site, SunAlgorithm,
     UtcDateTime, WindModel, PSA_2020,
 };
-use fmi_export::{FmuModel, FmuVariables, Log, ModelError};
+use fmi_export::{mode, FmuModel, FmuVariables, Log, ModelError};
 use serde::{Deserialize, Serialize};
 
 /// The FMU's variables (fields). Everything that determines the outputs is a parameter, an input
@@ -65,7 +67,7 @@ pub struct Atmosphere {
     pub start_second: f64,
     // ---- parameters: Sun and clear sky
     /// Sun position: 0 PSA (Blanco-Muriel 2001 with 2020 coefficients, the thesis' algorithm), 1 NREL SPA (Reda & Andreas 2004, default), 2 PSA + apparent sidereal time + Earth-Moon barycentre term
-    #[var(parameter, range = 0..=2, start = 1)]
+    #[var(parameter, enumeration = modes::SunAlgorithm, start = modes::SunAlgorithm::Spa)]
     pub sun_algorithm: i32,
     /// Delta T = TT - UT1 for SPA's ephemeris time (69.2 s in 2025-2026, IERS); unused by PSA
     #[var(parameter, unit = "s", range = -100.0..=300.0, start = atmosphere::spa::DEFAULT_DELTA_T_S)]
@@ -89,14 +91,14 @@ pub struct Atmosphere {
     #[var(parameter, unit = "m", range = 0.0..=0.01, start = cs.ozone_atm_cm * 1e-2)]
     pub ozone_column: f64,
     /// Aerosol model of Table 2.5 for the Angstrom exponents: 0 rural, 1 urban, 2 maritime, 3 tropospheric
-    #[var(parameter, range = 0..=3, start = 3)]
+    #[var(parameter, enumeration = modes::AerosolType, start = modes::AerosolType::Tropospheric)]
     pub aerosol_type: i32,
     // ---- parameters: air
     /// Air temperature/pressure: 0 ISA (eqs 2.65-2.66), 1 seasonal site model (2.6.2, eq 2.68), 2 fixed values
-    #[var(parameter, range = 0..=2)]
+    #[var(parameter, enumeration = modes::AirModel, start = modes::AirModel::Isa)]
     pub air_model: i32,
     /// Seasonal site model statistic: -1 daily minimum, 0 mean, 1 daily maximum
-    #[var(parameter, range = -1..=1)]
+    #[var(parameter, enumeration = modes::SeasonalStatistic, start = modes::SeasonalStatistic::Mean)]
     pub seasonal_statistic: i32,
     /// Air temperature for air_model = 2 (default 267.5 K, Table 5.4)
     #[var(parameter, ty = Temperature, range = 150.0..=350.0, start = seasonal.annual_mean_k + seasonal.amplitude_k + seasonal.upper_band_k)]
@@ -109,7 +111,7 @@ pub struct Atmosphere {
     pub site_relative_humidity: f64,
     // ---- parameters: wind
     /// Wind speed: 0 mean profile speed at the altitude (2.6.3), 1 fixed_wind_speed, 2 Weibull samples (seed wind_seed)
-    #[var(parameter, range = 0..=2)]
+    #[var(parameter, enumeration = modes::WindModel, start = modes::WindModel::Mean)]
     pub wind_model: i32,
     /// Wind speed for wind_model = 1
     #[var(parameter, unit = "m/s", range = 0.0..=150.0, start = atmosphere::wind::MEAN_WIND_6KM)]
@@ -134,7 +136,7 @@ pub struct Atmosphere {
     pub gust_duration: f64,
     // ---- parameters: ground and infrared
     /// Ground temperature: 0 seasonal + diurnal cosines fitted to the extremes, 1 constant ground_temperature_fixed
-    #[var(parameter, range = 0..=1)]
+    #[var(parameter, enumeration = modes::GroundModel, start = modes::GroundModel::SeasonalDiurnal)]
     pub ground_model: i32,
     /// Annual maximum ground temperature (Tables 5.4-5.5: 309.82 K)
     #[var(parameter, ty = Temperature, range = 200.0..=350.0, start = atmosphere::ground::GROUND_T_HOT_K)]
@@ -227,7 +229,7 @@ pub struct Atmosphere {
     pub sky_temperature: f64,
     // ---- appended after the original interface (value references of the above unchanged)
     /// 0 thesis eq 2.42 sea-level airmass fits (Sun set at true elevation 0); 1 slant path of a spherical atmosphere from the aerostat altitude (default: beam down to the horizon dip, scaled by the visible solar-disc fraction)
-    #[var(parameter, range = 0..=1, start = 1)]
+    #[var(parameter, enumeration = modes::AirmassModel, start = modes::AirmassModel::SlantPath)]
     pub airmass_model: i32,
     /// Add the ground-sky multiple reflection (SPECTRL2 Ig, with albedo) to the diffuse irradiance I_S
     #[var(parameter, start = true)]
@@ -283,18 +285,16 @@ impl Atmosphere {
         let mut c = EnvironmentConfig::default();
         c.site = Site { latitude_deg: self.latitude_deg, longitude_deg: self.longitude_deg, altitude_m: self.altitude };
         c.apply_refraction = self.refraction;
-        c.sun_algorithm = match self.sun_algorithm {
-            0 => SunAlgorithm::Psa(PSA_2020),
-            1 => SunAlgorithm::Spa { delta_t_s: self.delta_t },
-            2 => SunAlgorithm::PsaCorrected(PSA_2020),
-            k => return Err(format!("sun_algorithm = {k}: must be 0 PSA (thesis), 1 NREL SPA, 2 corrected PSA")),
+        c.sun_algorithm = match mode("sun_algorithm", self.sun_algorithm)? {
+            modes::SunAlgorithm::Psa => SunAlgorithm::Psa(PSA_2020),
+            modes::SunAlgorithm::Spa => SunAlgorithm::Spa { delta_t_s: self.delta_t },
+            modes::SunAlgorithm::PsaCorrected => SunAlgorithm::PsaCorrected(PSA_2020),
         };
-        let aerosol = match self.aerosol_type {
-            0 => AerosolType::Rural,
-            1 => AerosolType::Urban,
-            2 => AerosolType::Maritime,
-            3 => AerosolType::Tropospheric,
-            k => return Err(format!("aerosol_type = {k}: must be 0 rural, 1 urban, 2 maritime, 3 tropospheric")),
+        let aerosol = match mode("aerosol_type", self.aerosol_type)? {
+            modes::AerosolType::Rural => AerosolType::Rural,
+            modes::AerosolType::Urban => AerosolType::Urban,
+            modes::AerosolType::Maritime => AerosolType::Maritime,
+            modes::AerosolType::Tropospheric => AerosolType::Tropospheric,
         };
         c.clear_sky = ClearSkyParams {
             solar_constant: self.solar_constant,
@@ -305,10 +305,9 @@ impl Atmosphere {
             aerosol,
             aerosol_relative_humidity_percent: self.site_relative_humidity * 100.0,
             sky_ground_multiple_reflection: self.multiple_reflection,
-            airmass: match self.airmass_model {
-                0 => atmosphere::AirmassModel::Eq242,
-                1 => atmosphere::AirmassModel::SlantPath,
-                k => return Err(format!("airmass_model = {k}: must be 0 thesis eq 2.42 (Sun set at true elevation 0), 1 slant path from the altitude (Sun visible to the horizon dip)")),
+            airmass: match mode("airmass_model", self.airmass_model)? {
+                modes::AirmassModel::Eq242 => atmosphere::AirmassModel::Eq242,
+                modes::AirmassModel::SlantPath => atmosphere::AirmassModel::SlantPath,
             },
             // With `refraction`, the slant path is refracted too (first-order ray bending).
             refraction: self.refraction,
@@ -320,26 +319,27 @@ impl Atmosphere {
                 self.ground_altitude, self.altitude
             ));
         }
-        c.air = match self.air_model {
-            0 => AirModel::Isa,
-            1 => AirModel::Seasonal {
+        c.air = match mode("air_model", self.air_model)? {
+            modes::AirModel::Isa => AirModel::Isa,
+            modes::AirModel::Seasonal => AirModel::Seasonal {
                 model: SeasonalAirTemperature::default(),
-                statistic: match self.seasonal_statistic {
-                    -1 => TemperatureStatistic::Minimum,
-                    0 => TemperatureStatistic::Mean,
-                    1 => TemperatureStatistic::Maximum,
-                    k => return Err(format!("seasonal_statistic = {k}: must be -1 minimum, 0 mean, 1 maximum")),
+                statistic: match mode("seasonal_statistic", self.seasonal_statistic)? {
+                    modes::SeasonalStatistic::Minimum => TemperatureStatistic::Minimum,
+                    modes::SeasonalStatistic::Mean => TemperatureStatistic::Mean,
+                    modes::SeasonalStatistic::Maximum => TemperatureStatistic::Maximum,
                 },
             },
-            2 => AirModel::Fixed { temperature_k: self.fixed_air_temperature, pressure_pa: self.fixed_air_pressure },
-            k => return Err(format!("air_model = {k}: must be 0 ISA, 1 seasonal site model, 2 fixed")),
+            modes::AirModel::Fixed => {
+                AirModel::Fixed { temperature_k: self.fixed_air_temperature, pressure_pa: self.fixed_air_pressure }
+            }
         };
         c.relative_humidity = self.site_relative_humidity;
-        c.wind = match self.wind_model {
-            0 => WindModel::Mean,
-            1 => WindModel::Fixed(self.fixed_wind_speed),
-            2 => WindModel::Weibull { seed: self.wind_seed as u64, interval_s: self.wind_sample_interval },
-            k => return Err(format!("wind_model = {k}: must be 0 mean profile, 1 fixed, 2 Weibull")),
+        c.wind = match mode("wind_model", self.wind_model)? {
+            modes::WindModel::Mean => WindModel::Mean,
+            modes::WindModel::Fixed => WindModel::Fixed(self.fixed_wind_speed),
+            modes::WindModel::Weibull => {
+                WindModel::Weibull { seed: self.wind_seed as u64, interval_s: self.wind_sample_interval }
+            }
         };
         c.wind_from_direction = self.wind_from_direction_deg.to_radians();
         c.gust = (self.gust_amplitude != 0.0).then_some(Gust {
@@ -347,8 +347,8 @@ impl Atmosphere {
             duration_s: self.gust_duration,
             amplitude: self.gust_amplitude,
         });
-        c.ground = match self.ground_model {
-            0 => {
+        c.ground = match mode("ground_model", self.ground_model)? {
+            modes::GroundModel::SeasonalDiurnal => {
                 if self.ground_temperature_max - self.ground_temperature_min
                     < self.ground_diurnal_amplitude_summer + self.ground_diurnal_amplitude_winter
                 {
@@ -363,8 +363,7 @@ impl Atmosphere {
                     self.ground_peak_solar_hour,
                 )
             }
-            1 => GroundTemperatureModel::constant(self.ground_temperature_fixed),
-            k => return Err(format!("ground_model = {k}: must be 0 seasonal/diurnal, 1 constant")),
+            modes::GroundModel::Constant => GroundTemperatureModel::constant(self.ground_temperature_fixed),
         };
         c.ground_emissivity = self.ground_emissivity;
         c.clamp_ir_transmittance = self.clamp_ir_transmittance;
@@ -439,7 +438,7 @@ impl Atmosphere {
 
 impl FmuModel for Atmosphere {
     fn initialize(&mut self, t0: f64, log: &mut dyn Log) -> Result<(), ModelError> {
-        if self.sun_algorithm != 1 && !(2020..=2050).contains(&self.start_year) {
+        if self.sun_algorithm != i32::from(modes::SunAlgorithm::Spa) && !(2020..=2050).contains(&self.start_year) {
             log.warning(&format!(
                 "start_year = {}: the PSA 2020 Sun-position coefficients are fitted for 2020-2050",
                 self.start_year
@@ -614,5 +613,10 @@ mod tests {
         assert!(m.initialize(0.0, &mut NoLog).is_err());
         let mut m = Atmosphere { sun_algorithm: 3, ..Default::default() };
         assert!(m.initialize(0.0, &mut NoLog).is_err());
+        // the message names the variable, the value and the variants
+        let why = Atmosphere { aerosol_type: 4, ..Default::default() }.config().unwrap_err();
+        assert_eq!(why, "aerosol_type = 4: must be one of 0 (Rural), 1 (Urban), 2 (Maritime), 3 (Tropospheric)");
+        let why = Atmosphere { air_model: 1, seasonal_statistic: 2, ..Default::default() }.config().unwrap_err();
+        assert_eq!(why, "seasonal_statistic = 2: must be one of -1 (Minimum), 0 (Mean), 1 (Maximum)");
     }
 }

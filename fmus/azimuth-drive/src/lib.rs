@@ -22,7 +22,7 @@ use serde::{Deserialize, Serialize};
 pub struct AzimuthDrive {
     // parameters: aerostat
     /// 0: pure torque, applied torque = demand (Fig 4.21); 1: two fans + reaction wheel (4.8.2-4.8.4)
-    #[var(parameter, range = 0..=1, start = 1)]
+    #[var(parameter, enumeration = DriveMode, start = DriveMode::FansAndWheel)]
     pub mode: i32,
     /// Aerostat inertia about the tether axis J (4.5.1)
     #[var(parameter, unit = "kg.m2", range = 1.0..=1e12, start = p.inertia)]
@@ -236,6 +236,15 @@ pub struct AzimuthDrive {
     drive: Option<Drive>,
 }
 
+/// `mode`: the actuator of the azimuth drive.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, fmi_export::FmuEnum)]
+pub enum DriveMode {
+    /// The ideal torque actuator of Fig 4.21: applied torque = demand.
+    PureTorque = 0,
+    /// Two ducted fans and a reaction wheel (4.8.2–4.8.4).
+    FansAndWheel = 1,
+}
+
 /// Most internal steps one `fmi2DoStep` may take in mode 1 (≈ 0.3 s of computing; 1000 s of
 /// simulated time at the default 1 ms internal step); longer steps are discarded with the
 /// largest step that fits.
@@ -268,10 +277,9 @@ mod drive_state {
 impl AzimuthDrive {
     /// The physics parameters from the FMU parameters.
     pub fn params(&self) -> Result<AzimuthDriveParams, String> {
-        let mode = match self.mode {
-            0 => AzimuthMode::PureTorque,
-            1 => AzimuthMode::FansAndWheel,
-            m => return Err(format!("mode = {m}: must be 0 (pure torque) or 1 (fans + reaction wheel)")),
+        let mode = match fmi_export::mode("mode", self.mode)? {
+            DriveMode::PureTorque => AzimuthMode::PureTorque,
+            DriveMode::FansAndWheel => AzimuthMode::FansAndWheel,
         };
         let p = AzimuthDriveParams {
             mode,

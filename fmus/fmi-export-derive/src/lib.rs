@@ -693,8 +693,8 @@ fn expand(input: DeriveInput) -> Result<TokenStream2> {
         if let Some(e) = &a.enumeration {
             // an FMI Integer with the range of the variants (an Enumeration type would change the
             // published interface)
-            min = Some(quote! { .min(f64::from(<#e as ::fmi_export::FmuEnum>::MIN)) });
-            max = Some(quote! { .max(f64::from(<#e as ::fmi_export::FmuEnum>::MAX)) });
+            min = Some(quote! { .enumeration::<#e>() });
+            max = None;
         }
         let role_call = match role {
             Role::Parameter => quote! { .parameter() },

@@ -518,7 +518,11 @@ impl<M: FmuModel> Instance<M> {
             }
             if let Err(why) = validate(meta, x) {
                 let name = meta.name.clone();
-                return self.error(&format!("{fname}: rejected {name} = {x:?}: {why}"));
+                let allowed = self.table.vars[i]
+                    .variants
+                    .map(|v| format!(" (the variants: {})", crate::model::variants_text(v)))
+                    .unwrap_or_default();
+                return self.error(&format!("{fname}: rejected {name} = {x:?}: {why}{allowed}"));
             }
         }
         for (&vr, &x) in vrs.iter().zip(values) {

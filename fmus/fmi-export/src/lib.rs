@@ -118,7 +118,7 @@ pub mod model;
 pub use budget::WorkBound;
 pub use fmi_export_derive::{FmuEnum, FmuVariables};
 pub use instance::{Instance, Sink, Table};
-pub use model::{FmuEnum, FmuModel, FmuVariables, Log, ModelError, NoLog, Var};
+pub use model::{mode, variants_text, FmuEnum, FmuModel, FmuVariables, Log, ModelError, NoLog, Var};
 pub use model_description;
 
 /// Generates the FMI 2.0 co-simulation C API for a model type.

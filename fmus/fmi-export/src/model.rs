@@ -34,6 +34,9 @@ impl<M> Clone for Field<M> {
 pub struct Var<M> {
     pub meta: Variable,
     pub field: Field<M>,
+    /// The variants (name, value) of an [`FmuEnum`] mode variable, named in the message that
+    /// rejects a value outside them.
+    pub variants: Option<&'static [(&'static str, i32)]>,
 }
 
 impl<M> Var<M> {
@@ -55,6 +58,7 @@ impl<M> Var<M> {
                 dependencies: None,
             },
             field,
+            variants: None,
         }
     }
     pub fn real(name: &str, f: fn(&mut M) -> &mut f64) -> Self {
@@ -110,6 +114,13 @@ impl<M> Var<M> {
     }
     pub fn initial(mut self, i: Initial) -> Self {
         self.meta.initial = Some(i);
+        self
+    }
+    /// An Integer mode variable whose values are the variants of `E` (the range `E::MIN..=E::MAX`).
+    pub fn enumeration<E: FmuEnum>(mut self) -> Self {
+        self.meta.min = Some(f64::from(E::MIN));
+        self.meta.max = Some(f64::from(E::MAX));
+        self.variants = Some(E::ITEMS);
         self
     }
     pub fn unit(mut self, u: &str) -> Self {
@@ -201,6 +212,17 @@ pub trait FmuEnum: Sized {
     const ITEMS: &'static [(&'static str, i32)];
     const MIN: i32;
     const MAX: i32;
+}
+
+/// The variants of a mode variable as `0 (Name), 1 (Other)`, for messages.
+pub fn variants_text(items: &[(&str, i32)]) -> String {
+    items.iter().map(|(n, v)| format!("{v} ({n})")).collect::<Vec<_>>().join(", ")
+}
+
+/// The mode `E` that the Integer variable `name` holds as `value`, or a message naming the
+/// variable, the value and the variants (what a model's `initialize` returns as its error).
+pub fn mode<E: FmuEnum + TryFrom<i32>>(name: &str, value: i32) -> Result<E, String> {
+    E::try_from(value).map_err(|_| format!("{name} = {value}: must be one of {}", variants_text(E::ITEMS)))
 }
 
 /// A co-simulation model. The struct's fields hold parameters, inputs, outputs and internal state

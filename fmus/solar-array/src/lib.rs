@@ -36,6 +36,33 @@ pub enum Configuration {
     CustomStepped = 3,
 }
 
+/// `step_layout`: which edges of the stepped array's treads lie on the sphere.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, FmuEnum)]
+pub enum StepLayoutChoice {
+    /// Tread outer edges on the sphere (riser depth r(cos θ_i − cos θ_i+1)).
+    OuterEdgeOnSphere = 0,
+    /// Tread inner edges on the sphere.
+    InnerEdgeOnSphere = 1,
+}
+
+/// `diffuse_model`: diffuse and reflected light on curved surfaces.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, FmuEnum)]
+pub enum DiffuseModelChoice {
+    /// Eq A.17 as printed (the thesis reproduction: eq 3.16 clipped).
+    Thesis = 0,
+    /// The exact isotropic view factors of eq 3.12 on every element.
+    ViewFactor = 1,
+}
+
+/// `cap_method`: how the cap integral of eq A.1 is evaluated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, FmuEnum)]
+pub enum CapMethodChoice {
+    /// The exact closed form.
+    ClosedForm = 0,
+    /// Appendix A eqs A.2/A.7/A.9 (typo-corrected) with adaptive Gauss–Kronrod quadrature.
+    AppendixQuadrature = 1,
+}
+
 /// Configuration codes of the `configuration` parameter.
 pub const CONFIG_CAP: i32 = Configuration::Cap as i32;
 pub const CONFIG_AGLIETTI: i32 = Configuration::Aglietti as i32;
@@ -92,7 +119,7 @@ pub struct SolarArray {
     #[var(parameter, range = 1..=1000, start = 10)]
     pub step_count: i32,
     /// Stepped arrays: 0 tread outer edges on the sphere (riser depth r(cos th_i - cos th_i+1)), 1 inner edges on the sphere
-    #[var(parameter, range = 0..=1)]
+    #[var(parameter, enumeration = StepLayoutChoice, start = StepLayoutChoice::OuterEdgeOnSphere)]
     pub step_layout: i32,
     // ---- parameters: cells
     /// Bare solar-cell efficiency at reference_temperature (thesis 0.20)
@@ -109,10 +136,10 @@ pub struct SolarArray {
     pub reference_temperature: f64,
     // ---- parameters: models
     /// Diffuse/reflected light on curved surfaces: 0 eq A.17 as printed (thesis reproduction: cosine term only where elements face the ground), 1 exact isotropic view factors of eq 3.12 on every element (default)
-    #[var(parameter, range = 0..=1, start = 1)]
+    #[var(parameter, enumeration = DiffuseModelChoice, start = DiffuseModelChoice::ViewFactor)]
     pub diffuse_model: i32,
     /// Cap integral of eq A.1: 0 exact closed form, 1 Appendix A eqs A.2/A.7/A.9 (typo-corrected) with adaptive Gauss-Kronrod, rel. tol. 1e-10
-    #[var(parameter, range = 0..=1)]
+    #[var(parameter, enumeration = CapMethodChoice, start = CapMethodChoice::ClosedForm)]
     pub cap_method: i32,
     /// true: ignore pointing_error/ground_angle; the array axis points at the Sun, offset in elevation by pointing_error_offset: beta_s = |offset|, beta_g = pi/2 + sun_elevation + offset
     #[var(parameter)]
@@ -248,24 +275,17 @@ impl SolarArray {
                 ));
             }
         }
-        let step_layout = match self.step_layout {
-            0 => StepLayout::OuterEdgeOnSphere,
-            1 => StepLayout::InnerEdgeOnSphere,
-            k => return Err(format!("step_layout = {k}: must be 0 outer tread edges on the sphere, 1 inner edges")),
+        let step_layout = match fmi_export::mode("step_layout", self.step_layout)? {
+            StepLayoutChoice::OuterEdgeOnSphere => StepLayout::OuterEdgeOnSphere,
+            StepLayoutChoice::InnerEdgeOnSphere => StepLayout::InnerEdgeOnSphere,
         };
-        let diffuse_model = match self.diffuse_model {
-            0 => DiffuseModel::Thesis,
-            1 => DiffuseModel::ViewFactor,
-            k => {
-                return Err(format!(
-                    "diffuse_model = {k}: must be 0 thesis (eq 3.16 clipped), 1 view factor (eq 3.12 everywhere)"
-                ))
-            }
+        let diffuse_model = match fmi_export::mode("diffuse_model", self.diffuse_model)? {
+            DiffuseModelChoice::Thesis => DiffuseModel::Thesis,
+            DiffuseModelChoice::ViewFactor => DiffuseModel::ViewFactor,
         };
-        let cap_method = match self.cap_method {
-            0 => CapMethod::ClosedForm,
-            1 => CapMethod::AppendixQuadrature { rel_tol: QUADRATURE_REL_TOL },
-            k => return Err(format!("cap_method = {k}: must be 0 closed form, 1 Appendix A with adaptive quadrature")),
+        let cap_method = match fmi_export::mode("cap_method", self.cap_method)? {
+            CapMethodChoice::ClosedForm => CapMethod::ClosedForm,
+            CapMethodChoice::AppendixQuadrature => CapMethod::AppendixQuadrature { rel_tol: QUADRATURE_REL_TOL },
         };
         Ok(ArrayConfig {
             kind,

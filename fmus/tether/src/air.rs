@@ -25,7 +25,18 @@ impl AirProfile for SharedAtmosphereAir {
     }
 }
 
-/// The FMU's `wind_profile` parameter.
+/// The values of the FMU's `wind_profile` parameter.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, fmi_export::FmuEnum)]
+pub enum WindProfileChoice {
+    /// The shared atmosphere library: ISA + α = 0.3 power law, as the `Atmosphere` FMU.
+    SharedAtmosphere = 0,
+    /// The tether crate's `IsaAir`: ISA + α = 1/7 power law.
+    TetherCrate = 1,
+    /// ISA with the same speed (`wind_speed`) at every altitude.
+    Uniform = 2,
+}
+
+/// The air chosen by the FMU's `wind_profile` parameter.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Air {
     /// 0: shared atmosphere library (ISA + α = 0.3 power law) — default, consistent with the
@@ -41,15 +52,13 @@ impl Air {
     pub const CHOICES: [&'static str; 3] =
         ["shared atmosphere (ISA, power law 0.3)", "tether crate (ISA, power law 1/7)", "uniform"];
 
+    /// The air of `wind_profile = choice`, or a message naming the value and the variants.
     pub fn from_choice(choice: i32) -> Result<Air, String> {
-        match choice {
-            0 => Ok(Air::Shared(SharedAtmosphereAir::default())),
-            1 => Ok(Air::TetherCrate(IsaAir::default())),
-            2 => Ok(Air::TetherCrate(IsaAir { wind: WindProfile::uniform(1.0) })),
-            k => Err(format!(
-                "wind_profile = {k}: must be 0 shared atmosphere (power law 0.3), 1 tether crate (power law 1/7), 2 uniform"
-            )),
-        }
+        Ok(match fmi_export::mode::<WindProfileChoice>("wind_profile", choice)? {
+            WindProfileChoice::SharedAtmosphere => Air::Shared(SharedAtmosphereAir::default()),
+            WindProfileChoice::TetherCrate => Air::TetherCrate(IsaAir::default()),
+            WindProfileChoice::Uniform => Air::TetherCrate(IsaAir { wind: WindProfile::uniform(1.0) }),
+        })
     }
 }
 

@@ -48,7 +48,7 @@ pub const STEP_WORK: fmi_export::WorkBound = fmi_export::WorkBound::new(1.0e6, "
 pub struct Tether {
     // ---- parameters
     /// 0 static (eqs 2.12-2.18 re-solved when inputs change), 1 dynamic lumped-mass model started at the static solution
-    #[var(parameter, range = 0..=1, start = 1)]
+    #[var(parameter, enumeration = TetherMode, start = TetherMode::Dynamic)]
     pub mode: i32,
     /// Number of tether elements N (N+1 nodes; 50 as Redi)
     #[var(parameter, range = 2..=1000, start = 50)]
@@ -90,7 +90,7 @@ pub struct Tether {
     #[var(parameter, unit = "m", range = 1.0..=20000.0, start = p.wind_ref_altitude_m)]
     pub wind_reference_altitude: f64,
     /// Mean-wind shape: 0 shared atmosphere library (power law 0.3, as the Atmosphere FMU), 1 tether crate (power law 1/7), 2 uniform
-    #[var(parameter, range = 0..=2)]
+    #[var(parameter, enumeration = air::WindProfileChoice, start = air::WindProfileChoice::SharedAtmosphere)]
     pub wind_profile: i32,
     /// Static mode: include the tether lift and drag of eq 2.17 (off + stretching off = catenary eq 2.11)
     #[var(parameter, start = true)]
@@ -193,6 +193,15 @@ pub struct Tether {
     dynamic: Option<DynamicTether<Air>>,
 }
 
+/// `mode`: the tether model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, fmi_export::FmuEnum)]
+pub enum TetherMode {
+    /// Static shape (eqs 2.12–2.18), re-solved when the inputs change.
+    Static = 0,
+    /// Dynamic lumped-mass model started at the static solution.
+    Dynamic = 1,
+}
+
 impl Tether {
     /// Library parameters from the FMU parameters.
     pub fn params(&self) -> TetherParams {
@@ -262,9 +271,7 @@ impl Tether {
     }
 
     fn validate(&self) -> Result<(), String> {
-        if self.mode != 0 && self.mode != 1 {
-            return Err(format!("mode = {}: must be 0 static or 1 dynamic", self.mode));
-        }
+        fmi_export::mode::<TetherMode>("mode", self.mode)?;
         if self.element_count < 2 {
             return Err(format!("element_count = {}: must be >= 2", self.element_count));
         }
