@@ -4,10 +4,7 @@
 //! of 4.8.4 (`mode` 1). The physics is in the `drives` crate (`drives::azimuth`).
 #![allow(non_snake_case)]
 
-use drives::{
-    AllocationParams, AzimuthDrive as Drive, AzimuthDriveParams, AzimuthMode, AzimuthState, DcMotor, FanParams,
-    FanState, PidGains, Propeller, WheelParams,
-};
+use drives::{AzimuthDrive as Drive, AzimuthDriveParams, AzimuthMode, AzimuthState, FanState};
 use fmi_export::{FmuModel, FmuVariables, Log, ModelError};
 use serde::{Deserialize, Serialize};
 
@@ -17,7 +14,7 @@ use serde::{Deserialize, Serialize};
     identifier = "AzimuthDrive",
     description = "Azimuth drive of the solar aerostat: ideal torque (Fig 4.21) or two ducted fans + reaction wheel with the allocation of Fig 4.36 (Greenhalgh 2017, 4.3, 4.8); exact ZOH on 1 ms internal steps",
     default_experiment(start = 0.0, stop = 60.0, step = 0.01),
-    start_bindings(p = AzimuthDriveParams::default(), w = p.wheel, f = p.fan, a = p.allocation),
+    params = AzimuthDriveParams,
 )]
 pub struct AzimuthDrive {
     // parameters: aerostat
@@ -25,10 +22,10 @@ pub struct AzimuthDrive {
     #[var(parameter, enumeration = DriveMode, start = DriveMode::FansAndWheel)]
     pub mode: i32,
     /// Aerostat inertia about the tether axis J (4.5.1)
-    #[var(parameter, unit = "kg.m2", range = 1.0..=1e12, start = p.inertia)]
+    #[var(parameter, unit = "kg.m2", range = 1.0..=1e12, maps_to = inertia)]
     pub inertia: f64,
     /// Viscous damping of the aerostat's azimuth rotation b (0 in Fig 4.21)
-    #[var(parameter, unit = "N.m.s/rad", range = 0.0..=1e12, start = p.damping)]
+    #[var(parameter, unit = "N.m.s/rad", range = 0.0..=1e12, maps_to = damping)]
     pub damping: f64,
     /// Azimuth angle theta_a at the start time
     #[var(parameter, ty = Angle, range = -1e3..=1e3)]
@@ -40,115 +37,115 @@ pub struct AzimuthDrive {
     #[var(parameter, unit = "rad/s", range = -100.0..=100.0)]
     pub initial_wheel_speed: f64,
     /// Internal step of the drive electronics and exact-ZOH integration (mode 1)
-    #[var(parameter, unit = "s", range = 1e-6..=1.0, start = p.internal_step)]
+    #[var(parameter, unit = "s", range = 1e-6..=1.0, maps_to = internal_step)]
     pub internal_step: f64,
     // parameters: wheel
     /// Reaction wheel inertia (4.8.3); the motor rotor inertia is added
-    #[var(parameter, unit = "kg.m2", range = 1e-6..=1e6, start = w.wheel_inertia)]
+    #[var(parameter, unit = "kg.m2", range = 1e-6..=1e6, maps_to = wheel.wheel_inertia)]
     pub wheel_inertia: f64,
     /// Wheel motor supply: voltage clipped to +-this (Fig 4.35)
-    #[var(parameter, ty = Voltage, range = 1.0..=1e4, start = w.supply_voltage)]
+    #[var(parameter, ty = Voltage, range = 1.0..=1e4, maps_to = [wheel.supply_voltage, wheel.motor.rated_voltage])]
     pub wheel_supply_voltage: f64,
     /// Wheel motor peak torque; the drive limits the current to this / K_m (Table 4.6, 4.8.4)
-    #[var(parameter, ty = Torque, range = 1e-3..=1e6, start = w.peak_torque)]
+    #[var(parameter, ty = Torque, range = 1e-3..=1e6, maps_to = wheel.peak_torque)]
     pub wheel_peak_torque: f64,
     /// Wheel speed at which it counts as saturated and is unloaded (150 rpm, 4.8.3-4.8.4)
-    #[var(parameter, unit = "rad/s", range = 1e-3..=1e4, start = w.max_speed)]
+    #[var(parameter, unit = "rad/s", range = 1e-3..=1e4, maps_to = wheel.max_speed)]
     pub wheel_max_speed: f64,
     /// Speed below which an unloading wheel counts as stopped and restarts (4.8.4)
-    #[var(parameter, unit = "rad/s", range = 0.0..=1e4, start = w.stop_speed)]
+    #[var(parameter, unit = "rad/s", range = 0.0..=1e4, maps_to = wheel.stop_speed)]
     pub wheel_stop_speed: f64,
     /// Wheel motor armature resistance R (Table 4.6)
-    #[var(parameter, unit = "Ohm", range = 1e-6..=1e3, start = w.motor.resistance)]
+    #[var(parameter, unit = "Ohm", range = 1e-6..=1e3, maps_to = wheel.motor.resistance)]
     pub wheel_motor_resistance: f64,
     /// Wheel motor armature inductance L (Table 4.6)
-    #[var(parameter, unit = "H", range = 1e-9..=10.0, start = w.motor.inductance)]
+    #[var(parameter, unit = "H", range = 1e-9..=10.0, maps_to = wheel.motor.inductance)]
     pub wheel_motor_inductance: f64,
     /// Wheel motor torque constant K_m (Table 4.6)
-    #[var(parameter, unit = "N.m/A", range = 1e-6..=1e3, start = w.motor.torque_constant)]
+    #[var(parameter, unit = "N.m/A", range = 1e-6..=1e3, maps_to = wheel.motor.torque_constant)]
     pub wheel_motor_torque_constant: f64,
     /// Wheel motor back-emf constant (= K_m in SI)
-    #[var(parameter, unit = "V.s/rad", range = 1e-6..=1e3, start = w.motor.emf_constant)]
+    #[var(parameter, unit = "V.s/rad", range = 1e-6..=1e3, maps_to = wheel.motor.emf_constant)]
     pub wheel_motor_emf_constant: f64,
     /// Wheel motor rotor inertia (Table 4.6)
-    #[var(parameter, unit = "kg.m2", range = 0.0..=1e3, start = w.motor.inertia)]
+    #[var(parameter, unit = "kg.m2", range = 0.0..=1e3, maps_to = wheel.motor.inertia)]
     pub wheel_motor_inertia: f64,
     /// Wheel motor viscous friction b (Table 4.6)
-    #[var(parameter, unit = "N.m.s/rad", range = 0.0..=1e3, start = w.motor.damping)]
+    #[var(parameter, unit = "N.m.s/rad", range = 0.0..=1e3, maps_to = wheel.motor.damping)]
     pub wheel_motor_damping: f64,
     // parameters: fans
     /// Fan motor armature resistance R (Table 4.5)
-    #[var(parameter, unit = "Ohm", range = 1e-6..=1e3, start = f.motor.resistance)]
+    #[var(parameter, unit = "Ohm", range = 1e-6..=1e3, maps_to = fan.motor.resistance)]
     pub fan_motor_resistance: f64,
     /// Fan motor armature inductance L (Table 4.5)
-    #[var(parameter, unit = "H", range = 1e-9..=10.0, start = f.motor.inductance)]
+    #[var(parameter, unit = "H", range = 1e-9..=10.0, maps_to = fan.motor.inductance)]
     pub fan_motor_inductance: f64,
     /// Fan motor torque constant K_m (Table 4.5)
-    #[var(parameter, unit = "N.m/A", range = 1e-6..=1e3, start = f.motor.torque_constant)]
+    #[var(parameter, unit = "N.m/A", range = 1e-6..=1e3, maps_to = fan.motor.torque_constant)]
     pub fan_motor_torque_constant: f64,
     /// Fan motor back-emf constant (= K_m in SI)
-    #[var(parameter, unit = "V.s/rad", range = 1e-6..=1e3, start = f.motor.emf_constant)]
+    #[var(parameter, unit = "V.s/rad", range = 1e-6..=1e3, maps_to = fan.motor.emf_constant)]
     pub fan_motor_emf_constant: f64,
     /// Fan motor rotor inertia (Table 4.5)
-    #[var(parameter, unit = "kg.m2", range = 1e-9..=1e3, start = f.motor.inertia)]
+    #[var(parameter, unit = "kg.m2", range = 1e-9..=1e3, maps_to = fan.motor.inertia)]
     pub fan_motor_inertia: f64,
     /// Fan motor loss factor b (Table 4.5)
-    #[var(parameter, unit = "N.m.s/rad", range = 0.0..=1e3, start = f.motor.damping)]
+    #[var(parameter, unit = "N.m.s/rad", range = 0.0..=1e3, maps_to = fan.motor.damping)]
     pub fan_motor_damping: f64,
     /// Propeller load as extra loss on the motor shaft: b + this = 184.5 N m / 1600 rpm (4.8.2.2)
-    #[var(parameter, unit = "N.m.s/rad", range = 0.0..=1e3, start = f.load_damping)]
+    #[var(parameter, unit = "N.m.s/rad", range = 0.0..=1e3, maps_to = fan.load_damping)]
     pub fan_load_damping: f64,
     /// Propeller inertia reflected to the motor shaft (not given by the thesis: 0)
-    #[var(parameter, unit = "kg.m2", range = 0.0..=1e4, start = f.load_inertia)]
+    #[var(parameter, unit = "kg.m2", range = 0.0..=1e4, maps_to = fan.load_inertia)]
     pub fan_load_inertia: f64,
     /// Gear ratio motor:propeller (83:10, 4.8.2.2)
-    #[var(parameter, unit = "1", range = 1e-3..=1e3, start = f.gear_ratio)]
+    #[var(parameter, unit = "1", range = 1e-3..=1e3, maps_to = fan.gear_ratio)]
     pub fan_gear_ratio: f64,
     /// Fan motor supply: PID output clipped to [0, this] (forward rotation only; Table 4.5)
-    #[var(parameter, ty = Voltage, range = 1.0..=1e4, start = f.supply_voltage)]
+    #[var(parameter, ty = Voltage, range = 1.0..=1e4, maps_to = [fan.supply_voltage, fan.motor.rated_voltage])]
     pub fan_supply_voltage: f64,
     /// Fan drive armature current limit; 0 = none (the thesis gives none)
-    #[var(parameter, ty = Current, range = 0.0..=1e5, start = f.current_limit)]
+    #[var(parameter, ty = Current, range = 0.0..=1e5, maps_to = fan.current_limit)]
     pub fan_current_limit: f64,
     /// Lowest running propeller speed, 60 % of the maximum (120 rpm, 4.8.2.2)
-    #[var(parameter, unit = "rad/s", range = 0.0..=1e3, start = f.min_speed)]
+    #[var(parameter, unit = "rad/s", range = 0.0..=1e3, maps_to = fan.min_speed)]
     pub fan_min_speed: f64,
     /// Highest propeller speed set-point (200 rpm, 4.8.2.1)
-    #[var(parameter, unit = "rad/s", range = 1e-3..=1e3, start = f.max_speed)]
+    #[var(parameter, unit = "rad/s", range = 1e-3..=1e3, maps_to = fan.max_speed)]
     pub fan_max_speed: f64,
     /// Moment arm of each fan's thrust about the tether axis (32.5 m)
-    #[var(parameter, unit = "m", range = 1e-3..=1e3, start = f.moment_arm)]
+    #[var(parameter, unit = "m", range = 1e-3..=1e3, maps_to = fan.moment_arm)]
     pub fan_moment_arm: f64,
     /// Propeller radius r (3.45 m, 4.8.2.1)
-    #[var(parameter, unit = "m", range = 1e-3..=100.0, start = f.propeller.radius)]
+    #[var(parameter, unit = "m", range = 1e-3..=100.0, maps_to = fan.propeller.radius)]
     pub propeller_radius: f64,
     /// Air density in the thrust law of eq 4.49 (0.674, the thesis' value at altitude)
-    #[var(parameter, unit = "kg/m3", range = 1e-6..=2.0, start = f.propeller.air_density)]
+    #[var(parameter, unit = "kg/m3", range = 1e-6..=2.0, maps_to = fan.propeller.air_density)]
     pub air_density: f64,
     /// c1 of eq 4.48, C_T = c1 - c0/omega (0.322)
-    #[var(parameter, unit = "1", range = 1e-6..=10.0, start = f.propeller.ct_constant)]
+    #[var(parameter, unit = "1", range = 1e-6..=10.0, maps_to = fan.propeller.ct_constant)]
     pub thrust_coefficient_constant: f64,
     /// c0 of eq 4.48, C_T = c1 - c0/omega (4.020 rad/s)
-    #[var(parameter, unit = "rad/s", range = 0.0..=1e3, start = f.propeller.ct_inverse_speed)]
+    #[var(parameter, unit = "rad/s", range = 0.0..=1e3, maps_to = fan.propeller.ct_inverse_speed)]
     pub thrust_coefficient_speed: f64,
     /// Fan speed PID proportional gain on the motor-shaft speed error (Fig 4.33)
-    #[var(parameter, unit = "V.s/rad", range = 0.0..=1e4, start = f.pid.kp)]
+    #[var(parameter, unit = "V.s/rad", range = 0.0..=1e4, maps_to = fan.pid.kp)]
     pub fan_kp: f64,
     /// Fan speed PID integral gain
-    #[var(parameter, unit = "V/rad", range = 0.0..=1e6, start = f.pid.ki)]
+    #[var(parameter, unit = "V/rad", range = 0.0..=1e6, maps_to = fan.pid.ki)]
     pub fan_ki: f64,
     /// Fan speed PID derivative gain (on the measured speed, filtered)
-    #[var(parameter, unit = "V.s2/rad", range = 0.0..=1e3, start = f.pid.kd)]
+    #[var(parameter, unit = "V.s2/rad", range = 0.0..=1e3, maps_to = fan.pid.kd)]
     pub fan_kd: f64,
     /// Time constant of the PID derivative filter
-    #[var(parameter, unit = "s", range = 0.0..=10.0, start = f.pid.derivative_filter)]
+    #[var(parameter, unit = "s", range = 0.0..=10.0, maps_to = fan.pid.derivative_filter)]
     pub fan_derivative_filter: f64,
     // parameters: allocation
     /// Demand below which the wheel alone acts (110 N m, Fig 4.36)
-    #[var(parameter, ty = Torque, range = 0.0..=1e6, start = a.wheel_only_below)]
+    #[var(parameter, ty = Torque, range = 0.0..=1e6, maps_to = allocation.wheel_only_below)]
     pub wheel_only_below: f64,
     /// Demand above which the fans alone act (220 N m, Fig 4.36)
-    #[var(parameter, ty = Torque, range = 0.0..=1e6, start = a.fans_only_above)]
+    #[var(parameter, ty = Torque, range = 0.0..=1e6, maps_to = allocation.fans_only_above)]
     pub fans_only_above: f64,
     // inputs
     /// Azimuth torque the controller asks for, positive in +theta_a
@@ -275,68 +272,13 @@ mod drive_state {
 }
 
 impl AzimuthDrive {
-    /// The physics parameters from the FMU parameters.
+    /// The physics parameters from the FMU parameters: the `maps_to` fields copied by the derive
+    /// ([`AzimuthDrive::write_params`]), the mode converted here.
     pub fn params(&self) -> Result<AzimuthDriveParams, String> {
-        let mode = match fmi_export::mode("mode", self.mode)? {
+        let mut p = self.mapped_params();
+        p.mode = match fmi_export::mode("mode", self.mode)? {
             DriveMode::PureTorque => AzimuthMode::PureTorque,
             DriveMode::FansAndWheel => AzimuthMode::FansAndWheel,
-        };
-        let p = AzimuthDriveParams {
-            mode,
-            inertia: self.inertia,
-            damping: self.damping,
-            internal_step: self.internal_step,
-            wheel: WheelParams {
-                motor: DcMotor {
-                    resistance: self.wheel_motor_resistance,
-                    inductance: self.wheel_motor_inductance,
-                    torque_constant: self.wheel_motor_torque_constant,
-                    emf_constant: self.wheel_motor_emf_constant,
-                    inertia: self.wheel_motor_inertia,
-                    damping: self.wheel_motor_damping,
-                    rated_voltage: self.wheel_supply_voltage,
-                },
-                wheel_inertia: self.wheel_inertia,
-                supply_voltage: self.wheel_supply_voltage,
-                peak_torque: self.wheel_peak_torque,
-                max_speed: self.wheel_max_speed,
-                stop_speed: self.wheel_stop_speed,
-            },
-            fan: FanParams {
-                motor: DcMotor {
-                    resistance: self.fan_motor_resistance,
-                    inductance: self.fan_motor_inductance,
-                    torque_constant: self.fan_motor_torque_constant,
-                    emf_constant: self.fan_motor_emf_constant,
-                    inertia: self.fan_motor_inertia,
-                    damping: self.fan_motor_damping,
-                    rated_voltage: self.fan_supply_voltage,
-                },
-                load_damping: self.fan_load_damping,
-                load_inertia: self.fan_load_inertia,
-                gear_ratio: self.fan_gear_ratio,
-                propeller: Propeller {
-                    radius: self.propeller_radius,
-                    air_density: self.air_density,
-                    ct_constant: self.thrust_coefficient_constant,
-                    ct_inverse_speed: self.thrust_coefficient_speed,
-                },
-                moment_arm: self.fan_moment_arm,
-                supply_voltage: self.fan_supply_voltage,
-                current_limit: self.fan_current_limit,
-                min_speed: self.fan_min_speed,
-                max_speed: self.fan_max_speed,
-                pid: PidGains {
-                    kp: self.fan_kp,
-                    ki: self.fan_ki,
-                    kd: self.fan_kd,
-                    derivative_filter: self.fan_derivative_filter,
-                },
-            },
-            allocation: AllocationParams {
-                wheel_only_below: self.wheel_only_below,
-                fans_only_above: self.fans_only_above,
-            },
         };
         p.validate()?;
         Ok(p)

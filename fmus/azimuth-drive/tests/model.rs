@@ -108,3 +108,32 @@ fn save_restore_reproduces_bit_for_bit() {
     assert_eq!(c.azimuth.to_bits(), a.azimuth.to_bits());
     assert_eq!(c.energy.to_bits(), a.energy.to_bits());
 }
+
+/// The generated adapter (`maps_to`): the default variables give the physics defaults, and every
+/// Real parameter reaches its own place in `AzimuthDriveParams` (a perturbed parameter changes
+/// the physics parameters, and no two parameters land in the same place).
+#[test]
+fn every_real_parameter_maps_to_its_own_physics_field() {
+    use fmi_export::model_description::Causality;
+    use fmi_export::model::Field;
+    let defaults = drives::AzimuthDriveParams::default();
+    assert_eq!(Model::default().params().unwrap(), defaults);
+    let mut seen: Vec<(String, drives::AzimuthDriveParams)> = Vec::new();
+    for v in Model::variables() {
+        let Field::Real(get) = v.field else { continue };
+        // the initial state is no physics parameter
+        if v.meta.causality != Causality::Parameter || v.meta.name.starts_with("initial_") {
+            continue;
+        }
+        let mut m = Model::default();
+        let x = get(&mut m);
+        *x = *x * 1.5 + 0.25;
+        let p = m.mapped_params();
+        assert_ne!(p, defaults, "{} reaches no physics field", v.meta.name);
+        for (other, q) in &seen {
+            assert_ne!(&p, q, "{} and {other} set the same physics field", v.meta.name);
+        }
+        seen.push((v.meta.name.clone(), p));
+    }
+    assert_eq!(seen.len(), 38, "the 38 mapped parameters");
+}

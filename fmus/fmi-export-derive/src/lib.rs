@@ -118,6 +118,8 @@ struct FmuAttr {
     vr_module: Option<Ident>,
     /// Named lists of fields usable in `depends_on`.
     dependency_sets: Vec<(Ident, Vec<Ident>)>,
+    /// `params = T`: the physics parameter struct that `maps_to` fields are spelled against.
+    params: Option<Type>,
 }
 
 fn parse_ident_list(input: ParseStream) -> Result<Vec<Ident>> {
@@ -136,6 +138,7 @@ fn parse_fmu_attr(attrs: &[Attribute]) -> Result<FmuAttr> {
                 "identifier" => out.identifier = Some(meta.value()?.parse()?),
                 "description" => out.description = Some(meta.value()?.parse()?),
                 "vr_module" => out.vr_module = Some(meta.value()?.parse()?),
+                "params" => out.params = Some(meta.value()?.parse()?),
                 "default_experiment" => {
                     let mut exp: [Option<Expr>; 4] = Default::default();
                     meta.parse_nested_meta(|m| {
@@ -170,7 +173,7 @@ fn parse_fmu_attr(attrs: &[Attribute]) -> Result<FmuAttr> {
                 _ => {
                     return Err(meta.error(
                         "unknown `fmu` option; expected `identifier`, `description`, `default_experiment(..)`, \
-                         `start_bindings(..)`, `dependency_set(..)` or `vr_module`",
+                         `start_bindings(..)`, `dependency_set(..)`, `params` or `vr_module`",
                     ))
                 }
             }
@@ -232,6 +235,8 @@ struct VarAttr {
     name: Option<LitStr>,
     enumeration: Option<syn::Path>,
     component_descriptions: Option<Vec<LitStr>>,
+    /// `maps_to = a.b` or `maps_to = [a.b, c.d]`: fields of the `params` struct this variable sets.
+    maps_to: Vec<Expr>,
 }
 
 fn parse_var_attr(attrs: &[Attribute]) -> Result<Option<VarAttr>> {
@@ -309,6 +314,22 @@ fn parse_var_attr(attrs: &[Attribute]) -> Result<Option<VarAttr>> {
                 "vr" => out.vr = Some(meta.value()?.parse()?),
                 "name" => out.name = Some(meta.value()?.parse()?),
                 "enumeration" => out.enumeration = Some(meta.value()?.parse()?),
+                "maps_to" => {
+                    let e: Expr = meta.value()?.parse()?;
+                    let paths: Vec<Expr> = match e {
+                        Expr::Array(a) => a.elems.into_iter().collect(),
+                        e => vec![e],
+                    };
+                    for p in &paths {
+                        if !is_field_path(p) {
+                            return Err(Error::new(p.span(), "`maps_to` takes a field path such as `wheel.motor.resistance`"));
+                        }
+                    }
+                    if paths.is_empty() {
+                        return Err(meta.error("`maps_to` needs at least one field path"));
+                    }
+                    out.maps_to = paths;
+                }
                 "components" => {
                     let v = meta.value()?;
                     let content;
@@ -320,7 +341,7 @@ fn parse_var_attr(attrs: &[Attribute]) -> Result<Option<VarAttr>> {
                     return Err(meta.error(
                         "unknown `var` option; expected a causality (`parameter`, `tunable`, `input`, `output`, \
                          `calculated_parameter`, `local`, `constant`), `skip`, `discrete`, `initial`, `unit`, `ty`, \
-                         `range`, `min`, `max`, `start`, `default`, `depends_on`, `vr`, `name`, `enumeration` or `components`",
+                         `range`, `min`, `max`, `start`, `default`, `depends_on`, `vr`, `name`, `enumeration`, `components` or `maps_to`",
                     ))
                 }
             }
@@ -329,6 +350,18 @@ fn parse_var_attr(attrs: &[Attribute]) -> Result<Option<VarAttr>> {
     }
     Ok(found)
 }
+
+/// `a`, `a.b`, `a.b.c`, …: a path of named fields.
+fn is_field_path(e: &Expr) -> bool {
+    match e {
+        Expr::Path(p) => p.qself.is_none() && p.path.get_ident().is_some(),
+        Expr::Field(f) => matches!(f.member, syn::Member::Named(_)) && is_field_path(&f.base),
+        _ => false,
+    }
+}
+
+/// The binding that holds `T::default()` for the `start` of `maps_to` fields.
+const PARAMS_BINDING: &str = "__fmu_params";
 
 fn doc_comment(attrs: &[Attribute]) -> String {
     let mut lines = Vec::new();
@@ -489,10 +522,26 @@ fn expand(input: DeriveInput) -> Result<TokenStream2> {
                 ));
             }
         }
-        let init = match (&attr.start, &attr.enumeration) {
-            (Some(e), Some(_)) => quote! { ::core::convert::Into::<i32>::into(#e) },
-            (Some(e), None) => quote! { #e },
-            (None, _) => quote! { ::core::default::Default::default() },
+        if let Some(first) = attr.maps_to.first() {
+            if fmu.params.is_none() {
+                return Err(Error::new(first.span(), "`maps_to` needs `#[fmu(params = TheParamsStruct)]`"));
+            }
+            if attr.start.is_some() {
+                return Err(Error::new(
+                    first.span(),
+                    "a `maps_to` variable takes its start from the params' default: drop `start`",
+                ));
+            }
+            if attr.enumeration.is_some() || !matches!(kind, FieldKind::Scalar(_)) {
+                return Err(Error::new(first.span(), "`maps_to` is for scalar variables without `enumeration`"));
+            }
+        }
+        let params_binding = format_ident!("{}", PARAMS_BINDING);
+        let init = match (&attr.start, &attr.enumeration, attr.maps_to.first()) {
+            (Some(e), Some(_), _) => quote! { ::core::convert::Into::<i32>::into(#e) },
+            (Some(e), None, _) => quote! { #e },
+            (None, _, Some(path)) => quote! { #params_binding.#path },
+            (None, _, None) => quote! { ::core::default::Default::default() },
         };
         default_inits.push(quote! { #ident: #init });
 
@@ -779,7 +828,12 @@ fn expand(input: DeriveInput) -> Result<TokenStream2> {
     }
     let module_doc = format!("Value references of the variables of `{identifier}`.");
 
+    let params_binding = format_ident!("{}", PARAMS_BINDING);
+    let params_default = fmu.params.as_ref().map(|t| {
+        quote! { let #params_binding: #t = ::core::default::Default::default(); }
+    });
     let bindings = fmu.bindings.iter().map(|(id, e)| quote! { let #id = #e; });
+    let params_adapter = params_adapter(name, fmu.params.as_ref(), &var_fields);
 
     Ok(quote! {
         impl ::fmi_export::FmuVariables for #name {
@@ -795,11 +849,15 @@ fn expand(input: DeriveInput) -> Result<TokenStream2> {
 
         impl ::core::default::Default for #name {
             #[allow(clippy::redundant_field_names)]
+            #[allow(unused_variables)]
             fn default() -> Self {
+                #params_default
                 #(#bindings)*
                 #name { #(#default_inits),* }
             }
         }
+
+        #params_adapter
 
         #[doc = #module_doc]
         #[allow(dead_code)]
@@ -807,4 +865,42 @@ fn expand(input: DeriveInput) -> Result<TokenStream2> {
             #(#consts)*
         }
     })
+}
+
+/// `impl Model { fn write_params(&self, &mut T); fn mapped_params(&self) -> T }` for
+/// `#[fmu(params = T)]`: every `maps_to` field copied into its place(s) in `T`, so that each such
+/// parameter is spelled once, on its field.
+fn params_adapter(name: &Ident, params: Option<&Type>, fields: &[VarField]) -> TokenStream2 {
+    let Some(t) = params else {
+        return quote! {};
+    };
+    let mut writes = Vec::new();
+    for f in fields {
+        let ident = &f.ident;
+        for path in &f.attr.maps_to {
+            writes.push(quote! { params.#path = self.#ident; });
+        }
+    }
+    let doc_write = format!(
+        "Copies every parameter declared `maps_to` into its field(s) of [`{}`].",
+        quote! { #t }.to_string().replace(' ', "")
+    );
+    let doc_mapped = format!(
+        "[`{}`] with the `maps_to` parameters taken from the variables, the rest from its `Default`.",
+        quote! { #t }.to_string().replace(' ', "")
+    );
+    quote! {
+        impl #name {
+            #[doc = #doc_write]
+            pub fn write_params(&self, params: &mut #t) {
+                #(#writes)*
+            }
+            #[doc = #doc_mapped]
+            pub fn mapped_params(&self) -> #t {
+                let mut params: #t = ::core::default::Default::default();
+                self.write_params(&mut params);
+                params
+            }
+        }
+    }
 }
