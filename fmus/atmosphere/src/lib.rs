@@ -19,7 +19,7 @@ use atmosphere::air::{SeasonalAirTemperature, TemperatureStatistic};
 use atmosphere::ground::GroundTemperatureModel;
 use atmosphere::wind::Gust;
 use atmosphere::{
-    AerosolType, AirModel, ClearSkyParams, Environment, EnvironmentConfig, EnvironmentOutputs, Site, SunAlgorithm,
+    AerosolType, AirModel, ClearSkyParams, Environment, EnvironmentConfig, EnvironmentOutputs, SunAlgorithm,
     UtcDateTime, WindModel, PSA_2020,
 };
 use fmi_export::{mode, FmuModel, FmuVariables, Log, ModelError};
@@ -33,19 +33,20 @@ use serde::{Deserialize, Serialize};
     identifier = "Atmosphere",
     description = "Environment of the solar aerostat (Greenhalgh 2017 2.5, 2.6, 5.2.4.7): Sun position (NREL SPA default, PSA selectable), clear-sky spectral irradiance at altitude, air, wind, ground and sky temperatures",
     default_experiment(start = 0.0, stop = 86400.0, step = 60.0),
+    params = EnvironmentConfig,
     start_bindings(c = EnvironmentConfig::default(), cs = ClearSkyParams::default(), g = GroundTemperatureModel::default(), gust = Gust::default(), seasonal = SeasonalAirTemperature::default()),
     dependency_set(GUST = [gust_speed]),
 )]
 pub struct Atmosphere {
     // ---- parameters: site and time
     /// Geodetic latitude of the site, degrees North
-    #[var(parameter, unit = "deg", range = -90.0..=90.0, start = c.site.latitude_deg)]
+    #[var(parameter, unit = "deg", range = -90.0..=90.0, maps_to = site.latitude_deg)]
     pub latitude_deg: f64,
     /// Longitude of the site, degrees East
-    #[var(parameter, unit = "deg", range = -180.0..=180.0, start = c.site.longitude_deg)]
+    #[var(parameter, unit = "deg", range = -180.0..=180.0, maps_to = site.longitude_deg)]
     pub longitude_deg: f64,
     /// Aerostat altitude above sea level (ISA troposphere, eq 2.65, valid to 11 km)
-    #[var(parameter, unit = "m", range = 0.0..=11000.0, start = c.site.altitude_m)]
+    #[var(parameter, unit = "m", range = 0.0..=11000.0, maps_to = site.altitude_m)]
     pub altitude: f64,
     /// UTC year of FMU time 0 (the PSA 2020 coefficients of sun_algorithm 0 and 2 are fitted for 2020-2050)
     #[var(parameter, range = 1950..=2100, start = 2026)]
@@ -73,16 +74,16 @@ pub struct Atmosphere {
     #[var(parameter, unit = "s", range = -100.0..=300.0, start = atmosphere::spa::DEFAULT_DELTA_T_S)]
     pub delta_t: f64,
     /// Add Saemundsson refraction to the reported sun_elevation and sun vector, and refract the slant path (first-order ray bending through the ISA; the Sun then stays visible ~0.9 deg longer below the 6 km horizon)
-    #[var(parameter, start = c.apply_refraction)]
+    #[var(parameter, maps_to = [apply_refraction, clear_sky.refraction])]
     pub refraction: bool,
     /// Broadband ground albedo (4.10.1.3) for the reflected irradiance I_R
-    #[var(parameter, unit = "1", range = 0.0..=1.0, start = cs.ground_albedo)]
+    #[var(parameter, unit = "1", range = 0.0..=1.0, maps_to = clear_sky.ground_albedo)]
     pub albedo: f64,
     /// Mean extraterrestrial irradiance I_ave at 1 AU (2.5.2) to which the ASTM G173 spectrum is scaled
-    #[var(parameter, ty = Irradiance, range = 1300.0..=1400.0, start = cs.solar_constant)]
+    #[var(parameter, ty = Irradiance, range = 1300.0..=1400.0, maps_to = clear_sky.solar_constant)]
     pub solar_constant: f64,
     /// Ground altitude above sea level (bottom of the atmospheric column)
-    #[var(parameter, unit = "m", range = 0.0..=5000.0, start = cs.ground_altitude_m)]
+    #[var(parameter, unit = "m", range = 0.0..=5000.0, maps_to = clear_sky.ground_altitude_m)]
     pub ground_altitude: f64,
     /// Precipitable water above the ground (0.014164 m = 1.4164 cm, U.S. Standard Atmosphere); scale height 2 km
     #[var(parameter, unit = "m", range = 0.0..=0.1, start = cs.precipitable_water_cm * 1e-2)]
@@ -107,7 +108,7 @@ pub struct Atmosphere {
     #[var(parameter, ty = Pressure, range = 1000.0..=110000.0, start = atmosphere::air::isa_pressure(6000.0))]
     pub fixed_air_pressure: f64,
     /// Relative humidity at the aerostat as a FRACTION (default 0.4077 = 40.77 %, 2.6.2); also selects the Table 2.5 Angstrom exponents
-    #[var(parameter, unit = "1", range = 0.0..=1.0, start = c.relative_humidity)]
+    #[var(parameter, unit = "1", range = 0.0..=1.0, maps_to = relative_humidity)]
     pub site_relative_humidity: f64,
     // ---- parameters: wind
     /// Wind speed: 0 mean profile speed at the altitude (2.6.3), 1 fixed_wind_speed, 2 Weibull samples (seed wind_seed)
@@ -160,10 +161,10 @@ pub struct Atmosphere {
     #[var(parameter, ty = Temperature, range = 200.0..=350.0, start = g.mean_k)]
     pub ground_temperature_fixed: f64,
     /// Ground infrared emissivity (eq 5.20)
-    #[var(parameter, unit = "1", range = 0.0..=1.0, start = c.ground_emissivity)]
+    #[var(parameter, unit = "1", range = 0.0..=1.0, maps_to = ground_emissivity)]
     pub ground_emissivity: f64,
     /// Clamp the IR transmittance of eq 5.21 to [0, 1] (false: thesis-faithful, exceeds 1 above ~0.4 p0)
-    #[var(parameter, start = c.clamp_ir_transmittance)]
+    #[var(parameter, maps_to = clamp_ir_transmittance)]
     pub clamp_ir_transmittance: bool,
     // ---- inputs
     /// External gust speed added to the wind speed along the wind direction
@@ -282,9 +283,7 @@ impl Atmosphere {
     /// The library configuration described by the parameters.
     #[allow(clippy::field_reassign_with_default)]
     pub fn config(&self) -> Result<EnvironmentConfig, String> {
-        let mut c = EnvironmentConfig::default();
-        c.site = Site { latitude_deg: self.latitude_deg, longitude_deg: self.longitude_deg, altitude_m: self.altitude };
-        c.apply_refraction = self.refraction;
+        let mut c = self.mapped_params();
         c.sun_algorithm = match mode("sun_algorithm", self.sun_algorithm)? {
             modes::SunAlgorithm::Psa => SunAlgorithm::Psa(PSA_2020),
             modes::SunAlgorithm::Spa => SunAlgorithm::Spa { delta_t_s: self.delta_t },
@@ -297,9 +296,6 @@ impl Atmosphere {
             modes::AerosolType::Tropospheric => AerosolType::Tropospheric,
         };
         c.clear_sky = ClearSkyParams {
-            solar_constant: self.solar_constant,
-            ground_albedo: self.albedo,
-            ground_altitude_m: self.ground_altitude,
             precipitable_water_cm: self.precipitable_water * 1e2,
             ozone_atm_cm: self.ozone_column * 1e2,
             aerosol,
@@ -309,9 +305,7 @@ impl Atmosphere {
                 modes::AirmassModel::Eq242 => atmosphere::AirmassModel::Eq242,
                 modes::AirmassModel::SlantPath => atmosphere::AirmassModel::SlantPath,
             },
-            // With `refraction`, the slant path is refracted too (first-order ray bending).
-            refraction: self.refraction,
-            ..ClearSkyParams::default()
+            ..c.clear_sky
         };
         if self.ground_altitude > self.altitude {
             return Err(format!(
@@ -333,7 +327,6 @@ impl Atmosphere {
                 AirModel::Fixed { temperature_k: self.fixed_air_temperature, pressure_pa: self.fixed_air_pressure }
             }
         };
-        c.relative_humidity = self.site_relative_humidity;
         c.wind = match mode("wind_model", self.wind_model)? {
             modes::WindModel::Mean => WindModel::Mean,
             modes::WindModel::Fixed => WindModel::Fixed(self.fixed_wind_speed),
@@ -365,8 +358,6 @@ impl Atmosphere {
             }
             modes::GroundModel::Constant => GroundTemperatureModel::constant(self.ground_temperature_fixed),
         };
-        c.ground_emissivity = self.ground_emissivity;
-        c.clamp_ir_transmittance = self.clamp_ir_transmittance;
         Ok(c)
     }
 

@@ -19,7 +19,7 @@ use serde::{Deserialize, Serialize};
     identifier = "Controller",
     description = "Pointing controller of the solar aerostat: elevation law (4.7.3), pointing geometry (4.4) and azimuth LQR law (4.8.1) of Greenhalgh (2017)",
     default_experiment(start = 0.0, stop = 10.0, step = 0.01),
-    start_bindings(law = ElevationLaw::default()),
+    params = ElevationLaw,
     dependency_set(ALL_INPUTS = [elevation_demand, elevation_measured, sun_azimuth, sun_elevation, tether_vector_x, tether_vector_y, tether_vector_z, azimuth_measured, azimuth_demand_input]),
     dependency_set(TORQUE_INPUTS = [elevation_demand, elevation_measured, sun_azimuth, sun_elevation, tether_vector_x, tether_vector_y, tether_vector_z, azimuth_measured, azimuth_rate_measured, azimuth_demand_input]),
     dependency_set(VIEW_INPUTS = [elevation_measured, sun_azimuth, sun_elevation, tether_vector_x, tether_vector_y, tether_vector_z, azimuth_measured]),
@@ -29,10 +29,10 @@ use serde::{Deserialize, Serialize};
 pub struct Controller {
     // parameters
     /// Gain K on the elevation angle error (Fig 4.16: 1630)
-    #[var(tunable, unit = "V/rad", range = 0.0..=1e6, start = law.gain)]
+    #[var(tunable, unit = "V/rad", range = 0.0..=1e6, maps_to = gain)]
     pub elevation_gain: f64,
     /// Saturation of the elevation voltage command (4.7.3: 48 V)
-    #[var(tunable, ty = Voltage, range = 0.0..=1000.0, start = law.voltage_limit)]
+    #[var(tunable, ty = Voltage, range = 0.0..=1000.0, maps_to = voltage_limit)]
     pub elevation_voltage_limit: f64,
     // inputs
     /// Demanded elevation angle theta_e
@@ -294,7 +294,7 @@ impl Controller {
 
         // Elevation law (4.7.3). In manual mode exactly as the first version; in Sun tracking the
         // error is wrapped to (−π, π] (the elevation axis turns through 360°, 2.3).
-        let law = ElevationLaw { gain: self.elevation_gain, voltage_limit: self.elevation_voltage_limit };
+        let law = self.mapped_params();
         self.elevation_error =
             if tracking { wrap_pi(el_demand - self.elevation_measured) } else { el_demand - self.elevation_measured };
         self.elevation_error_deg = self.elevation_error.to_degrees();

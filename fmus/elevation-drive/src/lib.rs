@@ -3,7 +3,7 @@
 //! integrated exactly between communication points (zero-order hold on the inputs).
 #![allow(non_snake_case)]
 
-use drives::{DcMotor, ElevationDrive as Drive, ElevationDriveParams, ElevationState};
+use drives::{ElevationDrive as Drive, ElevationDriveParams, ElevationState};
 use fmi_export::{FmuModel, FmuVariables, Log, ModelError};
 use serde::{Deserialize, Serialize};
 
@@ -13,42 +13,42 @@ use serde::{Deserialize, Serialize};
     identifier = "ElevationDrive",
     description = "Elevation drive of the solar aerostat: two geared DC motors, eq 4.43 of Greenhalgh (2017), exact ZOH integration",
     default_experiment(start = 0.0, stop = 120.0, step = 0.01),
-    start_bindings(p = ElevationDriveParams::default(), m = p.motor),
+    params = ElevationDriveParams,
 )]
 pub struct ElevationDrive {
     // parameters
     /// Gear ratio K_G motor:load (4.7.1)
-    #[var(parameter, unit = "1", range = 1.0..=1e5, start = p.gear_ratio)]
+    #[var(parameter, unit = "1", range = 1.0..=1e5, maps_to = gear_ratio)]
     pub gear_ratio: f64,
     /// Number of motors on the elevation axis (eq 4.37)
-    #[var(parameter, unit = "1", range = 1.0..=8.0, start = p.motor_count)]
+    #[var(parameter, unit = "1", range = 1.0..=8.0, maps_to = motor_count)]
     pub motor_count: f64,
     /// Aerostat inertia about the elevation axis J_2 (eq 4.29)
-    #[var(parameter, unit = "kg.m2", range = 1.0..=1e10, start = p.load_inertia)]
+    #[var(parameter, unit = "kg.m2", range = 1.0..=1e10, maps_to = load_inertia)]
     pub load_inertia: f64,
     /// Viscous friction of the load b_2 (not given by the thesis)
-    #[var(parameter, unit = "N.m.s/rad", range = 0.0..=1e10, start = p.load_damping)]
+    #[var(parameter, unit = "N.m.s/rad", range = 0.0..=1e10, maps_to = load_damping)]
     pub load_damping: f64,
     /// Supply limit: applied voltage is clipped to +-this (4.7.3)
-    #[var(parameter, ty = Voltage, range = 1.0..=1000.0, start = p.supply_voltage)]
+    #[var(parameter, ty = Voltage, range = 1.0..=1000.0, maps_to = [supply_voltage, motor.rated_voltage])]
     pub supply_voltage: f64,
     /// Armature resistance R (Table 4.4)
-    #[var(parameter, unit = "Ohm", range = 1e-6..=1e3, start = m.resistance)]
+    #[var(parameter, unit = "Ohm", range = 1e-6..=1e3, maps_to = motor.resistance)]
     pub motor_resistance: f64,
     /// Armature inductance L (Table 4.4)
-    #[var(parameter, unit = "H", range = 1e-9..=10.0, start = m.inductance)]
+    #[var(parameter, unit = "H", range = 1e-9..=10.0, maps_to = motor.inductance)]
     pub motor_inductance: f64,
     /// Motor torque constant K_m (Table 4.4)
-    #[var(parameter, unit = "N.m/A", range = 1e-6..=1e3, start = m.torque_constant)]
+    #[var(parameter, unit = "N.m/A", range = 1e-6..=1e3, maps_to = motor.torque_constant)]
     pub motor_torque_constant: f64,
     /// Back-emf constant K_e (equal to K_m in SI, eq 4.33)
-    #[var(parameter, unit = "V.s/rad", range = 1e-6..=1e3, start = m.emf_constant)]
+    #[var(parameter, unit = "V.s/rad", range = 1e-6..=1e3, maps_to = motor.emf_constant)]
     pub motor_emf_constant: f64,
     /// Rotor inertia J_1 (Table 4.4)
-    #[var(parameter, unit = "kg.m2", range = 0.0..=1e3, start = m.inertia)]
+    #[var(parameter, unit = "kg.m2", range = 0.0..=1e3, maps_to = motor.inertia)]
     pub motor_inertia: f64,
     /// Rotor viscous friction b_1 (Table 4.4, calculated value)
-    #[var(parameter, unit = "N.m.s/rad", range = 0.0..=1e3, start = m.damping)]
+    #[var(parameter, unit = "N.m.s/rad", range = 0.0..=1e3, maps_to = motor.damping)]
     pub motor_damping: f64,
     /// Elevation angle at the start time
     #[var(parameter, ty = Angle, range = -10.0..=10.0)]
@@ -94,22 +94,7 @@ pub struct ElevationDrive {
 
 impl ElevationDrive {
     fn params(&self) -> ElevationDriveParams {
-        ElevationDriveParams {
-            motor: DcMotor {
-                resistance: self.motor_resistance,
-                inductance: self.motor_inductance,
-                torque_constant: self.motor_torque_constant,
-                emf_constant: self.motor_emf_constant,
-                inertia: self.motor_inertia,
-                damping: self.motor_damping,
-                rated_voltage: self.supply_voltage,
-            },
-            motor_count: self.motor_count,
-            gear_ratio: self.gear_ratio,
-            load_inertia: self.load_inertia,
-            load_damping: self.load_damping,
-            supply_voltage: self.supply_voltage,
-        }
+        self.mapped_params()
     }
 
     fn publish(&mut self) {

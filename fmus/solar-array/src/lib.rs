@@ -96,7 +96,7 @@ pub const QUADRATURE_REL_TOL: f64 = 1e-10;
     identifier = "SolarArray",
     description = "Solar array on the 32.5 m aerostat (Greenhalgh 2017 ch. 3, App. A, eq 5.42): spherical cap or stepped array, pointing error, direct, diffuse and ground-reflected power, cell temperature",
     default_experiment(start = 0.0, stop = 86400.0, step = 60.0),
-    start_bindings(c = ArrayConfig::cap()),
+    params = ArrayConfig,
     dependency_set(DIRECT = [direct_irradiance, pointing_error, sun_elevation, cell_temperature, sun_azimuth]),
     dependency_set(DIFFUSE = [diffuse_irradiance, reflected_irradiance, ground_angle, sun_elevation, cell_temperature]),
     dependency_set(TOTAL = [direct_irradiance, diffuse_irradiance, reflected_irradiance, pointing_error, ground_angle, sun_elevation, cell_temperature, sun_azimuth]),
@@ -107,10 +107,10 @@ pub struct SolarArray {
     #[var(parameter, enumeration = Configuration, start = Configuration::Cap)]
     pub configuration: i32,
     /// Aerostat (sphere) radius r (thesis 32.5 m)
-    #[var(parameter, unit = "m", range = 0.1..=1000.0, start = c.sphere_radius_m)]
+    #[var(parameter, unit = "m", range = 0.1..=1000.0, maps_to = sphere_radius_m)]
     pub sphere_radius: f64,
     /// Array half-angle a at the sphere centre, all configurations (thesis 60 deg)
-    #[var(parameter, ty = Angle, range = 1e-6..=FRAC_PI_2, start = c.cap_half_angle)]
+    #[var(parameter, ty = Angle, range = 1e-6..=FRAC_PI_2, maps_to = cap_half_angle)]
     pub cap_half_angle: f64,
     /// Central cap half-angle a_c of the stepped array, used only with configuration = 3 (must be < cap_half_angle)
     #[var(parameter, ty = Angle, range = 1e-6..=FRAC_PI_2, start = 15f64.to_radians())]
@@ -123,16 +123,16 @@ pub struct SolarArray {
     pub step_layout: i32,
     // ---- parameters: cells
     /// Bare solar-cell efficiency at reference_temperature (thesis 0.20)
-    #[var(parameter, unit = "1", range = 0.0..=1.0, start = c.cell_efficiency)]
+    #[var(parameter, unit = "1", range = 0.0..=1.0, maps_to = cell_efficiency)]
     pub cell_efficiency: f64,
     /// Cover-glass transmittance (thesis 0.76; module efficiency eta0 = 0.152)
-    #[var(parameter, unit = "1", range = 0.0..=1.0, start = c.cover_transmittance)]
+    #[var(parameter, unit = "1", range = 0.0..=1.0, maps_to = cover_transmittance)]
     pub cover_transmittance: f64,
     /// C_t of eq 5.42: eta = eta0 (1 - C_t (T - T0)) (thesis 1e-3 /K)
-    #[var(parameter, unit = "1/K", range = 0.0..=0.1, start = c.temperature_coefficient_per_k)]
+    #[var(parameter, unit = "1/K", range = 0.0..=0.1, maps_to = temperature_coefficient_per_k)]
     pub temperature_coefficient: f64,
     /// T0 of eq 5.42 (thesis 298.15 K)
-    #[var(parameter, ty = Temperature, range = 1.0..=1000.0, start = c.reference_temperature_k)]
+    #[var(parameter, ty = Temperature, range = 1.0..=1000.0, maps_to = reference_temperature_k)]
     pub reference_temperature: f64,
     // ---- parameters: models
     /// Diffuse/reflected light on curved surfaces: 0 eq A.17 as printed (thesis reproduction: cosine term only where elements face the ground), 1 exact isotropic view factors of eq 3.12 on every element (default)
@@ -287,18 +287,7 @@ impl SolarArray {
             CapMethodChoice::ClosedForm => CapMethod::ClosedForm,
             CapMethodChoice::AppendixQuadrature => CapMethod::AppendixQuadrature { rel_tol: QUADRATURE_REL_TOL },
         };
-        Ok(ArrayConfig {
-            kind,
-            sphere_radius_m: self.sphere_radius,
-            cap_half_angle: a,
-            cell_efficiency: self.cell_efficiency,
-            cover_transmittance: self.cover_transmittance,
-            temperature_coefficient_per_k: self.temperature_coefficient,
-            reference_temperature_k: self.reference_temperature,
-            step_layout,
-            diffuse_model,
-            cap_method,
-        })
+        Ok(ArrayConfig { kind, step_layout, diffuse_model, cap_method, ..self.mapped_params() })
     }
 
     /// Builds the geometry unless the one held was built from the same parameters.

@@ -42,7 +42,8 @@ pub const STEP_WORK: fmi_export::WorkBound = fmi_export::WorkBound::new(1.0e6, "
     identifier = "Tether",
     description = "Tether of the solar aerostat (Greenhalgh 2017 2.2.6, 2.3, 4.5): static shape (eqs 2.12-2.18) or 3-D lumped-mass dynamics, ISA air and shared mean-wind profile",
     default_experiment(start = 0.0, stop = 600.0, step = 0.1),
-    start_bindings(p = TetherParams::baseline(), i = TetherInputs::baseline()),
+    params = TetherParams,
+    start_bindings(i = TetherInputs::baseline()),
     dependency_set(INPUTS = [net_lift, wind_speed, wind_direction, gust_speed]),
 )]
 pub struct Tether {
@@ -54,40 +55,40 @@ pub struct Tether {
     #[var(parameter, range = 2..=1000, start = 50)]
     pub element_count: i32,
     /// Unstretched tether length (Table 2.1: 6000 m)
-    #[var(parameter, unit = "m", range = 1.0..=1e5, start = p.length_m)]
+    #[var(parameter, unit = "m", range = 1.0..=1e5, maps_to = length_m)]
     pub length: f64,
     /// Tether diameter, aerodynamic and equivalent solid (baseline 21.0 mm: Kevlar by eq 2.33 f_s=3 + 2 Al conductors by eq 2.25 at 10 kV)
-    #[var(parameter, unit = "m", range = 1e-4..=1.0, start = p.diameter_m)]
+    #[var(parameter, unit = "m", range = 1e-4..=1.0, maps_to = diameter_m)]
     pub diameter: f64,
     /// Young's modulus on the solid area pi d^2/4 (eq 2.14; baseline 104 GPa = Kevlar 112 GPa + Al 69 GPa, assumed)
-    #[var(parameter, unit = "Pa", range = 1e6..=1e13, start = p.youngs_modulus_pa)]
+    #[var(parameter, unit = "Pa", range = 1e6..=1e13, maps_to = youngs_modulus_pa)]
     pub youngs_modulus: f64,
     /// Mass per unit unstretched length (Table 2.1: 34.2 kN / (g 6000 m) = 0.581 kg/m)
-    #[var(parameter, unit = "kg/m", range = 1e-4..=100.0, start = p.linear_density_kg_m)]
+    #[var(parameter, unit = "kg/m", range = 1e-4..=100.0, maps_to = linear_density_kg_m)]
     pub linear_density: f64,
     /// Kelvin-Voigt retardation time eta of the axial force T = YA (eps + eta deps/dt), dynamic mode (assumed 2 ms)
-    #[var(parameter, unit = "s", range = 0.0..=10.0, start = p.axial_damping_s)]
+    #[var(parameter, unit = "s", range = 0.0..=10.0, maps_to = axial_damping_s)]
     pub axial_damping: f64,
     /// Tether cross-flow coefficient, 1.1 in C_L = 1.1 cos sin, C_D = 0.02 + 1.1 sin^3 (eq 2.17)
-    #[var(parameter, unit = "1", range = 0.0..=10.0, start = p.normal_drag_coeff)]
+    #[var(parameter, unit = "1", range = 0.0..=10.0, maps_to = normal_drag_coeff)]
     pub normal_drag_coefficient: f64,
     /// Tether skin-friction drag coefficient, 0.02 in C_D (eq 2.17)
-    #[var(parameter, unit = "1", range = 0.0..=1.0, start = p.friction_drag_coeff)]
+    #[var(parameter, unit = "1", range = 0.0..=1.0, maps_to = friction_drag_coeff)]
     pub friction_drag_coefficient: f64,
     /// Aerostat (sphere) radius; drag area pi r^2 (Table 2.1: 32.5 m, 3318 m2)
-    #[var(parameter, unit = "m", range = 0.1..=1000.0, start = p.aerostat_radius_m)]
+    #[var(parameter, unit = "m", range = 0.1..=1000.0, maps_to = aerostat_radius_m)]
     pub aerostat_radius: f64,
     /// Aerostat drag coefficient C_DB on pi r^2 (eq 2.12: 0.2)
-    #[var(parameter, unit = "1", range = 0.0..=10.0, start = p.aerostat_drag_coeff)]
+    #[var(parameter, unit = "1", range = 0.0..=10.0, maps_to = aerostat_drag_coeff)]
     pub aerostat_drag_coefficient: f64,
     /// Aerostat mass without tether, dynamic mode ((950 - 319.2) kN / g = 64.3 t)
-    #[var(parameter, unit = "kg", range = 1.0..=1e8, start = p.aerostat_mass_kg)]
+    #[var(parameter, unit = "kg", range = 1.0..=1e8, maps_to = aerostat_mass_kg)]
     pub aerostat_mass: f64,
     /// Aerostat added mass = C_a rho (4/3) pi r^3, dynamic mode (0.5, sphere)
-    #[var(parameter, unit = "1", range = 0.0..=10.0, start = p.aerostat_added_mass_coeff)]
+    #[var(parameter, unit = "1", range = 0.0..=10.0, maps_to = aerostat_added_mass_coeff)]
     pub added_mass_coefficient: f64,
     /// Altitude at which the wind_speed input is given (6000 m); the profile gives the shape
-    #[var(parameter, unit = "m", range = 1.0..=20000.0, start = p.wind_ref_altitude_m)]
+    #[var(parameter, unit = "m", range = 1.0..=20000.0, maps_to = wind_ref_altitude_m)]
     pub wind_reference_altitude: f64,
     /// Mean-wind shape: 0 shared atmosphere library (power law 0.3, as the Atmosphere FMU), 1 tether crate (power law 1/7), 2 uniform
     #[var(parameter, enumeration = air::WindProfileChoice, start = air::WindProfileChoice::SharedAtmosphere)]
@@ -203,23 +204,9 @@ pub enum TetherMode {
 }
 
 impl Tether {
-    /// Library parameters from the FMU parameters.
+    /// Library parameters from the FMU parameters (the `maps_to` fields; gravity stays g0).
     pub fn params(&self) -> TetherParams {
-        TetherParams {
-            length_m: self.length,
-            diameter_m: self.diameter,
-            youngs_modulus_pa: self.youngs_modulus,
-            linear_density_kg_m: self.linear_density,
-            axial_damping_s: self.axial_damping,
-            normal_drag_coeff: self.normal_drag_coefficient,
-            friction_drag_coeff: self.friction_drag_coefficient,
-            aerostat_radius_m: self.aerostat_radius,
-            aerostat_drag_coeff: self.aerostat_drag_coefficient,
-            aerostat_mass_kg: self.aerostat_mass,
-            aerostat_added_mass_coeff: self.added_mass_coefficient,
-            gravity_m_s2: tether::air::G0,
-            wind_ref_altitude_m: self.wind_reference_altitude,
-        }
+        self.mapped_params()
     }
 
     pub fn air(&self) -> Result<Air, String> {

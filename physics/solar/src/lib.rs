@@ -74,6 +74,13 @@ pub struct ArrayConfig {
     pub cap_method: CapMethod,
 }
 
+/// The default array: the spherical cap ([`ArrayConfig::cap`]).
+impl Default for ArrayConfig {
+    fn default() -> Self {
+        Self::cap()
+    }
+}
+
 impl ArrayConfig {
     fn base(kind: ArrayKind) -> Self {
         ArrayConfig {
