@@ -2,25 +2,10 @@
 //! tracking day = the solar-midsummer system (same Atmosphere and cap, perfect tracking).
 //! Needs the packaged FMUs (`cargo xtask package`; `$CARGO_TARGET_DIR/fmu` or `target/fmu`).
 use std::f64::consts::FRAC_PI_2;
-use std::path::PathBuf;
 
 use aerostat_master::{RunOptions, Simulation};
 use annual_energy::*;
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn fmu_dir() -> PathBuf {
-    let target = std::env::var("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|_| root().join("target"));
-    let dir = target.join("fmu");
-    assert!(
-        dir.join("Atmosphere.fmu").exists() && dir.join("SolarArray.fmu").exists(),
-        "packaged FMUs not found in {}: run `cargo xtask package` first",
-        dir.display()
-    );
-    dir
-}
+use integration_tests::{fmu_dir, root};
 
 fn study() -> Study {
     Study::new(root().join("examples/annual-energy.ssd"), fmu_dir(), 60.0)

@@ -1,0 +1,129 @@
+//! FMU states: save, restore, (de)serialise, and the checks a state must pass before it replaces
+//! the instance's.
+
+use super::*;
+use crate::model::Field;
+use bincode::Options;
+use model_description::Causality;
+
+impl<M: FmuModel> Instance<M> {
+    pub fn save(&mut self) -> Result<Snapshot<M>, Status> {
+        self.check(Call::FmuState, "fmi2GetFMUstate")?;
+        Ok(self.snap.clone())
+    }
+
+    pub fn restore(&mut self, s: &Snapshot<M>) -> Status {
+        if let Err(st) = self.check(Call::FmuState, "fmi2SetFMUstate") {
+            return st;
+        }
+        let mut s = s.clone();
+        if let Err(why) = validate_snapshot(self.table, &mut s) {
+            return self.error(&format!("fmi2SetFMUstate: refused state: {why}"));
+        }
+        self.snap = s;
+        fmi2OK
+    }
+
+    pub fn serialize(&self, s: &Snapshot<M>) -> Vec<u8> {
+        let mut out = Vec::with_capacity(64);
+        out.extend_from_slice(&self.state_tag());
+        bincode::serialize_into(&mut out, s).expect("serialising to memory cannot fail");
+        out
+    }
+
+    /// A tag derived from the FMU's GUID, so that a state of another FMU or of another interface
+    /// version is refused.
+    pub(super) fn state_tag(&self) -> [u8; 8] {
+        // FNV-1a, 64 bit, of the GUID
+        let mut h: u64 = 0xcbf29ce484222325;
+        for b in self.table.guid.bytes() {
+            h ^= b as u64;
+            h = h.wrapping_mul(0x100000001b3);
+        }
+        h.to_le_bytes()
+    }
+
+    pub fn deserialize(&mut self, bytes: &[u8]) -> Result<Snapshot<M>, Status> {
+        self.check(Call::FmuState, "fmi2DeSerializeFMUstate")?;
+        if bytes.len() < 8 || bytes[..8] != self.state_tag() {
+            return Err(self.error(&format!(
+                "fmi2DeSerializeFMUstate: {} bytes are not a serialized state of {}",
+                bytes.len(),
+                M::MODEL_IDENTIFIER
+            )));
+        }
+        let body = &bytes[8..];
+        // A corrupt length prefix must not make bincode allocate gigabytes: no valid state is
+        // larger than the blob that holds it.
+        let opts = bincode::DefaultOptions::new()
+            .with_fixint_encoding()
+            .allow_trailing_bytes()
+            .with_limit(body.len() as u64 + 64);
+        match opts.deserialize::<Snapshot<M>>(body) {
+            Ok(s) if bincode::serialized_size(&s).ok() != Some(body.len() as u64) => Err(self.error(&format!(
+                "fmi2DeSerializeFMUstate: {} bytes do not hold exactly one state of {}",
+                bytes.len(),
+                M::MODEL_IDENTIFIER
+            ))),
+            Ok(mut s) => match validate_snapshot(self.table, &mut s) {
+                Ok(()) => Ok(s),
+                Err(why) => Err(self.error(&format!("fmi2DeSerializeFMUstate: refused state: {why}"))),
+            },
+            Err(e) => Err(self.error(&format!("fmi2DeSerializeFMUstate: corrupt state: {e}"))),
+        }
+    }
+}
+
+/// Checks a state before it replaces the instance's (`fmi2SetFMUstate`, `fmi2DeSerializeFMUstate`):
+/// times finite and ordered, every variable as `fmi2Set*` would accept it (parameters and inputs
+/// within their type's range and min/max, every Real finite), then the model's internal state
+/// ([`FmuModel::validate_state`]).
+pub fn validate_snapshot<M: FmuModel>(table: &Table<M>, s: &mut Snapshot<M>) -> Result<(), String> {
+    for (name, x) in [("time", s.time), ("start time", s.start_time), ("last successful time", s.last_successful_time)]
+    {
+        if !x.is_finite() {
+            return Err(format!("{name} = {x} is not finite"));
+        }
+    }
+    if let Some(stop) = s.stop_time {
+        if !stop.is_finite() || stop < s.start_time {
+            return Err(format!("stop time = {stop} is not a finite time after the start time {}", s.start_time));
+        }
+        if s.time > stop + TIME_TOLERANCE * stop.abs().max(1.0) {
+            return Err(format!("time = {} is after the stop time {stop}", s.time));
+        }
+    }
+    if s.time < s.start_time - TIME_TOLERANCE * s.start_time.abs().max(1.0) {
+        return Err(format!("time = {} is before the start time {}", s.time, s.start_time));
+    }
+    if s.state == Fatal {
+        return Err("it is the state of an instance that had a fatal error".into());
+    }
+    for v in &table.vars {
+        let meta = &v.meta;
+        let ranged = matches!(meta.causality, Causality::Parameter | Causality::Input);
+        let why = match &v.field {
+            Field::Real(g) => {
+                let x = *g(&mut s.model);
+                if ranged {
+                    validate_real(meta, x).err().map(|w| format!("`{}` = {x}: {w}", meta.name))
+                } else if !x.is_finite() {
+                    Some(format!("`{}` = {x}: value is not finite", meta.name))
+                } else {
+                    None
+                }
+            }
+            Field::Integer(g) => {
+                let x = *g(&mut s.model);
+                ranged.then(|| validate_integer(meta, x).err().map(|w| format!("`{}` = {x}: {w}", meta.name))).flatten()
+            }
+            Field::Boolean(_) | Field::String(_) => None,
+        };
+        if let Some(why) = why {
+            return Err(why);
+        }
+    }
+    s.model.validate_state().map_err(|e| match e {
+        ModelError::Discard(m) | ModelError::Error(m) | ModelError::Terminated { message: m, .. } => m,
+    })
+}
