@@ -469,7 +469,59 @@ fn expand(input: DeriveInput) -> Result<TokenStream2> {
     };
     let fmu = parse_fmu_attr(&input.attrs)?;
 
-    // ---- collect variables
+    let Collected { scalars, var_fields, default_inits } = collect_variables(fields, &fmu)?;
+    check_unique_names(&scalars)?;
+    let vrs = assign_value_references(&scalars)?;
+    let (field_names, sets) = dependency_sets(&fmu, &var_fields, &scalars)?;
+    let var_exprs = var_table(&var_fields, &scalars, &vrs, &field_names, &sets)?;
+    let identifier = fmu.identifier.as_ref().map(|l| l.value()).unwrap_or_else(|| name.to_string());
+    let description = fmu.description.as_ref().map(|l| l.value()).unwrap_or_default();
+    let experiment = default_experiment_fn(&fmu);
+    let vr_module = vr_module(&fmu, &scalars, &vrs, &identifier)?;
+
+    let params_binding = format_ident!("{}", PARAMS_BINDING);
+    let params_default = fmu.params.as_ref().map(|t| {
+        quote! { let #params_binding: #t = ::core::default::Default::default(); }
+    });
+    let bindings = fmu.bindings.iter().map(|(id, e)| quote! { let #id = #e; });
+    let params_adapter = params_adapter(name, fmu.params.as_ref(), &var_fields);
+
+    Ok(quote! {
+        impl ::fmi_export::FmuVariables for #name {
+            const MODEL_IDENTIFIER: &'static str = #identifier;
+            const DESCRIPTION: &'static str = #description;
+            // bounds are often rounded on purpose (e.g. 3.1416 as an upper limit near pi)
+            #[allow(clippy::approx_constant)]
+            fn variables() -> ::std::vec::Vec<::fmi_export::Var<Self>> {
+                ::std::vec![ #(#var_exprs),* ]
+            }
+            #experiment
+        }
+
+        impl ::core::default::Default for #name {
+            #[allow(clippy::redundant_field_names)]
+            #[allow(unused_variables)]
+            fn default() -> Self {
+                #params_default
+                #(#bindings)*
+                #name { #(#default_inits),* }
+            }
+        }
+
+        #params_adapter
+
+        #vr_module
+    })
+}
+/// The variables of the struct's fields, flattened to scalars, and the `Default` initialisers.
+struct Collected {
+    scalars: Vec<Scalarvar>,
+    var_fields: Vec<VarField>,
+    default_inits: Vec<TokenStream2>,
+}
+
+/// Parses every field's `#[var]` and checks what fits the field alone.
+fn collect_variables(fields: &Punctuated<syn::Field, Token![,]>, fmu: &FmuAttr) -> Result<Collected> {
     let mut scalars: Vec<Scalarvar> = Vec::new();
     let mut var_fields: Vec<VarField> = Vec::new();
     let mut default_inits = Vec::new();
@@ -599,17 +651,23 @@ fn expand(input: DeriveInput) -> Result<TokenStream2> {
         }
         var_fields.push(VarField { ident, attr, kind, scalars: idx });
     }
+    Ok(Collected { scalars, var_fields, default_inits })
+}
 
-    // ---- names unique
+/// Two variables may not share a name.
+fn check_unique_names(scalars: &[Scalarvar]) -> Result<()> {
     let mut by_name: HashMap<String, usize> = HashMap::new();
     for (i, s) in scalars.iter().enumerate() {
         if by_name.insert(s.name.clone(), i).is_some() {
             return Err(Error::new(s.name_span, format!("two variables are named `{}`", s.name)));
         }
     }
+    Ok(())
+}
 
-    // ---- value references: explicit ones are reserved, the others take the lowest free numbers
-    // in declaration order (so a struct without `vr` numbers its variables 0, 1, 2, ...).
+/// Value references: explicit ones are reserved, the others take the lowest free numbers
+/// in declaration order (so a struct without `vr` numbers its variables 0, 1, 2, ...).
+fn assign_value_references(scalars: &[Scalarvar]) -> Result<Vec<u32>> {
     let n = scalars.len();
     let mut taken: BTreeMap<u32, usize> = BTreeMap::new();
     for (i, s) in scalars.iter().enumerate() {
@@ -652,8 +710,13 @@ fn expand(input: DeriveInput) -> Result<TokenStream2> {
             ));
         }
     }
+    Ok(vrs)
+}
 
-    // ---- dependency sets and depends_on
+/// The field index of every variable field by name, and the `dependency_set`s as variable names.
+type DependencyLookup = (HashMap<String, usize>, HashMap<String, Vec<String>>);
+
+fn dependency_sets(fmu: &FmuAttr, var_fields: &[VarField], scalars: &[Scalarvar]) -> Result<DependencyLookup> {
     let field_names: HashMap<String, usize> =
         var_fields.iter().enumerate().map(|(i, f)| (f.ident.to_string(), i)).collect();
     let mut sets: HashMap<String, Vec<String>> = HashMap::new();
@@ -671,10 +734,19 @@ fn expand(input: DeriveInput) -> Result<TokenStream2> {
             return Err(Error::new(set.span(), format!("two dependency sets are named `{set}`")));
         }
     }
+    Ok((field_names, sets))
+}
 
-    // ---- the Var table
+/// The `Var` builder expressions, in value-reference order.
+fn var_table(
+    var_fields: &[VarField],
+    scalars: &[Scalarvar],
+    vrs: &[u32],
+    field_names: &HashMap<String, usize>,
+    sets: &HashMap<String, Vec<String>>,
+) -> Result<Vec<TokenStream2>> {
     let mut entries: Vec<(u32, TokenStream2)> = Vec::new();
-    for f in &var_fields {
+    for f in var_fields {
         let a = &f.attr;
         let (role, role_span) = a.role.expect("checked");
         let deps: Option<Vec<String>> = match &a.depends_on {
@@ -787,12 +859,12 @@ fn expand(input: DeriveInput) -> Result<TokenStream2> {
         }
     }
     entries.sort_by_key(|(v, _)| *v);
-    let var_exprs = entries.iter().map(|(_, e)| e);
+    Ok(entries.into_iter().map(|(_, e)| e).collect())
+}
 
-    // ---- identifier, description, experiment
-    let identifier = fmu.identifier.as_ref().map(|l| l.value()).unwrap_or_else(|| name.to_string());
-    let description = fmu.description.as_ref().map(|l| l.value()).unwrap_or_default();
-    let experiment = fmu.experiment.as_ref().map(|exp| {
+/// `fn default_experiment()` of `#[fmu(default_experiment(..))]`.
+fn default_experiment_fn(fmu: &FmuAttr) -> Option<TokenStream2> {
+    fmu.experiment.as_ref().map(|exp| {
         let start = exp[0].as_ref().map(|e| quote! { #e }).unwrap_or_else(|| quote! { 0.0 });
         let stop = exp[1].as_ref().map(|e| quote! { #e }).unwrap_or_else(|| quote! { 10.0 });
         let step = exp[2].as_ref().map(|e| quote! { #e }).unwrap_or_else(|| quote! { 0.01 });
@@ -804,9 +876,12 @@ fn expand(input: DeriveInput) -> Result<TokenStream2> {
                 }
             }
         }
-    });
+    })
+}
 
-    // ---- vr module
+/// The module of value-reference constants.
+fn vr_module(fmu: &FmuAttr, scalars: &[Scalarvar], vrs: &[u32], identifier: &str) -> Result<TokenStream2> {
+    let n = scalars.len();
     let module = fmu.vr_module.clone().unwrap_or_else(|| format_ident!("vr"));
     let mut consts = Vec::new();
     let mut const_names: HashMap<String, String> = HashMap::new();
@@ -827,38 +902,7 @@ fn expand(input: DeriveInput) -> Result<TokenStream2> {
         consts.push(quote! { #[doc = #doc] pub const #id: u32 = #v; });
     }
     let module_doc = format!("Value references of the variables of `{identifier}`.");
-
-    let params_binding = format_ident!("{}", PARAMS_BINDING);
-    let params_default = fmu.params.as_ref().map(|t| {
-        quote! { let #params_binding: #t = ::core::default::Default::default(); }
-    });
-    let bindings = fmu.bindings.iter().map(|(id, e)| quote! { let #id = #e; });
-    let params_adapter = params_adapter(name, fmu.params.as_ref(), &var_fields);
-
     Ok(quote! {
-        impl ::fmi_export::FmuVariables for #name {
-            const MODEL_IDENTIFIER: &'static str = #identifier;
-            const DESCRIPTION: &'static str = #description;
-            // bounds are often rounded on purpose (e.g. 3.1416 as an upper limit near pi)
-            #[allow(clippy::approx_constant)]
-            fn variables() -> ::std::vec::Vec<::fmi_export::Var<Self>> {
-                ::std::vec![ #(#var_exprs),* ]
-            }
-            #experiment
-        }
-
-        impl ::core::default::Default for #name {
-            #[allow(clippy::redundant_field_names)]
-            #[allow(unused_variables)]
-            fn default() -> Self {
-                #params_default
-                #(#bindings)*
-                #name { #(#default_inits),* }
-            }
-        }
-
-        #params_adapter
-
         #[doc = #module_doc]
         #[allow(dead_code)]
         pub mod #module {
@@ -866,6 +910,7 @@ fn expand(input: DeriveInput) -> Result<TokenStream2> {
         }
     })
 }
+
 
 /// `impl Model { fn write_params(&self, &mut T); fn mapped_params(&self) -> T }` for
 /// `#[fmu(params = T)]`: every `maps_to` field copied into its place(s) in `T`, so that each such
