@@ -3,7 +3,7 @@
 //! (fmi2Discard, fmi2Terminated, fmi2LastSuccessfulTime at the end of year 6000).
 
 use fmi_export::ffi::fmi2Status::*;
-use fmi_export::harness::Harness;
+use fmi_export::testing::Harness;
 use Atmosphere::Atmosphere as Model;
 
 const OUTPUTS: [&str; 6] =

@@ -114,8 +114,8 @@ fn save_restore_reproduces_bit_for_bit() {
 /// the physics parameters, and no two parameters land in the same place).
 #[test]
 fn every_real_parameter_maps_to_its_own_physics_field() {
-    use fmi_export::model_description::Causality;
     use fmi_export::model::Field;
+    use fmi_export::model_description::Causality;
     let defaults = drives::AzimuthDriveParams::default();
     assert_eq!(Model::default().params().unwrap(), defaults);
     let mut seen: Vec<(String, drives::AzimuthDriveParams)> = Vec::new();

@@ -2,7 +2,7 @@
 //! states give fmi2Discard / fmi2Error, never fmi2Fatal (a 1e300 step panicked in `f64::clamp`).
 
 use fmi_export::ffi::fmi2Status::*;
-use fmi_export::harness::Harness;
+use fmi_export::testing::Harness;
 use AzimuthDrive::AzimuthDrive as Model;
 
 fn started(mode: i32) -> Harness<Model> {

@@ -3,7 +3,7 @@
 //! state is now refused with fmi2Error naming the variable and value.
 
 use fmi_export::ffi::fmi2Status::*;
-use fmi_export::harness::Harness;
+use fmi_export::testing::Harness;
 
 #[test]
 fn corrupted_parameters_in_a_serialized_state_are_refused() {

@@ -2,7 +2,7 @@
 //! exponential of the exact discretisation); steps beyond the stated bound are now discarded.
 
 use fmi_export::ffi::fmi2Status::*;
-use fmi_export::harness::Harness;
+use fmi_export::testing::Harness;
 use ElevationDrive::ElevationDrive as Model;
 
 #[test]

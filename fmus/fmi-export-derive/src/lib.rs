@@ -911,7 +911,6 @@ fn vr_module(fmu: &FmuAttr, scalars: &[Scalarvar], vrs: &[u32], identifier: &str
     })
 }
 
-
 /// `impl Model { fn write_params(&self, &mut T); fn mapped_params(&self) -> T }` for
 /// `#[fmu(params = T)]`: every `maps_to` field copied into its place(s) in `T`, so that each such
 /// parameter is spelled once, on its field.

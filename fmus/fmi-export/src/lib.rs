@@ -111,9 +111,9 @@ pub mod api;
 pub mod budget;
 pub mod ffi;
 pub mod golden;
-pub mod harness;
 pub mod instance;
 pub mod model;
+pub mod testing;
 
 pub use budget::WorkBound;
 pub use fmi_export_derive::{FmuEnum, FmuVariables};

@@ -2,7 +2,7 @@
 //! serialized states must give fmi2Discard / fmi2Error quickly, never abort, hang or fmi2Fatal.
 
 use fmi_export::ffi::fmi2Status::*;
-use fmi_export::harness::Harness;
+use fmi_export::testing::Harness;
 use Tether::Tether as Model;
 
 fn started() -> Harness<Model> {

@@ -3,7 +3,7 @@
 //! bound are discarded at once with fmi2LastSuccessfulTime at the step's start.
 
 use fmi_export::ffi::fmi2Status::*;
-use fmi_export::harness::Harness;
+use fmi_export::testing::Harness;
 use Thermal::Thermal as Model;
 
 fn instance() -> Harness<Model> {

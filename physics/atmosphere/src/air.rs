@@ -34,11 +34,8 @@ pub fn isa_temperature_pressure(altitude_m: f64) -> (f64, f64) {
         let h_top = ISA_LAYERS.get(i + 1).map_or(ISA_TOP_M, |next| next.0);
         let dh = altitude_m.min(h_top) - h_base;
         let t = t_base - lapse * dh;
-        let p_here = if lapse == 0.0 {
-            p * (-G0 * dh / (R_AIR * t_base)).exp()
-        } else {
-            lapse_pressure(p, t_base, t, lapse)
-        };
+        let p_here =
+            if lapse == 0.0 { p * (-G0 * dh / (R_AIR * t_base)).exp() } else { lapse_pressure(p, t_base, t, lapse) };
         if altitude_m <= h_top {
             return (t, p_here);
         }

@@ -1,9 +1,9 @@
 //! Infrared environment, thesis §5.2.4.7, eqs 5.20–5.21 and 5.24–5.26.
 
-/// Eqs 5.21, 5.25 and 5.26, shared with the thermal model through the physics core.
-pub use physics_core::infrared::{ir_transmittance_eq_5_21, sky_temperature, vapour_pressure_kpa};
 /// Stefan–Boltzmann constant, W/(m²·K⁴).
 pub use physics_core::constants::STEFAN_BOLTZMANN;
+/// Eqs 5.21, 5.25 and 5.26, shared with the thermal model through the physics core.
+pub use physics_core::infrared::{ir_transmittance_eq_5_21, sky_temperature, vapour_pressure_kpa};
 /// Ground emissivity ε_g (thesis §5.2.4.7).
 pub const GROUND_EMISSIVITY: f64 = 0.95;
 

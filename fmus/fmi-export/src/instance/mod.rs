@@ -20,10 +20,10 @@ pub use validation::{validate_integer, validate_real};
 
 use crate::ffi::fmi2Status::{self, *};
 use crate::model::{declared_variables, model_info, FmuModel, ModelError, Var};
-use validation::non_finite_real;
 use logging::ModelLog;
 use serde::{Deserialize, Serialize};
 use std::ffi::CString;
+use validation::non_finite_real;
 use FsmState::*;
 
 /// Relative tolerance (of max(|t|, 1 s)) within which a communication point matches the FMU's

@@ -132,7 +132,7 @@ pub use __fmi2_export as api;
 
 // One implementation, shared with the in-process harness of the FMU crates' tests.
 #[allow(unused_imports)]
-pub use fmi_export::harness::{callbacks, lossy, Entry, LogSink};
+pub use fmi_export::testing::{callbacks, lossy, Entry, LogSink};
 
 // ------------------------------------------------------------------------------------------------
 // Safe wrapper around one instance
