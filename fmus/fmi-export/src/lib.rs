@@ -47,6 +47,9 @@
 //! * `start_bindings(p = Params::default(), m = p.motor)`: `let` bindings the `start` expressions
 //!   may use (evaluated in order, once per `Default::default()`);
 //! * `dependency_set(NAME = [field, ...])`: a named list usable inside `depends_on`;
+//! * `params = T` (`T: Default`, the physics parameter struct): enables `maps_to` and generates
+//!   `fn write_params(&self, &mut T)` / `fn mapped_params(&self) -> T`, which copy every `maps_to`
+//!   variable into its field(s) of `T` (the others keep `T::default()`);
 //! * `vr_module = name`: name of the generated value-reference module (default `vr`).
 //!
 //! Field attribute `#[var(...)]`; the field's doc comment (lines joined by a space) is the
@@ -66,6 +69,9 @@
 //!   declaration order (so without `vr` they are numbered 0, 1, 2, … as declared). Duplicates and
 //!   gaps (references must be 0..n) are compile errors;
 //! * `name = "..."` overrides the variable name (default: the field name);
+//! * `maps_to = a.b` or `maps_to = [a.b, c.d]` (with `#[fmu(params = T)]`): the variable is the
+//!   field `a.b` of `T` (and `c.d`): its start is `T::default().a.b` (so give no `start`) and
+//!   `write_params` copies it there — the parameter is spelled once, on its field;
 //! * field types: `f64` (Real), `i32` (Integer), `bool` (Boolean), `String`, and `[f64; 3]`, which
 //!   becomes three Reals `<name>_x`, `_y`, `_z` (descriptions "`<doc>`, x" … or
 //!   `components = ["..", "..", ".."]`; a `vr` pins `_x`, the others follow). Other types are a
@@ -78,13 +84,15 @@
 //! `#[var(parameter, enumeration = PointingMode, start = PointingMode::Manual)]` on an `i32`
 //! field. The variable stays an FMI `Integer` whose range is that of the variants (an FMI
 //! `Enumeration` type would change the published `modelDescription.xml`, so every SSP and importer
-//! that sets these integers today); the model reads it with `PointingMode::try_from(self.field)`.
+//! that sets these integers today); the model reads it with [`mode`]`::<PointingMode>("field",
+//! self.field)`, whose error names the variable, the value and the variants (as does
+//! `fmi2SetInteger`'s for a value outside them).
 //!
 //! Besides `impl FmuVariables` and `impl Default`, the derive writes `pub mod vr` with one `u32`
 //! constant per variable (the variable name in upper case, e.g. `vr::SUN_AZIMUTH`), for tests and
 //! Rust importers instead of hand-kept tables.
 //!
-//! Behaviour common to every FMU (see `instance.rs`):
+//! Behaviour common to every FMU (see [`instance`]):
 //! * the FMI 2.0 co-simulation state machine is enforced; a forbidden call returns `fmi2Error`
 //!   with a message naming the call and state, and changes nothing;
 //! * unknown value references, writes to outputs, calculated parameters or constants, wrong-type
@@ -92,7 +100,7 @@
 //!   message naming the variable and value; a rejected `fmi2Set*` call writes none of its values,
 //!   so the instance stays consistent and usable;
 //! * `fmi2DoStep` refuses non-positive or non-finite steps, a `currentCommunicationPoint` that is
-//!   not the FMU's time (relative tolerance 1e-9) and steps past `stopTime`; a failing step leaves
+//!   not the FMU's time (relative tolerance [`instance::TIME_TOLERANCE`]) and steps past `stopTime`; a failing step leaves
 //!   the last good state in place (`fmi2Discard` → StepFailed, `fmi2Error` → Error);
 //! * a step whose end `t + h` is not a representable later time, or that would leave a Real
 //!   variable NaN or infinite, is discarded (`fmi2Discard`, `fmi2LastSuccessfulTime` = t); a

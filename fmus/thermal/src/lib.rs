@@ -9,7 +9,7 @@ use std::sync::{Arc, Mutex};
 
 use fmi_export::{FmuModel, FmuVariables, Log, ModelError};
 use serde::{Deserialize, Serialize};
-use thermal_physics::props::{allowable_super_pressure, Layer, Materials};
+use thermal_physics::props::allowable_super_pressure;
 use thermal_physics::{Config, Inputs, Model, SolverOptions, State, Workspace};
 
 /// Largest `n_elements`: the initialisation (two mesh builds and equilibrium searches) of the
@@ -24,42 +24,52 @@ const MAX_ELEMENTS: i32 = 19_200;
 const INITIALISATION_WORK: f64 = 5.0;
 const STEP_WORK: f64 = 1.8;
 
+/// Lowest usable environment inputs (Pa, K, K). The declared ranges start at the physical bound 0
+/// because importers such as fmpy's `simulate_ssp` set unpropagated inputs to 0; real air and
+/// ground stay far above these (the ISA's coldest layer is 186.9 K, 0.37 Pa at 84.9 km lies above
+/// any aerostat), so a value below them is an unset input or a unit error, not weather, and is
+/// refused by name instead of being fed to the gas laws and the equilibrium search.
+const MIN_AIR_PRESSURE_PA: f64 = 100.0;
+const MIN_AIR_TEMPERATURE_K: f64 = 100.0;
+const MIN_GROUND_TEMPERATURE_K: f64 = 150.0;
+
 #[derive(Clone, Serialize, Deserialize, FmuVariables)]
 #[fmu(
     identifier = "Thermal",
     description = "Thermal model of the ballonet solar aerostat (Greenhalgh 2017 ch 5): meshed envelope, three-layer array, ballonet membrane, helium and ballonet air, valve",
     default_experiment(start = 0.0, stop = 3600.0, step = 60.0),
-    start_bindings(c = Config::default(), m = Materials::default(), i = Inputs::default()),
+    params = Config,
+    start_bindings(i = Inputs::default()),
     dependency_set(ENV = [direct_normal_irradiance, diffuse_irradiance, reflected_irradiance, sun_body_x, sun_body_y, sun_body_z, ground_body_x, ground_body_y, ground_body_z, sun_elevation, air_temperature, air_pressure, relative_humidity, wind_speed, ground_temperature]),
 )]
 pub struct Thermal {
     // ---- parameters
     /// Helium mass m_He (5.4: 13 368 kg initial estimate)
-    #[var(parameter, unit = "kg", range = 1.0..=1e6, start = c.helium_mass)]
+    #[var(parameter, unit = "kg", range = 1.0..=1e6, maps_to = helium_mass)]
     pub helium_mass: f64,
     /// Required super-pressure: the valve regulates the ballonet against p_air + this (5.2.5.3)
-    #[var(parameter, ty = Pressure, range = 0.0..=1e5, start = c.required_superpressure)]
+    #[var(parameter, ty = Pressure, range = 0.0..=1e5, maps_to = required_superpressure)]
     pub required_superpressure: f64,
     /// Ballonet valve area A_v (0.032 m2, 5.6)
-    #[var(parameter, unit = "m2", range = 0.0..=10.0, start = c.valve_area)]
+    #[var(parameter, unit = "m2", range = 0.0..=10.0, maps_to = valve_area)]
     pub valve_area: f64,
     /// Valve discharge coefficient C_v (eq 5.45; not given in the thesis)
-    #[var(parameter, unit = "1", range = 0.0..=2.0, start = c.valve_cd)]
+    #[var(parameter, unit = "1", range = 0.0..=2.0, maps_to = valve_cd)]
     pub valve_discharge_coefficient: f64,
     /// Target number of envelope triangles (latitude-longitude mesh; the actual count is envelope_elements). At most 19200: the initialisation must fit its work bound of 5 s of CPU
     #[var(parameter, range = 20..=19200, start = 1000)]
     pub n_elements: i32,
     /// Largest internal implicit-Euler step
-    #[var(parameter, unit = "s", range = 0.01..=3600.0, start = c.max_substep)]
+    #[var(parameter, unit = "s", range = 0.01..=3600.0, maps_to = max_substep)]
     pub max_substep: f64,
     /// Ballonet volume used to place the flat membrane; 0 = the initial equilibrium volume
-    #[var(parameter, unit = "m3", range = 0.0..=2e5)]
+    #[var(parameter, unit = "m3", range = 0.0..=2e5, maps_to = membrane_volume)]
     pub membrane_volume: f64,
     /// Envelope radius
-    #[var(parameter, unit = "m", range = 1.0..=100.0, start = c.radius)]
+    #[var(parameter, unit = "m", range = 1.0..=100.0, maps_to = radius)]
     pub radius: f64,
     /// Half-angle a of the solar-array cap about +z_body (60 deg)
-    #[var(parameter, ty = Angle, range = 0.0..=3.1416, start = c.cap_half_angle)]
+    #[var(parameter, ty = Angle, range = 0.0..=3.1416, maps_to = cap_half_angle)]
     pub cap_half_angle: f64,
     /// Perfect Sun tracking: Sun along +z_body, ground direction from the sun_elevation input (vector inputs ignored)
     #[var(parameter)]
@@ -68,37 +78,37 @@ pub struct Thermal {
     #[var(parameter, ty = Angle, range = -1.6..=1.6)]
     pub min_tracking_elevation: f64,
     /// Clamp eq 5.21 to [0, 1] (as printed it exceeds 1 at 6 km)
-    #[var(parameter)]
+    #[var(parameter, maps_to = clamp_ir_transmittance)]
     pub clamp_ir_transmittance: bool,
     /// Apply the 'cos(phi) = 0 outside +-90 deg' sentence of 5.2.4.6 to eqs 5.14-5.15
-    #[var(parameter)]
+    #[var(parameter, maps_to = diffuse_clipping)]
     pub diffuse_clipping: bool,
     /// Envelope external solar absorptivity (Table 5.2: 0.39)
-    #[var(parameter, unit = "1", range = 0.0..=1.0, start = m.alpha_env)]
+    #[var(parameter, unit = "1", range = 0.0..=1.0, maps_to = materials.alpha_env)]
     pub alpha_envelope: f64,
     /// Envelope external emissivity (0.87)
-    #[var(parameter, unit = "1", range = 0.0..=1.0, start = m.eps_env_ext)]
+    #[var(parameter, unit = "1", range = 0.0..=1.0, maps_to = materials.eps_env_ext)]
     pub eps_envelope_external: f64,
     /// Envelope (and membrane) internal emissivity (0.90)
-    #[var(parameter, unit = "1", range = 0.01..=0.999, start = m.eps_env_int)]
+    #[var(parameter, unit = "1", range = 0.01..=0.999, maps_to = [materials.eps_env_int, materials.eps_membrane])]
     pub eps_envelope_internal: f64,
     /// Envelope thickness (0.406 mm)
-    #[var(parameter, unit = "m", range = 1e-6..=0.01, start = m.envelope.thickness)]
+    #[var(parameter, unit = "m", range = 1e-6..=0.01, maps_to = [materials.envelope.thickness, materials.membrane.thickness])]
     pub envelope_thickness: f64,
     /// Cover-glass absorptivity (Table 5.1: 0.24)
-    #[var(parameter, unit = "1", range = 0.0..=1.0, start = m.alpha_glass)]
+    #[var(parameter, unit = "1", range = 0.0..=1.0, maps_to = materials.alpha_glass)]
     pub alpha_glass: f64,
     /// Cover-glass emissivity (0.86)
-    #[var(parameter, unit = "1", range = 0.0..=1.0, start = m.eps_glass)]
+    #[var(parameter, unit = "1", range = 0.0..=1.0, maps_to = materials.eps_glass)]
     pub eps_glass: f64,
     /// Solar-cell absorptivity (0.64)
-    #[var(parameter, unit = "1", range = 0.0..=1.0, start = m.alpha_pv)]
+    #[var(parameter, unit = "1", range = 0.0..=1.0, maps_to = materials.alpha_pv)]
     pub alpha_cells: f64,
     /// Cell efficiency eta_0 at 298.15 K (eq 5.42: 0.2)
     #[var(parameter, unit = "1", range = 0.0..=1.0, start = m.eta0)]
     pub cell_efficiency: f64,
     /// Efficiency-temperature coefficient C_t (1e-3 1/K)
-    #[var(parameter, unit = "1/K", range = 0.0..=0.1, start = m.eta_ct)]
+    #[var(parameter, unit = "1/K", range = 0.0..=0.1, maps_to = materials.eta_ct)]
     pub cell_temperature_coefficient: f64,
     /// Envelope mechanical resistance s d (15.88 kN/50 mm = 317 600 N/m)
     #[var(parameter, unit = "N/m", range = 1.0..=1e7, start = 15.88e3 / 0.05)]
@@ -250,38 +260,17 @@ pub struct Thermal {
 }
 
 impl Thermal {
+    /// The physics configuration: the `maps_to` parameters (generated), the mesh size within its
+    /// declared range and the work bounds.
     pub fn config(&self) -> Config {
-        let mut m = Materials::default();
-        m.alpha_env = self.alpha_envelope;
-        m.eps_env_ext = self.eps_envelope_external;
-        m.eps_env_int = self.eps_envelope_internal;
-        m.eps_membrane = self.eps_envelope_internal;
-        m.envelope = Layer { thickness: self.envelope_thickness, ..m.envelope };
-        m.membrane = m.envelope;
-        m.alpha_glass = self.alpha_glass;
-        m.eps_glass = self.eps_glass;
-        m.alpha_pv = self.alpha_cells;
-        m.eta0 = self.cell_efficiency;
-        m.eta_ct = self.cell_temperature_coefficient;
         Config {
-            radius: self.radius,
             n_elements: self.n_elements.clamp(20, MAX_ELEMENTS) as usize,
-            cap_half_angle: self.cap_half_angle,
-            materials: m,
-            helium_mass: self.helium_mass,
-            required_superpressure: self.required_superpressure,
-            valve_area: self.valve_area,
-            valve_cd: self.valve_discharge_coefficient,
-            max_substep: self.max_substep,
-            membrane_volume: self.membrane_volume,
-            clamp_ir_transmittance: self.clamp_ir_transmittance,
-            diffuse_clipping: self.diffuse_clipping,
             solver: SolverOptions {
                 equilibrium_work_limit: Some(INITIALISATION_WORK),
                 advance_work_limit: Some(STEP_WORK),
                 ..SolverOptions::default()
             },
-            ..Config::default()
+            ..self.mapped_params()
         }
     }
 
@@ -315,9 +304,14 @@ impl Thermal {
     /// p_air ≥ 100 Pa, T_air ≥ 100 K, T_ground ≥ 150 K, and unit Sun / ground vectors.
     pub fn unusable_input(&self) -> Option<String> {
         let checks = [
-            ("air_pressure", self.air_pressure, self.air_pressure >= 100.0, "at least 100 Pa"),
-            ("air_temperature", self.air_temperature, self.air_temperature >= 100.0, "at least 100 K"),
-            ("ground_temperature", self.ground_temperature, self.ground_temperature >= 150.0, "at least 150 K"),
+            ("air_pressure", self.air_pressure, self.air_pressure >= MIN_AIR_PRESSURE_PA, "at least 100 Pa"),
+            ("air_temperature", self.air_temperature, self.air_temperature >= MIN_AIR_TEMPERATURE_K, "at least 100 K"),
+            (
+                "ground_temperature",
+                self.ground_temperature,
+                self.ground_temperature >= MIN_GROUND_TEMPERATURE_K,
+                "at least 150 K",
+            ),
         ];
         for (name, v, ok, need) in checks {
             if !(ok && v.is_finite()) {
@@ -640,9 +634,9 @@ mod robustness_tests {
         assert!(m.gas_temperature.is_finite());
     }
 
-    /// A restored state that does not fit the model its parameters build made the next step
-    /// or output read index out of bounds (a panic, fmi2Fatal, found by the fuzzer after 109 103
-    /// calls of seed 2026): now refused on restore, naming what does not fit.
+    /// A restored state that does not fit the model its parameters build would make the next
+    /// step or output read index out of bounds (a panic, fmi2Fatal): it is refused on restore,
+    /// naming what does not fit.
     #[test]
     fn restored_states_that_do_not_fit_the_model_are_refused() {
         let mut m = small();
