@@ -105,7 +105,7 @@ pub struct Thermal {
     #[var(parameter, unit = "1", range = 0.0..=1.0, maps_to = materials.alpha_pv)]
     pub alpha_cells: f64,
     /// Cell efficiency eta_0 at 298.15 K (eq 5.42: 0.2)
-    #[var(parameter, unit = "1", range = 0.0..=1.0, start = m.eta0)]
+    #[var(parameter, unit = "1", range = 0.0..=1.0, maps_to = materials.eta0)]
     pub cell_efficiency: f64,
     /// Efficiency-temperature coefficient C_t (1e-3 1/K)
     #[var(parameter, unit = "1/K", range = 0.0..=0.1, maps_to = materials.eta_ct)]
