@@ -76,3 +76,13 @@ fn corrupted_serialized_states_are_refused() {
     // the instance is untouched and still steps
     assert_eq!(f.do_step(0.05, 0.05), fmi2OK, "{}", f.log_text());
 }
+
+/// `mode` is an FMI Integer whose values are `DriveMode`'s: a value outside them is refused by
+/// `fmi2SetInteger` with a message naming the variable, the value and the variants.
+#[test]
+fn a_mode_outside_the_variants_is_refused_naming_them() {
+    let mut f = Harness::new(AzimuthDrive::__fmi2_export::table());
+    assert_eq!(f.set_integer("mode", 2), fmi2Error);
+    let log = f.log_text();
+    assert!(log.contains("mode = 2") && log.contains("the variants: 0 (PureTorque), 1 (FansAndWheel)"), "{log}");
+}
