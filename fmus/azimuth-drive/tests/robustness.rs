@@ -2,7 +2,7 @@
 //! states give fmi2Discard / fmi2Error, never fmi2Fatal (a 1e300 step panicked in `f64::clamp`).
 
 use fmi_export::ffi::fmi2Status::*;
-use fmi_export::harness::Harness;
+use fmi_export::testing::Harness;
 use AzimuthDrive::AzimuthDrive as Model;
 
 fn started(mode: i32) -> Harness<Model> {
@@ -75,4 +75,14 @@ fn corrupted_serialized_states_are_refused() {
     f.free_state(st);
     // the instance is untouched and still steps
     assert_eq!(f.do_step(0.05, 0.05), fmi2OK, "{}", f.log_text());
+}
+
+/// `mode` is an FMI Integer whose values are `DriveMode`'s: a value outside them is refused by
+/// `fmi2SetInteger` with a message naming the variable, the value and the variants.
+#[test]
+fn a_mode_outside_the_variants_is_refused_naming_them() {
+    let mut f = Harness::new(AzimuthDrive::__fmi2_export::table());
+    assert_eq!(f.set_integer("mode", 2), fmi2Error);
+    let log = f.log_text();
+    assert!(log.contains("mode = 2") && log.contains("the variants: 0 (PureTorque), 1 (FansAndWheel)"), "{log}");
 }

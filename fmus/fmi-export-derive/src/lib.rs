@@ -118,6 +118,8 @@ struct FmuAttr {
     vr_module: Option<Ident>,
     /// Named lists of fields usable in `depends_on`.
     dependency_sets: Vec<(Ident, Vec<Ident>)>,
+    /// `params = T`: the physics parameter struct that `maps_to` fields are spelled against.
+    params: Option<Type>,
 }
 
 fn parse_ident_list(input: ParseStream) -> Result<Vec<Ident>> {
@@ -136,6 +138,7 @@ fn parse_fmu_attr(attrs: &[Attribute]) -> Result<FmuAttr> {
                 "identifier" => out.identifier = Some(meta.value()?.parse()?),
                 "description" => out.description = Some(meta.value()?.parse()?),
                 "vr_module" => out.vr_module = Some(meta.value()?.parse()?),
+                "params" => out.params = Some(meta.value()?.parse()?),
                 "default_experiment" => {
                     let mut exp: [Option<Expr>; 4] = Default::default();
                     meta.parse_nested_meta(|m| {
@@ -170,7 +173,7 @@ fn parse_fmu_attr(attrs: &[Attribute]) -> Result<FmuAttr> {
                 _ => {
                     return Err(meta.error(
                         "unknown `fmu` option; expected `identifier`, `description`, `default_experiment(..)`, \
-                         `start_bindings(..)`, `dependency_set(..)` or `vr_module`",
+                         `start_bindings(..)`, `dependency_set(..)`, `params` or `vr_module`",
                     ))
                 }
             }
@@ -232,6 +235,8 @@ struct VarAttr {
     name: Option<LitStr>,
     enumeration: Option<syn::Path>,
     component_descriptions: Option<Vec<LitStr>>,
+    /// `maps_to = a.b` or `maps_to = [a.b, c.d]`: fields of the `params` struct this variable sets.
+    maps_to: Vec<Expr>,
 }
 
 fn parse_var_attr(attrs: &[Attribute]) -> Result<Option<VarAttr>> {
@@ -309,6 +314,22 @@ fn parse_var_attr(attrs: &[Attribute]) -> Result<Option<VarAttr>> {
                 "vr" => out.vr = Some(meta.value()?.parse()?),
                 "name" => out.name = Some(meta.value()?.parse()?),
                 "enumeration" => out.enumeration = Some(meta.value()?.parse()?),
+                "maps_to" => {
+                    let e: Expr = meta.value()?.parse()?;
+                    let paths: Vec<Expr> = match e {
+                        Expr::Array(a) => a.elems.into_iter().collect(),
+                        e => vec![e],
+                    };
+                    for p in &paths {
+                        if !is_field_path(p) {
+                            return Err(Error::new(p.span(), "`maps_to` takes a field path such as `wheel.motor.resistance`"));
+                        }
+                    }
+                    if paths.is_empty() {
+                        return Err(meta.error("`maps_to` needs at least one field path"));
+                    }
+                    out.maps_to = paths;
+                }
                 "components" => {
                     let v = meta.value()?;
                     let content;
@@ -320,7 +341,7 @@ fn parse_var_attr(attrs: &[Attribute]) -> Result<Option<VarAttr>> {
                     return Err(meta.error(
                         "unknown `var` option; expected a causality (`parameter`, `tunable`, `input`, `output`, \
                          `calculated_parameter`, `local`, `constant`), `skip`, `discrete`, `initial`, `unit`, `ty`, \
-                         `range`, `min`, `max`, `start`, `default`, `depends_on`, `vr`, `name`, `enumeration` or `components`",
+                         `range`, `min`, `max`, `start`, `default`, `depends_on`, `vr`, `name`, `enumeration`, `components` or `maps_to`",
                     ))
                 }
             }
@@ -329,6 +350,18 @@ fn parse_var_attr(attrs: &[Attribute]) -> Result<Option<VarAttr>> {
     }
     Ok(found)
 }
+
+/// `a`, `a.b`, `a.b.c`, …: a path of named fields.
+fn is_field_path(e: &Expr) -> bool {
+    match e {
+        Expr::Path(p) => p.qself.is_none() && p.path.get_ident().is_some(),
+        Expr::Field(f) => matches!(f.member, syn::Member::Named(_)) && is_field_path(&f.base),
+        _ => false,
+    }
+}
+
+/// The binding that holds `T::default()` for the `start` of `maps_to` fields.
+const PARAMS_BINDING: &str = "__fmu_params";
 
 fn doc_comment(attrs: &[Attribute]) -> String {
     let mut lines = Vec::new();
@@ -436,7 +469,59 @@ fn expand(input: DeriveInput) -> Result<TokenStream2> {
     };
     let fmu = parse_fmu_attr(&input.attrs)?;
 
-    // ---- collect variables
+    let Collected { scalars, var_fields, default_inits } = collect_variables(fields, &fmu)?;
+    check_unique_names(&scalars)?;
+    let vrs = assign_value_references(&scalars)?;
+    let (field_names, sets) = dependency_sets(&fmu, &var_fields, &scalars)?;
+    let var_exprs = var_table(&var_fields, &scalars, &vrs, &field_names, &sets)?;
+    let identifier = fmu.identifier.as_ref().map(|l| l.value()).unwrap_or_else(|| name.to_string());
+    let description = fmu.description.as_ref().map(|l| l.value()).unwrap_or_default();
+    let experiment = default_experiment_fn(&fmu);
+    let vr_module = vr_module(&fmu, &scalars, &vrs, &identifier)?;
+
+    let params_binding = format_ident!("{}", PARAMS_BINDING);
+    let params_default = fmu.params.as_ref().map(|t| {
+        quote! { let #params_binding: #t = ::core::default::Default::default(); }
+    });
+    let bindings = fmu.bindings.iter().map(|(id, e)| quote! { let #id = #e; });
+    let params_adapter = params_adapter(name, fmu.params.as_ref(), &var_fields);
+
+    Ok(quote! {
+        impl ::fmi_export::FmuVariables for #name {
+            const MODEL_IDENTIFIER: &'static str = #identifier;
+            const DESCRIPTION: &'static str = #description;
+            // bounds are often rounded on purpose (e.g. 3.1416 as an upper limit near pi)
+            #[allow(clippy::approx_constant)]
+            fn variables() -> ::std::vec::Vec<::fmi_export::Var<Self>> {
+                ::std::vec![ #(#var_exprs),* ]
+            }
+            #experiment
+        }
+
+        impl ::core::default::Default for #name {
+            #[allow(clippy::redundant_field_names)]
+            #[allow(unused_variables)]
+            fn default() -> Self {
+                #params_default
+                #(#bindings)*
+                #name { #(#default_inits),* }
+            }
+        }
+
+        #params_adapter
+
+        #vr_module
+    })
+}
+/// The variables of the struct's fields, flattened to scalars, and the `Default` initialisers.
+struct Collected {
+    scalars: Vec<Scalarvar>,
+    var_fields: Vec<VarField>,
+    default_inits: Vec<TokenStream2>,
+}
+
+/// Parses every field's `#[var]` and checks what fits the field alone.
+fn collect_variables(fields: &Punctuated<syn::Field, Token![,]>, fmu: &FmuAttr) -> Result<Collected> {
     let mut scalars: Vec<Scalarvar> = Vec::new();
     let mut var_fields: Vec<VarField> = Vec::new();
     let mut default_inits = Vec::new();
@@ -489,10 +574,26 @@ fn expand(input: DeriveInput) -> Result<TokenStream2> {
                 ));
             }
         }
-        let init = match (&attr.start, &attr.enumeration) {
-            (Some(e), Some(_)) => quote! { ::core::convert::Into::<i32>::into(#e) },
-            (Some(e), None) => quote! { #e },
-            (None, _) => quote! { ::core::default::Default::default() },
+        if let Some(first) = attr.maps_to.first() {
+            if fmu.params.is_none() {
+                return Err(Error::new(first.span(), "`maps_to` needs `#[fmu(params = TheParamsStruct)]`"));
+            }
+            if attr.start.is_some() {
+                return Err(Error::new(
+                    first.span(),
+                    "a `maps_to` variable takes its start from the params' default: drop `start`",
+                ));
+            }
+            if attr.enumeration.is_some() || !matches!(kind, FieldKind::Scalar(_)) {
+                return Err(Error::new(first.span(), "`maps_to` is for scalar variables without `enumeration`"));
+            }
+        }
+        let params_binding = format_ident!("{}", PARAMS_BINDING);
+        let init = match (&attr.start, &attr.enumeration, attr.maps_to.first()) {
+            (Some(e), Some(_), _) => quote! { ::core::convert::Into::<i32>::into(#e) },
+            (Some(e), None, _) => quote! { #e },
+            (None, _, Some(path)) => quote! { #params_binding.#path },
+            (None, _, None) => quote! { ::core::default::Default::default() },
         };
         default_inits.push(quote! { #ident: #init });
 
@@ -550,17 +651,23 @@ fn expand(input: DeriveInput) -> Result<TokenStream2> {
         }
         var_fields.push(VarField { ident, attr, kind, scalars: idx });
     }
+    Ok(Collected { scalars, var_fields, default_inits })
+}
 
-    // ---- names unique
+/// Two variables may not share a name.
+fn check_unique_names(scalars: &[Scalarvar]) -> Result<()> {
     let mut by_name: HashMap<String, usize> = HashMap::new();
     for (i, s) in scalars.iter().enumerate() {
         if by_name.insert(s.name.clone(), i).is_some() {
             return Err(Error::new(s.name_span, format!("two variables are named `{}`", s.name)));
         }
     }
+    Ok(())
+}
 
-    // ---- value references: explicit ones are reserved, the others take the lowest free numbers
-    // in declaration order (so a struct without `vr` numbers its variables 0, 1, 2, ...).
+/// Value references: explicit ones are reserved, the others take the lowest free numbers
+/// in declaration order (so a struct without `vr` numbers its variables 0, 1, 2, ...).
+fn assign_value_references(scalars: &[Scalarvar]) -> Result<Vec<u32>> {
     let n = scalars.len();
     let mut taken: BTreeMap<u32, usize> = BTreeMap::new();
     for (i, s) in scalars.iter().enumerate() {
@@ -603,8 +710,13 @@ fn expand(input: DeriveInput) -> Result<TokenStream2> {
             ));
         }
     }
+    Ok(vrs)
+}
 
-    // ---- dependency sets and depends_on
+/// The field index of every variable field by name, and the `dependency_set`s as variable names.
+type DependencyLookup = (HashMap<String, usize>, HashMap<String, Vec<String>>);
+
+fn dependency_sets(fmu: &FmuAttr, var_fields: &[VarField], scalars: &[Scalarvar]) -> Result<DependencyLookup> {
     let field_names: HashMap<String, usize> =
         var_fields.iter().enumerate().map(|(i, f)| (f.ident.to_string(), i)).collect();
     let mut sets: HashMap<String, Vec<String>> = HashMap::new();
@@ -622,10 +734,19 @@ fn expand(input: DeriveInput) -> Result<TokenStream2> {
             return Err(Error::new(set.span(), format!("two dependency sets are named `{set}`")));
         }
     }
+    Ok((field_names, sets))
+}
 
-    // ---- the Var table
+/// The `Var` builder expressions, in value-reference order.
+fn var_table(
+    var_fields: &[VarField],
+    scalars: &[Scalarvar],
+    vrs: &[u32],
+    field_names: &HashMap<String, usize>,
+    sets: &HashMap<String, Vec<String>>,
+) -> Result<Vec<TokenStream2>> {
     let mut entries: Vec<(u32, TokenStream2)> = Vec::new();
-    for f in &var_fields {
+    for f in var_fields {
         let a = &f.attr;
         let (role, role_span) = a.role.expect("checked");
         let deps: Option<Vec<String>> = match &a.depends_on {
@@ -693,8 +814,8 @@ fn expand(input: DeriveInput) -> Result<TokenStream2> {
         if let Some(e) = &a.enumeration {
             // an FMI Integer with the range of the variants (an Enumeration type would change the
             // published interface)
-            min = Some(quote! { .min(f64::from(<#e as ::fmi_export::FmuEnum>::MIN)) });
-            max = Some(quote! { .max(f64::from(<#e as ::fmi_export::FmuEnum>::MAX)) });
+            min = Some(quote! { .enumeration::<#e>() });
+            max = None;
         }
         let role_call = match role {
             Role::Parameter => quote! { .parameter() },
@@ -738,12 +859,12 @@ fn expand(input: DeriveInput) -> Result<TokenStream2> {
         }
     }
     entries.sort_by_key(|(v, _)| *v);
-    let var_exprs = entries.iter().map(|(_, e)| e);
+    Ok(entries.into_iter().map(|(_, e)| e).collect())
+}
 
-    // ---- identifier, description, experiment
-    let identifier = fmu.identifier.as_ref().map(|l| l.value()).unwrap_or_else(|| name.to_string());
-    let description = fmu.description.as_ref().map(|l| l.value()).unwrap_or_default();
-    let experiment = fmu.experiment.as_ref().map(|exp| {
+/// `fn default_experiment()` of `#[fmu(default_experiment(..))]`.
+fn default_experiment_fn(fmu: &FmuAttr) -> Option<TokenStream2> {
+    fmu.experiment.as_ref().map(|exp| {
         let start = exp[0].as_ref().map(|e| quote! { #e }).unwrap_or_else(|| quote! { 0.0 });
         let stop = exp[1].as_ref().map(|e| quote! { #e }).unwrap_or_else(|| quote! { 10.0 });
         let step = exp[2].as_ref().map(|e| quote! { #e }).unwrap_or_else(|| quote! { 0.01 });
@@ -755,9 +876,12 @@ fn expand(input: DeriveInput) -> Result<TokenStream2> {
                 }
             }
         }
-    });
+    })
+}
 
-    // ---- vr module
+/// The module of value-reference constants.
+fn vr_module(fmu: &FmuAttr, scalars: &[Scalarvar], vrs: &[u32], identifier: &str) -> Result<TokenStream2> {
+    let n = scalars.len();
     let module = fmu.vr_module.clone().unwrap_or_else(|| format_ident!("vr"));
     let mut consts = Vec::new();
     let mut const_names: HashMap<String, String> = HashMap::new();
@@ -778,33 +902,49 @@ fn expand(input: DeriveInput) -> Result<TokenStream2> {
         consts.push(quote! { #[doc = #doc] pub const #id: u32 = #v; });
     }
     let module_doc = format!("Value references of the variables of `{identifier}`.");
-
-    let bindings = fmu.bindings.iter().map(|(id, e)| quote! { let #id = #e; });
-
     Ok(quote! {
-        impl ::fmi_export::FmuVariables for #name {
-            const MODEL_IDENTIFIER: &'static str = #identifier;
-            const DESCRIPTION: &'static str = #description;
-            // bounds are often rounded on purpose (e.g. 3.1416 as an upper limit near pi)
-            #[allow(clippy::approx_constant)]
-            fn variables() -> ::std::vec::Vec<::fmi_export::Var<Self>> {
-                ::std::vec![ #(#var_exprs),* ]
-            }
-            #experiment
-        }
-
-        impl ::core::default::Default for #name {
-            #[allow(clippy::redundant_field_names)]
-            fn default() -> Self {
-                #(#bindings)*
-                #name { #(#default_inits),* }
-            }
-        }
-
         #[doc = #module_doc]
         #[allow(dead_code)]
         pub mod #module {
             #(#consts)*
         }
     })
+}
+
+/// `impl Model { fn write_params(&self, &mut T); fn mapped_params(&self) -> T }` for
+/// `#[fmu(params = T)]`: every `maps_to` field copied into its place(s) in `T`, so that each such
+/// parameter is spelled once, on its field.
+fn params_adapter(name: &Ident, params: Option<&Type>, fields: &[VarField]) -> TokenStream2 {
+    let Some(t) = params else {
+        return quote! {};
+    };
+    let mut writes = Vec::new();
+    for f in fields {
+        let ident = &f.ident;
+        for path in &f.attr.maps_to {
+            writes.push(quote! { params.#path = self.#ident; });
+        }
+    }
+    let doc_write = format!(
+        "Copies every parameter declared `maps_to` into its field(s) of [`{}`].",
+        quote! { #t }.to_string().replace(' ', "")
+    );
+    let doc_mapped = format!(
+        "[`{}`] with the `maps_to` parameters taken from the variables, the rest from its `Default`.",
+        quote! { #t }.to_string().replace(' ', "")
+    );
+    quote! {
+        impl #name {
+            #[doc = #doc_write]
+            pub fn write_params(&self, params: &mut #t) {
+                #(#writes)*
+            }
+            #[doc = #doc_mapped]
+            pub fn mapped_params(&self) -> #t {
+                let mut params: #t = ::core::default::Default::default();
+                self.write_params(&mut params);
+                params
+            }
+        }
+    }
 }

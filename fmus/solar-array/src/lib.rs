@@ -36,6 +36,33 @@ pub enum Configuration {
     CustomStepped = 3,
 }
 
+/// `step_layout`: which edges of the stepped array's treads lie on the sphere.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, FmuEnum)]
+pub enum StepLayoutChoice {
+    /// Tread outer edges on the sphere (riser depth r(cos θ_i − cos θ_i+1)).
+    OuterEdgeOnSphere = 0,
+    /// Tread inner edges on the sphere.
+    InnerEdgeOnSphere = 1,
+}
+
+/// `diffuse_model`: diffuse and reflected light on curved surfaces.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, FmuEnum)]
+pub enum DiffuseModelChoice {
+    /// Eq A.17 as printed (the thesis reproduction: eq 3.16 clipped).
+    Thesis = 0,
+    /// The exact isotropic view factors of eq 3.12 on every element.
+    ViewFactor = 1,
+}
+
+/// `cap_method`: how the cap integral of eq A.1 is evaluated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, FmuEnum)]
+pub enum CapMethodChoice {
+    /// The exact closed form.
+    ClosedForm = 0,
+    /// Appendix A eqs A.2/A.7/A.9 (typo-corrected) with adaptive Gauss–Kronrod quadrature.
+    AppendixQuadrature = 1,
+}
+
 /// Configuration codes of the `configuration` parameter.
 pub const CONFIG_CAP: i32 = Configuration::Cap as i32;
 pub const CONFIG_AGLIETTI: i32 = Configuration::Aglietti as i32;
@@ -69,7 +96,7 @@ pub const QUADRATURE_REL_TOL: f64 = 1e-10;
     identifier = "SolarArray",
     description = "Solar array on the 32.5 m aerostat (Greenhalgh 2017 ch. 3, App. A, eq 5.42): spherical cap or stepped array, pointing error, direct, diffuse and ground-reflected power, cell temperature",
     default_experiment(start = 0.0, stop = 86400.0, step = 60.0),
-    start_bindings(c = ArrayConfig::cap()),
+    params = ArrayConfig,
     dependency_set(DIRECT = [direct_irradiance, pointing_error, sun_elevation, cell_temperature, sun_azimuth]),
     dependency_set(DIFFUSE = [diffuse_irradiance, reflected_irradiance, ground_angle, sun_elevation, cell_temperature]),
     dependency_set(TOTAL = [direct_irradiance, diffuse_irradiance, reflected_irradiance, pointing_error, ground_angle, sun_elevation, cell_temperature, sun_azimuth]),
@@ -80,10 +107,10 @@ pub struct SolarArray {
     #[var(parameter, enumeration = Configuration, start = Configuration::Cap)]
     pub configuration: i32,
     /// Aerostat (sphere) radius r (thesis 32.5 m)
-    #[var(parameter, unit = "m", range = 0.1..=1000.0, start = c.sphere_radius_m)]
+    #[var(parameter, unit = "m", range = 0.1..=1000.0, maps_to = sphere_radius_m)]
     pub sphere_radius: f64,
     /// Array half-angle a at the sphere centre, all configurations (thesis 60 deg)
-    #[var(parameter, ty = Angle, range = 1e-6..=FRAC_PI_2, start = c.cap_half_angle)]
+    #[var(parameter, ty = Angle, range = 1e-6..=FRAC_PI_2, maps_to = cap_half_angle)]
     pub cap_half_angle: f64,
     /// Central cap half-angle a_c of the stepped array, used only with configuration = 3 (must be < cap_half_angle)
     #[var(parameter, ty = Angle, range = 1e-6..=FRAC_PI_2, start = 15f64.to_radians())]
@@ -92,27 +119,27 @@ pub struct SolarArray {
     #[var(parameter, range = 1..=1000, start = 10)]
     pub step_count: i32,
     /// Stepped arrays: 0 tread outer edges on the sphere (riser depth r(cos th_i - cos th_i+1)), 1 inner edges on the sphere
-    #[var(parameter, range = 0..=1)]
+    #[var(parameter, enumeration = StepLayoutChoice, start = StepLayoutChoice::OuterEdgeOnSphere)]
     pub step_layout: i32,
     // ---- parameters: cells
     /// Bare solar-cell efficiency at reference_temperature (thesis 0.20)
-    #[var(parameter, unit = "1", range = 0.0..=1.0, start = c.cell_efficiency)]
+    #[var(parameter, unit = "1", range = 0.0..=1.0, maps_to = cell_efficiency)]
     pub cell_efficiency: f64,
     /// Cover-glass transmittance (thesis 0.76; module efficiency eta0 = 0.152)
-    #[var(parameter, unit = "1", range = 0.0..=1.0, start = c.cover_transmittance)]
+    #[var(parameter, unit = "1", range = 0.0..=1.0, maps_to = cover_transmittance)]
     pub cover_transmittance: f64,
     /// C_t of eq 5.42: eta = eta0 (1 - C_t (T - T0)) (thesis 1e-3 /K)
-    #[var(parameter, unit = "1/K", range = 0.0..=0.1, start = c.temperature_coefficient_per_k)]
+    #[var(parameter, unit = "1/K", range = 0.0..=0.1, maps_to = temperature_coefficient_per_k)]
     pub temperature_coefficient: f64,
     /// T0 of eq 5.42 (thesis 298.15 K)
-    #[var(parameter, ty = Temperature, range = 1.0..=1000.0, start = c.reference_temperature_k)]
+    #[var(parameter, ty = Temperature, range = 1.0..=1000.0, maps_to = reference_temperature_k)]
     pub reference_temperature: f64,
     // ---- parameters: models
     /// Diffuse/reflected light on curved surfaces: 0 eq A.17 as printed (thesis reproduction: cosine term only where elements face the ground), 1 exact isotropic view factors of eq 3.12 on every element (default)
-    #[var(parameter, range = 0..=1, start = 1)]
+    #[var(parameter, enumeration = DiffuseModelChoice, start = DiffuseModelChoice::ViewFactor)]
     pub diffuse_model: i32,
     /// Cap integral of eq A.1: 0 exact closed form, 1 Appendix A eqs A.2/A.7/A.9 (typo-corrected) with adaptive Gauss-Kronrod, rel. tol. 1e-10
-    #[var(parameter, range = 0..=1)]
+    #[var(parameter, enumeration = CapMethodChoice, start = CapMethodChoice::ClosedForm)]
     pub cap_method: i32,
     /// true: ignore pointing_error/ground_angle; the array axis points at the Sun, offset in elevation by pointing_error_offset: beta_s = |offset|, beta_g = pi/2 + sun_elevation + offset
     #[var(parameter)]
@@ -248,37 +275,19 @@ impl SolarArray {
                 ));
             }
         }
-        let step_layout = match self.step_layout {
-            0 => StepLayout::OuterEdgeOnSphere,
-            1 => StepLayout::InnerEdgeOnSphere,
-            k => return Err(format!("step_layout = {k}: must be 0 outer tread edges on the sphere, 1 inner edges")),
+        let step_layout = match fmi_export::mode("step_layout", self.step_layout)? {
+            StepLayoutChoice::OuterEdgeOnSphere => StepLayout::OuterEdgeOnSphere,
+            StepLayoutChoice::InnerEdgeOnSphere => StepLayout::InnerEdgeOnSphere,
         };
-        let diffuse_model = match self.diffuse_model {
-            0 => DiffuseModel::Thesis,
-            1 => DiffuseModel::ViewFactor,
-            k => {
-                return Err(format!(
-                    "diffuse_model = {k}: must be 0 thesis (eq 3.16 clipped), 1 view factor (eq 3.12 everywhere)"
-                ))
-            }
+        let diffuse_model = match fmi_export::mode("diffuse_model", self.diffuse_model)? {
+            DiffuseModelChoice::Thesis => DiffuseModel::Thesis,
+            DiffuseModelChoice::ViewFactor => DiffuseModel::ViewFactor,
         };
-        let cap_method = match self.cap_method {
-            0 => CapMethod::ClosedForm,
-            1 => CapMethod::AppendixQuadrature { rel_tol: QUADRATURE_REL_TOL },
-            k => return Err(format!("cap_method = {k}: must be 0 closed form, 1 Appendix A with adaptive quadrature")),
+        let cap_method = match fmi_export::mode("cap_method", self.cap_method)? {
+            CapMethodChoice::ClosedForm => CapMethod::ClosedForm,
+            CapMethodChoice::AppendixQuadrature => CapMethod::AppendixQuadrature { rel_tol: QUADRATURE_REL_TOL },
         };
-        Ok(ArrayConfig {
-            kind,
-            sphere_radius_m: self.sphere_radius,
-            cap_half_angle: a,
-            cell_efficiency: self.cell_efficiency,
-            cover_transmittance: self.cover_transmittance,
-            temperature_coefficient_per_k: self.temperature_coefficient,
-            reference_temperature_k: self.reference_temperature,
-            step_layout,
-            diffuse_model,
-            cap_method,
-        })
+        Ok(ArrayConfig { kind, step_layout, diffuse_model, cap_method, ..self.mapped_params() })
     }
 
     /// Builds the geometry unless the one held was built from the same parameters.

@@ -42,55 +42,56 @@ pub const STEP_WORK: fmi_export::WorkBound = fmi_export::WorkBound::new(1.0e6, "
     identifier = "Tether",
     description = "Tether of the solar aerostat (Greenhalgh 2017 2.2.6, 2.3, 4.5): static shape (eqs 2.12-2.18) or 3-D lumped-mass dynamics, ISA air and shared mean-wind profile",
     default_experiment(start = 0.0, stop = 600.0, step = 0.1),
-    start_bindings(p = TetherParams::baseline(), i = TetherInputs::baseline()),
+    params = TetherParams,
+    start_bindings(i = TetherInputs::baseline()),
     dependency_set(INPUTS = [net_lift, wind_speed, wind_direction, gust_speed]),
 )]
 pub struct Tether {
     // ---- parameters
     /// 0 static (eqs 2.12-2.18 re-solved when inputs change), 1 dynamic lumped-mass model started at the static solution
-    #[var(parameter, range = 0..=1, start = 1)]
+    #[var(parameter, enumeration = TetherMode, start = TetherMode::Dynamic)]
     pub mode: i32,
     /// Number of tether elements N (N+1 nodes; 50 as Redi)
     #[var(parameter, range = 2..=1000, start = 50)]
     pub element_count: i32,
     /// Unstretched tether length (Table 2.1: 6000 m)
-    #[var(parameter, unit = "m", range = 1.0..=1e5, start = p.length_m)]
+    #[var(parameter, unit = "m", range = 1.0..=1e5, maps_to = length_m)]
     pub length: f64,
     /// Tether diameter, aerodynamic and equivalent solid (baseline 21.0 mm: Kevlar by eq 2.33 f_s=3 + 2 Al conductors by eq 2.25 at 10 kV)
-    #[var(parameter, unit = "m", range = 1e-4..=1.0, start = p.diameter_m)]
+    #[var(parameter, unit = "m", range = 1e-4..=1.0, maps_to = diameter_m)]
     pub diameter: f64,
     /// Young's modulus on the solid area pi d^2/4 (eq 2.14; baseline 104 GPa = Kevlar 112 GPa + Al 69 GPa, assumed)
-    #[var(parameter, unit = "Pa", range = 1e6..=1e13, start = p.youngs_modulus_pa)]
+    #[var(parameter, unit = "Pa", range = 1e6..=1e13, maps_to = youngs_modulus_pa)]
     pub youngs_modulus: f64,
     /// Mass per unit unstretched length (Table 2.1: 34.2 kN / (g 6000 m) = 0.581 kg/m)
-    #[var(parameter, unit = "kg/m", range = 1e-4..=100.0, start = p.linear_density_kg_m)]
+    #[var(parameter, unit = "kg/m", range = 1e-4..=100.0, maps_to = linear_density_kg_m)]
     pub linear_density: f64,
     /// Kelvin-Voigt retardation time eta of the axial force T = YA (eps + eta deps/dt), dynamic mode (assumed 2 ms)
-    #[var(parameter, unit = "s", range = 0.0..=10.0, start = p.axial_damping_s)]
+    #[var(parameter, unit = "s", range = 0.0..=10.0, maps_to = axial_damping_s)]
     pub axial_damping: f64,
     /// Tether cross-flow coefficient, 1.1 in C_L = 1.1 cos sin, C_D = 0.02 + 1.1 sin^3 (eq 2.17)
-    #[var(parameter, unit = "1", range = 0.0..=10.0, start = p.normal_drag_coeff)]
+    #[var(parameter, unit = "1", range = 0.0..=10.0, maps_to = normal_drag_coeff)]
     pub normal_drag_coefficient: f64,
     /// Tether skin-friction drag coefficient, 0.02 in C_D (eq 2.17)
-    #[var(parameter, unit = "1", range = 0.0..=1.0, start = p.friction_drag_coeff)]
+    #[var(parameter, unit = "1", range = 0.0..=1.0, maps_to = friction_drag_coeff)]
     pub friction_drag_coefficient: f64,
     /// Aerostat (sphere) radius; drag area pi r^2 (Table 2.1: 32.5 m, 3318 m2)
-    #[var(parameter, unit = "m", range = 0.1..=1000.0, start = p.aerostat_radius_m)]
+    #[var(parameter, unit = "m", range = 0.1..=1000.0, maps_to = aerostat_radius_m)]
     pub aerostat_radius: f64,
     /// Aerostat drag coefficient C_DB on pi r^2 (eq 2.12: 0.2)
-    #[var(parameter, unit = "1", range = 0.0..=10.0, start = p.aerostat_drag_coeff)]
+    #[var(parameter, unit = "1", range = 0.0..=10.0, maps_to = aerostat_drag_coeff)]
     pub aerostat_drag_coefficient: f64,
     /// Aerostat mass without tether, dynamic mode ((950 - 319.2) kN / g = 64.3 t)
-    #[var(parameter, unit = "kg", range = 1.0..=1e8, start = p.aerostat_mass_kg)]
+    #[var(parameter, unit = "kg", range = 1.0..=1e8, maps_to = aerostat_mass_kg)]
     pub aerostat_mass: f64,
     /// Aerostat added mass = C_a rho (4/3) pi r^3, dynamic mode (0.5, sphere)
-    #[var(parameter, unit = "1", range = 0.0..=10.0, start = p.aerostat_added_mass_coeff)]
+    #[var(parameter, unit = "1", range = 0.0..=10.0, maps_to = aerostat_added_mass_coeff)]
     pub added_mass_coefficient: f64,
     /// Altitude at which the wind_speed input is given (6000 m); the profile gives the shape
-    #[var(parameter, unit = "m", range = 1.0..=20000.0, start = p.wind_ref_altitude_m)]
+    #[var(parameter, unit = "m", range = 1.0..=20000.0, maps_to = wind_ref_altitude_m)]
     pub wind_reference_altitude: f64,
     /// Mean-wind shape: 0 shared atmosphere library (power law 0.3, as the Atmosphere FMU), 1 tether crate (power law 1/7), 2 uniform
-    #[var(parameter, range = 0..=2)]
+    #[var(parameter, enumeration = air::WindProfileChoice, start = air::WindProfileChoice::SharedAtmosphere)]
     pub wind_profile: i32,
     /// Static mode: include the tether lift and drag of eq 2.17 (off + stretching off = catenary eq 2.11)
     #[var(parameter, start = true)]
@@ -200,24 +201,19 @@ pub struct Tether {
     dynamic: Option<DynamicTether<Air>>,
 }
 
+/// `mode`: the tether model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, fmi_export::FmuEnum)]
+pub enum TetherMode {
+    /// Static shape (eqs 2.12–2.18), re-solved when the inputs change.
+    Static = 0,
+    /// Dynamic lumped-mass model started at the static solution.
+    Dynamic = 1,
+}
+
 impl Tether {
-    /// Library parameters from the FMU parameters.
+    /// Library parameters from the FMU parameters (the `maps_to` fields; gravity stays g0).
     pub fn params(&self) -> TetherParams {
-        TetherParams {
-            length_m: self.length,
-            diameter_m: self.diameter,
-            youngs_modulus_pa: self.youngs_modulus,
-            linear_density_kg_m: self.linear_density,
-            axial_damping_s: self.axial_damping,
-            normal_drag_coeff: self.normal_drag_coefficient,
-            friction_drag_coeff: self.friction_drag_coefficient,
-            aerostat_radius_m: self.aerostat_radius,
-            aerostat_drag_coeff: self.aerostat_drag_coefficient,
-            aerostat_mass_kg: self.aerostat_mass,
-            aerostat_added_mass_coeff: self.added_mass_coefficient,
-            gravity_m_s2: tether::air::G0,
-            wind_ref_altitude_m: self.wind_reference_altitude,
-        }
+        self.mapped_params()
     }
 
     pub fn air(&self) -> Result<Air, String> {
@@ -269,9 +265,7 @@ impl Tether {
     }
 
     fn validate(&self) -> Result<(), String> {
-        if self.mode != 0 && self.mode != 1 {
-            return Err(format!("mode = {}: must be 0 static or 1 dynamic", self.mode));
-        }
+        fmi_export::mode::<TetherMode>("mode", self.mode)?;
         if self.element_count < 2 {
             return Err(format!("element_count = {}: must be >= 2", self.element_count));
         }

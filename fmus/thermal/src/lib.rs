@@ -5,11 +5,14 @@
 //! `fmi2DoStep` integrates the implicit-Euler model in internal steps ≤ `max_substep`.
 #![allow(non_snake_case)]
 
+mod inputs;
+mod outputs;
+
 use std::sync::{Arc, Mutex};
 
 use fmi_export::{FmuModel, FmuVariables, Log, ModelError};
 use serde::{Deserialize, Serialize};
-use thermal_physics::props::{allowable_super_pressure, Layer, Materials};
+use thermal_physics::props::allowable_super_pressure;
 use thermal_physics::{Config, Inputs, Model, SolverOptions, State, Workspace};
 
 /// Largest `n_elements`: the initialisation (two mesh builds and equilibrium searches) of the
@@ -29,37 +32,38 @@ const STEP_WORK: f64 = 1.8;
     identifier = "Thermal",
     description = "Thermal model of the ballonet solar aerostat (Greenhalgh 2017 ch 5): meshed envelope, three-layer array, ballonet membrane, helium and ballonet air, valve",
     default_experiment(start = 0.0, stop = 3600.0, step = 60.0),
-    start_bindings(c = Config::default(), m = Materials::default(), i = Inputs::default()),
+    params = Config,
+    start_bindings(i = Inputs::default()),
     dependency_set(ENV = [direct_normal_irradiance, diffuse_irradiance, reflected_irradiance, sun_body_x, sun_body_y, sun_body_z, ground_body_x, ground_body_y, ground_body_z, sun_elevation, air_temperature, air_pressure, relative_humidity, wind_speed, ground_temperature]),
 )]
 pub struct Thermal {
     // ---- parameters
     /// Helium mass m_He (5.4: 13 368 kg initial estimate)
-    #[var(parameter, unit = "kg", range = 1.0..=1e6, start = c.helium_mass)]
+    #[var(parameter, unit = "kg", range = 1.0..=1e6, maps_to = helium_mass)]
     pub helium_mass: f64,
     /// Required super-pressure: the valve regulates the ballonet against p_air + this (5.2.5.3)
-    #[var(parameter, ty = Pressure, range = 0.0..=1e5, start = c.required_superpressure)]
+    #[var(parameter, ty = Pressure, range = 0.0..=1e5, maps_to = required_superpressure)]
     pub required_superpressure: f64,
     /// Ballonet valve area A_v (0.032 m2, 5.6)
-    #[var(parameter, unit = "m2", range = 0.0..=10.0, start = c.valve_area)]
+    #[var(parameter, unit = "m2", range = 0.0..=10.0, maps_to = valve_area)]
     pub valve_area: f64,
     /// Valve discharge coefficient C_v (eq 5.45; not given in the thesis)
-    #[var(parameter, unit = "1", range = 0.0..=2.0, start = c.valve_cd)]
+    #[var(parameter, unit = "1", range = 0.0..=2.0, maps_to = valve_cd)]
     pub valve_discharge_coefficient: f64,
     /// Target number of envelope triangles (latitude-longitude mesh; the actual count is envelope_elements). At most 19200: the initialisation must fit its work bound of 5 s of CPU
     #[var(parameter, range = 20..=19200, start = 1000)]
     pub n_elements: i32,
     /// Largest internal implicit-Euler step
-    #[var(parameter, unit = "s", range = 0.01..=3600.0, start = c.max_substep)]
+    #[var(parameter, unit = "s", range = 0.01..=3600.0, maps_to = max_substep)]
     pub max_substep: f64,
     /// Ballonet volume used to place the flat membrane; 0 = the initial equilibrium volume
-    #[var(parameter, unit = "m3", range = 0.0..=2e5)]
+    #[var(parameter, unit = "m3", range = 0.0..=2e5, maps_to = membrane_volume)]
     pub membrane_volume: f64,
     /// Envelope radius
-    #[var(parameter, unit = "m", range = 1.0..=100.0, start = c.radius)]
+    #[var(parameter, unit = "m", range = 1.0..=100.0, maps_to = radius)]
     pub radius: f64,
     /// Half-angle a of the solar-array cap about +z_body (60 deg)
-    #[var(parameter, ty = Angle, range = 0.0..=3.1416, start = c.cap_half_angle)]
+    #[var(parameter, ty = Angle, range = 0.0..=3.1416, maps_to = cap_half_angle)]
     pub cap_half_angle: f64,
     /// Perfect Sun tracking: Sun along +z_body, ground direction from the sun_elevation input (vector inputs ignored)
     #[var(parameter)]
@@ -68,37 +72,37 @@ pub struct Thermal {
     #[var(parameter, ty = Angle, range = -1.6..=1.6)]
     pub min_tracking_elevation: f64,
     /// Clamp eq 5.21 to [0, 1] (as printed it exceeds 1 at 6 km)
-    #[var(parameter)]
+    #[var(parameter, maps_to = clamp_ir_transmittance)]
     pub clamp_ir_transmittance: bool,
     /// Apply the 'cos(phi) = 0 outside +-90 deg' sentence of 5.2.4.6 to eqs 5.14-5.15
-    #[var(parameter)]
+    #[var(parameter, maps_to = diffuse_clipping)]
     pub diffuse_clipping: bool,
     /// Envelope external solar absorptivity (Table 5.2: 0.39)
-    #[var(parameter, unit = "1", range = 0.0..=1.0, start = m.alpha_env)]
+    #[var(parameter, unit = "1", range = 0.0..=1.0, maps_to = materials.alpha_env)]
     pub alpha_envelope: f64,
     /// Envelope external emissivity (0.87)
-    #[var(parameter, unit = "1", range = 0.0..=1.0, start = m.eps_env_ext)]
+    #[var(parameter, unit = "1", range = 0.0..=1.0, maps_to = materials.eps_env_ext)]
     pub eps_envelope_external: f64,
     /// Envelope (and membrane) internal emissivity (0.90)
-    #[var(parameter, unit = "1", range = 0.01..=0.999, start = m.eps_env_int)]
+    #[var(parameter, unit = "1", range = 0.01..=0.999, maps_to = [materials.eps_env_int, materials.eps_membrane])]
     pub eps_envelope_internal: f64,
     /// Envelope thickness (0.406 mm)
-    #[var(parameter, unit = "m", range = 1e-6..=0.01, start = m.envelope.thickness)]
+    #[var(parameter, unit = "m", range = 1e-6..=0.01, maps_to = [materials.envelope.thickness, materials.membrane.thickness])]
     pub envelope_thickness: f64,
     /// Cover-glass absorptivity (Table 5.1: 0.24)
-    #[var(parameter, unit = "1", range = 0.0..=1.0, start = m.alpha_glass)]
+    #[var(parameter, unit = "1", range = 0.0..=1.0, maps_to = materials.alpha_glass)]
     pub alpha_glass: f64,
     /// Cover-glass emissivity (0.86)
-    #[var(parameter, unit = "1", range = 0.0..=1.0, start = m.eps_glass)]
+    #[var(parameter, unit = "1", range = 0.0..=1.0, maps_to = materials.eps_glass)]
     pub eps_glass: f64,
     /// Solar-cell absorptivity (0.64)
-    #[var(parameter, unit = "1", range = 0.0..=1.0, start = m.alpha_pv)]
+    #[var(parameter, unit = "1", range = 0.0..=1.0, maps_to = materials.alpha_pv)]
     pub alpha_cells: f64,
     /// Cell efficiency eta_0 at 298.15 K (eq 5.42: 0.2)
-    #[var(parameter, unit = "1", range = 0.0..=1.0, start = m.eta0)]
+    #[var(parameter, unit = "1", range = 0.0..=1.0, maps_to = materials.eta0)]
     pub cell_efficiency: f64,
     /// Efficiency-temperature coefficient C_t (1e-3 1/K)
-    #[var(parameter, unit = "1/K", range = 0.0..=0.1, start = m.eta_ct)]
+    #[var(parameter, unit = "1/K", range = 0.0..=0.1, maps_to = materials.eta_ct)]
     pub cell_temperature_coefficient: f64,
     /// Envelope mechanical resistance s d (15.88 kN/50 mm = 317 600 N/m)
     #[var(parameter, unit = "N/m", range = 1.0..=1e7, start = 15.88e3 / 0.05)]
@@ -254,101 +258,17 @@ pub struct Thermal {
 }
 
 impl Thermal {
+    /// The physics configuration: the `maps_to` parameters (generated), the mesh size within its
+    /// declared range and the work bounds.
     pub fn config(&self) -> Config {
-        let mut m = Materials::default();
-        m.alpha_env = self.alpha_envelope;
-        m.eps_env_ext = self.eps_envelope_external;
-        m.eps_env_int = self.eps_envelope_internal;
-        m.eps_membrane = self.eps_envelope_internal;
-        m.envelope = Layer { thickness: self.envelope_thickness, ..m.envelope };
-        m.membrane = m.envelope;
-        m.alpha_glass = self.alpha_glass;
-        m.eps_glass = self.eps_glass;
-        m.alpha_pv = self.alpha_cells;
-        m.eta0 = self.cell_efficiency;
-        m.eta_ct = self.cell_temperature_coefficient;
         Config {
-            radius: self.radius,
             n_elements: self.n_elements.clamp(20, MAX_ELEMENTS) as usize,
-            cap_half_angle: self.cap_half_angle,
-            materials: m,
-            helium_mass: self.helium_mass,
-            required_superpressure: self.required_superpressure,
-            valve_area: self.valve_area,
-            valve_cd: self.valve_discharge_coefficient,
-            max_substep: self.max_substep,
-            membrane_volume: self.membrane_volume,
-            clamp_ir_transmittance: self.clamp_ir_transmittance,
-            diffuse_clipping: self.diffuse_clipping,
             solver: SolverOptions {
                 equilibrium_work_limit: Some(INITIALISATION_WORK),
                 advance_work_limit: Some(STEP_WORK),
                 ..SolverOptions::default()
             },
-            ..Config::default()
-        }
-    }
-
-    pub fn inputs(&self) -> Inputs {
-        let (sun, ground) = if self.perfect_tracking {
-            let e = self.sun_elevation.max(self.min_tracking_elevation);
-            ([0.0, 0.0, 1.0], [-e.cos(), 0.0, -e.sin()])
-        } else {
-            (
-                [self.sun_body_x, self.sun_body_y, self.sun_body_z],
-                [self.ground_body_x, self.ground_body_y, self.ground_body_z],
-            )
-        };
-        Inputs {
-            direct: self.direct_normal_irradiance,
-            diffuse: self.diffuse_irradiance,
-            reflected: self.reflected_irradiance,
-            sun,
-            ground,
-            t_air: self.air_temperature,
-            p_air: self.air_pressure,
-            rh: self.relative_humidity,
-            wind: self.wind_speed,
-            t_ground: self.ground_temperature,
-        }
-    }
-
-    /// The first environment input the model cannot use, with why. The declared ranges of
-    /// `air_pressure`, `air_temperature` and `ground_temperature` start at the physical bound 0
-    /// (importers such as fmpy's `simulate_ssp` set unpropagated inputs to 0); the model needs
-    /// p_air ≥ 100 Pa, T_air ≥ 100 K, T_ground ≥ 150 K, and unit Sun / ground vectors.
-    pub fn unusable_input(&self) -> Option<String> {
-        let checks = [
-            ("air_pressure", self.air_pressure, self.air_pressure >= 100.0, "at least 100 Pa"),
-            ("air_temperature", self.air_temperature, self.air_temperature >= 100.0, "at least 100 K"),
-            ("ground_temperature", self.ground_temperature, self.ground_temperature >= 150.0, "at least 150 K"),
-        ];
-        for (name, v, ok, need) in checks {
-            if !(ok && v.is_finite()) {
-                return Some(format!("{name} = {v} is not usable (the model needs {need})"));
-            }
-        }
-        if !self.perfect_tracking {
-            let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-            for (name, v) in [
-                ("sun_body", [self.sun_body_x, self.sun_body_y, self.sun_body_z]),
-                ("ground_body", [self.ground_body_x, self.ground_body_y, self.ground_body_z]),
-            ] {
-                let n = norm(v);
-                if !(n > 0.5 && n < 2.0) {
-                    return Some(format!("{name}_x/y/z = {v:?} is not usable (the model needs a unit vector)"));
-                }
-            }
-        }
-        None
-    }
-
-    /// The inputs for the model: the current ones if usable, else the last usable ones (outputs
-    /// stay finite while an importer has not yet propagated its connections).
-    fn effective_inputs(&self) -> Inputs {
-        match (self.unusable_input(), self.usable_inputs) {
-            (Some(_), Some(held)) => held,
-            _ => self.inputs(),
+            ..self.mapped_params()
         }
     }
 
@@ -400,33 +320,6 @@ impl Thermal {
         self.stepped = false;
         self.init_key = Some((cfg, inp));
         Ok(())
-    }
-
-    fn publish(&mut self) {
-        let model = self.model();
-        let inp = self.effective_inputs();
-        let s = self.state.as_ref().expect("initialised");
-        let o = model.outputs(&inp, s);
-        self.gas_temperature = o.t_gas;
-        self.ballonet_temperature = o.t_ballonet;
-        self.gas_pressure = o.pressure;
-        self.superpressure = o.superpressure;
-        self.ballonet_volume = o.ballonet_volume;
-        self.ballonet_air_mass = o.ballonet_mass;
-        self.valve_mass_flow = o.valve_flow;
-        self.net_buoyancy = o.net_buoyancy;
-        self.envelope_temperature_min = o.env_min;
-        self.envelope_temperature_mean = o.env_mean;
-        self.envelope_temperature_max = o.env_max;
-        self.cell_temperature_min = o.cell_min;
-        self.cell_temperature_mean = o.cell_mean;
-        self.cell_temperature_max = o.cell_max;
-        self.electrical_power = o.power;
-        self.stress_resultant = o.stress;
-        self.stress_margin = self.material_strength / self.safety_factor - o.stress;
-        self.energy_residual = s.ledger.residual();
-        self.energy_residual_relative = s.ledger.relative_residual();
-        self.absorbed_energy = s.ledger.absorbed;
     }
 }
 
@@ -530,237 +423,4 @@ impl FmuModel for Thermal {
 fmi_export::export_fmu!(Thermal);
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use fmi_export::NoLog;
-
-    fn small() -> Thermal {
-        Thermal { n_elements: 150, max_substep: 60.0, helium_mass: 12_000.0, ..Thermal::default() }
-    }
-
-    #[test]
-    fn initialises_at_equilibrium_and_holds_it() {
-        let mut m = small();
-        m.initialize(0.0, &mut NoLog).unwrap();
-        let t0 = m.gas_temperature;
-        assert!((m.allowable_superpressure - 4886.15).abs() < 0.1);
-        assert!(m.envelope_elements > 100);
-        m.do_step(0.0, 600.0, &mut NoLog).unwrap();
-        assert!((m.gas_temperature - t0).abs() < 1e-3, "{t0} {}", m.gas_temperature);
-        // dark ISA: ballonet holds air at p_air + required super-pressure
-        assert!(m.ballonet_air_mass > 0.0);
-        assert!((m.superpressure - m.required_superpressure).abs() < 1.0, "{}", m.superpressure);
-    }
-
-    #[test]
-    fn restored_state_continues_bit_for_bit() {
-        // the shared workspace holds a later Jacobian when the saved state is restored: the
-        // solver rebuilds the one recorded in the state, so the continuation is identical
-        let mut m = Thermal { direct_normal_irradiance: 800.0, ..small() };
-        m.initialize(0.0, &mut NoLog).unwrap();
-        m.do_step(0.0, 120.0, &mut NoLog).unwrap();
-        m.direct_normal_irradiance = 300.0;
-        let saved = m.clone();
-        let bytes = bincode::serialize(&m).unwrap();
-        let run = |m: &mut Thermal| -> Vec<u64> {
-            let mut out = vec![];
-            for k in 0..4 {
-                m.air_temperature = 249.15 + k as f64;
-                m.do_step(120.0 + 60.0 * k as f64, 60.0, &mut NoLog).unwrap();
-                out.extend(
-                    [m.gas_temperature, m.superpressure, m.cell_temperature_max, m.ballonet_air_mass].map(f64::to_bits),
-                );
-            }
-            out
-        };
-        let a = run(&mut m);
-        let mut again = saved.clone();
-        let b = run(&mut again);
-        let mut fresh: Thermal = bincode::deserialize(&bytes).unwrap();
-        let c = run(&mut fresh);
-        assert_eq!(a, b);
-        assert_eq!(a, c);
-    }
-
-    #[test]
-    fn state_round_trip_reproduces_the_step() {
-        let mut m = small();
-        m.direct_normal_irradiance = 1000.0;
-        m.initialize(0.0, &mut NoLog).unwrap();
-        m.direct_normal_irradiance = 0.0;
-        let bytes = bincode::serialize(&m).unwrap();
-        let mut r: Thermal = bincode::deserialize(&bytes).unwrap();
-        m.do_step(0.0, 300.0, &mut NoLog).unwrap();
-        r.do_step(0.0, 300.0, &mut NoLog).unwrap();
-        assert!((m.gas_temperature - r.gas_temperature).abs() < 1e-6);
-        assert!(m.energy_residual_relative < 1e-6);
-    }
-}
-
-#[cfg(test)]
-mod robustness_tests {
-    use super::*;
-    use fmi_export::NoLog;
-
-    /// Records warnings.
-    #[derive(Default)]
-    struct Warnings(Vec<String>);
-    impl Log for Warnings {
-        fn event(&mut self, _msg: &str) {}
-        fn warning(&mut self, msg: &str) {
-            self.0.push(msg.to_string());
-        }
-    }
-
-    fn small() -> Thermal {
-        Thermal { n_elements: 60, ..Thermal::default() }
-    }
-
-    /// fmi2DoStep(1e10) and (1e300) never returned: now refused at once with fmi2Discard, the
-    /// state untouched (the next ordinary step gives the bits of an instance that never saw it).
-    #[test]
-    fn huge_communication_steps_are_discarded_with_bounded_work() {
-        let mut m = small();
-        m.initialize(0.0, &mut NoLog).unwrap();
-        let mut twin = m.clone();
-        for h in [1e10, 1e300, f64::MAX] {
-            match m.do_step(0.0, h, &mut NoLog) {
-                Err(ModelError::Discard(msg)) => {
-                    assert!(msg.contains("internal steps") && msg.contains("10000"), "{msg}")
-                }
-                Err(e) => panic!("h = {h}: {e:?}, not a discard"),
-                Ok(()) => panic!("h = {h} accepted"),
-            }
-        }
-        m.do_step(0.0, 60.0, &mut NoLog).unwrap();
-        twin.do_step(0.0, 60.0, &mut NoLog).unwrap();
-        assert_eq!(m.gas_temperature.to_bits(), twin.gas_temperature.to_bits());
-        assert!(m.gas_temperature.is_finite() && m.superpressure.is_finite() && m.net_buoyancy.is_finite());
-    }
-
-    /// fmpy's simulate_ssp sets every connected input to 0 before the first propagation: the
-    /// first step holds the initialisation's inputs with a warning naming the variable (and
-    /// gives the bits of a step with those inputs); an input still unusable at the next step is
-    /// an error naming variable and value; outputs stay finite throughout.
-    #[test]
-    fn unpropagated_zero_inputs_are_held_for_the_first_step_only() {
-        let mut m = Thermal { direct_normal_irradiance: 500.0, ..small() };
-        m.initialize(0.0, &mut NoLog).unwrap();
-        let mut reference = m.clone();
-        reference.do_step(0.0, 60.0, &mut NoLog).unwrap();
-        for f in [
-            &mut m.air_pressure,
-            &mut m.air_temperature,
-            &mut m.ground_temperature,
-            &mut m.sun_body_z,
-            &mut m.direct_normal_irradiance,
-        ] {
-            *f = 0.0;
-        }
-        m.update_outputs(0.0, &mut NoLog).unwrap();
-        assert!(m.net_buoyancy.is_finite() && m.superpressure.is_finite(), "{} {}", m.net_buoyancy, m.superpressure);
-        let mut log = Warnings::default();
-        m.do_step(0.0, 60.0, &mut log).unwrap();
-        assert_eq!(log.0.len(), 1, "{:?}", log.0);
-        assert!(log.0[0].contains("air_pressure = 0"), "{:?}", log.0);
-        assert_eq!(m.gas_temperature.to_bits(), reference.gas_temperature.to_bits());
-        assert_eq!(m.cell_temperature_max.to_bits(), reference.cell_temperature_max.to_bits());
-        match m.do_step(60.0, 60.0, &mut NoLog) {
-            Err(ModelError::Error(msg)) => assert!(msg.contains("air_pressure = 0") && msg.contains("100 Pa"), "{msg}"),
-            other => panic!("{:?}", other.map(|_| ())),
-        }
-        // propagated: usable again
-        m.air_pressure = 47_181.0;
-        m.air_temperature = 249.15;
-        m.ground_temperature = 288.15;
-        m.sun_body_z = 1.0;
-        m.do_step(60.0, 60.0, &mut NoLog).unwrap();
-        assert!(m.gas_temperature.is_finite());
-    }
-
-    /// A restored state that does not fit the model its parameters build made the next step
-    /// or output read index out of bounds (a panic, fmi2Fatal, found by the fuzzer after 109 103
-    /// calls of seed 2026): now refused on restore, naming what does not fit.
-    #[test]
-    fn restored_states_that_do_not_fit_the_model_are_refused() {
-        let mut m = small();
-        m.initialize(0.0, &mut NoLog).unwrap();
-        m.do_step(0.0, 60.0, &mut NoLog).unwrap();
-        assert_eq!(m.validate_state(), Ok(()));
-        let refused = |f: &dyn Fn(&mut Thermal), what: &str| {
-            let mut r = m.clone();
-            f(&mut r);
-            match r.validate_state() {
-                Err(ModelError::Error(msg)) => assert!(msg.contains("restored state") && msg.contains(what), "{msg}"),
-                other => panic!("{what}: {other:?}"),
-            }
-        };
-        refused(&|r| r.state.as_mut().unwrap().x.truncate(10), "10 unknowns, the model has");
-        refused(&|r| r.state.as_mut().unwrap().x[0] = f64::NAN, "unknown 0 = NaN");
-        refused(&|r| r.state.as_mut().unwrap().x[1] = -5.0, "unknown 1 = -5");
-        refused(&|r| r.state.as_mut().unwrap().prev.truncate(3), "previous internal step has 3 unknowns");
-        refused(
-            &|r| r.state.as_mut().unwrap().jac.as_mut().unwrap().x.truncate(7),
-            "Jacobian linearisation point with 7",
-        );
-        refused(&|r| r.membrane_volume_used = 1e300, "membrane volume 1000000");
-        refused(&|r| r.usable_inputs.as_mut().unwrap().p_air = f64::INFINITY, "held inputs");
-    }
-
-    /// A master may initialise before propagating its connections: an unusable input at
-    /// initialisation is a warning naming it, the provisional equilibrium uses the declared start
-    /// values, and the first step with usable inputs starts from the equilibrium a fresh
-    /// initialisation at those inputs gives, bit for bit.
-    #[test]
-    fn unusable_inputs_at_initialisation_fall_back_and_the_first_step_re_solves() {
-        let coupled = Thermal { direct_normal_irradiance: 500.0, air_temperature: 252.0, ..small() };
-        let mut reference = coupled.clone();
-        reference.initialize(0.0, &mut NoLog).unwrap();
-        reference.do_step(0.0, 60.0, &mut NoLog).unwrap();
-        for unusable in [
-            Thermal { air_pressure: 0.0, ..small() },
-            Thermal { ground_body_x: 0.0, ground_body_y: 0.0, ground_body_z: 0.0, ..small() },
-        ] {
-            let mut m = unusable;
-            let mut log = Warnings::default();
-            m.initialize(0.0, &mut log).unwrap();
-            assert_eq!(log.0.len(), 1, "{:?}", log.0);
-            assert!(log.0[0].contains("air_pressure = 0") || log.0[0].contains("ground_body"), "{:?}", log.0);
-            assert!(m.gas_temperature.is_finite() && m.superpressure.is_finite());
-            // the master now propagates: the environment of `coupled`
-            m.air_pressure = coupled.air_pressure;
-            m.air_temperature = coupled.air_temperature;
-            m.direct_normal_irradiance = coupled.direct_normal_irradiance;
-            (m.ground_body_x, m.ground_body_y, m.ground_body_z) =
-                (coupled.ground_body_x, coupled.ground_body_y, coupled.ground_body_z);
-            m.do_step(0.0, 60.0, &mut NoLog).unwrap();
-            assert_eq!(m.gas_temperature.to_bits(), reference.gas_temperature.to_bits());
-            assert_eq!(m.superpressure.to_bits(), reference.superpressure.to_bits());
-            assert_eq!(m.cell_temperature_max.to_bits(), reference.cell_temperature_max.to_bits());
-        }
-    }
-
-    /// Initialisation sweeps that reuse the mesh of an earlier sweep depend on the sweeps'
-    /// history; the first step re-solves on a mesh built for its inputs, so two histories that
-    /// end at the same inputs give the same step, equal to a single initialisation at them.
-    #[test]
-    fn the_first_step_does_not_depend_on_the_initialisation_sweeps() {
-        let target = Thermal { direct_normal_irradiance: 700.0, air_temperature: 250.0, ..small() };
-        let mut single = target.clone();
-        single.initialize(0.0, &mut NoLog).unwrap();
-        single.do_step(0.0, 60.0, &mut NoLog).unwrap();
-        for history in [[0.0, 300.0], [900.0, 680.0]] {
-            let mut m = small();
-            for dni in history {
-                m.direct_normal_irradiance = dni;
-                m.initialize(0.0, &mut NoLog).unwrap();
-            }
-            m.direct_normal_irradiance = target.direct_normal_irradiance;
-            m.air_temperature = target.air_temperature;
-            m.initialize(0.0, &mut NoLog).unwrap();
-            m.do_step(0.0, 60.0, &mut NoLog).unwrap();
-            assert_eq!(m.gas_temperature.to_bits(), single.gas_temperature.to_bits(), "{history:?}");
-            assert_eq!(m.envelope_temperature_max.to_bits(), single.envelope_temperature_max.to_bits());
-        }
-    }
-}
+mod tests;
