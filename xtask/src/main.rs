@@ -337,7 +337,72 @@ fn package_fmus(root: &Path, crates: &[FmuCrate]) -> Result<Vec<PathBuf>> {
         println!("wrote {}", fmu_path.display());
         written.push(fmu_path);
     }
+    package_fmus3(&target, crates, &cross)?;
     Ok(written)
+}
+
+/// The FMI 3.0 twin of every FMU: the same shared library (it exports the `fmi3…` functions beside
+/// the `fmi2…` ones) with the FMI 3.0 description the library declares, in `target/fmu3/<Id>-fmi3.fmu`
+/// (folder and name say which standard). FMI 3.0 platform folders: `x86_64-linux`,
+/// `x86_64-windows`, and the darwin architectures as separate thin libraries (`x86_64-darwin`,
+/// `aarch64-darwin`: FMI 3.0 names a folder per architecture, where FMI 2.0's `darwin64` holds the
+/// universal file).
+fn package_fmus3(target: &Path, crates: &[FmuCrate], cross: &[&CrossPlatform]) -> Result<()> {
+    let out_dir = target.join("fmu3");
+    fs::create_dir_all(&out_dir)?;
+    for c in crates {
+        let so = target.join("release").join(format!("lib{}.so", c.lib_name));
+        let xml = description3_from_binary(&so)?;
+        let id = &c.lib_name;
+        let mut binaries = vec![(format!("binaries/x86_64-linux/{id}.so"), so.clone())];
+        for p in cross {
+            if p.zig {
+                for (arch, dir) in
+                    [("x86_64-apple-darwin", "x86_64-darwin"), ("aarch64-apple-darwin", "aarch64-darwin")]
+                {
+                    binaries.push((
+                        format!("binaries/{dir}/{id}.dylib"),
+                        target.join(arch).join("release").join((p.file)(id)),
+                    ));
+                }
+            } else {
+                binaries.push((
+                    format!("binaries/x86_64-windows/{id}.dll"),
+                    target.join(p.triple).join("release").join((p.file)(id)),
+                ));
+            }
+        }
+        let fmu_path = out_dir.join(format!("{id}-fmi3.fmu"));
+        let mut zip = zip::ZipWriter::new(fs::File::create(&fmu_path)?);
+        let opts = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+        zip.start_file("modelDescription.xml", opts)?;
+        zip.write_all(xml.as_bytes())?;
+        for (name, lib) in binaries {
+            zip.start_file(name, opts)?;
+            zip.write_all(&fs::read(&lib).with_context(|| format!("{}: not built", lib.display()))?)?;
+        }
+        let readme = fs::read_to_string(c.dir.join("README.md")).unwrap_or_else(|_| format!("{id}\n"));
+        zip.start_file("documentation/index.html", opts)?;
+        zip.write_all(documentation_html(id, &readme).as_bytes())?;
+        zip.finish()?;
+        println!("wrote {}", fmu_path.display());
+    }
+    Ok(())
+}
+
+/// The FMI 3.0 description the binary declares (symbol `aerostat_model_description_fmi3`).
+fn description3_from_binary(so: &Path) -> Result<String> {
+    // SAFETY: loading our own freshly built FMU library; the symbol returns a static C string.
+    unsafe {
+        let lib = libloading::Library::new(so).with_context(|| format!("loading {}", so.display()))?;
+        let f: libloading::Symbol<unsafe extern "C" fn() -> *const std::os::raw::c_char> =
+            lib.get(b"aerostat_model_description_fmi3\0").context("symbol aerostat_model_description_fmi3")?;
+        let p = f();
+        if p.is_null() {
+            bail!("{}: FMI 3.0 model description is NULL (invalid declaration?)", so.display());
+        }
+        Ok(std::ffi::CStr::from_ptr(p).to_string_lossy().into_owned())
+    }
 }
 
 /// `source="resources/X.fmu"` attributes and `.ssv` sources of an SSD.

@@ -116,6 +116,7 @@
 //!   with no names switches all on, or the debug categories (`logCalls`, `logEvents`) off.
 
 pub mod api;
+pub mod api3;
 pub mod budget;
 pub mod ffi;
 pub mod golden;
@@ -124,6 +125,7 @@ pub mod model;
 pub mod testing;
 
 pub use budget::WorkBound;
+pub use fmi3_abi;
 pub use fmi_export_derive::{FmuEnum, FmuVariables};
 pub use instance::{Instance, Sink, Table};
 pub use model::{mode, variants_text, FmuEnum, FmuModel, FmuVariables, Log, ModelError, NoLog, Var};
@@ -440,5 +442,6 @@ macro_rules! export_fmu {
                 api::get_string_status::<$model>(c, k, v)
             }
         }
+        $crate::export_fmi3!($model);
     };
 }

@@ -376,10 +376,11 @@ pub type fmi3ActivateModelPartitionTYPE = unsafe extern "C" fn(
     activation_time: fmi3Float64,
 ) -> fmi3StatusRaw;
 
-/// Every function a co-simulation FMU exports (FMI 3.0 §2.2: the common functions and those of
-/// co-simulation; an FMU exports all of them, answering fmi3Error for what it does not support),
-/// in the standard's order. The export layer's test and the importer's check use this list.
-pub const CO_SIMULATION_FUNCTIONS: &[&str] = &[
+/// Every function of the FMI 3.0 headers, which the FMU exports: the common functions and those
+/// of co-simulation, and, because importers such as fmpy bind every function of the headers,
+/// those of model exchange and scheduled execution too (answering fmi3Error, or NULL from their
+/// instantiation), in the headers' order.
+pub const ALL_FUNCTIONS: &[&str] = &[
     "fmi3GetVersion",
     "fmi3SetDebugLogging",
     "fmi3InstantiateModelExchange",
@@ -441,9 +442,20 @@ pub const CO_SIMULATION_FUNCTIONS: &[&str] = &[
     "fmi3SetShiftFraction",
     "fmi3EvaluateDiscreteStates",
     "fmi3UpdateDiscreteStates",
+    "fmi3EnterContinuousTimeMode",
+    "fmi3CompletedIntegratorStep",
+    "fmi3SetTime",
+    "fmi3SetContinuousStates",
+    "fmi3GetContinuousStateDerivatives",
+    "fmi3GetEventIndicators",
+    "fmi3GetContinuousStates",
+    "fmi3GetNominalsOfContinuousStates",
+    "fmi3GetNumberOfEventIndicators",
+    "fmi3GetNumberOfContinuousStates",
     "fmi3EnterStepMode",
     "fmi3GetOutputDerivatives",
     "fmi3DoStep",
+    "fmi3ActivateModelPartition",
 ];
 
 #[cfg(test)]
@@ -474,10 +486,10 @@ mod tests {
     /// The list holds each function once.
     #[test]
     fn the_function_list_has_no_duplicates() {
-        let mut names = CO_SIMULATION_FUNCTIONS.to_vec();
+        let mut names = ALL_FUNCTIONS.to_vec();
         names.sort();
         names.dedup();
-        assert_eq!(names.len(), CO_SIMULATION_FUNCTIONS.len());
-        assert_eq!(names.len(), 64);
+        assert_eq!(names.len(), ALL_FUNCTIONS.len());
+        assert_eq!(names.len(), 75);
     }
 }

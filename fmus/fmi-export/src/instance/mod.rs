@@ -13,7 +13,7 @@ pub mod state_machine;
 pub mod validation;
 
 pub use access::{read_boolean, read_integer, read_real, write_boolean, write_integer, write_real};
-pub use logging::{Callbacks, Category, Logger, Sink, CATEGORY_NAMES};
+pub use logging::{status3, Callbacks, Callbacks3, Category, Logger, Sink, CATEGORY_NAMES};
 pub use snapshot::validate_snapshot;
 pub use state_machine::{allowed, Call, FsmState};
 pub use validation::{validate_integer, validate_real};
@@ -52,6 +52,10 @@ pub struct Table<M> {
     pub xml: String,
     pub xml_c: CString,
     pub guid: String,
+    /// The FMI 3.0 description of the same declarations, and its instantiation token.
+    pub xml3: String,
+    pub xml3_c: CString,
+    pub token3: String,
 }
 
 impl<M: FmuModel> Table<M> {
@@ -63,7 +67,11 @@ impl<M: FmuModel> Table<M> {
             .unwrap_or_else(|e| panic!("invalid declaration of {}: {e}", M::MODEL_IDENTIFIER));
         let guid = model_description::guid_of(&info, &metas).expect("checked above");
         let xml_c = CString::new(xml.clone()).expect("XML has no NUL");
-        Table { vars, xml, xml_c, guid }
+        let xml3 = model_description::generate3(&info, &metas)
+            .unwrap_or_else(|e| panic!("invalid FMI 3.0 declaration of {}: {e}", M::MODEL_IDENTIFIER));
+        let token3 = model_description::instantiation_token_of(&info, &metas).expect("checked above");
+        let xml3_c = CString::new(xml3.clone()).expect("XML has no NUL");
+        Table { vars, xml, xml_c, guid, xml3, xml3_c, token3 }
     }
 }
 
