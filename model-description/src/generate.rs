@@ -1,50 +1,9 @@
 //! `modelDescription.xml` writer (FMI 2.0 XSD element order).
 
+use crate::xmlw::{self, bool_str, fmt_f64, Xml};
 use crate::{check_declarations, units, Causality, DeclarationError, ModelInfo, Start, Variable};
-use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
-use quick_xml::Writer;
+use quick_xml::events::{BytesDecl, Event};
 use sha2::{Digest, Sha256};
-use std::collections::BTreeSet;
-
-/// Formats a float so that it reads back to the same bits (xs:double syntax).
-fn fmt_f64(x: f64) -> String {
-    format!("{x:?}")
-}
-
-fn bool_str(b: bool) -> &'static str {
-    if b {
-        "true"
-    } else {
-        "false"
-    }
-}
-
-struct Xml {
-    w: Writer<Vec<u8>>,
-}
-
-impl Xml {
-    fn new() -> Self {
-        Xml { w: Writer::new_with_indent(Vec::new(), b' ', 2) }
-    }
-    fn open(&mut self, tag: &str, attrs: &[(&str, String)]) {
-        let mut e = BytesStart::new(tag);
-        for (k, v) in attrs {
-            e.push_attribute((*k, v.as_str()));
-        }
-        self.w.write_event(Event::Start(e)).expect("writing to a Vec cannot fail");
-    }
-    fn empty(&mut self, tag: &str, attrs: &[(&str, String)]) {
-        let mut e = BytesStart::new(tag);
-        for (k, v) in attrs {
-            e.push_attribute((*k, v.as_str()));
-        }
-        self.w.write_event(Event::Empty(e)).expect("writing to a Vec cannot fail");
-    }
-    fn close(&mut self, tag: &str) {
-        self.w.write_event(Event::End(BytesEnd::new(tag))).expect("writing to a Vec cannot fail");
-    }
-}
 
 /// The GUID of a description: a UUID-formatted SHA-256 digest of the description written with an
 /// empty GUID, so that any change of interface (variables, units, capabilities) changes it.
@@ -99,45 +58,7 @@ fn write(info: &ModelInfo, vars: &[Variable], guid: &str) -> Result<String, Decl
     );
     x.close("CoSimulation");
 
-    // Units used directly or through a declared type, in table order (deterministic).
-    let mut used_units = BTreeSet::new();
-    let mut used_types = BTreeSet::new();
-    for v in vars {
-        if let Some(u) = &v.unit {
-            used_units.insert(u.as_str());
-        }
-        if let Some(t) = &v.declared_type {
-            let st = units::find_simple_type(t).expect("checked by check_declarations");
-            used_types.insert(st.name);
-            used_units.insert(st.unit);
-        }
-    }
-    if !used_units.is_empty() {
-        x.open("UnitDefinitions", &[]);
-        for u in units::UNITS.iter().filter(|u| used_units.contains(u.name)) {
-            x.open("Unit", &[("name", u.name.into())]);
-            let names = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"];
-            let mut attrs: Vec<(&str, String)> =
-                names.iter().zip(u.exponents).filter(|(_, e)| *e != 0).map(|(n, e)| (*n, e.to_string())).collect();
-            let factor = units::unit_factor(u.name) * u.factor;
-            if factor != 1.0 {
-                attrs.push(("factor", fmt_f64(factor)));
-            }
-            if u.offset != 0.0 {
-                attrs.push(("offset", fmt_f64(u.offset)));
-            }
-            x.empty("BaseUnit", &attrs);
-            for (dn, df, doff) in u.display_units {
-                let mut a = vec![("name", dn.to_string()), ("factor", fmt_f64(*df))];
-                if *doff != 0.0 {
-                    a.push(("offset", fmt_f64(*doff)));
-                }
-                x.empty("DisplayUnit", &a);
-            }
-            x.close("Unit");
-        }
-        x.close("UnitDefinitions");
-    }
+    let used_types = xmlw::unit_definitions(&mut x, vars, &[]);
     if !used_types.is_empty() {
         x.open("TypeDefinitions", &[]);
         for t in units::SIMPLE_TYPES.iter().filter(|t| used_types.contains(t.name)) {

@@ -10,46 +10,14 @@
 //! keep one name per value. Declared types become `Float64Type` with quantity, unit and display
 //! unit. `instantiationToken` is derived from the description as the FMI 2.0 GUID is.
 
+use crate::xmlw::{self, bool_str, fmt_f64, Xml};
 use crate::{check_declarations, units, Causality, DeclarationError, ModelInfo, Start, VarType, Variable};
-use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
-use quick_xml::Writer;
+use quick_xml::events::{BytesDecl, Event};
 use sha2::{Digest, Sha256};
-use std::collections::BTreeSet;
 
 /// Value reference of the independent variable `time` (above every declared one; the FMI 2.0
 /// interface has no such variable).
 pub const TIME_VALUE_REFERENCE: u32 = 1_000_000;
-
-fn fmt_f64(x: f64) -> String {
-    format!("{x:?}")
-}
-
-fn bool_str(b: bool) -> String {
-    if b { "true" } else { "false" }.to_string()
-}
-
-struct Xml {
-    w: Writer<Vec<u8>>,
-}
-
-impl Xml {
-    fn start(tag: &str, attrs: &[(&str, String)]) -> BytesStart<'static> {
-        let mut e = BytesStart::new(tag.to_string());
-        for (k, v) in attrs {
-            e.push_attribute((*k, v.as_str()));
-        }
-        e
-    }
-    fn open(&mut self, tag: &str, attrs: &[(&str, String)]) {
-        self.w.write_event(Event::Start(Self::start(tag, attrs))).expect("writing to a Vec cannot fail");
-    }
-    fn empty(&mut self, tag: &str, attrs: &[(&str, String)]) {
-        self.w.write_event(Event::Empty(Self::start(tag, attrs))).expect("writing to a Vec cannot fail");
-    }
-    fn close(&mut self, tag: &str) {
-        self.w.write_event(Event::End(BytesEnd::new(tag))).expect("writing to a Vec cannot fail");
-    }
-}
 
 /// The FMI 3.0 element name of a variable type.
 pub fn element_name(t: VarType) -> &'static str {
@@ -94,7 +62,7 @@ fn write(info: &ModelInfo, vars: &[Variable], token: &str) -> Result<String, Dec
             });
         }
     }
-    let mut x = Xml { w: Writer::new_with_indent(Vec::new(), b' ', 2) };
+    let mut x = Xml::new();
     x.w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None))).expect("writing to a Vec cannot fail");
     x.open(
         "fmiModelDescription",
@@ -115,59 +83,23 @@ fn write(info: &ModelInfo, vars: &[Variable], token: &str) -> Result<String, Dec
         &[
             ("modelIdentifier", info.model_identifier.clone()),
             ("needsExecutionTool", "false".into()),
-            ("canBeInstantiatedOnlyOncePerProcess", bool_str(c.can_be_instantiated_only_once_per_process)),
-            ("canGetAndSetFMUState", bool_str(c.can_get_and_set_fmu_state)),
-            ("canSerializeFMUState", bool_str(c.can_serialize_fmu_state)),
-            ("providesDirectionalDerivatives", bool_str(c.provides_directional_derivative)),
+            ("canBeInstantiatedOnlyOncePerProcess", bool_str(c.can_be_instantiated_only_once_per_process).into()),
+            ("canGetAndSetFMUState", bool_str(c.can_get_and_set_fmu_state).into()),
+            ("canSerializeFMUState", bool_str(c.can_serialize_fmu_state).into()),
+            ("providesDirectionalDerivatives", bool_str(c.provides_directional_derivative).into()),
             ("providesAdjointDerivatives", "false".into()),
             ("providesPerElementDependencies", "false".into()),
             ("maxOutputDerivativeOrder", c.max_output_derivative_order.to_string()),
             ("providesIntermediateUpdate", "false".into()),
             ("mightReturnEarlyFromDoStep", "false".into()),
             ("canReturnEarlyAfterIntermediateUpdate", "false".into()),
-            ("canHandleVariableCommunicationStepSize", bool_str(c.can_handle_variable_communication_step_size)),
+            ("canHandleVariableCommunicationStepSize", bool_str(c.can_handle_variable_communication_step_size).into()),
             ("hasEventMode", "false".into()),
             ("providesEvaluateDiscreteStates", "false".into()),
         ],
     );
 
-    let mut used_units = BTreeSet::new();
-    let mut used_types = BTreeSet::new();
-    used_units.insert("s");
-    for v in vars {
-        if let Some(u) = &v.unit {
-            used_units.insert(u.as_str());
-        }
-        if let Some(t) = &v.declared_type {
-            let st = units::find_simple_type(t).expect("checked by check_declarations");
-            used_types.insert(st.name);
-            used_units.insert(st.unit);
-        }
-    }
-    x.open("UnitDefinitions", &[]);
-    for u in units::UNITS.iter().filter(|u| used_units.contains(u.name)) {
-        x.open("Unit", &[("name", u.name.into())]);
-        let names = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"];
-        let mut attrs: Vec<(&str, String)> =
-            names.iter().zip(u.exponents).filter(|(_, e)| *e != 0).map(|(n, e)| (*n, e.to_string())).collect();
-        let factor = units::unit_factor(u.name) * u.factor;
-        if factor != 1.0 {
-            attrs.push(("factor", fmt_f64(factor)));
-        }
-        if u.offset != 0.0 {
-            attrs.push(("offset", fmt_f64(u.offset)));
-        }
-        x.empty("BaseUnit", &attrs);
-        for (dn, df, doff) in u.display_units {
-            let mut a = vec![("name", dn.to_string()), ("factor", fmt_f64(*df))];
-            if *doff != 0.0 {
-                a.push(("offset", fmt_f64(*doff)));
-            }
-            x.empty("DisplayUnit", &a);
-        }
-        x.close("Unit");
-    }
-    x.close("UnitDefinitions");
+    let used_types = xmlw::unit_definitions(&mut x, vars, &["s"]);
     if !used_types.is_empty() {
         x.open("TypeDefinitions", &[]);
         for t in units::SIMPLE_TYPES.iter().filter(|t| used_types.contains(t.name)) {
@@ -236,7 +168,7 @@ fn write(info: &ModelInfo, vars: &[Variable], token: &str) -> Result<String, Dec
         match &v.start {
             Some(Start::Real(s)) => a.push(("start", fmt_f64(*s))),
             Some(Start::Integer(s)) => a.push(("start", s.to_string())),
-            Some(Start::Boolean(s)) => a.push(("start", bool_str(*s))),
+            Some(Start::Boolean(s)) => a.push(("start", bool_str(*s).into())),
             Some(Start::String(_)) | None => {}
         }
         if let Some(Start::String(s)) = &v.start {

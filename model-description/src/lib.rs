@@ -21,6 +21,7 @@ mod generate;
 mod generate3;
 mod parse;
 pub mod units;
+mod xmlw;
 
 pub use generate::{generate, guid_of};
 pub use generate3::{element_name, generate3, instantiation_token_of, TIME_VALUE_REFERENCE};

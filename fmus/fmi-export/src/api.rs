@@ -48,7 +48,7 @@ unsafe fn with<M: FmuModel>(c: fmi2Component, fname: &str, f: impl FnOnce(&mut I
     }
 }
 
-unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
+pub(crate) unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
     unsafe {
         if n == 0 {
             Some(&[])
@@ -60,7 +60,7 @@ unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
     }
 }
 
-unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
+pub(crate) unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
     unsafe {
         if n == 0 {
             Some(&mut [])
@@ -72,7 +72,7 @@ unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
     }
 }
 
-unsafe fn cstr(p: fmi2String) -> Option<String> {
+pub(crate) unsafe fn cstr(p: fmi2String) -> Option<String> {
     unsafe {
         if p.is_null() {
             None
@@ -396,57 +396,17 @@ pub unsafe fn set_string<M: FmuModel>(c: fmi2Component, vr: *const u32, n: usize
 /// # Safety
 /// See the private `with`; `state` must be valid to write, and `*state` null or a state of this model.
 pub unsafe fn get_fmu_state<M: FmuModel>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    unsafe {
-        with::<M>(c, "fmi2GetFMUstate", |i| {
-            if state.is_null() {
-                return i.error("fmi2GetFMUstate: FMUstate pointer is NULL");
-            }
-            match i.save() {
-                Ok(s) => {
-                    if (*state).is_null() {
-                        *state = Box::into_raw(Box::new(s)) as fmi2FMUstate;
-                    } else {
-                        // Overwrite the state the importer passed in (FMI 2.0, 2.1.8).
-                        *(*state as *mut Snapshot<M>) = s;
-                    }
-                    fmi2Status::fmi2OK
-                }
-                Err(s) => s,
-            }
-        })
-    }
+    unsafe { with::<M>(c, "fmi2GetFMUstate", |i| snapshot::get_state(i, "fmi2GetFMUstate", state)) }
 }
 /// # Safety
 /// See the private `with`; `state` must be a state of this model.
 pub unsafe fn set_fmu_state<M: FmuModel>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
-    unsafe {
-        with::<M>(c, "fmi2SetFMUstate", |i| {
-            if state.is_null() {
-                return i.error("fmi2SetFMUstate: FMUstate is NULL");
-            }
-            let s = &*(state as *const Snapshot<M>);
-            i.restore(s)
-        })
-    }
+    unsafe { with::<M>(c, "fmi2SetFMUstate", |i| snapshot::set_state(i, "fmi2SetFMUstate", state)) }
 }
 /// # Safety
 /// See the private `with`; `*state` must be null or a state of this model; it is invalid afterwards.
 pub unsafe fn free_fmu_state<M: FmuModel>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    unsafe {
-        with::<M>(c, "fmi2FreeFMUstate", |i| {
-            if let Err(s) = i.check(Call::FmuState, "fmi2FreeFMUstate") {
-                return s;
-            }
-            if state.is_null() {
-                return i.error("fmi2FreeFMUstate: FMUstate pointer is NULL");
-            }
-            if !(*state).is_null() {
-                drop(Box::from_raw(*state as *mut Snapshot<M>));
-                *state = std::ptr::null_mut();
-            }
-            fmi2Status::fmi2OK
-        })
-    }
+    unsafe { with::<M>(c, "fmi2FreeFMUstate", |i| snapshot::free_state(i, "fmi2FreeFMUstate", state)) }
 }
 /// # Safety
 /// See the private `with`; `state` a state of this model, `size` writable.
@@ -457,14 +417,7 @@ pub unsafe fn serialized_fmu_state_size<M: FmuModel>(
 ) -> fmi2Status {
     unsafe {
         with::<M>(c, "fmi2SerializedFMUstateSize", |i| {
-            if let Err(s) = i.check(Call::FmuState, "fmi2SerializedFMUstateSize") {
-                return s;
-            }
-            if state.is_null() || size.is_null() {
-                return i.error("fmi2SerializedFMUstateSize: NULL argument");
-            }
-            *size = i.serialize(&*(state as *const Snapshot<M>)).len();
-            fmi2Status::fmi2OK
+            snapshot::serialized_size(i, "fmi2SerializedFMUstateSize", state, size)
         })
     }
 }
@@ -478,18 +431,7 @@ pub unsafe fn serialize_fmu_state<M: FmuModel>(
 ) -> fmi2Status {
     unsafe {
         with::<M>(c, "fmi2SerializeFMUstate", |i| {
-            if let Err(s) = i.check(Call::FmuState, "fmi2SerializeFMUstate") {
-                return s;
-            }
-            if state.is_null() || bytes.is_null() {
-                return i.error("fmi2SerializeFMUstate: NULL argument");
-            }
-            let data = i.serialize(&*(state as *const Snapshot<M>));
-            if data.len() > size {
-                return i.error(&format!("fmi2SerializeFMUstate: buffer of {size} bytes, {} needed", data.len()));
-            }
-            std::ptr::copy_nonoverlapping(data.as_ptr() as *const c_char, bytes, data.len());
-            fmi2Status::fmi2OK
+            snapshot::serialize_state(i, "fmi2SerializeFMUstate", state, bytes as *mut u8, size)
         })
     }
 }
@@ -503,21 +445,7 @@ pub unsafe fn deserialize_fmu_state<M: FmuModel>(
 ) -> fmi2Status {
     unsafe {
         with::<M>(c, "fmi2DeSerializeFMUstate", |i| {
-            if state.is_null() || (bytes.is_null() && size > 0) {
-                return i.error("fmi2DeSerializeFMUstate: NULL argument");
-            }
-            let data = slice(bytes as *const u8, size).unwrap_or(&[]);
-            match i.deserialize(data) {
-                Ok(s) => {
-                    if (*state).is_null() {
-                        *state = Box::into_raw(Box::new(s)) as fmi2FMUstate;
-                    } else {
-                        *(*state as *mut Snapshot<M>) = s;
-                    }
-                    fmi2Status::fmi2OK
-                }
-                Err(s) => s,
-            }
+            snapshot::deserialize_state(i, "fmi2DeSerializeFMUstate", bytes as *const u8, size, state)
         })
     }
 }

@@ -8,12 +8,13 @@
 //! answer fmi3Error naming why; `fmi3DoStep` reports `terminateSimulation` from the model and
 //! `lastSuccessfulTime`; the independent variable `time` reads the instance's time.
 
+use crate::api::{cstr, slice, slice_mut};
 use crate::ffi::fmi2Status;
 use crate::instance::*;
 use crate::model::{Field, FmuModel};
 use fmi3_abi::*;
 use model_description::{VarType, TIME_VALUE_REFERENCE};
-use std::ffi::{CStr, CString};
+use std::ffi::CString;
 use std::os::raw::c_char;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
@@ -46,34 +47,6 @@ unsafe fn with<M: FmuModel>(c: fmi3Instance, fname: &str, f: impl FnOnce(&mut In
             }
         }
     }
-}
-
-unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
-    unsafe {
-        if n == 0 {
-            Some(&[])
-        } else if p.is_null() {
-            None
-        } else {
-            Some(std::slice::from_raw_parts(p, n))
-        }
-    }
-}
-
-unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
-    unsafe {
-        if n == 0 {
-            Some(&mut [])
-        } else if p.is_null() {
-            None
-        } else {
-            Some(std::slice::from_raw_parts_mut(p, n))
-        }
-    }
-}
-
-unsafe fn cstr(p: fmi3String) -> Option<String> {
-    unsafe { (!p.is_null()).then(|| CStr::from_ptr(p).to_string_lossy().into_owned()) }
 }
 
 pub fn get_version() -> *const c_char {
@@ -507,56 +480,17 @@ pub unsafe fn no_variables_of_type<M: FmuModel>(c: fmi3Instance, fname: &str, nv
 /// # Safety
 /// See the private `with`; `state` must be valid to write, `*state` null or a state of this model.
 pub unsafe fn get_fmu_state<M: FmuModel>(c: fmi3Instance, state: *mut fmi3FMUState) -> fmi3StatusRaw {
-    unsafe {
-        with::<M>(c, "fmi3GetFMUState", |i| {
-            if state.is_null() {
-                return i.error("fmi3GetFMUState: FMUState pointer is NULL");
-            }
-            match i.save() {
-                Ok(s) => {
-                    if (*state).is_null() {
-                        *state = Box::into_raw(Box::new(s)) as fmi3FMUState;
-                    } else {
-                        *(*state as *mut Snapshot<M>) = s;
-                    }
-                    fmi2Status::fmi2OK
-                }
-                Err(s) => s,
-            }
-        })
-    }
+    unsafe { with::<M>(c, "fmi3GetFMUState", |i| snapshot::get_state(i, "fmi3GetFMUState", state)) }
 }
 /// # Safety
 /// See the private `with`; `state` must be a state of this model.
 pub unsafe fn set_fmu_state<M: FmuModel>(c: fmi3Instance, state: fmi3FMUState) -> fmi3StatusRaw {
-    unsafe {
-        with::<M>(c, "fmi3SetFMUState", |i| {
-            if state.is_null() {
-                return i.error("fmi3SetFMUState: FMUState is NULL");
-            }
-            let s = &*(state as *const Snapshot<M>);
-            i.restore(s)
-        })
-    }
+    unsafe { with::<M>(c, "fmi3SetFMUState", |i| snapshot::set_state(i, "fmi3SetFMUState", state)) }
 }
 /// # Safety
 /// See the private `with`; `*state` null or a state of this model; invalid afterwards.
 pub unsafe fn free_fmu_state<M: FmuModel>(c: fmi3Instance, state: *mut fmi3FMUState) -> fmi3StatusRaw {
-    unsafe {
-        with::<M>(c, "fmi3FreeFMUState", |i| {
-            if let Err(s) = i.check(Call::FmuState, "fmi3FreeFMUState") {
-                return s;
-            }
-            if state.is_null() {
-                return i.error("fmi3FreeFMUState: FMUState pointer is NULL");
-            }
-            if !(*state).is_null() {
-                drop(Box::from_raw(*state as *mut Snapshot<M>));
-                *state = std::ptr::null_mut();
-            }
-            fmi2Status::fmi2OK
-        })
-    }
+    unsafe { with::<M>(c, "fmi3FreeFMUState", |i| snapshot::free_state(i, "fmi3FreeFMUState", state)) }
 }
 /// # Safety
 /// See the private `with`; `state` a state of this model, `size` writable.
@@ -567,11 +501,7 @@ pub unsafe fn serialized_fmu_state_size<M: FmuModel>(
 ) -> fmi3StatusRaw {
     unsafe {
         with::<M>(c, "fmi3SerializedFMUStateSize", |i| {
-            if state.is_null() || size.is_null() {
-                return i.error("fmi3SerializedFMUStateSize: NULL argument");
-            }
-            *size = i.serialize(&*(state as *const Snapshot<M>)).len();
-            fmi2Status::fmi2OK
+            snapshot::serialized_size(i, "fmi3SerializedFMUStateSize", state, size)
         })
     }
 }
@@ -585,15 +515,7 @@ pub unsafe fn serialize_fmu_state<M: FmuModel>(
 ) -> fmi3StatusRaw {
     unsafe {
         with::<M>(c, "fmi3SerializeFMUState", |i| {
-            if state.is_null() || bytes.is_null() {
-                return i.error("fmi3SerializeFMUState: NULL argument");
-            }
-            let data = i.serialize(&*(state as *const Snapshot<M>));
-            if data.len() > size {
-                return i.error(&format!("fmi3SerializeFMUState: buffer of {size} bytes, {} needed", data.len()));
-            }
-            std::ptr::copy_nonoverlapping(data.as_ptr(), bytes, data.len());
-            fmi2Status::fmi2OK
+            snapshot::serialize_state(i, "fmi3SerializeFMUState", state, bytes, size)
         })
     }
 }
@@ -607,20 +529,7 @@ pub unsafe fn deserialize_fmu_state<M: FmuModel>(
 ) -> fmi3StatusRaw {
     unsafe {
         with::<M>(c, "fmi3DeserializeFMUState", |i| {
-            if state.is_null() || (bytes.is_null() && size > 0) {
-                return i.error("fmi3DeserializeFMUState: NULL argument");
-            }
-            match i.deserialize(slice(bytes, size).unwrap_or(&[])) {
-                Ok(s) => {
-                    if (*state).is_null() {
-                        *state = Box::into_raw(Box::new(s)) as fmi3FMUState;
-                    } else {
-                        *(*state as *mut Snapshot<M>) = s;
-                    }
-                    fmi2Status::fmi2OK
-                }
-                Err(s) => s,
-            }
+            snapshot::deserialize_state(i, "fmi3DeserializeFMUState", bytes, size, state)
         })
     }
 }

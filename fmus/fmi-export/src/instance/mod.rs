@@ -8,7 +8,7 @@
 
 mod access;
 pub mod logging;
-mod snapshot;
+pub mod snapshot;
 pub mod state_machine;
 pub mod validation;
 

@@ -8,17 +8,27 @@ use model_description::Causality;
 
 impl<M: FmuModel> Instance<M> {
     pub fn save(&mut self) -> Result<Snapshot<M>, Status> {
-        self.check(Call::FmuState, "fmi2GetFMUstate")?;
-        Ok(self.snap.clone())
+        self.save_as("fmi2GetFMUstate")
     }
 
     pub fn restore(&mut self, s: &Snapshot<M>) -> Status {
-        if let Err(st) = self.check(Call::FmuState, "fmi2SetFMUstate") {
+        self.restore_as("fmi2SetFMUstate", s)
+    }
+
+    /// [`Self::save`] for the function `fname` (the FMI 2.0 or 3.0 name, for messages).
+    pub fn save_as(&mut self, fname: &str) -> Result<Snapshot<M>, Status> {
+        self.check(Call::FmuState, fname)?;
+        Ok(self.snap.clone())
+    }
+
+    /// [`Self::restore`] for the function `fname`.
+    pub fn restore_as(&mut self, fname: &str, s: &Snapshot<M>) -> Status {
+        if let Err(st) = self.check(Call::FmuState, fname) {
             return st;
         }
         let mut s = s.clone();
         if let Err(why) = validate_snapshot(self.table, &mut s) {
-            return self.error(&format!("fmi2SetFMUstate: refused state: {why}"));
+            return self.error(&format!("{fname}: refused state: {why}"));
         }
         self.snap = s;
         fmi2OK
@@ -126,4 +136,133 @@ pub fn validate_snapshot<M: FmuModel>(table: &Table<M>, s: &mut Snapshot<M>) -> 
     s.model.validate_state().map_err(|e| match e {
         ModelError::Discard(m) | ModelError::Error(m) | ModelError::Terminated { message: m, .. } => m,
     })
+}
+
+/// The FMU-state functions at the C boundary, shared by the FMI 2.0 and 3.0 APIs (the pointers are
+/// `void*` in both; `fname` names the calling function in messages). A state is a boxed
+/// [`Snapshot`].
+///
+/// # Safety
+/// `state` must be null or writable, and `*state` null or a state of this model.
+pub unsafe fn get_state<M: FmuModel>(i: &mut Instance<M>, fname: &str, state: *mut *mut std::ffi::c_void) -> Status {
+    unsafe {
+        if state.is_null() {
+            return i.error(&format!("{fname}: the state pointer is NULL"));
+        }
+        match i.save_as(fname) {
+            Ok(s) => {
+                if (*state).is_null() {
+                    *state = Box::into_raw(Box::new(s)) as *mut std::ffi::c_void;
+                } else {
+                    // overwrite the state the importer passed in (FMI 2.0 §2.1.8, FMI 3.0 §2.2.6.4)
+                    *(*state as *mut Snapshot<M>) = s;
+                }
+                fmi2OK
+            }
+            Err(s) => s,
+        }
+    }
+}
+
+/// # Safety
+/// `state` must be null or a state of this model.
+pub unsafe fn set_state<M: FmuModel>(i: &mut Instance<M>, fname: &str, state: *mut std::ffi::c_void) -> Status {
+    unsafe {
+        if state.is_null() {
+            return i.error(&format!("{fname}: the state is NULL"));
+        }
+        let s = &*(state as *const Snapshot<M>);
+        i.restore_as(fname, s)
+    }
+}
+
+/// # Safety
+/// `state` must be null or writable, `*state` null or a state of this model (invalid afterwards).
+pub unsafe fn free_state<M: FmuModel>(i: &mut Instance<M>, fname: &str, state: *mut *mut std::ffi::c_void) -> Status {
+    unsafe {
+        if let Err(s) = i.check(Call::FmuState, fname) {
+            return s;
+        }
+        if state.is_null() {
+            return i.error(&format!("{fname}: the state pointer is NULL"));
+        }
+        if !(*state).is_null() {
+            drop(Box::from_raw(*state as *mut Snapshot<M>));
+            *state = std::ptr::null_mut();
+        }
+        fmi2OK
+    }
+}
+
+/// # Safety
+/// `state` a state of this model or null, `size` writable or null.
+pub unsafe fn serialized_size<M: FmuModel>(
+    i: &mut Instance<M>,
+    fname: &str,
+    state: *mut std::ffi::c_void,
+    size: *mut usize,
+) -> Status {
+    unsafe {
+        if let Err(s) = i.check(Call::FmuState, fname) {
+            return s;
+        }
+        if state.is_null() || size.is_null() {
+            return i.error(&format!("{fname}: NULL argument"));
+        }
+        *size = i.serialize(&*(state as *const Snapshot<M>)).len();
+        fmi2OK
+    }
+}
+
+/// # Safety
+/// `state` a state of this model or null, `bytes` null or writable for `size` bytes.
+pub unsafe fn serialize_state<M: FmuModel>(
+    i: &mut Instance<M>,
+    fname: &str,
+    state: *mut std::ffi::c_void,
+    bytes: *mut u8,
+    size: usize,
+) -> Status {
+    unsafe {
+        if let Err(s) = i.check(Call::FmuState, fname) {
+            return s;
+        }
+        if state.is_null() || bytes.is_null() {
+            return i.error(&format!("{fname}: NULL argument"));
+        }
+        let data = i.serialize(&*(state as *const Snapshot<M>));
+        if data.len() > size {
+            return i.error(&format!("{fname}: buffer of {size} bytes, {} needed", data.len()));
+        }
+        std::ptr::copy_nonoverlapping(data.as_ptr(), bytes, data.len());
+        fmi2OK
+    }
+}
+
+/// # Safety
+/// `bytes` null or readable for `size` bytes, `state` null or writable, `*state` null or a state.
+pub unsafe fn deserialize_state<M: FmuModel>(
+    i: &mut Instance<M>,
+    fname: &str,
+    bytes: *const u8,
+    size: usize,
+    state: *mut *mut std::ffi::c_void,
+) -> Status {
+    unsafe {
+        if state.is_null() || (bytes.is_null() && size > 0) {
+            return i.error(&format!("{fname}: NULL argument"));
+        }
+        let data = if size == 0 { &[][..] } else { std::slice::from_raw_parts(bytes, size) };
+        match i.deserialize(data) {
+            Ok(s) => {
+                if (*state).is_null() {
+                    *state = Box::into_raw(Box::new(s)) as *mut std::ffi::c_void;
+                } else {
+                    *(*state as *mut Snapshot<M>) = s;
+                }
+                fmi2OK
+            }
+            Err(s) => s,
+        }
+    }
 }
