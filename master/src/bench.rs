@@ -2,9 +2,10 @@
 //! the same FMI calls (set inputs, doStep, get outputs) with no master around them.
 
 use crate::execution::Execution;
-use crate::fmu::{Fmu, Instance};
+use crate::fmu::{Fmi2Model, Fmu, Instance};
 use crate::observer::{CsvWriter, Observer};
 use crate::system::{Algorithm, LoadedSystem, RunOptions};
+use crate::LoadSystem;
 use anyhow::{bail, Context, Result};
 use model_description::VarType;
 use std::sync::Arc;
@@ -53,8 +54,12 @@ fn bare_system(loaded: &LoadedSystem, opts: &RunOptions) -> Result<(Vec<BareComp
     for (i, c) in loaded.description.components.iter().enumerate() {
         // The master's own copy of the library (a second dlopen'ed copy may be slower, e.g.
         // through dynamic thread-local storage).
-        let fmu: Arc<Fmu> =
-            loaded.fmus[loaded.structure.components[i].model].clone().context("bench needs FMI 2.0 FMUs")?;
+        let model = &loaded.models[loaded.structure.components[i].model];
+        let fmu: Arc<Fmu> = model
+            .as_any()
+            .and_then(|m| m.downcast_ref::<Fmi2Model>())
+            .map(|m| m.fmu.clone())
+            .context("bench needs FMI 2.0 FMUs")?;
         let mut inst = Instance::new(fmu, &c.name, false)?;
         inst.setup_experiment(opts.start.unwrap_or(0.0), opts.stop)?;
         for p in loaded.structure.parameters.iter().filter(|p| p.component == i) {

@@ -2,30 +2,33 @@
 //! other tool's), reads SSP 1.0 systems and runs them with fixed-step Gauss-Seidel or Jacobi
 //! coupling.
 //!
-//! The seams, after libcosim's split:
-//! * [`component`]: a [`component::Model`] (loaded once) and its instances, [`component::Component`];
-//!   the FMI 2.0 importer [`fmu`] implements them;
-//! * [`system`]: the system as a plain structure, built by the SSP loader ([`ssp`]) into a
-//!   [`LoadedSystem`] that can be instantiated many times;
-//! * [`algorithm`]: the coupling algorithms (Gauss-Seidel, Jacobi, both multirate);
-//! * [`observer`]: what sees a run (CSV, summary, progress bar, in-memory time series);
-//! * [`execution`]: one instantiated system, one algorithm and a list of observers.
+//! This crate is the `aerostat` binary's library (command line, plots, the study report, the
+//! bench) over crates that depend one way (ARCHITECTURE.md draws the graph):
+//! * `cosim-core`: [`component`], [`description`], [`system`], [`algorithm`], [`coupled`],
+//!   [`observer`], [`execution`] — the co-simulation core, which knows no FMI;
+//! * `fmi-import`: [`fmu`], [`archive`], [`cleanup`] — the FMI 2.0 importer;
+//! * `cosim-ssp`: [`ssp`], [`simulation`] — SSP systems loaded and run;
+//! * `cosim-study`: [`study`] (with this crate's `study::cli`, `study::plot`, `study::report`)
+//!   and [`embed`].
+//!
+//! Their modules are re-exported here under the paths the workspace has always used.
 
-pub mod algorithm;
-pub mod archive;
+pub use cosim_core::{algorithm, component, coupled, description, execution, observer, system};
+pub use cosim_ssp::simulation;
+pub use cosim_study::embed;
+pub use fmi_import::{archive, cleanup, fmu};
+
 pub mod bench;
-pub mod cleanup;
-pub mod component;
-pub mod embed;
-pub mod execution;
-pub mod fmu;
-pub mod observer;
 pub mod plot;
-pub mod simulation;
-pub mod ssp;
 pub mod study;
-pub mod system;
 
+/// The SSP reader (`.ssd`, `.ssp`) and [`LoadSystem`], which loads a [`LoadedSystem`] from one.
+pub mod ssp {
+    pub use cosim_ssp::ssd::*;
+    pub use cosim_ssp::LoadSystem;
+}
+
+pub use cosim_ssp::LoadSystem;
 pub use execution::{Execution, RunEnd};
 pub use observer::{ColumnStats, Observer, Summary};
 pub use simulation::{run, run_with_summary, Simulation};

@@ -5,7 +5,7 @@ use crate::info::{fmu_dir, kind, read_fmu, Kind};
 use aerostat_master::study::cases::case_sets;
 use aerostat_master::study::metrics::MetricSet;
 use aerostat_master::study::StudySpec;
-use aerostat_master::{Algorithm, LoadedSystem, RunOptions};
+use aerostat_master::{Algorithm, LoadSystem, LoadedSystem, RunOptions};
 use std::path::Path;
 
 use aerostat_master::fmu::PLATFORM;

@@ -3,7 +3,7 @@
 //! allocations are not counted (each FMU library has its own allocator).
 //! Needs the packaged FMUs (`cargo xtask package`).
 
-use aerostat_master::{Algorithm, LoadedSystem, RunOptions};
+use aerostat_master::{Algorithm, LoadSystem, LoadedSystem, RunOptions};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicU64, Ordering};
 

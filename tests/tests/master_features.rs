@@ -1,6 +1,7 @@
 //! Master features: multirate communication steps, parallel Jacobi, run summaries.
 
-use aerostat_master::{run_with_summary, Algorithm, RunOptions, Simulation};
+use aerostat_master::algorithm::CoupledComponents;
+use aerostat_master::{run_with_summary, Algorithm, LoadSystem, RunOptions, Simulation};
 use integration_tests::{example, fmu_dir};
 
 fn trajectory(opts: &RunOptions) -> Vec<Vec<f64>> {
@@ -133,13 +134,13 @@ struct MyGaussSeidel {
 }
 
 impl aerostat_master::algorithm::CouplingAlgorithm for MyGaussSeidel {
-    fn prepare(&mut self, system: &aerostat_master::execution::CoupledSystem) -> anyhow::Result<()> {
+    fn prepare(&mut self, system: &dyn CoupledComponents) -> anyhow::Result<()> {
         self.order = system.gauss_seidel_order().to_vec();
         Ok(())
     }
     fn step(
         &mut self,
-        system: &mut aerostat_master::execution::CoupledSystem,
+        system: &mut dyn CoupledComponents,
         k: u64,
         _active: &[usize],
     ) -> Result<bool, aerostat_master::fmu::FmuError> {
@@ -157,11 +158,44 @@ impl aerostat_master::algorithm::CouplingAlgorithm for MyGaussSeidel {
     }
 }
 
+/// A coupling algorithm defined outside the master crate that steps on threads: Jacobi with
+/// every active component stepped through the system's parallel stepping.
+struct MyParallelJacobi {
+    threads: usize,
+}
+
+impl aerostat_master::algorithm::CouplingAlgorithm for MyParallelJacobi {
+    fn step(
+        &mut self,
+        system: &mut dyn CoupledComponents,
+        k: u64,
+        active: &[usize],
+    ) -> Result<bool, aerostat_master::fmu::FmuError> {
+        for &ci in active {
+            system.transfer_inputs(ci)?;
+        }
+        if !system.step_parallel(active, k, self.threads)? {
+            return Ok(false);
+        }
+        for &ci in active {
+            system.fetch_outputs(ci)?;
+        }
+        Ok(true)
+    }
+}
+
 fn observed(o: &RunOptions, custom: bool) -> (Vec<String>, Vec<Vec<f64>>) {
+    observed_with(o, custom.then(|| Box::new(MyGaussSeidel { order: vec![], macro_steps: 0 }) as _))
+}
+
+fn observed_with(
+    o: &RunOptions,
+    algorithm: Option<Box<dyn aerostat_master::algorithm::CouplingAlgorithm>>,
+) -> (Vec<String>, Vec<Vec<f64>>) {
     let loaded = aerostat_master::LoadedSystem::load(&example("elevation-step.ssd"), o).unwrap();
     let mut exec = loaded.instantiate(o).unwrap();
-    if custom {
-        exec.set_algorithm(Box::new(MyGaussSeidel { order: vec![], macro_steps: 0 }));
+    if let Some(a) = algorithm {
+        exec.set_algorithm(a);
     }
     let rows = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
     let columns = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
@@ -191,6 +225,21 @@ fn observer_and_algorithm_from_outside_the_crate_reproduce_gauss_seidel_bit_for_
     let e = 1 + cols.iter().position(|c| c == "Controller.elevation_error_deg").unwrap();
     assert_eq!(custom[0][e], 90.0);
     assert!(custom.last().unwrap()[e].abs() < 1.81, "{}", custom.last().unwrap()[e]);
+}
+
+#[test]
+fn parallel_stepping_from_outside_the_crate_reproduces_sequential_jacobi_bit_for_bit() {
+    let o = RunOptions { algorithm: Algorithm::Jacobi, ..opts(0.02) };
+    let (cols, sequential) = observed_with(&o, None);
+    let (cols2, parallel) = observed_with(&o, Some(Box::new(MyParallelJacobi { threads: 2 })));
+    assert_eq!(cols, cols2);
+    assert_eq!(sequential.len(), 6001);
+    let bits =
+        |r: &Vec<Vec<f64>>| r.iter().map(|x| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>()).collect::<Vec<_>>();
+    assert_eq!(bits(&sequential), bits(&parallel));
+    // Jacobi is not Gauss-Seidel: the controller sees the drive's angle one step late.
+    let (_, gauss_seidel) = observed(&opts(0.02), false);
+    assert_ne!(bits(&sequential), bits(&gauss_seidel));
 }
 
 #[test]

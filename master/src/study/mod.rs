@@ -1,21 +1,9 @@
-//! Studies: sweeps, Monte Carlo and searches over a system, described by a TOML study file
-//! ([`spec`]), with one implementation of case generation ([`cases`]) and metrics
-//! ([`metrics`], an observer of each run) shared by every executor ([`runner`]: threads on this
-//! machine, or a Dask cluster through `aerostat study serve` workers).
+//! Studies (crate `cosim-study`, re-exported here), with what the `aerostat` binary adds: the
+//! command line ([`cli`]), the study plots ([`plot`]) and the HTML report of a results folder
+//! ([`report`]).
 
-pub mod case;
-pub mod cases;
+pub use cosim_study::*;
+
 pub mod cli;
-pub mod expr;
-pub mod metrics;
-pub mod observer;
 pub mod plot;
 pub mod report;
-pub mod results;
-pub mod runner;
-pub mod search;
-pub mod spec;
-
-pub use cases::{generate, Case};
-pub use runner::{run_study, Dask, Embedded, Executor, RunStudy, StudyReport};
-pub use spec::StudySpec;

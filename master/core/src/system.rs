@@ -2,34 +2,15 @@
 //! from a system description and the models it names, and loaded once so that it can be
 //! instantiated many times cheaply.
 //!
-//! ```no_run
-//! use aerostat_master::{LoadedSystem, RunOptions};
-//! use aerostat_master::observer::TimeSeriesRecorder;
-//! # fn main() -> anyhow::Result<()> {
-//! let base = RunOptions { stop: Some(60.0), step: 0.01, ..Default::default() };
-//! // FMUs unpacked and their libraries bound once ...
-//! let loaded = LoadedSystem::load("examples/elevation-step.ssd".as_ref(), &base)?;
-//! for gain in ["100", "200"] {
-//!     // ... then per case: fresh instances, parameters applied, initialized, run with observers.
-//!     let case = RunOptions { sets: vec![format!("Controller.elevation_gain={gain}")], ..base.clone() };
-//!     let mut execution = loaded.instantiate(&case)?;
-//!     let recorder = TimeSeriesRecorder::columns(&["ElevationDrive.angle"], 100);
-//!     let series = recorder.series();
-//!     execution.add_observer(Box::new(recorder));
-//!     let end = execution.run()?;
-//!     println!("{gain}: ended at {} s, {} samples", end.time, series.lock().unwrap().times.len());
-//! }
-//! # Ok(()) }
-//! ```
+//! Loading one from an `.ssd`/`.ssp` is the SSP reader's job (crate `cosim-ssp`, whose crate
+//! documentation shows a load-once, run-many loop); [`LoadedSystem::from_models`] builds one from
+//! models in memory.
 
 use crate::component::{Model, ModelInterface};
-use crate::execution::Execution;
-use crate::fmu::{Fmi2Model, Fmu};
-use crate::ssp::{SystemDescription, SystemSource};
+use crate::description::SystemDescription;
 use anyhow::{anyhow, bail, Result};
 use model_description::{Causality, VarType};
-use std::collections::HashMap;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::Arc;
 
 /// The coupling algorithm of a run.
@@ -102,7 +83,7 @@ impl std::str::FromStr for InitOrder {
     }
 }
 
-/// Options of a run. [`LoadedSystem::load`] uses `fmu_dir`; [`LoadedSystem::instantiate`] uses
+/// Options of a run. Loading a system file uses `fmu_dir`; [`LoadedSystem::instantiate`] uses
 /// the rest.
 #[derive(Clone, Debug)]
 pub struct RunOptions {
@@ -234,59 +215,25 @@ pub struct SystemStructure {
 /// A system whose models are loaded (FMUs unpacked, libraries bound): instantiate it as often
 /// as wanted with [`Self::instantiate`]. Shareable between threads.
 pub struct LoadedSystem {
+    /// The system file (or a label for one built in memory), for messages.
     pub path: PathBuf,
-    /// Where the system was read from (`None` for one built from models in memory).
-    pub source: Option<SystemSource>,
     pub description: SystemDescription,
     pub structure: SystemStructure,
     pub models: Vec<Arc<dyn Model>>,
-    /// For each model loaded from an FMI 2.0 FMU, the FMU (for direct use, e.g. the bench).
-    pub fmus: Vec<Option<Arc<Fmu>>>,
 }
 
 impl LoadedSystem {
-    /// Reads the system at `path` (`.ssd` with FMUs in `opts.fmu_dir`, or `.ssp`), loads every
-    /// FMU it names once and resolves its connections and parameters.
-    pub fn load(path: &Path, opts: &RunOptions) -> Result<LoadedSystem> {
-        let mut loaded = Self::load_unresolved(path, opts).map_err(|f| anyhow!("{}", f.join("\n")))?;
-        loaded.resolve()?;
-        Ok(loaded)
-    }
-
-    /// As [`Self::load`] without resolving connections and parameters (see
-    /// [`Self::check_structure`]); the error lists every FMU that could not be loaded.
-    pub fn load_unresolved(path: &Path, opts: &RunOptions) -> std::result::Result<LoadedSystem, Vec<String>> {
-        let (source, description) = SystemSource::open(path, &opts.fmu_dir).map_err(|e| vec![e.to_string()])?;
-        let mut by_file: HashMap<PathBuf, usize> = HashMap::new();
-        let mut models: Vec<Arc<dyn Model>> = Vec::new();
-        let mut fmus = Vec::new();
-        let mut components = Vec::new();
-        let mut failures = Vec::new();
-        for c in &description.components {
-            let file = source.resolve(&c.source);
-            let model = match by_file.get(&file) {
-                Some(&m) => m,
-                None => match Fmu::load(&file) {
-                    Ok(fmu) => {
-                        models.push(Arc::new(Fmi2Model::new(fmu.clone())));
-                        fmus.push(Some(fmu));
-                        by_file.insert(file.clone(), models.len() - 1);
-                        models.len() - 1
-                    }
-                    Err(e) => {
-                        failures.push(format!("{}: component {} (source {}): {e}", path.display(), c.name, c.source));
-                        continue;
-                    }
-                },
-            };
-            components.push(ComponentDecl { name: c.name.clone(), model });
-        }
-        if !failures.is_empty() {
-            return Err(failures);
-        }
-        Ok(LoadedSystem {
-            path: path.to_path_buf(),
-            source: Some(source),
+    /// A system of `models` whose components are `components` (name, index into `models`),
+    /// read from `path`, with its connections and parameters not yet resolved (see
+    /// [`Self::check_structure`] and [`Self::resolve`]).
+    pub fn unresolved(
+        path: PathBuf,
+        description: SystemDescription,
+        components: Vec<ComponentDecl>,
+        models: Vec<Arc<dyn Model>>,
+    ) -> LoadedSystem {
+        LoadedSystem {
+            path,
             structure: SystemStructure {
                 name: description.name.clone(),
                 components,
@@ -296,8 +243,7 @@ impl LoadedSystem {
             },
             description,
             models,
-            fmus,
-        })
+        }
     }
 
     /// A system of models already in memory (e.g. in-process Rust models): `description` names
@@ -317,20 +263,7 @@ impl LoadedSystem {
             .enumerate()
             .map(|(i, c)| ComponentDecl { name: c.name.clone(), model: i })
             .collect();
-        let mut loaded = LoadedSystem {
-            path: PathBuf::from(label),
-            source: None,
-            structure: SystemStructure {
-                name: description.name.clone(),
-                components,
-                start_time: description.start_time,
-                stop_time: description.stop_time,
-                ..Default::default()
-            },
-            description,
-            fmus: vec![None; models.len()],
-            models,
-        };
+        let mut loaded = LoadedSystem::unresolved(PathBuf::from(label), description, components, models);
         loaded.resolve()?;
         Ok(loaded)
     }
@@ -355,7 +288,9 @@ impl LoadedSystem {
         Ok(ParameterValue { component: ci, value_reference: v.value_reference, name: key.to_string(), value })
     }
 
-    fn resolve(&mut self) -> Result<()> {
+    /// Resolves the description's connections and parameters against the models; the error
+    /// lists every finding of [`Self::check_structure`].
+    pub fn resolve(&mut self) -> Result<()> {
         let (connections, parameters, findings) = self.check_structure();
         if !findings.is_empty() {
             bail!("{}", findings.join("\n"));
@@ -517,23 +452,10 @@ impl LoadedSystem {
         }
         order
     }
-
-    /// Fresh instances of every component, set up for the run of `opts`, with the system's
-    /// parameters and `opts.sets` applied: an [`Execution`] in the Instantiated state with the
-    /// algorithm `opts` asks for and no observers.
-    pub fn instantiate(&self, opts: &RunOptions) -> Result<Execution> {
-        Execution::new(self, opts)
-    }
 }
 
-// A loaded system is shared by the workers of a study; an execution moves to a worker thread.
+// A loaded system is shared by the workers of a study.
 const _: fn() = || {
     fn shared<T: Send + Sync>() {}
-    fn movable<T: Send>() {}
     shared::<LoadedSystem>();
-    movable::<Execution>();
 };
-
-// Where these were before the split.
-pub use crate::observer::{ColumnStats, Summary};
-pub use crate::simulation::{run, run_with_summary, Simulation};

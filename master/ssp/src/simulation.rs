@@ -1,10 +1,11 @@
 //! [`Simulation`]: the step-by-step facade over a [`LoadedSystem`] and its [`Execution`] that
 //! tests and tools drive directly, and [`run`] / [`run_with_summary`], the CLI's runs.
 
-use crate::execution::{Execution, StateToken};
-use crate::observer::{CsvWriter, ProgressBar, Summary, SummaryObserver};
-use crate::system::{Algorithm, LoadedSystem, RunOptions};
+use crate::LoadSystem;
 use anyhow::{Context, Result};
+use cosim_core::execution::{Execution, StateToken};
+use cosim_core::observer::{CsvWriter, ProgressBar, Summary, SummaryObserver};
+use cosim_core::system::{Algorithm, LoadedSystem, RunOptions};
 use std::path::Path;
 
 /// A loaded, instantiated system driven step by step. `time`, `start`, `stop`, `step` and

@@ -1,4 +1,4 @@
 //! The observer interface the study's metrics and time series are written against: the
-//! master's [`crate::observer::Observer`].
+//! master's [`cosim_core::observer::Observer`].
 
-pub use crate::observer::Observer;
+pub use cosim_core::observer::Observer;

@@ -5,48 +5,7 @@ use quick_xml::events::Event;
 use quick_xml::Reader;
 use std::path::{Path, PathBuf};
 
-#[derive(Clone, Debug, PartialEq)]
-pub struct Component {
-    pub name: String,
-    /// `source` as written, e.g. `resources/Controller.fmu`.
-    pub source: String,
-    pub connectors: Vec<Connector>,
-}
-
-/// A connector declared on a component.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Connector {
-    pub name: String,
-    /// `input`, `output`, `parameter`, `calculatedParameter`, ...
-    pub kind: String,
-    /// `Real`, `Integer`, `Boolean`, `String` or `Enumeration`, if declared.
-    pub type_name: Option<String>,
-}
-
-#[derive(Clone, Debug, PartialEq)]
-pub struct Connection {
-    pub start_element: String,
-    pub start_connector: String,
-    pub end_element: String,
-    pub end_connector: String,
-}
-
-/// A parameter value as written (`Component.variable`, type, value).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Parameter {
-    pub name: String,
-    pub value: String,
-}
-
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct SystemDescription {
-    pub name: String,
-    pub components: Vec<Component>,
-    pub connections: Vec<Connection>,
-    pub parameters: Vec<Parameter>,
-    pub start_time: Option<f64>,
-    pub stop_time: Option<f64>,
-}
+pub use cosim_core::description::{Component, Connection, Connector, Parameter, SystemDescription};
 
 #[derive(Debug, thiserror::Error)]
 #[error("{file}: {msg}")]
@@ -216,7 +175,7 @@ pub fn parse_ssd(
 /// Where a system comes from: an `.ssd` with FMUs in a folder, or an `.ssp` archive.
 pub enum SystemSource {
     Ssd { path: PathBuf, fmu_dir: PathBuf },
-    Ssp { path: PathBuf, unpacked: crate::cleanup::TempFolder },
+    Ssp { path: PathBuf, unpacked: fmi_import::cleanup::TempFolder },
 }
 
 impl SystemSource {
@@ -224,9 +183,9 @@ impl SystemSource {
         let file = path.display().to_string();
         let err = |m: String| SspError { file: file.clone(), msg: m };
         if path.extension().is_some_and(|e| e == "ssp") {
-            let dir = crate::cleanup::TempFolder::new("aerostat-ssp-").map_err(|e| err(e.to_string()))?;
-            let bound = crate::archive::max_unpacked_bytes().map_err(err)?;
-            crate::archive::unpack(path, dir.path(), bound).map_err(|e| err(format!("cannot unpack: {e}")))?;
+            let dir = fmi_import::cleanup::TempFolder::new("aerostat-ssp-").map_err(|e| err(e.to_string()))?;
+            let bound = fmi_import::archive::max_unpacked_bytes().map_err(err)?;
+            fmi_import::archive::unpack(path, dir.path(), bound).map_err(|e| err(format!("cannot unpack: {e}")))?;
             let xml = std::fs::read_to_string(dir.path().join("SystemStructure.ssd"))
                 .map_err(|e| err(format!("no SystemStructure.ssd: {e}")))?;
             let root = dir.path().to_path_buf();

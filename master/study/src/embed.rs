@@ -5,12 +5,13 @@
 //! A recorded run sees exactly the rows `aerostat run --output` writes (same observers'
 //! interval, same values), so the two compare bit for bit.
 
-use crate::observer::Observer;
-use crate::simulation::output_every;
-use crate::study::case::{CaseOutcome, CaseRunner};
-use crate::study::{Case, Executor, StudySpec};
-use crate::system::{LoadedSystem, RunOptions};
+use crate::case::{CaseOutcome, CaseRunner};
+use crate::{Case, Executor, StudySpec};
 use anyhow::{Context, Result};
+use cosim_core::observer::Observer;
+use cosim_core::system::{LoadedSystem, RunOptions};
+use cosim_ssp::simulation::output_every;
+use cosim_ssp::LoadSystem;
 use std::collections::VecDeque;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -42,7 +43,7 @@ impl RecordedRun {
     }
 }
 
-/// Keeps every row it is given, as [`crate::observer::CsvWriter`] writes them.
+/// Keeps every row it is given, as [`cosim_core::observer::CsvWriter`] writes them.
 struct RowRecorder {
     every: u64,
     columns: Arc<Mutex<Vec<String>>>,
@@ -98,8 +99,8 @@ impl<F: FnMut(u64, u64, f64) -> Result<()> + Send> Observer for ProgressCallback
 }
 
 /// The unit of every output column of `execution` (`Component.variable`), from the FMUs'
-/// descriptions: the variable's `unit`, else its declared type's unit in this project's unit
-/// table, else empty.
+/// models ([`cosim_core::component::Model::unit`]; for an FMU its variable's `unit`, else its
+/// declared type's unit in this project's unit table), else empty.
 pub fn column_units(loaded: &LoadedSystem, columns: &[String]) -> Vec<String> {
     columns
         .iter()
@@ -107,17 +108,7 @@ pub fn column_units(loaded: &LoadedSystem, columns: &[String]) -> Vec<String> {
             let Some((comp, var)) = col.split_once('.') else { return String::new() };
             let Some(ci) = loaded.component_index(comp) else { return String::new() };
             let model = loaded.structure.components[ci].model;
-            let Some(Some(fmu)) = loaded.fmus.get(model) else { return String::new() };
-            let Some(v) = fmu.description.variable(var) else { return String::new() };
-            v.unit
-                .clone()
-                .or_else(|| {
-                    v.declared_type
-                        .as_deref()
-                        .and_then(model_description::units::find_simple_type)
-                        .map(|t| t.unit.to_string())
-                })
-                .unwrap_or_default()
+            loaded.models[model].unit(var).unwrap_or_default()
         })
         .collect()
 }
@@ -172,7 +163,7 @@ pub fn study_from_json(json: &str, base_dir: &Path, default_name: &str) -> Resul
     Ok(spec)
 }
 
-/// Threads on this machine, like [`crate::study::Embedded`], that take cases from a shared queue
+/// Threads on this machine, like [`crate::Embedded`], that take cases from a shared queue
 /// and call `on_case(done, total)` as each finishes; when `on_case` fails (e.g. an interrupt from
 /// the embedding program) no new case starts, the running ones finish and are recorded, and the
 /// error is returned.

@@ -19,22 +19,8 @@ pub fn status_name(s: Status) -> &'static str {
     fmi2Status::from_raw(s).map(fmi2Status::name).unwrap_or("invalid status")
 }
 
-/// An error from a component call, naming the component, the call and the simulated time.
-#[derive(Debug, thiserror::Error)]
-pub enum FmuError {
-    #[error("{fmu}: {call} returned {} at t = {time} s{}", status_name(*.status), fmt_messages(.messages))]
-    Call { fmu: String, call: String, status: Status, time: f64, messages: Vec<String> },
-    #[error("{0}")]
-    Load(String),
-}
-
-fn fmt_messages(m: &[String]) -> String {
-    if m.is_empty() {
-        String::new()
-    } else {
-        format!("\n  FMU log: {}", m.join("\n  FMU log: "))
-    }
-}
+use cosim_core::component::{Component, Model, ModelInterface, VariableInfo};
+pub use cosim_core::component::{FmuError, StepResult};
 
 /// The master's logger: non-variadic (a Rust function cannot be variadic), it prints the format
 /// string as is; this project's FMUs pass fully formatted messages.
@@ -252,7 +238,7 @@ impl Instance {
             return Err(FmuError::Call {
                 fmu: format!("{name} ({})", fmu.path.display()),
                 call: "fmi2Instantiate".into(),
-                status: ERROR,
+                status: status_name(ERROR),
                 time: 0.0,
                 messages: msgs,
             });
@@ -274,7 +260,7 @@ impl Instance {
         FmuError::Call {
             fmu: format!("{} ({})", self.name, self.fmu.path.display()),
             call: call.to_string(),
-            status: s,
+            status: status_name(s),
             time: self.time,
             messages,
         }
@@ -372,7 +358,7 @@ impl Instance {
             StepResult::Terminated { messages, .. } | StepResult::Discarded { messages, .. } => Err(FmuError::Call {
                 fmu: format!("{} ({})", self.name, self.fmu.path.display()),
                 call: "fmi2DoStep".into(),
-                status: DISCARD,
+                status: status_name(DISCARD),
                 time: t,
                 messages,
             }),
@@ -480,19 +466,7 @@ impl Drop for Instance {
     }
 }
 
-/// How a component's step ended.
-#[derive(Clone, Debug, PartialEq)]
-pub enum StepResult {
-    /// The step reached `t + h`.
-    Complete,
-    /// The component asks to end the simulation at `time` (FMI 2: `fmi2Discard` with
-    /// `fmi2Terminated` true); its outputs at `time` are valid.
-    Terminated { time: f64, messages: Vec<String> },
-    /// The step was discarded; `last_successful_time` tells how far the component got, if it says.
-    Discarded { last_successful_time: Option<f64>, messages: Vec<String> },
-}
-
-impl crate::component::Component for Instance {
+impl Component for Instance {
     fn name(&self) -> &str {
         &self.name
     }
@@ -562,11 +536,11 @@ impl crate::component::Component for Instance {
     }
 }
 
-/// An FMI 2.0 co-simulation FMU as a [`Model`](crate::component::Model): loaded once, instantiated
+/// An FMI 2.0 co-simulation FMU as a [`Model`]: loaded once, instantiated
 /// as often as wanted.
 pub struct Fmi2Model {
     pub fmu: Arc<Fmu>,
-    interface: crate::component::ModelInterface,
+    interface: ModelInterface,
 }
 
 impl Fmi2Model {
@@ -584,7 +558,7 @@ impl Fmi2Model {
                     .find(|(idx, _)| *idx == i + 1)
                     .map(|(_, deps)| deps.as_ref().is_none_or(|ds| !ds.is_empty()))
                     .unwrap_or(true);
-                crate::component::VariableInfo {
+                VariableInfo {
                     name: v.name.clone(),
                     value_reference: v.value_reference,
                     causality: v.causality,
@@ -593,7 +567,7 @@ impl Fmi2Model {
                 }
             })
             .collect();
-        let interface = crate::component::ModelInterface {
+        let interface = ModelInterface {
             identifier: fmu.model_identifier().to_string(),
             source: fmu.path.clone(),
             variables,
@@ -603,12 +577,22 @@ impl Fmi2Model {
     }
 }
 
-impl crate::component::Model for Fmi2Model {
-    fn interface(&self) -> &crate::component::ModelInterface {
+impl Model for Fmi2Model {
+    fn interface(&self) -> &ModelInterface {
         &self.interface
     }
-    fn instantiate(&self, name: &str, echo_log: bool) -> Result<Box<dyn crate::component::Component>, FmuError> {
+    fn instantiate(&self, name: &str, echo_log: bool) -> Result<Box<dyn Component>, FmuError> {
         Ok(Box::new(Instance::new(self.fmu.clone(), name, echo_log)?))
+    }
+    /// The variable's `unit`, else its declared type's unit in this project's unit table.
+    fn unit(&self, name: &str) -> Option<String> {
+        let v = self.fmu.description.variable(name)?;
+        v.unit.clone().or_else(|| {
+            v.declared_type.as_deref().and_then(model_description::units::find_simple_type).map(|t| t.unit.to_string())
+        })
+    }
+    fn as_any(&self) -> Option<&dyn std::any::Any> {
+        Some(self)
     }
 }
 

@@ -1,13 +1,42 @@
 //! The component seam: what the master needs of a model, whatever implements it.
 //!
 //! A [`Model`] is loaded once (for FMI 2.0: the FMU unpacked and its library bound) and
-//! instantiated as often as wanted; each instance is a [`Component`]. The FMI 2.0 importer
-//! ([`crate::fmu::Fmi2Model`], [`crate::fmu::Instance`]) is one implementation; an FMI 3 importer
-//! or an in-process Rust model plugs in by implementing the two traits.
+//! instantiated as often as wanted; each instance is a [`Component`]. The FMI 2.0 importer (crate
+//! `fmi-import`: `Fmi2Model`, `Instance`) is one implementation; an FMI 3 importer or an
+//! in-process Rust model plugs in by implementing the two traits.
 
-pub use crate::fmu::{FmuError, StepResult};
 use model_description::{Causality, VarType};
 use std::path::PathBuf;
+
+/// An error from a component call, naming the component, the call and the simulated time.
+#[derive(Debug, thiserror::Error)]
+pub enum FmuError {
+    /// A call returned an error status (`status`: its name, e.g. `fmi2Error`).
+    #[error("{fmu}: {call} returned {status} at t = {time} s{}", fmt_messages(.messages))]
+    Call { fmu: String, call: String, status: &'static str, time: f64, messages: Vec<String> },
+    #[error("{0}")]
+    Load(String),
+}
+
+fn fmt_messages(m: &[String]) -> String {
+    if m.is_empty() {
+        String::new()
+    } else {
+        format!("\n  FMU log: {}", m.join("\n  FMU log: "))
+    }
+}
+
+/// How a component's step ended.
+#[derive(Clone, Debug, PartialEq)]
+pub enum StepResult {
+    /// The step reached `t + h`.
+    Complete,
+    /// The component asks to end the simulation at `time` (FMI 2: `fmi2Discard` with
+    /// `fmi2Terminated` true); its outputs at `time` are valid.
+    Terminated { time: f64, messages: Vec<String> },
+    /// The step was discarded; `last_successful_time` tells how far the component got, if it says.
+    Discarded { last_successful_time: Option<f64>, messages: Vec<String> },
+}
 
 /// One variable of a model, as the master sees it.
 #[derive(Clone, Debug, PartialEq)]
@@ -48,6 +77,15 @@ pub trait Model: Send + Sync {
     fn interface(&self) -> &ModelInterface;
     /// A fresh instance named `name` (in the Instantiated state).
     fn instantiate(&self, name: &str, echo_log: bool) -> Result<Box<dyn Component>, FmuError>;
+    /// The unit of variable `name` (for column headers), when the model declares one.
+    fn unit(&self, _name: &str) -> Option<String> {
+        None
+    }
+    /// The model as [`std::any::Any`], for callers that need the concrete importer (e.g. the
+    /// bench's bare loop over FMI 2.0 instances); `None` when it does not offer that.
+    fn as_any(&self) -> Option<&dyn std::any::Any> {
+        None
+    }
 }
 
 /// One instance of a model, driven through the FMI co-simulation life cycle: set up,

@@ -1,0 +1,20 @@
+//! Studies: sweeps, Monte Carlo and searches over a system, described by a TOML study file
+//! ([`spec`]), with one implementation of case generation ([`cases`]) and metrics
+//! ([`metrics`], an observer of each run) shared by every executor ([`runner`]: threads on this
+//! machine, or a Dask cluster through `aerostat study serve` workers); [`embed`] serves the
+//! Python package. Plotting, the HTML report and the command line are the `aerostat` binary's.
+
+pub mod case;
+pub mod cases;
+pub mod embed;
+pub mod expr;
+pub mod metrics;
+pub mod observer;
+pub mod results;
+pub mod runner;
+pub mod search;
+pub mod spec;
+
+pub use cases::{generate, Case};
+pub use runner::{run_study, Dask, Embedded, Executor, RunStudy, StudyReport};
+pub use spec::StudySpec;
