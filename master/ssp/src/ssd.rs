@@ -232,7 +232,7 @@ mod tests {
 
     #[test]
     fn reads_components_connections_and_inline_parameters() {
-        let xml = include_str!("../../examples/elevation-step.ssd");
+        let xml = include_str!("../../../examples/elevation-step.ssd");
         let d = parse_ssd(xml, "elevation-step.ssd", &|_| Err("none".into())).unwrap();
         assert_eq!(d.components.len(), 2);
         assert_eq!(d.components[0].name, "Controller");
@@ -256,7 +256,7 @@ mod tests {
 
     #[test]
     fn connector_types_are_read() {
-        let xml = include_str!("../../examples/elevation-step.ssd");
+        let xml = include_str!("../../../examples/elevation-step.ssd");
         let d = parse_ssd(xml, "elevation-step.ssd", &|_| Err("none".into())).unwrap();
         let k = &d.components[0].connectors[0];
         assert_eq!(

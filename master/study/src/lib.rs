@@ -12,8 +12,10 @@ pub mod metrics;
 pub mod observer;
 pub mod results;
 pub mod runner;
-pub mod search;
 pub mod spec;
+
+/// The searches (crate `study-search`, shared with the control-design tool).
+pub use study_search as search;
 
 pub use cases::{generate, Case};
 pub use runner::{run_study, Dask, Embedded, Executor, RunStudy, StudyReport};

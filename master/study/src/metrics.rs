@@ -12,7 +12,6 @@
 
 use super::expr::{apply_function, parse, Ast, Op};
 use super::observer::Observer;
-use super::spec::StudySpec;
 use anyhow::{anyhow, bail, Result};
 use std::collections::HashMap;
 
@@ -474,22 +473,6 @@ impl MetricSet {
             columns_bound: false,
             row: Vec::new(),
         })
-    }
-
-    /// The metrics of a study for one case's factor values.
-    pub fn for_study(spec: &StudySpec, factor_values: &[f64]) -> Result<MetricSet> {
-        let list: Vec<(String, String, String)> = spec
-            .metric_names()
-            .into_iter()
-            .map(|n| {
-                let m = &spec.metrics[&n];
-                (n, m.expr().to_string(), m.unit().to_string())
-            })
-            .collect();
-        let windows: Vec<Window> = spec.metrics.0.iter().map(|(_, m)| m.window()).collect();
-        let factors: HashMap<String, f64> =
-            spec.factors.iter().map(|f| f.name.clone()).zip(factor_values.iter().copied()).collect();
-        MetricSet::compile_windowed(&list, &windows, &factors)
     }
 
     /// Binds the metrics to a run's columns (names without `time`).

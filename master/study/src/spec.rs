@@ -1,9 +1,10 @@
 //! The study file: a TOML description of a system, its run options, fixed parameters, factors,
 //! metrics, optional time series and an optional search.
 
+use super::metrics::{MetricSet, Window};
 use anyhow::{bail, Context, Result};
 use serde::Deserialize;
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
 
 /// A parsed study file, paths resolved against the file's folder.
@@ -172,8 +173,8 @@ impl MetricSpec {
         &self.unit
     }
     /// The metric's window, `[from, to]` in seconds (unbounded ends where not given).
-    pub fn window(&self) -> super::metrics::Window {
-        super::metrics::Window { from: self.from.unwrap_or(f64::NEG_INFINITY), to: self.to.unwrap_or(f64::INFINITY) }
+    pub fn window(&self) -> Window {
+        Window { from: self.from.unwrap_or(f64::NEG_INFINITY), to: self.to.unwrap_or(f64::INFINITY) }
     }
 }
 
@@ -360,10 +361,7 @@ impl Target {
         match self {
             Target::Number(x) => Ok(*x),
             Target::Expr(e) => {
-                let m = super::metrics::MetricSet::compile(
-                    &[("target".into(), e.clone(), String::new())],
-                    &Default::default(),
-                )?;
+                let m = MetricSet::compile(&[("target".into(), e.clone(), String::new())], &Default::default())?;
                 let v = m.values()[0];
                 if !v.is_finite() {
                     bail!("search.target `{e}` is not a finite number");
@@ -519,6 +517,25 @@ impl StudySpec {
     /// Metric names in column order (the file's).
     pub fn metric_names(&self) -> Vec<String> {
         self.metrics.keys().cloned().collect()
+    }
+}
+
+// The study's side of the metrics (the metrics module knows no study files).
+impl MetricSet {
+    /// The metrics of a study for one case's factor values.
+    pub fn for_study(spec: &StudySpec, factor_values: &[f64]) -> Result<MetricSet> {
+        let list: Vec<(String, String, String)> = spec
+            .metric_names()
+            .into_iter()
+            .map(|n| {
+                let m = &spec.metrics[&n];
+                (n, m.expr().to_string(), m.unit().to_string())
+            })
+            .collect();
+        let windows: Vec<Window> = spec.metrics.0.iter().map(|(_, m)| m.window()).collect();
+        let factors: HashMap<String, f64> =
+            spec.factors.iter().map(|f| f.name.clone()).zip(factor_values.iter().copied()).collect();
+        MetricSet::compile_windowed(&list, &windows, &factors)
     }
 }
 

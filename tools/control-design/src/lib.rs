@@ -16,6 +16,7 @@ use control::geometry::{exact_actuation, sun_vector, tether_vector, Actuation, L
 use control::tracking::{tracking_demand, AEROSTAT_INERTIA, TRACKING_TOLERANCE};
 use nalgebra::{Matrix2, Matrix4, Vector2, Vector4};
 use std::f64::consts::PI;
+use study_search::{poll_search, Box_, Poll, PollStop};
 
 /// Solar-array power at zero pointing error (4.8.1), W.
 pub const P0: f64 = 450e3;
@@ -430,65 +431,41 @@ pub struct SearchResult {
     pub converged: bool,
 }
 
-/// Pattern search of 4.8.1 over (Q0, Q1, R): six candidates ±Δ per parameter; move to the best
-/// if it beats the current point, else halve the deltas; converged after five consecutive
-/// halvings (or stopped at `max_iterations`). Invalid LQR inputs cost infinity.
+/// Pattern search of 4.8.1 over (Q0, Q1, R) (the shared complete-poll search of crate
+/// `study-search`): six candidates ±Δ per parameter; move to the best if it beats the current
+/// point, else halve the deltas; converged after five consecutive halvings (or stopped at
+/// `max_iterations`). Invalid LQR inputs cost infinity and are not counted as evaluations.
 pub fn pattern_search(
     start: [f64; 3],
     deltas: [f64; 3],
     mut eval: impl FnMut([f64; 2]) -> f64,
     max_iterations: usize,
 ) -> SearchResult {
-    let gain = |q: [f64; 3]| lqr_double_integrator(AEROSTAT_INERTIA, q[0], q[1], q[2]);
-    let mut x = start;
-    let mut d = deltas;
+    let gain = |q: &[f64]| lqr_double_integrator(AEROSTAT_INERTIA, q[0], q[1], q[2]);
     let mut evaluations = 0;
-    let mut fx = match gain(x) {
-        Some(k) => {
-            evaluations += 1;
-            eval(k)
-        }
-        None => f64::INFINITY,
-    };
-    let mut halvings = 0;
-    let mut it = 0;
-    while it < max_iterations && halvings < 5 {
-        it += 1;
-        let mut best = (fx, x);
-        for i in 0..3 {
-            for sgn in [1.0, -1.0] {
-                let mut c = x;
-                c[i] += sgn * d[i];
-                let f = match gain(c) {
-                    Some(k) => {
-                        evaluations += 1;
-                        eval(k)
-                    }
-                    None => f64::INFINITY,
-                };
-                if f < best.0 {
-                    best = (f, c);
+    let mut batch = |points: &[Vec<f64>]| -> anyhow::Result<Vec<f64>> {
+        Ok(points
+            .iter()
+            .map(|q| match gain(q) {
+                Some(k) => {
+                    evaluations += 1;
+                    eval(k)
                 }
-            }
-        }
-        if best.0 < fx {
-            fx = best.0;
-            x = best.1;
-            halvings = 0;
-        } else {
-            for v in d.iter_mut() {
-                *v *= 0.5;
-            }
-            halvings += 1;
-        }
-    }
+                None => f64::INFINITY,
+            })
+            .collect())
+    };
+    let stop = PollStop { tol: 0.0, halvings: Some(5), max_iterations, max_eval: usize::MAX };
+    let r = poll_search(&mut batch, &start, &deltas, &Box_::unbounded(3), stop, Poll::Complete)
+        .expect("the cost function does not fail");
+    let q = [r.x[0], r.x[1], r.x[2]];
     SearchResult {
-        q: x,
-        k: gain(x).unwrap_or([f64::NAN; 2]),
-        cost: fx,
-        iterations: it,
+        q,
+        k: gain(&q).unwrap_or([f64::NAN; 2]),
+        cost: r.f,
+        iterations: r.iterations,
         evaluations,
-        converged: halvings >= 5,
+        converged: r.converged,
     }
 }
 

@@ -1,5 +1,6 @@
-//! Searches over continuous factors, each evaluation one case: Nelder–Mead and compass
-//! (pattern) search minimise a metric inside box bounds; bisection finds a root of
+//! Searches over continuous variables (for a study, each evaluation one case): Nelder–Mead and
+//! the pattern search ([`poll_search`]: compass or complete poll) minimise a function inside box
+//! bounds; bisection finds a root of
 //! `metric - target` in one factor's bounds. The searches only propose points and read back
 //! values (`eval`), so every executor runs them and every evaluation is recorded.
 
@@ -13,6 +14,10 @@ pub struct Box_ {
 }
 
 impl Box_ {
+    /// Unbounded in `n` variables.
+    pub fn unbounded(n: usize) -> Box_ {
+        Box_ { low: vec![f64::NEG_INFINITY; n], high: vec![f64::INFINITY; n] }
+    }
     fn clamp(&self, x: &mut [f64]) {
         for ((v, lo), hi) in x.iter_mut().zip(&self.low).zip(&self.high) {
             *v = v.clamp(*lo, *hi);
@@ -26,6 +31,8 @@ pub struct SearchResult {
     pub x: Vec<f64>,
     pub f: f64,
     pub evaluations: usize,
+    /// Polls of a pattern search, iterations of Nelder–Mead or bisection.
+    pub iterations: usize,
     pub converged: bool,
 }
 
@@ -70,7 +77,9 @@ pub fn nelder_mead(
         simplex.push((p, fp));
     }
     let mut converged = false;
+    let mut iterations = 0;
     while evals < max_eval {
+        iterations += 1;
         simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
         let extent = (0..n).all(|j| {
             let (lo, hi) =
@@ -120,66 +129,23 @@ pub fn nelder_mead(
         }
     }
     simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
-    Ok(SearchResult { x: simplex[0].0.clone(), f: simplex[0].1, evaluations: evals, converged })
+    Ok(SearchResult { x: simplex[0].0.clone(), f: simplex[0].1, evaluations: evals, iterations, converged })
 }
 
-/// Compass search: try ± the step along each variable; move to the first improvement, halve
-/// the step when none improves; stops when every step is below `tol`.
-pub fn pattern_search(
-    eval: &mut dyn FnMut(&[f64]) -> Result<f64>,
-    x0: &[f64],
-    step: &[f64],
-    bounds: &Box_,
-    tol: f64,
-    max_eval: usize,
-) -> Result<SearchResult> {
-    let n = x0.len();
-    let mut x = x0.to_vec();
-    bounds.clamp(&mut x);
-    let mut fx = key(eval(&x)?);
-    let mut evals = 1;
-    let mut h = step.to_vec();
-    let mut converged = false;
-    while evals < max_eval {
-        if h.iter().all(|&s| s <= tol) {
-            converged = true;
-            break;
-        }
-        let mut improved = false;
-        'dirs: for j in 0..n {
-            for sign in [1.0, -1.0] {
-                let mut y = x.clone();
-                y[j] += sign * h[j];
-                bounds.clamp(&mut y);
-                if y == x {
-                    continue;
-                }
-                let fy = key(eval(&y)?);
-                evals += 1;
-                if fy < fx {
-                    x = y;
-                    fx = fy;
-                    improved = true;
-                    break 'dirs;
-                }
-                if evals >= max_eval {
-                    break 'dirs;
-                }
-            }
-        }
-        if !improved {
-            for s in &mut h {
-                *s *= 0.5;
-            }
-        }
-    }
-    Ok(SearchResult { x, f: fx, evaluations: evals, converged })
+/// How a pattern search polls the 2n points x ± Δ_j (in the order j = 0, 1, …, + before −).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Poll {
+    /// One point after another; move to the first that improves on x (compass search).
+    FirstImprovement,
+    /// All points together (one batch, so an executor can run them in parallel); move to the
+    /// best if it beats x (the first of equals).
+    Complete,
 }
 
 /// Evaluates a batch of points (a failed point is NaN).
 pub type BatchEval<'a> = dyn FnMut(&[Vec<f64>]) -> Result<Vec<f64>> + 'a;
 
-/// When a complete-poll pattern search stops.
+/// When a pattern search stops.
 #[derive(Clone, Copy, Debug)]
 pub struct PollStop {
     /// Converged when every step is at most this.
@@ -192,15 +158,16 @@ pub struct PollStop {
     pub max_eval: usize,
 }
 
-/// Pattern search with a complete poll (the search of thesis 4.8.1): evaluate the 2n points
-/// x ± Δ_j together (`eval_batch`, in the order j = 0, 1, …, + before −, so an executor can run
-/// them in parallel), move to the best if it beats x (the first of equals), else halve every Δ.
-pub fn complete_pattern_search(
+/// The pattern search: poll x ± Δ_j as `poll` says, move when a point improves on x, else halve
+/// every Δ; points are clamped to `bounds` and a point equal to x after clamping is skipped.
+/// Converged when every Δ is at most `stop.tol` or after `stop.halvings` consecutive halvings.
+pub fn poll_search(
     eval_batch: &mut BatchEval,
     x0: &[f64],
     step: &[f64],
     bounds: &Box_,
     stop: PollStop,
+    poll: Poll,
 ) -> Result<SearchResult> {
     let n = x0.len();
     let mut x = x0.to_vec();
@@ -209,51 +176,98 @@ pub fn complete_pattern_search(
     let mut evals = 1;
     let mut h = step.to_vec();
     let (mut halvings, mut iterations) = (0usize, 0usize);
+    let done =
+        |h: &[f64], halvings: usize| stop.halvings.is_some_and(|m| halvings >= m) || h.iter().all(|&s| s <= stop.tol);
     let mut converged = false;
     while iterations < stop.max_iterations && evals < stop.max_eval {
-        if stop.halvings.is_some_and(|m| halvings >= m) || h.iter().all(|&s| s <= stop.tol) {
+        if done(&h, halvings) {
             converged = true;
             break;
         }
         iterations += 1;
-        let mut poll = Vec::with_capacity(2 * n);
+        let mut points = Vec::with_capacity(2 * n);
         for j in 0..n {
             for sign in [1.0, -1.0] {
                 let mut y = x.clone();
                 y[j] += sign * h[j];
                 bounds.clamp(&mut y);
                 if y != x {
-                    poll.push(y);
+                    points.push(y);
                 }
             }
         }
-        let values = eval_batch(&poll)?;
-        evals += poll.len();
-        let mut best: Option<(f64, usize)> = None;
-        for (i, &v) in values.iter().enumerate() {
-            let v = key(v);
-            if v < best.map_or(fx, |b| b.0) {
-                best = Some((v, i));
-            }
-        }
-        match best {
-            Some((v, i)) => {
-                fx = v;
-                x = poll.swap_remove(i);
-                halvings = 0;
-            }
-            None => {
-                for s in &mut h {
-                    *s *= 0.5;
+        let mut moved = false;
+        match poll {
+            Poll::Complete => {
+                let values = eval_batch(&points)?;
+                evals += points.len();
+                let mut best: Option<(f64, usize)> = None;
+                for (i, &v) in values.iter().enumerate() {
+                    let v = key(v);
+                    if v < best.map_or(fx, |b| b.0) {
+                        best = Some((v, i));
+                    }
                 }
-                halvings += 1;
+                if let Some((v, i)) = best {
+                    fx = v;
+                    x = points.swap_remove(i);
+                    moved = true;
+                }
+            }
+            Poll::FirstImprovement => {
+                for y in points {
+                    let fy = key(eval_batch(std::slice::from_ref(&y))?[0]);
+                    evals += 1;
+                    if fy < fx {
+                        x = y;
+                        fx = fy;
+                        moved = true;
+                        break;
+                    }
+                    if evals >= stop.max_eval {
+                        break;
+                    }
+                }
             }
         }
+        if moved {
+            halvings = 0;
+        } else {
+            for s in &mut h {
+                *s *= 0.5;
+            }
+            halvings += 1;
+        }
     }
-    if !converged {
-        converged = stop.halvings.is_some_and(|m| halvings >= m) || h.iter().all(|&s| s <= stop.tol);
-    }
-    Ok(SearchResult { x, f: fx, evaluations: evals, converged })
+    converged = converged || (poll == Poll::Complete && done(&h, halvings));
+    Ok(SearchResult { x, f: fx, evaluations: evals, iterations, converged })
+}
+
+/// Compass search ([`poll_search`] with [`Poll::FirstImprovement`]): stops when every step is
+/// below `tol` or after `max_eval` evaluations.
+pub fn pattern_search(
+    eval: &mut dyn FnMut(&[f64]) -> Result<f64>,
+    x0: &[f64],
+    step: &[f64],
+    bounds: &Box_,
+    tol: f64,
+    max_eval: usize,
+) -> Result<SearchResult> {
+    let stop = PollStop { tol, halvings: None, max_iterations: usize::MAX, max_eval };
+    let mut batch = |points: &[Vec<f64>]| points.iter().map(|p| eval(p)).collect::<Result<Vec<f64>>>();
+    poll_search(&mut batch, x0, step, bounds, stop, Poll::FirstImprovement)
+}
+
+/// Pattern search with a complete poll (the search of thesis 4.8.1; [`poll_search`] with
+/// [`Poll::Complete`]).
+pub fn complete_pattern_search(
+    eval_batch: &mut BatchEval,
+    x0: &[f64],
+    step: &[f64],
+    bounds: &Box_,
+    stop: PollStop,
+) -> Result<SearchResult> {
+    poll_search(eval_batch, x0, step, bounds, stop, Poll::Complete)
 }
 
 /// Bisection for `g(x) = 0` on `[a, b]` (g(a) and g(b) of opposite signs); stops when the
@@ -295,7 +309,7 @@ pub fn bisection(
         }
     }
     let (x, f) = if ga.abs() <= gb.abs() { (a, ga) } else { (b, gb) };
-    Ok(SearchResult { x: vec![x], f, evaluations: evals, converged })
+    Ok(SearchResult { x: vec![x], f, evaluations: evals, iterations: evals - 2, converged })
 }
 
 #[cfg(test)]
