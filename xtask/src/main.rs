@@ -88,19 +88,14 @@ fn cargo() -> String {
     std::env::var("CARGO").unwrap_or_else(|_| "cargo".into())
 }
 
-/// Reads the description the binary itself declares (symbol `aerostat_model_description`).
+/// Reads the description the binary itself declares (symbol `aerostat_model_description`,
+/// through the FMI importer's unchecked layer).
 fn description_from_binary(so: &Path) -> Result<String> {
-    // SAFETY: loading our own freshly built FMU library; the symbol returns a static C string.
-    unsafe {
-        let lib = libloading::Library::new(so).with_context(|| format!("loading {}", so.display()))?;
-        let f: libloading::Symbol<unsafe extern "C" fn() -> *const std::os::raw::c_char> =
-            lib.get(b"aerostat_model_description\0").context("symbol aerostat_model_description")?;
-        let p = f();
-        if p.is_null() {
-            bail!("{}: model description is NULL (invalid declaration?)", so.display());
-        }
-        Ok(std::ffi::CStr::from_ptr(p).to_string_lossy().into_owned())
-    }
+    // SAFETY: loading our own freshly built FMU library runs only its initialisers.
+    let lib = unsafe { fmi_import::raw::Library::open(so) }.map_err(anyhow::Error::msg)?;
+    lib.embedded_model_description()
+        .map_err(anyhow::Error::msg)?
+        .with_context(|| format!("{}: no symbol aerostat_model_description", so.display()))
 }
 
 fn documentation_html(identifier: &str, readme: &str) -> String {

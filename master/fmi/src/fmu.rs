@@ -5,6 +5,7 @@ use std::ffi::{c_char, c_void, CStr, CString};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
+use crate::raw::Library;
 use fmi2_abi::*;
 
 pub type Status = fmi2StatusRaw;
@@ -57,7 +58,7 @@ pub struct Fmu {
     pub description: ParsedDescription,
     pub unpacked: crate::cleanup::TempFolder,
     api: Api,
-    _lib: libloading::Library,
+    _lib: Library,
 }
 
 /// Log messages of one instance, collected by the logger callback.
@@ -136,18 +137,16 @@ impl Fmu {
             )));
         }
         // SAFETY: loading a shared library runs its initialisers; FMUs are trusted code here.
-        let lib =
-            unsafe { libloading::Library::new(&so) }.map_err(|e| err(format!("cannot load {}: {e}", so.display())))?;
+        let lib = unsafe { Library::open(&so) }.map_err(err)?;
         macro_rules! sym {
             ($name:literal) => {
                 // SAFETY: the FMI 2.0 standard fixes these symbols' signatures.
-                *unsafe { lib.get(concat!($name, "\0").as_bytes()) }
-                    .map_err(|e| err(format!("missing symbol {}: {e}", $name)))?
+                unsafe { lib.required($name) }.map_err(err)?
             };
         }
         macro_rules! opt {
             ($name:literal) => {
-                unsafe { lib.get(concat!($name, "\0").as_bytes()) }.ok().map(|s| *s)
+                unsafe { lib.symbol($name) }
             };
         }
         let api = Api {

@@ -428,7 +428,7 @@ impl<'a> Fuzzer<'a> {
         // SAFETY: valid strings (or NULL where NULL is being tested) and callbacks that outlive
         // the instance (kept in `self.callbacks` / the instance).
         let c = unsafe {
-            (api.instantiate)(name_p, fmu_type, guid_p, c"file:///nonexistent".as_ptr(), cb_p, 0, logging_on)
+            (api.instantiate)(name_p, fmu_type, guid_p, c"file:///nonexistent".as_ptr(), cb_p.cast(), 0, logging_on)
         };
         self.counts.calls += 1;
         if c.is_null() {
@@ -955,21 +955,13 @@ pub fn child_main(
 ) -> anyhow::Result<()> {
     // SAFETY: loading an FMU binary runs its initialisers; the FMUs under test are trusted code
     // (and a crash here is what the parent counts).
-    let l = unsafe { libloading::Library::new(lib) }?;
-    let api = unsafe { Api::bind(&l) }?;
+    let l = unsafe { Library::open(lib) }.map_err(anyhow::Error::msg)?;
+    let api = unsafe { Api::bind(&l) }.map_err(anyhow::Error::msg)?;
     let xml = match xml {
         Some(p) => std::fs::read_to_string(p)?,
-        None => {
-            let f = api.model_description.ok_or_else(|| {
-                anyhow::anyhow!(
-                    "{}: no modelDescription.xml given and no aerostat_model_description symbol",
-                    lib.display()
-                )
-            })?;
-            let p = unsafe { f() };
-            anyhow::ensure!(!p.is_null(), "aerostat_model_description returned NULL");
-            unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
-        }
+        None => l.embedded_model_description().map_err(anyhow::Error::msg)?.ok_or_else(|| {
+            anyhow::anyhow!("{}: no modelDescription.xml given and no aerostat_model_description symbol", lib.display())
+        })?,
     };
     let mut fz = Fuzzer::new(&api, &xml, seed, calls, trace)?;
     fz.slow_ms = slow_ms;
