@@ -3,6 +3,7 @@
 mod info;
 mod validate;
 
+use aerostat_master::system::{OptionError, RunOption};
 use aerostat_master::{run_with_summary, Algorithm, InitOrder, InitPattern, RunOptions};
 use anyhow::Result;
 use clap::{CommandFactory, Parser, Subcommand};
@@ -172,10 +173,30 @@ fn main() {
         Ok(0) => {}
         Ok(code) => std::process::exit(code),
         Err(e) => {
-            eprintln!("aerostat: error: {e:#}");
+            eprintln!("aerostat: error: {}", with_flags(&e));
             std::process::exit(1);
         }
     }
+}
+
+/// `{e:#}` (the causes joined by ": ") with the run options an error names spelled as this
+/// command's flags.
+fn with_flags(e: &anyhow::Error) -> String {
+    let flag = |o: RunOption| {
+        match o {
+            RunOption::Step => "--step",
+            RunOption::Threads => "--threads",
+            RunOption::OutputInterval => "--output-interval",
+            RunOption::Force => "--force",
+            RunOption::Sets => "--set",
+            RunOption::Algorithm => "--algorithm",
+        }
+        .to_string()
+    };
+    e.chain()
+        .map(|c| c.downcast_ref::<OptionError>().map_or_else(|| c.to_string(), |o| o.render(flag)))
+        .collect::<Vec<_>>()
+        .join(": ")
 }
 
 /// Runs the command; `Ok` carries the exit status.

@@ -6,7 +6,10 @@ use crate::component::{Component, FmuError};
 use crate::coupled::Link;
 pub use crate::coupled::{CoupledSystem, Interruption, Ports, Slot};
 use crate::observer::Observer;
+use crate::option_error;
+use crate::system::RunOption::{Algorithm as AlgorithmOption, Force, OutputInterval, Sets, Step, Threads};
 use crate::system::{Algorithm, InitOrder, InitPattern, LoadedSystem, RunOptions, Value, MAX_STEPS};
+use crate::time::to_ticks;
 use anyhow::{anyhow, bail, Context, Result};
 use model_description::VarType;
 
@@ -84,50 +87,74 @@ impl Execution {
         let start = opts.start.or(st.start_time).unwrap_or(0.0);
         let stop = opts.stop.or(st.stop_time).unwrap_or(start + 1.0);
         if !(opts.step > 0.0 && opts.step.is_finite()) {
-            bail!("--step {} must be positive", opts.step);
+            return Err(option_error!(Step, format!(" {} must be positive", opts.step)).into());
         }
         if stop.partial_cmp(&start) != Some(std::cmp::Ordering::Greater) {
             bail!("stop time {stop} must be after start time {start}");
         }
         if opts.threads == 0 {
-            bail!("--threads 0: at least one thread is needed");
+            return Err(option_error!(Threads, " 0: at least one thread is needed").into());
         }
         if let Some(dt) = opts.output_interval {
             if !(dt > 0.0 && dt.is_finite()) {
-                bail!("--output-interval {dt} must be positive");
+                return Err(option_error!(OutputInterval, format!(" {dt} must be positive")).into());
             }
         }
         if !start.is_finite() || !stop.is_finite() {
             bail!("start {start} and stop {stop} must be finite");
         }
-        let steps = (stop - start) / opts.step;
+        // The schedule in ticks; the options must be whole nanoseconds apart.
+        let (start_ticks, stop_ticks, h_ticks) = match (to_ticks(start), to_ticks(stop), to_ticks(opts.step)) {
+            (Some(a), Some(b), Some(h)) if h > 0 && b > a => (a, b, h),
+            _ => bail!(
+                "start {start}, stop {stop} and step {} s must be within ±292 years, the step and the run at least 1 ns",
+                opts.step
+            ),
+        };
+        let run_ticks = stop_ticks - start_ticks;
+        let steps = run_ticks as f64 / h_ticks as f64;
         if steps > MAX_STEPS && !opts.force {
-            bail!(
-                "--step {} from {start} to {stop} s takes {steps:.3e} macro steps, more than {:.0e}; pass --force to run it anyway",
-                opts.step,
-                MAX_STEPS
-            );
+            return Err(option_error!(
+                Step,
+                format!(
+                    " {} from {start} to {stop} s takes {steps:.3e} macro steps, more than {MAX_STEPS:.0e}; pass ",
+                    opts.step
+                ),
+                Force,
+                " to run it anyway"
+            )
+            .into());
         }
         if opts.threads > 1 && opts.algorithm != Algorithm::Jacobi {
-            bail!("--threads {} needs --algorithm jacobi (Gauss-Seidel steps components in order)", opts.threads);
+            return Err(option_error!(
+                Threads,
+                format!(" {} needs ", opts.threads),
+                AlgorithmOption,
+                " jacobi (Gauss-Seidel steps components in order)"
+            )
+            .into());
         }
         let mut periods = vec![1u64; st.components.len()];
         for (name, h) in &opts.component_steps {
-            let ratio = h / opts.step;
-            let period = ratio.round();
-            if !(period >= 1.0 && (ratio - period).abs() <= 1e-9 * ratio.max(1.0)) {
-                bail!("component step {name}={h}: must be a positive integer multiple of the base step {}", opts.step);
-            }
+            let period = match to_ticks(*h) {
+                Some(t) if t >= h_ticks && t % h_ticks == 0 => t / h_ticks,
+                _ => bail!(
+                    "component step {name}={h}: must be a positive integer multiple of the base step {}",
+                    opts.step
+                ),
+            };
             let ci =
                 sys.component_index(name).ok_or_else(|| anyhow!("component step {name}={h}: no component `{name}`"))?;
-            if *h > (stop - start) * (1.0 + 1e-9) {
+            if period * h_ticks > run_ticks {
                 bail!("component step {name}={h} is longer than the run ({start} to {stop} s)");
             }
             periods[ci] = period as u64;
         }
         let mut sets = Vec::new();
         for s in &opts.sets {
-            let (k, v) = s.split_once('=').ok_or_else(|| anyhow!("--set {s}: expected Component.variable=value"))?;
+            let (k, v) = s.split_once('=').ok_or_else(|| {
+                anyhow::Error::from(option_error!(Sets, format!(" {s}: expected Component.variable=value")))
+            })?;
             sets.push(sys.parameter(k.trim(), v.trim())?);
         }
         let mut slots = Vec::with_capacity(st.components.len());
@@ -168,9 +195,9 @@ impl Execution {
                 to.producers.push(c.from);
             }
         }
-        // Whole steps within a relative 1e-9 of the stop time (what the FMUs accept as reaching it).
-        let total = (steps - 1e-9).ceil().max(1.0) as u64;
-        let full = ((steps + 1e-9).floor() as u64).min(total);
+        // Whole base steps, and one shorter step to the stop time when they do not reach it.
+        let full = (run_ticks / h_ticks) as u64;
+        let total = full + u64::from(run_ticks % h_ticks != 0);
         let threads = opts.threads.max(1);
         let order = sys.gauss_seidel_order();
         let init_order = match opts.init_order {

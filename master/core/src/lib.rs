@@ -6,7 +6,8 @@
 //! * [`algorithm`]: the coupling algorithms (Gauss-Seidel, Jacobi, both multirate) over the
 //!   [`algorithm::CoupledComponents`] seam that [`coupled::CoupledSystem`] implements;
 //! * [`observer`]: what sees a run (CSV, summary, progress bar, in-memory time series);
-//! * [`execution`]: one instantiated system, one algorithm and a list of observers.
+//! * [`execution`]: one instantiated system, one algorithm and a list of observers, its
+//!   schedule in integer ticks ([`time`]).
 //!
 //! Modules depend one way: component ← description ← system ← algorithm ← coupled ←
 //! execution, and observer ← execution.
@@ -18,6 +19,7 @@ pub mod description;
 pub mod execution;
 pub mod observer;
 pub mod system;
+pub mod time;
 
 pub use execution::{Execution, RunEnd};
 pub use observer::{ColumnStats, Observer, Summary};

@@ -116,6 +116,93 @@ pub struct RunOptions {
     pub init_order: InitOrder,
 }
 
+/// A [`RunOptions`] field an error names. The library names it by its field, the `aerostat`
+/// command line by its flag ([`OptionError::render`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RunOption {
+    Step,
+    Threads,
+    OutputInterval,
+    Force,
+    Sets,
+    Algorithm,
+}
+
+impl RunOption {
+    /// The [`RunOptions`] field.
+    pub fn field(self) -> &'static str {
+        match self {
+            RunOption::Step => "step",
+            RunOption::Threads => "threads",
+            RunOption::OutputInterval => "output_interval",
+            RunOption::Force => "force",
+            RunOption::Sets => "sets",
+            RunOption::Algorithm => "algorithm",
+        }
+    }
+}
+
+/// One piece of an [`OptionError`] message.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Piece {
+    Text(String),
+    Option(RunOption),
+}
+
+/// An invalid combination of [`RunOptions`] values: a message whose option names are left to
+/// whoever shows it (field names by default, flags on the command line).
+#[derive(Clone, Debug, PartialEq)]
+pub struct OptionError(pub Vec<Piece>);
+
+impl OptionError {
+    /// The message with each option named by `name`.
+    pub fn render(&self, name: impl Fn(RunOption) -> String) -> String {
+        self.0
+            .iter()
+            .map(|p| match p {
+                Piece::Text(t) => t.clone(),
+                Piece::Option(o) => name(*o),
+            })
+            .collect()
+    }
+}
+
+impl std::fmt::Display for OptionError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.render(|o| o.field().to_string()))
+    }
+}
+
+impl std::error::Error for OptionError {}
+
+/// Builds an [`OptionError`] from text and options in order: `option_error!(Step, " {x} must be positive")`.
+#[macro_export]
+macro_rules! option_error {
+    ($($piece:expr),+ $(,)?) => {
+        $crate::system::OptionError(vec![$($crate::system::IntoPiece::into_piece($piece)),+])
+    };
+}
+
+/// What [`option_error!`] accepts: text or a [`RunOption`].
+pub trait IntoPiece {
+    fn into_piece(self) -> Piece;
+}
+impl IntoPiece for RunOption {
+    fn into_piece(self) -> Piece {
+        Piece::Option(self)
+    }
+}
+impl IntoPiece for String {
+    fn into_piece(self) -> Piece {
+        Piece::Text(self)
+    }
+}
+impl IntoPiece for &str {
+    fn into_piece(self) -> Piece {
+        Piece::Text(self.to_string())
+    }
+}
+
 /// Macro steps a run may take without [`RunOptions::force`] (a step too small by mistake would
 /// otherwise run for hours).
 pub const MAX_STEPS: f64 = 1e8;
@@ -459,3 +546,20 @@ const _: fn() = || {
     fn shared<T: Send + Sync>() {}
     shared::<LoadedSystem>();
 };
+
+#[cfg(test)]
+mod tests {
+    use super::RunOption::{Force, Step};
+    use super::*;
+
+    #[test]
+    fn option_errors_name_fields_by_default_and_flags_when_asked() {
+        let e = crate::option_error!(Step, " 1e-9 takes 1.000e9 macro steps; pass ", Force, " to run it anyway");
+        assert_eq!(e.to_string(), "step 1e-9 takes 1.000e9 macro steps; pass force to run it anyway");
+        let flags = e.render(|o| format!("--{}", o.field()));
+        assert_eq!(flags, "--step 1e-9 takes 1.000e9 macro steps; pass --force to run it anyway");
+        // Through anyhow, as the command line finds it.
+        let any = anyhow::Error::from(e.clone()).context("loading");
+        assert_eq!(any.chain().nth(1).and_then(|c| c.downcast_ref::<OptionError>()), Some(&e));
+    }
+}
