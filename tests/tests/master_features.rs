@@ -1,6 +1,7 @@
 //! Master features: multirate communication steps, parallel Jacobi, run summaries.
 
 use aerostat_master::algorithm::CoupledComponents;
+use aerostat_master::observer::{Row, Value};
 use aerostat_master::{run_with_summary, Algorithm, LoadSystem, RunOptions, Simulation};
 use integration_tests::{example, fmu_dir};
 
@@ -240,6 +241,52 @@ fn parallel_stepping_from_outside_the_crate_reproduces_sequential_jacobi_bit_for
     // Jacobi is not Gauss-Seidel: the controller sees the drive's angle one step late.
     let (_, gauss_seidel) = observed(&opts(0.02), false);
     assert_ne!(bits(&sequential), bits(&gauss_seidel));
+}
+
+/// An observer defined outside the master crate that reads the typed values.
+struct TypedRows {
+    rows: std::sync::Arc<std::sync::Mutex<Vec<Vec<(Value, f64)>>>>,
+}
+
+impl aerostat_master::Observer for TypedRows {
+    fn initialized_row(&mut self, row: &Row<'_>) -> anyhow::Result<()> {
+        self.step_row(0, row)
+    }
+    fn step_row(&mut self, _step: u64, row: &Row<'_>) -> anyhow::Result<()> {
+        let typed = (0..row.columns.len()).map(|i| (row.value(i).unwrap(), row.values[i])).collect();
+        self.rows.lock().unwrap().push(typed);
+        Ok(())
+    }
+}
+
+#[test]
+fn observers_read_booleans_as_booleans_and_the_same_values_as_the_f64_columns() {
+    let o = opts(0.02);
+    let loaded = aerostat_master::LoadedSystem::load(&example("elevation-step.ssd"), &o).unwrap();
+    let mut exec = loaded.instantiate(&o).unwrap();
+    let rows = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
+    exec.add_observer(Box::new(TypedRows { rows: rows.clone() }));
+    exec.run().unwrap();
+    let columns = exec.columns().to_vec();
+    let rows = rows.lock().unwrap().clone();
+    assert_eq!(rows.len(), 6001);
+    let sat = columns.iter().position(|c| c == "Controller.elevation_saturated").unwrap();
+    let angle = columns.iter().position(|c| c == "ElevationDrive.angle").unwrap();
+    for row in &rows {
+        assert!(matches!(row[sat].0, Value::Boolean(_)), "{:?}", row[sat]);
+        assert!(matches!(row[angle].0, Value::Real(_)), "{:?}", row[angle]);
+        for (typed, as_f64) in row {
+            let back = match *typed {
+                Value::Real(x) => x,
+                Value::Integer(n) => n as f64,
+                Value::Boolean(b) => b as i32 as f64,
+            };
+            assert_eq!(back.to_bits(), as_f64.to_bits());
+        }
+    }
+    // The 90° step saturates the voltage at first; the drive is within 1.81° at the end.
+    assert_eq!(rows[0][sat].0, Value::Boolean(true));
+    assert_eq!(rows.last().unwrap()[sat].0, Value::Boolean(false));
 }
 
 #[test]

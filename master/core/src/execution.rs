@@ -5,7 +5,7 @@ use crate::algorithm::{CouplingAlgorithm, GaussSeidel, Jacobi};
 use crate::component::{Component, FmuError};
 use crate::coupled::Link;
 pub use crate::coupled::{CoupledSystem, Interruption, Ports, Slot};
-use crate::observer::Observer;
+use crate::observer::{Observer, Row, TypedValues};
 use crate::option_error;
 use crate::system::RunOption::{Algorithm as AlgorithmOption, Force, OutputInterval, Sets, Step, Threads};
 use crate::system::{Algorithm, InitOrder, InitPattern, LoadedSystem, RunOptions, Value, MAX_STEPS};
@@ -42,6 +42,8 @@ pub struct Execution {
     notified: Vec<u64>,
     columns: Vec<String>,
     values: Vec<f64>,
+    /// The recorded values by type (what observers read through [`Row::value`]).
+    typed: TypedValues,
     active: Vec<usize>,
     steps_done: u64,
     time: f64,
@@ -205,6 +207,16 @@ impl Execution {
             InitOrder::Declared => (0..order.len()).collect(),
             InitOrder::Reverse => order.iter().rev().copied().collect(),
         };
+        let mut typed = TypedValues::default();
+        for s in &slots {
+            let (r, i, b) = (typed.reals.len(), typed.integers.len(), typed.booleans.len());
+            typed.columns.extend((0..s.recorded.real.len()).map(|k| (VarType::Real, r + k)));
+            typed.columns.extend((0..s.recorded.integer.len()).map(|k| (VarType::Integer, i + k)));
+            typed.columns.extend((0..s.recorded.boolean.len()).map(|k| (VarType::Boolean, b + k)));
+            typed.reals.resize(r + s.recorded.real.len(), 0.0);
+            typed.integers.resize(i + s.recorded.integer.len(), 0);
+            typed.booleans.resize(b + s.recorded.boolean.len(), false);
+        }
         let system = CoupledSystem {
             slots,
             order,
@@ -232,6 +244,7 @@ impl Execution {
             notified: Vec::new(),
             columns,
             values: vec![0.0; n_values],
+            typed,
             active: Vec::with_capacity(st.components.len()),
             steps_done: 0,
             time: start,
@@ -306,12 +319,19 @@ impl Execution {
     /// Gathers every recorded output into `self.values`.
     fn gather(&mut self) -> Result<(), FmuError> {
         let mut at = 0;
+        let (mut r, mut i, mut b) = (0, 0, 0);
+        let t = &mut self.typed;
         for s in self.system.slots.iter_mut() {
             let n = s.recorded.len();
             if n > 0 {
                 s.recorded.get(s.component.as_mut())?;
                 s.recorded.write_f64(&mut self.values[at..at + n]);
                 at += n;
+                let p = &s.recorded;
+                t.reals[r..r + p.real.len()].copy_from_slice(&p.real);
+                t.integers[i..i + p.integer.len()].copy_from_slice(&p.integer);
+                t.booleans[b..b + p.boolean.len()].copy_from_slice(&p.boolean);
+                (r, i, b) = (r + p.real.len(), i + p.integer.len(), b + p.boolean.len());
             }
         }
         Ok(())
@@ -382,7 +402,8 @@ impl Execution {
         if !self.observers.is_empty() {
             self.gather()?;
             for o in self.observers.iter_mut() {
-                o.initialized(&self.columns, self.time, &self.values)?;
+                let row = Row { time: self.time, columns: &self.columns, values: &self.values, typed: &self.typed };
+                o.initialized_row(&row)?;
             }
         }
         Ok(())
@@ -427,7 +448,8 @@ impl Execution {
         self.gather()?;
         for ((o, &i), seen) in self.observers.iter_mut().zip(&self.intervals).zip(self.notified.iter_mut()) {
             if *seen != n && (last || n.is_multiple_of(i)) {
-                o.step_complete(n, self.time, &self.values)?;
+                let row = Row { time: self.time, columns: &self.columns, values: &self.values, typed: &self.typed };
+                o.step_row(n, &row)?;
                 *seen = n;
             }
         }

@@ -4,14 +4,69 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
+/// A recorded value, typed as its variable (String outputs are not recorded).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Value {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+}
+
+/// One recorded row: the time, the column names, and each column's value typed
+/// ([`Self::value`]) or as f64 ([`Self::values`], Integer and Boolean converted exactly).
+#[derive(Clone, Copy, Debug)]
+pub struct Row<'a> {
+    pub time: f64,
+    pub columns: &'a [String],
+    /// Every column as f64, in column order.
+    pub values: &'a [f64],
+    pub(crate) typed: &'a TypedValues,
+}
+
+impl Row<'_> {
+    /// Column `i` as its variable's type.
+    pub fn value(&self, i: usize) -> Option<Value> {
+        let (kind, at) = *self.typed.columns.get(i)?;
+        Some(match kind {
+            model_description::VarType::Real => Value::Real(self.typed.reals[at]),
+            model_description::VarType::Integer => Value::Integer(self.typed.integers[at]),
+            _ => Value::Boolean(self.typed.booleans[at]),
+        })
+    }
+}
+
+/// The recorded values by type, as the components returned them, and where each column is.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct TypedValues {
+    pub(crate) reals: Vec<f64>,
+    pub(crate) integers: Vec<i32>,
+    pub(crate) booleans: Vec<bool>,
+    /// Per column: its type and its position among the values of that type.
+    pub(crate) columns: Vec<(model_description::VarType, usize)>,
+}
+
 /// Sees a run: the recorded columns once, then the values after initialization and after each
-/// completed macro step. Values are f64 (Integer/Boolean outputs converted), one per column, in
-/// column order; `time` is the simulated time of the values.
+/// completed macro step. The execution calls [`Self::initialized_row`] and [`Self::step_row`],
+/// which hand the typed [`Row`]; by default they pass its f64 values on to [`Self::initialized`]
+/// and [`Self::step_complete`] (one value per column, in column order; `time` is the simulated
+/// time of the values). Implement either pair.
 pub trait Observer: Send {
     /// Called once, after initialization, before the first step.
-    fn initialized(&mut self, columns: &[String], time: f64, values: &[f64]) -> anyhow::Result<()>;
+    fn initialized(&mut self, _columns: &[String], _time: f64, _values: &[f64]) -> anyhow::Result<()> {
+        Ok(())
+    }
     /// Called after every completed macro step `step` (1-based count of macro steps done).
-    fn step_complete(&mut self, step: u64, time: f64, values: &[f64]) -> anyhow::Result<()>;
+    fn step_complete(&mut self, _step: u64, _time: f64, _values: &[f64]) -> anyhow::Result<()> {
+        Ok(())
+    }
+    /// [`Self::initialized`] with the typed row.
+    fn initialized_row(&mut self, row: &Row<'_>) -> anyhow::Result<()> {
+        self.initialized(row.columns, row.time, row.values)
+    }
+    /// [`Self::step_complete`] with the typed row.
+    fn step_row(&mut self, step: u64, row: &Row<'_>) -> anyhow::Result<()> {
+        self.step_complete(step, row.time, row.values)
+    }
     /// Called after the system was restored to an earlier saved state at `time`.
     fn state_restored(&mut self, _time: f64) -> anyhow::Result<()> {
         Ok(())

@@ -107,10 +107,11 @@ fn targets(args: &Args, unpack: &Path) -> Result<Vec<Target>> {
         for f in fmus {
             let name = f.file_stem().unwrap_or_default().to_string_lossy().into_owned();
             let dir = unpack.join(&name);
-            let file = std::fs::File::open(&f).with_context(|| format!("{}", f.display()))?;
-            zip::ZipArchive::new(file)
-                .and_then(|mut z| z.extract(&dir))
-                .with_context(|| format!("unpacking {}", f.display()))?;
+            // The importer's bounded unpacking (declared sizes checked, escaping paths refused).
+            std::fs::create_dir_all(&dir).with_context(|| format!("{}", dir.display()))?;
+            let bound = fmi_import::archive::max_unpacked_bytes().map_err(anyhow::Error::msg)?;
+            fmi_import::archive::unpack(&f, &dir, bound)
+                .map_err(|e| anyhow::anyhow!("unpacking {}: {e}", f.display()))?;
             let xml = dir.join("modelDescription.xml");
             let d =
                 model_description::parse(&std::fs::read_to_string(&xml).with_context(|| format!("{}", xml.display()))?)
@@ -118,7 +119,7 @@ fn targets(args: &Args, unpack: &Path) -> Result<Vec<Target>> {
             let id = d.cs_model_identifier.unwrap_or(name.clone());
             out.push(Target {
                 name: id.clone(),
-                lib: dir.join("binaries").join("linux64").join(format!("{id}.so")),
+                lib: dir.join("binaries").join(fmi_import::PLATFORM.0).join(format!("{id}.{}", fmi_import::PLATFORM.1)),
                 xml: Some(xml),
             });
         }
