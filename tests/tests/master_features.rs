@@ -243,9 +243,12 @@ fn parallel_stepping_from_outside_the_crate_reproduces_sequential_jacobi_bit_for
     assert_ne!(bits(&sequential), bits(&gauss_seidel));
 }
 
+/// Per row, each column's typed value and its f64 value.
+type TypedLog = std::sync::Arc<std::sync::Mutex<Vec<Vec<(Value, f64)>>>>;
+
 /// An observer defined outside the master crate that reads the typed values.
 struct TypedRows {
-    rows: std::sync::Arc<std::sync::Mutex<Vec<Vec<(Value, f64)>>>>,
+    rows: TypedLog,
 }
 
 impl aerostat_master::Observer for TypedRows {
