@@ -5,6 +5,7 @@ use std::ffi::{c_char, c_void, CStr, CString};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
+use crate::raw::Library;
 use fmi2_abi::*;
 
 pub type Status = fmi2StatusRaw;
@@ -19,22 +20,8 @@ pub fn status_name(s: Status) -> &'static str {
     fmi2Status::from_raw(s).map(fmi2Status::name).unwrap_or("invalid status")
 }
 
-/// An error from a component call, naming the component, the call and the simulated time.
-#[derive(Debug, thiserror::Error)]
-pub enum FmuError {
-    #[error("{fmu}: {call} returned {} at t = {time} s{}", status_name(*.status), fmt_messages(.messages))]
-    Call { fmu: String, call: String, status: Status, time: f64, messages: Vec<String> },
-    #[error("{0}")]
-    Load(String),
-}
-
-fn fmt_messages(m: &[String]) -> String {
-    if m.is_empty() {
-        String::new()
-    } else {
-        format!("\n  FMU log: {}", m.join("\n  FMU log: "))
-    }
-}
+use cosim_core::component::{Component, Model, ModelInterface, VariableInfo};
+pub use cosim_core::component::{FmuError, StepResult};
 
 /// The master's logger: non-variadic (a Rust function cannot be variadic), it prints the format
 /// string as is; this project's FMUs pass fully formatted messages.
@@ -71,7 +58,7 @@ pub struct Fmu {
     pub description: ParsedDescription,
     pub unpacked: crate::cleanup::TempFolder,
     api: Api,
-    _lib: libloading::Library,
+    _lib: Library,
 }
 
 /// Log messages of one instance, collected by the logger callback.
@@ -150,18 +137,16 @@ impl Fmu {
             )));
         }
         // SAFETY: loading a shared library runs its initialisers; FMUs are trusted code here.
-        let lib =
-            unsafe { libloading::Library::new(&so) }.map_err(|e| err(format!("cannot load {}: {e}", so.display())))?;
+        let lib = unsafe { Library::open(&so) }.map_err(err)?;
         macro_rules! sym {
             ($name:literal) => {
                 // SAFETY: the FMI 2.0 standard fixes these symbols' signatures.
-                *unsafe { lib.get(concat!($name, "\0").as_bytes()) }
-                    .map_err(|e| err(format!("missing symbol {}: {e}", $name)))?
+                unsafe { lib.required($name) }.map_err(err)?
             };
         }
         macro_rules! opt {
             ($name:literal) => {
-                unsafe { lib.get(concat!($name, "\0").as_bytes()) }.ok().map(|s| *s)
+                unsafe { lib.symbol($name) }
             };
         }
         let api = Api {
@@ -252,7 +237,7 @@ impl Instance {
             return Err(FmuError::Call {
                 fmu: format!("{name} ({})", fmu.path.display()),
                 call: "fmi2Instantiate".into(),
-                status: ERROR,
+                status: status_name(ERROR),
                 time: 0.0,
                 messages: msgs,
             });
@@ -274,7 +259,7 @@ impl Instance {
         FmuError::Call {
             fmu: format!("{} ({})", self.name, self.fmu.path.display()),
             call: call.to_string(),
-            status: s,
+            status: status_name(s),
             time: self.time,
             messages,
         }
@@ -372,7 +357,7 @@ impl Instance {
             StepResult::Terminated { messages, .. } | StepResult::Discarded { messages, .. } => Err(FmuError::Call {
                 fmu: format!("{} ({})", self.name, self.fmu.path.display()),
                 call: "fmi2DoStep".into(),
-                status: DISCARD,
+                status: status_name(DISCARD),
                 time: t,
                 messages,
             }),
@@ -480,19 +465,7 @@ impl Drop for Instance {
     }
 }
 
-/// How a component's step ended.
-#[derive(Clone, Debug, PartialEq)]
-pub enum StepResult {
-    /// The step reached `t + h`.
-    Complete,
-    /// The component asks to end the simulation at `time` (FMI 2: `fmi2Discard` with
-    /// `fmi2Terminated` true); its outputs at `time` are valid.
-    Terminated { time: f64, messages: Vec<String> },
-    /// The step was discarded; `last_successful_time` tells how far the component got, if it says.
-    Discarded { last_successful_time: Option<f64>, messages: Vec<String> },
-}
-
-impl crate::component::Component for Instance {
+impl Component for Instance {
     fn name(&self) -> &str {
         &self.name
     }
@@ -562,11 +535,11 @@ impl crate::component::Component for Instance {
     }
 }
 
-/// An FMI 2.0 co-simulation FMU as a [`Model`](crate::component::Model): loaded once, instantiated
+/// An FMI 2.0 co-simulation FMU as a [`Model`]: loaded once, instantiated
 /// as often as wanted.
 pub struct Fmi2Model {
     pub fmu: Arc<Fmu>,
-    interface: crate::component::ModelInterface,
+    interface: ModelInterface,
 }
 
 impl Fmi2Model {
@@ -584,7 +557,7 @@ impl Fmi2Model {
                     .find(|(idx, _)| *idx == i + 1)
                     .map(|(_, deps)| deps.as_ref().is_none_or(|ds| !ds.is_empty()))
                     .unwrap_or(true);
-                crate::component::VariableInfo {
+                VariableInfo {
                     name: v.name.clone(),
                     value_reference: v.value_reference,
                     causality: v.causality,
@@ -593,7 +566,7 @@ impl Fmi2Model {
                 }
             })
             .collect();
-        let interface = crate::component::ModelInterface {
+        let interface = ModelInterface {
             identifier: fmu.model_identifier().to_string(),
             source: fmu.path.clone(),
             variables,
@@ -603,12 +576,22 @@ impl Fmi2Model {
     }
 }
 
-impl crate::component::Model for Fmi2Model {
-    fn interface(&self) -> &crate::component::ModelInterface {
+impl Model for Fmi2Model {
+    fn interface(&self) -> &ModelInterface {
         &self.interface
     }
-    fn instantiate(&self, name: &str, echo_log: bool) -> Result<Box<dyn crate::component::Component>, FmuError> {
+    fn instantiate(&self, name: &str, echo_log: bool) -> Result<Box<dyn Component>, FmuError> {
         Ok(Box::new(Instance::new(self.fmu.clone(), name, echo_log)?))
+    }
+    /// The variable's `unit`, else its declared type's unit in this project's unit table.
+    fn unit(&self, name: &str) -> Option<String> {
+        let v = self.fmu.description.variable(name)?;
+        v.unit.clone().or_else(|| {
+            v.declared_type.as_deref().and_then(model_description::units::find_simple_type).map(|t| t.unit.to_string())
+        })
+    }
+    fn as_any(&self) -> Option<&dyn std::any::Any> {
+        Some(self)
     }
 }
 
