@@ -272,6 +272,16 @@ fn the_master_crates_have_no_module_import_cycles() {
     assert!(all.is_empty(), "module import cycles:\n{}", all.join("\n"));
 }
 
+/// The Thermal physics crate too (its jacobian -> network -> viewfactor -> jacobian cycle went when
+/// the lane sums moved to `lanes`).
+#[test]
+fn the_thermal_physics_crate_has_no_module_import_cycles() {
+    let src = root().join("physics/thermal/src");
+    assert!(modules(&src).len() > 10, "{}: too few modules found", src.display());
+    let found = cycles(&src);
+    assert!(found.is_empty(), "module import cycles in thermal-physics:\n{}", found.join("\n"));
+}
+
 #[test]
 fn the_cycle_check_finds_a_cycle_through_grouped_imports_and_parents() {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/cyclic-crate/src");

@@ -1,6 +1,7 @@
 //! The Newton Jacobian of the implicit-Euler step and the solver workspace that caches it
 //! (modified Newton: one Jacobian serves many iterations and steps).
 
+use crate::lanes::LANES;
 use crate::network::{Loads, Model};
 use crate::props::*;
 use crate::state::{JacKey, State};
@@ -818,10 +819,6 @@ fn lane_sum_f32_8(mut s: [f32; 8]) -> f32 {
     s[0]
 }
 
-/// Independent partial sums of the dot products: enough for the adds of four 4-wide vectors
-/// to overlap (a single chain of dependent adds ran at one element per cycle).
-pub(crate) const LANES: usize = 16;
-
 /// Σ a_k b_k in f32 (the modified-Newton iteration converges to the f64 residual: the f32
 /// factors and products only set its contraction rate), in [`LANES`] partial sums added in a
 /// fixed tree (no fused multiply-add: the same bits on every instruction set).
@@ -844,19 +841,6 @@ fn dot_f32(a: &[u16], b: &[f32]) -> f64 {
         t += from_bf16(*x) * y;
     }
     t as f64
-}
-
-/// The partial sums added pairwise in a fixed order.
-#[inline(always)]
-pub(crate) fn lane_sum(mut s: [f64; LANES]) -> f64 {
-    let mut w = LANES;
-    while w > 1 {
-        w /= 2;
-        for l in 0..w {
-            s[l] += s[l + w];
-        }
-    }
-    s[0]
 }
 
 fn inv3(m: [[f64; 3]; 3]) -> [[f64; 3]; 3] {

@@ -15,6 +15,7 @@ pub mod config;
 pub mod equilibrium;
 pub mod error;
 pub mod jacobian;
+mod lanes;
 pub mod layout;
 pub mod mesh;
 pub mod network;

@@ -494,7 +494,7 @@ impl pulp::WithSimd for Absorbed<'_> {
     type Output = ();
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _: S) {
-        use crate::jacobian::{lane_sum, LANES};
+        use crate::lanes::{lane_sum, LANES};
         #[cfg(target_arch = "x86_64")]
         let Absorbed { simd, r_upper, e, q } = self;
         #[cfg(not(target_arch = "x86_64"))]
@@ -540,7 +540,7 @@ impl pulp::WithSimd for Absorbed<'_> {
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
 fn pair_exchange_v3(simd: pulp::x86::V3, row: &[f32], ei: f64, e: &[f64], q: &mut [f64]) -> f64 {
-    use crate::jacobian::LANES;
+    use crate::lanes::LANES;
     use pulp::{cast, f32x4, f64x4};
     let (rc, rr) = pulp::as_arrays::<LANES, f32>(row);
     let (ec, er) = pulp::as_arrays::<LANES, f64>(&e[..row.len()]);
