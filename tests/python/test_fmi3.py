@@ -59,6 +59,34 @@ def test_the_fmi3_twin_runs_the_fmi2_run_bit_for_bit_in_fmpy(fmu):
         assert np.array_equal(a.view(np.uint64), b.view(np.uint64)), f"{fmu}.{name}: FMI 3.0 differs from FMI 2.0"
 
 
+# Inputs away from the start values: four FMUs sit at rest in their default experiments (their
+# reference CSVs are constant), so each twin also runs driven.
+DRIVEN = {
+    "ElevationDrive": {"voltage": 24.0},
+    "AzimuthDrive": {"torque_demand": 2.0e4, "disturbance_torque": -500.0},
+    "Controller": {"elevation_demand": 0.5, "sun_elevation": 0.6, "sun_azimuth": 2.0, "azimuth_measured": 1.0},
+    "SolarArray": {"direct_irradiance": 950.0, "diffuse_irradiance": 80.0, "reflected_irradiance": 40.0,
+                   "pointing_error": 0.05, "sun_elevation": 0.9},
+}
+
+
+@pytest.mark.parametrize("fmu", sorted(DRIVEN))
+def test_the_driven_fmi3_twin_runs_the_fmi2_run_bit_for_bit(fmu):
+    md = read_model_description(str(FMU_DIR / f"{fmu}.fmu"))
+    de = md.defaultExperiment
+    outputs = [v.name for v in md.modelVariables if v.causality == "output"]
+    kw = dict(start_time=float(de.startTime), stop_time=float(de.stopTime), output_interval=float(de.stepSize),
+              output=outputs, start_values=DRIVEN[fmu])
+    r2 = simulate_fmu(str(FMU_DIR / f"{fmu}.fmu"), **kw)
+    r3 = simulate_fmu(str(fmu3(fmu)), **kw)
+    at_rest = simulate_fmu(str(FMU_DIR / f"{fmu}.fmu"), **{k: v for k, v in kw.items() if k != "start_values"})
+    driven = [n for n in outputs if not np.array_equal(np.asarray(r2[n], dtype=float), np.asarray(at_rest[n], dtype=float))]
+    assert len(driven) >= 2, f"{fmu}: the inputs should move the outputs ({driven})"
+    for name in outputs:
+        a, b = np.asarray(r2[name], dtype=float), np.asarray(r3[name], dtype=float)
+        assert np.array_equal(a.view(np.uint64), b.view(np.uint64)), f"{fmu}.{name}: FMI 3.0 differs from FMI 2.0"
+
+
 @pytest.mark.parametrize("fmu", ["ElevationDrive", "Thermal"])
 def test_fmi3_state_restored_mid_run_reproduces_the_run(fmu):
     """fmi3GetFMUState / fmi3SerializeFMUState, fmpy's FMU3Slave."""
