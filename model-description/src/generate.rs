@@ -3,15 +3,11 @@
 use crate::xmlw::{self, bool_str, fmt_f64, Xml};
 use crate::{check_declarations, units, Causality, DeclarationError, ModelInfo, Start, Variable};
 use quick_xml::events::{BytesDecl, Event};
-use sha2::{Digest, Sha256};
 
 /// The GUID of a description: a UUID-formatted SHA-256 digest of the description written with an
 /// empty GUID, so that any change of interface (variables, units, capabilities) changes it.
 pub fn guid_of(info: &ModelInfo, vars: &[Variable]) -> Result<String, DeclarationError> {
-    let body = write(info, vars, "")?;
-    let digest = Sha256::digest(body.as_bytes());
-    let h: String = digest.iter().take(16).map(|b| format!("{b:02x}")).collect();
-    Ok(format!("{{{}-{}-{}-{}-{}}}", &h[0..8], &h[8..12], &h[12..16], &h[16..20], &h[20..32]))
+    Ok(xmlw::digest_uuid(&write(info, vars, "")?))
 }
 
 /// Generates the complete `modelDescription.xml` for a model, with its derived GUID.

@@ -13,7 +13,6 @@
 use crate::xmlw::{self, bool_str, fmt_f64, Xml};
 use crate::{check_declarations, units, Causality, DeclarationError, ModelInfo, Start, VarType, Variable};
 use quick_xml::events::{BytesDecl, Event};
-use sha2::{Digest, Sha256};
 
 /// Value reference of the independent variable `time` (above every declared one; the FMI 2.0
 /// interface has no such variable).
@@ -32,10 +31,7 @@ pub fn element_name(t: VarType) -> &'static str {
 /// The instantiation token: a UUID-formatted SHA-256 digest of the description written with an
 /// empty token.
 pub fn instantiation_token_of(info: &ModelInfo, vars: &[Variable]) -> Result<String, DeclarationError> {
-    let body = write(info, vars, "")?;
-    let digest = Sha256::digest(body.as_bytes());
-    let h: String = digest.iter().take(16).map(|b| format!("{b:02x}")).collect();
-    Ok(format!("{{{}-{}-{}-{}-{}}}", &h[0..8], &h[8..12], &h[12..16], &h[16..20], &h[20..32]))
+    Ok(xmlw::digest_uuid(&write(info, vars, "")?))
 }
 
 /// Generates the FMI 3.0 `modelDescription.xml` with its derived instantiation token.

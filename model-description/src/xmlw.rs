@@ -4,6 +4,7 @@
 use crate::{units, Variable};
 use quick_xml::events::{BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
+use sha2::{Digest, Sha256};
 use std::collections::BTreeSet;
 
 /// Formats a float so that it reads back to the same bits (xs:double syntax).
@@ -88,4 +89,12 @@ pub(crate) fn unit_definitions(x: &mut Xml, vars: &[Variable], extra: &[&'static
         x.close("UnitDefinitions");
     }
     used_types
+}
+
+/// A UUID-formatted SHA-256 digest of a description written with an empty GUID / token, so
+/// that any change of interface changes it (the FMI 2.0 `guid`, the FMI 3.0 `instantiationToken`).
+pub(crate) fn digest_uuid(body: &str) -> String {
+    let digest = Sha256::digest(body.as_bytes());
+    let h: String = digest.iter().take(16).map(|b| format!("{b:02x}")).collect();
+    format!("{{{}-{}-{}-{}-{}}}", &h[0..8], &h[8..12], &h[12..16], &h[16..20], &h[20..32])
 }
