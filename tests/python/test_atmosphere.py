@@ -49,7 +49,7 @@ def fmu():
 def start_values(ts, **extra):
     """FMU start parameters for a UTC pandas Timestamp."""
     v = dict(start_year=ts.year, start_month=ts.month, start_day=ts.day, start_hour=ts.hour,
-             start_minute=ts.minute, start_second=float(ts.second))
+             start_minute=ts.minute, start_second=float(ts.second), air_model=0)
     v.update(extra)
     return v
 
@@ -74,7 +74,8 @@ def test_model_description(fmu):
 
 
 def test_simulate_default_experiment(fmu):
-    r = simulate_fmu(fmu)  # default experiment: 21 June 2026, 0..86400 s, 60 s step, 6 km
+    # the default experiment (21 June 2026, 24 h, 60 s step, 6 km) from midnight in ISA air
+    r = simulate_fmu(fmu, start_values={"start_hour": 0, "air_model": 0})
     assert r["time"][-1] == pytest.approx(86400.0)
     el = np.degrees(r["sun_elevation"])
     i = int(np.argmax(el))

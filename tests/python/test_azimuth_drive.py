@@ -45,8 +45,10 @@ def test_default_experiment(fmu):
     assert r["time"][-1] == pytest.approx(float(de.stopTime))
     for name in r.dtype.names:
         assert np.all(np.isfinite(r[name].astype(float))), name
-    # no demand, no disturbance: nothing moves
-    assert np.all(r["azimuth"] == 0.0) and np.all(r["total_power"] == 0.0)
+    # no demand, no disturbance: nothing moves from the start value (the operating point's azimuth)
+    start = next(float(v.start) for v in md.modelVariables if v.name == "initial_azimuth")
+    assert start != 0.0
+    assert np.all(r["azimuth"] == start) and np.all(r["total_power"] == 0.0)
 
 
 def test_pure_torque_mode_is_j_theta_ddot_equals_tau(fmu):

@@ -59,8 +59,8 @@ def test_the_fmi3_twin_runs_the_fmi2_run_bit_for_bit_in_fmpy(fmu):
         assert np.array_equal(a.view(np.uint64), b.view(np.uint64)), f"{fmu}.{name}: FMI 3.0 differs from FMI 2.0"
 
 
-# Inputs away from the start values: four FMUs sit at rest in their default experiments (their
-# reference CSVs are constant), so each twin also runs driven.
+# Inputs away from the start values: four FMUs hold their equilibrium at the operating point in their
+# default experiments (their reference CSVs are constant), so each twin also runs driven.
 DRIVEN = {
     "ElevationDrive": {"voltage": 24.0},
     "AzimuthDrive": {"torque_demand": 2.0e4, "disturbance_torque": -500.0},

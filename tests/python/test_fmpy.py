@@ -57,9 +57,10 @@ def test_fmpy_drive_at_constant_voltage_reaches_the_analytic_steady_rate():
 
 def test_fmpy_controller_applies_gain_and_saturation():
     fmu = str(FMU_DIR / "Controller.fmu")
-    r = simulate_fmu(fmu, start_values={"elevation_demand": 0.01}, stop_time=1.0)
+    manual = {"pointing_mode": 0, "elevation_measured": 0.0}  # the demand from the input, from 0
+    r = simulate_fmu(fmu, start_values={**manual, "elevation_demand": 0.01}, stop_time=1.0)
     assert r["elevation_voltage"][-1] == pytest.approx(16.3)
-    r = simulate_fmu(fmu, start_values={"elevation_demand": 0.5}, stop_time=1.0)
+    r = simulate_fmu(fmu, start_values={**manual, "elevation_demand": 0.5}, stop_time=1.0)
     assert r["elevation_voltage"][-1] == 48.0 and r["elevation_saturated"][-1]
 
 

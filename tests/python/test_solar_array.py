@@ -49,9 +49,15 @@ def fmu():
     return str(FMU)
 
 
+# No Sun, the array axis vertical, the cells at 25 °C: what these tests set inputs from (the start
+# values are the coupled midsummer-noon operating point instead).
+IN_THE_DARK = dict(direct_irradiance=0.0, diffuse_irradiance=0.0, reflected_irradiance=0.0, ground_angle=math.pi,
+                   sun_elevation=0.0, cell_temperature=298.15, sun_azimuth=0.0)
+
+
 def one_step(fmu, stop=60.0, **start):
     """Simulate one 60 s step with the given start values; returns the last row as a dict."""
-    r = simulate_fmu(fmu, start_values=start, stop_time=stop, step_size=60.0, output_interval=60.0,
+    r = simulate_fmu(fmu, start_values={**IN_THE_DARK, **start}, stop_time=stop, step_size=60.0, output_interval=60.0,
                      output=OUTPUTS + ["array_area"])
     return {n: float(r[n][-1]) for n in r.dtype.names}
 
@@ -72,7 +78,7 @@ def test_model_description(fmu):
     assert by_name["array_area"].causality == "calculatedParameter"
     assert by_name["configuration"].type == "Integer"
     assert by_name["perfect_tracking"].type == "Boolean"
-    assert by_name["cell_temperature"].start == "298.15"
+    assert float(by_name["cell_temperature"].start) == pytest.approx(273.66, abs=0.01)  # the operating point's
     assert by_name["direct_irradiance"].declaredType.name == "Irradiance"
     assert by_name["total_power"].declaredType.name == "Power"
     deps = {u.variable.name: sorted(d.name for d in (u.dependencies or [])) for u in md.outputs}
@@ -89,7 +95,8 @@ def test_model_description(fmu):
 
 
 def test_simulate_default_experiment(fmu):
-    r = simulate_fmu(fmu, output=OUTPUTS + ["array_area"])  # 0..86400 s, 60 s; inputs at start values
+    # 0..86400 s, 60 s, in the dark
+    r = simulate_fmu(fmu, start_values=IN_THE_DARK, output=OUTPUTS + ["array_area"])
     assert r["time"][0] == 0.0
     assert r["time"][-1] == pytest.approx(86400.0)
     assert len(r) > 100 and np.all(np.diff(r["time"]) > 0.0)
@@ -220,8 +227,8 @@ def test_fixed_vertical_axis(fmu):
 
 def test_energy_integral(fmu):
     """Constant light for one hour: energy = P * 3600 s; rises linearly."""
-    r = simulate_fmu(fmu, start_values=dict(configuration=REDI, direct_irradiance=900.0, diffuse_irradiance=50.0,
-                                            reflected_irradiance=30.0, pointing_error=0.05, ground_angle=2.0),
+    r = simulate_fmu(fmu, start_values={**IN_THE_DARK, **dict(configuration=REDI, direct_irradiance=900.0, diffuse_irradiance=50.0,
+                                                              reflected_irradiance=30.0, pointing_error=0.05, ground_angle=2.0)},
                      stop_time=3600.0, step_size=60.0, output=["total_power", "energy"])
     p = float(r["total_power"][-1])
     assert p > 0

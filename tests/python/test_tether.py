@@ -53,8 +53,13 @@ def isa_density(h):
     return p / (287.053 * t)
 
 
+# Table 2.1's mean-wind case: 319.2 kN net lift as the input, wind from the South (the start
+# values are the coupled midsummer-noon operating point instead).
+TABLE_2_1 = {"net_lift": 319200.0, "wind_direction": math.pi, "lift_offset": 0.0}
+
+
 def static_outputs(fmu, **start):
-    r = simulate_fmu(fmu, start_values={"mode": 0, **start}, stop_time=1.0, step_size=0.5)
+    r = simulate_fmu(fmu, start_values={"mode": 0, **TABLE_2_1, **start}, stop_time=1.0, step_size=0.5)
     return {k: float(r[k][-1]) for k in r.dtype.names}
 
 

@@ -57,8 +57,8 @@ pub struct Atmosphere {
     /// UTC day of month of FMU time 0
     #[var(parameter, range = 1..=31, start = 21)]
     pub start_day: i32,
-    /// UTC hour of FMU time 0
-    #[var(parameter, range = 0..=23)]
+    /// UTC hour of FMU time 0 (default noon: the operating point of the start values, physics_core::operating_point)
+    #[var(parameter, range = 0..=23, start = physics_core::operating_point::START_HOUR_UTC)]
     pub start_hour: i32,
     /// UTC minute of FMU time 0
     #[var(parameter, range = 0..=59)]
@@ -95,8 +95,8 @@ pub struct Atmosphere {
     #[var(parameter, enumeration = modes::AerosolType, start = modes::AerosolType::Tropospheric)]
     pub aerosol_type: i32,
     // ---- parameters: air
-    /// Air temperature/pressure: 0 ISA (eqs 2.65-2.66), 1 seasonal site model (2.6.2, eq 2.68), 2 fixed values
-    #[var(parameter, enumeration = modes::AirModel, start = modes::AirModel::Isa)]
+    /// Air temperature/pressure: 0 ISA (eqs 2.65-2.66), 1 seasonal site model (2.6.2, eq 2.68; default), 2 fixed values
+    #[var(parameter, enumeration = modes::AirModel, start = modes::AirModel::Seasonal)]
     pub air_model: i32,
     /// Seasonal site model statistic: -1 daily minimum, 0 mean, 1 daily maximum
     #[var(parameter, enumeration = modes::SeasonalStatistic, start = modes::SeasonalStatistic::Mean)]
@@ -123,8 +123,8 @@ pub struct Atmosphere {
     /// Interval between Weibull samples, linearly interpolated (wind_model = 2)
     #[var(parameter, unit = "s", range = 1e-3..=1e6, start = 60.0)]
     pub wind_sample_interval: f64,
-    /// Direction the wind blows FROM, degrees clockwise from North (default 270 = westerly)
-    #[var(parameter, unit = "deg", range = -360.0..=360.0, start = c.wind_from_direction.to_degrees())]
+    /// Direction the wind blows FROM, degrees clockwise from North (default 0: the midsummer day's northerly, physics_core::operating_point)
+    #[var(parameter, unit = "deg", range = -360.0..=360.0, start = physics_core::operating_point::WIND_FROM_AZIMUTH.to_degrees())]
     pub wind_from_direction_deg: f64,
     /// Peak speed of a discrete 1-cos gust added to the wind speed (0 = no gust; 10.5 m/s in 4.5.2)
     #[var(parameter, unit = "m/s", range = -100.0..=100.0)]
@@ -476,6 +476,12 @@ mod tests {
     use super::*;
     use fmi_export::NoLog;
 
+    /// ISA air, the westerly and FMU time 0 at midnight: what these tests are written against
+    /// (the start values are the midsummer-noon operating point instead).
+    fn isa_midnight() -> Atmosphere {
+        Atmosphere { start_hour: 0, air_model: 0, wind_from_direction_deg: 270.0, ..Default::default() }
+    }
+
     fn outputs(m: &Atmosphere) -> Vec<f64> {
         vec![
             m.sun_azimuth,
@@ -506,7 +512,7 @@ mod tests {
 
     #[test]
     fn midsummer_noon_elevation() {
-        let mut m = Atmosphere { start_hour: 12, ..Default::default() };
+        let mut m = Atmosphere { start_hour: 12, ..isa_midnight() };
         m.initialize(0.0, &mut NoLog).unwrap();
         let el = m.sun_elevation.to_degrees();
         assert!((el - 62.5).abs() < 0.3, "elevation {el}");
@@ -519,7 +525,7 @@ mod tests {
 
     #[test]
     fn steps_compose() {
-        let mut a = Atmosphere::default();
+        let mut a = isa_midnight();
         a.initialize(0.0, &mut NoLog).unwrap();
         let mut b = a.clone();
         a.do_step(0.0, 3600.0, &mut NoLog).unwrap();
@@ -531,7 +537,7 @@ mod tests {
     #[test]
     fn state_round_trip_bit_for_bit() {
         let mut a =
-            Atmosphere { wind_model: 2, gust_amplitude: 5.0, gust_onset: 100.0, air_model: 1, ..Default::default() };
+            Atmosphere { wind_model: 2, gust_amplitude: 5.0, gust_onset: 100.0, air_model: 1, ..isa_midnight() };
         a.initialize(0.0, &mut NoLog).unwrap();
         a.do_step(0.0, 43_210.5, &mut NoLog).unwrap();
         // FMU state via Clone
@@ -553,7 +559,7 @@ mod tests {
 
     #[test]
     fn gust_input_feeds_through() {
-        let mut m = Atmosphere::default();
+        let mut m = isa_midnight();
         m.initialize(0.0, &mut NoLog).unwrap();
         let (u0, q0) = (m.wind_speed, m.dynamic_pressure);
         m.gust_speed = 3.0;
@@ -564,7 +570,7 @@ mod tests {
 
     #[test]
     fn environment_built_once() {
-        let mut m = Atmosphere::default();
+        let mut m = isa_midnight();
         m.initialize(0.0, &mut NoLog).unwrap();
         let p = Arc::as_ptr(m.env.as_ref().unwrap());
         m.initialize(0.0, &mut NoLog).unwrap();
@@ -578,9 +584,9 @@ mod tests {
     /// The three Sun algorithms agree to PSA's accuracy; SPA (default) is the reference.
     #[test]
     fn sun_algorithms_selectable() {
-        let mut spa = Atmosphere { start_hour: 12, ..Default::default() };
-        let mut psa = Atmosphere { start_hour: 12, sun_algorithm: 0, ..Default::default() };
-        let mut psac = Atmosphere { start_hour: 12, sun_algorithm: 2, ..Default::default() };
+        let mut spa = Atmosphere { start_hour: 12, ..isa_midnight() };
+        let mut psa = Atmosphere { start_hour: 12, sun_algorithm: 0, ..isa_midnight() };
+        let mut psac = Atmosphere { start_hour: 12, sun_algorithm: 2, ..isa_midnight() };
         for m in [&mut spa, &mut psa, &mut psac] {
             m.initialize(0.0, &mut NoLog).unwrap();
         }
@@ -590,7 +596,7 @@ mod tests {
             assert_ne!(m.sun_azimuth, spa.sun_azimuth);
         }
         // Delta T only moves SPA by ~1e-5 deg/s
-        let mut dt = Atmosphere { start_hour: 12, delta_t: 79.2, ..Default::default() };
+        let mut dt = Atmosphere { start_hour: 12, delta_t: 79.2, ..isa_midnight() };
         dt.initialize(0.0, &mut NoLog).unwrap();
         let d = (dt.sun_azimuth - spa.sun_azimuth).abs().to_degrees();
         assert!(d > 0.0 && d < 1e-3, "{d}");
@@ -598,16 +604,16 @@ mod tests {
 
     #[test]
     fn bad_parameters_rejected() {
-        let mut m = Atmosphere { start_month: 2, start_day: 30, ..Default::default() };
+        let mut m = Atmosphere { start_month: 2, start_day: 30, ..isa_midnight() };
         assert!(m.initialize(0.0, &mut NoLog).is_err());
-        let mut m = Atmosphere { air_model: 7, ..Default::default() };
+        let mut m = Atmosphere { air_model: 7, ..isa_midnight() };
         assert!(m.initialize(0.0, &mut NoLog).is_err());
-        let mut m = Atmosphere { sun_algorithm: 3, ..Default::default() };
+        let mut m = Atmosphere { sun_algorithm: 3, ..isa_midnight() };
         assert!(m.initialize(0.0, &mut NoLog).is_err());
         // the message names the variable, the value and the variants
-        let why = Atmosphere { aerosol_type: 4, ..Default::default() }.config().unwrap_err();
+        let why = Atmosphere { aerosol_type: 4, ..isa_midnight() }.config().unwrap_err();
         assert_eq!(why, "aerosol_type = 4: must be one of 0 (Rural), 1 (Urban), 2 (Maritime), 3 (Tropospheric)");
-        let why = Atmosphere { air_model: 1, seasonal_statistic: 2, ..Default::default() }.config().unwrap_err();
+        let why = Atmosphere { air_model: 1, seasonal_statistic: 2, ..isa_midnight() }.config().unwrap_err();
         assert_eq!(why, "seasonal_statistic = 2: must be one of -1 (Minimum), 0 (Mean), 1 (Maximum)");
     }
 }

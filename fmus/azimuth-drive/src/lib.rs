@@ -27,8 +27,8 @@ pub struct AzimuthDrive {
     /// Viscous damping of the aerostat's azimuth rotation b (0 in Fig 4.21)
     #[var(parameter, unit = "N.m.s/rad", range = 0.0..=1e12, maps_to = damping)]
     pub damping: f64,
-    /// Azimuth angle theta_a at the start time
-    #[var(parameter, ty = Angle, range = -1e3..=1e3)]
+    /// Azimuth angle theta_a at the start time (default: the array on the Sun at the operating point, physics_core::operating_point)
+    #[var(parameter, ty = Angle, range = -1e3..=1e3, start = physics_core::operating_point::AZIMUTH)]
     pub initial_azimuth: f64,
     /// Azimuth rate at the start time
     #[var(parameter, ty = AngularVelocity, range = -10.0..=10.0)]

@@ -3,8 +3,16 @@
 use fmi_export::{FmuModel, FmuVariables, NoLog};
 use AzimuthDrive::AzimuthDrive as Model;
 
-fn init(mode: i32) -> Model {
+/// The drive at azimuth 0: where these tests start (the start values are the midsummer-noon
+/// operating point instead).
+fn at_zero_azimuth() -> Model {
     let mut m = Model::default();
+    m.initial_azimuth = 0.0;
+    m
+}
+
+fn init(mode: i32) -> Model {
+    let mut m = at_zero_azimuth();
     m.mode = mode;
     m.initialize(0.0, &mut NoLog).unwrap();
     m
@@ -54,7 +62,7 @@ fn interface_of_issue_6() {
     for n in ["azimuth", "azimuth_rate", "wheel_speed"] {
         assert_eq!(find(n).meta.dependencies.as_deref(), Some(&[][..]), "{n}");
     }
-    assert_eq!(Model::default().inertia, 3.21e7);
+    assert_eq!(at_zero_azimuth().inertia, 3.21e7);
 }
 
 #[test]
@@ -71,7 +79,7 @@ fn pure_torque_mode_applies_the_demand() {
 
 #[test]
 fn bad_mode_is_rejected() {
-    let mut m = Model::default();
+    let mut m = at_zero_azimuth();
     m.mode = 2;
     assert!(m.initialize(0.0, &mut NoLog).is_err());
 }
@@ -117,7 +125,7 @@ fn every_real_parameter_maps_to_its_own_physics_field() {
     use fmi_export::model::Field;
     use fmi_export::model_description::Causality;
     let defaults = drives::AzimuthDriveParams::default();
-    assert_eq!(Model::default().params().unwrap(), defaults);
+    assert_eq!(at_zero_azimuth().params().unwrap(), defaults);
     let mut seen: Vec<(String, drives::AzimuthDriveParams)> = Vec::new();
     for v in Model::variables() {
         let Field::Real(get) = v.field else { continue };
@@ -125,7 +133,7 @@ fn every_real_parameter_maps_to_its_own_physics_field() {
         if v.meta.causality != Causality::Parameter || v.meta.name.starts_with("initial_") {
             continue;
         }
-        let mut m = Model::default();
+        let mut m = at_zero_azimuth();
         let x = get(&mut m);
         *x = *x * 1.5 + 0.25;
         let p = m.mapped_params();

@@ -35,11 +35,11 @@ pub struct Controller {
     #[var(tunable, ty = Voltage, range = 0.0..=1000.0, maps_to = voltage_limit)]
     pub elevation_voltage_limit: f64,
     // inputs
-    /// Demanded elevation angle theta_e
-    #[var(input, ty = Angle, range = -10.0..=10.0)]
+    /// Demanded elevation angle theta_e (pointing_mode 0; start: the operating point's, physics_core::operating_point)
+    #[var(input, ty = Angle, range = -10.0..=10.0, start = physics_core::operating_point::ELEVATION)]
     pub elevation_demand: f64,
     /// Measured elevation angle (from ElevationDrive.angle)
-    #[var(input, ty = Angle, range = -1e3..=1e3)]
+    #[var(input, ty = Angle, range = -1e3..=1e3, start = physics_core::operating_point::ELEVATION)]
     pub elevation_measured: f64,
     /// Measured elevation rate (from ElevationDrive.rate; unused by the proportional law)
     #[var(input, ty = AngularVelocity, range = -100.0..=100.0)]
@@ -60,7 +60,7 @@ pub struct Controller {
     // ---- appended (pointing geometry and azimuth law)
     // parameters
     /// 0: demands from the inputs elevation_demand, azimuth_demand_input; 1: Sun tracking, demands from the geometry (4.4) on the tracking tolerance (4.5.1)
-    #[var(parameter, enumeration = PointingMode, start = PointingMode::Manual)]
+    #[var(parameter, enumeration = PointingMode, start = PointingMode::SunTracking)]
     pub pointing_mode: i32,
     /// Pointing tolerance of the azimuth demand near the tether axis (4.5.1: 1.81 deg); 0 = exact demand
     #[var(tunable, ty = Angle, range = 0.0..=0.5, start = TRACKING_TOLERANCE)]
@@ -97,22 +97,22 @@ pub struct Controller {
     pub park_elevation: f64,
     // inputs
     /// Solar azimuth, clockwise from North (from Atmosphere.sun_azimuth)
-    #[var(input, ty = Angle, range = -10.0..=10.0, start = std::f64::consts::PI)]
+    #[var(input, ty = Angle, range = -10.0..=10.0, start = physics_core::operating_point::SUN_AZIMUTH)]
     pub sun_azimuth: f64,
     /// Solar elevation (from Atmosphere.sun_elevation)
-    #[var(input, ty = Angle, range = -1.6..=1.6)]
+    #[var(input, ty = Angle, range = -1.6..=1.6, start = physics_core::operating_point::SUN_ELEVATION)]
     pub sun_elevation: f64,
     /// Unit vector of the uppermost tether segment, pointing up, global x (North) (from Tether)
-    #[var(input, unit = "1", range = -1.5..=1.5)]
+    #[var(input, unit = "1", range = -1.5..=1.5, start = physics_core::operating_point::TETHER_VECTOR[0])]
     pub tether_vector_x: f64,
     /// Tether unit vector, global y (West)
-    #[var(input, unit = "1", range = -1.5..=1.5)]
+    #[var(input, unit = "1", range = -1.5..=1.5, start = physics_core::operating_point::TETHER_VECTOR[1])]
     pub tether_vector_y: f64,
     /// Tether unit vector, global z (up)
-    #[var(input, unit = "1", range = -1.5..=1.5, start = 1.0)]
+    #[var(input, unit = "1", range = -1.5..=1.5, start = physics_core::operating_point::TETHER_VECTOR[2])]
     pub tether_vector_z: f64,
     /// Measured azimuth actuation theta_a, right-handed about the tether (from AzimuthDrive.azimuth; any number of turns)
-    #[var(input, ty = Angle)]
+    #[var(input, ty = Angle, start = physics_core::operating_point::AZIMUTH)]
     pub azimuth_measured: f64,
     /// Measured azimuth rate (from AzimuthDrive.azimuth_rate)
     #[var(input, ty = AngularVelocity, range = -100.0..=100.0)]
@@ -120,8 +120,8 @@ pub struct Controller {
     /// Measured reaction-wheel speed (from AzimuthDrive.wheel_speed; informational)
     #[var(input, ty = AngularVelocity, range = -1e4..=1e4)]
     pub wheel_speed_measured: f64,
-    /// Demanded azimuth actuation in pointing_mode 0
-    #[var(input, ty = Angle)]
+    /// Demanded azimuth actuation in pointing_mode 0 (start: the operating point's)
+    #[var(input, ty = Angle, start = physics_core::operating_point::AZIMUTH)]
     pub azimuth_demand_input: f64,
     // outputs
     /// Azimuth demand theta_a,d used by the law (unwrapped within pi of azimuth_measured in Sun tracking)

@@ -3,8 +3,24 @@
 use fmi_export::{FmuModel, NoLog};
 use Controller::Controller as Model;
 
+/// Manual pointing, the Sun due South on the horizon, the tether vertical, every angle 0: the
+/// setup of these tests (the start values are the midsummer-noon operating point instead).
+fn manual_at_rest() -> Model {
+    let mut m = Model::default();
+    m.pointing_mode = 0;
+    m.elevation_demand = 0.0;
+    m.elevation_measured = 0.0;
+    m.sun_azimuth = std::f64::consts::PI;
+    m.sun_elevation = 0.0;
+    m.tether_vector_x = 0.0;
+    m.tether_vector_z = 1.0;
+    m.azimuth_measured = 0.0;
+    m.azimuth_demand_input = 0.0;
+    m
+}
+
 fn controller_with_demand(torque: f64, unloading: bool) -> Model {
-    let mut c = Model::default();
+    let mut c = manual_at_rest();
     c.initialize(0.0, &mut NoLog).unwrap();
     // Pure rate feedback: τ = −K1 ω, so the rate sets the demand exactly.
     c.azimuth_rate_measured = -torque / c.azimuth_K1;

@@ -50,8 +50,8 @@ pub struct ElevationDrive {
     /// Rotor viscous friction b_1 (Table 4.4, calculated value)
     #[var(parameter, unit = "N.m.s/rad", range = 0.0..=1e3, maps_to = motor.damping)]
     pub motor_damping: f64,
-    /// Elevation angle at the start time
-    #[var(parameter, ty = Angle, range = -10.0..=10.0)]
+    /// Elevation angle at the start time (default: the array on the Sun at the operating point, physics_core::operating_point)
+    #[var(parameter, ty = Angle, range = -10.0..=10.0, start = physics_core::operating_point::ELEVATION)]
     pub initial_angle: f64,
     /// Elevation rate at the start time
     #[var(parameter, ty = AngularVelocity, range = -1.0..=1.0)]

@@ -149,25 +149,25 @@ pub struct SolarArray {
     pub pointing_error_offset: f64,
     // ---- inputs
     /// Direct-beam irradiance I_D, normal to the beam
-    #[var(input, ty = Irradiance, range = 0.0..=2000.0)]
+    #[var(input, ty = Irradiance, range = 0.0..=2000.0, start = physics_core::operating_point::DIRECT_NORMAL_IRRADIANCE)]
     pub direct_irradiance: f64,
     /// Diffuse sky irradiance I_S (on an upward horizontal surface)
-    #[var(input, ty = Irradiance, range = 0.0..=2000.0)]
+    #[var(input, ty = Irradiance, range = 0.0..=2000.0, start = physics_core::operating_point::DIFFUSE_IRRADIANCE)]
     pub diffuse_irradiance: f64,
     /// Ground-reflected irradiance I_R (on a downward horizontal surface)
-    #[var(input, ty = Irradiance, range = 0.0..=2000.0)]
+    #[var(input, ty = Irradiance, range = 0.0..=2000.0, start = physics_core::operating_point::REFLECTED_IRRADIANCE)]
     pub reflected_irradiance: f64,
     /// beta_s: angle between the array axis and the Sun direction (|beta_s| used, clamped at pi); ignored with perfect_tracking
     #[var(input, ty = Angle, range = -TAU..=TAU)]
     pub pointing_error: f64,
     /// beta_g: angle between the array axis and the downward vertical (pi/2 + axis elevation); ignored with perfect_tracking
-    #[var(input, ty = Angle, range = -TAU..=TAU, start = PI)]
+    #[var(input, ty = Angle, range = -TAU..=TAU, start = physics_core::operating_point::GROUND_ANGLE)]
     pub ground_angle: f64,
     /// Solar elevation; used only with perfect_tracking
-    #[var(input, ty = Angle, range = -FRAC_PI_2..=FRAC_PI_2)]
+    #[var(input, ty = Angle, range = -FRAC_PI_2..=FRAC_PI_2, start = physics_core::operating_point::SUN_ELEVATION)]
     pub sun_elevation: f64,
     /// Solar-cell temperature T of eq 5.42
-    #[var(input, ty = Temperature, range = 0.0..=1000.0, start = solar::T0_K)]
+    #[var(input, ty = Temperature, range = 0.0..=1000.0, start = physics_core::operating_point::CELL_TEMPERATURE)]
     pub cell_temperature: f64,
     // ---- calculated parameters
     /// Solar-cell area: 2 pi r^2 (1 - cos a) for the cap (eq 3.28), 2 pi r^2 (1 - cos a_c) + pi r^2 (sin^2 a - sin^2 a_c) stepped (eq 3.29)
@@ -209,7 +209,7 @@ pub struct SolarArray {
     #[var(parameter, ty = Angle, range = -FRAC_PI_2..=FRAC_PI_2, start = FRAC_PI_2)]
     pub axis_elevation: f64,
     /// Solar azimuth, clockwise from North (Atmosphere sun_azimuth); used only with axis_mode = 2
-    #[var(input, ty = Angle, range = -TAU..=TAU)]
+    #[var(input, ty = Angle, range = -TAU..=TAU, start = physics_core::operating_point::SUN_AZIMUTH)]
     pub sun_azimuth: f64,
     // ---- state: total power at the last communication point (start of the next trapezium)
     pub power_at_last_point: f64,

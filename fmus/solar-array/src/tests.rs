@@ -2,10 +2,25 @@
 use super::*;
 use fmi_export::NoLog;
 
+/// No Sun, the array axis vertical and the cells at 25 °C: the inputs these tests set from
+/// (the start values are the midsummer-noon operating point instead).
+fn in_the_dark() -> SolarArray {
+    SolarArray {
+        direct_irradiance: 0.0,
+        diffuse_irradiance: 0.0,
+        reflected_irradiance: 0.0,
+        ground_angle: PI,
+        sun_elevation: 0.0,
+        cell_temperature: solar::T0_K,
+        sun_azimuth: 0.0,
+        ..Default::default()
+    }
+}
+
 const ETA0: f64 = 0.152;
 
 fn model(configuration: i32) -> SolarArray {
-    let mut m = SolarArray { configuration, ..Default::default() };
+    let mut m = SolarArray { configuration, ..in_the_dark() };
     m.initialize(0.0, &mut NoLog).expect("initialise");
     m
 }
@@ -79,7 +94,7 @@ fn custom_stepped_equals_redi_and_cap_half_angle_applies() {
         configuration: CONFIG_CUSTOM_STEPPED,
         central_cap_angle: 15f64.to_radians(),
         step_count: 10,
-        ..Default::default()
+        ..in_the_dark()
     };
     c.initialize(0.0, &mut NoLog).unwrap();
     let mut r = model(CONFIG_REDI);
@@ -90,7 +105,7 @@ fn custom_stepped_equals_redi_and_cap_half_angle_applies() {
     }
     assert_eq!(outputs(&c), outputs(&r));
     // a 30 deg cap: area 2 pi r^2 (1 - cos 30)
-    let mut m = SolarArray { cap_half_angle: 30f64.to_radians(), sphere_radius: 10.0, ..Default::default() };
+    let mut m = SolarArray { cap_half_angle: 30f64.to_radians(), sphere_radius: 10.0, ..in_the_dark() };
     m.initialize(0.0, &mut NoLog).unwrap();
     assert!(rel(m.array_area, 2.0 * PI * 100.0 * (1.0 - 30f64.to_radians().cos())) < 1e-14);
 }
@@ -166,7 +181,7 @@ fn fig_3_7_shape_through_the_fmu() {
 
 #[test]
 fn perfect_tracking_angles() {
-    let mut m = SolarArray { perfect_tracking: true, ..Default::default() };
+    let mut m = SolarArray { perfect_tracking: true, ..in_the_dark() };
     m.initialize(0.0, &mut NoLog).unwrap();
     m.direct_irradiance = 1000.0;
     m.pointing_error = 1.0; // ignored
@@ -178,7 +193,7 @@ fn perfect_tracking_angles() {
     let expected = 1000.0 * ETA0 * PI * 32.5f64.powi(2) * 0.75;
     assert!(rel(m.direct_power, expected) < 1e-13);
     // constant pointing error in elevation
-    let mut e = SolarArray { perfect_tracking: true, pointing_error_offset: -10f64.to_radians(), ..Default::default() };
+    let mut e = SolarArray { perfect_tracking: true, pointing_error_offset: -10f64.to_radians(), ..in_the_dark() };
     e.initialize(0.0, &mut NoLog).unwrap();
     e.sun_elevation = 40f64.to_radians();
     e.update_outputs(0.0, &mut NoLog).unwrap();
@@ -196,7 +211,7 @@ fn perfect_tracking_angles() {
 #[test]
 fn diffuse_only_sky_facing_and_ground_facing() {
     // axis straight up (beta_g = pi): cap elements all face the sky; thesis model A.17 (option 0)
-    let mut m = SolarArray { diffuse_model: 0, ..Default::default() };
+    let mut m = SolarArray { diffuse_model: 0, ..in_the_dark() };
     m.initialize(0.0, &mut NoLog).unwrap();
     m.diffuse_irradiance = 100.0;
     m.reflected_irradiance = 0.0;
@@ -206,7 +221,7 @@ fn diffuse_only_sky_facing_and_ground_facing() {
     let a = 60f64.to_radians();
     let thesis = ETA0 * r2 / 2.0 * (2.0 * PI * 100.0 * (1.0 - a.cos()));
     assert!(rel(m.diffuse_reflected_power, thesis) < 1e-12, "{} vs {thesis}", m.diffuse_reflected_power);
-    let mut v = SolarArray::default();
+    let mut v = in_the_dark();
     assert_eq!(v.diffuse_model, 1, "exact view factors are the default");
     v.initialize(0.0, &mut NoLog).unwrap();
     v.diffuse_irradiance = 100.0;
@@ -263,12 +278,8 @@ fn energy_is_trapezium_of_published_power() {
 
 #[test]
 fn state_round_trip_bit_for_bit() {
-    let mut a = SolarArray {
-        configuration: CONFIG_REDI,
-        perfect_tracking: true,
-        pointing_error_offset: 0.1,
-        ..Default::default()
-    };
+    let mut a =
+        SolarArray { configuration: CONFIG_REDI, perfect_tracking: true, pointing_error_offset: 0.1, ..in_the_dark() };
     a.initialize(0.0, &mut NoLog).unwrap();
     a.direct_irradiance = 1100.0;
     a.diffuse_irradiance = 50.0;
@@ -308,14 +319,14 @@ fn geometry_built_once() {
 #[test]
 fn bad_parameters_rejected() {
     for m in [
-        SolarArray { configuration: 7, ..Default::default() },
-        SolarArray { configuration: CONFIG_CUSTOM_STEPPED, central_cap_angle: 1.2, ..Default::default() },
-        SolarArray { configuration: CONFIG_CUSTOM_STEPPED, step_count: 0, ..Default::default() },
-        SolarArray { diffuse_model: 2, ..Default::default() },
-        SolarArray { step_layout: 3, ..Default::default() },
-        SolarArray { cap_method: 5, ..Default::default() },
-        SolarArray { cap_half_angle: 2.0, ..Default::default() },
-        SolarArray { sphere_radius: -1.0, ..Default::default() },
+        SolarArray { configuration: 7, ..in_the_dark() },
+        SolarArray { configuration: CONFIG_CUSTOM_STEPPED, central_cap_angle: 1.2, ..in_the_dark() },
+        SolarArray { configuration: CONFIG_CUSTOM_STEPPED, step_count: 0, ..in_the_dark() },
+        SolarArray { diffuse_model: 2, ..in_the_dark() },
+        SolarArray { step_layout: 3, ..in_the_dark() },
+        SolarArray { cap_method: 5, ..in_the_dark() },
+        SolarArray { cap_half_angle: 2.0, ..in_the_dark() },
+        SolarArray { sphere_radius: -1.0, ..in_the_dark() },
     ] {
         let mut m = m;
         assert!(matches!(m.initialize(0.0, &mut NoLog), Err(ModelError::Error(_))), "{m:?}");
@@ -325,7 +336,7 @@ fn bad_parameters_rejected() {
 #[test]
 fn quadrature_method_agrees_with_closed_form() {
     let mut a = model(CONFIG_REDI);
-    let mut b = SolarArray { configuration: CONFIG_REDI, cap_method: 1, ..Default::default() };
+    let mut b = SolarArray { configuration: CONFIG_REDI, cap_method: 1, ..in_the_dark() };
     b.initialize(0.0, &mut NoLog).unwrap();
     for deg in [0.0, 10.0, 29.0, 31.0, 60.0, 75.0, 89.0, 91.0, 120.0, 149.0] {
         for m in [&mut a, &mut b] {
@@ -431,17 +442,13 @@ fn appended_variables_keep_the_value_references() {
 
 #[test]
 fn axis_mode_1_is_perfect_tracking_bit_for_bit() {
-    let mut a = SolarArray {
-        configuration: CONFIG_REDI,
-        perfect_tracking: true,
-        pointing_error_offset: 0.07,
-        ..Default::default()
-    };
+    let mut a =
+        SolarArray { configuration: CONFIG_REDI, perfect_tracking: true, pointing_error_offset: 0.07, ..in_the_dark() };
     let mut b = SolarArray {
         configuration: CONFIG_REDI,
         axis_mode: AXIS_TRACKING,
         pointing_error_offset: 0.07,
-        ..Default::default()
+        ..in_the_dark()
     };
     for m in [&mut a, &mut b] {
         m.initialize(0.0, &mut NoLog).unwrap();
@@ -461,13 +468,13 @@ fn axis_mode_1_is_perfect_tracking_bit_for_bit() {
     // axis_mode = 1 wins over perfect_tracking = false; the Boolean alone still works
     assert_eq!(b.effective_axis_mode(), AXIS_TRACKING);
     assert_eq!(a.effective_axis_mode(), AXIS_TRACKING);
-    assert_eq!(SolarArray::default().effective_axis_mode(), AXIS_INPUTS);
+    assert_eq!(in_the_dark().effective_axis_mode(), AXIS_INPUTS);
 }
 
 #[test]
 fn fixed_vertical_axis_sees_the_sun_at_its_zenith_angle() {
     // thesis 4.2: an array always facing vertical (axis at the zenith)
-    let mut m = SolarArray { axis_mode: AXIS_FIXED, axis_elevation: FRAC_PI_2, ..Default::default() };
+    let mut m = SolarArray { axis_mode: AXIS_FIXED, axis_elevation: FRAC_PI_2, ..in_the_dark() };
     m.initialize(0.0, &mut NoLog).unwrap();
     m.pointing_error = 0.3; // ignored
     m.ground_angle = 0.3; // ignored
@@ -498,12 +505,8 @@ fn fixed_vertical_axis_sees_the_sun_at_its_zenith_angle() {
 fn fixed_tilted_axis_geometry() {
     // axis 30 deg up, facing South: the Sun due South at 30 deg is on the axis; due North at 30 deg
     // is 120 deg off; due East on the horizon is 90 deg off
-    let mut m = SolarArray {
-        axis_mode: AXIS_FIXED,
-        axis_azimuth: PI,
-        axis_elevation: 30f64.to_radians(),
-        ..Default::default()
-    };
+    let mut m =
+        SolarArray { axis_mode: AXIS_FIXED, axis_azimuth: PI, axis_elevation: 30f64.to_radians(), ..in_the_dark() };
     m.initialize(0.0, &mut NoLog).unwrap();
     m.direct_irradiance = 1000.0;
     let mut check = |az: f64, el: f64, want_deg: f64| {
@@ -533,10 +536,10 @@ fn fixed_tilted_axis_geometry() {
 #[test]
 fn bad_axis_parameters_rejected() {
     for m in [
-        SolarArray { axis_mode: 3, ..Default::default() },
-        SolarArray { axis_mode: -1, ..Default::default() },
-        SolarArray { axis_mode: AXIS_FIXED, perfect_tracking: true, ..Default::default() },
-        SolarArray { axis_mode: AXIS_FIXED, axis_elevation: 2.0, ..Default::default() },
+        SolarArray { axis_mode: 3, ..in_the_dark() },
+        SolarArray { axis_mode: -1, ..in_the_dark() },
+        SolarArray { axis_mode: AXIS_FIXED, perfect_tracking: true, ..in_the_dark() },
+        SolarArray { axis_mode: AXIS_FIXED, axis_elevation: 2.0, ..in_the_dark() },
     ] {
         let mut m = m;
         assert!(matches!(m.initialize(0.0, &mut NoLog), Err(ModelError::Error(_))), "{m:?}");

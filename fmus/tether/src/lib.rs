@@ -21,7 +21,7 @@ pub mod sizing;
 use fmi_export::{FmuModel, FmuVariables, Log, ModelError};
 use serde::{Deserialize, Serialize};
 use tether::{
-    solve_static, table_2_1, DiscreteGust, DynamicOptions, DynamicTether, StaticOptions, StaticSolution, TetherError,
+    solve_static, DiscreteGust, DynamicOptions, DynamicTether, StaticOptions, StaticSolution, TetherError,
     TetherInputs, TetherOutputs, TetherParams,
 };
 
@@ -120,19 +120,19 @@ pub struct Tether {
     /// Fall time of the built-in gust, 1 - cos shape
     #[var(parameter, unit = "s", range = 1e-3..=1e6, start = 300.0)]
     pub gust_fall: f64,
-    /// Subtracted from the net_lift input: net lift used = net_lift - lift_offset (0 = net_lift is L of eq 2.12; set to the fixed weight without tether when net_lift carries a buoyancy such as Thermal.net_buoyancy)
+    /// Subtracted from the net_lift input: net lift used = net_lift - lift_offset (0 = net_lift is L of eq 2.12; default the fixed weight without tether, as net_lift carries Thermal.net_buoyancy in the coupled aerostat: physics_core::operating_point)
     #[serde(default)]
-    #[var(parameter, unit = "N", range = -1e8..=1e8, vr = 43)]
+    #[var(parameter, unit = "N", range = -1e8..=1e8, vr = 43, start = physics_core::operating_point::LIFT_OFFSET)]
     pub lift_offset: f64,
     // ---- inputs
-    /// Net lift of the aerostat L = B - w, weight w WITHOUT the tether (eq 2.12; Table 2.1: free lift 285 kN + tether 34.2 kN)
-    #[var(input, unit = "N", range = -1e8..=1e8, start = table_2_1::net_lift_n())]
+    /// Net lift of the aerostat L = B - w (with lift_offset = 0; eq 2.12; Table 2.1: free lift 285 kN + tether 34.2 kN), or its buoyancy B with lift_offset = w, weight w WITHOUT the tether (start: Thermal.net_buoyancy at the operating point)
+    #[var(input, unit = "N", range = -1e8..=1e8, start = physics_core::operating_point::NET_BUOYANCY)]
     pub net_lift: f64,
     /// Mean wind speed AT wind_reference_altitude (not at the aerostat); 20.1 m/s at 6 km (4.8.2)
-    #[var(input, unit = "m/s", range = 0.0..=200.0, start = i.wind_speed_ref_m_s)]
+    #[var(input, unit = "m/s", range = 0.0..=200.0, start = physics_core::operating_point::WIND_SPEED)]
     pub wind_speed: f64,
-    /// Direction the wind comes FROM, clockwise from North (pi = from the South: aerostat blown North, +x)
-    #[var(input, ty = Angle, range = -100.0..=100.0, start = i.wind_from_azimuth_rad)]
+    /// Direction the wind comes FROM, clockwise from North (pi = from the South: aerostat blown North, +x; start 0, the midsummer day's northerly)
+    #[var(input, ty = Angle, range = -100.0..=100.0, start = physics_core::operating_point::WIND_FROM_AZIMUTH)]
     pub wind_direction: f64,
     /// Along-track gust velocity added to the mean wind at all altitudes (plus the built-in gust)
     #[var(input, unit = "m/s", range = -200.0..=200.0)]

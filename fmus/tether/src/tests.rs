@@ -3,6 +3,17 @@
 use super::*;
 use fmi_export::NoLog;
 
+/// Table 2.1's mean-wind case: net lift 319.2 kN as the input, the wind from the South (the
+/// start values are the coupled midsummer-noon operating point instead).
+fn table_2_1_case() -> Tether {
+    Tether {
+        net_lift: tether::table_2_1::net_lift_n(),
+        wind_direction: std::f64::consts::PI,
+        lift_offset: 0.0,
+        ..Default::default()
+    }
+}
+
 fn init(m: &mut Tether) {
     m.initialize(0.0, &mut NoLog).unwrap();
     m.update_outputs(0.0, &mut NoLog).unwrap();
@@ -33,7 +44,7 @@ fn bits(v: &[f64]) -> Vec<u64> {
 #[test]
 fn baseline_static_through_the_fmu() {
     for profile in [0, 1] {
-        let mut m = Tether { mode: 0, wind_profile: profile, ..Default::default() };
+        let mut m = Tether { mode: 0, wind_profile: profile, ..table_2_1_case() };
         init(&mut m);
         let incl = m.inclination_deg;
         assert!((incl - 15.25).abs() < 2.0, "profile {profile}: inclination {incl}");
@@ -52,7 +63,7 @@ fn baseline_static_through_the_fmu() {
 #[test]
 fn wind_profile_sensitivity() {
     let solve = |p| {
-        let mut m = Tether { mode: 0, wind_profile: p, ..Default::default() };
+        let mut m = Tether { mode: 0, wind_profile: p, ..table_2_1_case() };
         init(&mut m);
         (m.inclination_deg, m.along_track)
     };
@@ -69,7 +80,7 @@ fn wind_profile_sensitivity() {
 
 #[test]
 fn static_cache_resolves_only_on_input_change() {
-    let mut m = Tether { mode: 0, ..Default::default() };
+    let mut m = Tether { mode: 0, ..table_2_1_case() };
     init(&mut m);
     let k = m.static_key;
     let i = m.inclination;
@@ -88,9 +99,9 @@ fn static_cache_resolves_only_on_input_change() {
 
 #[test]
 fn dynamic_starts_at_the_static_solution_and_holds() {
-    let mut s = Tether { mode: 0, element_count: 20, ..Default::default() };
+    let mut s = Tether { mode: 0, element_count: 20, ..table_2_1_case() };
     init(&mut s);
-    let mut d = Tether { mode: 1, element_count: 20, ..Default::default() };
+    let mut d = Tether { mode: 1, element_count: 20, ..table_2_1_case() };
     init(&mut d);
     assert!((d.inclination_deg - s.inclination_deg).abs() < 1e-9);
     assert!(d.internal_step == 0.0);
@@ -109,13 +120,13 @@ fn dynamic_starts_at_the_static_solution_and_holds() {
 #[test]
 fn lateral_wind_tilts_the_tether_west_east() {
     // wind from the West (3 pi / 2) blows East = -y
-    let mut m = Tether { mode: 0, wind_direction: 1.5 * std::f64::consts::PI, ..Default::default() };
+    let mut m = Tether { mode: 0, wind_direction: 1.5 * std::f64::consts::PI, ..table_2_1_case() };
     init(&mut m);
     assert!(m.position_y < -1500.0 && m.position_x.abs() < 1e-6, "{} {}", m.position_x, m.position_y);
     assert!(m.top_vector_y < -0.2 && m.along_track > 1500.0);
     // turning the wind by 0.3 rad in dynamic mode: the aerostat, first to the left of the new
     // downwind direction (lateral > 0), swings East (-y) towards it (3-D model)
-    let mut d = Tether { mode: 1, element_count: 10, ..Default::default() };
+    let mut d = Tether { mode: 1, element_count: 10, ..table_2_1_case() };
     init(&mut d);
     // one step at the initial wind (a change before the first step is no change: the tether then
     // starts at rest in the new wind, see `an_input_change_before_the_first_step_restarts_at_rest`)
@@ -137,12 +148,12 @@ fn lateral_wind_tilts_the_tether_west_east() {
 
 #[test]
 fn builtin_gust_shape() {
-    let m = Tether { gust_amplitude: 10.5, gust_onset: 60.0, gust_speed: 1.0, ..Default::default() };
+    let m = Tether { gust_amplitude: 10.5, gust_onset: 60.0, gust_speed: 1.0, ..table_2_1_case() };
     assert_eq!(m.gust_at(59.0), 1.0);
     assert!((m.gust_at(360.0) - 11.5).abs() < 1e-12);
     assert!((m.gust_at(210.0) - 6.25).abs() < 1e-12);
     assert_eq!(m.gust_at(700.0), 1.0);
-    assert_eq!(Tether::default().gust_at(360.0), 0.0);
+    assert_eq!(table_2_1_case().gust_at(360.0), 0.0);
 }
 
 #[test]
@@ -153,7 +164,7 @@ fn state_round_trip_bit_for_bit() {
         gust_onset: 5.0,
         gust_rise: 20.0,
         gust_fall: 20.0,
-        ..Default::default()
+        ..table_2_1_case()
     };
     init(&mut a);
     for k in 0..30 {
@@ -187,7 +198,7 @@ fn steps_are_chunked_at_0_1_s() {
         gust_onset: 0.0,
         gust_rise: 5.0,
         gust_fall: 5.0,
-        ..Default::default()
+        ..table_2_1_case()
     };
     init(&mut a);
     let mut b = a.clone();
@@ -205,11 +216,11 @@ fn steps_are_chunked_at_0_1_s() {
 #[test]
 fn invalid_parameters_are_refused() {
     for m in [
-        Tether { mode: 2, ..Default::default() },
-        Tether { element_count: 1, ..Default::default() },
-        Tether { length: -1.0, ..Default::default() },
-        Tether { wind_profile: 7, ..Default::default() },
-        Tether { gust_amplitude: 1.0, gust_rise: 0.0, ..Default::default() },
+        Tether { mode: 2, ..table_2_1_case() },
+        Tether { element_count: 1, ..table_2_1_case() },
+        Tether { length: -1.0, ..table_2_1_case() },
+        Tether { wind_profile: 7, ..table_2_1_case() },
+        Tether { gust_amplitude: 1.0, gust_rise: 0.0, ..table_2_1_case() },
     ] {
         let mut m = m;
         assert!(matches!(m.initialize(0.0, &mut NoLog), Err(ModelError::Error(_))));
@@ -223,11 +234,12 @@ fn invalid_parameters_are_refused() {
 #[test]
 fn slack_inputs_at_initialisation_fall_back_to_the_start_values() {
     for mode in [0, 1] {
-        let mut m = Tether { mode, element_count: 10, net_lift: 10e3, ..Default::default() };
+        let mut m = Tether { mode, element_count: 10, net_lift: 10e3, ..table_2_1_case() };
         let mut log = Warnings::default();
         m.initialize(0.0, &mut log).unwrap();
         assert!(log.0.len() == 1 && log.0[0].contains("net_lift = 10000 N"), "{:?}", log.0);
-        let fallback = Tether { mode, element_count: 10, ..Default::default() };
+        // the fallback: the FMU's start values for the inputs, with the same lift offset
+        let fallback = Tether { mode, element_count: 10, lift_offset: 0.0, ..Default::default() };
         let mut f = fallback.clone();
         init(&mut f);
         assert_eq!(m.tension_top.to_bits(), f.tension_top.to_bits(), "mode {mode}");
@@ -239,7 +251,12 @@ fn slack_inputs_at_initialisation_fall_back_to_the_start_values() {
         }
         m.net_lift = fallback.net_lift * 1.01;
         m.do_step(0.0, 0.1, &mut NoLog).unwrap();
-        let mut direct = Tether { net_lift: m.net_lift, ..fallback.clone() };
+        let mut direct = Tether {
+            net_lift: m.net_lift,
+            wind_speed: m.wind_speed,
+            wind_direction: m.wind_direction,
+            ..fallback.clone()
+        };
         init(&mut direct);
         direct.do_step(0.0, 0.1, &mut NoLog).unwrap();
         assert_eq!(m.tension_top.to_bits(), direct.tension_top.to_bits(), "mode {mode}");
@@ -282,7 +299,7 @@ impl fmi_export::Log for Warnings {
 #[test]
 fn static_step_with_unpropagated_zero_inputs_keeps_the_equilibrium_and_warns() {
     // fmpy's SSP loop steps once with every connected input at 0 before it propagates outputs
-    let mut m = Tether { mode: 0, lift_offset: 348288.6, net_lift: 319200.0 + 348288.6, ..Default::default() };
+    let mut m = Tether { mode: 0, lift_offset: 348288.6, net_lift: 319200.0 + 348288.6, ..table_2_1_case() };
     init(&mut m);
     let before = outputs(&m);
     assert!((m.tension_top - 336e3).abs() < 0.1 * 336e3, "T_top {}", m.tension_top);
@@ -297,12 +314,12 @@ fn static_step_with_unpropagated_zero_inputs_keeps_the_equilibrium_and_warns() {
     let mut log = Warnings::default();
     m.do_step(0.0625, 0.0625, &mut log).unwrap();
     assert!(log.0.is_empty(), "{:?}", log.0);
-    let mut again = Tether { mode: 0, ..Default::default() };
+    let mut again = Tether { mode: 0, ..table_2_1_case() };
     init(&mut again);
     for (a, b) in outputs(&m).iter().zip(outputs(&again)) {
         assert!((a - b).abs() <= 1e-9 * b.abs().max(1.0), "{a} vs {b}");
     }
-    // at initialisation a slack tether is still an error
-    let mut m = Tether { mode: 0, lift_offset: 348288.6, ..Default::default() };
+    // at initialisation a slack tether is still an error when the start values are slack too
+    let mut m = Tether { mode: 0, lift_offset: 1e6, ..table_2_1_case() };
     assert!(m.initialize(0.0, &mut NoLog).is_err());
 }

@@ -38,8 +38,8 @@ const STEP_WORK: f64 = 1.8;
 )]
 pub struct Thermal {
     // ---- parameters
-    /// Helium mass m_He (5.4: 13 368 kg initial estimate)
-    #[var(parameter, unit = "kg", range = 1.0..=1e6, maps_to = helium_mass)]
+    /// Helium mass m_He (5.4: 13 368 kg initial estimate; default 11 386.5 kg, the operating point's trim, physics_core::operating_point)
+    #[var(parameter, unit = "kg", range = 1.0..=1e6, start = physics_core::operating_point::HELIUM_MASS)]
     pub helium_mass: f64,
     /// Required super-pressure: the valve regulates the ballonet against p_air + this (5.2.5.3)
     #[var(parameter, ty = Pressure, range = 0.0..=1e5, maps_to = required_superpressure)]
@@ -116,13 +116,13 @@ pub struct Thermal {
     pub reset_solver_each_step: bool,
     // ---- inputs
     /// Direct normal irradiance I_D
-    #[var(input, ty = Irradiance, range = 0.0..=2000.0)]
+    #[var(input, ty = Irradiance, range = 0.0..=2000.0, start = physics_core::operating_point::DIRECT_NORMAL_IRRADIANCE)]
     pub direct_normal_irradiance: f64,
     /// Diffuse irradiance I_S
-    #[var(input, ty = Irradiance, range = 0.0..=2000.0)]
+    #[var(input, ty = Irradiance, range = 0.0..=2000.0, start = physics_core::operating_point::DIFFUSE_IRRADIANCE)]
     pub diffuse_irradiance: f64,
     /// Ground-reflected irradiance I_R
-    #[var(input, ty = Irradiance, range = 0.0..=2000.0)]
+    #[var(input, ty = Irradiance, range = 0.0..=2000.0, start = physics_core::operating_point::REFLECTED_IRRADIANCE)]
     pub reflected_irradiance: f64,
     /// Unit vector to the Sun, body frame x
     #[var(input, unit = "1")]
@@ -134,31 +134,31 @@ pub struct Thermal {
     #[var(input, unit = "1", start = 1.0)]
     pub sun_body_z: f64,
     /// Unit vector to the ground (nadir), body frame x
-    #[var(input, unit = "1")]
+    #[var(input, unit = "1", start = physics_core::operating_point::GROUND_BODY[0])]
     pub ground_body_x: f64,
     /// Unit vector to the ground (nadir), body frame y
-    #[var(input, unit = "1")]
+    #[var(input, unit = "1", start = physics_core::operating_point::GROUND_BODY[1])]
     pub ground_body_y: f64,
     /// Unit vector to the ground (nadir), body frame z
-    #[var(input, unit = "1", start = -1.0)]
+    #[var(input, unit = "1", start = physics_core::operating_point::GROUND_BODY[2])]
     pub ground_body_z: f64,
     /// Sun elevation (used with perfect_tracking)
-    #[var(input, ty = Angle, start = std::f64::consts::FRAC_PI_2)]
+    #[var(input, ty = Angle, start = physics_core::operating_point::SUN_ELEVATION)]
     pub sun_elevation: f64,
     /// Ambient air temperature
-    #[var(input, ty = Temperature, range = 0.0..=400.0, start = i.t_air)]
+    #[var(input, ty = Temperature, range = 0.0..=400.0, start = physics_core::operating_point::AIR_TEMPERATURE)]
     pub air_temperature: f64,
     /// Ambient air pressure
-    #[var(input, ty = Pressure, range = 0.0..=2e5, start = i.p_air)]
+    #[var(input, ty = Pressure, range = 0.0..=2e5, start = physics_core::operating_point::AIR_PRESSURE)]
     pub air_pressure: f64,
     /// Relative humidity (fraction) for the sky temperature, eqs 5.25-5.26
-    #[var(input, unit = "1", range = 0.0..=1.0, start = i.rh)]
+    #[var(input, unit = "1", range = 0.0..=1.0, start = physics_core::operating_point::RELATIVE_HUMIDITY)]
     pub relative_humidity: f64,
     /// Wind speed relative to the aerostat (external convection, eq 5.37)
-    #[var(input, unit = "m/s", range = 0.0..=200.0, start = i.wind)]
+    #[var(input, unit = "m/s", range = 0.0..=200.0, start = physics_core::operating_point::WIND_SPEED)]
     pub wind_speed: f64,
     /// Ground temperature (eq 5.20)
-    #[var(input, ty = Temperature, range = 0.0..=400.0, start = i.t_ground)]
+    #[var(input, ty = Temperature, range = 0.0..=400.0, start = physics_core::operating_point::GROUND_TEMPERATURE)]
     pub ground_temperature: f64,
     // ---- outputs
     /// Helium temperature
@@ -258,10 +258,12 @@ pub struct Thermal {
 }
 
 impl Thermal {
-    /// The physics configuration: the `maps_to` parameters (generated), the mesh size within its
+    /// The physics configuration: the `maps_to` parameters (generated), the helium mass (its
+    /// default is the operating point's, not the physics default), the mesh size within its
     /// declared range and the work bounds.
     pub fn config(&self) -> Config {
         Config {
+            helium_mass: self.helium_mass,
             n_elements: self.n_elements.clamp(20, MAX_ELEMENTS) as usize,
             solver: SolverOptions {
                 equilibrium_work_limit: Some(INITIALISATION_WORK),

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Atmosphere" guid="{ae810b7b-26d0-3a1b-37be-934ba90d4ba2}" description="Environment of the solar aerostat (Greenhalgh 2017 2.5, 2.6, 5.2.4.7): Sun position (NREL SPA default, PSA selectable), clear-sky spectral irradiance at altitude, air, wind, ground and sky temperatures" author="aerostat-fmi contributors" version="0.1.0" generationTool="aerostat fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Atmosphere" guid="{adc1cab7-3c12-b520-2294-95ad908502c4}" description="Environment of the solar aerostat (Greenhalgh 2017 2.5, 2.6, 5.2.4.7): Sun position (NREL SPA default, PSA selectable), clear-sky spectral irradiance at altitude, air, wind, ground and sky temperatures" author="aerostat-fmi contributors" version="0.1.0" generationTool="aerostat fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Atmosphere" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false">
   </CoSimulation>
   <UnitDefinitions>
@@ -80,8 +80,8 @@
     <ScalarVariable name="start_day" valueReference="5" description="UTC day of month of FMU time 0" causality="parameter" variability="fixed">
       <Integer min="1" max="31" start="21"/>
     </ScalarVariable>
-    <ScalarVariable name="start_hour" valueReference="6" description="UTC hour of FMU time 0" causality="parameter" variability="fixed">
-      <Integer min="0" max="23" start="0"/>
+    <ScalarVariable name="start_hour" valueReference="6" description="UTC hour of FMU time 0 (default noon: the operating point of the start values, physics_core::operating_point)" causality="parameter" variability="fixed">
+      <Integer min="0" max="23" start="12"/>
     </ScalarVariable>
     <ScalarVariable name="start_minute" valueReference="7" description="UTC minute of FMU time 0" causality="parameter" variability="fixed">
       <Integer min="0" max="59" start="0"/>
@@ -116,8 +116,8 @@
     <ScalarVariable name="aerosol_type" valueReference="17" description="Aerosol model of Table 2.5 for the Angstrom exponents: 0 rural, 1 urban, 2 maritime, 3 tropospheric" causality="parameter" variability="fixed">
       <Integer min="0" max="3" start="3"/>
     </ScalarVariable>
-    <ScalarVariable name="air_model" valueReference="18" description="Air temperature/pressure: 0 ISA (eqs 2.65-2.66), 1 seasonal site model (2.6.2, eq 2.68), 2 fixed values" causality="parameter" variability="fixed">
-      <Integer min="0" max="2" start="0"/>
+    <ScalarVariable name="air_model" valueReference="18" description="Air temperature/pressure: 0 ISA (eqs 2.65-2.66), 1 seasonal site model (2.6.2, eq 2.68; default), 2 fixed values" causality="parameter" variability="fixed">
+      <Integer min="0" max="2" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="seasonal_statistic" valueReference="19" description="Seasonal site model statistic: -1 daily minimum, 0 mean, 1 daily maximum" causality="parameter" variability="fixed">
       <Integer min="-1" max="1" start="0"/>
@@ -143,8 +143,8 @@
     <ScalarVariable name="wind_sample_interval" valueReference="26" description="Interval between Weibull samples, linearly interpolated (wind_model = 2)" causality="parameter" variability="fixed">
       <Real unit="s" min="0.001" max="1000000.0" start="60.0"/>
     </ScalarVariable>
-    <ScalarVariable name="wind_from_direction_deg" valueReference="27" description="Direction the wind blows FROM, degrees clockwise from North (default 270 = westerly)" causality="parameter" variability="fixed">
-      <Real unit="deg" min="-360.0" max="360.0" start="270.0"/>
+    <ScalarVariable name="wind_from_direction_deg" valueReference="27" description="Direction the wind blows FROM, degrees clockwise from North (default 0: the midsummer day&apos;s northerly, physics_core::operating_point)" causality="parameter" variability="fixed">
+      <Real unit="deg" min="-360.0" max="360.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="gust_amplitude" valueReference="28" description="Peak speed of a discrete 1-cos gust added to the wind speed (0 = no gust; 10.5 m/s in 4.5.2)" causality="parameter" variability="fixed">
       <Real unit="m/s" min="-100.0" max="100.0" start="0.0"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AzimuthDrive" guid="{d7ab4863-6087-098c-4848-e7f66cbfaa6a}" description="Azimuth drive of the solar aerostat: ideal torque (Fig 4.21) or two ducted fans + reaction wheel with the allocation of Fig 4.36 (Greenhalgh 2017, 4.3, 4.8); exact ZOH on 1 ms internal steps" author="aerostat-fmi contributors" version="0.1.0" generationTool="aerostat fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AzimuthDrive" guid="{b843acc6-b7f3-56d8-cf79-0fa4cbc196a8}" description="Azimuth drive of the solar aerostat: ideal torque (Fig 4.21) or two ducted fans + reaction wheel with the allocation of Fig 4.36 (Greenhalgh 2017, 4.3, 4.8); exact ZOH on 1 ms internal steps" author="aerostat-fmi contributors" version="0.1.0" generationTool="aerostat fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="AzimuthDrive" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false">
   </CoSimulation>
   <UnitDefinitions>
@@ -113,8 +113,8 @@
     <ScalarVariable name="damping" valueReference="2" description="Viscous damping of the aerostat&apos;s azimuth rotation b (0 in Fig 4.21)" causality="parameter" variability="fixed">
       <Real unit="N.m.s/rad" min="0.0" max="1000000000000.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="initial_azimuth" valueReference="3" description="Azimuth angle theta_a at the start time" causality="parameter" variability="fixed">
-      <Real declaredType="Angle" unit="rad" min="-1000.0" max="1000.0" start="0.0"/>
+    <ScalarVariable name="initial_azimuth" valueReference="3" description="Azimuth angle theta_a at the start time (default: the array on the Sun at the operating point, physics_core::operating_point)" causality="parameter" variability="fixed">
+      <Real declaredType="Angle" unit="rad" min="-1000.0" max="1000.0" start="-3.016172736"/>
     </ScalarVariable>
     <ScalarVariable name="initial_rate" valueReference="4" description="Azimuth rate at the start time" causality="parameter" variability="fixed">
       <Real declaredType="AngularVelocity" unit="rad/s" min="-10.0" max="10.0" start="0.0"/>

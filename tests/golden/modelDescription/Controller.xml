@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Controller" guid="{90253969-ae3b-1f52-b277-af7ab25af3dd}" description="Pointing controller of the solar aerostat: elevation law (4.7.3), pointing geometry (4.4) and azimuth LQR law (4.8.1) of Greenhalgh (2017)" author="aerostat-fmi contributors" version="0.1.0" generationTool="aerostat fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Controller" guid="{30b43555-93b7-2ab2-e580-22611333adc0}" description="Pointing controller of the solar aerostat: elevation law (4.7.3), pointing geometry (4.4) and azimuth LQR law (4.8.1) of Greenhalgh (2017)" author="aerostat-fmi contributors" version="0.1.0" generationTool="aerostat fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Controller" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false">
   </CoSimulation>
   <UnitDefinitions>
@@ -63,11 +63,11 @@
     <ScalarVariable name="elevation_voltage_limit" valueReference="1" description="Saturation of the elevation voltage command (4.7.3: 48 V)" causality="parameter" variability="tunable">
       <Real declaredType="Voltage" unit="V" min="0.0" max="1000.0" start="48.0"/>
     </ScalarVariable>
-    <ScalarVariable name="elevation_demand" valueReference="2" description="Demanded elevation angle theta_e" causality="input" variability="continuous">
-      <Real declaredType="Angle" unit="rad" min="-10.0" max="10.0" start="0.0"/>
+    <ScalarVariable name="elevation_demand" valueReference="2" description="Demanded elevation angle theta_e (pointing_mode 0; start: the operating point&apos;s, physics_core::operating_point)" causality="input" variability="continuous">
+      <Real declaredType="Angle" unit="rad" min="-10.0" max="10.0" start="1.331162267"/>
     </ScalarVariable>
     <ScalarVariable name="elevation_measured" valueReference="3" description="Measured elevation angle (from ElevationDrive.angle)" causality="input" variability="continuous">
-      <Real declaredType="Angle" unit="rad" min="-1000.0" max="1000.0" start="0.0"/>
+      <Real declaredType="Angle" unit="rad" min="-1000.0" max="1000.0" start="1.331162267"/>
     </ScalarVariable>
     <ScalarVariable name="elevation_rate_measured" valueReference="4" description="Measured elevation rate (from ElevationDrive.rate; unused by the proportional law)" causality="input" variability="continuous">
       <Real declaredType="AngularVelocity" unit="rad/s" min="-100.0" max="100.0" start="0.0"/>
@@ -85,7 +85,7 @@
       <Boolean/>
     </ScalarVariable>
     <ScalarVariable name="pointing_mode" valueReference="9" description="0: demands from the inputs elevation_demand, azimuth_demand_input; 1: Sun tracking, demands from the geometry (4.4) on the tracking tolerance (4.5.1)" causality="parameter" variability="fixed">
-      <Integer min="0" max="1" start="0"/>
+      <Integer min="0" max="1" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="tracking_tolerance" valueReference="10" description="Pointing tolerance of the azimuth demand near the tether axis (4.5.1: 1.81 deg); 0 = exact demand" causality="parameter" variability="tunable">
       <Real declaredType="Angle" unit="rad" min="0.0" max="0.5" start="0.03159045946109736"/>
@@ -121,22 +121,22 @@
       <Real declaredType="Angle" unit="rad" min="-10.0" max="10.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="sun_azimuth" valueReference="21" description="Solar azimuth, clockwise from North (from Atmosphere.sun_azimuth)" causality="input" variability="continuous">
-      <Real declaredType="Angle" unit="rad" min="-10.0" max="10.0" start="3.141592653589793"/>
+      <Real declaredType="Angle" unit="rad" min="-10.0" max="10.0" start="3.077315463"/>
     </ScalarVariable>
     <ScalarVariable name="sun_elevation" valueReference="22" description="Solar elevation (from Atmosphere.sun_elevation)" causality="input" variability="continuous">
-      <Real declaredType="Angle" unit="rad" min="-1.6" max="1.6" start="0.0"/>
+      <Real declaredType="Angle" unit="rad" min="-1.6" max="1.6" start="1.090293468"/>
     </ScalarVariable>
     <ScalarVariable name="tether_vector_x" valueReference="23" description="Unit vector of the uppermost tether segment, pointing up, global x (North) (from Tether)" causality="input" variability="continuous">
-      <Real unit="1" min="-1.5" max="1.5" start="0.0"/>
+      <Real unit="1" min="-1.5" max="1.5" start="-0.2394834872"/>
     </ScalarVariable>
     <ScalarVariable name="tether_vector_y" valueReference="24" description="Tether unit vector, global y (West)" causality="input" variability="continuous">
       <Real unit="1" min="-1.5" max="1.5" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="tether_vector_z" valueReference="25" description="Tether unit vector, global z (up)" causality="input" variability="continuous">
-      <Real unit="1" min="-1.5" max="1.5" start="1.0"/>
+      <Real unit="1" min="-1.5" max="1.5" start="0.9709004374"/>
     </ScalarVariable>
     <ScalarVariable name="azimuth_measured" valueReference="26" description="Measured azimuth actuation theta_a, right-handed about the tether (from AzimuthDrive.azimuth; any number of turns)" causality="input" variability="continuous">
-      <Real declaredType="Angle" unit="rad" start="0.0"/>
+      <Real declaredType="Angle" unit="rad" start="-3.016172736"/>
     </ScalarVariable>
     <ScalarVariable name="azimuth_rate_measured" valueReference="27" description="Measured azimuth rate (from AzimuthDrive.azimuth_rate)" causality="input" variability="continuous">
       <Real declaredType="AngularVelocity" unit="rad/s" min="-100.0" max="100.0" start="0.0"/>
@@ -144,8 +144,8 @@
     <ScalarVariable name="wheel_speed_measured" valueReference="28" description="Measured reaction-wheel speed (from AzimuthDrive.wheel_speed; informational)" causality="input" variability="continuous">
       <Real declaredType="AngularVelocity" unit="rad/s" min="-10000.0" max="10000.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="azimuth_demand_input" valueReference="29" description="Demanded azimuth actuation in pointing_mode 0" causality="input" variability="continuous">
-      <Real declaredType="Angle" unit="rad" start="0.0"/>
+    <ScalarVariable name="azimuth_demand_input" valueReference="29" description="Demanded azimuth actuation in pointing_mode 0 (start: the operating point&apos;s)" causality="input" variability="continuous">
+      <Real declaredType="Angle" unit="rad" start="-3.016172736"/>
     </ScalarVariable>
     <ScalarVariable name="azimuth_demand" valueReference="30" description="Azimuth demand theta_a,d used by the law (unwrapped within pi of azimuth_measured in Sun tracking)" causality="output" variability="continuous">
       <Real declaredType="Angle" unit="rad"/>

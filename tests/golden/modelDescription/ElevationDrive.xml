@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ElevationDrive" guid="{6984e0b7-aff4-5e8f-507a-2251c4c59942}" description="Elevation drive of the solar aerostat: two geared DC motors, eq 4.43 of Greenhalgh (2017), exact ZOH integration" author="aerostat-fmi contributors" version="0.1.0" generationTool="aerostat fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ElevationDrive" guid="{3a8e76e3-f3a7-bb17-8c63-d85ee7589b73}" description="Elevation drive of the solar aerostat: two geared DC motors, eq 4.43 of Greenhalgh (2017), exact ZOH integration" author="aerostat-fmi contributors" version="0.1.0" generationTool="aerostat fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ElevationDrive" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false">
   </CoSimulation>
   <UnitDefinitions>
@@ -113,8 +113,8 @@
     <ScalarVariable name="motor_damping" valueReference="10" description="Rotor viscous friction b_1 (Table 4.4, calculated value)" causality="parameter" variability="fixed">
       <Real unit="N.m.s/rad" min="0.0" max="1000.0" start="0.156"/>
     </ScalarVariable>
-    <ScalarVariable name="initial_angle" valueReference="11" description="Elevation angle at the start time" causality="parameter" variability="fixed">
-      <Real declaredType="Angle" unit="rad" min="-10.0" max="10.0" start="0.0"/>
+    <ScalarVariable name="initial_angle" valueReference="11" description="Elevation angle at the start time (default: the array on the Sun at the operating point, physics_core::operating_point)" causality="parameter" variability="fixed">
+      <Real declaredType="Angle" unit="rad" min="-10.0" max="10.0" start="1.331162267"/>
     </ScalarVariable>
     <ScalarVariable name="initial_rate" valueReference="12" description="Elevation rate at the start time" causality="parameter" variability="fixed">
       <Real declaredType="AngularVelocity" unit="rad/s" min="-1.0" max="1.0" start="0.0"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SolarArray" guid="{8ea08f63-3335-1f40-053a-feb894350712}" description="Solar array on the 32.5 m aerostat (Greenhalgh 2017 ch. 3, App. A, eq 5.42): spherical cap or stepped array, pointing error, direct, diffuse and ground-reflected power, cell temperature" author="aerostat-fmi contributors" version="0.1.0" generationTool="aerostat fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SolarArray" guid="{73767475-a9e8-fe28-9462-372274602d50}" description="Solar array on the 32.5 m aerostat (Greenhalgh 2017 ch. 3, App. A, eq 5.42): spherical cap or stepped array, pointing error, direct, diffuse and ground-reflected power, cell temperature" author="aerostat-fmi contributors" version="0.1.0" generationTool="aerostat fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="SolarArray" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false">
   </CoSimulation>
   <UnitDefinitions>
@@ -102,25 +102,25 @@
       <Real declaredType="Angle" unit="rad" min="-3.141592653589793" max="3.141592653589793" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="direct_irradiance" valueReference="14" description="Direct-beam irradiance I_D, normal to the beam" causality="input" variability="continuous">
-      <Real declaredType="Irradiance" unit="W/m2" min="0.0" max="2000.0" start="0.0"/>
+      <Real declaredType="Irradiance" unit="W/m2" min="0.0" max="2000.0" start="1140.614014"/>
     </ScalarVariable>
     <ScalarVariable name="diffuse_irradiance" valueReference="15" description="Diffuse sky irradiance I_S (on an upward horizontal surface)" causality="input" variability="continuous">
-      <Real declaredType="Irradiance" unit="W/m2" min="0.0" max="2000.0" start="0.0"/>
+      <Real declaredType="Irradiance" unit="W/m2" min="0.0" max="2000.0" start="38.9983764"/>
     </ScalarVariable>
     <ScalarVariable name="reflected_irradiance" valueReference="16" description="Ground-reflected irradiance I_R (on a downward horizontal surface)" causality="input" variability="continuous">
-      <Real declaredType="Irradiance" unit="W/m2" min="0.0" max="2000.0" start="0.0"/>
+      <Real declaredType="Irradiance" unit="W/m2" min="0.0" max="2000.0" start="163.929035"/>
     </ScalarVariable>
     <ScalarVariable name="pointing_error" valueReference="17" description="beta_s: angle between the array axis and the Sun direction (|beta_s| used, clamped at pi); ignored with perfect_tracking" causality="input" variability="continuous">
       <Real declaredType="Angle" unit="rad" min="-6.283185307179586" max="6.283185307179586" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="ground_angle" valueReference="18" description="beta_g: angle between the array axis and the downward vertical (pi/2 + axis elevation); ignored with perfect_tracking" causality="input" variability="continuous">
-      <Real declaredType="Angle" unit="rad" min="-6.283185307179586" max="6.283185307179586" start="3.141592653589793"/>
+      <Real declaredType="Angle" unit="rad" min="-6.283185307179586" max="6.283185307179586" start="2.661089795"/>
     </ScalarVariable>
     <ScalarVariable name="sun_elevation" valueReference="19" description="Solar elevation; used only with perfect_tracking" causality="input" variability="continuous">
-      <Real declaredType="Angle" unit="rad" min="-1.5707963267948966" max="1.5707963267948966" start="0.0"/>
+      <Real declaredType="Angle" unit="rad" min="-1.5707963267948966" max="1.5707963267948966" start="1.090293468"/>
     </ScalarVariable>
     <ScalarVariable name="cell_temperature" valueReference="20" description="Solar-cell temperature T of eq 5.42" causality="input" variability="continuous">
-      <Real declaredType="Temperature" unit="K" min="0.0" max="1000.0" start="298.15"/>
+      <Real declaredType="Temperature" unit="K" min="0.0" max="1000.0" start="273.6644429"/>
     </ScalarVariable>
     <ScalarVariable name="array_area" valueReference="21" description="Solar-cell area: 2 pi r^2 (1 - cos a) for the cap (eq 3.28), 2 pi r^2 (1 - cos a_c) + pi r^2 (sin^2 a - sin^2 a_c) stepped (eq 3.29)" causality="calculatedParameter" variability="fixed">
       <Real unit="m2"/>
@@ -159,7 +159,7 @@
       <Real declaredType="Angle" unit="rad" min="-1.5707963267948966" max="1.5707963267948966" start="1.5707963267948966"/>
     </ScalarVariable>
     <ScalarVariable name="sun_azimuth" valueReference="33" description="Solar azimuth, clockwise from North (Atmosphere sun_azimuth); used only with axis_mode = 2" causality="input" variability="continuous">
-      <Real declaredType="Angle" unit="rad" min="-6.283185307179586" max="6.283185307179586" start="0.0"/>
+      <Real declaredType="Angle" unit="rad" min="-6.283185307179586" max="6.283185307179586" start="3.077315463"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

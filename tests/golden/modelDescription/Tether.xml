@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Tether" guid="{e6b10928-3cec-27b5-84f4-6b0445c7a1cd}" description="Tether of the solar aerostat (Greenhalgh 2017 2.2.6, 2.3, 4.5): static shape (eqs 2.12-2.18) or 3-D lumped-mass dynamics, ISA air and shared mean-wind profile" author="aerostat-fmi contributors" version="0.1.0" generationTool="aerostat fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Tether" guid="{495acd04-c22c-5dbc-a92c-4c28f59a6ee1}" description="Tether of the solar aerostat (Greenhalgh 2017 2.2.6, 2.3, 4.5): static shape (eqs 2.12-2.18) or 3-D lumped-mass dynamics, ISA air and shared mean-wind profile" author="aerostat-fmi contributors" version="0.1.0" generationTool="aerostat fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Tether" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false">
   </CoSimulation>
   <UnitDefinitions>
@@ -125,14 +125,14 @@
     <ScalarVariable name="gust_fall" valueReference="23" description="Fall time of the built-in gust, 1 - cos shape" causality="parameter" variability="fixed">
       <Real unit="s" min="0.001" max="1000000.0" start="300.0"/>
     </ScalarVariable>
-    <ScalarVariable name="net_lift" valueReference="24" description="Net lift of the aerostat L = B - w, weight w WITHOUT the tether (eq 2.12; Table 2.1: free lift 285 kN + tether 34.2 kN)" causality="input" variability="continuous">
-      <Real unit="N" min="-100000000.0" max="100000000.0" start="319200.0"/>
+    <ScalarVariable name="net_lift" valueReference="24" description="Net lift of the aerostat L = B - w (with lift_offset = 0; eq 2.12; Table 2.1: free lift 285 kN + tether 34.2 kN), or its buoyancy B with lift_offset = w, weight w WITHOUT the tether (start: Thermal.net_buoyancy at the operating point)" causality="input" variability="continuous">
+      <Real unit="N" min="-100000000.0" max="100000000.0" start="708506.5027"/>
     </ScalarVariable>
     <ScalarVariable name="wind_speed" valueReference="25" description="Mean wind speed AT wind_reference_altitude (not at the aerostat); 20.1 m/s at 6 km (4.8.2)" causality="input" variability="continuous">
       <Real unit="m/s" min="0.0" max="200.0" start="20.1"/>
     </ScalarVariable>
-    <ScalarVariable name="wind_direction" valueReference="26" description="Direction the wind comes FROM, clockwise from North (pi = from the South: aerostat blown North, +x)" causality="input" variability="continuous">
-      <Real declaredType="Angle" unit="rad" min="-100.0" max="100.0" start="3.141592653589793"/>
+    <ScalarVariable name="wind_direction" valueReference="26" description="Direction the wind comes FROM, clockwise from North (pi = from the South: aerostat blown North, +x; start 0, the midsummer day&apos;s northerly)" causality="input" variability="continuous">
+      <Real declaredType="Angle" unit="rad" min="-100.0" max="100.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="gust_speed" valueReference="27" description="Along-track gust velocity added to the mean wind at all altitudes (plus the built-in gust)" causality="input" variability="continuous">
       <Real unit="m/s" min="-200.0" max="200.0" start="0.0"/>
@@ -182,8 +182,8 @@
     <ScalarVariable name="internal_step" valueReference="42" description="Dynamic mode: internal integration step of the last do_step (0 in static mode)" causality="output" variability="continuous">
       <Real unit="s"/>
     </ScalarVariable>
-    <ScalarVariable name="lift_offset" valueReference="43" description="Subtracted from the net_lift input: net lift used = net_lift - lift_offset (0 = net_lift is L of eq 2.12; set to the fixed weight without tether when net_lift carries a buoyancy such as Thermal.net_buoyancy)" causality="parameter" variability="fixed">
-      <Real unit="N" min="-100000000.0" max="100000000.0" start="0.0"/>
+    <ScalarVariable name="lift_offset" valueReference="43" description="Subtracted from the net_lift input: net lift used = net_lift - lift_offset (0 = net_lift is L of eq 2.12; default the fixed weight without tether, as net_lift carries Thermal.net_buoyancy in the coupled aerostat: physics_core::operating_point)" causality="parameter" variability="fixed">
+      <Real unit="N" min="-100000000.0" max="100000000.0" start="348288.6"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

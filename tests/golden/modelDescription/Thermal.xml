@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Thermal" guid="{bccdf6c5-81f7-743c-afb2-a5094c29192a}" description="Thermal model of the ballonet solar aerostat (Greenhalgh 2017 ch 5): meshed envelope, three-layer array, ballonet membrane, helium and ballonet air, valve" author="aerostat-fmi contributors" version="0.1.0" generationTool="aerostat fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Thermal" guid="{9ebac74e-12b9-b6e7-bec2-c3b1ef7c5481}" description="Thermal model of the ballonet solar aerostat (Greenhalgh 2017 ch 5): meshed envelope, three-layer array, ballonet membrane, helium and ballonet air, valve" author="aerostat-fmi contributors" version="0.1.0" generationTool="aerostat fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Thermal" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false">
   </CoSimulation>
   <UnitDefinitions>
@@ -90,8 +90,8 @@
   </LogCategories>
   <DefaultExperiment startTime="0.0" stopTime="3600.0" stepSize="60.0"/>
   <ModelVariables>
-    <ScalarVariable name="helium_mass" valueReference="0" description="Helium mass m_He (5.4: 13 368 kg initial estimate)" causality="parameter" variability="fixed">
-      <Real unit="kg" min="1.0" max="1000000.0" start="13368.0"/>
+    <ScalarVariable name="helium_mass" valueReference="0" description="Helium mass m_He (5.4: 13 368 kg initial estimate; default 11 386.5 kg, the operating point&apos;s trim, physics_core::operating_point)" causality="parameter" variability="fixed">
+      <Real unit="kg" min="1.0" max="1000000.0" start="11386.5"/>
     </ScalarVariable>
     <ScalarVariable name="required_superpressure" valueReference="1" description="Required super-pressure: the valve regulates the ballonet against p_air + this (5.2.5.3)" causality="parameter" variability="fixed">
       <Real declaredType="Pressure" unit="Pa" min="0.0" max="100000.0" start="1430.0"/>
@@ -163,13 +163,13 @@
       <Real unit="1" min="1.0" max="20.0" start="4.0"/>
     </ScalarVariable>
     <ScalarVariable name="direct_normal_irradiance" valueReference="24" description="Direct normal irradiance I_D" causality="input" variability="continuous">
-      <Real declaredType="Irradiance" unit="W/m2" min="0.0" max="2000.0" start="0.0"/>
+      <Real declaredType="Irradiance" unit="W/m2" min="0.0" max="2000.0" start="1140.614014"/>
     </ScalarVariable>
     <ScalarVariable name="diffuse_irradiance" valueReference="25" description="Diffuse irradiance I_S" causality="input" variability="continuous">
-      <Real declaredType="Irradiance" unit="W/m2" min="0.0" max="2000.0" start="0.0"/>
+      <Real declaredType="Irradiance" unit="W/m2" min="0.0" max="2000.0" start="38.9983764"/>
     </ScalarVariable>
     <ScalarVariable name="reflected_irradiance" valueReference="26" description="Ground-reflected irradiance I_R" causality="input" variability="continuous">
-      <Real declaredType="Irradiance" unit="W/m2" min="0.0" max="2000.0" start="0.0"/>
+      <Real declaredType="Irradiance" unit="W/m2" min="0.0" max="2000.0" start="163.929035"/>
     </ScalarVariable>
     <ScalarVariable name="sun_body_x" valueReference="27" description="Unit vector to the Sun, body frame x" causality="input" variability="continuous">
       <Real unit="1" start="0.0"/>
@@ -181,31 +181,31 @@
       <Real unit="1" start="1.0"/>
     </ScalarVariable>
     <ScalarVariable name="ground_body_x" valueReference="30" description="Unit vector to the ground (nadir), body frame x" causality="input" variability="continuous">
-      <Real unit="1" start="0.0"/>
+      <Real unit="1" start="0.4612533454"/>
     </ScalarVariable>
     <ScalarVariable name="ground_body_y" valueReference="31" description="Unit vector to the ground (nadir), body frame y" causality="input" variability="continuous">
-      <Real unit="1" start="0.0"/>
+      <Real unit="1" start="-0.0299573161"/>
     </ScalarVariable>
     <ScalarVariable name="ground_body_z" valueReference="32" description="Unit vector to the ground (nadir), body frame z" causality="input" variability="continuous">
-      <Real unit="1" start="-1.0"/>
+      <Real unit="1" start="-0.886762601"/>
     </ScalarVariable>
     <ScalarVariable name="sun_elevation" valueReference="33" description="Sun elevation (used with perfect_tracking)" causality="input" variability="continuous">
-      <Real declaredType="Angle" unit="rad" start="1.5707963267948966"/>
+      <Real declaredType="Angle" unit="rad" start="1.090293468"/>
     </ScalarVariable>
     <ScalarVariable name="air_temperature" valueReference="34" description="Ambient air temperature" causality="input" variability="continuous">
-      <Real declaredType="Temperature" unit="K" min="0.0" max="400.0" start="249.15"/>
+      <Real declaredType="Temperature" unit="K" min="0.0" max="400.0" start="254.9022384"/>
     </ScalarVariable>
     <ScalarVariable name="air_pressure" valueReference="35" description="Ambient air pressure" causality="input" variability="continuous">
-      <Real declaredType="Pressure" unit="Pa" min="0.0" max="200000.0" start="47181.0"/>
+      <Real declaredType="Pressure" unit="Pa" min="0.0" max="200000.0" start="48026.547998"/>
     </ScalarVariable>
     <ScalarVariable name="relative_humidity" valueReference="36" description="Relative humidity (fraction) for the sky temperature, eqs 5.25-5.26" causality="input" variability="continuous">
       <Real unit="1" min="0.0" max="1.0" start="0.4077"/>
     </ScalarVariable>
     <ScalarVariable name="wind_speed" valueReference="37" description="Wind speed relative to the aerostat (external convection, eq 5.37)" causality="input" variability="continuous">
-      <Real unit="m/s" min="0.0" max="200.0" start="0.0"/>
+      <Real unit="m/s" min="0.0" max="200.0" start="20.1"/>
     </ScalarVariable>
     <ScalarVariable name="ground_temperature" valueReference="38" description="Ground temperature (eq 5.20)" causality="input" variability="continuous">
-      <Real declaredType="Temperature" unit="K" min="0.0" max="400.0" start="288.15"/>
+      <Real declaredType="Temperature" unit="K" min="0.0" max="400.0" start="306.5759878"/>
     </ScalarVariable>
     <ScalarVariable name="gas_temperature" valueReference="39" description="Helium temperature" causality="output" variability="continuous">
       <Real declaredType="Temperature" unit="K"/>
