@@ -100,6 +100,22 @@ def figures(r):
             "pointing_error": float(r["Controller.pointing_error_deg"][-1])}
 
 
+def start_value_sets(ssd_name):
+    """`--set Component.parameter=start` for every parameter the SSD binds: the master then runs the
+    system at the FMUs' own start values, as a tool that applies no binding does."""
+    from fmpy import read_model_description
+
+    ssd = I.read_ssd(str(I.ssp_path(ssd_name)))
+    sets = []
+    for key in I.bindings(ssd):
+        component, name = key.split(".", 1)
+        md = read_model_description(str(I.FMU_DIR / f"{component}.fmu"))
+        v = next(v for v in md.modelVariables if v.name == name)
+        if v.causality == "parameter":
+            sets += ["--set", f"{key}={v.start}"]
+    return sets
+
+
 @pytest.fixture(scope="module")
 def defect_runs(tmp_path_factory, aerostat):
     from fmpy.ssp.simulation import simulate_ssp as plain
@@ -108,20 +124,31 @@ def defect_runs(tmp_path_factory, aerostat):
     d = tmp_path_factory.mktemp("defect")
     return {"plain": plain(str(ssp), stop_time=DEFECT_STOP, step_size=DEFECT_STEP),
             "driver": afmpy.simulate_ssp(ssp, stop_time=DEFECT_STOP, step_size=DEFECT_STEP),
-            "master": I.run_master(ssp, 0.0, DEFECT_STOP, DEFECT_STEP, d / "m.csv")}
+            "master": I.run_master(ssp, 0.0, DEFECT_STOP, DEFECT_STEP, d / "m.csv"),
+            "master at the start values": I.run_master(ssp, 0.0, DEFECT_STOP, DEFECT_STEP, d / "s.csv",
+                                                       extra=start_value_sets("aerostat-midsummer"))}
 
 
-def test_plain_fmpy_simulate_ssp_gives_another_aerostat(defect_runs):
-    """The defect first: fmpy applies no binding (Atmosphere at its own site and date, Tether's
-    lift offset ...) and starts every connected input at 0, so the aerostat it runs is another one."""
-    plain, master = figures(defect_runs["plain"]), figures(defect_runs["master"])
-    print(f"\nplain fmpy.simulate_ssp: {plain}\naerostat run --algorithm jacobi: {master}")
+def test_plain_fmpy_simulate_ssp_runs_the_aerostat_of_the_start_values(defect_runs):
+    """fmpy applies no binding and starts every connected input at 0; the FMUs' start values are one
+    operating point (midsummer noon, physics_core::operating_point), so it runs the coupled aerostat
+    of that point: the master's run of the same file with every bound parameter at its start value,
+    after the first step's transient. It is not the file's own day (03:30 UTC, its trim and gains)."""
+    plain, at_start = figures(defect_runs["plain"]), figures(defect_runs["master at the start values"])
+    master = figures(defect_runs["master"])
+    print(f"\nplain fmpy.simulate_ssp: {plain}\naerostat run --algorithm jacobi, bindings at the start "
+          f"values: {at_start}\naerostat run --algorithm jacobi (the file's day): {master}")
     # fmpy's last row is labelled 599.95 s but holds the values after the step to 600 s.
     assert defect_runs["plain"]["time"][-1] == pytest.approx(DEFECT_STOP - DEFECT_STEP, abs=1e-9)
-    assert master["power"] > 40e3 and abs(plain["power"] - master["power"]) > 10e3
-    assert plain["superpressure"][0] > master["superpressure"][1] + 100.0
-    assert abs(plain["inclination"] - master["inclination"]) > 5.0
-    assert abs(plain["pointing_error"] - master["pointing_error"]) > 5.0
+    end = {k: float(defect_runs["plain"][c][-1]) for k, c in [("superpressure", "Thermal.superpressure")]}
+    end_master = float(defect_runs["master at the start values"]["Thermal.superpressure"][-1])
+    # Measured 2026-12-24: 473 014 W, 1430.13 Pa, 13.856 deg, 0.0210 deg in both.
+    assert plain["power"] == pytest.approx(at_start["power"], rel=1e-4) and plain["power"] > 4.5e5
+    assert end["superpressure"] == pytest.approx(end_master, abs=0.5)
+    assert plain["inclination"] == pytest.approx(at_start["inclination"], abs=0.01)
+    assert plain["pointing_error"] == pytest.approx(at_start["pointing_error"], abs=0.005)
+    # ... and not the file's day, which needs the bindings (the supported call below).
+    assert abs(plain["power"] - master["power"]) > 10e3
 
 
 def test_the_supported_call_gives_the_master_s_aerostat(defect_runs):

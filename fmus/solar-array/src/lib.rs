@@ -213,6 +213,11 @@ pub struct SolarArray {
     pub sun_azimuth: f64,
     // ---- state: total power at the last communication point (start of the next trapezium)
     pub power_at_last_point: f64,
+    /// Whether a step has been made since initialisation: the first trapezium starts from the power
+    /// of the inputs the first step receives, as a master may initialise with inputs it has not
+    /// propagated (left at their start values).
+    #[serde(default)]
+    pub stepped: bool,
     // ---- internal (not serialised: a pure function of the parameters)
     #[serde(skip)]
     geometry: Option<Arc<ArrayGeometry>>,
@@ -406,6 +411,7 @@ impl FmuModel for SolarArray {
         self.evaluate()?;
         self.energy = 0.0;
         self.power_at_last_point = self.total_power;
+        self.stepped = false;
         Ok(())
     }
 
@@ -418,6 +424,10 @@ impl FmuModel for SolarArray {
         // t + h are those of the current inputs (already evaluated unless they changed).
         if self.evaluated_inputs != Some(self.input_bits()) || self.geometry.is_none() {
             self.evaluate()?;
+        }
+        if !self.stepped {
+            self.power_at_last_point = self.total_power;
+            self.stepped = true;
         }
         self.energy += 0.5 * h * (self.power_at_last_point + self.total_power);
         self.power_at_last_point = self.total_power;

@@ -545,3 +545,31 @@ fn bad_axis_parameters_rejected() {
         assert!(matches!(m.initialize(0.0, &mut NoLog), Err(ModelError::Error(_))), "{m:?}");
     }
 }
+
+/// A master may initialise with inputs it has not propagated (fmpy's `simulate_ssp` leaves them at
+/// their start values, the noon operating point) and hand the first step others (0 at night): the
+/// energy integral starts from the power of the first step's inputs, not from the initialisation's.
+#[test]
+fn the_first_trapezium_starts_from_the_first_steps_inputs() {
+    let h = 0.05;
+    let mut m = SolarArray::default();
+    m.initialize(0.0, &mut NoLog).unwrap();
+    assert!(m.total_power > 4e5, "the start values are the noon point: {} W", m.total_power);
+    (m.direct_irradiance, m.diffuse_irradiance, m.reflected_irradiance) = (0.0, 0.0, 0.0);
+    m.do_step(0.0, h, &mut NoLog).unwrap();
+    assert_eq!(m.total_power, 0.0);
+    assert_eq!(m.energy, 0.0, "the initialisation's power entered the integral");
+    // The same inputs at initialisation and at the first step: the first step's power for the
+    // whole step, as the trapezium of a constant power.
+    let mut lit = SolarArray::default();
+    lit.initialize(0.0, &mut NoLog).unwrap();
+    let p = lit.total_power;
+    lit.do_step(0.0, h, &mut NoLog).unwrap();
+    assert_eq!(lit.energy, 0.5 * h * (p + p));
+    // Restored mid-run, the flag comes with the state.
+    let saved = lit.clone();
+    lit.do_step(h, h, &mut NoLog).unwrap();
+    let mut again = saved;
+    again.do_step(h, h, &mut NoLog).unwrap();
+    assert_eq!(again.energy.to_bits(), lit.energy.to_bits());
+}
