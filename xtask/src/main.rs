@@ -12,6 +12,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use zip::write::SimpleFileOptions;
+use AerostatSystem as system_fmu;
 
 fn workspace_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("xtask lives in the workspace").to_path_buf()
@@ -546,6 +547,128 @@ fn write_references(root: &Path, crates: &[FmuCrate]) -> Result<()> {
     Ok(())
 }
 
+/// The run of the SSDs whose scripts fix it (`scripts/aerostat-*.sh`): base step, per-component
+/// steps. Other SSDs need `--step`.
+fn known_rates(stem: &str) -> Option<(f64, Vec<(String, f64)>)> {
+    let c = |v: &[(&str, f64)]| v.iter().map(|(n, h)| (n.to_string(), *h)).collect();
+    match stem {
+        "aerostat-midsummer" | "aerostat-limit" => {
+            Some((0.05, c(&[("SolarArray", 1.0), ("Tether", 1.0), ("Thermal", 20.0)])))
+        }
+        "aerostat-gust" => Some((0.05, c(&[("Tether", 0.1), ("SolarArray", 1.0), ("Thermal", 20.0)]))),
+        _ => None,
+    }
+}
+
+/// `cargo xtask package-system <ssd> [--step S] [--component-step C=S]... [--algorithm A]
+/// [--fmu-dir DIR]`: the whole system as one FMI 2.0 FMU, `target/fmu-system/<ssd stem>.fmu`
+/// (master/system-fmu/README.md). The system's FMUs come from `--fmu-dir` (default
+/// `target/fmu`, written by `cargo xtask package`).
+fn package_system(root: &Path, args: &[String]) -> Result<PathBuf> {
+    let usage = "usage: cargo xtask package-system <file.ssd> [--step S] [--component-step Component=S]... [--algorithm gauss-seidel|jacobi] [--fmu-dir DIR]";
+    let target = std::env::var("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|_| root.join("target"));
+    let mut ssd: Option<PathBuf> = None;
+    let mut step = None;
+    let mut component_steps = Vec::new();
+    let mut algorithm = cosim_core::system::Algorithm::GaussSeidel;
+    let mut fmu_dir = target.join("fmu");
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        let mut value = |flag: &str| it.next().cloned().with_context(|| format!("{flag} needs a value\n{usage}"));
+        match a.as_str() {
+            "--step" => step = Some(value("--step")?.parse::<f64>().context("--step: not a number")?),
+            "--component-step" => {
+                let v = value("--component-step")?;
+                let (c, h) = v.split_once('=').with_context(|| format!("--component-step {v}: expected Component=S"))?;
+                component_steps.push((c.to_string(), h.parse::<f64>().with_context(|| format!("--component-step {v}"))?));
+            }
+            "--algorithm" => algorithm = value("--algorithm")?.parse().map_err(|e: String| anyhow::anyhow!(e))?,
+            "--fmu-dir" => fmu_dir = PathBuf::from(value("--fmu-dir")?),
+            f if f.starts_with("--") => bail!("unknown option {f}\n{usage}"),
+            f => ssd = Some(PathBuf::from(f)),
+        }
+    }
+    let ssd = ssd.context(usage)?;
+    let stem = ssd.file_stem().and_then(|s| s.to_str()).context("the SSD has no file name")?.to_string();
+    let (step, component_steps) = match (step, known_rates(&stem)) {
+        (Some(h), _) => (h, component_steps),
+        (None, Some((h, known))) if component_steps.is_empty() => (h, known),
+        (None, _) => bail!("{}: give the base step (--step S)\n{usage}", ssd.display()),
+    };
+    let run = system_fmu::RunConfig { step, component_steps, algorithm };
+    // the library of the system FMU
+    let status = Command::new(cargo())
+        .current_dir(root)
+        .args(["build", "--release", "--quiet", "-p", "system-fmu"])
+        .status()
+        .context("running cargo build")?;
+    if !status.success() {
+        bail!("cargo build --release -p system-fmu failed");
+    }
+    let so = target.join("release").join(format!("lib{}.so", system_fmu::MODEL_IDENTIFIER));
+    // resources/: the SSD, its parameter files, its FMUs, the run
+    let stage = target.join("fmu-system").join(format!("{stem}.staging"));
+    if stage.exists() {
+        fs::remove_dir_all(&stage)?;
+    }
+    let resources = stage.join("resources");
+    fs::create_dir_all(resources.join(system_fmu::FMU_DIR))?;
+    let xml = fs::read_to_string(&ssd).with_context(|| ssd.display().to_string())?;
+    fs::write(resources.join(system_fmu::SSD_FILE), &xml)?;
+    fs::write(resources.join(system_fmu::RUN_FILE), run.to_text())?;
+    let (source, description) = cosim_ssp::ssd::SystemSource::open(&ssd, &fmu_dir).map_err(|e| anyhow::anyhow!("{e}"))?;
+    for c in &description.components {
+        let file = source.resolve(&c.source);
+        let name = file.file_name().context("an FMU source without file name")?;
+        fs::copy(&file, resources.join(system_fmu::FMU_DIR).join(name)).with_context(|| {
+            format!("component {} ({}): {} (run `cargo xtask package` first)", c.name, c.source, file.display())
+        })?;
+    }
+    let base = ssd.parent().unwrap_or(Path::new("."));
+    for src in xml.split("source=\"").skip(1).filter_map(|s| s.split('"').next()).filter(|s| s.ends_with(".ssv")) {
+        let to = resources.join(src);
+        fs::create_dir_all(to.parent().unwrap_or(&resources))?;
+        fs::copy(base.join(src), &to).with_context(|| format!("parameter file {src}"))?;
+    }
+    let description_xml = system_fmu::model_description(&resources)?;
+    let out = target.join("fmu-system").join(format!("{stem}.fmu"));
+    let readme_path = root.join("master/system-fmu/README.md");
+    let readme = fs::read_to_string(&readme_path).unwrap_or_else(|_| format!("{stem}\n"));
+    let file = fs::File::create(&out)?;
+    let mut zip = zip::ZipWriter::new(file);
+    let opts = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+    zip.start_file("modelDescription.xml", opts)?;
+    zip.write_all(description_xml.as_bytes())?;
+    zip.start_file(format!("binaries/linux64/{}.so", system_fmu::MODEL_IDENTIFIER), opts)?;
+    zip.write_all(&fs::read(&so).with_context(|| so.display().to_string())?)?;
+    let mut files = Vec::new();
+    let mut stack = vec![resources.clone()];
+    while let Some(d) = stack.pop() {
+        for e in fs::read_dir(&d)? {
+            let p = e?.path();
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                files.push(p);
+            }
+        }
+    }
+    files.sort();
+    for p in files {
+        let rel = p.strip_prefix(&stage).expect("under the stage").to_string_lossy().replace('\\', "/");
+        zip.start_file(rel, opts)?;
+        zip.write_all(&fs::read(&p)?)?;
+    }
+    zip.start_file("documentation/index.html", opts)?;
+    zip.write_all(documentation_html(system_fmu::MODEL_IDENTIFIER, &readme).as_bytes())?;
+    zip.start_file("documentation/README.md", opts)?;
+    zip.write_all(readme.as_bytes())?;
+    zip.finish()?;
+    fs::remove_dir_all(&stage)?;
+    println!("wrote {}", out.display());
+    Ok(out)
+}
+
 fn main() -> Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let root = workspace_root();
@@ -564,6 +687,7 @@ fn main() -> Result<()> {
             package_fmus(&root, &crates)?;
             write_references(&root, &crates)
         }
+        Some("package-system") => package_system(&root, &args[1..]).map(|_| ()),
         Some("list") => {
             // the identifier is known once the release binary exists
             let target = std::env::var("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|_| root.join("target"));
@@ -577,7 +701,7 @@ fn main() -> Result<()> {
             Ok(())
         }
         _ => {
-            eprintln!("usage: cargo xtask package   build all FMUs (target/fmu) and SSPs (target/ssp)\n       cargo xtask reference write fmus/*/<Id>_ref.csv from each FMU's default experiment run alone in the master\n       cargo xtask list      list the FMU crates");
+            eprintln!("usage: cargo xtask package   build all FMUs (target/fmu) and SSPs (target/ssp)\n       cargo xtask reference write fmus/*/<Id>_ref.csv from each FMU's default experiment run alone in the master\n       cargo xtask list      list the FMU crates\n       cargo xtask package-system <file.ssd> [--step S] [--component-step C=S]... [--algorithm A] [--fmu-dir DIR]\n                             the whole system as one FMI 2.0 FMU (target/fmu-system/<name>.fmu)");
             std::process::exit(2)
         }
     }

@@ -639,6 +639,39 @@ pub unsafe fn report_invalid_declaration(
     }
 }
 
+/// A C string argument as text (`None` for NULL), for the code [`export_fmu!`](crate::export_fmu) generates.
+///
+/// # Safety
+/// `p` must be null or a valid C string.
+pub unsafe fn cstr_lossy(p: fmi2String) -> Option<String> {
+    unsafe { cstr(p) }
+}
+
+/// Reports through the importer's logger that `fmi2Instantiate` failed before an instance
+/// existed (the model's [`FmuModel::prepare`] refused), with `why`.
+///
+/// # Safety
+/// As [`report_invalid_declaration`].
+pub unsafe fn report_instantiation_error(
+    identifier: &str,
+    name: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    why: &str,
+) {
+    unsafe {
+        if functions.is_null() {
+            return;
+        }
+        let f = &*functions;
+        let Some(logger) = f.logger else { return };
+        let msg = CString::new(format!("fmi2Instantiate: {identifier}: {why}").replace('%', " percent"))
+            .unwrap_or_default();
+        let fallback = CString::new(identifier).unwrap_or_default();
+        let name = if name.is_null() { fallback.as_ptr() } else { name };
+        logger(f.component_environment, name, fmi2Status::fmi2Error, c"logStatusError".as_ptr(), msg.as_ptr());
+    }
+}
+
 /// Not part of FMI: returns the model description, so that packaging writes exactly what the
 /// binary declares.
 pub fn model_description_xml<M: FmuModel>(table: &'static Table<M>) -> *const c_char {

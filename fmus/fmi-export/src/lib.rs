@@ -128,7 +128,7 @@ pub use budget::WorkBound;
 pub use fmi3_abi;
 pub use fmi_export_derive::{FmuEnum, FmuVariables};
 pub use instance::{Instance, Sink, Table};
-pub use model::{mode, variants_text, FmuEnum, FmuModel, FmuVariables, Log, ModelError, NoLog, Var};
+pub use model::{mode, variants_text, Slots, FmuEnum, FmuModel, FmuVariables, Log, ModelError, NoLog, Var};
 pub use model_description;
 
 /// Generates the FMI 2.0 co-simulation C API for a model type.
@@ -136,9 +136,31 @@ pub use model_description;
 /// ```ignore
 /// fmi_export::export_fmu!(ElevationDrive);
 /// ```
+///
+/// A model whose variables are read at run time (the system FMU, [`FmuModel::prepare`]) has no
+/// golden description: `export_fmu!(Model, runtime_table)`.
 #[macro_export]
 macro_rules! export_fmu {
     ($model:ty) => {
+        $crate::export_fmu!(@api $model, golden);
+    };
+    ($model:ty, runtime_table) => {
+        $crate::export_fmu!(@api $model, runtime_table);
+    };
+    (@golden golden, $model:ty) => {
+        /// The description must stay byte-identical to the golden file (see `fmi_export::golden`).
+        #[cfg(test)]
+        #[test]
+        fn model_description_equals_its_golden_file() {
+            $crate::golden::assert_model_description(
+                &table().xml,
+                <$model as $crate::FmuVariables>::MODEL_IDENTIFIER,
+                env!("CARGO_MANIFEST_DIR"),
+            );
+        }
+    };
+    (@golden runtime_table, $model:ty) => {};
+    (@api $model:ty, $golden:tt) => {
         #[doc(hidden)]
         pub mod __fmi2_export {
             use super::*;
@@ -153,16 +175,7 @@ macro_rules! export_fmu {
                 TABLE.get_or_init($crate::Table::<$model>::build)
             }
 
-            /// The description must stay byte-identical to the golden file (see `fmi_export::golden`).
-            #[cfg(test)]
-            #[test]
-            fn model_description_equals_its_golden_file() {
-                $crate::golden::assert_model_description(
-                    &table().xml,
-                    <$model as $crate::FmuVariables>::MODEL_IDENTIFIER,
-                    env!("CARGO_MANIFEST_DIR"),
-                );
-            }
+            $crate::export_fmu!(@golden $golden, $model);
 
             #[no_mangle]
             pub extern "C" fn aerostat_model_description() -> *const c_char {
@@ -198,6 +211,23 @@ macro_rules! export_fmu {
                 visible: fmi2Boolean,
                 logging_on: fmi2Boolean,
             ) -> fmi2Component {
+                // a model declared at run time reads its variables from its resources first
+                let location = api::cstr_lossy(resources);
+                match std::panic::catch_unwind(|| <$model as $crate::FmuModel>::prepare(location.as_deref())) {
+                    Ok(Ok(())) => {}
+                    Ok(Err(why)) => {
+                        let _ = std::panic::catch_unwind(|| {
+                            api::report_instantiation_error(
+                                <$model as $crate::FmuVariables>::MODEL_IDENTIFIER,
+                                name,
+                                functions,
+                                &why,
+                            )
+                        });
+                        return std::ptr::null_mut();
+                    }
+                    Err(_) => return std::ptr::null_mut(),
+                }
                 let t = match std::panic::catch_unwind(table) {
                     Ok(t) => t,
                     Err(p) => {

@@ -6,7 +6,7 @@
 use model_description::{
     Capabilities, Causality, DefaultExperiment, Initial, ModelInfo, Start, VarType, Variability, Variable,
 };
-use serde::{de::DeserializeOwned, Serialize};
+use serde::{de::DeserializeOwned, Deserialize, Serialize};
 
 /// Accessor to the struct field behind a variable.
 pub enum Field<M> {
@@ -14,6 +14,43 @@ pub enum Field<M> {
     Integer(fn(&mut M) -> &mut i32),
     Boolean(fn(&mut M) -> &mut bool),
     String(fn(&mut M) -> &mut String),
+    /// A variable declared at run time: element `i` of the model's [`Slots`] of its type
+    /// (`Var::meta.var_type`; Real, Integer or Boolean), for models whose variables are known
+    /// only when they are instantiated (the system FMU reads them from its resources).
+    Slot(usize),
+}
+
+/// The values of the variables a model declares at run time ([`Field::Slot`]), by type.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Slots {
+    pub reals: Vec<f64>,
+    pub integers: Vec<i32>,
+    pub booleans: Vec<bool>,
+}
+
+impl<M: FmuVariables> Field<M> {
+    /// The Real this field accesses in `m` (`None`: not a Real, or a slot the model lacks).
+    pub fn real<'a>(&self, m: &'a mut M) -> Option<&'a mut f64> {
+        match self {
+            Field::Real(g) => Some(g(m)),
+            Field::Slot(i) => m.slots().and_then(|s| s.reals.get_mut(*i)),
+            _ => None,
+        }
+    }
+    pub fn integer<'a>(&self, m: &'a mut M) -> Option<&'a mut i32> {
+        match self {
+            Field::Integer(g) => Some(g(m)),
+            Field::Slot(i) => m.slots().and_then(|s| s.integers.get_mut(*i)),
+            _ => None,
+        }
+    }
+    pub fn boolean<'a>(&self, m: &'a mut M) -> Option<&'a mut bool> {
+        match self {
+            Field::Boolean(g) => Some(g(m)),
+            Field::Slot(i) => m.slots().and_then(|s| s.booleans.get_mut(*i)),
+            _ => None,
+        }
+    }
 }
 
 impl<M> Clone for Field<M> {
@@ -23,6 +60,7 @@ impl<M> Clone for Field<M> {
             Field::Integer(f) => Field::Integer(*f),
             Field::Boolean(f) => Field::Boolean(*f),
             Field::String(f) => Field::String(*f),
+            Field::Slot(i) => Field::Slot(*i),
         }
     }
 }
@@ -72,6 +110,11 @@ impl<M> Var<M> {
     }
     pub fn string(name: &str, f: fn(&mut M) -> &mut String) -> Self {
         Self::new(name, VarType::String, Field::String(f))
+    }
+    /// A variable declared at run time, held in element `index` of the model's [`Slots`] of
+    /// `var_type` (Real, Integer or Boolean).
+    pub fn slot(name: &str, var_type: VarType, index: usize) -> Self {
+        Self::new(name, var_type, Field::Slot(index))
     }
     /// A fixed parameter (set before initialization only).
     pub fn parameter(mut self) -> Self {
@@ -201,6 +244,21 @@ pub trait FmuVariables: Sized {
     fn default_experiment() -> DefaultExperiment {
         DefaultExperiment { start_time: 0.0, stop_time: 10.0, step_size: 0.01, tolerance: None }
     }
+
+    /// The description text, when it is known only at run time (default: [`Self::DESCRIPTION`]).
+    fn description() -> String {
+        Self::DESCRIPTION.to_string()
+    }
+
+    /// The co-simulation capabilities (default: [`Capabilities::default`]).
+    fn capabilities() -> Capabilities {
+        Capabilities::default()
+    }
+
+    /// The storage of the [`Field::Slot`] variables (models declared at run time only).
+    fn slots(&mut self) -> Option<&mut Slots> {
+        None
+    }
 }
 
 /// A Rust enum behind an FMI Integer mode variable, from `#[derive(FmuEnum)]` (which also gives
@@ -251,19 +309,40 @@ pub trait FmuModel: FmuVariables + Default + Clone + Send + Serialize + Deserial
     fn validate_state(&self) -> Result<(), ModelError> {
         Ok(())
     }
+
+    /// Called by `fmi2Instantiate` with the resource location (a `file://` URI or a path, as the
+    /// importer gave it) before the variable table is first used: a model whose variables are
+    /// known only at run time (the system FMU) reads them here. An `Err` fails the instantiation
+    /// with its message.
+    fn prepare(_resource_location: Option<&str>) -> Result<(), String> {
+        Ok(())
+    }
+
+    /// The model as `fmi2GetFMUstate` saves it (default: a clone). A model whose state lives
+    /// outside the struct (the system FMU: the inner FMUs' states) copies that state in here.
+    fn capture(&self) -> Result<Self, ModelError> {
+        Ok(self.clone())
+    }
+
+    /// Makes a state restored by `fmi2SetFMUstate`/`fmi2DeSerializeFMUstate` (`self`, already
+    /// checked) the live one; `current` is the instance's model before the restore (default:
+    /// nothing to do).
+    fn reinstate(&mut self, _current: &Self) -> Result<(), ModelError> {
+        Ok(())
+    }
 }
 
 /// Model info as written to the description.
 pub fn model_info<M: FmuModel>() -> ModelInfo {
     ModelInfo {
         model_identifier: M::MODEL_IDENTIFIER.to_string(),
-        description: M::DESCRIPTION.to_string(),
+        description: M::description(),
         author: "aerostat-fmi contributors".to_string(),
         version: env!("CARGO_PKG_VERSION").to_string(),
         generation_tool: concat!("aerostat fmi-export ", env!("CARGO_PKG_VERSION")).to_string(),
         default_experiment: M::default_experiment(),
         log_categories: model_description::standard_log_categories(),
-        capabilities: Capabilities::default(),
+        capabilities: M::capabilities(),
     }
 }
 
@@ -277,12 +356,13 @@ pub fn declared_variables<M: FmuModel>() -> Vec<Var<M>> {
         let needs_start = v.meta.causality == Causality::Input
             || matches!(v.meta.effective_initial(), Some(Initial::Exact) | Some(Initial::Approx));
         if needs_start {
-            v.meta.start = Some(match &v.field {
-                Field::Real(f) => Start::Real(*f(&mut defaults)),
-                Field::Integer(f) => Start::Integer(*f(&mut defaults)),
-                Field::Boolean(f) => Start::Boolean(*f(&mut defaults)),
-                Field::String(f) => Start::String(f(&mut defaults).clone()),
-            });
+            v.meta.start = match (&v.field, v.meta.var_type) {
+                (Field::String(f), _) => Some(Start::String(f(&mut defaults).clone())),
+                (f, VarType::Real) => f.real(&mut defaults).map(|x| Start::Real(*x)),
+                (f, VarType::Integer) => f.integer(&mut defaults).map(|x| Start::Integer(*x)),
+                (f, VarType::Boolean) => f.boolean(&mut defaults).map(|x| Start::Boolean(*x)),
+                (_, VarType::String) => None,
+            };
         }
     }
     vars

@@ -129,6 +129,16 @@ pub trait Component: Send {
     fn save_state(&mut self) -> Result<usize, FmuError>;
     /// Restores the state saved under `index`; `time` is the simulated time it was saved at.
     fn restore_state(&mut self, index: usize, time: f64) -> Result<(), FmuError>;
+    /// The current state as bytes (FMI 2 `fmi2GetFMUstate` + `fmi2SerializeFMUstate`), if
+    /// supported: what an enclosing FMU (the system FMU) keeps in its own serialised state.
+    fn serialize_state(&mut self) -> Result<Vec<u8>, FmuError> {
+        Err(self.not_supported("fmi2SerializeFMUstate"))
+    }
+    /// Makes the state in `bytes` (from [`Self::serialize_state`] of an instance of the same
+    /// model) current; `time` is the simulated time it was saved at.
+    fn deserialize_state(&mut self, _bytes: &[u8], _time: f64) -> Result<(), FmuError> {
+        Err(self.not_supported("fmi2DeSerializeFMUstate"))
+    }
     /// Back to the state after instantiation (FMI 2 `fmi2Reset`), if supported.
     fn reset(&mut self) -> Result<(), FmuError> {
         Err(self.not_supported("fmi2Reset"))

@@ -32,6 +32,18 @@ pub struct RunEnd {
 /// A token for [`Execution::restore_state`]: `(state index, macro steps done, time)`.
 pub type StateToken = (usize, u64, f64);
 
+/// The whole state of an execution as plain data ([`Execution::save_serialized`]): the schedule
+/// position (macro steps done, time, whether a component ended the run) and every component's
+/// serialised state, in component order. The outputs the components hold between their steps
+/// (multirate) are read back from the restored components.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SerializedExecution {
+    pub steps_done: u64,
+    pub time: f64,
+    pub ended: bool,
+    pub components: Vec<Vec<u8>>,
+}
+
 /// One system, one algorithm, a list of observers.
 pub struct Execution {
     system: CoupledSystem,
@@ -535,6 +547,66 @@ impl Execution {
             o.state_restored(time)?;
         }
         Ok(())
+    }
+
+    /// The state of the running execution as bytes per component ([`SerializedExecution`]);
+    /// from now on components step with `noSetFMUStatePriorToCurrentPoint = fmi2False`.
+    pub fn save_serialized(&mut self) -> Result<SerializedExecution> {
+        if !matches!(self.state, Phase::Running | Phase::Ended) {
+            bail!("save_serialized: the system is not initialized (or already terminated)");
+        }
+        self.system.may_restore = true;
+        let mut components = Vec::with_capacity(self.system.slots.len());
+        for s in self.system.slots.iter_mut() {
+            components.push(s.component.serialize_state()?);
+        }
+        Ok(SerializedExecution {
+            steps_done: self.steps_done,
+            time: self.time,
+            ended: self.state == Phase::Ended,
+            components,
+        })
+    }
+
+    /// Makes a state from [`Self::save_serialized`] of an execution of the same system and
+    /// options current; the observers are told.
+    pub fn restore_serialized(&mut self, saved: &SerializedExecution) -> Result<()> {
+        if !matches!(self.state, Phase::Running | Phase::Ended) {
+            bail!("restore_serialized: the system is not initialized (or already terminated)");
+        }
+        if saved.components.len() != self.system.slots.len() {
+            bail!(
+                "restore_serialized: the state holds {} components, the system has {}",
+                saved.components.len(),
+                self.system.slots.len()
+            );
+        }
+        if saved.steps_done > self.system.total {
+            bail!("restore_serialized: {} macro steps done, the run has {}", saved.steps_done, self.system.total);
+        }
+        for (s, bytes) in self.system.slots.iter_mut().zip(&saved.components) {
+            s.component.deserialize_state(bytes, saved.time)?;
+        }
+        self.steps_done = saved.steps_done;
+        self.time = saved.time;
+        for seen in self.notified.iter_mut() {
+            *seen = (*seen).min(saved.steps_done);
+        }
+        self.system.fetch_all_outputs()?;
+        self.state = if saved.ended { Phase::Ended } else { Phase::Running };
+        if !saved.ended {
+            self.early_end = None;
+        }
+        for o in self.observers.iter_mut() {
+            o.state_restored(saved.time)?;
+        }
+        Ok(())
+    }
+
+    /// Component `ci` (in the order of [`LoadedSystem::structure`]'s components), e.g. to set an
+    /// input no connection feeds.
+    pub fn component_mut(&mut self, ci: usize) -> Option<&mut dyn Component> {
+        self.system.slots.get_mut(ci).map(|s| s.component.as_mut() as &mut dyn Component)
     }
 
     /// `fmi2Terminate` of every component (once).

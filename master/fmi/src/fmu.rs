@@ -50,6 +50,9 @@ struct Api {
     get_state: Option<fmi2GetFMUstateTYPE>,
     set_state: Option<fmi2SetFMUstateTYPE>,
     free_state: Option<fmi2FreeFMUstateTYPE>,
+    serialized_size: Option<fmi2SerializedFMUstateSizeTYPE>,
+    serialize: Option<fmi2SerializeFMUstateTYPE>,
+    deserialize: Option<fmi2DeSerializeFMUstateTYPE>,
 }
 
 /// A loaded FMU: description, unpacked files, library.
@@ -171,6 +174,9 @@ impl Fmu {
             get_state: opt!("fmi2GetFMUstate"),
             set_state: opt!("fmi2SetFMUstate"),
             free_state: opt!("fmi2FreeFMUstate"),
+            serialized_size: opt!("fmi2SerializedFMUstateSize"),
+            serialize: opt!("fmi2SerializeFMUstate"),
+            deserialize: opt!("fmi2DeSerializeFMUstate"),
         };
         Ok(Arc::new(Fmu { path: path.to_path_buf(), description, unpacked, api, _lib: lib }))
     }
@@ -426,6 +432,53 @@ impl Instance {
         Ok(())
     }
 
+    /// The current state as bytes: `fmi2GetFMUstate`, `fmi2SerializedFMUstateSize`,
+    /// `fmi2SerializeFMUstate`, then the state freed.
+    pub fn serialize_current(&mut self) -> Result<Vec<u8>, FmuError> {
+        let api = &self.fmu.api;
+        let (Some(get), Some(free), Some(size_of), Some(serialize)) =
+            (api.get_state, api.free_state, api.serialized_size, api.serialize)
+        else {
+            return Err(FmuError::Load(format!("{}: the FMU does not serialise its state", self.name)));
+        };
+        let mut st: fmi2FMUstate = std::ptr::null_mut();
+        self.check("fmi2GetFMUstate", unsafe { get(self.c, &mut st) })?;
+        let mut size = 0usize;
+        let r = self.check("fmi2SerializedFMUstateSize", unsafe { size_of(self.c, st, &mut size) });
+        let r = r.and_then(|_| {
+            // a state larger than the unpacking bound is not a state this master keeps
+            let bound = crate::archive::max_unpacked_bytes().map_err(FmuError::Load)?;
+            if size as u64 > bound {
+                return Err(FmuError::Load(format!("{}: serialized state of {size} bytes", self.name)));
+            }
+            let mut bytes = vec![0u8; size];
+            self.check("fmi2SerializeFMUstate", unsafe {
+                serialize(self.c, st, bytes.as_mut_ptr() as *mut fmi2Byte, size)
+            })?;
+            Ok(bytes)
+        });
+        unsafe { free(self.c, &mut st) };
+        r
+    }
+
+    /// Makes the serialised state `bytes` current: `fmi2DeSerializeFMUstate`, `fmi2SetFMUstate`,
+    /// then the state freed.
+    pub fn deserialize_current(&mut self, bytes: &[u8], time: f64) -> Result<(), FmuError> {
+        let api = &self.fmu.api;
+        let (Some(set), Some(free), Some(deserialize)) = (api.set_state, api.free_state, api.deserialize) else {
+            return Err(FmuError::Load(format!("{}: the FMU does not deserialise states", self.name)));
+        };
+        let mut st: fmi2FMUstate = std::ptr::null_mut();
+        self.check("fmi2DeSerializeFMUstate", unsafe {
+            deserialize(self.c, bytes.as_ptr() as *const fmi2Byte, bytes.len(), &mut st)
+        })?;
+        let r = self.check("fmi2SetFMUstate", unsafe { set(self.c, st) });
+        unsafe { free(self.c, &mut st) };
+        r?;
+        self.time = time;
+        Ok(())
+    }
+
     fn free_saved_states(&mut self) {
         if let Some(free) = self.fmu.api.free_state {
             for mut s in self.saved.drain(..) {
@@ -526,6 +579,12 @@ impl Component for Instance {
     }
     fn restore_state(&mut self, index: usize, time: f64) -> Result<(), FmuError> {
         self.restore(index, time)
+    }
+    fn serialize_state(&mut self) -> Result<Vec<u8>, FmuError> {
+        self.serialize_current()
+    }
+    fn deserialize_state(&mut self, bytes: &[u8], time: f64) -> Result<(), FmuError> {
+        self.deserialize_current(bytes, time)
     }
     fn reset(&mut self) -> Result<(), FmuError> {
         Instance::reset(self)

@@ -104,6 +104,9 @@ pub fn parse_ssd(
                             k.type_name = Some(n.clone());
                         }
                     }
+                    // a connection to or from the system's own connectors (no element named):
+                    // see [`system_interface`]; `aerostat run` leaves those inputs at their start
+                    "Connection" if attr(e, "startElement").is_none() || attr(e, "endElement").is_none() => {}
                     "Connection" => {
                         let get = |k: &str| attr(e, k).unwrap_or_default();
                         d.connections.push(Connection {
@@ -170,6 +173,112 @@ pub fn parse_ssd(
         return Err(err("the system has no components".into()));
     }
     Ok(d)
+}
+
+/// A connector of the system itself (`ssd:System/ssd:Connectors`): the system's interface when
+/// it is packaged as one FMU.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SystemConnector {
+    pub name: String,
+    /// `input` or `output`.
+    pub kind: String,
+    /// `Real`, `Integer` or `Boolean`, if declared.
+    pub type_name: Option<String>,
+    /// `ssc:Real unit="..."`, if given.
+    pub unit: Option<String>,
+    pub description: Option<String>,
+}
+
+/// The system's connectors and, for each, the component connectors it is connected to
+/// (`(component, connector)`: the inputs a system input feeds, or the one output a system output
+/// reads).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SystemInterface {
+    pub connectors: Vec<(SystemConnector, Vec<(String, String)>)>,
+}
+
+/// Reads the system-level connectors of an SSD and the connections that end or start at them
+/// (connections without `endElement` or `startElement`, SSP 1.0 5.3.4). Errors name the file
+/// and the connector.
+pub fn system_interface(xml: &str, file: &str) -> Result<SystemInterface, SspError> {
+    let err = |m: String| SspError { file: file.into(), msg: m };
+    let mut r = Reader::from_str(xml);
+    r.config_mut().trim_text(true);
+    let mut stack: Vec<String> = Vec::new();
+    let mut out = SystemInterface::default();
+    let mut links: Vec<(String, String, String)> = Vec::new(); // (system connector, element, connector)
+    loop {
+        let ev = r.read_event().map_err(|e| err(format!("XML error at byte {}: {e}", r.buffer_position())))?;
+        match ev {
+            Event::Start(ref e) | Event::Empty(ref e) => {
+                let empty = matches!(ev, Event::Empty(_));
+                let n = local(e.name().as_ref());
+                let parent = stack.last().cloned().unwrap_or_default();
+                let grandparent = if stack.len() >= 2 { stack[stack.len() - 2].clone() } else { String::new() };
+                if n == "Connector" && parent == "Connectors" && grandparent == "System" {
+                    let name = attr(e, "name").ok_or_else(|| err("a system connector without name".into()))?;
+                    let kind = attr(e, "kind").unwrap_or_default();
+                    if kind != "input" && kind != "output" {
+                        return Err(err(format!("system connector `{name}`: kind=\"{kind}\" (input or output)")));
+                    }
+                    let description = attr(e, "description");
+                    out.connectors.push((
+                        SystemConnector { name, kind, type_name: None, unit: None, description },
+                        Vec::new(),
+                    ));
+                } else if matches!(n.as_str(), "Real" | "Integer" | "Boolean" | "String" | "Enumeration")
+                    && parent == "Connector"
+                    && stack.len() >= 3
+                    && stack[stack.len() - 3] == "System"
+                {
+                    if let Some((k, _)) = out.connectors.last_mut() {
+                        k.type_name = Some(n.clone());
+                        k.unit = attr(e, "unit");
+                    }
+                } else if n == "Connection" {
+                    match (attr(e, "startElement"), attr(e, "endElement")) {
+                        (None, Some(el)) => links.push((
+                            attr(e, "startConnector").unwrap_or_default(),
+                            el,
+                            attr(e, "endConnector").unwrap_or_default(),
+                        )),
+                        (Some(el), None) => links.push((
+                            attr(e, "endConnector").unwrap_or_default(),
+                            el,
+                            attr(e, "startConnector").unwrap_or_default(),
+                        )),
+                        (None, None) => {
+                            return Err(err("a connection joins two system connectors (not supported)".into()))
+                        }
+                        (Some(_), Some(_)) => {}
+                    }
+                }
+                if !empty {
+                    stack.push(n);
+                }
+            }
+            Event::End(_) => {
+                stack.pop();
+            }
+            Event::Eof => break,
+            _ => {}
+        }
+    }
+    for (name, el, conn) in links {
+        let Some((k, ends)) = out.connectors.iter_mut().find(|(k, _)| k.name == name) else {
+            return Err(err(format!("a connection names system connector `{name}`, which the system does not declare")));
+        };
+        if k.kind == "output" && !ends.is_empty() {
+            return Err(err(format!("system output `{name}` has more than one incoming connection")));
+        }
+        ends.push((el, conn));
+    }
+    for (k, ends) in &out.connectors {
+        if ends.is_empty() {
+            return Err(err(format!("system connector `{}` is connected to no component", k.name)));
+        }
+    }
+    Ok(out)
 }
 
 /// Where a system comes from: an `.ssd` with FMUs in a folder, or an `.ssp` archive.
@@ -263,6 +372,32 @@ mod tests {
             (k.name.as_str(), k.kind.as_str(), k.type_name.as_deref()),
             ("elevation_measured", "input", Some("Real"))
         );
+    }
+
+    #[test]
+    fn system_connectors_and_their_connections_are_read_apart_from_the_components() {
+        let xml = include_str!("../../../examples/aerostat-midsummer.ssd");
+        let d = parse_ssd(xml, "aerostat-midsummer.ssd", &|_| Err("none".into())).unwrap();
+        // the run's connections are the components' own: none names the system
+        assert!(d.connections.iter().all(|c| !c.start_element.is_empty() && !c.end_element.is_empty()));
+        let i = system_interface(xml, "aerostat-midsummer.ssd").unwrap();
+        let find = |n: &str| i.connectors.iter().find(|(k, _)| k.name == n).unwrap_or_else(|| panic!("{n}"));
+        let (k, ends) = find("array_power");
+        assert_eq!((k.kind.as_str(), k.unit.as_deref()), ("output", Some("W")));
+        assert_eq!(ends, &vec![("SolarArray".to_string(), "total_power".to_string())]);
+        let (k, ends) = find("gust_speed");
+        assert_eq!(k.kind, "input");
+        assert_eq!(ends, &vec![("Atmosphere".to_string(), "gust_speed".to_string())]);
+    }
+
+    #[test]
+    fn a_system_connection_to_an_undeclared_connector_is_named() {
+        let xml = r#"<ssd:SystemStructureDescription xmlns:ssd="x" version="1.0" name="s">
+          <ssd:System name="S"><ssd:Connectors><ssd:Connector name="p" kind="output"/></ssd:Connectors>
+          <ssd:Connections><ssd:Connection startElement="A" startConnector="y" endConnector="q"/></ssd:Connections>
+          </ssd:System></ssd:SystemStructureDescription>"#;
+        let e = system_interface(xml, "s.ssd").unwrap_err().to_string();
+        assert!(e.contains("s.ssd") && e.contains("`q`"), "{e}");
     }
 
     #[test]

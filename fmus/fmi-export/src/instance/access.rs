@@ -2,7 +2,7 @@
 //! and the typed accessors of a variable's field.
 
 use super::*;
-use crate::model::Field;
+use crate::model::{Field, FmuVariables};
 use model_description::{Causality, Initial, VarType, Variability};
 
 impl<M: FmuModel> Instance<M> {
@@ -139,36 +139,28 @@ impl<M: FmuModel> Instance<M> {
     }
 }
 
-pub fn read_real<M>(f: &Field<M>, m: &mut M) -> f64 {
-    match f {
-        Field::Real(g) => *g(m),
-        _ => unreachable!("type checked by lookup"),
+// Lookup checked the type: a field of another type cannot reach these.
+pub fn read_real<M: FmuVariables>(f: &Field<M>, m: &mut M) -> f64 {
+    f.real(m).map(|x| *x).unwrap_or(f64::NAN)
+}
+pub fn write_real<M: FmuVariables>(f: &Field<M>, m: &mut M, x: f64) {
+    if let Some(v) = f.real(m) {
+        *v = x;
     }
 }
-pub fn write_real<M>(f: &Field<M>, m: &mut M, x: f64) {
-    if let Field::Real(g) = f {
-        *g(m) = x;
+pub fn read_integer<M: FmuVariables>(f: &Field<M>, m: &mut M) -> i32 {
+    f.integer(m).map(|x| *x).unwrap_or(0)
+}
+pub fn write_integer<M: FmuVariables>(f: &Field<M>, m: &mut M, x: i32) {
+    if let Some(v) = f.integer(m) {
+        *v = x;
     }
 }
-pub fn read_integer<M>(f: &Field<M>, m: &mut M) -> i32 {
-    match f {
-        Field::Integer(g) => *g(m),
-        _ => unreachable!("type checked by lookup"),
-    }
+pub fn read_boolean<M: FmuVariables>(f: &Field<M>, m: &mut M) -> bool {
+    f.boolean(m).map(|x| *x).unwrap_or(false)
 }
-pub fn write_integer<M>(f: &Field<M>, m: &mut M, x: i32) {
-    if let Field::Integer(g) = f {
-        *g(m) = x;
-    }
-}
-pub fn read_boolean<M>(f: &Field<M>, m: &mut M) -> bool {
-    match f {
-        Field::Boolean(g) => *g(m),
-        _ => unreachable!("type checked by lookup"),
-    }
-}
-pub fn write_boolean<M>(f: &Field<M>, m: &mut M, x: bool) {
-    if let Field::Boolean(g) = f {
-        *g(m) = x;
+pub fn write_boolean<M: FmuVariables>(f: &Field<M>, m: &mut M, x: bool) {
+    if let Some(v) = f.boolean(m) {
+        *v = x;
     }
 }

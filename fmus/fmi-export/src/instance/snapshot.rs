@@ -2,9 +2,8 @@
 //! the instance's.
 
 use super::*;
-use crate::model::Field;
 use bincode::Options;
-use model_description::Causality;
+use model_description::{Causality, VarType};
 
 impl<M: FmuModel> Instance<M> {
     pub fn save(&mut self) -> Result<Snapshot<M>, Status> {
@@ -18,7 +17,24 @@ impl<M: FmuModel> Instance<M> {
     /// [`Self::save`] for the function `fname` (the FMI 2.0 or 3.0 name, for messages).
     pub fn save_as(&mut self, fname: &str) -> Result<Snapshot<M>, Status> {
         self.check(Call::FmuState, fname)?;
-        Ok(self.snap.clone())
+        match self.snap.model.capture() {
+            Ok(model) => {
+                let s = &self.snap;
+                Ok(Snapshot {
+                    model,
+                    time: s.time,
+                    start_time: s.start_time,
+                    stop_time: s.stop_time,
+                    state: s.state,
+                    outputs_stale: s.outputs_stale,
+                    last_successful_time: s.last_successful_time,
+                    terminated: s.terminated,
+                })
+            }
+            Err(ModelError::Discard(m)) | Err(ModelError::Error(m)) | Err(ModelError::Terminated { message: m, .. }) => {
+                Err(self.error(&format!("{fname}: {m}")))
+            }
+        }
     }
 
     /// [`Self::restore`] for the function `fname`.
@@ -29,6 +45,11 @@ impl<M: FmuModel> Instance<M> {
         let mut s = s.clone();
         if let Err(why) = validate_snapshot(self.table, &mut s) {
             return self.error(&format!("{fname}: refused state: {why}"));
+        }
+        if let Err(ModelError::Discard(m) | ModelError::Error(m) | ModelError::Terminated { message: m, .. }) =
+            s.model.reinstate(&self.snap.model)
+        {
+            return self.error(&format!("{fname}: {m}"));
         }
         self.snap = s;
         fmi2OK
@@ -112,9 +133,9 @@ pub fn validate_snapshot<M: FmuModel>(table: &Table<M>, s: &mut Snapshot<M>) -> 
     for v in &table.vars {
         let meta = &v.meta;
         let ranged = matches!(meta.causality, Causality::Parameter | Causality::Input);
-        let why = match &v.field {
-            Field::Real(g) => {
-                let x = *g(&mut s.model);
+        let why = match meta.var_type {
+            VarType::Real => {
+                let x = v.field.real(&mut s.model).map_or(f64::NAN, |x| *x);
                 if ranged {
                     validate_real(meta, x).err().map(|w| format!("`{}` = {x}: {w}", meta.name))
                 } else if !x.is_finite() {
@@ -123,11 +144,11 @@ pub fn validate_snapshot<M: FmuModel>(table: &Table<M>, s: &mut Snapshot<M>) -> 
                     None
                 }
             }
-            Field::Integer(g) => {
-                let x = *g(&mut s.model);
+            VarType::Integer => {
+                let x = v.field.integer(&mut s.model).map_or(0, |x| *x);
                 ranged.then(|| validate_integer(meta, x).err().map(|w| format!("`{}` = {x}: {w}", meta.name))).flatten()
             }
-            Field::Boolean(_) | Field::String(_) => None,
+            VarType::Boolean | VarType::String => None,
         };
         if let Some(why) = why {
             return Err(why);

@@ -1,7 +1,6 @@
 //! The range and finiteness checks of values set by the importer.
 
 use super::Table;
-use crate::model::Field;
 
 /// Range and finiteness check applied to every Real that is set.
 pub fn validate_real(v: &model_description::Variable, x: f64) -> Result<(), String> {
@@ -26,10 +25,9 @@ pub fn validate_integer(v: &model_description::Variable, x: i32) -> Result<(), S
 }
 
 /// The first Real variable of `m` that is NaN or infinite, as "`name` = value".
-pub(crate) fn non_finite_real<M>(table: &Table<M>, m: &mut M) -> Option<String> {
-    for v in &table.vars {
-        if let Field::Real(g) = &v.field {
-            let x = *g(m);
+pub(crate) fn non_finite_real<M: crate::model::FmuVariables>(table: &Table<M>, m: &mut M) -> Option<String> {
+    for v in table.vars.iter().filter(|v| v.meta.var_type == model_description::VarType::Real) {
+        if let Some(&mut x) = v.field.real(m) {
             if !x.is_finite() {
                 return Some(format!("`{}` = {x}", v.meta.name));
             }
