@@ -198,8 +198,10 @@ pub struct SystemInterface {
 }
 
 /// Reads the system-level connectors of an SSD and the connections that end or start at them
-/// (connections without `endElement` or `startElement`, SSP 1.0 5.3.4). Errors name the file
-/// and the connector.
+/// (connections without `endElement` or `startElement`, SSP 1.0 5.3.4), from `ssd:System` or from
+/// an `ssc:Annotation` of the system (this project's SSDs: `org.aerostat-fmi.system-interface`
+/// holding a `sif:SystemInterface` with the same `Connectors` and `Connections`,
+/// because ecos and fmpy fail on the standard form). Errors name the file and the connector.
 pub fn system_interface(xml: &str, file: &str) -> Result<SystemInterface, SspError> {
     let err = |m: String| SspError { file: file.into(), msg: m };
     let mut r = Reader::from_str(xml);
@@ -215,7 +217,9 @@ pub fn system_interface(xml: &str, file: &str) -> Result<SystemInterface, SspErr
                 let n = local(e.name().as_ref());
                 let parent = stack.last().cloned().unwrap_or_default();
                 let grandparent = if stack.len() >= 2 { stack[stack.len() - 2].clone() } else { String::new() };
-                if n == "Connector" && parent == "Connectors" && grandparent == "System" {
+                // the interface's owner: ssd:System itself, or the annotation's sif:SystemInterface
+                let owner = |g: &str| g == "System" || g == "SystemInterface";
+                if n == "Connector" && parent == "Connectors" && owner(&grandparent) {
                     let name = attr(e, "name").ok_or_else(|| err("a system connector without name".into()))?;
                     let kind = attr(e, "kind").unwrap_or_default();
                     if kind != "input" && kind != "output" {
@@ -229,7 +233,7 @@ pub fn system_interface(xml: &str, file: &str) -> Result<SystemInterface, SspErr
                 } else if matches!(n.as_str(), "Real" | "Integer" | "Boolean" | "String" | "Enumeration")
                     && parent == "Connector"
                     && stack.len() >= 3
-                    && stack[stack.len() - 3] == "System"
+                    && owner(&stack[stack.len() - 3])
                 {
                     if let Some((k, _)) = out.connectors.last_mut() {
                         k.type_name = Some(n.clone());
