@@ -39,6 +39,15 @@ def pytest_terminal_summary(terminalreporter):
     """Prints the interop matrix (tests/python/interop.py) and writes results/interop-matrix.md."""
     import sys
 
+    system_fmu = sys.modules.get("test_system_fmu")
+    if system_fmu is not None and system_fmu.MATRIX:
+        text = system_fmu.matrix_markdown()
+        out = ROOT / "results" / "system-fmu-matrix.md"
+        out.parent.mkdir(exist_ok=True)
+        out.write_text(text + "\n")
+        terminalreporter.write_sep("=", "system FMU x tool")
+        terminalreporter.write_line(text)
+        terminalreporter.write_line(f"(written to {out})")
     interop = sys.modules.get("interop")
     if interop is None or not any(interop.MATRIX.values()):
         return
