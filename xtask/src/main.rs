@@ -579,8 +579,10 @@ fn package_system(root: &Path, args: &[String]) -> Result<PathBuf> {
             "--step" => step = Some(value("--step")?.parse::<f64>().context("--step: not a number")?),
             "--component-step" => {
                 let v = value("--component-step")?;
-                let (c, h) = v.split_once('=').with_context(|| format!("--component-step {v}: expected Component=S"))?;
-                component_steps.push((c.to_string(), h.parse::<f64>().with_context(|| format!("--component-step {v}"))?));
+                let (c, h) =
+                    v.split_once('=').with_context(|| format!("--component-step {v}: expected Component=S"))?;
+                component_steps
+                    .push((c.to_string(), h.parse::<f64>().with_context(|| format!("--component-step {v}"))?));
             }
             "--algorithm" => algorithm = value("--algorithm")?.parse().map_err(|e: String| anyhow::anyhow!(e))?,
             "--fmu-dir" => fmu_dir = PathBuf::from(value("--fmu-dir")?),
@@ -616,7 +618,8 @@ fn package_system(root: &Path, args: &[String]) -> Result<PathBuf> {
     let xml = fs::read_to_string(&ssd).with_context(|| ssd.display().to_string())?;
     fs::write(resources.join(system_fmu::SSD_FILE), &xml)?;
     fs::write(resources.join(system_fmu::RUN_FILE), run.to_text())?;
-    let (source, description) = cosim_ssp::ssd::SystemSource::open(&ssd, &fmu_dir).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let (source, description) =
+        cosim_ssp::ssd::SystemSource::open(&ssd, &fmu_dir).map_err(|e| anyhow::anyhow!("{e}"))?;
     for c in &description.components {
         let file = source.resolve(&c.source);
         let name = file.file_name().context("an FMU source without file name")?;

@@ -664,8 +664,8 @@ pub unsafe fn report_instantiation_error(
         }
         let f = &*functions;
         let Some(logger) = f.logger else { return };
-        let msg = CString::new(format!("fmi2Instantiate: {identifier}: {why}").replace('%', " percent"))
-            .unwrap_or_default();
+        let msg =
+            CString::new(format!("fmi2Instantiate: {identifier}: {why}").replace('%', " percent")).unwrap_or_default();
         let fallback = CString::new(identifier).unwrap_or_default();
         let name = if name.is_null() { fallback.as_ptr() } else { name };
         logger(f.component_environment, name, fmi2Status::fmi2Error, c"logStatusError".as_ptr(), msg.as_ptr());

@@ -128,7 +128,7 @@ pub use budget::WorkBound;
 pub use fmi3_abi;
 pub use fmi_export_derive::{FmuEnum, FmuVariables};
 pub use instance::{Instance, Sink, Table};
-pub use model::{mode, variants_text, Slots, FmuEnum, FmuModel, FmuVariables, Log, ModelError, NoLog, Var};
+pub use model::{mode, variants_text, FmuEnum, FmuModel, FmuVariables, Log, ModelError, NoLog, Slots, Var};
 pub use model_description;
 
 /// Generates the FMI 2.0 co-simulation C API for a model type.

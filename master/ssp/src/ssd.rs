@@ -226,10 +226,8 @@ pub fn system_interface(xml: &str, file: &str) -> Result<SystemInterface, SspErr
                         return Err(err(format!("system connector `{name}`: kind=\"{kind}\" (input or output)")));
                     }
                     let description = attr(e, "description");
-                    out.connectors.push((
-                        SystemConnector { name, kind, type_name: None, unit: None, description },
-                        Vec::new(),
-                    ));
+                    out.connectors
+                        .push((SystemConnector { name, kind, type_name: None, unit: None, description }, Vec::new()));
                 } else if matches!(n.as_str(), "Real" | "Integer" | "Boolean" | "String" | "Enumeration")
                     && parent == "Connector"
                     && stack.len() >= 3
@@ -270,7 +268,9 @@ pub fn system_interface(xml: &str, file: &str) -> Result<SystemInterface, SspErr
     }
     for (name, el, conn) in links {
         let Some((k, ends)) = out.connectors.iter_mut().find(|(k, _)| k.name == name) else {
-            return Err(err(format!("a connection names system connector `{name}`, which the system does not declare")));
+            return Err(err(format!(
+                "a connection names system connector `{name}`, which the system does not declare"
+            )));
         };
         if k.kind == "output" && !ends.is_empty() {
             return Err(err(format!("system output `{name}` has more than one incoming connection")));

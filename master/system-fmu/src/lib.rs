@@ -83,8 +83,7 @@ impl RunConfig {
                     let (name, h) = v
                         .split_once('=')
                         .ok_or_else(|| anyhow!("{}: component_step = {v}: expected Component=seconds", at()))?;
-                    let h: f64 =
-                        h.trim().parse().map_err(|_| anyhow!("{}: component_step {v}: not a number", at()))?;
+                    let h: f64 = h.trim().parse().map_err(|_| anyhow!("{}: component_step {v}: not a number", at()))?;
                     c.component_steps.push((name.trim().to_string(), h));
                 }
                 "algorithm" => c.algorithm = v.parse().map_err(|e: String| anyhow!("{}: {e}", at()))?,
@@ -99,7 +98,8 @@ impl RunConfig {
 
     /// The file [`Self::parse`] reads back.
     pub fn to_text(&self) -> String {
-        let mut s = format!("# the system's run: base step (s), per-component steps (s), algorithm\nstep = {}\n", self.step);
+        let mut s =
+            format!("# the system's run: base step (s), per-component steps (s), algorithm\nstep = {}\n", self.step);
         for (c, h) in &self.component_steps {
             s.push_str(&format!("component_step = {c}={h}\n"));
         }
@@ -191,14 +191,12 @@ impl SystemInterface {
         let mut starts = Slots::default();
         let mut names = std::collections::HashSet::new();
         let mut descriptions = Vec::new();
-        for (ci, c) in loaded.structure.components.iter().enumerate() {
-            let model = &loaded.models[c.model];
-            let fmu = model
+        for c in &loaded.structure.components {
+            let fmu = loaded.models[c.model]
                 .as_any()
                 .and_then(|a| a.downcast_ref::<Fmi2Model>())
                 .ok_or_else(|| anyhow!("{file}: component {} is not an FMI 2.0 FMU", c.name))?;
             descriptions.push(&fmu.fmu.description);
-            let _ = ci;
         }
         // the value a component variable starts at in the system: the SSD's binding, else the FMU's start
         let start_of = |ci: usize, vr: u32, ty: VarType, own: Option<&str>| -> Option<Value> {
@@ -217,7 +215,9 @@ impl SystemInterface {
             })
         };
         let component = |name: &str| {
-            loaded.component_index(name).ok_or_else(|| anyhow!("{file}: a system connection names no component `{name}`"))
+            loaded
+                .component_index(name)
+                .ok_or_else(|| anyhow!("{file}: a system connection names no component `{name}`"))
         };
         let unit_of = |unit: &Option<String>, declared: &Option<String>| -> (Option<String>, Option<String>) {
             match declared {
@@ -237,7 +237,10 @@ impl SystemInterface {
                 let v = inner(ci, conn)?;
                 let want = if kind == "input" { Causality::Input } else { Causality::Output };
                 if v.causality != want {
-                    bail!("{file}: system {kind} `{name}` is connected to {el}.{conn}, which is {}", v.causality.as_str());
+                    bail!(
+                        "{file}: system {kind} `{name}` is connected to {el}.{conn}, which is {}",
+                        v.causality.as_str()
+                    );
                 }
                 if v.var_type == VarType::String {
                     bail!("{file}: system connector `{name}`: String connectors are not supported");
@@ -268,8 +271,9 @@ impl SystemInterface {
                 dependencies: None,
             };
             let (binding, start) = if kind == "input" {
-                let start = start_of(ci, vr, v.var_type, v.start.as_deref())
-                    .ok_or_else(|| anyhow!("{file}: system input `{name}`: {}.{} has no start value", ends[0].0, v.name))?;
+                let start = start_of(ci, vr, v.var_type, v.start.as_deref()).ok_or_else(|| {
+                    anyhow!("{file}: system input `{name}`: {}.{} has no start value", ends[0].0, v.name)
+                })?;
                 (Binding::Input(targets.iter().map(|t| (t.0, t.1)).collect()), start)
             } else {
                 // outputs change only in fmi2DoStep and initialisation: no direct feedthrough
@@ -486,7 +490,7 @@ impl FmuVariables for SystemModel {
     }
 
     fn default_experiment() -> DefaultExperiment {
-        system().map(|s| s.interface.default_experiment.clone()).unwrap_or(DefaultExperiment {
+        system().map(|s| s.interface.default_experiment).unwrap_or(DefaultExperiment {
             start_time: 0.0,
             stop_time: 1.0,
             step_size: 1.0,
@@ -538,7 +542,9 @@ impl SystemModel {
                         continue;
                     }
                     let same = match v.meta.var_type {
-                        VarType::Real => self.slots.reals[v.slot].to_bits() == s.interface.starts.reals[v.slot].to_bits(),
+                        VarType::Real => {
+                            self.slots.reals[v.slot].to_bits() == s.interface.starts.reals[v.slot].to_bits()
+                        }
                         VarType::Integer => self.slots.integers[v.slot] == s.interface.starts.integers[v.slot],
                         _ => self.slots.booleans[v.slot] == s.interface.starts.booleans[v.slot],
                     };
@@ -623,9 +629,9 @@ impl FmuModel for SystemModel {
             Some(t) if t > 0 && t % base == 0 => (t / base) as u64,
             _ => {
                 return Err(ModelError::Discard(format!(
-                    "communicationStepSize = {step} s is not a positive integer multiple of the system's base step {} s",
-                    s.interface.run.step
-                )))
+                "communicationStepSize = {step} s is not a positive integer multiple of the system's base step {} s",
+                s.interface.run.step
+            )))
             }
         };
         let e = &mut live.execution;
@@ -636,7 +642,8 @@ impl FmuModel for SystemModel {
         }
         self.apply(e, s, true, true).map_err(model_error)?;
         for _ in 0..n {
-            let more = e.step().map_err(|err| model_error(err.context(format!("system step from t = {} s", e.time()))))?;
+            let more =
+                e.step().map_err(|err| model_error(err.context(format!("system step from t = {} s", e.time()))))?;
             if !more {
                 let reached = e.time();
                 let why = e.early_end().map(|i| i.to_string()).unwrap_or_else(|| "the run ended".into());
@@ -652,7 +659,10 @@ impl FmuModel for SystemModel {
         if let Some(s) = system() {
             let st = &s.interface.starts;
             let (a, b) = (&self.slots, st);
-            if a.reals.len() != b.reals.len() || a.integers.len() != b.integers.len() || a.booleans.len() != b.booleans.len() {
+            if a.reals.len() != b.reals.len()
+                || a.integers.len() != b.integers.len()
+                || a.booleans.len() != b.booleans.len()
+            {
                 return Err(ModelError::Error("the state holds the values of another system's variables".into()));
             }
             if let Some(saved) = &self.saved {
@@ -708,6 +718,7 @@ fmi_export::export_fmu!(SystemModel, runtime_table);
 /// package-system`; one system per process (the table is built once).
 pub fn model_description(resources: &Path) -> Result<String> {
     SystemModel::prepare(Some(&resources.display().to_string())).map_err(|e| anyhow!("{e}"))?;
-    std::panic::catch_unwind(|| __fmi2_export::table().xml.clone())
-        .map_err(|p| anyhow!("the system's variables are not a valid FMI 2.0 interface: {}", fmi_export::api::panic_message(&*p)))
+    std::panic::catch_unwind(|| __fmi2_export::table().xml.clone()).map_err(|p| {
+        anyhow!("the system's variables are not a valid FMI 2.0 interface: {}", fmi_export::api::panic_message(&*p))
+    })
 }

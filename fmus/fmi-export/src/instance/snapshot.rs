@@ -31,9 +31,9 @@ impl<M: FmuModel> Instance<M> {
                     terminated: s.terminated,
                 })
             }
-            Err(ModelError::Discard(m)) | Err(ModelError::Error(m)) | Err(ModelError::Terminated { message: m, .. }) => {
-                Err(self.error(&format!("{fname}: {m}")))
-            }
+            Err(ModelError::Discard(m))
+            | Err(ModelError::Error(m))
+            | Err(ModelError::Terminated { message: m, .. }) => Err(self.error(&format!("{fname}: {m}"))),
         }
     }
 
