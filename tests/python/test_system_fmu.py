@@ -286,6 +286,80 @@ def test_ecos_runs_the_system_fmu_beside_a_pythonfmu_fmu(nested_ssp, reference):
     record("ecos 0.7.2: inside an SSP beside pythonfmu's PyGain", "bit for bit with the SSD run; PyGain y = 2 P one step later")
 
 
+FAILING_SSD = """<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
+  xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" version="1.0" name="pygain-drive">
+  <ssd:System name="PyGainDrive">
+    <ssd:Elements>
+      <ssd:Component name="Controller" source="resources/Controller.fmu"/>
+      <ssd:Component name="ElevationDrive" source="resources/ElevationDrive.fmu"/>
+      <ssd:Component name="PyGain" source="resources/PyGain.fmu"/>
+    </ssd:Elements>
+    <ssd:Connections>
+      <ssd:Connection startElement="ElevationDrive" startConnector="angle" endElement="Controller" endConnector="elevation_measured"/>
+      <ssd:Connection startElement="Controller" startConnector="elevation_voltage" endElement="ElevationDrive" endConnector="voltage"/>
+      <ssd:Connection startElement="ElevationDrive" startConnector="angle" endElement="PyGain" endConnector="u"/>
+    </ssd:Connections>
+    <ssd:Annotations>
+      <ssc:Annotation type="org.aerostat-fmi.system-interface">
+        <sif:SystemInterface xmlns:sif="urn:aerostat-fmi:system-interface">
+          <sif:Connectors><sif:Connector name="y" kind="output"><sif:Real/></sif:Connector></sif:Connectors>
+          <sif:Connections><sif:Connection startElement="PyGain" startConnector="y" endConnector="y"/></sif:Connections>
+        </sif:SystemInterface>
+      </ssc:Annotation>
+    </ssd:Annotations>
+  </ssd:System>
+  <ssd:DefaultExperiment startTime="0" stopTime="2"/>
+</ssd:SystemStructureDescription>
+"""
+
+
+def test_an_inner_fmu_ending_the_run_is_the_system_fmus_status_with_its_name_call_and_time(tmp_path, capfd):
+    """A system FMU holding pythonfmu's PyGain, which ends the simulation (fmi2Discard +
+    fmi2Terminated) at its fail_time: the system FMU's doStep says so, naming PyGain, the call and
+    the time, and reports fmi2Terminated and the last successful time."""
+    from fmpy.fmi2 import fmi2Discard, fmi2LastSuccessfulTime, fmi2Terminated
+
+    fmus = tmp_path / "fmus"
+    fmus.mkdir()
+    src = ROOT / "tests" / "python" / "pythonfmu_src" / "PyGain.py"
+    subprocess.run([sys.executable, "-m", "pythonfmu", "build", "-f", str(src), "-d", str(fmus)], check=True,
+                   capture_output=True)
+    for f in ["Controller.fmu", "ElevationDrive.fmu"]:
+        shutil.copy(FMU_DIR / f, fmus / f)
+    ssd = tmp_path / "pygain-drive.ssd"
+    ssd.write_text(FAILING_SSD)
+    xtask = TARGET / "release" / "xtask"
+    assert xtask.exists(), f"{xtask} missing: run `cargo xtask package-system ...` once"
+    p = subprocess.run([str(xtask), "package-system", str(ssd), "--step", "0.05", "--fmu-dir", str(fmus)],
+                       capture_output=True, text=True, cwd=ROOT, env={**os.environ, "LD_PRELOAD": libpython()})
+    assert p.returncode == 0, p.stderr[-3000:]
+    fmu = TARGET / "fmu-system" / "pygain-drive.fmu"
+    assert validate_fmu(str(fmu)) == []
+    s, vrs, unzipped = fmpy_slave(fmu)
+    try:
+        s.instantiate()
+        s.setupExperiment(startTime=0.0)
+        s.setReal([vrs["PyGain.fail_time"]], [0.5])
+        s.setReal([vrs["Controller.elevation_demand"]], [1.0]) if "Controller.elevation_demand" in vrs else None
+        s.enterInitializationMode()
+        s.exitInitializationMode()
+        s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.25)
+        with pytest.raises(Exception) as e:
+            s.doStep(currentCommunicationPoint=0.25, communicationStepSize=0.5)
+        assert getattr(e.value, "status", fmi2Discard) == fmi2Discard, e.value
+        assert s.getBooleanStatus(fmi2Terminated)
+        reached = s.getRealStatus(fmi2LastSuccessfulTime)
+        s.terminate()
+    finally:
+        s.freeInstance()
+        shutil.rmtree(unzipped, ignore_errors=True)
+    log = capfd.readouterr().out
+    assert "PyGain" in log and "fmi2DoStep" in log and "t = 0.5" in log, log
+    assert 0.25 < reached <= 0.75, reached
+    record("fmpy: an inner FMU (PyGain) ends the run at 0.5 s", f"fmi2Discard + fmi2Terminated, last successful time {reached} s, log names PyGain, fmi2DoStep, t = 0.5")
+
+
 @pytest.mark.skipif(os.environ.get("AEROSTAT_SYSTEM_FMU_FULL") != "1", reason="the full day: AEROSTAT_SYSTEM_FMU_FULL=1")
 def test_full_day_in_fmpy_agrees_bit_for_bit(system_fmu, tmp_path):
     stop = 62400.0

@@ -407,6 +407,18 @@ impl PackagedSystem {
 }
 
 static SYSTEM: OnceLock<PackagedSystem> = OnceLock::new();
+
+/// The inner FMUs are unpacked into temporary folders owned by [`SYSTEM`], a static that is never
+/// dropped: they are removed when the library is unloaded or the process exits.
+#[cfg(target_os = "linux")]
+#[used]
+#[link_section = ".fini_array"]
+static REMOVE_UNPACKED_AT_UNLOAD: extern "C" fn() = remove_unpacked;
+
+#[cfg(target_os = "linux")]
+extern "C" fn remove_unpacked() {
+    let _ = std::panic::catch_unwind(fmi_import::cleanup::remove_all);
+}
 static LOADING: Mutex<()> = Mutex::new(());
 
 /// The resources folder of a `fmi2Instantiate` resource location (`file:///…`, `file:/…` or a
