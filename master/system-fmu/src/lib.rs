@@ -419,6 +419,44 @@ static REMOVE_UNPACKED_AT_UNLOAD: extern "C" fn() = remove_unpacked;
 extern "C" fn remove_unpacked() {
     let _ = std::panic::catch_unwind(fmi_import::cleanup::remove_all);
 }
+
+/// Keeps this library loaded until the process ends (`RTLD_NODELETE` on itself): the Rust runtime
+/// and the inner FMUs register thread-exit destructors in the threads that call the FMU, and an
+/// importer that unloads the library before such a thread ends (the `fmi` crate does) would have
+/// them called into unmapped code.
+#[cfg(target_os = "linux")]
+fn pin_library() {
+    use std::os::raw::{c_char, c_int, c_void};
+    #[repr(C)]
+    struct DlInfo {
+        dli_fname: *const c_char,
+        dli_fbase: *mut c_void,
+        dli_sname: *const c_char,
+        dli_saddr: *mut c_void,
+    }
+    extern "C" {
+        fn dladdr(addr: *const c_void, info: *mut DlInfo) -> c_int;
+        fn dlopen(filename: *const c_char, flags: c_int) -> *mut c_void;
+    }
+    const RTLD_NOW: c_int = 2;
+    const RTLD_NODELETE: c_int = 0x1000;
+    let mut info = DlInfo {
+        dli_fname: std::ptr::null(),
+        dli_fbase: std::ptr::null_mut(),
+        dli_sname: std::ptr::null(),
+        dli_saddr: std::ptr::null_mut(),
+    };
+    // SAFETY: dladdr writes `info` for an address inside this library; dlopen of the file it names
+    // (already loaded) only raises its reference count and sets NODELETE.
+    unsafe {
+        if dladdr(pin_library as *const c_void, &mut info) != 0 && !info.dli_fname.is_null() {
+            dlopen(info.dli_fname, RTLD_NOW | RTLD_NODELETE);
+        }
+    }
+}
+
+#[cfg(not(target_os = "linux"))]
+fn pin_library() {}
 static LOADING: Mutex<()> = Mutex::new(());
 
 /// The resources folder of a `fmi2Instantiate` resource location (`file:///…`, `file:/…` or a
@@ -611,6 +649,7 @@ impl FmuModel for SystemModel {
             }
             return Ok(());
         }
+        pin_library();
         let s = PackagedSystem::load(&resources).map_err(|e| format!("loading the system: {e:#}"))?;
         let _ = SYSTEM.set(s);
         Ok(())
