@@ -58,8 +58,10 @@ echo "== cargo xtask package (linux64 and every platform whose toolchain is pres
 # cargo-zigbuild and zig (PyPI ziglang, run as `python3 -m ziglang`) come from .venv.
 PATH="$PWD/.venv/bin:$PATH" cargo xtask package | tee "$TARGET/package.log" | { grep -v '^wrote ' || true; }
 grep -q 'SKIPPED' "$TARGET/package.log" && SKIPPED+=("$(grep SKIPPED "$TARGET/package.log" | tr '\n' ' ')")
-echo "== cargo xtask package-system: the whole aerostat as one FMU (target/fmu-system/aerostat-midsummer.fmu)"
-cargo xtask package-system examples/aerostat-midsummer.ssd | { grep -v '^wrote ' || true; }
+echo "== cargo xtask package-system: the whole aerostat as one FMU (target/fmu-system/aerostat-{midsummer,gust,limit}.fmu)"
+for s in midsummer gust limit; do
+  cargo xtask package-system "examples/aerostat-$s.ssd" | { grep -v '^wrote ' || true; }
+done
 if command -v x86_64-w64-mingw32-gcc >/dev/null && rustup target list --installed 2>/dev/null | grep -q x86_64-pc-windows-gnu; then
   echo "== aerostat.exe (the master for Windows, run under Wine by tests/python/test_platforms.py)"
   cargo build --release --quiet --target x86_64-pc-windows-gnu -p aerostat-master

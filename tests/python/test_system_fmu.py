@@ -54,7 +54,7 @@ MATRIX: dict[str, str] = {}
 
 
 def matrix_markdown():
-    rows = ["| system FMU (aerostat-midsummer, 0-400 s) | result |", "|---|---|"]
+    rows = ["| system FMU × tool (aerostat-midsummer 0-400 s unless named) | result |", "|---|---|"]
     rows += [f"| {k} | {v} |" for k, v in MATRIX.items()]
     return "\n".join(rows)
 
@@ -125,6 +125,33 @@ def test_fmpy_simulate_fmu_agrees_bit_for_bit_with_aerostat_run(system_fmu, refe
     assert len(r) == rows
     assert_bitwise("fmpy simulate_fmu", {n: r[n] for n in OUTPUTS}, reference, rows)
     record("fmpy simulate_fmu (h = 1 s)", f"bit for bit, {rows} rows x {len(OUTPUTS)} outputs")
+
+
+OTHER_RATES = {  # scripts/aerostat-gust.sh, scripts/aerostat-limit.sh
+    "aerostat-gust": ["--step", "0.05", "--component-step", "Tether=0.1", "--component-step", "SolarArray=1",
+                      "--component-step", "Thermal=20"],
+    "aerostat-limit": RATES,
+}
+
+
+@pytest.mark.parametrize("name", sorted(OTHER_RATES))
+def test_the_other_coupled_ssds_as_one_fmu_agree_bit_for_bit(name, tmp_path):
+    """aerostat-gust (11:37 UTC, dynamic tether, tracking) and aerostat-limit, 60 s each."""
+    fmu = TARGET / "fmu-system" / f"{name}.fmu"
+    assert fmu.exists(), f"{fmu} missing: run `cargo xtask package-system examples/{name}.ssd`"
+    stop = 60.0
+    out = tmp_path / "ref.csv"
+    p = subprocess.run([str(AEROSTAT), "run", str(ROOT / "examples" / f"{name}.ssd"), "--fmu-dir", str(FMU_DIR),
+                        *OTHER_RATES[name], "--stop", str(stop), "--output-interval", "1", "--output", str(out)],
+                       capture_output=True, text=True, cwd=ROOT)
+    assert p.returncode == 0, p.stderr
+    ref = read_csv(out)
+    assert validate_fmu(str(fmu)) == []
+    r = simulate_fmu(str(fmu), stop_time=stop, step_size=H, output_interval=H, output=list(OUTPUTS))
+    for o, c in OUTPUTS.items():
+        assert np.array_equal(r[o], ref[c]), f"{name}: {o} differs from {c}"
+    assert ref["Tether.tension_top"].min() > 1e5
+    record(f"fmpy simulate_fmu: {name} as one FMU, 0-60 s", "valid; bit for bit with aerostat run")
 
 
 def fmpy_slave(fmu, name="sys"):
