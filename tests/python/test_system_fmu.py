@@ -127,6 +127,18 @@ def test_fmpy_simulate_fmu_agrees_bit_for_bit_with_aerostat_run(system_fmu, refe
     record("fmpy simulate_fmu (h = 1 s)", f"bit for bit, {rows} rows x {len(OUTPUTS)} outputs")
 
 
+def test_the_fmi3_twin_is_valid_and_agrees_bit_for_bit(system_fmu, reference):
+    fmu3 = system_fmu.with_name("aerostat-midsummer-fmi3.fmu")
+    assert fmu3.exists(), f"{fmu3} missing: cargo xtask package-system writes it beside {system_fmu.name}"
+    assert validate_fmu(str(fmu3)) == []
+    md = read_model_description(str(fmu3))
+    assert md.fmiVersion == "3.0" and md.coSimulation.modelIdentifier == "AerostatSystem"
+    r = simulate_fmu(str(fmu3), stop_time=STOP, step_size=H, output_interval=H, output=list(OUTPUTS))
+    rows = int(STOP / H) + 1
+    assert_bitwise("fmpy FMI 3.0", {n: r[n] for n in OUTPUTS}, reference, rows)
+    record("fmpy simulate_fmu: the FMI 3.0 twin (h = 1 s)", f"valid; bit for bit, {rows} rows x {len(OUTPUTS)} outputs")
+
+
 OTHER_RATES = {  # scripts/aerostat-gust.sh, scripts/aerostat-limit.sh
     "aerostat-gust": ["--step", "0.05", "--component-step", "Tether=0.1", "--component-step", "SolarArray=1",
                       "--component-step", "Thermal=20"],

@@ -633,17 +633,10 @@ fn package_system(root: &Path, args: &[String]) -> Result<PathBuf> {
         fs::create_dir_all(to.parent().unwrap_or(&resources))?;
         fs::copy(base.join(src), &to).with_context(|| format!("parameter file {src}"))?;
     }
-    let description_xml = system_fmu::model_description(&resources)?;
-    let out = target.join("fmu-system").join(format!("{stem}.fmu"));
+    let (xml2, xml3) = system_fmu::model_descriptions(&resources)?;
     let readme_path = root.join("master/system-fmu/README.md");
     let readme = fs::read_to_string(&readme_path).unwrap_or_else(|_| format!("{stem}\n"));
-    let file = fs::File::create(&out)?;
-    let mut zip = zip::ZipWriter::new(file);
-    let opts = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
-    zip.start_file("modelDescription.xml", opts)?;
-    zip.write_all(description_xml.as_bytes())?;
-    zip.start_file(format!("binaries/linux64/{}.so", system_fmu::MODEL_IDENTIFIER), opts)?;
-    zip.write_all(&fs::read(&so).with_context(|| so.display().to_string())?)?;
+    let library = fs::read(&so).with_context(|| so.display().to_string())?;
     let mut files = Vec::new();
     let mut stack = vec![resources.clone()];
     while let Some(d) = stack.pop() {
@@ -657,18 +650,30 @@ fn package_system(root: &Path, args: &[String]) -> Result<PathBuf> {
         }
     }
     files.sort();
-    for p in files {
-        let rel = p.strip_prefix(&stage).expect("under the stage").to_string_lossy().replace('\\', "/");
-        zip.start_file(rel, opts)?;
-        zip.write_all(&fs::read(&p)?)?;
+    // the FMI 2.0 FMU and its FMI 3.0 twin: the same library and resources, each standard's
+    // description and platform folder
+    let out = target.join("fmu-system").join(format!("{stem}.fmu"));
+    let out3 = target.join("fmu-system").join(format!("{stem}-fmi3.fmu"));
+    for (path, xml, platform) in [(&out, &xml2, "linux64"), (&out3, &xml3, "x86_64-linux")] {
+        let mut zip = zip::ZipWriter::new(fs::File::create(path)?);
+        let opts = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+        zip.start_file("modelDescription.xml", opts)?;
+        zip.write_all(xml.as_bytes())?;
+        zip.start_file(format!("binaries/{platform}/{}.so", system_fmu::MODEL_IDENTIFIER), opts)?;
+        zip.write_all(&library)?;
+        for p in &files {
+            let rel = p.strip_prefix(&stage).expect("under the stage").to_string_lossy().replace('\\', "/");
+            zip.start_file(rel, opts)?;
+            zip.write_all(&fs::read(p)?)?;
+        }
+        zip.start_file("documentation/index.html", opts)?;
+        zip.write_all(documentation_html(system_fmu::MODEL_IDENTIFIER, &readme).as_bytes())?;
+        zip.start_file("documentation/README.md", opts)?;
+        zip.write_all(readme.as_bytes())?;
+        zip.finish()?;
+        println!("wrote {}", path.display());
     }
-    zip.start_file("documentation/index.html", opts)?;
-    zip.write_all(documentation_html(system_fmu::MODEL_IDENTIFIER, &readme).as_bytes())?;
-    zip.start_file("documentation/README.md", opts)?;
-    zip.write_all(readme.as_bytes())?;
-    zip.finish()?;
     fs::remove_dir_all(&stage)?;
-    println!("wrote {}", out.display());
     Ok(out)
 }
 

@@ -632,8 +632,18 @@ macro_rules! export_fmi3 {
                 log: fmi3LogMessageCallback,
                 _intermediate_update: fmi3IntermediateUpdateCallback,
             ) -> fmi3Instance {
+                // a model declared at run time reads its variables from its resources first; a
+                // table that cannot be built fails the instantiation (no panic crosses the boundary)
+                let location = $crate::api::cstr_lossy(resources);
+                match std::panic::catch_unwind(|| <M as $crate::FmuModel>::prepare(location.as_deref())) {
+                    Ok(Ok(())) => {}
+                    _ => return std::ptr::null_mut(),
+                }
+                let Ok(t) = std::panic::catch_unwind(table) else {
+                    return std::ptr::null_mut();
+                };
                 api3::instantiate_co_simulation::<M>(
-                    table(),
+                    t,
                     name,
                     token,
                     resources,

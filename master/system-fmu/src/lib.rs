@@ -22,6 +22,9 @@
 //! another step is refused with `fmi2Discard` and a message naming both. A run lasts at most
 //! [`HORIZON`] from its start time.
 //!
+//! FMI 3.0: the same library exports the `fmi3…` functions over the same model (`fmi-export`'s
+//! `api3`); `cargo xtask package-system` also writes the FMI 3.0 twin, `<ssd stem>-fmi3.fmu`.
+//!
 //! FMU state: `fmi2GetFMUstate` saves every inner FMU's serialised state and the schedule position
 //! (macro steps done, time); the held outputs of multirate components are read back from the
 //! restored components. `canGetAndSetFMUstate` is true only if every inner FMU can serialise its
@@ -764,12 +767,16 @@ impl FmuModel for SystemModel {
 
 fmi_export::export_fmu!(SystemModel, runtime_table);
 
-/// The `modelDescription.xml` of the system under `resources` — what the FMU's binary declares
-/// when instantiated from there (the same table, built by `fmi-export`). For `cargo xtask
-/// package-system`; one system per process (the table is built once).
-pub fn model_description(resources: &Path) -> Result<String> {
+/// The FMI 2.0 and FMI 3.0 `modelDescription.xml` of the system under `resources` — what the
+/// FMU's binary declares when instantiated from there (the same table, built by `fmi-export`).
+/// For `cargo xtask package-system`; one system per process (the table is built once).
+pub fn model_descriptions(resources: &Path) -> Result<(String, String)> {
     SystemModel::prepare(Some(&resources.display().to_string())).map_err(|e| anyhow!("{e}"))?;
-    std::panic::catch_unwind(|| __fmi2_export::table().xml.clone()).map_err(|p| {
-        anyhow!("the system's variables are not a valid FMI 2.0 interface: {}", fmi_export::api::panic_message(&*p))
+    std::panic::catch_unwind(|| {
+        let t = __fmi2_export::table();
+        (t.xml.clone(), t.xml3.clone())
+    })
+    .map_err(|p| {
+        anyhow!("the system's variables are not a valid FMI interface: {}", fmi_export::api::panic_message(&*p))
     })
 }
