@@ -780,3 +780,39 @@ pub fn model_descriptions(resources: &Path) -> Result<(String, String)> {
         anyhow!("the system's variables are not a valid FMI interface: {}", fmi_export::api::panic_message(&*p))
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_run_configuration_reads_back_what_it_writes() {
+        let c = RunConfig {
+            step: 0.05,
+            component_steps: vec![("Thermal".into(), 20.0), ("Tether".into(), 0.1)],
+            algorithm: Algorithm::Jacobi,
+        };
+        assert_eq!(RunConfig::parse(&c.to_text(), "run.txt").unwrap(), c);
+        let o = c.run_options(Path::new("/r/fmus"), 100.0);
+        assert_eq!((o.start, o.stop, o.step, o.force), (Some(100.0), Some(100.0 + HORIZON), 0.05, true));
+    }
+
+    #[test]
+    fn a_bad_run_configuration_is_named_by_file_line_and_key() {
+        let e = RunConfig::parse("step = 0.05\nstride = 2\n", "run.txt").unwrap_err().to_string();
+        assert!(e.contains("run.txt:2") && e.contains("`stride`"), "{e}");
+        let e = RunConfig::parse("step = fast\n", "run.txt").unwrap_err().to_string();
+        assert!(e.contains("run.txt:1") && e.contains("fast"), "{e}");
+        let e = RunConfig::parse("# nothing\n", "run.txt").unwrap_err().to_string();
+        assert!(e.contains("no positive `step"), "{e}");
+    }
+
+    #[test]
+    fn resource_locations_become_paths() {
+        assert_eq!(resources_path("file:///tmp/a%20b/resources"), PathBuf::from("/tmp/a b/resources"));
+        assert_eq!(resources_path("file://localhost/x/resources/"), PathBuf::from("/x/resources/"));
+        assert_eq!(resources_path("file:/x/resources"), PathBuf::from("/x/resources"));
+        // FMI 3.0 passes a plain path
+        assert_eq!(resources_path("/x/resources/"), PathBuf::from("/x/resources"));
+    }
+}
