@@ -127,6 +127,56 @@ def test_fmpy_simulate_fmu_agrees_bit_for_bit_with_aerostat_run(system_fmu, refe
     record("fmpy simulate_fmu (h = 1 s)", f"bit for bit, {rows} rows x {len(OUTPUTS)} outputs")
 
 
+def test_a_component_parameter_set_on_the_system_fmu_is_aerostat_runs_set(system_fmu, tmp_path):
+    """Tether.lift_offset (fixed) and Controller.elevation_gain (tunable) set before
+    initialisation equal `aerostat run --set` of both, bit for bit; the tether changes."""
+    sets = {"Tether.lift_offset": 300000.0, "Controller.elevation_gain": 2000.0}
+    stop = 60.0
+    out = tmp_path / "set.csv"
+    p = subprocess.run([str(AEROSTAT), "run", str(SSD), "--fmu-dir", str(FMU_DIR), *RATES, "--stop", str(stop),
+                        "--output-interval", "1", "--output", str(out),
+                        *[a for k, v in sets.items() for a in ("--set", f"{k}={v!r}")]],
+                       capture_output=True, text=True, cwd=ROOT)
+    assert p.returncode == 0, p.stderr
+    ref = read_csv(out)
+    r = simulate_fmu(str(system_fmu), stop_time=stop, step_size=H, output_interval=H, output=list(OUTPUTS),
+                     start_values=sets)
+    for o, c in OUTPUTS.items():
+        assert np.array_equal(r[o], ref[c]), f"{o} differs from {c} with {sets}"
+    base = simulate_fmu(str(system_fmu), stop_time=stop, step_size=H, output_interval=H, output=["tension_top"])
+    assert abs(r["tension_top"][-1] - base["tension_top"][-1]) > 1e3  # 48 kN more net lift pulls harder
+    record("fmpy: Tether.lift_offset, Controller.elevation_gain set as start values", "bit for bit with aerostat run --set")
+
+
+def test_a_tunable_parameter_changed_mid_run_reaches_the_inner_fmu_and_a_fixed_one_is_refused(system_fmu,
+                                                                                               reference):
+    s, vrs, unzipped = fmpy_slave(system_fmu)
+    out = [vrs[n] for n in OUTPUTS]
+    try:
+        s.instantiate()
+        s.setupExperiment(startTime=0.0)
+        s.enterInitializationMode()
+        s.exitInitializationMode()
+        rows = [s.getReal(out)]
+        for k in range(int(STOP / H)):
+            if k == 200:
+                s.setReal([vrs["Controller.elevation_gain"]], [100.0])  # tunable: from 1630 to 100
+                with pytest.raises(Exception):
+                    s.setReal([vrs["Tether.lift_offset"]], [1.0])  # fixed after initialisation
+            s.doStep(currentCommunicationPoint=k * H, communicationStepSize=H)
+            rows.append(s.getReal(out))
+        s.terminate()
+    finally:
+        s.freeInstance()
+        shutil.rmtree(unzipped, ignore_errors=True)
+    a = np.array(rows)
+    j = list(OUTPUTS).index("elevation_power")
+    ref = reference["ElevationDrive.electrical_power"][: len(a)]
+    assert np.array_equal(a[:201, j], ref[:201])  # unchanged before
+    assert not np.array_equal(a[201:, j], ref[201:])  # the weak gain drives the elevation motor otherwise
+    record("fmpy: a tunable parameter set mid-run; a fixed one refused", "takes effect from the next step; fmi2Error")
+
+
 def test_the_fmi3_twin_is_valid_and_agrees_bit_for_bit(system_fmu, reference):
     fmu3 = system_fmu.with_name("aerostat-midsummer-fmi3.fmu")
     assert fmu3.exists(), f"{fmu3} missing: cargo xtask package-system writes it beside {system_fmu.name}"

@@ -363,7 +363,7 @@ impl SystemInterface {
 
     /// The variable declarations with value references assigned (0, 1, …) and start values.
     pub fn declarations(&self) -> Vec<Variable> {
-        let m = SystemModel { slots: self.starts.clone(), live: None, saved: None };
+        let m = SystemModel { slots: self.starts.clone(), applied: self.starts.clone(), live: None, saved: None };
         self.variables
             .iter()
             .enumerate()
@@ -513,6 +513,8 @@ pub struct SavedSystem {
 #[derive(Clone, Serialize, Deserialize)]
 pub struct SystemModel {
     slots: Slots,
+    /// The parameter values the inner FMUs hold (the SSD's bindings until one is changed).
+    applied: Slots,
     #[serde(skip)]
     live: Option<Arc<Mutex<Live>>>,
     saved: Option<SavedSystem>,
@@ -520,7 +522,8 @@ pub struct SystemModel {
 
 impl Default for SystemModel {
     fn default() -> Self {
-        SystemModel { slots: system().map(|s| s.interface.starts.clone()).unwrap_or_default(), live: None, saved: None }
+        let starts = system().map(|s| s.interface.starts.clone()).unwrap_or_default();
+        SystemModel { slots: starts.clone(), applied: starts, live: None, saved: None }
     }
 }
 
@@ -584,36 +587,44 @@ impl SystemModel {
         live.lock().map_err(|_| ModelError::Error("the system's lock is poisoned (an earlier call panicked)".into()))
     }
 
-    /// Sets the system inputs (and, with `parameters`, the parameters that differ from their
-    /// start; `tunable_only`: only tunable ones) on the inner components.
-    fn apply(&self, e: &mut Execution, s: &PackagedSystem, parameters: bool, tunable_only: bool) -> Result<()> {
+    /// Sets the system inputs on the inner components, and the parameters whose value differs
+    /// from the one the inner FMUs hold (`self.applied`): at initialisation every parameter,
+    /// between steps (`tunable_only`) the tunable ones.
+    fn apply(&mut self, e: &mut Execution, s: &PackagedSystem, tunable_only: bool) -> Result<()> {
         for v in &s.interface.variables {
+            let i = v.slot;
             let targets: Vec<(usize, u32)> = match &v.binding {
                 Binding::Input(t) => t.clone(),
-                Binding::Parameter(ci, vr) if parameters => {
+                Binding::Parameter(ci, vr) => {
                     if tunable_only && v.meta.variability != Variability::Tunable {
                         continue;
                     }
+                    let (a, b) = (&self.slots, &self.applied);
                     let same = match v.meta.var_type {
-                        VarType::Real => {
-                            self.slots.reals[v.slot].to_bits() == s.interface.starts.reals[v.slot].to_bits()
-                        }
-                        VarType::Integer => self.slots.integers[v.slot] == s.interface.starts.integers[v.slot],
-                        _ => self.slots.booleans[v.slot] == s.interface.starts.booleans[v.slot],
+                        VarType::Real => a.reals[i].to_bits() == b.reals[i].to_bits(),
+                        VarType::Integer => a.integers[i] == b.integers[i],
+                        _ => a.booleans[i] == b.booleans[i],
                     };
-                    if same && !tunable_only {
-                        continue; // the SSD's binding, already applied by the execution
+                    if same {
+                        continue;
                     }
                     vec![(*ci, *vr)]
                 }
-                _ => continue,
+                Binding::Output(..) => continue,
             };
             for (ci, vr) in targets {
                 let c = e.component_mut(ci).ok_or_else(|| anyhow!("no component {ci}"))?;
                 match v.meta.var_type {
-                    VarType::Real => c.set_real(&[vr], &[self.slots.reals[v.slot]])?,
-                    VarType::Integer => c.set_integer(&[vr], &[self.slots.integers[v.slot]])?,
-                    _ => c.set_boolean(&[vr], &[self.slots.booleans[v.slot]])?,
+                    VarType::Real => c.set_real(&[vr], &[self.slots.reals[i]])?,
+                    VarType::Integer => c.set_integer(&[vr], &[self.slots.integers[i]])?,
+                    _ => c.set_boolean(&[vr], &[self.slots.booleans[i]])?,
+                }
+            }
+            if matches!(v.binding, Binding::Parameter(..)) {
+                match v.meta.var_type {
+                    VarType::Real => self.applied.reals[i] = self.slots.reals[i],
+                    VarType::Integer => self.applied.integers[i] = self.slots.integers[i],
+                    _ => self.applied.booleans[i] = self.slots.booleans[i],
                 }
             }
         }
@@ -666,7 +677,9 @@ impl FmuModel for SystemModel {
             .ok_or_else(|| ModelError::Error(format!("base step {} s is not a whole number of ns", opts.step)))?;
         // a fresh execution each time: initialisation may be re-run after parameters changed
         let mut execution = s.loaded.instantiate(&opts).map_err(model_error)?;
-        self.apply(&mut execution, s, true, false).map_err(model_error)?;
+        // a fresh execution holds the SSD's bindings
+        self.applied = s.interface.starts.clone();
+        self.apply(&mut execution, s, false).map_err(model_error)?;
         execution.initialize().map_err(model_error)?;
         self.read_outputs(&mut execution, s).map_err(model_error)?;
         self.live = Some(Arc::new(Mutex::new(Live { execution, base_ticks })));
@@ -694,7 +707,7 @@ impl FmuModel for SystemModel {
                 "the step from t = {time} s by {step} s goes past the system FMU's horizon of {HORIZON} s from its start"
             )));
         }
-        self.apply(e, s, true, true).map_err(model_error)?;
+        self.apply(e, s, true).map_err(model_error)?;
         for _ in 0..n {
             let more =
                 e.step().map_err(|err| model_error(err.context(format!("system step from t = {} s", e.time()))))?;
@@ -712,11 +725,12 @@ impl FmuModel for SystemModel {
     fn validate_state(&self) -> Result<(), ModelError> {
         if let Some(s) = system() {
             let st = &s.interface.starts;
-            let (a, b) = (&self.slots, st);
-            if a.reals.len() != b.reals.len()
-                || a.integers.len() != b.integers.len()
-                || a.booleans.len() != b.booleans.len()
-            {
+            let shaped = |a: &Slots| {
+                a.reals.len() == st.reals.len()
+                    && a.integers.len() == st.integers.len()
+                    && a.booleans.len() == st.booleans.len()
+            };
+            if !shaped(&self.slots) || !shaped(&self.applied) {
                 return Err(ModelError::Error("the state holds the values of another system's variables".into()));
             }
             if let Some(saved) = &self.saved {
@@ -741,7 +755,7 @@ impl FmuModel for SystemModel {
                 Some(SavedSystem { steps_done: e.steps_done, time: e.time, ended: e.ended, components: e.components })
             }
         };
-        Ok(SystemModel { slots: self.slots.clone(), live: self.live.clone(), saved })
+        Ok(SystemModel { slots: self.slots.clone(), applied: self.applied.clone(), live: self.live.clone(), saved })
     }
 
     fn reinstate(&mut self, current: &Self) -> Result<(), ModelError> {
