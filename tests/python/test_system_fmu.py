@@ -347,7 +347,8 @@ def test_aerostat_runs_the_system_fmu_beside_a_pythonfmu_fmu(nested_ssp, referen
 
 
 def test_ecos_runs_the_system_fmu_beside_a_pythonfmu_fmu(nested_ssp, reference):
-    from ecospy import EcosLib, EcosSimulation
+    ecospy = pytest.importorskip("ecospy", reason="ecospy cannot load (Debian's libtbb12 missing?)")
+    EcosLib, EcosSimulation = ecospy.EcosLib, ecospy.EcosSimulation
 
     EcosLib.set_log_level("warn")
     rows = []
