@@ -7,8 +7,9 @@ components from the previous step's connector values, and labels row k with the 
 time t_k while holding the outputs after the step. So fmpy's Atmosphere row k is aerostat's row
 k+1 (outputs at t_{k+1}); the arrays in fmpy row k have the Atmosphere values of t_k as inputs,
 which is what aerostat's Gauss-Seidel row k shows (rows k >= 1; row 0 had zero inputs). The
-energy integral in fmpy starts from a zero power at t_0 instead of P(t_0): fmpy's energy is
-aerostat's minus h/2 P(t_0).
+energy integral starts from the power of each run's first step: 0 W in fmpy (zero inputs), P(t_1)
+in aerostat (Gauss-Seidel hands the arrays the Atmosphere's values at t_1): fmpy's energy is
+aerostat's minus h/2 P(t_1).
 
 Tolerance: relative 1e-9 (of each column's largest magnitude) on every compared column; the same
 FMU code on the same inputs in practice agrees to the last bit or to rounding.
@@ -86,10 +87,10 @@ def test_fmpy_ssp_agrees_with_aerostat_on_the_midsummer_window(runs):
     for arr in ("Tracking", "Vertical"):
         for v in ARRAY:
             compare(f"{arr}.{v}", ref[f"{arr}.{v}"][1:n], ours[f"{arr}.{v}"][1:n])
-        # fmpy's first step saw zero inputs: power 0, energy from 0 W at t_0
+        # fmpy's first step saw zero inputs: power 0, energy from 0 W; aerostat's from P(t_1)
         assert ref[f"{arr}.total_power"][0] == 0.0
-        offset = 0.5 * H * ours[f"{arr}.total_power"][0]
-        compare(f"{arr}.energy (+ h/2 P(t0))", ref[f"{arr}.energy"][1:n] + offset, ours[f"{arr}.energy"][1:n])
+        offset = 0.5 * H * ours[f"{arr}.total_power"][1]
+        compare(f"{arr}.energy (+ h/2 P(t1))", ref[f"{arr}.energy"][1:n] + offset, ours[f"{arr}.energy"][1:n])
     print("\nlargest |fmpy - aerostat| (absolute, relative to the column's max):")
     for k, (d, r) in worst.items():
         print(f"  {k}: {d:.3e} ({r:.1e})")
