@@ -83,8 +83,12 @@ fn sweep_metrics_equal_a_direct_simulation_bit_for_bit() {
     let (mut peak, mut integral, mut e0) = (f64::NEG_INFINITY, 0.0, f64::NAN);
     let mut e1;
     let mut prev: Option<(f64, f64)> = None;
+    let mut first_powers = Vec::new();
     loop {
         sim.record(&mut rec).unwrap();
+        if first_powers.len() < 2 {
+            first_powers.push(rec[p]);
+        }
         peak = peak.max(rec[p]);
         if let Some((t0, p0)) = prev {
             integral += 0.5 * (p0 + rec[p]) * (rec[0] - t0);
@@ -101,8 +105,12 @@ fn sweep_metrics_equal_a_direct_simulation_bit_for_bit() {
     assert_eq!(row.metrics[0], peak);
     assert_eq!(row.metrics[1], integral / 3.6e6);
     assert_eq!(row.metrics[2], (e1 - e0) / 3.6e6);
-    // The FMU's own energy is the trapezium rule over its steps: the two agree to rounding.
-    assert!((row.metrics[1] - row.metrics[2]).abs() < 1e-9 * row.metrics[1]);
+    // The FMU's own energy is the trapezium rule over its steps, the first starting from the power
+    // of the first step's inputs (Gauss-Seidel: the Atmosphere's at the step's end) instead of the
+    // recorded power at initialisation: the two agree to rounding once that is accounted for.
+    let first_step = 0.5 * 60.0 * (first_powers[1] - first_powers[0]) / 3.6e6;
+    assert!(first_step != 0.0);
+    assert!((row.metrics[1] + first_step - row.metrics[2]).abs() < 1e-9 * row.metrics[1]);
     // mean = integral / duration.
     assert!((row.metrics[3] - integral / 7200.0).abs() < 1e-9 * row.metrics[3]);
     // Physics sanity: at noon a larger pointing error gives less power for every configuration.
