@@ -419,6 +419,7 @@ fn ssd_sources(ssd: &str) -> Vec<String> {
 fn package_ssps(root: &Path) -> Result<()> {
     let target = std::env::var("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|_| root.join("target"));
     let fmu_dir = target.join("fmu");
+    let fmu3_dir = target.join("fmu3");
     let out_dir = target.join("ssp");
     fs::create_dir_all(&out_dir)?;
     let examples = root.join("examples");
@@ -443,7 +444,9 @@ fn package_ssps(root: &Path) -> Result<()> {
             }
             let file_name = Path::new(&src).file_name().unwrap().to_string_lossy().into_owned();
             let bytes = if src.ends_with(".fmu") {
-                fs::read(fmu_dir.join(&file_name)).with_context(|| format!("{}: FMU {src} not built", ssd.display()))?
+                // FMI 3.0 twins (`<Id>-fmi3.fmu`) live in target/fmu3
+                let dir = if file_name.ends_with("-fmi3.fmu") { &fmu3_dir } else { &fmu_dir };
+                fs::read(dir.join(&file_name)).with_context(|| format!("{}: FMU {src} not built", ssd.display()))?
             } else {
                 fs::read(examples.join(&file_name))
                     .with_context(|| format!("{}: {src} not found beside it", ssd.display()))?

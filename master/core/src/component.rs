@@ -1,9 +1,9 @@
 //! The component seam: what the master needs of a model, whatever implements it.
 //!
 //! A [`Model`] is loaded once (for FMI 2.0: the FMU unpacked and its library bound) and
-//! instantiated as often as wanted; each instance is a [`Component`]. The FMI 2.0 importer (crate
-//! `fmi-import`: `Fmi2Model`, `Instance`) is one implementation; an FMI 3 importer or an
-//! in-process Rust model plugs in by implementing the two traits.
+//! instantiated as often as wanted; each instance is a [`Component`]. Crate `fmi-import` gives
+//! two kinds ([`ModelKind`]): FMI 2.0 (`Fmi2Model`, `Instance`) and FMI 3.0 (`Fmi3Model`,
+//! `Instance3`); an in-process Rust model plugs in by implementing the two traits.
 
 use model_description::{Causality, VarType};
 use std::path::PathBuf;
@@ -72,9 +72,33 @@ impl ModelInterface {
     }
 }
 
+/// Which kind of model implements [`Model`]: the standard an FMU follows, or none.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ModelKind {
+    Fmi2,
+    Fmi3,
+    /// Anything else (e.g. a Rust model in the master's process).
+    Other,
+}
+
+impl ModelKind {
+    /// The name shown to users (`FMI 2.0`, `FMI 3.0`, `other`).
+    pub fn label(self) -> &'static str {
+        match self {
+            ModelKind::Fmi2 => "FMI 2.0",
+            ModelKind::Fmi3 => "FMI 3.0",
+            ModelKind::Other => "other",
+        }
+    }
+}
+
 /// A loaded model that can be instantiated many times.
 pub trait Model: Send + Sync {
     fn interface(&self) -> &ModelInterface;
+    /// The kind of model (for FMUs: the FMI version of its description).
+    fn kind(&self) -> ModelKind {
+        ModelKind::Other
+    }
     /// A fresh instance named `name` (in the Instantiated state).
     fn instantiate(&self, name: &str, echo_log: bool) -> Result<Box<dyn Component>, FmuError>;
     /// The unit of variable `name` (for column headers), when the model declares one.

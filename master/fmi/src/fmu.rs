@@ -114,13 +114,15 @@ impl Fmu {
     /// Unpacks `path` (a `.fmu` archive) and binds its binary for this platform
     /// (`binaries/linux64/*.so`, `binaries/win64/*.dll` or `binaries/darwin64/*.dylib`).
     pub fn load(path: &Path) -> Result<Arc<Fmu>, FmuError> {
+        let (unpacked, xml) = unpack(path)?;
+        Fmu::from_unpacked(path, unpacked, &xml)
+    }
+
+    /// As [`Self::load`], from an archive already unpacked into `unpacked` whose
+    /// `modelDescription.xml` is `xml`.
+    pub fn from_unpacked(path: &Path, unpacked: crate::cleanup::TempFolder, xml: &str) -> Result<Arc<Fmu>, FmuError> {
         let err = |m: String| FmuError::Load(format!("{}: {m}", path.display()));
-        let unpacked = crate::cleanup::TempFolder::new("aerostat-fmu-").map_err(|e| err(e.to_string()))?;
-        let bound = crate::archive::max_unpacked_bytes().map_err(err)?;
-        crate::archive::unpack(path, unpacked.path(), bound).map_err(|e| err(format!("cannot unpack: {e}")))?;
-        let xml = std::fs::read_to_string(unpacked.path().join("modelDescription.xml"))
-            .map_err(|e| err(format!("no modelDescription.xml: {e}")))?;
-        let description = model_description::parse(&xml).map_err(|e| err(format!("modelDescription.xml: {e}")))?;
+        let description = model_description::parse(xml).map_err(|e| err(format!("modelDescription.xml: {e}")))?;
         let id = description
             .cs_model_identifier
             .clone()
@@ -178,6 +180,18 @@ impl Fmu {
     pub fn model_identifier(&self) -> &str {
         self.description.cs_model_identifier.as_deref().unwrap_or("?")
     }
+}
+
+/// Unpacks the archive at `path` (under the size bound of [`crate::archive::max_unpacked_bytes`])
+/// into a temporary folder and reads its `modelDescription.xml`; errors name the file.
+pub fn unpack(path: &Path) -> Result<(crate::cleanup::TempFolder, String), FmuError> {
+    let err = |m: String| FmuError::Load(format!("{}: {m}", path.display()));
+    let unpacked = crate::cleanup::TempFolder::new("aerostat-fmu-").map_err(|e| err(e.to_string()))?;
+    let bound = crate::archive::max_unpacked_bytes().map_err(err)?;
+    crate::archive::unpack(path, unpacked.path(), bound).map_err(|e| err(format!("cannot unpack: {e}")))?;
+    let xml = std::fs::read_to_string(unpacked.path().join("modelDescription.xml"))
+        .map_err(|e| err(format!("no modelDescription.xml: {e}")))?;
+    Ok((unpacked, xml))
 }
 
 /// A saved FMU state (freed with its instance).
@@ -582,6 +596,9 @@ impl Model for Fmi2Model {
     }
     fn instantiate(&self, name: &str, echo_log: bool) -> Result<Box<dyn Component>, FmuError> {
         Ok(Box::new(Instance::new(self.fmu.clone(), name, echo_log)?))
+    }
+    fn kind(&self) -> cosim_core::component::ModelKind {
+        cosim_core::component::ModelKind::Fmi2
     }
     /// The variable's `unit`, else its declared type's unit in this project's unit table.
     fn unit(&self, name: &str) -> Option<String> {

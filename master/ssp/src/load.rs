@@ -1,11 +1,10 @@
 //! Loading the system an `.ssd` or `.ssp` describes: every FMU it names unpacked and bound once
-//! (FMI 2.0, crate `fmi-import`), then its connections and parameters resolved.
+//! (FMI 2.0 or FMI 3.0 by its description's `fmiVersion`, crate `fmi-import`), then its connections and parameters resolved.
 
 use crate::ssd::SystemSource;
 use anyhow::{anyhow, Result};
 use cosim_core::component::Model;
 use cosim_core::system::{ComponentDecl, LoadedSystem, RunOptions};
-use fmi_import::{Fmi2Model, Fmu};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -39,9 +38,9 @@ impl LoadSystem for LoadedSystem {
             let file = source.resolve(&c.source);
             let model = match by_file.get(&file) {
                 Some(&m) => m,
-                None => match Fmu::load(&file) {
-                    Ok(fmu) => {
-                        models.push(Arc::new(Fmi2Model::new(fmu)));
+                None => match fmi_import::load_model(&file) {
+                    Ok(model) => {
+                        models.push(model);
                         by_file.insert(file.clone(), models.len() - 1);
                         models.len() - 1
                     }
