@@ -1,7 +1,8 @@
 //! Build tasks: `cargo xtask package` builds every FMU in release mode for linux64 and for each
 //! other platform whose toolchain is present (win64: the mingw-w64 cross compiler; darwin64: a
 //! universal x86_64 + arm64 library through cargo-zigbuild), saying which it skipped, writes
-//! `target/fmu/<ModelIdentifier>.fmu`, and assembles every `examples/<name>.ssd` into
+//! `target/fmu/<ModelIdentifier>.fmu` and its FMI 3.0 twin `target/fmu3/<ModelIdentifier>-fmi3.fmu`
+//! (also for aarch64-linux when the Rust target and Debian's cross linker are present), and assembles every `examples/<name>.ssd` into
 //! `target/ssp/<name>.ssp` with the FMUs it names. `cargo xtask reference` also runs each FMU's
 //! default experiment alone in the master, at its start values, and writes the reference output
 //! `fmus/<dir>/<ModelIdentifier>_ref.csv` (as the Modelica Reference-FMUs ship theirs).
@@ -332,8 +333,53 @@ fn package_fmus(root: &Path, crates: &[FmuCrate]) -> Result<Vec<PathBuf>> {
         println!("wrote {}", fmu_path.display());
         written.push(fmu_path);
     }
-    package_fmus3(&target, crates, &cross)?;
+    package_fmus3(root, &target, crates, &cross)?;
     Ok(written)
+}
+
+/// aarch64-linux, an FMI 3.0 platform only (FMI 2.0 names no folder for it): the Rust target
+/// and Debian's cross linker.
+const AARCH64_LINUX_TRIPLE: &str = "aarch64-unknown-linux-gnu";
+const AARCH64_LINUX_LINKER: &str = "aarch64-linux-gnu-gcc";
+
+/// Why aarch64-linux cannot be built here (or is not wanted), `None` when it can.
+fn aarch64_linux_skipped() -> Option<String> {
+    if let Ok(w) = std::env::var("AEROSTAT_PLATFORMS") {
+        if !w.split(',').any(|x| x.trim() == "aarch64-linux") {
+            return Some(format!("not in AEROSTAT_PLATFORMS={w}"));
+        }
+    }
+    let installed = Command::new("rustup").args(["target", "list", "--installed"]).output();
+    let installed = installed.map(|o| String::from_utf8_lossy(&o.stdout).into_owned()).unwrap_or_default();
+    if !installed.lines().any(|l| l.trim() == AARCH64_LINUX_TRIPLE) {
+        return Some(format!(
+            "rust target {AARCH64_LINUX_TRIPLE} not installed (rustup target add {AARCH64_LINUX_TRIPLE})"
+        ));
+    }
+    if !on_path(AARCH64_LINUX_LINKER) {
+        return Some(format!("{AARCH64_LINUX_LINKER} not found (Debian: apt-get install gcc-aarch64-linux-gnu)"));
+    }
+    None
+}
+
+/// Builds the FMU crates for aarch64-linux with Debian's cross linker; `false` (and the reason
+/// printed) when skipped.
+fn build_aarch64_linux(root: &Path, crates: &[FmuCrate]) -> Result<bool> {
+    if let Some(why) = aarch64_linux_skipped() {
+        println!("platform aarch64-linux (FMI 3.0): SKIPPED, {why}");
+        return Ok(false);
+    }
+    let mut cmd = Command::new(cargo());
+    cmd.current_dir(root).args(["build", "--release", "--quiet", "--target", AARCH64_LINUX_TRIPLE]);
+    cmd.env("CARGO_TARGET_AARCH64_UNKNOWN_LINUX_GNU_LINKER", AARCH64_LINUX_LINKER);
+    for c in crates {
+        cmd.args(["-p", &c.package]);
+    }
+    let status = cmd.status().context("running cargo for aarch64-linux")?;
+    if !status.success() {
+        bail!("cargo build --release --target {AARCH64_LINUX_TRIPLE} of the FMU crates failed");
+    }
+    Ok(true)
 }
 
 /// The FMI 3.0 twin of every FMU: the same shared library (it exports the `fmi3…` functions beside
@@ -341,8 +387,17 @@ fn package_fmus(root: &Path, crates: &[FmuCrate]) -> Result<Vec<PathBuf>> {
 /// (folder and name say which standard). FMI 3.0 platform folders: `x86_64-linux`,
 /// `x86_64-windows`, and the darwin architectures as separate thin libraries (`x86_64-darwin`,
 /// `aarch64-darwin`: FMI 3.0 names a folder per architecture, where FMI 2.0's `darwin64` holds the
-/// universal file).
-fn package_fmus3(target: &Path, crates: &[FmuCrate], cross: &[&CrossPlatform]) -> Result<()> {
+/// universal file), and `aarch64-linux` (FMI 3.0 only) when its toolchain is present.
+fn package_fmus3(root: &Path, target: &Path, crates: &[FmuCrate], cross: &[&CrossPlatform]) -> Result<()> {
+    let aarch64_linux = build_aarch64_linux(root, crates)?;
+    let mut platforms = vec!["x86_64-linux"];
+    for p in cross {
+        platforms.extend(if p.zig { &["x86_64-darwin", "aarch64-darwin"][..] } else { &["x86_64-windows"][..] });
+    }
+    if aarch64_linux {
+        platforms.push("aarch64-linux");
+    }
+    println!("FMI 3.0 platforms packaged: {}", platforms.join(", "));
     let out_dir = target.join("fmu3");
     fs::create_dir_all(&out_dir)?;
     for c in crates {
@@ -350,6 +405,12 @@ fn package_fmus3(target: &Path, crates: &[FmuCrate], cross: &[&CrossPlatform]) -
         let xml = description3_from_binary(&so)?;
         let id = &c.lib_name;
         let mut binaries = vec![(format!("binaries/x86_64-linux/{id}.so"), so.clone())];
+        if aarch64_linux {
+            binaries.push((
+                format!("binaries/aarch64-linux/{id}.so"),
+                target.join(AARCH64_LINUX_TRIPLE).join("release").join(format!("lib{id}.so")),
+            ));
+        }
         for p in cross {
             if p.zig {
                 for (arch, dir) in

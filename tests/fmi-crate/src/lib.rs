@@ -1,5 +1,8 @@
 //! Runs an FMI 2.0 co-simulation FMU's default experiment through the `fmi` crate (no other
-//! code of this project involved) and compares it with the FMU's reference CSV.
+//! code of this project involved) and compares it with the FMU's reference CSV; [`fmi3`] does
+//! the same for the FMI 3.0 twin through the crate's `fmi3` importer.
+
+pub mod fmi3;
 
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common};
@@ -19,6 +22,15 @@ pub fn fmu_dir() -> PathBuf {
     }
     let target = std::env::var("AEROSTAT_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|_| root().join("target"));
     target.join("fmu")
+}
+
+/// Where `cargo xtask package` wrote the FMI 3.0 twins: `$FMU3_DIR`, else `<target>/fmu3`.
+pub fn fmu3_dir() -> PathBuf {
+    if let Ok(d) = std::env::var("FMU3_DIR") {
+        return PathBuf::from(d);
+    }
+    let target = std::env::var("AEROSTAT_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|_| root().join("target"));
+    target.join("fmu3")
 }
 
 /// A reference CSV: column names and rows.
