@@ -320,6 +320,9 @@ TOLERANCE = {
     "fmu": 1e-9,
     # a win64 FMU under Wine against the reference CSV written on linux64
     "fmu-platform": 1e-6,
+    # an FMI 3.0 twin on another platform (aarch64-linux under qemu-user, x86_64-windows under
+    # Wine) against its FMI 2.0 twin's reference CSV written on x86_64-linux: other libm
+    "fmu3-platform": 1e-6,
 }
 
 # Column order of the platform x importer matrix.
@@ -327,6 +330,10 @@ COLUMNS = {
     "system": ["linux64 aerostat.fmpy", "linux64 fmpy simulate_ssp", "linux64 ecos", "win64 aerostat.exe (Wine)"],
     "fmu": ["linux64 aerostat", "linux64 fmpy", "linux64 ecos", "linux64 fmi crate", "win64 aerostat.exe (Wine)",
             "darwin64 (structure)"],
+    # FMI 3.0 twins against their FMI 2.0 twin's reference CSV (test_fmi3.py): bit for bit on
+    # x86_64-linux; other platforms within TOLERANCE["fmu3-platform"]
+    "fmu3": ["x86_64-linux aerostat", "x86_64-linux fmpy", "x86_64-linux ecos", "x86_64-linux fmi crate (fmi3)",
+             "aarch64-linux run_ssd (qemu-user)", "x86_64-windows aerostat.exe (Wine)", "x86_64-darwin, aarch64-darwin"],
 }
 
 KNOWN_DIFFERENCES_FILE = pathlib.Path(__file__).with_name("known_differences.toml")
@@ -379,7 +386,7 @@ def check(kind, row, tool, worst_rel, detail):
     assert why is None, why
 
 
-MATRIX = {"system": {}, "fmu": {}}
+MATRIX = {"system": {}, "fmu": {}, "fmu3": {}}
 
 
 def note(kind, row, tool, text):
@@ -387,7 +394,7 @@ def note(kind, row, tool, text):
 
 
 def matrix_markdown():
-    lines = ["# Interop matrix (platform x importer)", "",
+    lines = ["# Interop matrix (FMI version x platform x importer)", "",
              "Produced by `scripts/test-all.sh` (`pytest tests/python`, after `cargo xtask package`): every packaged "
              "system and FMU run unmodified in each tool on each platform. Systems are compared with linux64 "
              "`aerostat run --algorithm jacobi` on the same window and step (interop.WINDOWS); FMUs alone at their "
@@ -404,8 +411,12 @@ def matrix_markdown():
              f"| system, win64 aerostat.exe (Wine) against linux64 aerostat | {TOLERANCE['system-platform']:.0e} |",
              f"| FMU against its reference CSV, linux64 | {TOLERANCE['fmu']:.0e} |",
              f"| FMU against its reference CSV, win64 (Wine) | {TOLERANCE['fmu-platform']:.0e} |",
-             "| FMU, darwin64 | structure as above |", ""]
-    for kind, title in (("system", "Systems"), ("fmu", "FMUs")):
+             "| FMU, darwin64 | structure as above |",
+             "| FMI 3.0 twin against its FMI 2.0 twin's reference CSV, x86_64-linux | bit for bit |",
+             f"| FMI 3.0 twin, aarch64-linux (qemu-user) and x86_64-windows (Wine) | {TOLERANCE['fmu3-platform']:.0e} |",
+             ""]
+    for kind, title in (("system", "Systems (FMI 2.0)"), ("fmu", "FMUs, FMI 2.0 (platform x importer)"),
+                        ("fmu3", "FMUs, FMI 3.0 (platform x importer)")):
         rows = MATRIX[kind]
         if not rows:
             continue
