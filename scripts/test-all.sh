@@ -23,13 +23,17 @@ if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
   dpkg -s gcc-mingw-w64-x86-64 >/dev/null 2>&1 || missing+=(gcc-mingw-w64-x86-64)
   dpkg -s wine >/dev/null 2>&1 || missing+=(wine)
   dpkg -s llvm >/dev/null 2>&1 || missing+=(llvm)
+  # aarch64-linux (FMI 3.0 only): Debian's cross linker (and C library) links the FMUs and the
+  # master's runner, qemu-user runs them.
+  dpkg -s gcc-aarch64-linux-gnu >/dev/null 2>&1 || missing+=(gcc-aarch64-linux-gnu)
+  dpkg -s qemu-user >/dev/null 2>&1 || missing+=(qemu-user)
   if [ ${#missing[@]} -gt 0 ]; then
     echo "== apt-get install ${missing[*]}"
     apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}" >/dev/null \
       || echo "!! apt-get install ${missing[*]} failed; the tests that need them are skipped"
   fi
 else
-  echo "!! not root or no apt-get: libtbb12, libclang-dev, chromium, mingw-w64, wine and llvm are not installed by this script"
+  echo "!! not root or no apt-get: libtbb12, libclang-dev, chromium, mingw-w64, wine, llvm, gcc-aarch64-linux-gnu and qemu-user are not installed by this script"
 fi
 have_libclang() { ldconfig -p 2>/dev/null | grep -q 'libclang[-.0-9]*\.so' || compgen -G "/usr/lib/llvm-*/lib/libclang*.so*" >/dev/null; }
 
@@ -48,8 +52,8 @@ if [ ! -x .venv/bin/python ]; then
 fi
 .venv/bin/pip install --quiet --disable-pip-version-check -r tests/python/requirements.txt
 
-echo "== cross targets: win64 (mingw-w64) and darwin64 (universal x86_64 + arm64, cargo-zigbuild)"
-CROSS_TARGETS=(x86_64-pc-windows-gnu x86_64-apple-darwin aarch64-apple-darwin)
+echo "== cross targets: win64 (mingw-w64), darwin64 (universal x86_64 + arm64, cargo-zigbuild), aarch64-linux (FMI 3.0)"
+CROSS_TARGETS=(x86_64-pc-windows-gnu x86_64-apple-darwin aarch64-apple-darwin aarch64-unknown-linux-gnu)
 if command -v rustup >/dev/null; then
   rustup target add "${CROSS_TARGETS[@]}" >/dev/null 2>&1 \
     || echo "!! rustup target add ${CROSS_TARGETS[*]} failed: the platforms without their target are skipped"
@@ -66,6 +70,15 @@ else
   SKIPPED+=("aerostat.exe and the Wine tests")
 fi
 command -v wine >/dev/null || SKIPPED+=("Wine tests of the win64 binaries (no wine)")
+if command -v aarch64-linux-gnu-gcc >/dev/null && rustup target list --installed 2>/dev/null | grep -q aarch64-unknown-linux-gnu; then
+  echo "== run_ssd for aarch64-linux (the master's run loop, run under qemu-user by tests/python/test_fmi3.py)"
+  CARGO_TARGET_AARCH64_UNKNOWN_LINUX_GNU_LINKER=aarch64-linux-gnu-gcc \
+    cargo build --release --quiet --target aarch64-unknown-linux-gnu -p cosim-ssp --example run_ssd
+else
+  echo "!! SKIPPED: run_ssd for aarch64-linux (no aarch64-linux-gnu-gcc or no aarch64-unknown-linux-gnu target)"
+  SKIPPED+=("aarch64-linux FMI 3.0 runs under qemu-user")
+fi
+command -v qemu-aarch64 >/dev/null || SKIPPED+=("aarch64-linux FMI 3.0 runs (no qemu-aarch64)")
 # Release: the dependencies are those of the release build above (no second, debug build of them),
 # and the heavy variants of the Thermal solver tests run.
 echo "== cargo test --release"
@@ -73,14 +86,14 @@ cargo test --workspace --release --quiet
 echo "== fuzz-fmu: 20 000 random FMI calls per FMU (0 deaths, 0 calls over 10 s of CPU or 60 s of wall time, 0 fatals)"
 target/release/fuzz-fmu --fmu-dir target/fmu --calls 20000 --seed 1 --jobs 2 --hang-secs 10
 
-echo "== fmi crate (tests/fmi-crate): the seven FMUs imported by rust-fmi against their reference CSVs"
+echo "== fmi crate (tests/fmi-crate): the seven FMUs (FMI 2.0) and their FMI 3.0 twins imported by rust-fmi against their reference CSVs"
 if have_libclang; then
   AEROSTAT_TARGET_DIR="$TARGET" CARGO_TARGET_DIR="$TARGET/fmi-crate" \
     cargo test --release --quiet --manifest-path tests/fmi-crate/Cargo.toml
 else
   echo "!! SKIPPED: libclang not found (Debian: apt-get install libclang-dev, as root); the fmi crate's bindgen needs it"
   SKIPPED+=("fmi crate importer test (no libclang)")
-  rm -f "$TARGET/interop/fmi-crate.json"
+  rm -f "$TARGET/interop/fmi-crate.json" "$TARGET/interop/fmi-crate-fmi3.json"
 fi
 
 if ! .venv/bin/python -c "import ecospy" 2>/dev/null; then

@@ -2,7 +2,7 @@
 //! swapped to their FMI 3.0 twins (`target/fmu3/<Id>-fmi3.fmu`, the same shared library behind
 //! the other standard's API) gives the all-FMI 2.0 run bit for bit — all swapped, each swapped
 //! alone, Jacobi and multirate, a state saved and restored; the mixed example
-//! `examples/tracking-mixed-fmi3.ssd` agrees with itself made all-FMI 2.0. Windows are short (CI).
+//! `examples/fmi3/tracking-mixed-fmi3.ssd` agrees with itself made all-FMI 2.0. Windows are short (CI).
 
 use aerostat_master::component::ModelKind;
 use aerostat_master::{Algorithm, RunOptions, Simulation};
@@ -146,9 +146,6 @@ fn moves(r: &(Vec<String>, Vec<Vec<u64>>, Vec<ModelKind>)) -> bool {
 fn every_shipped_system_all_fmi3_runs_the_all_fmi2_run_bit_for_bit() {
     let mut compared = 0;
     for (name, text) in examples() {
-        if text.contains("-fmi3.fmu") {
-            continue; // the mixed example has its own test
-        }
         let o = opts(&text, Algorithm::GaussSeidel, &[]);
         let fmi2 = run(&name, &text, &o);
         let fmi3 = run(&name, &swapped(&text, &IDS), &o);
@@ -186,7 +183,7 @@ fn jacobi_multirate_on_threads_all_fmi3_runs_the_fmi2_run_bit_for_bit() {
 
 #[test]
 fn the_mixed_example_agrees_with_itself_all_fmi2() {
-    let text = std::fs::read_to_string(example("tracking-mixed-fmi3.ssd")).unwrap();
+    let text = std::fs::read_to_string(example("fmi3/tracking-mixed-fmi3.ssd")).unwrap();
     let fmi3_sources = text.matches("-fmi3.fmu\"").count();
     assert!(fmi3_sources >= 2, "the mixed example names {fmi3_sources} FMI 3.0 components");
     let all_fmi2 = text.replace("-fmi3.fmu\"", ".fmu\"");

@@ -477,13 +477,21 @@ fn ssd_sources(ssd: &str) -> Vec<String> {
     out
 }
 
+/// Every `examples/<name>.ssd` as `target/ssp/<name>.ssp`, and the systems with FMI 3.0
+/// components, `examples/fmi3/<name>.ssd`, as `target/ssp/fmi3/<name>.ssp` (a folder of their
+/// own: the tools that run every packaged system, fmpy's SSP loop among them, are FMI 2.0 only).
 fn package_ssps(root: &Path) -> Result<()> {
+    package_ssps_in(root, "examples", "ssp")?;
+    package_ssps_in(root, "examples/fmi3", "ssp/fmi3")
+}
+
+fn package_ssps_in(root: &Path, examples: &str, out: &str) -> Result<()> {
     let target = std::env::var("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|_| root.join("target"));
     let fmu_dir = target.join("fmu");
     let fmu3_dir = target.join("fmu3");
-    let out_dir = target.join("ssp");
+    let out_dir = target.join(out);
     fs::create_dir_all(&out_dir)?;
-    let examples = root.join("examples");
+    let examples = root.join(examples);
     let mut ssds: Vec<_> = fs::read_dir(&examples)?
         .filter_map(|e| e.ok())
         .map(|e| e.path())

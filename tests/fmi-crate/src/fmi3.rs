@@ -1,12 +1,19 @@
 //! Runs an FMI 3.0 co-simulation FMU's default experiment through the `fmi` crate's `fmi3`
 //! importer (no other code of this project involved) and compares it with the reference CSV of
 //! its FMI 2.0 twin, bit for bit.
+//!
+//! fmi-schema 0.8.0 (the crate's description reader) rejects two things valid FMI 3.0 allows
+//! (fmi3Unit.xsd, fmi3Variable.xsd): it spells the `BaseUnit` attributes `A` and `K` as `a` and
+//! `k`, and it has no `unit`/`displayUnit` attribute on `Float64` variables. The archive is
+//! unpacked as the crate would, and the crate is handed the description with those spellings
+//! adapted ([`adapt_for_fmi_schema_0_8`]); the binary and every call are the crate's own.
 
 use crate::Table;
 use fmi::fmi3::import::Fmi3Import;
+use fmi::fmi3::instance::InstanceCS;
 use fmi::fmi3::schema::{AbstractVariableTrait, Causality, Variable};
-use fmi::fmi3::{CoSimulation, Common, GetSet};
-use fmi::traits::{FmiImport, FmiInstance};
+use fmi::fmi3::{CoSimulation, Common, Fmi3Model, GetSet};
+use fmi::traits::FmiImport;
 use std::path::Path;
 
 /// The outcome of one FMU: values compared and those whose bits differ from the reference
@@ -29,7 +36,13 @@ enum Kind {
 /// every input and parameter at its start value, and compares the outputs at the reference
 /// CSV's times with the CSV's values (shortest round-trip text, so exact f64).
 pub fn run_against_reference3(fmu: &Path, reference: &Table) -> Result<BitAgreement, String> {
-    let import: Fmi3Import = fmi::import::from_path(fmu).map_err(|e| format!("import: {e}"))?;
+    let dir = tempfile::tempdir().map_err(|e| e.to_string())?;
+    let file = std::fs::File::open(fmu).map_err(|e| format!("{}: {e}", fmu.display()))?;
+    zip::ZipArchive::new(file)
+        .and_then(|mut z| z.extract(dir.path()))
+        .map_err(|e| format!("{}: {e}", fmu.display()))?;
+    let xml = std::fs::read_to_string(dir.path().join("modelDescription.xml")).map_err(|e| e.to_string())?;
+    let import = Fmi3Import::new(dir, &adapt_for_fmi_schema_0_8(&xml)).map_err(|e| format!("import: {e}"))?;
     let md = import.model_description();
     if md.fmi_version != "3.0" {
         return Err(format!("fmiVersion {} is not 3.0", md.fmi_version));
@@ -62,7 +75,7 @@ pub fn run_against_reference3(fmu: &Path, reference: &Table) -> Result<BitAgreem
     inst.enter_initialization_mode(None, start, Some(stop)).map_err(|e| format!("fmi3EnterInitializationMode: {e}"))?;
     inst.exit_initialization_mode().map_err(|e| format!("fmi3ExitInitializationMode: {e}"))?;
 
-    let read = |inst: &mut <Fmi3Import as FmiImport>::InstanceCS| -> Result<Vec<f64>, String> {
+    let read = |inst: &mut InstanceCS| -> Result<Vec<f64>, String> {
         let mut out = Vec::with_capacity(columns.len());
         for &(vr, kind) in &columns {
             out.push(match kind {
@@ -116,7 +129,6 @@ pub fn run_against_reference3(fmu: &Path, reference: &Table) -> Result<BitAgreem
             }
         }
     }
-    let _ = inst.name();
     Ok(BitAgreement { columns: columns.len(), rows: reference.rows.len(), differing, first_difference })
 }
 
@@ -136,5 +148,53 @@ fn var(v: &Variable) -> &dyn AbstractVariableTrait {
         Variable::String(x) => x,
         Variable::Binary(x) => x,
         Variable::Clock(x) => x,
+    }
+}
+
+/// The description with fmi-schema 0.8.0's two deviations from the FMI 3.0 schema worked around:
+/// `<BaseUnit A= K=>` as `a=`/`k=`, and `unit`/`displayUnit` dropped from `<Float64>` variables
+/// (they are documentation to a simulation; the values are unchanged).
+pub fn adapt_for_fmi_schema_0_8(xml: &str) -> String {
+    let mut out = String::with_capacity(xml.len());
+    let mut rest = xml;
+    while let Some(i) = rest.find('<') {
+        out.push_str(&rest[..i]);
+        let end = rest[i..].find('>').map(|e| i + e + 1).unwrap_or(rest.len());
+        let tag = &rest[i..end];
+        if tag.starts_with("<BaseUnit ") {
+            out.push_str(&tag.replace(" A=\"", " a=\"").replace(" K=\"", " k=\""));
+        } else if tag.starts_with("<Float64 ") {
+            out.push_str(&drop_attributes(tag, &["unit", "displayUnit"]));
+        } else {
+            out.push_str(tag);
+        }
+        rest = &rest[end..];
+    }
+    out.push_str(rest);
+    out
+}
+
+fn drop_attributes(tag: &str, names: &[&str]) -> String {
+    let mut t = tag.to_string();
+    for n in names {
+        let key = format!(" {n}=\"");
+        if let Some(a) = t.find(&key) {
+            if let Some(len) = t[a + key.len()..].find('"') {
+                t.replace_range(a..a + key.len() + len + 1, "");
+            }
+        }
+    }
+    t
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn only_the_two_spellings_change() {
+        let xml = r#"<Unit name="V"><BaseUnit kg="1" A="-1" K="2"/></Unit><Float64 name="v" unit="V" displayUnit="kV" start="1"/><Float64Type name="T" unit="V"/>"#;
+        assert_eq!(
+            super::adapt_for_fmi_schema_0_8(xml),
+            r#"<Unit name="V"><BaseUnit kg="1" a="-1" k="2"/></Unit><Float64 name="v" start="1"/><Float64Type name="T" unit="V"/>"#
+        );
     }
 }

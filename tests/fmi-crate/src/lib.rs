@@ -93,7 +93,7 @@ pub fn run_against_reference(fmu: &Path, reference: &Table, scale_floor: f64) ->
     inst.enter_initialization_mode().map_err(|e| format!("fmi2EnterInitializationMode: {e}"))?;
     inst.exit_initialization_mode().map_err(|e| format!("fmi2ExitInitializationMode: {e}"))?;
 
-    let mut read = |inst: &mut fmi::fmi2::instance::InstanceCS| -> Result<Vec<f64>, String> {
+    let read = |inst: &mut fmi::fmi2::instance::InstanceCS| -> Result<Vec<f64>, String> {
         let mut out = Vec::with_capacity(columns.len());
         for &(vr, kind) in &columns {
             match kind {

@@ -24,7 +24,13 @@ fn every_fmi3_twin_runs_its_default_experiment_as_the_reference_csv_bit_for_bit(
         let fmu = fmu3_dir().join(format!("{id}-fmi3.fmu"));
         let table = read_csv(r).unwrap();
         let (ok, cell) = match run_against_reference3(&fmu, &table) {
-            Ok(a) if a.differing == 0 => (true, format!("bit for bit, {} cols x {} rows", a.columns, a.rows)),
+            Ok(a) if a.differing == 0 => (
+                true,
+                format!(
+                    "bit for bit, {} cols x {} rows (description adapted to fmi-schema 0.8, see src/fmi3.rs)",
+                    a.columns, a.rows
+                ),
+            ),
             Ok(a) => (
                 false,
                 format!(
