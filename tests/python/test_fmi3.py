@@ -270,16 +270,21 @@ def note_bits(fmu, tool, compared, differing, first):
 
 
 def tolerance_cell(fmu, tool, times, cols):
-    """interop.check of `cols` against the reference within TOLERANCE["fmu3-platform"]."""
+    """interop.check of `cols` against the reference within TOLERANCE["fmu3-platform"], each
+    column's difference measured as test_platforms.py measures the win64 FMUs' (against its
+    largest magnitude, at least 1e-9; Thermal's energy-ledger residual, rounding noise itself,
+    against the energy it balances)."""
+    import test_platforms as P
+
     ref = I.read_csv(reference_path(fmu))
     assert len(times) == len(ref["time"]) and np.allclose(times, ref["time"], rtol=0, atol=1e-9)
-    pairs = [(k, k) for k in ref if k != "time"]
-    idx = np.arange(len(times))
-    a = I.agreement(cols, ref, pairs, (idx, idx))
+    columns = [k for k in ref if k != "time"]
+    d, col = P.worst_relative(ref, cols, columns)
     compared, differing, _ = bits_against_reference(fmu, ref["time"], cols)
-    detail = I.describe(a) + f"; {compared - differing} of {compared} values bit for bit"
+    detail = (f"{len(columns)} cols x {len(ref['time'])} rows, "
+              + ("bit for bit" if differing == 0 else f"max rel {d:.1e} ({col}), {compared - differing} of {compared} values bit for bit"))
     print(f"\n{fmu}-fmi3: {tool} vs {fmu}_ref.csv {detail}")
-    I.check("fmu3-platform", fmu, tool, a.worst_rel, detail)
+    I.check("fmu3-platform", fmu, tool, d, detail)
 
 
 @pytest.mark.parametrize("fmu", FMUS)

@@ -7,7 +7,8 @@
 //! `Enumeration` are Integer (read through their own function and converted, out-of-range
 //! values an error naming the variable); `Boolean`, `String` as such. Variables the master
 //! cannot exchange are left out of its interface and listed in [`Description3::not_exchanged`]:
-//! arrays (a `<Dimension>` child), `Binary` and `Clock`.
+//! arrays (a `<Dimension>` child), `Binary` and `Clock`. An `<Alias>` is one more variable with the
+//! same value reference (as FMI 2.0 writes aliases).
 
 use model_description::{Causality, Initial, ParsedDescription, ParsedVariable, VarType, Variability};
 use quick_xml::events::{BytesStart, Event};
@@ -176,12 +177,15 @@ fn initial(s: Option<&str>, var: &str) -> Result<Option<Initial>, String> {
     })
 }
 
-/// A variable while its element is open (its `<Dimension>`/`<Start>` children still to come).
+/// A variable while its element is open (its `<Dimension>`/`<Start>`/`<Alias>` children still
+/// to come).
 struct Open {
     var: ParsedVariable,
     ty: Option<Fmi3Type>,
     element: String,
     array: bool,
+    /// `<Alias>` names and descriptions: the same value under another name.
+    aliases: Vec<(String, Option<String>)>,
 }
 
 /// A `<ModelStructure>` entry: value reference and its dependencies' value references.
@@ -245,8 +249,23 @@ pub fn parse3(xml: &str) -> Result<Description3, String> {
                 if o.var.unit.is_none() {
                     o.var.unit = o.var.declared_type.as_ref().and_then(|n| type_units.get(n)).cloned();
                 }
+                // An alias is another name of the same value (as FMI 2.0's variables sharing a
+                // value reference).
+                let aliases: Vec<ParsedVariable> = o
+                    .aliases
+                    .iter()
+                    .map(|(name, description)| ParsedVariable {
+                        name: name.clone(),
+                        description: description.clone(),
+                        ..o.var.clone()
+                    })
+                    .collect();
                 d.variables.push(o.var);
                 types.push(t);
+                for a in aliases {
+                    d.variables.push(a);
+                    types.push(t);
+                }
             }
             None => not_exchanged.push(format!("{}: {}", o.var.name, o.element)),
         }
@@ -319,7 +338,7 @@ pub fn parse3(xml: &str) -> Result<Description3, String> {
                     max: if numeric { num(&a, element, "max")? } else { None },
                     name: var_name,
                 };
-                open = Some(Open { var, ty, element: element.to_string(), array: false });
+                open = Some(Open { var, ty, element: element.to_string(), array: false, aliases: Vec::new() });
                 if is_empty {
                     close(open.take(), &mut d, &mut types, &mut not_exchanged, &type_units);
                 }
@@ -327,6 +346,11 @@ pub fn parse3(xml: &str) -> Result<Description3, String> {
             (_, "Dimension") if stack.len() >= 2 && stack[stack.len() - 2] == "ModelVariables" => {
                 if let Some(o) = open.as_mut() {
                     o.array = true;
+                }
+            }
+            (_, "Alias") if stack.len() >= 2 && stack[stack.len() - 2] == "ModelVariables" => {
+                if let Some(o) = open.as_mut() {
+                    o.aliases.push((req(&a, &name, "name")?, get(&a, "description").map(str::to_string)));
                 }
             }
             (_, "Start") if stack.len() >= 2 && stack[stack.len() - 2] == "ModelVariables" => {
@@ -348,7 +372,10 @@ pub fn parse3(xml: &str) -> Result<Description3, String> {
     }
     // Value references -> 1-based indices, as the FMI 2.0 reader gives them. A dependency on a
     // variable the master does not exchange still counts as a dependency (index 0).
-    let index: HashMap<u32, usize> = d.variables.iter().enumerate().map(|(i, v)| (v.value_reference, i + 1)).collect();
+    let mut index: HashMap<u32, usize> = HashMap::new();
+    for (i, v) in d.variables.iter().enumerate() {
+        index.entry(v.value_reference).or_insert(i + 1);
+    }
     let to_indices = |list: Vec<Unknown>| -> Vec<(usize, Option<Vec<usize>>)> {
         list.into_iter()
             .filter_map(|(vr, deps)| {
@@ -382,7 +409,7 @@ mod tests {
     <Boolean name="on" valueReference="5" causality="output"/>
     <String name="label" valueReference="6" causality="parameter" variability="fixed"><Start value="a b"/></String>
     <Binary name="blob" valueReference="7" causality="output"/>
-    <Float32 name="y" valueReference="8" causality="output" unit="m"/>
+    <Float32 name="y" valueReference="8" causality="output" unit="m"><Alias name="y_ft" displayUnit="ft"/></Float32>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="2" dependencies="1"/>
@@ -403,9 +430,11 @@ mod tests {
         assert!(p.can_get_and_set_fmu_state && p.can_handle_variable_communication_step_size);
         assert_eq!(p.default_step_size, Some(0.5));
         let names: Vec<&str> = p.variables.iter().map(|v| v.name.as_str()).collect();
-        assert_eq!(names, ["time", "angle", "mode", "kind", "on", "label", "y"]);
+        assert_eq!(names, ["time", "angle", "mode", "kind", "on", "label", "y", "y_ft"]);
         use Fmi3Type::*;
-        assert_eq!(d.types, [Float64, Float64, Int8, Enumeration, Boolean, String, Float32]);
+        assert_eq!(d.types, [Float64, Float64, Int8, Enumeration, Boolean, String, Float32, Float32]);
+        let alias = p.variable("y_ft").unwrap();
+        assert_eq!((alias.value_reference, alias.causality, alias.unit.as_deref()), (8, Causality::Output, Some("m")));
         assert_eq!(d.not_exchanged, ["pos: array", "blob: Binary"]);
         assert_eq!(p.variable("angle").unwrap().unit.as_deref(), Some("rad"), "unit from the declared type");
         assert_eq!(p.variable("label").unwrap().start.as_deref(), Some("a b"));

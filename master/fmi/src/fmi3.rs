@@ -204,6 +204,11 @@ struct LogEnv {
 type Logger3 = unsafe extern "C" fn(*mut c_void, fmi3StatusRaw, *const c_char, *const c_char);
 
 unsafe extern "C" fn logger3(env: *mut c_void, status: fmi3StatusRaw, category: *const c_char, message: *const c_char) {
+    // No panic may unwind into the FMU's C frames (it would abort the process).
+    let _ = std::panic::catch_unwind(|| unsafe { log3(env, status, category, message) });
+}
+
+unsafe fn log3(env: *mut c_void, status: fmi3StatusRaw, category: *const c_char, message: *const c_char) {
     if env.is_null() {
         return;
     }
