@@ -9,13 +9,33 @@
 //! blocks. Φ̃(m) is assembled from the same view factors as the dense operator — envelope to
 //! envelope A_k/(4πr²) (rank one: mode 0 only), envelope to membrane by quadrature, membrane to
 //! envelope by reciprocity, the row-sum defect on the diagonal — without ever forming the n×n
-//! matrices. Storage: (N/2 + 1)·C² complex numbers (N meridians) instead of n²; one product
-//! Q = R e costs the two transforms (2·n·(N/2 + 1) multiply–adds each) and the blocks
-//! ((N/2 + 1)·C² complex multiply–adds): O(n^1.5) instead of O(n²).
+//! matrices. Storage: at most (N/2 + 1)·C²/2 complex numbers (N meridians; the blocks are
+//! Hermitian) instead of n²; one product Q = R e costs the two transforms (n·(N/2 + 1)
+//! multiply–adds each: the real transform folds the meridians k and N − k) and the blocks
+//! (≤ (N/2 + 1)·C² complex multiply–adds): O(n^1.5) at most instead of O(n²).
+//!
+//! The high modes are nearly diagonal: only the members close to the membrane's rim see one
+//! another through a view factor that changes quickly with the azimuth. Each block row keeps
+//! only the span of columns whose entries reach [`DROP_BELOW`] of the operator's largest entry
+//! (below the operator's own rounding against the dense build, ~1e-13): 84 / 59 / 39 % of the
+//! entries kept at 1200 / 4800 / 19 200 target elements, so the blocks' share grows more slowly
+//! than n^1.5.
 
 use crate::mesh::Geometry;
+use faer::linalg::matmul::matmul;
 use faer::linalg::solvers::Solve;
-use faer::{c64, Mat};
+use faer::{c64, Accum, Mat, MatMut, MatRef, Par};
+use std::cell::RefCell;
+
+/// Mode-block entries below this fraction of the operator's largest entry are dropped (outside
+/// each row's kept span of columns): 1e-14, below the operator's own rounding against the dense
+/// build (1.4e-13 of its largest entry at 300 elements).
+pub const DROP_BELOW: f64 = 1e-14;
+
+thread_local! {
+    /// Scratch of [`Circulant::apply`] (no allocation per product).
+    static SCRATCH: RefCell<Vec<f64>> = const { RefCell::new(Vec::new()) };
+}
 
 /// Block-circulant form of one enclosure's radiosity operator.
 #[derive(Clone, Debug)]
@@ -28,18 +48,28 @@ pub struct Circulant {
     /// Area of each enclosure member, m² (for the energy-conserving correction).
     member_area: Vec<f64>,
     total_area: f64,
-    /// cos and sin of 2π m k / N for m = 0 ..= N/2, k < N: `[m * N + k]`.
-    cos: Vec<f64>,
-    sin: Vec<f64>,
-    /// The forward transform as a matrix, N × 2M (M = N/2 + 1 modes): columns cos(2π m k/N),
-    /// then −sin(2π m k/N); and the inverse, 2M × N: rows w_m cos / N, then −w_m sin / N.
-    forward: Mat<f64>,
-    inverse: Mat<f64>,
-    /// The blocks R̃(m), m = 0 ..= N/2, Hermitian (R is symmetric: reciprocity), so only their
-    /// upper triangles, row by row (row c holds c' = c … C − 1: `[m * P + c C − c(c − 1)/2 + c' − c]`,
-    /// P = C(C + 1)/2), real and imaginary parts: half the bytes that every product reads.
+    /// The real forward transform folded (N even, H = N/2, M = H + 1 modes): the cosine part,
+    /// (H + 1) × M, cos(2π m k/N) against x_k + x_(N−k) (k = 1 … H − 1; x_0 and x_H alone), and
+    /// the sine part, (H − 1) × M, −sin(2π m k/N) against x_k − x_(N−k).
+    fwd_cos: Mat<f64>,
+    fwd_sin: Mat<f64>,
+    /// The inverse folded: M × (H + 1) rows w_m cos(2π m k/N)/N and M × (H − 1) rows
+    /// −w_m sin(2π m k/N)/N (w_m = 1 for m = 0, H, else 2): x_k = s_k + t_k, x_(N−k) = s_k − t_k.
+    inv_cos: Mat<f64>,
+    inv_sin: Mat<f64>,
+    /// The blocks R̃(m), m = 0 ..= N/2, Hermitian (R is symmetric: reciprocity): the real
+    /// diagonal `diag_re[m * C + c]`, and of each row c the kept span of its upper triangle
+    /// right of the diagonal, columns `span_lo[m C + c]` …, entries `span_at[m C + c]` ..
+    /// `span_at[m C + c + 1]` of `re` and `im` (real and imaginary parts).
+    diag_re: Vec<f64>,
+    span_at: Vec<u32>,
+    span_lo: Vec<u32>,
     re: Vec<f64>,
     im: Vec<f64>,
+    /// Fraction of the upper triangles' off-diagonal entries kept, and the largest dropped
+    /// entry relative to the largest entry.
+    pub kept_fraction: f64,
+    pub dropped_max: f64,
     /// R̃(0) in full, row-major C×C (real), for [`Circulant::mode0`].
     mode0_full: Vec<f64>,
     /// Largest |R̃_cc'(m) − conj R̃_c'c(m)| of the built blocks relative to their largest entry
@@ -60,7 +90,9 @@ impl Circulant {
     /// Builds the operator of the enclosure whose members are `env` (envelope indices) then the
     /// membrane elements `mem`, with the envelope→membrane factors `rows[c]` of each envelope
     /// class's meridian-0 element (`rows[c][jm]`, jm the membrane member). `classes` gives the
-    /// (class, meridian) of every member, envelope classes first. None if a class misses a meridian.
+    /// (class, meridian) of every member, envelope classes first. Block entries outside each
+    /// row's span reaching `drop_below` of the largest entry are dropped. None if a class misses
+    /// a meridian or the meridians are odd or fewer than 4.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn build(
         g: &Geometry,
@@ -71,9 +103,13 @@ impl Circulant {
         n_env_classes: usize,
         n_classes: usize,
         rows: &[Vec<f64>],
+        drop_below: f64,
     ) -> Option<Circulant> {
         use std::f64::consts::PI;
         let nphi = g.n_meridians;
+        if nphi % 2 != 0 || nphi < 4 {
+            return None;
+        }
         let n = area.len();
         let s_sphere = 4.0 * PI * g.radius * g.radius;
         let cc = n_classes;
@@ -183,32 +219,50 @@ impl Circulant {
             }
         }
         let weight = |m: usize| if m == 0 || 2 * m == nphi { 1.0 } else { 2.0 };
-        let forward = Mat::<f64>::from_fn(nphi, 2 * nmodes, |k, j| {
-            if j < nmodes {
-                cos[j * nphi + k]
-            } else {
-                -sin[(j - nmodes) * nphi + k]
+        let h = nphi / 2;
+        let fwd_cos = Mat::<f64>::from_fn(h + 1, nmodes, |k, m| cos[m * nphi + k]);
+        let fwd_sin = Mat::<f64>::from_fn(h - 1, nmodes, |k, m| -sin[m * nphi + k + 1]);
+        let inv_cos = Mat::<f64>::from_fn(nmodes, h + 1, |m, k| weight(m) * cos[m * nphi + k] / nphi as f64);
+        let inv_sin = Mat::<f64>::from_fn(nmodes, h - 1, |m, k| -weight(m) * sin[m * nphi + k + 1] / nphi as f64);
+        // each row's span of the entries that reach the threshold (the diagonal always kept)
+        let threshold = drop_below * biggest;
+        let (mut diag_re, mut span_at, mut span_lo) = (vec![0.0; nmodes * cc], vec![0u32], vec![0u32; nmodes * cc]);
+        let (mut kept_re, mut kept_im) = (Vec::new(), Vec::new());
+        let mut dropped_max = 0.0f64;
+        for m in 0..nmodes {
+            for i in 0..cc {
+                let row = m * packed + i * cc - i * i.saturating_sub(1) / 2;
+                diag_re[m * cc + i] = re[row];
+                let big = |k: usize| re[row + k - i].abs().max(im[row + k - i].abs());
+                let lo = (i + 1..cc).find(|&k| big(k) >= threshold).unwrap_or(cc);
+                let hi = (lo..cc).rev().find(|&k| big(k) >= threshold).map_or(lo, |k| k + 1);
+                for k in (i + 1..lo).chain(hi..cc) {
+                    dropped_max = dropped_max.max(big(k));
+                }
+                kept_re.extend_from_slice(&re[row + lo - i..row + hi - i]);
+                kept_im.extend_from_slice(&im[row + lo - i..row + hi - i]);
+                span_lo[m * cc + i] = lo as u32;
+                span_at.push(kept_re.len() as u32);
             }
-        });
-        let inverse = Mat::<f64>::from_fn(2 * nmodes, nphi, |j, k| {
-            if j < nmodes {
-                weight(j) * cos[j * nphi + k] / nphi as f64
-            } else {
-                -weight(j - nmodes) * sin[(j - nmodes) * nphi + k] / nphi as f64
-            }
-        });
+        }
+        let off_diagonal = nmodes * (packed - cc);
         let mut out = Circulant {
             n_meridians: nphi,
             n_classes: cc,
             member,
             member_area: area.to_vec(),
             total_area: area.iter().sum(),
-            cos,
-            sin,
-            forward,
-            inverse,
-            re,
-            im,
+            fwd_cos,
+            fwd_sin,
+            inv_cos,
+            inv_sin,
+            diag_re,
+            span_at,
+            span_lo,
+            kept_fraction: if off_diagonal > 0 { kept_re.len() as f64 / off_diagonal as f64 } else { 1.0 },
+            dropped_max: dropped_max / biggest.max(1e-300),
+            re: kept_re,
+            im: kept_im,
             mode0_full,
             hermitian_defect: defect / biggest.max(1e-300),
             diag: vec![0.0; n],
@@ -242,14 +296,15 @@ impl Circulant {
 
     /// Bytes held by the operator.
     pub fn bytes(&self) -> usize {
+        let mats = [&self.fwd_cos, &self.fwd_sin, &self.inv_cos, &self.inv_sin];
         8 * (self.re.len()
             + self.im.len()
+            + self.diag_re.len()
             + self.mode0_full.len()
-            + self.cos.len()
-            + self.sin.len()
             + self.diag.len()
             + self.member_area.len()
-            + 2 * self.forward.nrows() * self.forward.ncols())
+            + mats.iter().map(|m| m.nrows() * m.ncols()).sum::<usize>())
+            + 4 * (self.span_at.len() + self.span_lo.len())
             + std::mem::size_of::<usize>() * self.member.len()
     }
 
@@ -257,31 +312,92 @@ impl Circulant {
     /// The global imbalance Σ Q (rounding of the transforms, ~1e-13 of the exchanged power) is
     /// taken out in proportion to the areas, so the operator conserves energy to rounding.
     pub fn apply(&self, e: &[f64], q: &mut [f64]) {
-        let (nphi, cc, nmodes) = (self.n_meridians, self.n_classes, self.modes());
-        if cc == 0 {
+        if self.n_classes == 0 {
             return;
         }
-        // the transforms as matrix products (faer): ê = E F (C × 2M), Q = Q̂ F⁻¹ (C × N)
-        let gathered = Mat::<f64>::from_fn(cc, nphi, |c, k| e[self.member[c * nphi + k]]);
-        let spectrum = &gathered * &self.forward;
-        let mut qhat = Mat::<f64>::zeros(cc, 2 * nmodes);
-        pulp::Arch::new().dispatch(ModeBlocks {
-            cc,
-            nmodes,
-            re: &self.re,
-            im: &self.im,
-            spectrum: &spectrum,
-            qhat: &mut qhat,
-        });
-        let back = &qhat * &self.inverse;
-        let mut total = 0.0;
-        for c in 0..cc {
-            for k in 0..nphi {
-                let v = back[(c, k)];
-                q[self.member[c * nphi + k]] += v;
-                total += v;
+        let total = self.apply_raw(e, q);
+        self.conserve(total, q);
+    }
+
+    /// Adds the transformed product to `q`; returns its sum over the members.
+    fn apply_raw(&self, e: &[f64], q: &mut [f64]) -> f64 {
+        let (nphi, cc, nmodes) = (self.n_meridians, self.n_classes, self.modes());
+        let h = nphi / 2;
+        SCRATCH.with_borrow_mut(|buf| {
+            // E folded over the meridians k and N − k (row-major: C × (H + 1) sums, C × (H − 1)
+            // differences; then the inverse's two parts), spectrum and Q̂ (column-major C × 2M)
+            buf.resize(cc * (nphi + 4 * nmodes), 0.0);
+            let (fold, rest) = buf.split_at_mut(cc * nphi);
+            let (spectrum, qhat) = rest.split_at_mut(2 * cc * nmodes);
+            let (sums, diffs) = fold.split_at_mut(cc * (h + 1));
+            for c in 0..cc {
+                let at = &self.member[c * nphi..(c + 1) * nphi];
+                let (sr, dr) = (&mut sums[c * (h + 1)..(c + 1) * (h + 1)], &mut diffs[c * (h - 1)..(c + 1) * (h - 1)]);
+                sr[0] = e[at[0]];
+                sr[h] = e[at[h]];
+                for k in 1..h {
+                    let (a, b) = (e[at[k]], e[at[nphi - k]]);
+                    sr[k] = a + b;
+                    dr[k - 1] = a - b;
+                }
             }
-        }
+            let (spec_re, spec_im) = spectrum.split_at_mut(cc * nmodes);
+            matmul(
+                MatMut::from_column_major_slice_mut(spec_re, cc, nmodes),
+                Accum::Replace,
+                MatRef::from_row_major_slice(&*sums, cc, h + 1),
+                &self.fwd_cos,
+                1.0,
+                Par::Seq,
+            );
+            matmul(
+                MatMut::from_column_major_slice_mut(spec_im, cc, nmodes),
+                Accum::Replace,
+                MatRef::from_row_major_slice(&*diffs, cc, h - 1),
+                &self.fwd_sin,
+                1.0,
+                Par::Seq,
+            );
+            pulp::Arch::new().dispatch(ModeBlocks { cc, nmodes, op: self, spectrum, qhat });
+            let (q_re, q_im) = qhat.split_at(cc * nmodes);
+            let (s_cos, t_sin) = fold.split_at_mut(cc * (h + 1));
+            matmul(
+                MatMut::from_row_major_slice_mut(s_cos, cc, h + 1),
+                Accum::Replace,
+                MatRef::from_column_major_slice(q_re, cc, nmodes),
+                &self.inv_cos,
+                1.0,
+                Par::Seq,
+            );
+            matmul(
+                MatMut::from_row_major_slice_mut(t_sin, cc, h - 1),
+                Accum::Replace,
+                MatRef::from_column_major_slice(q_im, cc, nmodes),
+                &self.inv_sin,
+                1.0,
+                Par::Seq,
+            );
+            let mut total = 0.0;
+            for c in 0..cc {
+                let at = &self.member[c * nphi..(c + 1) * nphi];
+                let (sr, tr) = (&s_cos[c * (h + 1)..(c + 1) * (h + 1)], &t_sin[c * (h - 1)..(c + 1) * (h - 1)]);
+                let (s0, sh) = (sr[0], sr[h]);
+                q[at[0]] += s0;
+                q[at[h]] += sh;
+                total += s0 + sh;
+                for k in 1..h {
+                    let (s, t) = (sr[k], tr[k - 1]);
+                    q[at[k]] += s + t;
+                    q[at[nphi - k]] += s - t;
+                    total += s + s;
+                }
+            }
+            total
+        })
+    }
+
+    /// Takes the global imbalance `total` (W) out of `q` in proportion to the areas.
+    fn conserve(&self, total: f64, q: &mut [f64]) {
         let s = total / self.total_area;
         for (qa, a) in q.iter_mut().zip(&self.member_area) {
             *qa -= s * a;
@@ -316,34 +432,35 @@ impl Circulant {
 struct ModeBlocks<'a> {
     cc: usize,
     nmodes: usize,
-    re: &'a [f64],
-    im: &'a [f64],
-    spectrum: &'a Mat<f64>,
-    qhat: &'a mut Mat<f64>,
+    op: &'a Circulant,
+    /// Ê and Q̂, column-major C × 2M (real parts of the modes, then imaginary parts).
+    spectrum: &'a [f64],
+    qhat: &'a mut [f64],
 }
 
 impl pulp::WithSimd for ModeBlocks<'_> {
     type Output = ();
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _: S) {
-        let ModeBlocks { cc, nmodes, re, im, spectrum, qhat } = self;
+        let ModeBlocks { cc, nmodes, op, spectrum, qhat } = self;
+        let (re, im) = (&op.re[..], &op.im[..]);
         #[cfg(target_arch = "x86_64")]
         let v3 = pulp::x86::V3::try_new();
-        let packed = cc * (cc + 1) / 2;
-        let (mut qr, mut qi) = (vec![0.0; cc], vec![0.0; cc]);
+        let (q_re, q_im) = qhat.split_at_mut(cc * nmodes);
         for m in 0..nmodes {
-            let (u, v) =
-                (spectrum.col(m).try_as_col_major().unwrap(), spectrum.col(nmodes + m).try_as_col_major().unwrap());
-            let (u, v) = (u.as_slice(), v.as_slice());
+            let (u, v) = (&spectrum[m * cc..(m + 1) * cc], &spectrum[(nmodes + m) * cc..(nmodes + m + 1) * cc]);
+            let qr = &mut q_re[m * cc..(m + 1) * cc];
+            let qi = &mut q_im[m * cc..(m + 1) * cc];
             qr.fill(0.0);
             qi.fill(0.0);
             for c in 0..cc {
-                let row = m * packed + c * cc - c * c.saturating_sub(1) / 2;
-                let len = cc - c;
-                let (a, b) = (&re[row + 1..row + len], &im[row + 1..row + len]);
-                let (a0, uc, vc) = (re[row], u[c], v[c]);
-                let (ur, vr) = (&u[c + 1..], &v[c + 1..]);
-                let (qrr, qir) = (&mut qr[c + 1..], &mut qi[c + 1..]);
+                let r = m * cc + c;
+                let (at, end, lo) = (op.span_at[r] as usize, op.span_at[r + 1] as usize, op.span_lo[r] as usize);
+                let hi = lo + (end - at);
+                let (a, b) = (&re[at..end], &im[at..end]);
+                let (a0, uc, vc) = (op.diag_re[r], u[c], v[c]);
+                let (ur, vr) = (&u[lo..hi], &v[lo..hi]);
+                let (qrr, qir) = (&mut qr[lo..hi], &mut qi[lo..hi]);
                 #[cfg(target_arch = "x86_64")]
                 let [au, bv, av, bu] = match v3 {
                     Some(simd) => hermitian_row_v3(simd, a, b, ur, vr, uc, vc, qrr, qir),
@@ -353,10 +470,6 @@ impl pulp::WithSimd for ModeBlocks<'_> {
                 let [au, bv, av, bu] = hermitian_row(a, b, ur, vr, uc, vc, qrr, qir);
                 qr[c] += a0 * uc + (au - bv);
                 qi[c] += a0 * vc + (av + bu);
-            }
-            for c in 0..cc {
-                qhat[(c, m)] = qr[c];
-                qhat[(c, nmodes + m)] = qi[c];
             }
         }
     }

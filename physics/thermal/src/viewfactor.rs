@@ -359,6 +359,12 @@ impl Enclosure {
         if how == Radiosity::Dense {
             return Self::build(g, upper, eps_env, eps_mem);
         }
+        Self::build_structured(g, upper, eps_env, eps_mem, crate::circulant::DROP_BELOW)
+    }
+
+    /// The structured build of [`Enclosure::build_as`] with the mode blocks' entries outside each
+    /// row's span reaching `drop_below` of the largest entry dropped (0: all kept).
+    pub fn build_structured(g: &Geometry, upper: bool, eps_env: f64, eps_mem: f64, drop_below: f64) -> Enclosure {
         let ne = g.envelope.len();
         let env: Vec<usize> = (0..ne).filter(|&i| g.envelope[i].above == upper).collect();
         let mem: Vec<usize> = if env.is_empty() { vec![] } else { (0..g.membrane.len()).collect() };
@@ -395,7 +401,17 @@ impl Enclosure {
         }
         let mut classes = es.of.clone();
         classes.extend(ms.of.iter().map(|&(c, k)| (es.n_classes + c, k)));
-        let circ = Circulant::build(g, &area, &eps, n_e, &classes, es.n_classes, es.n_classes + ms.n_classes, &rows);
+        let circ = Circulant::build(
+            g,
+            &area,
+            &eps,
+            n_e,
+            &classes,
+            es.n_classes,
+            es.n_classes + ms.n_classes,
+            &rows,
+            drop_below,
+        );
         let Some(circ) = circ else {
             return Self::build(g, upper, eps_env, eps_mem);
         };
