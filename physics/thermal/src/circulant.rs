@@ -37,6 +37,79 @@ thread_local! {
     static SCRATCH: RefCell<Vec<f64>> = const { RefCell::new(Vec::new()) };
 }
 
+/// The real discrete Fourier transform over N meridians (N even, H = N/2, modes m = 0 … H) and
+/// its inverse, folded twice: x_k and x_(N−k) give the sums a_k (cosine part; a_0 = x_0,
+/// a_H = x_H) and differences b_k (sine part, k = 1 … H − 1), and since cos(2π(H − m)k/N) =
+/// (−1)^k cos(2π m k/N) (sin: −(−1)^k sin), the even and odd k give the modes m and H − m at
+/// once: Re X_m = E + O, Re X_(H−m) = E − O (E, O the sums over even and odd k of a_k cos), and
+/// Im X_m = E' + O', Im X_(H−m) = O' − E' (of −b_k sin). A quarter of the dense transform's
+/// multiply–adds. Matrices over the half modes m = 0 … L − 1, L = ⌊H/2⌋ + 1.
+#[derive(Clone, Debug)]
+struct Transforms {
+    /// Forward, (k's) × L: cos(2π m k/N) for even / odd k ≤ H, −sin(2π m k/N) for even / odd
+    /// k in 1 … H − 1.
+    fwd_cos_even: Mat<f64>,
+    fwd_cos_odd: Mat<f64>,
+    fwd_sin_even: Mat<f64>,
+    fwd_sin_odd: Mat<f64>,
+    /// Inverse, L × (k's): w_m cos(2π m k/N)/N, −w_m sin(2π m k/N)/N (w_m = 1 for m = 0 and H,
+    /// else 2), against the pair sums and differences of the modes m and H − m.
+    inv_cos_even: Mat<f64>,
+    inv_cos_odd: Mat<f64>,
+    inv_sin_even: Mat<f64>,
+    inv_sin_odd: Mat<f64>,
+}
+
+impl Transforms {
+    fn new(nphi: usize) -> Transforms {
+        use std::f64::consts::PI;
+        let h = nphi / 2;
+        let l = h / 2 + 1;
+        // exact arguments in [0, 2π): m k reduced mod N first
+        let ang = |m: usize, k: usize| 2.0 * PI * ((m * k) % nphi) as f64 / nphi as f64;
+        let w = |m: usize| if m == 0 || m == h { 1.0 } else { 2.0 } / nphi as f64;
+        let even: Vec<usize> = (0..=h).step_by(2).collect();
+        let odd: Vec<usize> = (1..=h).step_by(2).collect();
+        let even_in: Vec<usize> = (2..h).step_by(2).collect();
+        let odd_in: Vec<usize> = (1..h).step_by(2).collect();
+        let fc = |ks: &[usize]| Mat::<f64>::from_fn(ks.len(), l, |j, m| ang(m, ks[j]).cos());
+        let fs = |ks: &[usize]| Mat::<f64>::from_fn(ks.len(), l, |j, m| -ang(m, ks[j]).sin());
+        let ic = |ks: &[usize]| Mat::<f64>::from_fn(l, ks.len(), |m, j| w(m) * ang(m, ks[j]).cos());
+        let is = |ks: &[usize]| Mat::<f64>::from_fn(l, ks.len(), |m, j| -w(m) * ang(m, ks[j]).sin());
+        Transforms {
+            fwd_cos_even: fc(&even),
+            fwd_cos_odd: fc(&odd),
+            fwd_sin_even: fs(&even_in),
+            fwd_sin_odd: fs(&odd_in),
+            inv_cos_even: ic(&even),
+            inv_cos_odd: ic(&odd),
+            inv_sin_even: is(&even_in),
+            inv_sin_odd: is(&odd_in),
+        }
+    }
+
+    fn values(&self) -> usize {
+        [
+            &self.fwd_cos_even,
+            &self.fwd_cos_odd,
+            &self.fwd_sin_even,
+            &self.fwd_sin_odd,
+            &self.inv_cos_even,
+            &self.inv_cos_odd,
+            &self.inv_sin_even,
+            &self.inv_sin_odd,
+        ]
+        .iter()
+        .map(|m| m.nrows() * m.ncols())
+        .sum()
+    }
+}
+
+/// dst = lhs · rhs (sequential).
+fn product(dst: MatMut<'_, f64>, lhs: MatRef<'_, f64>, rhs: &Mat<f64>) {
+    matmul(dst, Accum::Replace, lhs, rhs, 1.0, Par::Seq);
+}
+
 /// Block-circulant form of one enclosure's radiosity operator.
 #[derive(Clone, Debug)]
 pub struct Circulant {
@@ -48,15 +121,8 @@ pub struct Circulant {
     /// Area of each enclosure member, m² (for the energy-conserving correction).
     member_area: Vec<f64>,
     total_area: f64,
-    /// The real forward transform folded (N even, H = N/2, M = H + 1 modes): the cosine part,
-    /// (H + 1) × M, cos(2π m k/N) against x_k + x_(N−k) (k = 1 … H − 1; x_0 and x_H alone), and
-    /// the sine part, (H − 1) × M, −sin(2π m k/N) against x_k − x_(N−k).
-    fwd_cos: Mat<f64>,
-    fwd_sin: Mat<f64>,
-    /// The inverse folded: M × (H + 1) rows w_m cos(2π m k/N)/N and M × (H − 1) rows
-    /// −w_m sin(2π m k/N)/N (w_m = 1 for m = 0, H, else 2): x_k = s_k + t_k, x_(N−k) = s_k − t_k.
-    inv_cos: Mat<f64>,
-    inv_sin: Mat<f64>,
+    /// The real transforms over the meridians, folded twice (see [`Transforms`]).
+    transforms: Transforms,
     /// The blocks R̃(m), m = 0 ..= N/2, Hermitian (R is symmetric: reciprocity): the real
     /// diagonal `diag_re[m * C + c]`, and of each row c the kept span of its upper triangle
     /// right of the diagonal, columns `span_lo[m C + c]` …, entries `span_at[m C + c]` ..
@@ -92,7 +158,7 @@ impl Circulant {
     /// class's meridian-0 element (`rows[c][jm]`, jm the membrane member). `classes` gives the
     /// (class, meridian) of every member, envelope classes first. Block entries outside each
     /// row's span reaching `drop_below` of the largest entry are dropped. None if a class misses
-    /// a meridian or the meridians are odd or fewer than 4.
+    /// a meridian or the meridians are odd or fewer than 6.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn build(
         g: &Geometry,
@@ -107,7 +173,7 @@ impl Circulant {
     ) -> Option<Circulant> {
         use std::f64::consts::PI;
         let nphi = g.n_meridians;
-        if nphi % 2 != 0 || nphi < 4 {
+        if nphi % 2 != 0 || nphi < 6 {
             return None;
         }
         let n = area.len();
@@ -218,12 +284,6 @@ impl Circulant {
                 }
             }
         }
-        let weight = |m: usize| if m == 0 || 2 * m == nphi { 1.0 } else { 2.0 };
-        let h = nphi / 2;
-        let fwd_cos = Mat::<f64>::from_fn(h + 1, nmodes, |k, m| cos[m * nphi + k]);
-        let fwd_sin = Mat::<f64>::from_fn(h - 1, nmodes, |k, m| -sin[m * nphi + k + 1]);
-        let inv_cos = Mat::<f64>::from_fn(nmodes, h + 1, |m, k| weight(m) * cos[m * nphi + k] / nphi as f64);
-        let inv_sin = Mat::<f64>::from_fn(nmodes, h - 1, |m, k| -weight(m) * sin[m * nphi + k + 1] / nphi as f64);
         // each row's span of the entries that reach the threshold (the diagonal always kept)
         let threshold = drop_below * biggest;
         let (mut diag_re, mut span_at, mut span_lo) = (vec![0.0; nmodes * cc], vec![0u32], vec![0u32; nmodes * cc]);
@@ -252,10 +312,7 @@ impl Circulant {
             member,
             member_area: area.to_vec(),
             total_area: area.iter().sum(),
-            fwd_cos,
-            fwd_sin,
-            inv_cos,
-            inv_sin,
+            transforms: Transforms::new(nphi),
             diag_re,
             span_at,
             span_lo,
@@ -296,14 +353,13 @@ impl Circulant {
 
     /// Bytes held by the operator.
     pub fn bytes(&self) -> usize {
-        let mats = [&self.fwd_cos, &self.fwd_sin, &self.inv_cos, &self.inv_sin];
         8 * (self.re.len()
             + self.im.len()
             + self.diag_re.len()
             + self.mode0_full.len()
             + self.diag.len()
             + self.member_area.len()
-            + mats.iter().map(|m| m.nrows() * m.ncols()).sum::<usize>())
+            + self.transforms.values())
             + 4 * (self.span_at.len() + self.span_lo.len())
             + std::mem::size_of::<usize>() * self.member.len()
     }
@@ -322,71 +378,112 @@ impl Circulant {
     /// Adds the transformed product to `q`; returns its sum over the members.
     fn apply_raw(&self, e: &[f64], q: &mut [f64]) -> f64 {
         let (nphi, cc, nmodes) = (self.n_meridians, self.n_classes, self.modes());
-        let h = nphi / 2;
+        let (h, t) = (nphi / 2, &self.transforms);
+        let l = h / 2 + 1;
+        // columns of the folded rows: even k, then odd k (sums: k = 0 … H; differences: 1 … H − 1)
+        let (n_even, n_even_in) = (h / 2 + 1, (h - 1) / 2);
         SCRATCH.with_borrow_mut(|buf| {
-            // E folded over the meridians k and N − k (row-major: C × (H + 1) sums, C × (H − 1)
-            // differences; then the inverse's two parts), spectrum and Q̂ (column-major C × 2M)
-            buf.resize(cc * (nphi + 4 * nmodes), 0.0);
+            // row-major C × (H + 1) sums and C × (H − 1) differences (reused for the inverse's
+            // two parts), column-major C × 2L half modes (E | O, then the pair sums | differences),
+            // spectrum and Q̂ (column-major C × 2M: real parts, then imaginary parts)
+            buf.resize(cc * (nphi + 4 * l + 4 * nmodes), 0.0);
             let (fold, rest) = buf.split_at_mut(cc * nphi);
+            let (halves, rest) = rest.split_at_mut(4 * cc * l);
             let (spectrum, qhat) = rest.split_at_mut(2 * cc * nmodes);
             let (sums, diffs) = fold.split_at_mut(cc * (h + 1));
             for c in 0..cc {
                 let at = &self.member[c * nphi..(c + 1) * nphi];
                 let (sr, dr) = (&mut sums[c * (h + 1)..(c + 1) * (h + 1)], &mut diffs[c * (h - 1)..(c + 1) * (h - 1)]);
-                sr[0] = e[at[0]];
-                sr[h] = e[at[h]];
-                for k in 1..h {
+                let (se, so) = sr.split_at_mut(n_even);
+                let (de, d_o) = dr.split_at_mut(n_even_in);
+                se[0] = e[at[0]];
+                for k in (2..h).step_by(2) {
                     let (a, b) = (e[at[k]], e[at[nphi - k]]);
-                    sr[k] = a + b;
-                    dr[k - 1] = a - b;
+                    se[k / 2] = a + b;
+                    de[k / 2 - 1] = a - b;
+                }
+                for k in (1..h).step_by(2) {
+                    let (a, b) = (e[at[k]], e[at[nphi - k]]);
+                    so[k / 2] = a + b;
+                    d_o[k / 2] = a - b;
+                }
+                if h % 2 == 0 {
+                    se[h / 2] = e[at[h]];
+                } else {
+                    so[h / 2] = e[at[h]];
                 }
             }
+            let (hc, hs) = halves.split_at_mut(2 * cc * l);
+            {
+                let sums = MatRef::from_row_major_slice(&*sums, cc, h + 1);
+                let diffs = MatRef::from_row_major_slice(&*diffs, cc, h - 1);
+                let (ce, co) = hc.split_at_mut(cc * l);
+                let (se, so) = hs.split_at_mut(cc * l);
+                let col = MatMut::from_column_major_slice_mut;
+                product(col(ce, cc, l), sums.subcols(0, n_even), &t.fwd_cos_even);
+                product(col(co, cc, l), sums.subcols(n_even, h + 1 - n_even), &t.fwd_cos_odd);
+                product(col(se, cc, l), diffs.subcols(0, n_even_in), &t.fwd_sin_even);
+                product(col(so, cc, l), diffs.subcols(n_even_in, h - 1 - n_even_in), &t.fwd_sin_odd);
+            }
             let (spec_re, spec_im) = spectrum.split_at_mut(cc * nmodes);
-            matmul(
-                MatMut::from_column_major_slice_mut(spec_re, cc, nmodes),
-                Accum::Replace,
-                MatRef::from_row_major_slice(&*sums, cc, h + 1),
-                &self.fwd_cos,
-                1.0,
-                Par::Seq,
-            );
-            matmul(
-                MatMut::from_column_major_slice_mut(spec_im, cc, nmodes),
-                Accum::Replace,
-                MatRef::from_row_major_slice(&*diffs, cc, h - 1),
-                &self.fwd_sin,
-                1.0,
-                Par::Seq,
-            );
+            for m in 0..l {
+                let (e_, o_) = (&hc[m * cc..(m + 1) * cc], &hc[(l + m) * cc..(l + m + 1) * cc]);
+                let (es, os) = (&hs[m * cc..(m + 1) * cc], &hs[(l + m) * cc..(l + m + 1) * cc]);
+                for c in 0..cc {
+                    spec_re[m * cc + c] = e_[c] + o_[c];
+                    spec_im[m * cc + c] = es[c] + os[c];
+                }
+                if h - m != m {
+                    let p = h - m;
+                    for c in 0..cc {
+                        spec_re[p * cc + c] = e_[c] - o_[c];
+                        spec_im[p * cc + c] = os[c] - es[c];
+                    }
+                }
+            }
             pulp::Arch::new().dispatch(ModeBlocks { cc, nmodes, op: self, spectrum, qhat });
+            // the pair sums and differences of Q̂ over the modes m and H − m
             let (q_re, q_im) = qhat.split_at(cc * nmodes);
+            for m in 0..l {
+                let p = h - m;
+                for c in 0..cc {
+                    let (a, b) = (q_re[m * cc + c], q_im[m * cc + c]);
+                    let (ap, bp) = if p != m { (q_re[p * cc + c], q_im[p * cc + c]) } else { (0.0, 0.0) };
+                    // (the self-paired mode appears once: both parities take it alone)
+                    let (sum_re, dif_re, dif_im, sum_im) =
+                        if p != m { (a + ap, a - ap, b - bp, b + bp) } else { (a, a, b, b) };
+                    hc[m * cc + c] = sum_re;
+                    hc[(l + m) * cc + c] = dif_re;
+                    hs[m * cc + c] = dif_im;
+                    hs[(l + m) * cc + c] = sum_im;
+                }
+            }
             let (s_cos, t_sin) = fold.split_at_mut(cc * (h + 1));
-            matmul(
-                MatMut::from_row_major_slice_mut(s_cos, cc, h + 1),
-                Accum::Replace,
-                MatRef::from_column_major_slice(q_re, cc, nmodes),
-                &self.inv_cos,
-                1.0,
-                Par::Seq,
-            );
-            matmul(
-                MatMut::from_row_major_slice_mut(t_sin, cc, h - 1),
-                Accum::Replace,
-                MatRef::from_column_major_slice(q_im, cc, nmodes),
-                &self.inv_sin,
-                1.0,
-                Par::Seq,
-            );
+            {
+                let col = |x| MatRef::from_column_major_slice(x, cc, l);
+                let (ce, co) = hc.split_at(cc * l);
+                let (se, so) = hs.split_at(cc * l);
+                let s_m = MatMut::from_row_major_slice_mut(s_cos, cc, h + 1);
+                let (s_e, s_o) = s_m.split_at_col_mut(n_even);
+                product(s_e, col(ce), &t.inv_cos_even);
+                product(s_o, col(co), &t.inv_cos_odd);
+                let t_m = MatMut::from_row_major_slice_mut(t_sin, cc, h - 1);
+                let (t_e, t_o) = t_m.split_at_col_mut(n_even_in);
+                product(t_e, col(se), &t.inv_sin_even);
+                product(t_o, col(so), &t.inv_sin_odd);
+            }
             let mut total = 0.0;
             for c in 0..cc {
                 let at = &self.member[c * nphi..(c + 1) * nphi];
                 let (sr, tr) = (&s_cos[c * (h + 1)..(c + 1) * (h + 1)], &t_sin[c * (h - 1)..(c + 1) * (h - 1)]);
-                let (s0, sh) = (sr[0], sr[h]);
+                let s_at = |k: usize| if k % 2 == 0 { sr[k / 2] } else { sr[n_even + k / 2] };
+                let t_at = |k: usize| if k % 2 == 0 { tr[k / 2 - 1] } else { tr[n_even_in + k / 2] };
+                let (s0, sh) = (s_at(0), s_at(h));
                 q[at[0]] += s0;
                 q[at[h]] += sh;
                 total += s0 + sh;
                 for k in 1..h {
-                    let (s, t) = (sr[k], tr[k - 1]);
+                    let (s, t) = (s_at(k), t_at(k));
                     q[at[k]] += s + t;
                     q[at[nphi - k]] += s - t;
                     total += s + s;

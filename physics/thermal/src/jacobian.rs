@@ -433,25 +433,30 @@ impl Model {
         if nct == 0 {
             return;
         }
-        let mut s = vec![0.0; nct];
-        for (i, cls) in k.class_of_row.iter().enumerate() {
-            for &cl in cls {
-                if cl != usize::MAX {
-                    s[cl] += k.c[i] * z[i];
+        crate::scratch::with_zeroed(3 * nct, |buf| {
+            let (s, rest) = buf.split_at_mut(nct);
+            let (t, w) = rest.split_at_mut(nct);
+            for (i, cls) in k.class_of_row.iter().enumerate() {
+                for &cl in cls {
+                    if cl != usize::MAX {
+                        s[cl] += k.c[i] * z[i];
+                    }
                 }
             }
-        }
-        let t: Vec<f64> =
-            (0..nct).map(|p| k.kinv[p * nct..(p + 1) * nct].iter().zip(&s).map(|(a, b)| a * b).sum()).collect();
-        let w: Vec<f64> =
-            (0..nct).map(|p| k.m0[p * nct..(p + 1) * nct].iter().zip(&t).map(|(a, b)| a * b).sum()).collect();
-        for (i, cls) in k.class_of_row.iter().enumerate() {
-            for &cl in cls {
-                if cl != usize::MAX {
-                    z[i] += w[cl] * k.d_axi_inv[i];
+            for (p, t) in t.iter_mut().enumerate() {
+                *t = k.kinv[p * nct..(p + 1) * nct].iter().zip(&*s).map(|(a, b)| a * b).sum();
+            }
+            for (p, w) in w.iter_mut().enumerate() {
+                *w = k.m0[p * nct..(p + 1) * nct].iter().zip(&*t).map(|(a, b)| a * b).sum();
+            }
+            for (i, cls) in k.class_of_row.iter().enumerate() {
+                for &cl in cls {
+                    if cl != usize::MAX {
+                        z[i] += w[cl] * k.d_axi_inv[i];
+                    }
                 }
             }
-        }
+        })
     }
 
     /// z = P⁻¹ r, the bordered preconditioner (exact: P_EE⁻¹, then the 3×3 Schur complement).
@@ -589,11 +594,19 @@ impl Model {
     pub(crate) fn newton_update(&self, jac: &Jac, f: &[f64], dx: &mut [f64]) -> usize {
         let (na, l) = (self.na, self.layout);
         let ny = l.coupled();
-        let mut rhs = vec![0.0; ny];
+        crate::scratch::with_zeroed(ny + 3 * na, |buf| self.newton_update_in(jac, f, dx, buf))
+    }
+
+    /// [`Model::newton_update`] with `buf` (ny + 3 na values) as the right-hand side and the
+    /// chains' local solutions.
+    fn newton_update_in(&self, jac: &Jac, f: &[f64], dx: &mut [f64], buf: &mut [f64]) -> usize {
+        let (na, l) = (self.na, self.layout);
+        let ny = l.coupled();
+        let (rhs, w) = buf.split_at_mut(ny);
+        let (w, _) = pulp::as_arrays_mut::<3, f64>(w);
         for i in 0..ny {
             rhs[i] = -f[i];
         }
-        let mut w = vec![[0.0; 3]; na];
         for a in 0..na {
             let [gl, pv, su] = l.array_chain(a);
             let fz = [f[gl], f[pv], f[su]];
@@ -605,9 +618,9 @@ impl Model {
         }
         debug_assert_eq!(jac.ny, ny);
         let its = match &jac.krylov {
-            Some(k) => self.krylov_solve(k, &rhs, &mut dx[..ny]),
+            Some(k) => self.krylov_solve(k, rhs, &mut dx[..ny]),
             None => {
-                lu_solve(jac, &rhs, &mut dx[..ny]);
+                lu_solve(jac, rhs, &mut dx[..ny]);
                 0
             }
         };

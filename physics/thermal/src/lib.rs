@@ -21,6 +21,7 @@ pub mod mesh;
 pub mod network;
 pub mod newton;
 pub mod props;
+mod scratch;
 pub mod state;
 pub mod stepping;
 pub mod viewfactor;

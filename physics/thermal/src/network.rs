@@ -263,6 +263,24 @@ impl Model {
         f: &mut [f64],
         rates: Option<&mut [f64; 5]>,
     ) {
+        crate::scratch::with_zeroed(self.ne + 2 * self.nm, |conv| {
+            self.local_residual_in(conv, ld, x, s0, dt, empty, f, rates)
+        })
+    }
+
+    /// [`Model::local_residual`] with `conv` (ne + 2 nm values) as the free-convection scratch.
+    #[allow(clippy::too_many_arguments)]
+    fn local_residual_in(
+        &self,
+        conv: &mut [f64],
+        ld: &Loads,
+        x: &[f64],
+        s0: &State,
+        dt: f64,
+        empty: bool,
+        f: &mut [f64],
+        rates: Option<&mut [f64; 5]>,
+    ) {
         let m = &self.cfg.materials;
         let (ne, nm, na, l) = (self.ne, self.nm, self.na, self.layout);
         let (ig, ib, im) = (l.t_gas(), l.t_ballonet(), l.m_ballonet());
@@ -275,7 +293,6 @@ impl Model {
         // (a product per row: a division per element was a tenth of this function's time)
         let inv_dt = 1.0 / dt;
         // the free-convection laws first, in one vectorised pass: conv[e] = f(T_e − T_gas on its side)
-        let mut conv = vec![0.0; ne + 2 * nm];
         for e in 0..ne {
             let ti = if self.env_above[e] { tg } else { tb };
             conv[e] = x[l.envelope(e)] - ti;
@@ -369,12 +386,17 @@ impl Model {
     /// Subtracts the net absorbed internal radiation Q_INT = R σT⁴ of both enclosures (eq 5.35).
     pub(crate) fn radiation(&self, x: &[f64], f: &mut [f64]) {
         for e in &self.encl {
-            let ev: Vec<f64> = e.nodes.iter().map(|&k| SIGMA * x[k].powi(4)).collect();
-            let mut q = vec![0.0; e.n()];
-            e.absorbed(&ev, &mut q);
-            for (&k, q) in e.nodes.iter().zip(&q) {
-                f[k] -= q;
-            }
+            crate::scratch::with_zeroed(e.n(), |ev| {
+                for (v, &k) in ev.iter_mut().zip(&e.nodes) {
+                    *v = SIGMA * x[k].powi(4);
+                }
+                crate::scratch::with_zeroed(e.n(), |q| {
+                    e.absorbed(ev, q);
+                    for (&k, q) in e.nodes.iter().zip(q.iter()) {
+                        f[k] -= q;
+                    }
+                })
+            })
         }
     }
 
