@@ -23,6 +23,8 @@ pub struct Day {
     pub elements: usize,
     pub t_build: f64,
     pub t_run: f64,
+    /// The work model's estimate of the run (`Model::work_done`), CPU-s.
+    pub estimated_run: f64,
     pub ws: Workspace,
     pub residual: f64,
 }
@@ -122,6 +124,7 @@ pub fn run_valve(
     let mut t = 0.0;
     let mut out_rows = vec![];
     let t1 = thermal_physics::work::thread_cpu_seconds();
+    let w1 = m.work_done(&ws);
     loop {
         // inputs sampled at the start of the step (as a co-simulation master does)
         let inp = at(t);
@@ -156,6 +159,7 @@ pub fn run_valve(
         t += comm;
     }
     let t_run = thermal_physics::work::thread_cpu_seconds() - t1;
+    let estimated_run = m.work_done(&ws) - w1;
     let (tg, sp, cmax) =
         out_rows.iter().fold(((f64::MAX, f64::MIN), (f64::MAX, f64::MIN), f64::MIN), |(a, b, c), r| {
             (
@@ -183,7 +187,7 @@ pub fn run_valve(
             s.ledger.relative_residual()
         );
     }
-    Day { rows: out_rows, elements: m.ne, t_build, t_run, residual: s.ledger.relative_residual(), ws }
+    Day { rows: out_rows, elements: m.ne, t_build, t_run, estimated_run, residual: s.ledger.relative_residual(), ws }
 }
 
 #[allow(dead_code)]

@@ -334,6 +334,11 @@ impl Circulant {
         Some(out)
     }
 
+    /// Off-diagonal block entries kept (upper triangles, all modes).
+    pub fn kept_entries(&self) -> usize {
+        self.re.len()
+    }
+
     /// The class of every enclosure member.
     pub fn class_of(&self) -> Vec<usize> {
         let mut of = vec![0; self.member.len()];
