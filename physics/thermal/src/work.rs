@@ -50,11 +50,9 @@ impl Model {
         for e in &self.encl {
             if let Some(c) = &e.circ {
                 let (nphi, cc) = (c.n_meridians as f64, c.n_classes as f64);
-                let (modes, half_modes) = ((nphi / 2.0).floor() + 1.0, (nphi / 4.0).floor() + 1.0);
-                // the two folded transforms (N multiply–adds per class and half mode each), the
-                // blocks' kept entries (8 each: the entry and its conjugate) and diagonals
-                radiosity +=
-                    2.0 * cc * nphi * half_modes + 8.0 * c.kept_entries() as f64 + 2.0 * modes * cc;
+                let modes = (nphi / 2.0).floor() + 1.0;
+                // two transforms of 2·N multiply–adds per class and mode, 4·C² per mode
+                radiosity += 4.0 * cc * nphi * modes + 4.0 * modes * cc * cc;
             }
         }
         let n = self.n() as f64;

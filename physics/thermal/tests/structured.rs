@@ -99,6 +99,39 @@ fn circulant_operator_equals_the_dense_one() {
     }
 }
 
+/// The mode blocks' rows keep only the span of entries reaching `DROP_BELOW` (1e-14) of the
+/// largest: the product equals the one with every entry kept to 1e-13 of the exchanged power
+/// (the operator's own rounding against the dense build is ~1e-13 of its largest entry), the
+/// isothermal enclosure still exchanges nothing, and at a fine mesh most high-mode entries go.
+#[test]
+fn dropped_block_entries_leave_the_product_to_rounding() {
+    let n = if cfg!(debug_assertions) { 300 } else { 1200 };
+    let g = geometry(n, 0.3);
+    for upper in [true, false] {
+        let kept = Enclosure::build_structured(&g, upper, 0.9, 0.8, thermal_physics::circulant::DROP_BELOW);
+        let full = Enclosure::build_structured(&g, upper, 0.9, 0.8, 0.0);
+        let (ck, cf) = (kept.circ.as_ref().unwrap(), full.circ.as_ref().unwrap());
+        assert_eq!(cf.kept_fraction, 1.0);
+        assert!(ck.dropped_max < thermal_physics::circulant::DROP_BELOW, "{:e}", ck.dropped_max);
+        let m = kept.n();
+        let e: Vec<f64> = (0..m).map(|i| 5.67e-8 * (280.0 + 40.0 * (i as f64 * 0.37).sin()).powi(4)).collect();
+        let (mut qk, mut qf) = (vec![0.0; m], vec![0.0; m]);
+        kept.absorbed(&e, &mut qk);
+        full.absorbed(&e, &mut qf);
+        let gross: f64 = qf.iter().map(|x| x.abs()).sum();
+        let diff = qk.iter().zip(&qf).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        println!(
+            "n={n} upper={upper}: kept {:.3} of the entries, |ΔQ| {diff:.2e} of Σ|Q| {gross:.2e}",
+            ck.kept_fraction
+        );
+        assert!(diff < 1e-13 * gross, "upper={upper}: {diff:e} of {gross:e}");
+        assert!(qk.iter().sum::<f64>().abs() < 1e-13 * gross);
+        if !cfg!(debug_assertions) && upper {
+            assert!(ck.kept_fraction < 0.9, "{}", ck.kept_fraction);
+        }
+    }
+}
+
 fn noon() -> Inputs {
     Inputs { direct: 1000.0, diffuse: 60.0, reflected: 40.0, ..Inputs::default() }
 }
