@@ -173,7 +173,7 @@ impl Circulant {
     ) -> Option<Circulant> {
         use std::f64::consts::PI;
         let nphi = g.n_meridians;
-        if nphi % 2 != 0 || nphi < 6 {
+        if !nphi.is_multiple_of(2) || nphi < 6 {
             return None;
         }
         let n = area.len();
@@ -412,7 +412,7 @@ impl Circulant {
                     so[k / 2] = a + b;
                     d_o[k / 2] = a - b;
                 }
-                if h % 2 == 0 {
+                if h.is_multiple_of(2) {
                     se[h / 2] = e[at[h]];
                 } else {
                     so[h / 2] = e[at[h]];
@@ -481,8 +481,8 @@ impl Circulant {
             for c in 0..cc {
                 let at = &self.member[c * nphi..(c + 1) * nphi];
                 let (sr, tr) = (&s_cos[c * (h + 1)..(c + 1) * (h + 1)], &t_sin[c * (h - 1)..(c + 1) * (h - 1)]);
-                let s_at = |k: usize| if k % 2 == 0 { sr[k / 2] } else { sr[n_even + k / 2] };
-                let t_at = |k: usize| if k % 2 == 0 { tr[k / 2 - 1] } else { tr[n_even_in + k / 2] };
+                let s_at = |k: usize| if k.is_multiple_of(2) { sr[k / 2] } else { sr[n_even + k / 2] };
+                let t_at = |k: usize| if k.is_multiple_of(2) { tr[k / 2 - 1] } else { tr[n_even_in + k / 2] };
                 let (s0, sh) = (s_at(0), s_at(h));
                 q[at[0]] += s0;
                 q[at[h]] += sh;
