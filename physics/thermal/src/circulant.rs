@@ -10,16 +10,16 @@
 //! envelope A_k/(4πr²) (rank one: mode 0 only), envelope to membrane by quadrature, membrane to
 //! envelope by reciprocity, the row-sum defect on the diagonal — without ever forming the n×n
 //! matrices. Storage: at most (N/2 + 1)·C²/2 complex numbers (N meridians; the blocks are
-//! Hermitian) instead of n²; one product Q = R e costs the two transforms (n·(N/2 + 1)
-//! multiply–adds each: the real transform folds the meridians k and N − k) and the blocks
+//! Hermitian) instead of n²; one product Q = R e costs the two transforms (≈ n·N/4
+//! multiply–adds each: the real transform folded twice, see `Transforms`) and the blocks
 //! (≤ (N/2 + 1)·C² complex multiply–adds): O(n^1.5) at most instead of O(n²).
 //!
 //! The high modes are nearly diagonal: only the members close to the membrane's rim see one
 //! another through a view factor that changes quickly with the azimuth. Each block row keeps
 //! only the span of columns whose entries reach [`DROP_BELOW`] of the operator's largest entry
-//! (below the operator's own rounding against the dense build, ~1e-13): 84 / 59 / 39 % of the
-//! entries kept at 1200 / 4800 / 19 200 target elements, so the blocks' share grows more slowly
-//! than n^1.5.
+//! (below the operator's own rounding against the dense build, ~1e-13): of the gas / ballonet
+//! enclosure's entries 78 / 97 % are kept at 1200 target elements, 52 / 76 % at 4800, 32 / 53 %
+//! at 19 200, so the blocks' share grows more slowly than n^1.5.
 
 use crate::mesh::Geometry;
 use faer::linalg::matmul::matmul;
