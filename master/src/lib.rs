@@ -13,7 +13,7 @@
 //!
 //! Their modules are re-exported here under the paths the workspace has always used.
 
-pub use cosim_core::{algorithm, component, coupled, description, execution, observer, system};
+pub use cosim_core::{algorithm, component, coupled, description, execution, observer, scenario, system};
 pub use cosim_ssp::simulation;
 pub use cosim_study::embed;
 pub use fmi_import::{archive, cleanup, fmu};

@@ -87,6 +87,11 @@ enum Command {
         /// the SSD) or reverse (the graph order reversed: consumers before producers).
         #[arg(long, default_value = "graph")]
         init_order: InitOrder,
+        /// Scenario file (TOML, `[[event]]` tables; README "Scenarios"): inputs and tunable
+        /// parameters set or overridden at a time or when a condition holds. The events fired
+        /// are printed and written to OUTPUT with the extension `.events.csv`.
+        #[arg(long)]
+        scenario: Option<PathBuf>,
     },
     /// Plot columns of a CSV (e.g. a run's results) as a line chart, PNG or SVG.
     Plot {
@@ -246,6 +251,7 @@ fn real_main() -> Result<i32> {
             force,
             init,
             init_order,
+            scenario,
         } => {
             let component_steps = component_steps
                 .iter()
@@ -274,10 +280,41 @@ fn real_main() -> Result<i32> {
                 force,
                 init,
                 init_order,
+                events: match &scenario {
+                    Some(p) => cosim_study::scenario::load(p)?,
+                    None => Vec::new(),
+                },
                 ..Default::default()
             };
             let t0 = Instant::now();
             let (sim, stats) = run_with_summary(&system, &opts, Some(&output), true)?;
+            if scenario.is_some() {
+                let path = output.with_extension("events.csv");
+                let mut text = String::from("time,step,event,action,variable,value\n");
+                for f in sim.execution.fired_events() {
+                    let value = f.value.as_deref().unwrap_or("");
+                    eprintln!(
+                        "aerostat: event `{}` fired at t = {} s (before step {}): {} {} {value}",
+                        f.name,
+                        f.time,
+                        f.step,
+                        f.action.as_str(),
+                        f.variable
+                    );
+                    let quote = |s: &str| format!("\"{}\"", s.replace('"', "\"\""));
+                    text.push_str(&format!(
+                        "{:?},{},{},{},{},{}\n",
+                        f.time,
+                        f.step,
+                        quote(&f.name),
+                        f.action.as_str(),
+                        f.variable,
+                        quote(value)
+                    ));
+                }
+                std::fs::write(&path, text).map_err(|e| anyhow::anyhow!("writing {}: {e}", path.display()))?;
+                eprintln!("aerostat: wrote {}", path.display());
+            }
             if let Some(end) = sim.execution.early_end() {
                 eprintln!("aerostat: {end}");
             }

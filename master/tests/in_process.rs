@@ -4,9 +4,10 @@
 
 use aerostat_master::component::{Component, FmuError, Model, ModelInterface, StepResult, VariableInfo};
 use aerostat_master::observer::TimeSeriesRecorder;
+use aerostat_master::scenario::{Action, Event, Trigger};
 use aerostat_master::ssp::{self, SystemDescription};
 use aerostat_master::{Algorithm, LoadedSystem, RunOptions};
-use model_description::{Causality, VarType};
+use model_description::{Causality, VarType, Variability};
 use std::sync::{Arc, Mutex};
 
 /// What every `do_step` was called with: (t, h, noSetFMUStatePriorToCurrentPoint).
@@ -51,6 +52,9 @@ impl Model for Integrator {
             calls: self.calls.clone(),
         }))
     }
+    fn variability(&self, name: &str) -> Option<Variability> {
+        Some(if name == "u" || name == "x" { Variability::Continuous } else { Variability::Fixed })
+    }
 }
 
 fn integrator(calls: &Calls) -> Arc<dyn Model> {
@@ -79,6 +83,8 @@ struct GainInstance {
     name: String,
     k: f64,
     x: f64,
+    /// Saved values of `k` (a tunable parameter is part of the state, as in an FMU's).
+    saved: Vec<f64>,
 }
 
 impl Model for Gain {
@@ -86,7 +92,10 @@ impl Model for Gain {
         &self.interface
     }
     fn instantiate(&self, name: &str, _echo: bool) -> Result<Box<dyn Component>, FmuError> {
-        Ok(Box::new(GainInstance { name: name.into(), k: 1.0, x: 0.0 }))
+        Ok(Box::new(GainInstance { name: name.into(), k: 1.0, x: 0.0, saved: vec![] }))
+    }
+    fn variability(&self, name: &str) -> Option<Variability> {
+        Some(if name == "k" { Variability::Tunable } else { Variability::Continuous })
     }
 }
 
@@ -211,9 +220,11 @@ impl Component for GainInstance {
         Ok(())
     }
     fn save_state(&mut self) -> Result<usize, FmuError> {
-        Ok(0)
+        self.saved.push(self.k);
+        Ok(self.saved.len() - 1)
     }
-    fn restore_state(&mut self, _index: usize, _time: f64) -> Result<(), FmuError> {
+    fn restore_state(&mut self, index: usize, _time: f64) -> Result<(), FmuError> {
+        self.k = self.saved[index];
         Ok(())
     }
     fn terminate(&mut self) -> Result<(), FmuError> {
@@ -407,4 +418,139 @@ fn a_discarded_step_fails_naming_component_call_and_time() {
     }
     // the rows before the failing step were delivered
     assert_eq!(s.lock().unwrap().times.len(), 4);
+}
+
+fn event(trigger: Trigger, action: Action, variable: &str, value: Option<&str>) -> Event {
+    Event {
+        name: format!("{} {variable}", action.as_str()),
+        origin: "test".into(),
+        trigger,
+        action,
+        variable: variable.into(),
+        value: value.map(str::to_string),
+    }
+}
+
+/// x of the feedback loop (Gauss-Seidel: G, then I) with `u_at(k)` replacing u = -x_k when
+/// given, with the integrator's own operations (x += h u), so that equality is exact.
+fn feedback_exact(steps: usize, u_at: impl Fn(usize, f64) -> f64) -> Vec<f64> {
+    let mut x = vec![1.0f64];
+    for k in 0..steps {
+        let u = u_at(k, -1.0 * x[k]);
+        x.push(x[k] + 0.1 * u);
+    }
+    x
+}
+
+#[test]
+fn an_override_event_replaces_a_connected_input_from_its_tick_until_cleared() {
+    let calls = Calls::default();
+    let sys = feedback(&calls, "-1");
+    let events = vec![
+        event(Trigger::At(0.5), Action::Override, "I.u", Some("2.0")),
+        event(Trigger::At(1.0), Action::Clear, "I.u", None),
+    ];
+    let mut e = sys.instantiate(&RunOptions { events, ..opts(0.0, 2.0, 0.1) }).unwrap();
+    let rec = TimeSeriesRecorder::columns(&["I.x", "G.u"], 1);
+    let s = rec.series();
+    e.add_observer(Box::new(rec));
+    e.run().unwrap();
+    let s = s.lock().unwrap();
+    let x = s.column("I.x").unwrap();
+    // u = 2 over the steps starting at 0.5 s (k = 5) up to the one starting at 1.0 s (k = 10)
+    let exact = feedback_exact(20, |k, u| if (5..10).contains(&k) { 2.0 } else { u });
+    assert_eq!(x, &exact[..], "x follows -x, then +2 from the event's tick, then -x again");
+    // before/after the tick: the step from 0.4 s decays, the step from 0.5 s rises by h·2
+    assert!(x[5] < x[4] && x[6] == x[5] + 0.1 * 2.0);
+    assert!(x[11] < x[10]);
+    // the gain still sees x through its connection (only I's input is overridden); its output
+    // recorded at 0.7 s is from the step starting at 0.6 s
+    assert_eq!(s.column("G.u").unwrap()[7], -x[6]);
+    let fired: Vec<(u64, f64)> = e.fired_events().iter().map(|f| (f.step, f.time)).collect();
+    assert_eq!(fired, [(5, 0.5), (10, 1.0)]);
+}
+
+#[test]
+fn a_condition_event_fires_once_at_the_first_step_where_it_holds() {
+    let calls = Calls::default();
+    let sys = feedback(&calls, "-1");
+    // x_k = 0.9^k: 0.531 at k = 6, 0.478 at k = 7; the condition holds from k = 7 on
+    let events = vec![event(Trigger::When("I.x < 0.5 && time > 0.1".into()), Action::Set, "G.k", Some("0"))];
+    let mut e = sys.instantiate(&RunOptions { events, ..opts(0.0, 2.0, 0.1) }).unwrap();
+    let rec = TimeSeriesRecorder::columns(&["I.x"], 1);
+    let s = rec.series();
+    e.add_observer(Box::new(rec));
+    e.run().unwrap();
+    let fired = e.fired_events();
+    assert_eq!(fired.len(), 1, "{fired:?}");
+    assert_eq!((fired[0].step, fired[0].time), (7, 7.0 * 0.1));
+    let x = s.lock().unwrap().column("I.x").unwrap().to_vec();
+    // from the step starting at k = 7 the gain is 0: x stays at x_7
+    let exact = feedback_exact(20, |k, u| if k >= 7 { 0.0 } else { u });
+    assert_eq!(x, exact);
+    assert!(x[6] >= 0.5 && x[7] < 0.5 && x[20] == x[7]);
+}
+
+#[test]
+fn bad_events_are_refused_before_the_run_naming_key_and_value() {
+    let calls = Calls::default();
+    let sys = feedback(&calls, "-1");
+    let cases = [
+        (event(Trigger::At(0.5), Action::Set, "Nope.k", Some("1")), "variable = \"Nope.k\": no component `Nope`"),
+        (event(Trigger::At(0.5), Action::Set, "G.kk", Some("1")), "variable = \"G.kk\": G has no variable `kk`"),
+        (
+            event(Trigger::At(0.5), Action::Set, "I.terminate_at", Some("1")),
+            "variable = \"I.terminate_at\": a parameter of variability fixed",
+        ),
+        (event(Trigger::At(0.5), Action::Set, "I.u", Some("1")), "variable = \"I.u\": a connected input"),
+        (event(Trigger::At(0.5), Action::Set, "G.k", Some("fast")), "value = \"fast\": not a valid Real value"),
+        (event(Trigger::At(0.5), Action::Set, "G.u", Some("1")), "variable = \"G.u\": has causality output"),
+        (event(Trigger::At(2.0), Action::Set, "G.k", Some("1")), "at = \"2\""),
+        (event(Trigger::At(-1.0), Action::Set, "G.k", Some("1")), "at = \"-1\""),
+        (event(Trigger::When("I.x <".into()), Action::Set, "G.k", Some("1")), "when = \"I.x <\""),
+        (event(Trigger::When("I.y > 1".into()), Action::Set, "G.k", Some("1")), "I has no variable `y`"),
+        (event(Trigger::When("mean(I.x) > 1".into()), Action::Set, "G.k", Some("1")), "unknown function `mean`"),
+        (event(Trigger::At(0.5), Action::Clear, "I.u", None), "no override event before this clear"),
+    ];
+    for (ev, needle) in cases {
+        let r = sys.instantiate(&RunOptions { events: vec![ev.clone()], ..opts(0.0, 2.0, 0.1) });
+        let err = format!("{:#}", r.err().unwrap_or_else(|| panic!("{ev:?} was accepted")));
+        assert!(err.contains("test: ") && err.contains(needle), "`{needle}` missing from {err}");
+    }
+    assert!(calls.lock().unwrap().is_empty(), "nothing was stepped");
+}
+
+#[test]
+fn a_run_restored_across_an_event_time_repeats_bit_for_bit() {
+    let calls = Calls::default();
+    let sys = feedback(&calls, "-1");
+    let events = vec![
+        event(Trigger::At(0.5), Action::Override, "I.u", Some("0.25")),
+        event(Trigger::When("I.x > 0.6 && time > 0.5".into()), Action::Clear, "I.u", None),
+        event(Trigger::At(0.8), Action::Set, "G.k", Some("-2")),
+    ];
+    let mut e = sys.instantiate(&RunOptions { events, ..opts(0.0, 2.0, 0.1) }).unwrap();
+    e.initialize().unwrap();
+    for _ in 0..3 {
+        e.step().unwrap();
+    }
+    let token = e.save_state().unwrap();
+    let mut rows = Vec::new();
+    let mut row = Vec::new();
+    while e.step().unwrap() {
+        e.record(&mut row).unwrap();
+        rows.push(row.clone());
+    }
+    let first_log = e.fired_events().to_vec();
+    assert_eq!(first_log.len(), 3, "{first_log:?}");
+    e.restore_state(token).unwrap();
+    assert!(e.fired_events().is_empty(), "the events after the saved step are armed again");
+    let mut again = Vec::new();
+    while e.step().unwrap() {
+        e.record(&mut row).unwrap();
+        again.push(row.clone());
+    }
+    let bits = |r: &Vec<Vec<f64>>| r.iter().flatten().map(|v| v.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&rows), bits(&again));
+    assert_eq!(e.fired_events(), &first_log[..]);
 }

@@ -5,7 +5,7 @@
 //! `fmi-import`: `Fmi2Model`, `Instance`) is one implementation; an FMI 3 importer or an
 //! in-process Rust model plugs in by implementing the two traits.
 
-use model_description::{Causality, VarType};
+use model_description::{Causality, VarType, Variability};
 use std::path::PathBuf;
 
 /// An error from a component call, naming the component, the call and the simulated time.
@@ -79,6 +79,11 @@ pub trait Model: Send + Sync {
     fn instantiate(&self, name: &str, echo_log: bool) -> Result<Box<dyn Component>, FmuError>;
     /// The unit of variable `name` (for column headers), when the model declares one.
     fn unit(&self, _name: &str) -> Option<String> {
+        None
+    }
+    /// The variability of variable `name`, when the model declares one (scenario events change
+    /// only inputs and `tunable` parameters; a model that says nothing has no tunable ones).
+    fn variability(&self, _name: &str) -> Option<Variability> {
         None
     }
     /// The model as [`std::any::Any`], for callers that need the concrete importer (e.g. the

@@ -5,7 +5,7 @@
 
 use crate::algorithm::CoupledComponents;
 use crate::component::{Component, FmuError, StepResult};
-use crate::system::InitPattern;
+use crate::system::{InitPattern, Value};
 use model_description::VarType;
 
 /// Value references and value buffers of one group of variables of a component, by type.
@@ -126,6 +126,19 @@ pub struct Slot {
     pub(crate) links_in: Vec<Link>,
     /// Producers of this component's inputs (distinct).
     pub(crate) producers: Vec<usize>,
+    /// Connected inputs a scenario event overrides: (type, position in `inputs`, value), written
+    /// over the connections' values at every exchange.
+    pub(crate) overrides: Vec<(VarType, usize, Value)>,
+}
+
+impl Slot {
+    /// Overrides the connected input at `pos` of type `ty` with `value`, or ends its override.
+    pub(crate) fn set_override(&mut self, ty: VarType, pos: usize, value: Option<&Value>) {
+        self.overrides.retain(|(t, p, _)| !(*t == ty && *p == pos));
+        if let Some(v) = value {
+            self.overrides.push((ty, pos, v.clone()));
+        }
+    }
 }
 
 /// Why a run ended before its stop time, as a component asked.
@@ -233,7 +246,8 @@ impl CoupledSystem {
         }
     }
 
-    /// Copies the latest gathered outputs of `ci`'s producers into `ci`'s input buffers.
+    /// Copies the latest gathered outputs of `ci`'s producers into `ci`'s input buffers, then
+    /// the values of the inputs a scenario overrides.
     #[inline]
     pub fn fill_inputs(&mut self, ci: usize) {
         for j in 0..self.slots[ci].links_in.len() {
@@ -252,6 +266,16 @@ impl CoupledSystem {
                     let v = o.boolean[l.from_pos];
                     self.slots[ci].inputs.boolean[l.to_pos] = v;
                 }
+            }
+        }
+        let s = &mut self.slots[ci];
+        for (_, pos, v) in &s.overrides {
+            match *v {
+                Value::Real(x) => s.inputs.real[*pos] = x,
+                Value::Integer(x) => s.inputs.integer[*pos] = x,
+                Value::Boolean(x) => s.inputs.boolean[*pos] = x,
+                // Refused when the scenario is resolved.
+                Value::String(_) => {}
             }
         }
     }

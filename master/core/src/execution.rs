@@ -2,13 +2,15 @@
 //! of observers.
 
 use crate::algorithm::{CouplingAlgorithm, GaussSeidel, Jacobi};
-use crate::component::{Component, FmuError};
+use crate::component::FmuError;
 use crate::coupled::Link;
 pub use crate::coupled::{CoupledSystem, Interruption, Ports, Slot};
+use crate::manipulator::Scenario;
 use crate::observer::{Observer, Row, TypedValues};
 use crate::option_error;
+use crate::scenario::FiredEvent;
 use crate::system::RunOption::{Algorithm as AlgorithmOption, Force, OutputInterval, Sets, Step, Threads};
-use crate::system::{Algorithm, InitOrder, InitPattern, LoadedSystem, RunOptions, Value, MAX_STEPS};
+use crate::system::{set_value, Algorithm, InitOrder, InitPattern, LoadedSystem, RunOptions, MAX_STEPS};
 use crate::time::to_ticks;
 use anyhow::{anyhow, bail, Context, Result};
 use model_description::VarType;
@@ -49,6 +51,8 @@ pub struct Execution {
     time: f64,
     state: Phase,
     early_end: Option<Interruption>,
+    /// The scenario events of the run (none: nothing to check per step).
+    scenario: Option<Scenario>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -57,15 +61,6 @@ enum Phase {
     Running,
     Ended,
     Terminated,
-}
-
-fn parameter_set(c: &mut dyn Component, vr: u32, v: &Value) -> Result<(), FmuError> {
-    match v {
-        Value::Real(x) => c.set_real(&[vr], &[*x]),
-        Value::Integer(x) => c.set_integer(&[vr], &[*x]),
-        Value::Boolean(x) => c.set_boolean(&[vr], &[*x]),
-        Value::String(s) => c.set_string(vr, s),
-    }
 }
 
 impl LoadedSystem {
@@ -186,6 +181,7 @@ impl Execution {
                 recorded,
                 links_in: Vec::new(),
                 producers: Vec::new(),
+                overrides: Vec::new(),
             });
         }
         for c in &st.connections {
@@ -217,7 +213,7 @@ impl Execution {
             typed.integers.resize(i + s.recorded.integer.len(), 0);
             typed.booleans.resize(b + s.recorded.boolean.len(), false);
         }
-        let system = CoupledSystem {
+        let mut system = CoupledSystem {
             slots,
             order,
             init: opts.init,
@@ -230,6 +226,11 @@ impl Execution {
             timed: opts.profile || (threads > 1 && opts.parallel_threshold_ns > 0.0),
             may_restore: false,
             interruption: None,
+        };
+        let scenario = if opts.events.is_empty() {
+            None
+        } else {
+            Some(Scenario::resolve(&opts.events, sys, &mut system).context("scenario")?)
         };
         let algorithm: Box<dyn CouplingAlgorithm> = match opts.algorithm {
             Algorithm::GaussSeidel => Box::new(GaussSeidel::default()),
@@ -250,13 +251,14 @@ impl Execution {
             time: start,
             state: Phase::Instantiated,
             early_end: None,
+            scenario,
         };
         for s in e.system.slots.iter_mut() {
             s.component.setup_experiment(start, Some(stop))?;
         }
         for p in st.parameters.iter().chain(&sets) {
             let c = e.system.slots[p.component].component.as_mut();
-            parameter_set(c, p.value_reference, &p.value).with_context(|| format!("setting {}", p.name))?;
+            set_value(c, p.value_reference, &p.value).with_context(|| format!("setting {}", p.name))?;
         }
         Ok(e)
     }
@@ -308,11 +310,15 @@ impl Execution {
     pub fn early_end(&self) -> Option<&Interruption> {
         self.early_end.as_ref()
     }
+    /// The scenario events fired so far ([`RunOptions::events`]), in firing order.
+    pub fn fired_events(&self) -> &[FiredEvent] {
+        self.scenario.as_ref().map_or(&[], |s| s.log())
+    }
 
     /// Sets `Component.variable` to `value` (parsed by the variable's type).
     pub fn assign(&mut self, loaded: &LoadedSystem, key: &str, value: &str) -> Result<()> {
         let p = loaded.parameter(key, value)?;
-        parameter_set(self.system.slots[p.component].component.as_mut(), p.value_reference, &p.value)?;
+        set_value(self.system.slots[p.component].component.as_mut(), p.value_reference, &p.value)?;
         Ok(())
     }
 
@@ -424,6 +430,9 @@ impl Execution {
         if k >= self.system.total {
             return Ok(false);
         }
+        if let Some(sc) = self.scenario.as_mut() {
+            sc.fire(&mut self.system, k)?;
+        }
         let mut active = std::mem::take(&mut self.active);
         active.clear();
         active.extend((0..self.system.slots.len()).filter(|&ci| k.is_multiple_of(self.system.slots[ci].period)));
@@ -523,6 +532,9 @@ impl Execution {
         }
         self.steps_done = steps;
         self.time = time;
+        if let Some(sc) = self.scenario.as_mut() {
+            sc.rewind(&mut self.system, steps);
+        }
         for seen in self.notified.iter_mut() {
             *seen = (*seen).min(steps);
         }

@@ -6,18 +6,25 @@
 //! * [`algorithm`]: the coupling algorithms (Gauss-Seidel, Jacobi, both multirate) over the
 //!   [`algorithm::CoupledComponents`] seam that [`coupled::CoupledSystem`] implements;
 //! * [`observer`]: what sees a run (CSV, summary, progress bar, in-memory time series);
+//! * [`scenario`] and [`manipulator`]: scenario events (libcosim's manipulators) that set or
+//!   override inputs and tunable parameters at a time or when a condition holds, as written and
+//!   as resolved and fired at step boundaries; [`expr`] is the expression language of their
+//!   conditions (and of the study metrics);
 //! * [`execution`]: one instantiated system, one algorithm and a list of observers, its
 //!   schedule in integer ticks ([`time`]).
 //!
 //! Modules depend one way: component ← description ← system ← algorithm ← coupled ←
-//! execution, and observer ← execution.
+//! manipulator ← execution, scenario ← system, expr ← manipulator, and observer ← execution.
 
 pub mod algorithm;
 pub mod component;
 pub mod coupled;
 pub mod description;
 pub mod execution;
+pub mod expr;
+pub mod manipulator;
 pub mod observer;
+pub mod scenario;
 pub mod system;
 pub mod time;
 

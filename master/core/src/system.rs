@@ -6,8 +6,9 @@
 //! documentation shows a load-once, run-many loop); [`LoadedSystem::from_models`] builds one from
 //! models in memory.
 
-use crate::component::{Model, ModelInterface};
+use crate::component::{Component, FmuError, Model, ModelInterface};
 use crate::description::SystemDescription;
+use crate::scenario::Event;
 use anyhow::{anyhow, bail, Result};
 use model_description::{Causality, VarType};
 use std::path::PathBuf;
@@ -114,6 +115,8 @@ pub struct RunOptions {
     pub init: InitPattern,
     /// The order of the components in the initialization sweeps.
     pub init_order: InitOrder,
+    /// Scenario events ([`crate::scenario`]), resolved and checked when instantiating.
+    pub events: Vec<Event>,
 }
 
 /// A [`RunOptions`] field an error names. The library names it by its field, the `aerostat`
@@ -225,6 +228,7 @@ impl Default for RunOptions {
             force: false,
             init: InitPattern::Iterate,
             init_order: InitOrder::Graph,
+            events: Vec::new(),
         }
     }
 }
@@ -256,6 +260,16 @@ impl Value {
             VarType::Boolean => Value::Boolean(parse_bool(t)?),
             VarType::String => Value::String(text.to_string()),
         })
+    }
+}
+
+/// Sets variable `vr` of `c` to `v` (one call of the value's type).
+pub(crate) fn set_value(c: &mut dyn Component, vr: u32, v: &Value) -> Result<(), FmuError> {
+    match v {
+        Value::Real(x) => c.set_real(&[vr], &[*x]),
+        Value::Integer(x) => c.set_integer(&[vr], &[*x]),
+        Value::Boolean(x) => c.set_boolean(&[vr], &[*x]),
+        Value::String(s) => c.set_string(vr, s),
     }
 }
 

@@ -590,6 +590,9 @@ impl Model for Fmi2Model {
             v.declared_type.as_deref().and_then(model_description::units::find_simple_type).map(|t| t.unit.to_string())
         })
     }
+    fn variability(&self, name: &str) -> Option<model_description::Variability> {
+        Some(self.fmu.description.variable(name)?.variability)
+    }
     fn as_any(&self) -> Option<&dyn std::any::Any> {
         Some(self)
     }

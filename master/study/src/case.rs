@@ -5,6 +5,7 @@
 use super::cases::{case_sets, Case};
 use super::metrics::{MetricObserver, MetricSet};
 use super::observer::Observer;
+use super::scenario;
 use super::spec::StudySpec;
 use anyhow::{anyhow, Context, Result};
 use cosim_core::{Algorithm, LoadedSystem, RunOptions};
@@ -108,6 +109,7 @@ impl CaseRunner {
             algorithm,
             fmu_dir: spec.fmu_dir(),
             component_steps: s.component_steps.iter().map(|(k, v)| (k.clone(), *v)).collect(),
+            events: scenario::events(&spec.events, &spec.source_path.display().to_string())?,
             ..Default::default()
         };
         Ok(CaseRunner { spec: spec.clone(), base, system: spec.system_path(), timeseries_dir: None, loaded: None })

@@ -7,11 +7,13 @@
 pub mod case;
 pub mod cases;
 pub mod embed;
-pub mod expr;
+/// The expression language (in the core: scenario conditions use it too).
+pub use cosim_core::expr;
 pub mod metrics;
 pub mod observer;
 pub mod results;
 pub mod runner;
+pub mod scenario;
 pub mod spec;
 
 /// The searches (crate `study-search`, shared with the control-design tool).

@@ -10,9 +10,9 @@
 //! interpolation; point statistics (`min`, `max`, `arg*`, `initial`, `final`) use the samples
 //! inside the window.
 
-use super::expr::{apply_function, parse, Ast, Op};
 use super::observer::Observer;
 use anyhow::{anyhow, bail, Result};
+use cosim_core::expr::{apply_function, parse, Ast, Op};
 use std::collections::HashMap;
 
 /// A signal: a point-wise function of the outputs at one sample.

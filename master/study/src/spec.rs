@@ -2,6 +2,7 @@
 //! metrics, optional time series and an optional search.
 
 use super::metrics::{MetricSet, Window};
+use super::scenario::EventSpec;
 use anyhow::{bail, Context, Result};
 use serde::Deserialize;
 use std::collections::{BTreeMap, HashMap};
@@ -35,6 +36,9 @@ pub struct StudySpec {
     pub timeseries: Option<TimeseriesSpec>,
     #[serde(default)]
     pub search: Option<SearchSpec>,
+    /// Scenario events applied in every case (`[[event]]` tables, as in a scenario file).
+    #[serde(default, rename = "event")]
+    pub events: Vec<EventSpec>,
     /// Per-case wall-clock limit (s); a case running longer is recorded as failed.
     #[serde(default)]
     pub timeout: Option<f64>,

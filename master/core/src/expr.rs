@@ -1,4 +1,4 @@
-//! The small expression language of metrics: arithmetic (`+ - * / ^`, unary minus, parentheses),
+//! The small expression language of study metrics and scenario conditions: arithmetic (`+ - * / ^`, unary minus, parentheses),
 //! comparisons (`< <= > >= == !=`, giving 1 or 0), `&&`, `||`, numbers, names (`Component.variable`,
 //! `time`, a factor, another metric) and calls `f(arg, ..., key = value)`.
 
