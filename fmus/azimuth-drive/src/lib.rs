@@ -228,6 +228,13 @@ pub struct AzimuthDrive {
     /// Number of wheel unloading cycles started
     #[var(output, depends_on = [])]
     pub unload_count: i32,
+    // fault inputs (scenario events)
+    /// Fan 1 failed: seized, no thrust, no power, from the next step (mode 1; default false)
+    #[var(input, discrete)]
+    pub fan1_failed: bool,
+    /// Fan 2 failed: seized, no thrust, no power, from the next step (mode 1; default false)
+    #[var(input, discrete)]
+    pub fan2_failed: bool,
     // internal
     #[serde(with = "drive_state")]
     drive: Option<Drive>,
@@ -404,6 +411,11 @@ impl FmuModel for AzimuthDrive {
             )));
         }
         d.check_step(h).map_err(ModelError::Discard)?;
+        let failed = [self.fan1_failed, self.fan2_failed];
+        if failed != d.failed_fans() {
+            log.event(&format!("fan 1 failed: {}, fan 2 failed: {}", failed[0], failed[1]));
+        }
+        d.set_failed_fans(failed);
         let (was_unloading, n0) = (d.state.unloading, d.state.unload_count);
         d.step(h, tau, dist);
         if d.state.unload_count != n0 {

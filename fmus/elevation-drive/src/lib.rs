@@ -88,6 +88,10 @@ pub struct ElevationDrive {
     /// Electrical energy drawn since the start time (exact for ZOH inputs to first order in the step)
     #[var(output, unit = "J", depends_on = [])]
     pub electrical_energy: f64,
+    // fault inputs (scenario events)
+    /// Number of motors lost (disconnected: no torque, no current) from the next step; 0 = none
+    #[var(input, discrete, range = 0..=8)]
+    pub lost_motors: i32,
     // internal
     drive: Option<Drive>,
 }
@@ -154,6 +158,11 @@ impl FmuModel for ElevationDrive {
         let Some(d) = self.drive.as_mut() else {
             return Err(ModelError::Error("the drive is not initialized".into()));
         };
+        let lost = self.lost_motors.max(0) as u32;
+        if lost != d.lost_motors() {
+            log.event(&format!("{lost} motor(s) lost"));
+            d.set_lost_motors(lost);
+        }
         let p0 = d.electrical_power(d.applied_voltage(v));
         let was_clipped = d.clipped();
         let va = d.step(h, v, tau);

@@ -234,6 +234,11 @@ impl<M: FmuModel> Harness<M> {
         let vr = self.vr(name);
         unsafe { api::set_integer::<M>(self.c, &vr, 1, &x) }
     }
+    pub fn set_boolean(&mut self, name: &str, x: bool) -> fmi2Status {
+        let vr = self.vr(name);
+        let v = x as fmi2Boolean;
+        unsafe { api::set_boolean::<M>(self.c, &vr, 1, &v) }
+    }
 
     pub fn last_successful_time(&mut self) -> (fmi2Status, f64) {
         let mut v = f64::NAN;

@@ -183,6 +183,10 @@ pub struct Tether {
     /// Dynamic mode: internal integration step of the last do_step (0 in static mode)
     #[var(output, unit = "s", depends_on = [])]
     pub internal_step: f64,
+    // ---- fault inputs (scenario events)
+    /// Winch: change of the unstretched length from `length` (m; a reel-in is negative). Static mode: the shape is re-solved for length + length_change; dynamic mode: fixed at its initialisation value
+    #[var(input, discrete, unit = "m", range = -1e5..=1e5)]
+    pub length_change: f64,
     // ---- state
     /// Dynamic mode: `DynamicTether::to_vec()` after the last step (empty in static mode).
     dynamic_state: Vec<f64>,
@@ -199,6 +203,9 @@ pub struct Tether {
     provisional: bool,
     #[serde(skip)]
     dynamic: Option<DynamicTether<Air>>,
+    /// Static mode: the `length_change` of the cached solution.
+    #[serde(default)]
+    static_length_change: f64,
 }
 
 /// `mode`: the tether model.
@@ -211,9 +218,24 @@ pub enum TetherMode {
 }
 
 impl Tether {
-    /// Library parameters from the FMU parameters (the `maps_to` fields; gravity stays g0).
+    /// Library parameters from the FMU parameters (the `maps_to` fields; gravity stays g0), the
+    /// unstretched length changed by the `length_change` input.
     pub fn params(&self) -> TetherParams {
-        self.mapped_params()
+        let mut p = self.mapped_params();
+        p.length_m += self.length_change;
+        p
+    }
+
+    /// The unstretched length must stay positive whatever the winch input asks.
+    fn check_length(&self) -> Result<(), String> {
+        let l = self.length + self.length_change;
+        if !(l.is_finite() && l > 0.0) {
+            return Err(format!(
+                "length_change = {} m: the unstretched length {} + {} m must stay positive",
+                self.length_change, self.length, self.length_change
+            ));
+        }
+        Ok(())
     }
 
     pub fn air(&self) -> Result<Air, String> {
@@ -266,6 +288,7 @@ impl Tether {
 
     fn validate(&self) -> Result<(), String> {
         fmi_export::mode::<TetherMode>("mode", self.mode)?;
+        self.check_length()?;
         if self.element_count < 2 {
             return Err(format!("element_count = {}: must be >= 2", self.element_count));
         }
@@ -333,14 +356,16 @@ impl Tether {
     fn evaluate_static_for(&mut self, inp: &TetherInputs, t: f64, log: &mut dyn Log) -> Result<(), String> {
         let inp = *inp;
         let key = Self::key(&inp);
-        if self.static_key == Some(key) {
+        if self.static_key == Some(key) && self.static_length_change.to_bits() == self.length_change.to_bits() {
             return Ok(());
         }
+        self.check_length()?;
         let air = self.air()?;
         match solve_static(&self.params(), &air, &inp, &self.static_options()) {
             Ok(s) => {
                 self.publish(&s.outputs(), inp.gust_along_m_s);
                 self.static_key = Some(key);
+                self.static_length_change = self.length_change;
                 self.provisional = false;
                 Ok(())
             }
@@ -505,6 +530,14 @@ impl FmuModel for Tether {
                     self.net_lift
                 )),
             }
+        }
+        let (length, change) = (self.params().length_m, self.length_change);
+        let m = self.dynamic_model().map_err(ModelError::Error)?;
+        if m.params().length_m != length {
+            return Err(ModelError::Error(format!(
+                "length_change = {change} m: the dynamic tether (mode 1) keeps the length it was initialised with ({} m); use mode 0",
+                m.params().length_m
+            )));
         }
         let chunks = (h / INPUT_HOLD_S - 1e-9).ceil().max(1.0);
         let dt = h / chunks;

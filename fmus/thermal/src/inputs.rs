@@ -1,8 +1,8 @@
 //! The environment inputs handed to the model: the body-frame vectors (or perfect tracking), the
 //! check that they are usable, and the inputs held while an unusable initialisation falls back.
 
-use crate::Thermal;
-use thermal_physics::Inputs;
+use crate::{Thermal, ValveFault};
+use thermal_physics::{Inputs, ValveState};
 
 /// Lowest usable environment inputs (Pa, K, K). The declared ranges start at the physical bound 0
 /// because importers such as fmpy's `simulate_ssp` set unpropagated inputs to 0; real air and
@@ -37,6 +37,12 @@ impl Thermal {
             rh: self.relative_humidity,
             wind: self.wind_speed,
             t_ground: self.ground_temperature,
+            // an out-of-range value is refused by `unusable_input` before a step uses it
+            valve: match fmi_export::mode::<ValveFault>("valve_fault", self.valve_fault) {
+                Ok(ValveFault::StuckClosed) => ValveState::StuckClosed,
+                Ok(ValveFault::StuckOpen) => ValveState::StuckOpen,
+                Ok(ValveFault::Regulating) | Err(_) => ValveState::Regulating,
+            },
         }
     }
 
@@ -59,6 +65,9 @@ impl Thermal {
             if !(ok && v.is_finite()) {
                 return Some(format!("{name} = {v} is not usable (the model needs {need})"));
             }
+        }
+        if let Err(why) = fmi_export::mode::<ValveFault>("valve_fault", self.valve_fault) {
+            return Some(why);
         }
         if !self.perfect_tracking {
             let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();

@@ -234,6 +234,10 @@ pub struct Thermal {
     /// Largest raw row-sum defect of the view factors before the diagonal correction
     #[var(calculated_parameter, unit = "1")]
     pub view_factor_defect: f64,
+    // ---- fault inputs (scenario events)
+    /// Ballonet valve: 0 regulating (eq 5.45 against p_air + required_superpressure), 1 stuck closed (no flow), 2 stuck open (eq 5.45 against p_air)
+    #[var(input, discrete, enumeration = ValveFault, start = ValveFault::Regulating)]
+    pub valve_fault: i32,
     // ---- internal
     state: Option<State>,
     /// The last environment inputs the model could use (initialisation or an accepted step): held
@@ -418,6 +422,17 @@ impl FmuModel for Thermal {
         self.publish();
         Ok(())
     }
+}
+
+/// `valve_fault`: how the ballonet valve acts (`thermal_physics::ValveState`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, fmi_export::FmuEnum)]
+pub enum ValveFault {
+    /// Regulating against p_air + required_superpressure (the thesis' model, eq 5.45).
+    Regulating = 0,
+    /// Stuck closed: no air in or out, the ballonet air mass is fixed.
+    StuckClosed = 1,
+    /// Stuck open: a plain opening, eq 5.45 against the ambient pressure.
+    StuckOpen = 2,
 }
 
 fmi_export::export_fmu!(Thermal);

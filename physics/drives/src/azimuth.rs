@@ -213,6 +213,10 @@ pub struct AzimuthDrive {
     /// Internal sub-steps advanced by the linear map so far (diagnostics: not saved).
     #[serde(skip)]
     linear_substeps: u64,
+    /// Failed fans (fan 1, fan 2): a fault input, set before each step by its owner (the FMU's
+    /// `fan1_failed`/`fan2_failed`), so not part of the saved state.
+    #[serde(skip)]
+    failed_fans: [bool; 2],
 }
 
 fn yes() -> bool {
@@ -238,7 +242,22 @@ impl AzimuthDrive {
             linear_map: true,
             exponentials: 0,
             linear_substeps: 0,
+            failed_fans: [false; 2],
         }
+    }
+
+    /// Marks fan 1 and fan 2 failed or working. A failed fan is modelled as seized (a jammed
+    /// propeller or a drive that locks its rotor; the thesis has no fault model): from the next
+    /// step on it is at rest, gets no voltage, gives no thrust and draws no power, while the
+    /// allocation of Fig 4.36 still commands both fans as if they worked, so the working fan's
+    /// law is unchanged and the failed one's share of the demand is simply missing.
+    pub fn set_failed_fans(&mut self, failed: [bool; 2]) {
+        self.failed_fans = failed;
+    }
+
+    /// The fans marked failed (fan 1, fan 2).
+    pub fn failed_fans(&self) -> [bool; 2] {
+        self.failed_fans
     }
 
     /// Chooses between the exact multi-sub-step map of linear stretches (`true`, the default)
@@ -283,6 +302,11 @@ impl AzimuthDrive {
         match self.params.mode {
             AzimuthMode::PureTorque => self.step_pure(h, demand + disturbance),
             AzimuthMode::FansAndWheel => {
+                for (f, failed) in self.state.fans.iter_mut().zip(self.failed_fans) {
+                    if failed {
+                        *f = FanState::default();
+                    }
+                }
                 let n = self.substeps(h);
                 let hs = h / n as f64;
                 let mut left = n;
@@ -493,7 +517,8 @@ impl AzimuthDrive {
         let mut energy = 0.0;
         for (k, sp) in [cmd.fan1_setpoint, cmd.fan2_setpoint].into_iter().enumerate() {
             let f = &mut s.fans[k];
-            if sp <= 0.0 && f.motor_speed == 0.0 && f.current == 0.0 && f.derivative == 0.0 {
+            // a failed fan stays at rest (set so at the start of the step)
+            if self.failed_fans[k] || sp <= 0.0 && f.motor_speed == 0.0 && f.current == 0.0 && f.derivative == 0.0 {
                 // an idle fan at rest stays so: what the speed loop and the motor step give
                 f.integral = 0.0;
                 f.voltage = 0.0;
@@ -602,6 +627,35 @@ mod tests {
         for _ in 0..n {
             d.step(h, demand, 0.0);
         }
+    }
+
+    #[test]
+    fn a_failed_fan_gives_no_thrust_and_draws_no_power_and_the_other_fan_is_unchanged() {
+        // 120 N m: in the blend band of Fig 4.36, the fans' 20 N m is below the smallest running
+        // thrust, so both fans run against each other (fan 1 pushing, fan 2 at 120 rpm)
+        let mut ok = drive(AzimuthMode::FansAndWheel);
+        let mut faulty = drive(AzimuthMode::FansAndWheel);
+        run(&mut ok, 2.0, 0.01, 120.0);
+        run(&mut faulty, 2.0, 0.01, 120.0);
+        assert!(faulty.fan_thrusts()[1] > 0.0 && faulty.powers()[2] > 0.0, "fan 2 runs before its failure");
+        faulty.set_failed_fans([false, true]);
+        for _ in 0..300 {
+            ok.step(0.01, 120.0, 0.0);
+            faulty.step(0.01, 120.0, 0.0);
+            assert_eq!(faulty.fan_thrusts()[1], 0.0);
+            assert_eq!(faulty.powers()[2], 0.0);
+            // the set-points do not depend on the aerostat's state: fan 1 follows the same law
+            assert_eq!(faulty.state.fans[0], ok.state.fans[0]);
+        }
+        assert!(ok.powers()[2] > 0.0 && ok.fan_thrusts()[1] > 0.0);
+        assert_eq!(faulty.state.fans[1], FanState::default());
+        // without fan 2 opposing, the fans' torque on the aerostat is fan 1's alone
+        assert_eq!(faulty.fan_torque(), faulty.params.fan.moment_arm * ok.fan_thrusts()[0]);
+        assert!(faulty.fan_torque() > ok.fan_torque());
+        // repaired: fan 2 starts again from rest
+        faulty.set_failed_fans([false, false]);
+        run(&mut faulty, 5.0, 0.01, 120.0);
+        assert!(faulty.fan_thrusts()[1] > 0.0);
     }
 
     #[test]

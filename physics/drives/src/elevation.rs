@@ -128,11 +128,37 @@ pub struct ElevationDrive {
     /// Whether the last step's voltage command was clipped to the supply.
     #[serde(default)]
     clipped: bool,
+    /// Motors lost (a fault input, set before each step by its owner; not saved).
+    #[serde(skip)]
+    lost_motors: u32,
 }
 
 impl ElevationDrive {
     pub fn new(params: ElevationDriveParams, state: ElevationState) -> Self {
-        ElevationDrive { params, state, zoh: ZohCache::default(), exponentials: 0, clipped: false }
+        ElevationDrive { params, state, zoh: ZohCache::default(), exponentials: 0, clipped: false, lost_motors: 0 }
+    }
+
+    /// Marks `lost` of the motors lost (at most all of them). A lost motor is disconnected: it
+    /// gives no torque and draws no current, while its rotor still turns with the gear, which
+    /// eq 4.37 counts once anyway. The torque term n K_G K_m i of eq 4.43 then counts the
+    /// working motors only: one of the two lost halves the stall torque n K_G K_m V/R.
+    pub fn set_lost_motors(&mut self, lost: u32) {
+        let lost = lost.min(self.params.motor_count.floor().max(0.0) as u32);
+        if lost != self.lost_motors {
+            self.lost_motors = lost;
+            // the cached discretisation is of the other motor count
+            self.zoh = ZohCache::default();
+        }
+    }
+
+    /// The motors marked lost.
+    pub fn lost_motors(&self) -> u32 {
+        self.lost_motors
+    }
+
+    /// The parameters with the working motors only.
+    pub fn working_params(&self) -> ElevationDriveParams {
+        ElevationDriveParams { motor_count: self.params.motor_count - self.lost_motors as f64, ..self.params }
     }
 
     /// Matrix exponentials computed so far.
@@ -156,7 +182,7 @@ impl ElevationDrive {
     pub fn step(&mut self, h: f64, v: f64, tau_e: f64) -> f64 {
         let va = self.applied_voltage(v);
         self.clipped = va != v;
-        let p = self.params;
+        let p = self.working_params();
         let (zoh, computed) = self.zoh.get(h, || (p.a_matrix(), p.b_matrix()));
         self.exponentials += computed as u64;
         let x = Vector3::new(self.state.angle, self.state.rate, self.state.current);
@@ -175,9 +201,9 @@ impl ElevationDrive {
         self.params.motor.torque_constant * self.state.current
     }
 
-    /// Electrical power drawn by all motors at applied voltage `v`: n v i (W).
+    /// Electrical power drawn by all working motors at applied voltage `v`: n v i (W).
     pub fn electrical_power(&self, v: f64) -> f64 {
-        self.params.motor_count * v * self.state.current
+        self.working_params().motor_count * v * self.state.current
     }
 }
 
@@ -217,6 +243,41 @@ mod tests {
         assert!((d.state.rate - w).abs() / w < 1e-9, "{} vs {w}", d.state.rate);
         // about 1.28 deg/s at the load
         assert!((w.to_degrees() - 1.28).abs() < 0.02, "{}", w.to_degrees());
+    }
+
+    #[test]
+    fn a_lost_motor_halves_the_stall_torque() {
+        // Steady state of eq 4.43 with v and τ_E held: i = (v − K_G K_ε ω)/R and
+        // b_eq ω = n K_G K_m i + τ_E, so ω = (n K_G K_m v/R + τ_E) / (b_eq + n K_G² K_m K_ε/R).
+        let p = ElevationDriveParams::default();
+        let m = p.motor;
+        let kg = p.gear_ratio;
+        let stall = |n: f64| n * kg * m.torque_constant * 48.0 / m.resistance;
+        // a load of 3/4 of the two motors' stall torque: two motors lift it, one cannot
+        let tau_e = -0.75 * stall(2.0);
+        assert_eq!(stall(1.0), 0.5 * stall(2.0));
+        for (lost, n) in [(0, 2.0), (1, 1.0)] {
+            let mut d = ElevationDrive::new(p, ElevationState::default());
+            d.set_lost_motors(lost);
+            for _ in 0..400 {
+                d.step(0.5, 48.0, tau_e);
+            }
+            let w = (stall(n) + tau_e)
+                / (p.equivalent_damping() + n * kg * kg * m.torque_constant * m.emf_constant / m.resistance);
+            assert!((d.state.rate - w).abs() <= 1e-9 * w.abs(), "lost {lost}: {} vs {w}", d.state.rate);
+            assert_eq!(d.electrical_power(48.0), n * 48.0 * d.state.current);
+            if lost == 0 {
+                assert!(w > 0.0, "two motors lift the load");
+            } else {
+                assert!(w < 0.0, "one motor is back-driven");
+            }
+        }
+        // more lost than there are: all of them, the load coasts under τ_E alone
+        let mut d = ElevationDrive::new(p, ElevationState::default());
+        d.set_lost_motors(5);
+        assert_eq!((d.lost_motors(), d.working_params().motor_count), (2, 0.0));
+        d.step(1e-3, 48.0, 0.0);
+        assert_eq!(d.state.rate, 0.0);
     }
 
     #[test]

@@ -167,6 +167,20 @@ impl Default for SolverOptions {
     }
 }
 
+/// How the ballonet valve acts (a fault input). Eq 5.45 stands for a control system with a fan
+/// that brings air in and expels it to hold p = p_air + Δp_req (§5.2.5.3); the faults are the
+/// two ways that system can fail.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum ValveState {
+    /// Regulating against p_air + Δp_req (the thesis' model).
+    #[default]
+    Regulating,
+    /// No flow either way: the ballonet air mass is fixed (an empty ballonet stays empty).
+    StuckClosed,
+    /// A plain opening to the ambient air: eq 5.45 with Δp = p_air − p, no super-pressure held.
+    StuckOpen,
+}
+
 /// Environment inputs (held over a step).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Inputs {
@@ -182,6 +196,9 @@ pub struct Inputs {
     pub rh: f64,
     pub wind: f64,
     pub t_ground: f64,
+    /// The ballonet valve (fault input).
+    #[serde(default)]
+    pub valve: ValveState,
 }
 
 impl Default for Inputs {
@@ -197,6 +214,7 @@ impl Default for Inputs {
             rh: 0.4077,
             wind: 0.0,
             t_ground: 288.15,
+            valve: ValveState::Regulating,
         }
     }
 }

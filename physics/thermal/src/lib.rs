@@ -29,7 +29,7 @@ pub mod work;
 #[cfg(test)]
 mod model_tests;
 
-pub use config::{Config, Inputs, SolverOptions};
+pub use config::{Config, Inputs, SolverOptions, ValveState};
 pub use equilibrium::{build_at_equilibrium, build_at_equilibrium_reusing};
 pub use error::ThermalError;
 pub use jacobian::Workspace;

@@ -210,3 +210,40 @@ fn huge_steps_are_refused_without_work() {
     assert!(s1.x.iter().all(|v| v.is_finite()));
     assert_eq!(ws.steps, 2);
 }
+
+/// The valve faults: from the night equilibrium, half an hour of morning Sun heats the gas. Regulating, the valve lets ballonet air out to hold p_air + Δp_req; stuck closed, the
+/// ballonet air mass is fixed and the super-pressure rises above the regulated one; stuck open,
+/// the air leaves towards p = p_air, the super-pressure falls below the regulated one and the
+/// ballonet empties.
+#[test]
+fn a_stuck_valve_holds_the_air_mass_or_lets_the_super_pressure_go() {
+    let cfg = small();
+    // below the design altitude (52 kPa), so that the ballonet holds air
+    let weak = Inputs { t_air: 255.0, p_air: 52_000.0, ..Inputs::default() };
+    let sun = Inputs { direct: 400.0, diffuse: 30.0, reflected: 20.0, ground: [-0.5, 0.0, -0.866], ..weak };
+    let (m, s0, _) = build_at_equilibrium(&cfg, &weak).unwrap();
+    let o0 = m.outputs(&weak, &s0);
+    assert!(o0.ballonet_mass > 0.0, "{o0:?}");
+    assert!((o0.superpressure - cfg.required_superpressure).abs() < 1.0, "{o0:?}");
+    let run = |valve: ValveState, h: f64| {
+        let inp = Inputs { valve, ..sun };
+        let mut ws = Workspace::default();
+        let s = m.advance(&mut ws, &inp, &s0, h).unwrap();
+        (m.outputs(&inp, &s), s.ledger.relative_residual())
+    };
+    let (reg, _) = run(ValveState::Regulating, 1800.0);
+    let (closed, closed_residual) = run(ValveState::StuckClosed, 1800.0);
+    let (open, open_residual) = run(ValveState::StuckOpen, 1800.0);
+    // stuck open for 4 h: the ballonet vents completely; helium alone then sets the pressure
+    let (open_long, _) = run(ValveState::StuckOpen, 4.0 * 3600.0);
+    assert!(reg.ballonet_mass < o0.ballonet_mass, "regulating lets air out: {reg:?}");
+    assert_eq!(closed.ballonet_mass, o0.ballonet_mass);
+    assert_eq!(closed.valve_flow, 0.0);
+    assert!(closed.superpressure > reg.superpressure + 10.0, "closed {closed:?} vs {reg:?}");
+    assert!(open.ballonet_mass < reg.ballonet_mass, "open {open:?} vs {reg:?}");
+    // the valve is undersized (thesis 5.6): 2300 Pa regulating, 3470 closed, 1520 open after 30 min
+    assert!(open.superpressure < reg.superpressure - 500.0, "open {open:?} vs {reg:?}");
+    assert_eq!(open_long.ballonet_mass, 0.0, "{open_long:?}");
+    // the energy balance holds whatever the valve does
+    assert!(closed_residual < 1e-6 && open_residual < 1e-6, "{closed_residual} {open_residual}");
+}

@@ -1,7 +1,7 @@
 //! The thermal network of §5.2.2–5.2.5: geometry and capacities, the per-step loads, the
 //! residual of the implicit-Euler step (local terms and internal radiation) and the outputs.
 
-use crate::config::{Config, Inputs};
+use crate::config::{Config, Inputs, ValveState};
 use crate::layout::StateLayout;
 use crate::mesh::{dot, membrane_height, Geometry, V3};
 use crate::props::*;
@@ -223,7 +223,11 @@ impl Model {
             q_tr,
             h_ext: h_external(inp.t_air, inp.p_air, inp.wind, 2.0 * self.cfg.radius),
             t_air: inp.t_air,
-            p_crit: inp.p_air + self.cfg.required_superpressure,
+            // the pressure the valve lets air in below and out above
+            p_crit: match inp.valve {
+                ValveState::StuckOpen => inp.p_air,
+                ValveState::Regulating | ValveState::StuckClosed => inp.p_air + self.cfg.required_superpressure,
+            },
             rho_air: inp.p_air / (R_AIR * inp.t_air),
             steady: false,
             substeps: 0,
@@ -248,6 +252,9 @@ impl Model {
     }
 
     pub(crate) fn valve(&self, ld: &Loads, p: f64, tb: f64) -> f64 {
+        if ld.inp.valve == ValveState::StuckClosed {
+            return 0.0;
+        }
         valve_flow(self.cfg.valve_cd, self.cfg.valve_area, ld.p_crit - p, ld.rho_air, p / (R_AIR * tb.max(1.0)))
     }
 

@@ -1,7 +1,7 @@
 //! Time stepping with the ballonet boundary constraints of §5.2.6.2: equal internal steps per
 //! communication step, regime changes located within a step, failing steps split in halves.
 
-use crate::config::Inputs;
+use crate::config::{Inputs, ValveState};
 use crate::error::ThermalError;
 use crate::jacobian::Workspace;
 use crate::network::{Loads, Model};
@@ -174,7 +174,8 @@ impl Model {
         }
         let mut s1 = self.solve_track(ws, ld, &mut base, dt, true, guess.as_deref())?;
         let p1 = self.empty_pressure(&s1);
-        if p1 >= ld.p_crit || depth > MAX_REGIME_CHANGES {
+        // a valve stuck closed lets no air in: an empty ballonet stays empty
+        if p1 >= ld.p_crit || depth > MAX_REGIME_CHANGES || ld.inp.valve == ValveState::StuckClosed {
             self.book(ld, s0, &mut s1, dt);
             Self::follow(s0, &mut s1, dt);
             return Ok(s1);
