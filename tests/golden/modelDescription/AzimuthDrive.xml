@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AzimuthDrive" guid="{d7ab4863-6087-098c-4848-e7f66cbfaa6a}" description="Azimuth drive of the solar aerostat: ideal torque (Fig 4.21) or two ducted fans + reaction wheel with the allocation of Fig 4.36 (Greenhalgh 2017, 4.3, 4.8); exact ZOH on 1 ms internal steps" author="aerostat-fmi contributors" version="0.1.0" generationTool="aerostat fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AzimuthDrive" guid="{d78b5040-21b5-a07a-f338-29826d9c4df4}" description="Azimuth drive of the solar aerostat: ideal torque (Fig 4.21) or two ducted fans + reaction wheel with the allocation of Fig 4.36 (Greenhalgh 2017, 4.3, 4.8); exact ZOH on 1 ms internal steps" author="aerostat-fmi contributors" version="0.1.0" generationTool="aerostat fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="AzimuthDrive" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false">
   </CoSimulation>
   <UnitDefinitions>
@@ -307,6 +307,12 @@
     </ScalarVariable>
     <ScalarVariable name="unload_count" valueReference="67" description="Number of wheel unloading cycles started" causality="output" variability="discrete">
       <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="fan1_failed" valueReference="68" description="Fan 1 failed: seized, no thrust, no power, from the next step (mode 1; default false)" causality="input" variability="discrete">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="fan2_failed" valueReference="69" description="Fan 2 failed: seized, no thrust, no power, from the next step (mode 1; default false)" causality="input" variability="discrete">
+      <Boolean start="false"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ElevationDrive" guid="{6984e0b7-aff4-5e8f-507a-2251c4c59942}" description="Elevation drive of the solar aerostat: two geared DC motors, eq 4.43 of Greenhalgh (2017), exact ZOH integration" author="aerostat-fmi contributors" version="0.1.0" generationTool="aerostat fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ElevationDrive" guid="{d15bc88c-3374-584e-51f8-b8581e41664f}" description="Elevation drive of the solar aerostat: two geared DC motors, eq 4.43 of Greenhalgh (2017), exact ZOH integration" author="aerostat-fmi contributors" version="0.1.0" generationTool="aerostat fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ElevationDrive" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false">
   </CoSimulation>
   <UnitDefinitions>
@@ -148,6 +148,9 @@
     </ScalarVariable>
     <ScalarVariable name="electrical_energy" valueReference="22" description="Electrical energy drawn since the start time (exact for ZOH inputs to first order in the step)" causality="output" variability="continuous">
       <Real unit="J"/>
+    </ScalarVariable>
+    <ScalarVariable name="lost_motors" valueReference="23" description="Number of motors lost (disconnected: no torque, no current) from the next step; 0 = none" causality="input" variability="discrete">
+      <Integer min="0" max="8" start="0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Tether" guid="{e6b10928-3cec-27b5-84f4-6b0445c7a1cd}" description="Tether of the solar aerostat (Greenhalgh 2017 2.2.6, 2.3, 4.5): static shape (eqs 2.12-2.18) or 3-D lumped-mass dynamics, ISA air and shared mean-wind profile" author="aerostat-fmi contributors" version="0.1.0" generationTool="aerostat fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Tether" guid="{9a7c6cca-ede4-d699-e668-bdab8934ae60}" description="Tether of the solar aerostat (Greenhalgh 2017 2.2.6, 2.3, 4.5): static shape (eqs 2.12-2.18) or 3-D lumped-mass dynamics, ISA air and shared mean-wind profile" author="aerostat-fmi contributors" version="0.1.0" generationTool="aerostat fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Tether" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false">
   </CoSimulation>
   <UnitDefinitions>
@@ -184,6 +184,9 @@
     </ScalarVariable>
     <ScalarVariable name="lift_offset" valueReference="43" description="Subtracted from the net_lift input: net lift used = net_lift - lift_offset (0 = net_lift is L of eq 2.12; set to the fixed weight without tether when net_lift carries a buoyancy such as Thermal.net_buoyancy)" causality="parameter" variability="fixed">
       <Real unit="N" min="-100000000.0" max="100000000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="length_change" valueReference="44" description="Winch: change of the unstretched length from `length` (m; a reel-in is negative). Static mode: the shape is re-solved for length + length_change; dynamic mode: fixed at its initialisation value" causality="input" variability="discrete">
+      <Real unit="m" min="-100000.0" max="100000.0" start="0.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

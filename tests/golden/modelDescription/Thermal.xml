@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Thermal" guid="{bccdf6c5-81f7-743c-afb2-a5094c29192a}" description="Thermal model of the ballonet solar aerostat (Greenhalgh 2017 ch 5): meshed envelope, three-layer array, ballonet membrane, helium and ballonet air, valve" author="aerostat-fmi contributors" version="0.1.0" generationTool="aerostat fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Thermal" guid="{99703860-f932-b2d5-74a2-7376ca88634c}" description="Thermal model of the ballonet solar aerostat (Greenhalgh 2017 ch 5): meshed envelope, three-layer array, ballonet membrane, helium and ballonet air, valve" author="aerostat-fmi contributors" version="0.1.0" generationTool="aerostat fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Thermal" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false">
   </CoSimulation>
   <UnitDefinitions>
@@ -281,6 +281,9 @@
     </ScalarVariable>
     <ScalarVariable name="reset_solver_each_step" valueReference="63" description="No effect (kept so that the systems that set it still load): the Newton workspace is kept across steps, and a run restored from a saved FMU state reproduces the original bit for bit without it (the state records where the kept Jacobian was linearised)" causality="parameter" variability="fixed">
       <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="valve_fault" valueReference="64" description="Ballonet valve: 0 regulating (eq 5.45 against p_air + required_superpressure), 1 stuck closed (no flow), 2 stuck open (eq 5.45 against p_air)" causality="input" variability="discrete">
+      <Integer min="0" max="2" start="0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
