@@ -442,15 +442,28 @@ fn feedback_exact(steps: usize, u_at: impl Fn(usize, f64) -> f64) -> Vec<f64> {
     x
 }
 
+/// The feedback loop from 0 to 2 s at 0.1 s with `events`.
+fn feedback_with(events: Vec<Event>) -> aerostat_master::Execution {
+    let calls = Calls::default();
+    feedback(&calls, "-1").instantiate(&RunOptions { events, ..opts(0.0, 2.0, 0.1) }).unwrap()
+}
+
+/// Every row from the next step to the end.
+fn rows_to_end(e: &mut aerostat_master::Execution) -> Vec<Vec<f64>> {
+    let (mut rows, mut row) = (Vec::new(), Vec::new());
+    while e.step().unwrap() {
+        e.record(&mut row).unwrap();
+        rows.push(row.clone());
+    }
+    rows
+}
+
 #[test]
 fn an_override_event_replaces_a_connected_input_from_its_tick_until_cleared() {
-    let calls = Calls::default();
-    let sys = feedback(&calls, "-1");
-    let events = vec![
+    let mut e = feedback_with(vec![
         event(Trigger::At(0.5), Action::Override, "I.u", Some("2.0")),
         event(Trigger::At(1.0), Action::Clear, "I.u", None),
-    ];
-    let mut e = sys.instantiate(&RunOptions { events, ..opts(0.0, 2.0, 0.1) }).unwrap();
+    ]);
     let rec = TimeSeriesRecorder::columns(&["I.x", "G.u"], 1);
     let s = rec.series();
     e.add_observer(Box::new(rec));
@@ -472,11 +485,8 @@ fn an_override_event_replaces_a_connected_input_from_its_tick_until_cleared() {
 
 #[test]
 fn a_condition_event_fires_once_at_the_first_step_where_it_holds() {
-    let calls = Calls::default();
-    let sys = feedback(&calls, "-1");
     // x_k = 0.9^k: 0.531 at k = 6, 0.478 at k = 7; the condition holds from k = 7 on
-    let events = vec![event(Trigger::When("I.x < 0.5 && time > 0.1".into()), Action::Set, "G.k", Some("0"))];
-    let mut e = sys.instantiate(&RunOptions { events, ..opts(0.0, 2.0, 0.1) }).unwrap();
+    let mut e = feedback_with(vec![event(Trigger::When("I.x < 0.5 && time > 0.1".into()), Action::Set, "G.k", Some("0"))]);
     let rec = TimeSeriesRecorder::columns(&["I.x"], 1);
     let s = rec.series();
     e.add_observer(Box::new(rec));
@@ -522,34 +532,22 @@ fn bad_events_are_refused_before_the_run_naming_key_and_value() {
 
 #[test]
 fn a_run_restored_across_an_event_time_repeats_bit_for_bit() {
-    let calls = Calls::default();
-    let sys = feedback(&calls, "-1");
-    let events = vec![
+    let mut e = feedback_with(vec![
         event(Trigger::At(0.5), Action::Override, "I.u", Some("0.25")),
         event(Trigger::When("I.x > 0.6 && time > 0.5".into()), Action::Clear, "I.u", None),
         event(Trigger::At(0.8), Action::Set, "G.k", Some("-2")),
-    ];
-    let mut e = sys.instantiate(&RunOptions { events, ..opts(0.0, 2.0, 0.1) }).unwrap();
+    ]);
     e.initialize().unwrap();
     for _ in 0..3 {
         e.step().unwrap();
     }
     let token = e.save_state().unwrap();
-    let mut rows = Vec::new();
-    let mut row = Vec::new();
-    while e.step().unwrap() {
-        e.record(&mut row).unwrap();
-        rows.push(row.clone());
-    }
+    let rows = rows_to_end(&mut e);
     let first_log = e.fired_events().to_vec();
     assert_eq!(first_log.len(), 3, "{first_log:?}");
     e.restore_state(token).unwrap();
     assert!(e.fired_events().is_empty(), "the events after the saved step are armed again");
-    let mut again = Vec::new();
-    while e.step().unwrap() {
-        e.record(&mut row).unwrap();
-        again.push(row.clone());
-    }
+    let again = rows_to_end(&mut e);
     let bits = |r: &Vec<Vec<f64>>| r.iter().flatten().map(|v| v.to_bits()).collect::<Vec<_>>();
     assert_eq!(bits(&rows), bits(&again));
     assert_eq!(e.fired_events(), &first_log[..]);

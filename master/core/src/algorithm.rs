@@ -18,6 +18,7 @@
 //! crate has the same means as these two, parallel stepping included.
 
 use crate::component::FmuError;
+use crate::system::PARALLEL_THRESHOLD_NS;
 
 /// What a coupling algorithm sees of the instantiated system: the schedule, and per component
 /// the value exchange and the step. Components are numbered in declaration order.
@@ -106,7 +107,7 @@ pub struct Jacobi {
 
 impl Default for Jacobi {
     fn default() -> Self {
-        Jacobi { threads: 1, parallel_threshold_ns: 2.0e5 }
+        Jacobi { threads: 1, parallel_threshold_ns: PARALLEL_THRESHOLD_NS }
     }
 }
 

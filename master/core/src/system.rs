@@ -206,6 +206,10 @@ impl IntoPiece for &str {
     }
 }
 
+/// Default [`RunOptions::parallel_threshold_ns`]: 0.2 ms, ten times the ~20 µs that starting the
+/// stepping threads costs, so that a parallel step saves more than it spends.
+pub const PARALLEL_THRESHOLD_NS: f64 = 2.0e5;
+
 /// Macro steps a run may take without [`RunOptions::force`] (a step too small by mistake would
 /// otherwise run for hours).
 pub const MAX_STEPS: f64 = 1e8;
@@ -223,7 +227,7 @@ impl Default for RunOptions {
             echo_fmu_log: false,
             component_steps: Vec::new(),
             threads: 1,
-            parallel_threshold_ns: 2.0e5,
+            parallel_threshold_ns: PARALLEL_THRESHOLD_NS,
             profile: false,
             force: false,
             init: InitPattern::Iterate,

@@ -8,6 +8,7 @@ use super::observer::Observer;
 use super::scenario;
 use super::spec::StudySpec;
 use anyhow::{anyhow, Context, Result};
+use cosim_core::scenario::Event;
 use cosim_core::{Algorithm, LoadedSystem, RunOptions};
 use cosim_ssp::LoadSystem;
 use std::io::Write;
@@ -109,7 +110,7 @@ impl CaseRunner {
             algorithm,
             fmu_dir: spec.fmu_dir(),
             component_steps: s.component_steps.iter().map(|(k, v)| (k.clone(), *v)).collect(),
-            events: scenario::events(&spec.events, &spec.source_path.display().to_string())?,
+            events: study_events(spec)?,
             ..Default::default()
         };
         Ok(CaseRunner { spec: spec.clone(), base, system: spec.system_path(), timeseries_dir: None, loaded: None })
@@ -177,4 +178,14 @@ impl CaseRunner {
         let values = result.lock().map_err(|_| anyhow!("metrics lock poisoned"))?.take();
         values.ok_or_else(|| anyhow!("the run ended without metrics"))
     }
+}
+
+/// The events of a study: those of its `scenario` file, then its own `[[event]]` tables.
+pub fn study_events(spec: &StudySpec) -> Result<Vec<Event>> {
+    let mut out = match &spec.scenario {
+        Some(p) => scenario::load(&spec.base_dir.join(p)).context("study key `scenario`")?,
+        None => Vec::new(),
+    };
+    out.extend(scenario::events(&spec.events, &spec.source_path.display().to_string())?);
+    Ok(out)
 }

@@ -36,6 +36,10 @@ pub struct StudySpec {
     pub timeseries: Option<TimeseriesSpec>,
     #[serde(default)]
     pub search: Option<SearchSpec>,
+    /// A scenario file (relative to the study file) whose events apply in every case, before
+    /// the `[[event]]` tables of the study file itself.
+    #[serde(default)]
+    pub scenario: Option<PathBuf>,
     /// Scenario events applied in every case (`[[event]]` tables, as in a scenario file).
     #[serde(default, rename = "event")]
     pub events: Vec<EventSpec>,
