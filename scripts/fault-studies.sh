@@ -3,11 +3,12 @@
 # (examples/studies/faults-baseline.toml) and each examples/studies/faults-*.toml, whose events are
 # in examples/scenarios/. Each study is one full-day case (03:30-20:50 UTC, ~5 CPU-s); results in
 # results/studies/<name>/cases.csv, the comparison table on stdout and in results/fault-studies.md.
-# Usage: scripts/fault-studies.sh [--no-build]
+# Usage: scripts/fault-studies.sh [--no-build] [--table-only]
 source "$(dirname "$0")/lib.sh"
 aerostat_build "$@"
-studies=(baseline fan-fails-at-noon elevation-motor-lost valve-stuck-closed valve-stuck-open tether-reel-in)
-for s in "${studies[@]}"; do
+studies=(baseline fan-fails-at-noon elevation-motor-lost valve-stuck-closed valve-stuck-open tether-reel-in
+  limit-baseline limit-fan-fails-at-noon)
+[[ " $* " == *" --table-only "* ]] || for s in "${studies[@]}"; do
   AEROSTAT_FMU_DIR="$(cd "$FMU" && pwd)" "$A" study run "examples/studies/faults-$s.toml" --force --quiet --out "results/studies/faults-$s" >&2
 done
 python3 - "${studies[@]}" <<'PY' | tee results/fault-studies.md

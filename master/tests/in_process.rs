@@ -486,7 +486,8 @@ fn an_override_event_replaces_a_connected_input_from_its_tick_until_cleared() {
 #[test]
 fn a_condition_event_fires_once_at_the_first_step_where_it_holds() {
     // x_k = 0.9^k: 0.531 at k = 6, 0.478 at k = 7; the condition holds from k = 7 on
-    let mut e = feedback_with(vec![event(Trigger::When("I.x < 0.5 && time > 0.1".into()), Action::Set, "G.k", Some("0"))]);
+    let mut e =
+        feedback_with(vec![event(Trigger::When("I.x < 0.5 && time > 0.1".into()), Action::Set, "G.k", Some("0"))]);
     let rec = TimeSeriesRecorder::columns(&["I.x"], 1);
     let s = rec.series();
     e.add_observer(Box::new(rec));

@@ -50,10 +50,10 @@ const FANS: &str = "azimuth-fans-wheel.ssd";
 #[test]
 fn a_fan_failing_at_its_tick_stops_and_the_run_restored_across_it_repeats_bit_for_bit() {
     let (base, ok) = rows(FANS, 0.0, 10.0, 0.05, &[], vec![]);
-    let (p1, p2) = (col(&base, "AzimuthDrive.fan1_power"), col(&base, "AzimuthDrive.fan2_power"));
     // the fan that runs at 5 s fails then (boundary k = 100)
-    let fan = if ok[100][p1] > 0.0 { 1 } else { 2 };
-    let (power, thrust) = (col(&base, &format!("AzimuthDrive.fan{fan}_power")), col(&base, &format!("AzimuthDrive.fan{fan}_thrust")));
+    let fan = if ok[100][col(&base, "AzimuthDrive.fan1_power")] > 0.0 { 1 } else { 2 };
+    let (power, thrust) =
+        (col(&base, &format!("AzimuthDrive.fan{fan}_power")), col(&base, &format!("AzimuthDrive.fan{fan}_thrust")));
     assert!(ok[100][power] > 0.0 && ok[100][thrust] > 0.0, "fan {fan} runs at 5 s: {} W", ok[100][power]);
     let event = || vec![set_at(5.0, &format!("AzimuthDrive.fan{fan}_failed"), "true")];
     let (sim, faulty) = rows(FANS, 0.0, 10.0, 0.05, &[], event());
@@ -65,7 +65,6 @@ fn a_fan_failing_at_its_tick_stops_and_the_run_restored_across_it_repeats_bit_fo
     assert!(ok[101][power] > 0.0);
     let fired: Vec<(u64, f64)> = sim.execution.fired_events().iter().map(|f| (f.step, f.time)).collect();
     assert_eq!(fired, [(100, 5.0)]);
-    let _ = p2;
     // saved at 4 s, run past the event, restored and run again: the same rows and firings
     let opts = RunOptions {
         start: Some(0.0),
@@ -94,7 +93,10 @@ fn a_fan_failing_at_its_tick_stops_and_the_run_restored_across_it_repeats_bit_fo
     assert!(sim.execution.fired_events().is_empty());
     assert_eq!(run(&mut sim), first);
     assert_eq!(sim.execution.fired_events().len(), 1);
-    assert_eq!(first.iter().map(|r| r.iter().map(|&b| f64::from_bits(b)).collect::<Vec<_>>()).collect::<Vec<_>>(), faulty[81..]);
+    assert_eq!(
+        first.iter().map(|r| r.iter().map(|&b| f64::from_bits(b)).collect::<Vec<_>>()).collect::<Vec<_>>(),
+        faulty[81..]
+    );
 }
 
 /// Thermal with Atmosphere and SolarArray (examples/thermal-midsummer.ssd, t = 0 at 00:00 UTC)
@@ -102,7 +104,11 @@ fn a_fan_failing_at_its_tick_stops_and_the_run_restored_across_it_repeats_bit_fo
 fn afternoon(valve_fault: Option<&str>) -> Vec<(f64, f64, f64)> {
     let events = valve_fault.map(|v| vec![set_at(43_200.0, "Thermal.valve_fault", v)]).unwrap_or_default();
     let (sim, r) = rows("thermal-midsummer.ssd", 43_200.0, 54_000.0, 60.0, &["Thermal.n_elements=300"], events);
-    let (p, m, f) = (col(&sim, "Thermal.superpressure"), col(&sim, "Thermal.ballonet_air_mass"), col(&sim, "Thermal.valve_mass_flow"));
+    let (p, m, f) = (
+        col(&sim, "Thermal.superpressure"),
+        col(&sim, "Thermal.ballonet_air_mass"),
+        col(&sim, "Thermal.valve_mass_flow"),
+    );
     r.iter().map(|r| (r[p], r[m], r[f])).collect()
 }
 
@@ -113,7 +119,15 @@ fn a_stuck_valve_holds_the_air_or_lets_the_super_pressure_go_in_the_afternoon() 
     let open = afternoon(Some("2"));
     let max = |v: &[(f64, f64, f64)]| v.iter().map(|x| x.0).fold(f64::MIN, f64::max);
     let min = |v: &[(f64, f64, f64)]| v.iter().map(|x| x.0).fold(f64::MAX, f64::min);
-    eprintln!("super-pressure (Pa) regulating {:.0}..{:.0}, closed {:.0}..{:.0}, open {:.0}..{:.0}", min(&ok), max(&ok), min(&closed), max(&closed), min(&open), max(&open));
+    eprintln!(
+        "super-pressure (Pa) regulating {:.0}..{:.0}, closed {:.0}..{:.0}, open {:.0}..{:.0}",
+        min(&ok),
+        max(&ok),
+        min(&closed),
+        max(&closed),
+        min(&open),
+        max(&open)
+    );
     // closed: no flow, the air mass of 12:00 kept
     assert!(closed[1..].iter().all(|x| x.2 == 0.0 && x.1 == closed[1].1), "{:?}", &closed[..3]);
     assert!(ok.iter().any(|x| x.2 != 0.0), "the regulating valve acts in the afternoon");
