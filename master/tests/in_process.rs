@@ -436,7 +436,7 @@ fn event(trigger: Trigger, action: Action, variable: &str, value: Option<&str>) 
 fn feedback_exact(steps: usize, u_at: impl Fn(usize, f64) -> f64) -> Vec<f64> {
     let mut x = vec![1.0f64];
     for k in 0..steps {
-        let u = u_at(k, -1.0 * x[k]);
+        let u = u_at(k, -x[k]);
         x.push(x[k] + 0.1 * u);
     }
     x

@@ -85,6 +85,7 @@ pub fn run_valve(
             rh: v(7),
             wind: v(8),
             t_ground: v(9),
+            valve: thermal_physics::ValveState::Regulating,
         }
     };
     let cfg = Config {

@@ -59,6 +59,7 @@ fn steady_inputs(
         rh,
         wind,
         t_ground: tg,
+        valve: thermal_physics::ValveState::Regulating,
     }
 }
 

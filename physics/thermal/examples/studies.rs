@@ -23,6 +23,7 @@ fn inputs(t_air: f64, p_air: f64, wind: f64, rh: f64, tg: f64, sun: bool, elev_d
         rh,
         wind,
         t_ground: tg,
+        valve: thermal_physics::ValveState::Regulating,
     }
 }
 
