@@ -89,7 +89,8 @@ enum Command {
         init_order: InitOrder,
         /// Scenario file (TOML, `[[event]]` tables; README "Scenarios"): inputs and tunable
         /// parameters set or overridden at a time or when a condition holds. The events fired
-        /// are printed and written to OUTPUT with the extension `.events.csv`.
+        /// are printed and written to OUTPUT with the extension `.events.csv` (default: no
+        /// events).
         #[arg(long)]
         scenario: Option<PathBuf>,
     },
