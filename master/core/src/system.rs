@@ -6,8 +6,9 @@
 //! documentation shows a load-once, run-many loop); [`LoadedSystem::from_models`] builds one from
 //! models in memory.
 
-use crate::component::{Model, ModelInterface};
+use crate::component::{Component, FmuError, Model, ModelInterface};
 use crate::description::SystemDescription;
+use crate::scenario::Event;
 use anyhow::{anyhow, bail, Result};
 use model_description::{Causality, VarType};
 use std::path::PathBuf;
@@ -114,6 +115,8 @@ pub struct RunOptions {
     pub init: InitPattern,
     /// The order of the components in the initialization sweeps.
     pub init_order: InitOrder,
+    /// Scenario events ([`crate::scenario`]), resolved and checked when instantiating.
+    pub events: Vec<Event>,
 }
 
 /// A [`RunOptions`] field an error names. The library names it by its field, the `aerostat`
@@ -203,6 +206,10 @@ impl IntoPiece for &str {
     }
 }
 
+/// Default [`RunOptions::parallel_threshold_ns`]: 0.2 ms, ten times the ~20 µs that starting the
+/// stepping threads costs, so that a parallel step saves more than it spends.
+pub const PARALLEL_THRESHOLD_NS: f64 = 2.0e5;
+
 /// Macro steps a run may take without [`RunOptions::force`] (a step too small by mistake would
 /// otherwise run for hours).
 pub const MAX_STEPS: f64 = 1e8;
@@ -220,11 +227,12 @@ impl Default for RunOptions {
             echo_fmu_log: false,
             component_steps: Vec::new(),
             threads: 1,
-            parallel_threshold_ns: 2.0e5,
+            parallel_threshold_ns: PARALLEL_THRESHOLD_NS,
             profile: false,
             force: false,
             init: InitPattern::Iterate,
             init_order: InitOrder::Graph,
+            events: Vec::new(),
         }
     }
 }
@@ -256,6 +264,16 @@ impl Value {
             VarType::Boolean => Value::Boolean(parse_bool(t)?),
             VarType::String => Value::String(text.to_string()),
         })
+    }
+}
+
+/// Sets variable `vr` of `c` to `v` (one call of the value's type).
+pub(crate) fn set_value(c: &mut dyn Component, vr: u32, v: &Value) -> Result<(), FmuError> {
+    match v {
+        Value::Real(x) => c.set_real(&[vr], &[*x]),
+        Value::Integer(x) => c.set_integer(&[vr], &[*x]),
+        Value::Boolean(x) => c.set_boolean(&[vr], &[*x]),
+        Value::String(s) => c.set_string(vr, s),
     }
 }
 
