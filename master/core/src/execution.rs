@@ -2,7 +2,7 @@
 //! of observers.
 
 use crate::algorithm::{CouplingAlgorithm, GaussSeidel, Jacobi};
-use crate::component::FmuError;
+use crate::component::{Component, FmuError};
 use crate::coupled::Link;
 pub use crate::coupled::{CoupledSystem, Interruption, Ports, Slot};
 use crate::manipulator::Scenario;
