@@ -6,17 +6,18 @@ use Controller::Controller as Model;
 /// Manual pointing, the Sun due South on the horizon, the tether vertical, every angle 0: the
 /// setup of these tests (the start values are the midsummer-noon operating point instead).
 fn manual_at_rest() -> Model {
-    let mut m = Model::default();
-    m.pointing_mode = 0;
-    m.elevation_demand = 0.0;
-    m.elevation_measured = 0.0;
-    m.sun_azimuth = std::f64::consts::PI;
-    m.sun_elevation = 0.0;
-    m.tether_vector_x = 0.0;
-    m.tether_vector_z = 1.0;
-    m.azimuth_measured = 0.0;
-    m.azimuth_demand_input = 0.0;
-    m
+    Model {
+        pointing_mode: 0,
+        elevation_demand: 0.0,
+        elevation_measured: 0.0,
+        sun_azimuth: std::f64::consts::PI,
+        sun_elevation: 0.0,
+        tether_vector_x: 0.0,
+        tether_vector_z: 1.0,
+        azimuth_measured: 0.0,
+        azimuth_demand_input: 0.0,
+        ..Default::default()
+    }
 }
 
 fn controller_with_demand(torque: f64, unloading: bool) -> Model {
