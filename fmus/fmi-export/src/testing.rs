@@ -8,6 +8,10 @@
 //! f.init(0.0);
 //! assert_eq!(f.do_step(0.0, 1e10), fmi2Status::fmi2Discard);
 //! ```
+//!
+//! [`conformance`] is the other way in: through the `fmi2*` symbols an `export_fmu!` generated.
+
+pub mod conformance;
 
 use crate::api;
 use crate::ffi::*;
@@ -115,6 +119,12 @@ pub fn callbacks(sink: &LogSink) -> fmi2CallbackFunctions {
     }
 }
 
+/// Value reference of the variable `name` in `table` (panics if unknown).
+#[track_caller]
+pub fn value_reference<M: FmuModel>(table: &Table<M>, name: &str) -> u32 {
+    table.vars.iter().find(|v| v.meta.name == name).unwrap_or_else(|| panic!("no variable {name}")).meta.value_reference
+}
+
 /// One instance of `M`, freed on drop.
 pub struct Harness<M: FmuModel> {
     pub c: fmi2Component,
@@ -166,13 +176,7 @@ impl<M: FmuModel> Harness<M> {
 
     /// Value reference of the variable `name` (panics if unknown).
     pub fn vr(&self, name: &str) -> u32 {
-        self.table
-            .vars
-            .iter()
-            .find(|v| v.meta.name == name)
-            .unwrap_or_else(|| panic!("no variable {name}"))
-            .meta
-            .value_reference
+        value_reference(self.table, name)
     }
 
     pub fn setup(&mut self, start: f64, stop: Option<f64>) -> fmi2Status {

@@ -1,10 +1,10 @@
 //! fmi2DoStep: step size and communication point checks, stopTime, the model's Discard and
 //! Error, panics caught as fmi2Fatal, and the exactness of the test model.
 
-mod common;
+mod model;
 
-use common::*;
 use fmi_export::ffi::*;
+use model::*;
 
 #[test]
 fn steps_follow_the_exact_solution() {

@@ -1,10 +1,10 @@
 //! FMU state: get/set/free, overwrite of an existing state, serialisation round trips (also into
 //! another instance), corrupt and truncated buffers, too-small serialisation buffers.
 
-mod common;
+mod model;
 
-use common::*;
 use fmi_export::ffi::*;
+use model::*;
 
 const H: f64 = 0.05;
 

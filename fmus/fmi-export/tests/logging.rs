@@ -1,8 +1,8 @@
 //! Logging: categories, loggingOn, fmi2SetDebugLogging, and what reaches the callback.
 
-mod common;
+mod model;
 
-use common::*;
+use model::*;
 
 #[test]
 fn logging_off_suppresses_log_calls_but_not_errors() {

@@ -2,11 +2,11 @@
 //! deserialized), steps that do not give a representable later time, and errors/warnings after
 //! `fmi2SetDebugLogging(false, 0, NULL)`.
 
-mod common;
+mod model;
 
-use common::*;
 use fmi_export::ffi::*;
 use fmi_export::instance::Snapshot;
+use model::*;
 
 /// Serialized state of an initialized instance; the model struct's first field `k` sits right
 /// after the 8-byte tag (bincode writes fields in order, f64 little-endian).

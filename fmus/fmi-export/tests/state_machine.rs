@@ -1,10 +1,10 @@
 //! FMI 2.0 co-simulation state machine (spec 4.2.4), instantiation, NULL components, the
 //! unsupported optional functions and the status inquiry functions.
 
-mod common;
+mod model;
 
-use common::*;
 use fmi_export::ffi::*;
+use model::*;
 use std::ffi::CStr;
 
 #[track_caller]

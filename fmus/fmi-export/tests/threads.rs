@@ -1,10 +1,10 @@
 //! Several instances in one process: parallel threads give the same results as sequential runs,
 //! and instances do not interfere (parameters, logs, errors, FMU states).
 
-mod common;
+mod model;
 
-use common::*;
 use fmi_export::ffi::*;
+use model::*;
 use std::sync::{Arc, Barrier};
 
 const STEPS: usize = 400;

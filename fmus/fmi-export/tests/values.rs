@@ -1,10 +1,10 @@
 //! Value access: value references, types, causality/variability rules, ranges, non-finite
 //! values, atomicity of rejected multi-value sets, Booleans, Strings and NULL arrays.
 
-mod common;
+mod model;
 
-use common::*;
 use fmi_export::ffi::*;
+use model::*;
 
 #[test]
 fn start_values_are_readable_in_initialization_mode() {
