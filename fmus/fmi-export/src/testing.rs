@@ -119,6 +119,13 @@ pub fn callbacks(sink: &LogSink) -> fmi2CallbackFunctions {
     }
 }
 
+/// `model` with `set` applied: the struct update `M { field: v, ..model }` for tests outside the
+/// model's crate, where the private fields of a model forbid that syntax.
+pub fn with<M>(mut model: M, set: impl FnOnce(&mut M)) -> M {
+    set(&mut model);
+    model
+}
+
 /// Value reference of the variable `name` in `table` (panics if unknown).
 #[track_caller]
 pub fn value_reference<M: FmuModel>(table: &Table<M>, name: &str) -> u32 {
