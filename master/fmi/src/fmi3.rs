@@ -10,8 +10,8 @@
 //! early return and intermediate updates are not used (the instance is created without them).
 
 use crate::description3::{parse3, Description3, Fmi3Type};
-use crate::fmu::LogBuffer;
-use cosim_core::component::{Component, FmuError, Model, ModelInterface, StepResult, VariableInfo};
+use crate::fmu::{unit_of, variable_infos, LogBuffer};
+use cosim_core::component::{Component, FmuError, Model, ModelInterface, StepResult};
 use fmi3_abi::*;
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::path::{Path, PathBuf};
@@ -659,27 +659,7 @@ pub struct Fmi3Model {
 impl Fmi3Model {
     pub fn new(fmu: Arc<Fmu3>) -> Fmi3Model {
         let d = &fmu.description.parsed;
-        let variables = d
-            .variables
-            .iter()
-            .enumerate()
-            .map(|(i, v)| {
-                // As for FMI 2.0: an output whose dependencies list is empty has no feedthrough.
-                let feedthrough = d
-                    .outputs
-                    .iter()
-                    .find(|(idx, _)| *idx == i + 1)
-                    .map(|(_, deps)| deps.as_ref().is_none_or(|ds| !ds.is_empty()))
-                    .unwrap_or(true);
-                VariableInfo {
-                    name: v.name.clone(),
-                    value_reference: v.value_reference,
-                    causality: v.causality,
-                    var_type: v.var_type,
-                    feedthrough,
-                }
-            })
-            .collect();
+        let variables = variable_infos(d);
         let interface = ModelInterface {
             identifier: fmu.model_identifier().to_string(),
             source: fmu.path.clone(),
@@ -701,10 +681,10 @@ impl Model for Fmi3Model {
         cosim_core::component::ModelKind::Fmi3
     }
     fn unit(&self, name: &str) -> Option<String> {
-        let v = self.fmu.description.parsed.variable(name)?;
-        v.unit.clone().or_else(|| {
-            v.declared_type.as_deref().and_then(model_description::units::find_simple_type).map(|t| t.unit.to_string())
-        })
+        unit_of(&self.fmu.description.parsed, name)
+    }
+    fn variability(&self, name: &str) -> Option<model_description::Variability> {
+        Some(self.fmu.description.parsed.variable(name)?.variability)
     }
     fn as_any(&self) -> Option<&dyn std::any::Any> {
         Some(self)

@@ -618,27 +618,7 @@ pub struct Fmi2Model {
 impl Fmi2Model {
     pub fn new(fmu: Arc<Fmu>) -> Fmi2Model {
         let d = &fmu.description;
-        let variables = d
-            .variables
-            .iter()
-            .enumerate()
-            .map(|(i, v)| {
-                // An output whose `dependencies` list is empty has no direct feedthrough.
-                let feedthrough = d
-                    .outputs
-                    .iter()
-                    .find(|(idx, _)| *idx == i + 1)
-                    .map(|(_, deps)| deps.as_ref().is_none_or(|ds| !ds.is_empty()))
-                    .unwrap_or(true);
-                VariableInfo {
-                    name: v.name.clone(),
-                    value_reference: v.value_reference,
-                    causality: v.causality,
-                    var_type: v.var_type,
-                    feedthrough,
-                }
-            })
-            .collect();
+        let variables = variable_infos(d);
         let interface = ModelInterface {
             identifier: fmu.model_identifier().to_string(),
             source: fmu.path.clone(),
@@ -647,6 +627,38 @@ impl Fmi2Model {
         };
         Fmi2Model { fmu, interface }
     }
+}
+
+/// The core's view of a parsed description's variables (FMI 2.0 and 3.0 alike): an output whose
+/// `dependencies` list is empty has no direct feedthrough.
+pub(crate) fn variable_infos(d: &ParsedDescription) -> Vec<VariableInfo> {
+    d.variables
+        .iter()
+        .enumerate()
+        .map(|(i, v)| {
+            let feedthrough = d
+                .outputs
+                .iter()
+                .find(|(idx, _)| *idx == i + 1)
+                .map(|(_, deps)| deps.as_ref().is_none_or(|ds| !ds.is_empty()))
+                .unwrap_or(true);
+            VariableInfo {
+                name: v.name.clone(),
+                value_reference: v.value_reference,
+                causality: v.causality,
+                var_type: v.var_type,
+                feedthrough,
+            }
+        })
+        .collect()
+}
+
+/// The variable's `unit`, else its declared type's unit in this project's unit table.
+pub(crate) fn unit_of(d: &ParsedDescription, name: &str) -> Option<String> {
+    let v = d.variable(name)?;
+    v.unit.clone().or_else(|| {
+        v.declared_type.as_deref().and_then(model_description::units::find_simple_type).map(|t| t.unit.to_string())
+    })
 }
 
 impl Model for Fmi2Model {
@@ -659,12 +671,8 @@ impl Model for Fmi2Model {
     fn kind(&self) -> cosim_core::component::ModelKind {
         cosim_core::component::ModelKind::Fmi2
     }
-    /// The variable's `unit`, else its declared type's unit in this project's unit table.
     fn unit(&self, name: &str) -> Option<String> {
-        let v = self.fmu.description.variable(name)?;
-        v.unit.clone().or_else(|| {
-            v.declared_type.as_deref().and_then(model_description::units::find_simple_type).map(|t| t.unit.to_string())
-        })
+        unit_of(&self.fmu.description, name)
     }
     fn variability(&self, name: &str) -> Option<model_description::Variability> {
         Some(self.fmu.description.variable(name)?.variability)
