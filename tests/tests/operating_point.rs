@@ -7,6 +7,7 @@
 
 use std::collections::HashMap;
 
+use aerostat_master::description::SystemDescription;
 use aerostat_master::fmu::Fmu;
 use aerostat_master::{RunOptions, Simulation};
 use integration_tests::{example, fmu_dir};
@@ -35,12 +36,17 @@ fn variables(path: &std::path::Path) -> HashMap<String, ParsedVariable> {
     fmu.description.variables.iter().map(|v| (v.name.clone(), v.clone())).collect()
 }
 
-#[test]
-fn every_input_start_value_is_its_producers_output_at_the_operating_point() {
+/// The declared variables of each component of the midsummer SSD.
+type Declared = HashMap<String, HashMap<String, ParsedVariable>>;
+
+/// The coupled aerostat of `examples/aerostat-midsummer.ssd` with every parameter its SSD binds reset
+/// to the FMU's own default, initialised: its description, the components' declared variables, and
+/// every output by column name.
+fn at_the_start_values() -> (SystemDescription, Declared, HashMap<String, f64>) {
     let opts = RunOptions { start: Some(0.0), stop: Some(0.05), step: 0.05, fmu_dir: fmu_dir(), ..Default::default() };
     let mut sim = Simulation::load(&example("aerostat-midsummer.ssd"), &opts).expect("load");
     let description = sim.loaded.description.clone();
-    let mut declared: HashMap<String, HashMap<String, ParsedVariable>> = HashMap::new();
+    let mut declared: Declared = HashMap::new();
     for c in &description.components {
         let file = std::path::Path::new(&c.source).file_name().expect("FMU file name").to_owned();
         declared.insert(c.name.clone(), variables(&fmu_dir().join(file)));
@@ -61,13 +67,19 @@ fn every_input_start_value_is_its_producers_output_at_the_operating_point() {
     let mut row = Vec::new();
     sim.record(&mut row).expect("record");
     // row[0] is the time.
-    let outputs: HashMap<&str, f64> = sim.columns.iter().map(String::as_str).zip(row[1..].iter().copied()).collect();
+    let outputs = sim.columns.iter().cloned().zip(row[1..].iter().copied()).collect();
+    (description, declared, outputs)
+}
+
+#[test]
+fn every_input_start_value_is_its_producers_output_at_the_operating_point() {
+    let (description, declared, outputs) = at_the_start_values();
 
     let mut failures = Vec::new();
     for c in &description.connections {
         let input = &declared[&c.end_element][&c.end_connector];
         let start: f64 = input.start.as_deref().map_or(0.0, |s| s.parse().expect("a Real start value"));
-        let coupled = outputs[format!("{}.{}", c.start_element, c.start_connector).as_str()];
+        let coupled = outputs[&format!("{}.{}", c.start_element, c.start_connector)];
         let tolerance = (RELATIVE * coupled.abs()).max(absolute(input.unit.as_deref()));
         if (start - coupled).abs() > tolerance {
             failures.push(format!(
@@ -85,22 +97,8 @@ fn every_input_start_value_is_its_producers_output_at_the_operating_point() {
 /// stands vertical nor lies down.
 #[test]
 fn the_operating_point_is_the_tracking_aerostat() {
-    let opts = RunOptions { start: Some(0.0), stop: Some(0.05), step: 0.05, fmu_dir: fmu_dir(), ..Default::default() };
-    let mut sim = Simulation::load(&example("aerostat-midsummer.ssd"), &opts).expect("load");
-    let description = sim.loaded.description.clone();
-    for p in &description.parameters {
-        let (component, name) = p.name.split_once('.').unwrap();
-        let c = description.components.iter().find(|c| c.name == component).unwrap();
-        let vars = variables(&fmu_dir().join(std::path::Path::new(&c.source).file_name().unwrap()));
-        if vars[name].causality == Causality::Parameter {
-            sim.assign(&p.name, vars[name].start.as_deref().unwrap()).unwrap();
-        }
-    }
-    sim.initialize().unwrap();
-    let mut row = Vec::new();
-    sim.record(&mut row).unwrap();
-    // row[0] is the time.
-    let get = |k: &str| row[1 + sim.columns.iter().position(|c| c == k).unwrap_or_else(|| panic!("no column {k}"))];
+    let (_, _, outputs) = at_the_start_values();
+    let get = |k: &str| *outputs.get(k).unwrap_or_else(|| panic!("no column {k}"));
     // On the Sun: the pointing error is the rounding of the angles.
     assert!(get("Controller.pointing_error_deg") < 1e-3, "{}", get("Controller.pointing_error_deg"));
     // The valve holds the required super-pressure (Table 5.4's 1430 Pa) by day.
