@@ -7,7 +7,6 @@ master couples it to this project's FMI 3.0 ElevationDrive twin in one system.
 
     pytest tests/python/test_fmi3_third_party.py     # after `cargo xtask package`
 """
-import csv
 import shutil
 import subprocess
 import sys
@@ -17,6 +16,7 @@ import pytest
 from fmpy import read_model_description, simulate_fmu
 
 from conftest import ROOT, TARGET, libpython, run_aerostat
+from interop import read_csv
 
 H, STOP = 0.1, 5.0
 
@@ -45,12 +45,6 @@ COUPLED_SSD = """<?xml version="1.0" encoding="UTF-8"?>
   </ssd:System>
 </ssd:SystemStructureDescription>
 """
-
-
-def read_csv(path):
-    with open(path) as f:
-        rows = list(csv.DictReader(f))
-    return {k: np.array([float(r[k]) for r in rows]) for k in rows[0]}
 
 
 @pytest.fixture(scope="module")
