@@ -7,13 +7,14 @@ master couples it to this project's FMI 3.0 ElevationDrive twin in one system.
 
     pytest tests/python/test_fmi3_third_party.py     # after `cargo xtask package`
 """
+import json
 import shutil
 import subprocess
 import sys
 
 import numpy as np
 import pytest
-from fmpy import read_model_description, simulate_fmu
+from fmpy import read_model_description
 
 from conftest import ROOT, TARGET, libpython, run_aerostat
 from interop import read_csv
@@ -47,6 +48,21 @@ COUPLED_SSD = """<?xml version="1.0" encoding="UTF-8"?>
 """
 
 
+def simulate_fmu_apart(fmu, out, **kwargs):
+    """fmpy's `simulate_fmu(fmu, **kwargs)` in a child Python, its result saved to `out` (.npy).
+
+    pythonfmu3's binary writes into heap memory it has already freed: run in this process it left
+    the heap corrupted, and the process aborted at exit ("malloc(): unsorted double linked list
+    corrupted"; the core showed a freed chunk overwritten with a pointer into PyDecay.so), after
+    every test had passed. A third-party binary's memory errors stay in a process of their own."""
+    code = ("import json, sys, numpy as np; from fmpy import simulate_fmu; "
+            "a = json.loads(sys.argv[1]); np.save(sys.argv[2], simulate_fmu(sys.argv[3], **a))")
+    p = subprocess.run([sys.executable, "-c", code, json.dumps(kwargs), str(out), str(fmu)],
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr[-3000:]
+    return np.load(out)
+
+
 @pytest.fixture(scope="module")
 def pydecay_dir(tmp_path_factory):
     d = tmp_path_factory.mktemp("pydecay")
@@ -74,8 +90,8 @@ def test_aerostat_and_fmpy_run_the_third_party_fmi3_fmu_bit_for_bit(pydecay_dir,
                      {"LD_PRELOAD": libpython()})
     assert p.returncode == 0, p.stderr
     ours = read_csv(out)
-    ref = simulate_fmu(str(pydecay_dir / "PyDecay.fmu"), stop_time=STOP, step_size=H, output_interval=H,
-                       start_values={"u": u, "tau": tau}, output=["x", "y"])
+    ref = simulate_fmu_apart(pydecay_dir / "PyDecay.fmu", pydecay_dir / "fmpy.npy", stop_time=STOP, step_size=H,
+                             output_interval=H, start_values={"u": u, "tau": tau}, output=["x", "y"])
     n = round(STOP / H)
     assert len(ours["time"]) == n + 1 and len(ref) == n + 1
     # The same Python arithmetic behind both importers, on steps that differ in the last bits: fmpy

@@ -110,6 +110,9 @@ pub fn run_valve(
     if std::env::var("THERMAL_KRYLOV_TRANSIENT").is_ok() {
         cfg.solver.krylov_transient = true;
     }
+    if let Some(t) = std::env::var("THERMAL_REFRESH").ok().and_then(|v| v.parse().ok()) {
+        cfg.solver.refresh_contraction = t;
+    }
     if let Some(t) = std::env::var("THERMAL_KRYLOV_MAX").ok().and_then(|v| v.parse().ok()) {
         cfg.solver.krylov_max_iterations = t;
     }
