@@ -260,11 +260,13 @@ impl Config {
         if !(s.prev.is_empty() || s.prev.len() == n) || !s.prev.iter().all(|v| v.is_finite()) {
             return Err(format!("previous internal step has {} unknowns or non-finite values", s.prev.len()));
         }
-        if !(s.prev2.is_empty() || s.prev2.len() == n) || !s.prev2.iter().all(|v| v.is_finite()) {
-            return Err(format!(
-                "the internal step before the previous one has {} unknowns or non-finite values",
-                s.prev2.len()
-            ));
+        for (k, h) in [(2, &s.prev2), (3, &s.prev3), (4, &s.prev4)] {
+            if !(h.is_empty() || h.len() == n) || !h.iter().all(|v| v.is_finite()) {
+                return Err(format!(
+                    "the state {k} internal steps earlier has {} unknowns or non-finite values",
+                    h.len()
+                ));
+            }
         }
         if !(s.prev_dt.is_finite() && s.prev_dt >= 0.0) {
             return Err(format!("previous internal step length {} s", s.prev_dt));

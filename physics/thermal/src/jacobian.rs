@@ -63,9 +63,9 @@ pub(crate) struct KrylovJac {
     /// X: the global class of every element row in the gas and the ballonet enclosure
     /// (usize::MAX: not a member; membrane elements are members of both).
     class_of_row: Vec<[usize; 2]>,
-    /// M and K⁻¹, row-major (classes × classes).
-    m0: Vec<f64>,
-    kinv: Vec<f64>,
+    /// M K⁻¹, row-major (classes × classes): the Woodbury correction's class-space operator in one
+    /// matrix (one product per preconditioner application instead of two).
+    mk: Vec<f64>,
     schur_inv: [[f64; 3]; 3],
     /// Weight of the ballonet mass in the GMRES norm (K per kg: temperature tolerance / mass tolerance).
     mass_weight: f64,
@@ -347,6 +347,12 @@ impl Model {
         let kinv_m =
             if nct > 0 { faer::linalg::solvers::DenseSolveCore::inverse(&kmat.partial_piv_lu()) } else { kmat };
         let kinv: Vec<f64> = (0..nct * nct).map(|i| kinv_m[(i / nct, i % nct)]).collect();
+        let mk: Vec<f64> = (0..nct * nct)
+            .map(|i| {
+                let (p, q) = (i / nct, i % nct);
+                (0..nct).map(|r| m0[p * nct + r] * kinv[r * nct + q]).sum()
+            })
+            .collect();
         let mut krylov = KrylovJac {
             d,
             c,
@@ -358,8 +364,7 @@ impl Model {
             steady: ld.steady,
             d_axi_inv: d_axi.iter().map(|d| 1.0 / d).collect(),
             class_of_row: gcls,
-            m0,
-            kinv,
+            mk,
         };
         let mut dinv_u = vec![[0.0; 3]; nb];
         let mut col = vec![0.0; nb];
@@ -426,16 +431,15 @@ impl Model {
     /// z = P_EE⁻¹ r on the element temperatures (Woodbury, see [`KrylovJac::d_axi_inv`]).
     fn precondition_elements(&self, k: &KrylovJac, r: &[f64], z: &mut [f64]) {
         let nb = k.d.len();
-        let nct = (k.kinv.len() as f64).sqrt().round() as usize;
+        let nct = (k.mk.len() as f64).sqrt().round() as usize;
         for ((z, r), di) in z[..nb].iter_mut().zip(&r[..nb]).zip(&k.d_axi_inv) {
             *z = r * di;
         }
         if nct == 0 {
             return;
         }
-        crate::scratch::with_zeroed(3 * nct, |buf| {
-            let (s, rest) = buf.split_at_mut(nct);
-            let (t, w) = rest.split_at_mut(nct);
+        crate::scratch::with_zeroed(2 * nct, |buf| {
+            let (s, w) = buf.split_at_mut(nct);
             for (i, cls) in k.class_of_row.iter().enumerate() {
                 for &cl in cls {
                     if cl != usize::MAX {
@@ -443,11 +447,8 @@ impl Model {
                     }
                 }
             }
-            for (p, t) in t.iter_mut().enumerate() {
-                *t = k.kinv[p * nct..(p + 1) * nct].iter().zip(&*s).map(|(a, b)| a * b).sum();
-            }
             for (p, w) in w.iter_mut().enumerate() {
-                *w = k.m0[p * nct..(p + 1) * nct].iter().zip(&*t).map(|(a, b)| a * b).sum();
+                *w = lane_dot(&k.mk[p * nct..(p + 1) * nct], s);
             }
             for (i, cls) in k.class_of_row.iter().enumerate() {
                 for &cl in cls {
@@ -854,6 +855,20 @@ fn dot_f32(a: &[u16], b: &[f32]) -> f64 {
         t += from_bf16(*x) * y;
     }
     t as f64
+}
+
+/// Σ a_i b_i in [`LANES`] fixed-order partial sums (a single chain of dependent adds is bound by
+/// the add latency; the order, and so the bits, do not depend on the instruction set).
+fn lane_dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0f64; LANES];
+    let (ca, cb) = (a.chunks_exact(LANES), b.chunks_exact(LANES));
+    let tail: f64 = ca.remainder().iter().zip(cb.remainder()).map(|(x, y)| x * y).sum();
+    for (x, y) in ca.zip(cb) {
+        for l in 0..LANES {
+            acc[l] += x[l] * y[l];
+        }
+    }
+    crate::lanes::lane_sum(acc) + tail
 }
 
 fn inv3(m: [[f64; 3]; 3]) -> [[f64; 3]; 3] {

@@ -105,7 +105,7 @@ impl Model {
                     x[im] = 0.0;
                 }
                 let jac = ws.jac.as_ref().map(|j| j.key.clone());
-                return Ok(State { x, empty, ledger: s0.ledger, jac, prev: vec![], prev_dt: 0.0, prev2: vec![] });
+                return Ok(State { ledger: s0.ledger, jac, ..State::new(x, empty) });
             }
             // step bounds
             let mut lam = (o.max_temperature_change / dtmax).min(1.0);
@@ -114,7 +114,7 @@ impl Model {
                     // the no-flow equilibrium has no air in the ballonet
                     x[im] = -1.0;
                     let jac = ws.jac.as_ref().map(|j| j.key.clone());
-                    return Ok(State { x, empty, ledger: s0.ledger, jac, prev: vec![], prev_dt: 0.0, prev2: vec![] });
+                    return Ok(State { ledger: s0.ledger, jac, ..State::new(x, empty) });
                 }
                 lam = 0.9 * x[im] / -dm;
             }

@@ -54,12 +54,28 @@ pub struct State {
     /// repeats the increment of the step at the same place in the previous communication step.
     #[serde(default)]
     pub prev2: Vec<f64>,
+    /// The states three and four internal steps earlier, under the same condition as `prev2`
+    /// (else empty): the predictor extrapolates the trend of the same-place increments.
+    #[serde(default)]
+    pub prev3: Vec<f64>,
+    #[serde(default)]
+    pub prev4: Vec<f64>,
 }
 
 impl State {
     /// A state without solver history.
     pub fn new(x: Vec<f64>, empty: bool) -> State {
-        State { x, empty, ledger: Ledger::default(), jac: None, prev: vec![], prev_dt: 0.0, prev2: vec![] }
+        State {
+            x,
+            empty,
+            ledger: Ledger::default(),
+            jac: None,
+            prev: vec![],
+            prev_dt: 0.0,
+            prev2: vec![],
+            prev3: vec![],
+            prev4: vec![],
+        }
     }
 }
 

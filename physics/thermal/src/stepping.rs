@@ -80,24 +80,30 @@ impl Model {
     /// The Newton start of an internal step from the previous ones (same regime): the linear
     /// extrapolation x₀ + (x₀ − x₋₁)·dt/dt₋₁. The inputs are held over each communication step
     /// and change at its start, so the element temperatures move in a sawtooth: with two equal
-    /// internal steps per communication step, their increment at the same place one
-    /// communication step earlier, x₀ + (x₋₁ − x₋₂), predicts them better (first Newton
-    /// corrections ≈ 1e-4 K instead of 7e-3 K on the midsummer day at 1200 elements).
+    /// internal steps per communication step, the increment at the same place one communication
+    /// step earlier, d = x₋₁ − x₋₂, predicts them better, and its change since the communication
+    /// step before, d − (x₋₃ − x₋₄), better still (the inputs and the Sun move smoothly):
+    /// x₀ + 2d − (x₋₃ − x₋₄). The ballonet air mass follows the valve, which answers the same held
+    /// inputs, and is extrapolated so too; the gas temperatures (slow, smooth: their extrapolation
+    /// sets the step's energy residual, `fmus/thermal/tests/reference_day.rs`) stay linear.
+    /// Newton iterations of the midsummer day at 4800 target elements: 11 471 with the
+    /// same-place increment, 9 549 with its trend (`examples/bench.rs`).
     fn predict(&self, ld: &Loads, s0: &State, dt: f64) -> Option<Vec<f64>> {
-        if s0.prev.len() != s0.x.len() || s0.prev_dt <= 0.0 {
+        let n = s0.x.len();
+        if s0.prev.len() != n || s0.prev_dt <= 0.0 {
             return None;
         }
-        let im = self.layout.m_ballonet();
+        let (ig, ib, im) = (self.layout.t_gas(), self.layout.t_ballonet(), self.layout.m_ballonet());
         let r = dt / s0.prev_dt;
         let mut g: Vec<f64> = s0.x.iter().zip(&s0.prev).map(|(a, b)| a + r * (a - b)).collect();
-        if ld.substeps == 2 && s0.prev_dt == dt && s0.prev2.len() == s0.x.len() {
-            // the element temperatures (fast, they follow the held inputs); the gases (slow,
-            // smooth: their extrapolation error sets the step's energy residual) stay linear
-            let gas = self.layout.t_gas()..=im;
+        if ld.substeps == 2 && s0.prev_dt == dt && s0.prev2.len() == n {
+            let trend = s0.prev4.len() == n;
             for (i, g) in g.iter_mut().enumerate() {
-                if !gas.contains(&i) {
-                    *g = s0.x[i] + (s0.prev[i] - s0.prev2[i]);
+                if i == ig || i == ib {
+                    continue;
                 }
+                let d = s0.prev[i] - s0.prev2[i];
+                *g = if trend { s0.x[i] + (d + (d - (s0.prev3[i] - s0.prev4[i]))) } else { s0.x[i] + d };
             }
         }
         g[im] = g[im].max(0.5 * s0.x[im]);
@@ -108,7 +114,10 @@ impl Model {
     fn follow(s0: &State, s1: &mut State, dt: f64) {
         s1.prev = s0.x.clone();
         s1.prev_dt = dt;
-        s1.prev2 = if s0.prev_dt == dt && s0.prev.len() == s0.x.len() { s0.prev.clone() } else { vec![] };
+        let same = s0.prev_dt == dt && s0.prev.len() == s0.x.len();
+        s1.prev2 = if same { s0.prev.clone() } else { vec![] };
+        s1.prev3 = if same { s0.prev2.clone() } else { vec![] };
+        s1.prev4 = if same { s0.prev3.clone() } else { vec![] };
     }
 
     /// One internal step with the boundary constraints of §5.2.6.2 (emptying: eqs 5.53–5.56;
@@ -123,7 +132,8 @@ impl Model {
     ) -> Result<State, ThermalError> {
         let (ib, im) = (self.layout.t_ballonet(), self.layout.m_ballonet());
         ws.steps += 1;
-        let mut base = s0.clone();
+        // the step's start without its predictor history (the solves do not read it)
+        let mut base = State { ledger: s0.ledger, jac: s0.jac.clone(), ..State::new(s0.x.clone(), s0.empty) };
         let guess = self.predict(ld, s0, dt);
         if !s0.empty {
             let mut s1 = self.solve_track(ws, ld, &mut base, dt, false, guess.as_deref())?;
