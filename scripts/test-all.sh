@@ -61,6 +61,9 @@ if command -v rustup >/dev/null; then
     || echo "!! rustup target add ${CROSS_TARGETS[*]} failed: the platforms without their target are skipped"
 fi
 phase "cargo xtask package (linux64 and every platform whose toolchain is present)"
+# CI variant: the darwin64 slices, which only have their structure checked here, are built
+# unoptimised (xtask: AEROSTAT_DARWIN_UNOPTIMISED); the full command builds them as shipped.
+if [ "${CI:-}" = true ]; then export AEROSTAT_DARWIN_UNOPTIMISED=1; fi
 # cargo-zigbuild and zig (PyPI ziglang, run as `python3 -m ziglang`) come from .venv.
 PATH="$PWD/.venv/bin:$PATH" cargo xtask package | tee "$TARGET/package.log" | { grep -v '^wrote ' || true; }
 grep -q 'SKIPPED' "$TARGET/package.log" && SKIPPED+=("$(grep SKIPPED "$TARGET/package.log" | tr '\n' ' ')")

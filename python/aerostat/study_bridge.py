@@ -85,10 +85,17 @@ def main(argv=None):
         from aerostat.worker import ShippedStudy, run_case
     except ImportError as e:
         fatal(f"the driver's Python {sys.executable} cannot import aerostat.worker ({type(e).__name__}: {e})")
+    # how long to wait for the scheduler (seconds; a scheduler just started may need a while)
     try:
-        client = Client(a.scheduler, timeout="30s")
+        wait = float(os.environ.get("AEROSTAT_DASK_CONNECT_TIMEOUT", "30"))
+    except ValueError:
+        fatal(f"AEROSTAT_DASK_CONNECT_TIMEOUT = {os.environ['AEROSTAT_DASK_CONNECT_TIMEOUT']!r} is not a number of seconds")
+    if not wait > 0:
+        fatal(f"AEROSTAT_DASK_CONNECT_TIMEOUT = {wait:g} s: must be positive")
+    try:
+        client = Client(a.scheduler, timeout=f"{wait:g}s")
     except Exception as e:  # noqa: BLE001 - OSError, TimeoutError, bad address...
-        fatal(f"could not reach the Dask scheduler {a.scheduler} within 30 s ({type(e).__name__}: {e})")
+        fatal(f"could not reach the Dask scheduler {a.scheduler} within {wait:g} s ({type(e).__name__}: {e})")
     workers = probe_workers(client, a.aerostat)
     if workers == 0:
         print("dask bridge: no workers yet; the cases wait for workers to join", file=sys.stderr)

@@ -45,9 +45,10 @@ def test_a_driver_python_without_dask_is_named(tmp_path):
 
 def test_an_unreachable_scheduler_is_named(tmp_path):
     address = f"tcp://127.0.0.1:{free_port()}"  # nothing listens there
-    r, out = study_run(tmp_path, address, env(), timeout=120)
+    # the wait shortened from its 30 s default (AEROSTAT_DASK_CONNECT_TIMEOUT, seconds)
+    r, out = study_run(tmp_path, address, {**env(), "AEROSTAT_DASK_CONNECT_TIMEOUT": "3"}, timeout=120)
     assert r.returncode == 1, r.stderr
-    assert f"could not reach the Dask scheduler {address}" in r.stderr, r.stderr
+    assert f"could not reach the Dask scheduler {address} within 3 s" in r.stderr, r.stderr
     assert not (out / "results.csv").exists()
 
 

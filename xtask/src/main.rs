@@ -206,6 +206,14 @@ fn build_cross(root: &Path, crates: &[FmuCrate], p: &CrossPlatform) -> Result<()
     Ok(())
 }
 
+/// `AEROSTAT_DARWIN_UNOPTIMISED=1` (the test command's CI variant): the darwin64 slices are built at
+/// opt-level 0. Nothing runs them here — the test command checks their structure (architectures,
+/// exported `fmi2*`/`fmi3*` functions, linked libraries), which the optimisation level does not
+/// change — and the two unoptimised builds of the dependencies take a fraction of the time.
+fn unoptimised_darwin() -> bool {
+    std::env::var("AEROSTAT_DARWIN_UNOPTIMISED").is_ok_and(|v| v == "1")
+}
+
 /// darwin64: each FMU's cdylib linked for each architecture by `cargo-zigbuild rustc`, with its
 /// own install name `@rpath/<Id>.dylib` (the linker would record the build path; a Mach-O library
 /// cannot be renamed after linking without breaking the arm64 code signature), then joined into
@@ -214,11 +222,18 @@ fn build_darwin(root: &Path, crates: &[FmuCrate], p: &CrossPlatform) -> Result<(
     let target = std::env::var("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|_| root.join("target"));
     let out_dir = target.join(p.triple).join("release");
     fs::create_dir_all(&out_dir)?;
+    if unoptimised_darwin() {
+        println!("platform {}: built at opt-level 0 (AEROSTAT_DARWIN_UNOPTIMISED=1: for the structure check)", p.fmi_dir);
+    }
     for c in crates {
         let mut slices = Vec::new();
         for arch in p.rust_targets {
             let install_name = format!("-Wl,-install_name,@rpath/{}.dylib", c.lib_name);
-            let status = Command::new("cargo-zigbuild")
+            let mut cmd = Command::new("cargo-zigbuild");
+            if unoptimised_darwin() {
+                cmd.env("CARGO_PROFILE_RELEASE_OPT_LEVEL", "0");
+            }
+            let status = cmd
                 .current_dir(root)
                 .args(["rustc", "--release", "--quiet", "--target", arch, "-p", &c.package, "--lib"])
                 .args(["--crate-type", "cdylib", "--", "-C", &format!("link-arg={install_name}")])
