@@ -223,7 +223,10 @@ fn build_darwin(root: &Path, crates: &[FmuCrate], p: &CrossPlatform) -> Result<(
     let out_dir = target.join(p.triple).join("release");
     fs::create_dir_all(&out_dir)?;
     if unoptimised_darwin() {
-        println!("platform {}: built at opt-level 0 (AEROSTAT_DARWIN_UNOPTIMISED=1: for the structure check)", p.fmi_dir);
+        println!(
+            "platform {}: built at opt-level 0 (AEROSTAT_DARWIN_UNOPTIMISED=1: for the structure check)",
+            p.fmi_dir
+        );
     }
     for c in crates {
         let mut slices = Vec::new();
