@@ -91,6 +91,11 @@ def has_binary(fmu_path, platform):
 # Below this magnitude (SI units) a column is numerically zero: a unit vector's component of
 # 1e-16 that differs in its last bit is no disagreement.
 ZERO = 1e-9
+# Thermal's valve at its start values (the noon operating point) is in equilibrium and passes no
+# air: its mass flow is rounding noise around 0 (~1e-13 kg/s), whose last bits follow the
+# platform's libm. Flows are measured against at least 1 mg/s (the systems' 1e-6 SI floor,
+# interop.SCALE_FLOOR); the valve passes ~1 kg/s when it acts.
+ZERO_FLOW = 1e-6
 
 
 def scale(a, c):
@@ -103,7 +108,8 @@ def scale(a, c):
     if name == "energy_residual":
         c = c[: -len(name)] + "absorbed_energy"
     x = np.asarray(a[c], dtype=float)
-    return max(float(np.max(np.abs(x))) if len(x) else 0.0, ZERO)
+    floor = ZERO_FLOW if name == "valve_mass_flow" else ZERO
+    return max(float(np.max(np.abs(x))) if len(x) else 0.0, floor)
 
 
 def worst_relative(a, b, columns):
