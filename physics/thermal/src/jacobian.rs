@@ -348,8 +348,8 @@ impl Model {
             if nct > 0 { faer::linalg::solvers::DenseSolveCore::inverse(&kmat.partial_piv_lu()) } else { kmat };
         let kinv: Vec<f64> = (0..nct * nct).map(|i| kinv_m[(i / nct, i % nct)]).collect();
         // M K⁻¹ row by row, each entry summed over r in order from −0.0 (as `Iterator::sum`), the
-        // inner loop over a row of K⁻¹ (contiguous: it vectorises; a walk down K⁻¹'s columns cost ~1.3 ms per
-        // Jacobian at 4800 elements, this walk a fraction of one)
+        // inner loop over a row of K⁻¹ (contiguous: it vectorises; a walk down K⁻¹'s columns cost
+        // ~1.3 ms per Jacobian at 4800 elements, this walk a fraction of one)
         let mut mk = vec![-0.0f64; nct * nct];
         for p in 0..nct {
             let row = &mut mk[p * nct..(p + 1) * nct];
