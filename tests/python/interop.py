@@ -403,7 +403,7 @@ def matrix_markdown():
              "system libraries only, install name @rpath/<Id>.dylib).", "",
              "A figure is the largest |tool - reference| over the compared rows and columns relative to the "
              "reference column's largest magnitude over the run (floored at 1e-6; FMU cells on other platforms at "
-             "1e-9 and mass flows at 1e-6 kg/s, Thermal's energy residual against the energy it balances, see "
+             "1e-9 and Thermal's valve flow at 1e-6 kg/s, its energy residual against the energy it balances, see "
              "test_platforms.py), with its column. A cell "
              "reads \"ok\" only within the tolerance of its kind; otherwise \"differs\", which fails the test "
              "unless listed with its reason in tests/python/known_differences.toml (listed below).", "",

@@ -92,10 +92,10 @@ def has_binary(fmu_path, platform):
 # 1e-16 that differs in its last bit is no disagreement.
 ZERO = 1e-9
 # Thermal's valve at its start values (the noon operating point) is in equilibrium and passes no
-# air: its mass flow is rounding noise around 0 (~1e-13 kg/s), whose last bits follow the
-# platform's libm. Flows are measured against at least 1 mg/s (the systems' 1e-6 SI floor,
-# interop.SCALE_FLOOR); the valve passes ~1 kg/s when it acts.
-ZERO_FLOW = 1e-6
+# air: its `valve_mass_flow` is rounding noise around 0 (~1e-13 kg/s), whose last bits follow the
+# platform's libm. That column is measured against at least the systems' SI floor
+# (interop.SCALE_FLOOR, 1e-6 kg/s here); the valve passes ~1 kg/s when it acts.
+VALVE_FLOW_FLOOR = I.SCALE_FLOOR
 
 
 def scale(a, c):
@@ -108,7 +108,7 @@ def scale(a, c):
     if name == "energy_residual":
         c = c[: -len(name)] + "absorbed_energy"
     x = np.asarray(a[c], dtype=float)
-    floor = ZERO_FLOW if name == "valve_mass_flow" else ZERO
+    floor = VALVE_FLOW_FLOOR if name == "valve_mass_flow" else ZERO
     return max(float(np.max(np.abs(x))) if len(x) else 0.0, floor)
 
 
