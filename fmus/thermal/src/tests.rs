@@ -31,9 +31,15 @@ mod robustness {
         refused(&|r| r.state.as_mut().unwrap().x.truncate(10), "10 unknowns, the model has");
         refused(&|r| r.state.as_mut().unwrap().x[0] = f64::NAN, "unknown 0 = NaN");
         refused(&|r| r.state.as_mut().unwrap().x[1] = -5.0, "unknown 1 = -5");
-        refused(&|r| r.state.as_mut().unwrap().prev.truncate(3), "previous internal step has 3 unknowns");
         refused(
-            &|r| r.state.as_mut().unwrap().jac.as_mut().unwrap().x.truncate(7),
+            &|r| {
+                let s = r.state.as_mut().unwrap();
+                s.prev = s.prev[..3].into()
+            },
+            "previous internal step has 3 unknowns",
+        );
+        refused(
+            &|r| std::sync::Arc::make_mut(r.state.as_mut().unwrap().jac.as_mut().unwrap()).x.truncate(7),
             "Jacobian linearisation point with 7",
         );
         refused(&|r| r.membrane_volume_used = 1e300, "membrane volume 1000000");

@@ -6,6 +6,7 @@ use crate::network::{Loads, Model};
 use crate::props::*;
 use crate::state::{JacKey, State};
 use faer::Mat;
+use std::sync::Arc;
 
 /// Stale Jacobian (modified Newton).
 pub(crate) struct Jac {
@@ -34,7 +35,7 @@ pub(crate) struct Jac {
     w: Vec<f64>,
     /// The structured solver's Jacobian (the dense factors above are then empty).
     krylov: Option<Box<KrylovJac>>,
-    pub key: JacKey,
+    pub key: Arc<JacKey>,
 }
 
 /// The condensed Jacobian of the structured solver, never formed:
@@ -154,12 +155,12 @@ impl Model {
         let n = self.n();
         let mut f0 = vec![0.0; n];
         let mut f1 = vec![0.0; n];
-        self.local_residual(ld, x, s0, dt, empty, &mut f0, None);
+        self.local_residual(ld, x, s0, dt, empty, &mut f0);
         let mut xp = x.to_vec();
         for c in [ig, ib, im] {
             let h = self.cfg.solver.fd_relative_step * x[c].abs().max(1.0);
             xp[c] = x[c] + h;
-            self.local_residual(ld, &xp, s0, dt, empty, &mut f1, None);
+            self.local_residual(ld, &xp, s0, dt, empty, &mut f1);
             xp[c] = x[c];
             for r in 0..ny {
                 j[(r, c)] = (f1[r] - f0[r]) / h;
@@ -199,7 +200,7 @@ impl Model {
             zinv,
             w,
             krylov: None,
-            key: JacKey { x: x.to_vec(), inputs: ld.inp, dt, empty, steady: ld.steady },
+            key: Arc::new(JacKey { x: x.to_vec(), inputs: ld.inp, dt, empty, steady: ld.steady }),
         }
     }
 
@@ -255,13 +256,13 @@ impl Model {
         let n = self.n();
         let mut f0 = vec![0.0; n];
         let mut f1 = vec![0.0; n];
-        self.local_residual(ld, x, s0, dt, empty, &mut f0, None);
+        self.local_residual(ld, x, s0, dt, empty, &mut f0);
         let mut xp = x.to_vec();
         let mut u = vec![[0.0; 3]; ny];
         for (g, col) in [ig, ib, im].into_iter().enumerate() {
             let h = self.cfg.solver.fd_relative_step * x[col].abs().max(1.0);
             xp[col] = x[col] + h;
-            self.local_residual(ld, &xp, s0, dt, empty, &mut f1, None);
+            self.local_residual(ld, &xp, s0, dt, empty, &mut f1);
             xp[col] = x[col];
             for r in 0..ny {
                 u[r][g] = (f1[r] - f0[r]) / h;
@@ -410,7 +411,7 @@ impl Model {
             zinv,
             w,
             krylov: Some(Box::new(krylov)),
-            key: JacKey { x: x.to_vec(), inputs: ld.inp, dt, empty, steady: ld.steady },
+            key: Arc::new(JacKey { x: x.to_vec(), inputs: ld.inp, dt, empty, steady: ld.steady }),
         }
     }
 
@@ -918,7 +919,7 @@ mod tests {
         let a = Mat::<f64>::from_fn(n, n, |i, k| ((i * 7 + k * 13) % 17) as f64 - 8.0 + if i == k { 0.5 } else { 0.0 });
         let b: Vec<f64> = (0..n).map(|i| (i as f64).sin()).collect();
         let PackedLu { lu, tail_rows, tail_cols, u_diag_inv, perm } = packed_lu(&a);
-        let key = JacKey { x: vec![], inputs: Default::default(), dt: 0.0, empty: false, steady: false };
+        let key = Arc::new(JacKey { x: vec![], inputs: Default::default(), dt: 0.0, empty: false, steady: false });
         let jac = Jac { lu, tail_rows, tail_cols, u_diag_inv, perm, ny: n, zinv: vec![], w: vec![], krylov: None, key };
         let exact = a.partial_piv_lu().solve(Mat::<f64>::from_fn(n, 1, |i, _| b[i]));
         let scale = (0..n).map(|i| exact[(i, 0)].abs()).fold(0.0, f64::max);

@@ -258,21 +258,42 @@ impl Model {
         valve_flow(self.cfg.valve_cd, self.cfg.valve_area, ld.p_crit - p, ld.rho_air, p / (R_AIR * tb.max(1.0)))
     }
 
-    /// Local (non-radiative) residual F (W; mass row kg/s). Also the ledger rates if asked.
-    #[allow(clippy::too_many_arguments)]
-    pub(crate) fn local_residual(
-        &self,
-        ld: &Loads,
-        x: &[f64],
-        s0: &State,
-        dt: f64,
-        empty: bool,
-        f: &mut [f64],
-        rates: Option<&mut [f64; 5]>,
-    ) {
-        crate::scratch::with_zeroed(self.ne + 2 * self.nm, |conv| {
-            self.local_residual_in(conv, ld, x, s0, dt, empty, f, rates)
-        })
+    /// Local (non-radiative) residual F (W; mass row kg/s).
+    pub(crate) fn local_residual(&self, ld: &Loads, x: &[f64], s0: &State, dt: f64, empty: bool, f: &mut [f64]) {
+        crate::scratch::with_zeroed(self.ne + 2 * self.nm, |conv| self.local_residual_in(conv, ld, x, s0, dt, empty, f))
+    }
+
+    /// The ledger rates of a state, W: [absorbed, emitted, convected, electrical, flow enthalpy]
+    /// (the boundary terms of [`Model::local_residual`], summed in its order: the same bits).
+    pub(crate) fn boundary_rates(&self, ld: &Loads, x: &[f64], empty: bool) -> [f64; 5] {
+        let m = &self.cfg.materials;
+        let l = self.layout;
+        let (mut absorbed, mut emitted, mut convected, mut elec) = (0.0, 0.0, 0.0, 0.0);
+        for e in 0..self.ne {
+            if self.arr_of_env[e] == usize::MAX {
+                let i = l.envelope(e);
+                let (t, a) = (x[i], self.area[i]);
+                absorbed += ld.q_env[e];
+                emitted += m.eps_env_ext * SIGMA * a * t.powi(4);
+                convected += a * ld.h_ext * (t - ld.t_air);
+            }
+        }
+        for a in 0..self.na {
+            let [gl, pv, _] = l.array_chain(a);
+            let ar = self.area[gl];
+            emitted += m.eps_glass * SIGMA * ar * x[gl].powi(4);
+            convected += ar * ld.h_ext * (x[gl] - ld.t_air);
+            absorbed += ld.q_glass[a] + ld.q_pv[a];
+            elec += ld.q_tr[a] * m.eta0 * (1.0 - m.eta_ct * (x[pv] - m.eta_t0));
+        }
+        let mut flow = 0.0;
+        if !empty {
+            let (tg, tb, mb) = (x[l.t_gas()], x[l.t_ballonet()], x[l.m_ballonet()]);
+            let (p, _) = self.gas_pv(tg, tb, mb, empty);
+            let md = if ld.steady { 0.0 } else { self.valve(ld, p, tb) };
+            flow = CP_AIR * (md.max(0.0) * ld.t_air - (-md).max(0.0) * tb);
+        }
+        [absorbed, emitted, convected, elec, flow]
     }
 
     /// [`Model::local_residual`] with `conv` (ne + 2 nm values) as the free-convection scratch.
@@ -286,7 +307,6 @@ impl Model {
         dt: f64,
         empty: bool,
         f: &mut [f64],
-        rates: Option<&mut [f64; 5]>,
     ) {
         let m = &self.cfg.materials;
         let (ne, nm, na, l) = (self.ne, self.nm, self.na, self.layout);
@@ -296,7 +316,6 @@ impl Model {
         let kg = free_convection_k(k_helium(tg), p / (R_HE * tg), mu_helium(tg), tg);
         let kb = if empty { 0.0 } else { free_convection_k(k_air(tb), p / (R_AIR * tb), mu_air(tb), tb) };
         let (mut qgas, mut qb) = (0.0, 0.0);
-        let (mut absorbed, mut emitted, mut convected, mut elec) = (0.0, 0.0, 0.0, 0.0);
         // (a product per row: a division per element was a tenth of this function's time)
         let inv_dt = 1.0 / dt;
         // the free-convection laws first, in one vectorised pass: conv[e] = f(T_e − T_gas on its side)
@@ -331,9 +350,6 @@ impl Model {
                 let em = m.eps_env_ext * SIGMA * a * t.powi(4);
                 let cv = a * ld.h_ext * (t - ld.t_air);
                 q += ld.q_env[e] - em - cv;
-                absorbed += ld.q_env[e];
-                emitted += em;
-                convected += cv;
             } else {
                 q += self.g_se[ai] * (x[l.substrate(ai)] - t);
             }
@@ -362,17 +378,12 @@ impl Model {
             f[gl] = self.cap[gl] * (x[gl] - s0.x[gl]) * inv_dt - (ld.q_glass[a] - em - cv - qgp);
             f[pv] = self.cap[pv] * (x[pv] - s0.x[pv]) * inv_dt - (ld.q_pv[a] - ppv + qgp - qps);
             f[su] = self.cap[su] * (x[su] - s0.x[su]) * inv_dt - (qps - qse);
-            absorbed += ld.q_glass[a] + ld.q_pv[a];
-            emitted += em;
-            convected += cv;
-            elec += ppv;
         }
         // gases (eqs 5.43–5.47 with the ideal-gas volume split 5.48–5.52)
         let (tg0, tb0, mb0) = (s0.x[ig], s0.x[ib], s0.x[im]);
         let (_, vg0) = self.gas_pv(tg0, tb0, mb0, s0.empty);
         let mg = self.cfg.helium_mass;
         f[ig] = (mg * CV_HE * (tg - tg0) + p * (vg - vg0)) / dt - qgas;
-        let mut flow = 0.0;
         if empty {
             f[ib] = tb - ld.t_air;
             f[im] = mb;
@@ -380,13 +391,10 @@ impl Model {
             let vb0 = self.volume - vg0;
             let md = if ld.steady { 0.0 } else { self.valve(ld, p, tb) };
             let (min, mout) = (md.max(0.0), (-md).max(0.0));
-            flow = CP_AIR * (min * ld.t_air - mout * tb);
+            let flow = CP_AIR * (min * ld.t_air - mout * tb);
             let vb = self.volume - vg;
             f[ib] = (CV_AIR * (mb * tb - mb0 * tb0) + p * (vb - vb0)) / dt - qb - flow;
             f[im] = if ld.steady { (p - ld.p_crit) * 1e-3 } else { (mb - mb0) / dt - md };
-        }
-        if let Some(r) = rates {
-            *r = [absorbed, emitted, convected, elec, flow];
         }
     }
 
@@ -408,7 +416,7 @@ impl Model {
     }
 
     pub(crate) fn residual(&self, ld: &Loads, x: &[f64], s0: &State, dt: f64, empty: bool, f: &mut [f64]) {
-        self.local_residual(ld, x, s0, dt, empty, f, None);
+        self.local_residual(ld, x, s0, dt, empty, f);
         self.radiation(x, f);
     }
 

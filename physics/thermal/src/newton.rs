@@ -5,6 +5,7 @@ use crate::jacobian::Workspace;
 use crate::network::{Loads, Model};
 use crate::props::R_AIR;
 use crate::state::{JacKey, State};
+use std::sync::Arc;
 
 impl Model {
     /// One implicit-Euler step of length `dt` in a fixed regime. Globalised modified Newton:
@@ -22,12 +23,12 @@ impl Model {
         s0: &State,
         dt: f64,
         empty: bool,
-        guess: Option<&[f64]>,
+        guess: Option<Vec<f64>>,
     ) -> Result<State, ThermalError> {
         let o = &self.cfg.solver;
         let n = self.n();
         let (ib, im) = (self.layout.t_ballonet(), self.layout.m_ballonet());
-        let mut x = guess.map(|g| g.to_vec()).unwrap_or_else(|| s0.x.clone());
+        let mut x = guess.unwrap_or_else(|| s0.x.clone());
         if empty {
             x[ib] = ld.t_air;
             x[im] = 0.0;
@@ -47,7 +48,7 @@ impl Model {
             |k: &JacKey| k.empty == empty && k.steady == ld.steady && (k.dt / dt - 1.0).abs() < o.jacobian_step_ratio;
         match s0.jac.as_ref().filter(|k| usable(k)) {
             Some(k) => {
-                if ws.jac.as_ref().map(|j| &j.key != k).unwrap_or(true) {
+                if ws.jac.as_ref().map(|j| !Arc::ptr_eq(&j.key, k) && j.key != *k).unwrap_or(true) {
                     let mut lk = self.loads(&k.inputs);
                     lk.steady = k.steady;
                     let c = std::time::Instant::now();

@@ -2,6 +2,7 @@
 
 use crate::config::Inputs;
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
 
 /// Energy ledger (J), accumulated over steps.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -42,24 +43,27 @@ pub struct State {
     /// Where the solver's (modified-Newton) Jacobian was evaluated when this state was produced.
     /// Kept in the state so that a restored state continues bit for bit: the solver rebuilds
     /// exactly that Jacobian if its workspace holds another one.
+    /// (Shared: a state, its successors and the solver's workspace name the same point without
+    /// copying its n values.)
     #[serde(default)]
-    pub jac: Option<JacKey>,
+    pub jac: Option<Arc<JacKey>>,
     /// The state one internal step earlier and that step's length (predictor of the next step).
+    /// The history vectors are shared, not copied, from one state to the next.
     #[serde(default)]
-    pub prev: Vec<f64>,
+    pub prev: Arc<[f64]>,
     #[serde(default)]
     pub prev_dt: f64,
     /// The state two internal steps earlier, when both steps had the length `prev_dt` in one
     /// regime (else empty): with two internal steps per communication step the predictor
     /// repeats the increment of the step at the same place in the previous communication step.
     #[serde(default)]
-    pub prev2: Vec<f64>,
+    pub prev2: Arc<[f64]>,
     /// The states three and four internal steps earlier, under the same condition as `prev2`
     /// (else empty): the predictor extrapolates the trend of the same-place increments.
     #[serde(default)]
-    pub prev3: Vec<f64>,
+    pub prev3: Arc<[f64]>,
     #[serde(default)]
-    pub prev4: Vec<f64>,
+    pub prev4: Arc<[f64]>,
 }
 
 impl State {
@@ -70,11 +74,11 @@ impl State {
             empty,
             ledger: Ledger::default(),
             jac: None,
-            prev: vec![],
+            prev: Arc::default(),
             prev_dt: 0.0,
-            prev2: vec![],
-            prev3: vec![],
-            prev4: vec![],
+            prev2: Arc::default(),
+            prev3: Arc::default(),
+            prev4: Arc::default(),
         }
     }
 }

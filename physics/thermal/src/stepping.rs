@@ -6,7 +6,8 @@ use crate::error::ThermalError;
 use crate::jacobian::Workspace;
 use crate::network::{Loads, Model};
 use crate::props::*;
-use crate::state::State;
+use crate::state::{JacKey, State};
+use std::sync::Arc;
 
 /// Regula-falsi iterations locating the emptying time, and when it stops: ballonet mass below
 /// `EMPTYING_MASS_TOL` kg or bracket shorter than `EMPTYING_TIME_TOL` s.
@@ -30,9 +31,7 @@ impl Model {
         let n = self.n();
         let l = self.layout;
         let (ig, ib, im) = (l.t_gas(), l.t_ballonet(), l.m_ballonet());
-        let mut f = vec![0.0; n];
-        let mut r = [0.0; 5];
-        self.local_residual(ld, &s1.x, s0, dt, s1.empty, &mut f, Some(&mut r));
+        let r = self.boundary_rates(ld, &s1.x, s1.empty);
         let mut du = 0.0;
         for i in 0..n {
             if i < ig || i > im {
@@ -70,11 +69,17 @@ impl Model {
         base: &mut State,
         dt: f64,
         empty: bool,
-        guess: Option<&[f64]>,
+        guess: Option<Vec<f64>>,
     ) -> Result<State, ThermalError> {
         let r = self.solve(ws, ld, base, dt, empty, guess)?;
         base.jac = r.jac.clone();
         Ok(r)
+    }
+
+    /// The start of an internal step from `s0` without its predictor history (the solves do not
+    /// read it), carrying the Jacobian `jac` (a regime search's solves from the same start).
+    fn search_base(s0: &State, jac: &Option<Arc<JacKey>>) -> State {
+        State { ledger: s0.ledger, jac: jac.clone(), ..State::new(s0.x.clone(), s0.empty) }
     }
 
     /// The Newton start of an internal step from the previous ones (same regime): the linear
@@ -95,7 +100,7 @@ impl Model {
         }
         let (ig, ib, im) = (self.layout.t_gas(), self.layout.t_ballonet(), self.layout.m_ballonet());
         let r = dt / s0.prev_dt;
-        let mut g: Vec<f64> = s0.x.iter().zip(&s0.prev).map(|(a, b)| a + r * (a - b)).collect();
+        let mut g: Vec<f64> = s0.x.iter().zip(s0.prev.iter()).map(|(a, b)| a + r * (a - b)).collect();
         if ld.substeps == 2 && s0.prev_dt == dt && s0.prev2.len() == n {
             let trend = s0.prev4.len() == n;
             for (i, g) in g.iter_mut().enumerate() {
@@ -112,12 +117,13 @@ impl Model {
 
     /// The predictor history of a state that follows `s0` by a step of length `dt` in its regime.
     fn follow(s0: &State, s1: &mut State, dt: f64) {
-        s1.prev = s0.x.clone();
+        s1.prev = s0.x.as_slice().into();
         s1.prev_dt = dt;
         let same = s0.prev_dt == dt && s0.prev.len() == s0.x.len();
-        s1.prev2 = if same { s0.prev.clone() } else { vec![] };
-        s1.prev3 = if same { s0.prev2.clone() } else { vec![] };
-        s1.prev4 = if same { s0.prev3.clone() } else { vec![] };
+        let keep = |h: &Arc<[f64]>| if same { h.clone() } else { Arc::default() };
+        s1.prev2 = keep(&s0.prev);
+        s1.prev3 = keep(&s0.prev2);
+        s1.prev4 = keep(&s0.prev3);
     }
 
     /// One internal step with the boundary constraints of §5.2.6.2 (emptying: eqs 5.53–5.56;
@@ -132,16 +138,15 @@ impl Model {
     ) -> Result<State, ThermalError> {
         let (ib, im) = (self.layout.t_ballonet(), self.layout.m_ballonet());
         ws.steps += 1;
-        // the step's start without its predictor history (the solves do not read it)
-        let mut base = State { ledger: s0.ledger, jac: s0.jac.clone(), ..State::new(s0.x.clone(), s0.empty) };
         let guess = self.predict(ld, s0, dt);
         if !s0.empty {
-            let mut s1 = self.solve_track(ws, ld, &mut base, dt, false, guess.as_deref())?;
+            let mut s1 = self.solve(ws, ld, s0, dt, false, guess)?;
             if s1.x[im] >= 0.0 {
                 self.book(ld, s0, &mut s1, dt);
                 Self::follow(s0, &mut s1, dt);
                 return Ok(s1);
             }
+            let mut base = Self::search_base(s0, &s1.jac);
             if s0.x[im] <= REFILL_JUST_BEGAN || depth > MAX_REGIME_CHANGES {
                 // (re)filling just began and air would leave again: stay empty this step
                 let mut s0e = base.clone();
@@ -182,7 +187,7 @@ impl Model {
             self.clear_ballonet(&mut s, ld.t_air);
             return self.substep(ws, ld, &s, dt - tau, depth + 1);
         }
-        let mut s1 = self.solve_track(ws, ld, &mut base, dt, true, guess.as_deref())?;
+        let mut s1 = self.solve(ws, ld, s0, dt, true, guess)?;
         let p1 = self.empty_pressure(&s1);
         // a valve stuck closed lets no air in: an empty ballonet stays empty
         if p1 >= ld.p_crit || depth > MAX_REGIME_CHANGES || ld.inp.valve == ValveState::StuckClosed {
@@ -190,6 +195,7 @@ impl Model {
             Self::follow(s0, &mut s1, dt);
             return Ok(s1);
         }
+        let mut base = Self::search_base(s0, &s1.jac);
         // pressure falls below critical: bisection for the crossing time (within 0.01 Pa)
         let pc = |s: &State| self.empty_pressure(s) - ld.p_crit;
         let (mut lo, mut hi) = (0.0, dt);
