@@ -64,6 +64,11 @@ pub(crate) struct KrylovJac {
     /// X: the global class of every element row in the gas and the ballonet enclosure
     /// (usize::MAX: not a member; membrane elements are members of both).
     class_of_row: Vec<[usize; 2]>,
+    /// The rows of each class in row order, interleaved: entry `j · classes + p` is the j-th row
+    /// of class p (`nb`, a zero, where a class has fewer rows). The class sums Xᵀ diag(c) z walk
+    /// it so that consecutive adds go to different classes (one class's adds in row order, as a
+    /// walk down the rows adds them: the same bits) instead of a chain through one sum.
+    class_rows: Vec<u32>,
     /// M K⁻¹, row-major (classes × classes): the Woodbury correction's class-space operator in one
     /// matrix (one product per preconditioner application instead of two).
     mk: Vec<f64>,
@@ -371,6 +376,7 @@ impl Model {
             mass_weight: 0.0,
             steady: ld.steady,
             d_axi_inv: d_axi.iter().map(|d| 1.0 / d).collect(),
+            class_rows: interleaved_class_rows(&gcls, nct),
             class_of_row: gcls,
             mk,
         };
@@ -446,13 +452,17 @@ impl Model {
         if nct == 0 {
             return;
         }
-        crate::scratch::with_zeroed(2 * nct, |buf| {
+        crate::scratch::with_buffer(nb + 1 + 2 * nct, |buf| {
+            let (cz, buf) = buf.split_at_mut(nb + 1);
             let (s, w) = buf.split_at_mut(nct);
-            for (i, cls) in k.class_of_row.iter().enumerate() {
-                for &cl in cls {
-                    if cl != usize::MAX {
-                        s[cl] += k.c[i] * z[i];
-                    }
+            for ((o, c), z) in cz.iter_mut().zip(&k.c).zip(&z[..nb]) {
+                *o = c * z;
+            }
+            cz[nb] = 0.0;
+            s.fill(0.0);
+            for rows in k.class_rows.chunks_exact(nct) {
+                for (s, &i) in s.iter_mut().zip(rows) {
+                    *s += cz[i as usize];
                 }
             }
             for (p, w) in w.iter_mut().enumerate() {
@@ -658,6 +668,24 @@ impl Model {
         let tail: f64 = fr.iter().zip(wr).map(|(a, w)| (a * w) * (a * w)).sum();
         ((s[0] + s[2]) + (s[1] + s[3]) + tail).sqrt()
     }
+}
+
+/// [`KrylovJac::class_rows`] of the rows' classes `of` (`usize::MAX`: none) over `nct` classes.
+fn interleaved_class_rows(of: &[[usize; 2]], nct: usize) -> Vec<u32> {
+    let mut rows: Vec<Vec<u32>> = vec![vec![]; nct];
+    for (i, cls) in of.iter().enumerate() {
+        for &cl in cls.iter().filter(|&&cl| cl != usize::MAX) {
+            rows[cl].push(i as u32);
+        }
+    }
+    let most = rows.iter().map(Vec::len).max().unwrap_or(0);
+    let mut out = vec![of.len() as u32; most * nct];
+    for (p, r) in rows.iter().enumerate() {
+        for (j, &i) in r.iter().enumerate() {
+            out[j * nct + p] = i;
+        }
+    }
+    out
 }
 
 /// Rows and columns at the end of the coupled block (the gas temperatures and the ballonet

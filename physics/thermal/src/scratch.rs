@@ -17,3 +17,15 @@ pub(crate) fn with_zeroed<R>(len: usize, f: impl FnOnce(&mut [f64]) -> R) -> R {
     POOL.with_borrow_mut(|p| p.push(buf));
     out
 }
+
+/// Runs `f` on a buffer of `len` values from this thread's pool whose contents are unspecified
+/// (for callers that write every value before reading it).
+pub(crate) fn with_buffer<R>(len: usize, f: impl FnOnce(&mut [f64]) -> R) -> R {
+    let mut buf = POOL.with_borrow_mut(|p| p.pop()).unwrap_or_default();
+    if buf.len() < len {
+        buf.resize(len, 0.0);
+    }
+    let out = f(&mut buf[..len]);
+    POOL.with_borrow_mut(|p| p.push(buf));
+    out
+}
