@@ -376,12 +376,36 @@ impl Circulant {
         if self.n_classes == 0 {
             return;
         }
-        let total = self.apply_raw(e, q);
-        self.conserve(total, q);
+        let n = self.member.len();
+        crate::scratch::with_buffer(n, |out| {
+            let total = self.apply_raw(|i| e[self.member[i]], out);
+            for (&a, v) in self.member.iter().zip(out.iter()) {
+                q[a] += v;
+            }
+            self.conserve(total, q);
+        })
     }
 
-    /// Adds the transformed product to `q`; returns its sum over the members.
-    fn apply_raw(&self, e: &[f64], q: &mut [f64]) -> f64 {
+    /// Subtracts Q = R e from `f[node_of(a)]` for every member a, e_a = σT⁴ of the temperature
+    /// `x[node_of(a)]` (the residual's radiation term; [`Circulant::apply`] on a zeroed Q and the
+    /// subtraction as one pass over the members, without gathering e or scattering Q twice).
+    pub fn subtract_absorbed(&self, nodes: &[usize], x: &[f64], f: &mut [f64]) {
+        if self.n_classes == 0 {
+            return;
+        }
+        let n = self.member.len();
+        crate::scratch::with_buffer(n, |out| {
+            let total = self.apply_raw(|i| crate::props::SIGMA * x[nodes[self.member[i]]].powi(4), out);
+            let s = total / self.total_area;
+            for (&a, v) in self.member.iter().zip(out.iter()) {
+                f[nodes[a]] -= (0.0 + v) - s * self.member_area[a];
+            }
+        })
+    }
+
+    /// The transformed product of the member values `load(i)` (i = c N + k: class c, meridian
+    /// k) into `out[i]`; returns its sum over the members.
+    fn apply_raw(&self, load: impl Fn(usize) -> f64, out: &mut [f64]) -> f64 {
         let (nphi, cc, nmodes) = (self.n_meridians, self.n_classes, self.modes());
         let (h, t) = (nphi / 2, &self.transforms);
         let l = h / 2 + 1;
@@ -397,25 +421,25 @@ impl Circulant {
             let (spectrum, qhat) = rest.split_at_mut(2 * cc * nmodes);
             let (sums, diffs) = fold.split_at_mut(cc * (h + 1));
             for c in 0..cc {
-                let at = &self.member[c * nphi..(c + 1) * nphi];
+                let at = |k: usize| load(c * nphi + k);
                 let (sr, dr) = (&mut sums[c * (h + 1)..(c + 1) * (h + 1)], &mut diffs[c * (h - 1)..(c + 1) * (h - 1)]);
                 let (se, so) = sr.split_at_mut(n_even);
                 let (de, d_o) = dr.split_at_mut(n_even_in);
-                se[0] = e[at[0]];
+                se[0] = at(0);
                 for k in (2..h).step_by(2) {
-                    let (a, b) = (e[at[k]], e[at[nphi - k]]);
+                    let (a, b) = (at(k), at(nphi - k));
                     se[k / 2] = a + b;
                     de[k / 2 - 1] = a - b;
                 }
                 for k in (1..h).step_by(2) {
-                    let (a, b) = (e[at[k]], e[at[nphi - k]]);
+                    let (a, b) = (at(k), at(nphi - k));
                     so[k / 2] = a + b;
                     d_o[k / 2] = a - b;
                 }
                 if h.is_multiple_of(2) {
-                    se[h / 2] = e[at[h]];
+                    se[h / 2] = at(h);
                 } else {
-                    so[h / 2] = e[at[h]];
+                    so[h / 2] = at(h);
                 }
             }
             let (hc, hs) = halves.split_at_mut(2 * cc * l);
@@ -479,18 +503,18 @@ impl Circulant {
             }
             let mut total = 0.0;
             for c in 0..cc {
-                let at = &self.member[c * nphi..(c + 1) * nphi];
+                let q = &mut out[c * nphi..(c + 1) * nphi];
                 let (sr, tr) = (&s_cos[c * (h + 1)..(c + 1) * (h + 1)], &t_sin[c * (h - 1)..(c + 1) * (h - 1)]);
                 let s_at = |k: usize| if k.is_multiple_of(2) { sr[k / 2] } else { sr[n_even + k / 2] };
                 let t_at = |k: usize| if k.is_multiple_of(2) { tr[k / 2 - 1] } else { tr[n_even_in + k / 2] };
                 let (s0, sh) = (s_at(0), s_at(h));
-                q[at[0]] += s0;
-                q[at[h]] += sh;
+                q[0] = s0;
+                q[h] = sh;
                 total += s0 + sh;
                 for k in 1..h {
                     let (s, t) = (s_at(k), t_at(k));
-                    q[at[k]] += s + t;
-                    q[at[nphi - k]] += s - t;
+                    q[k] = s + t;
+                    q[nphi - k] = s - t;
                     total += s + s;
                 }
             }

@@ -401,6 +401,10 @@ impl Model {
     /// Subtracts the net absorbed internal radiation Q_INT = R σT⁴ of both enclosures (eq 5.35).
     pub(crate) fn radiation(&self, x: &[f64], f: &mut [f64]) {
         for e in &self.encl {
+            if let Some(c) = &e.circ {
+                c.subtract_absorbed(&e.nodes, x, f);
+                continue;
+            }
             crate::scratch::with_zeroed(e.n(), |ev| {
                 for (v, &k) in ev.iter_mut().zip(&e.nodes) {
                     *v = SIGMA * x[k].powi(4);
