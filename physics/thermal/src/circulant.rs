@@ -126,9 +126,7 @@ pub struct Circulant {
     /// The blocks R̃(m), m = 0 ..= N/2, Hermitian (R is symmetric: reciprocity): the real
     /// diagonal `diag_re[m * C + c]`, and of each row c the kept span of its upper triangle
     /// right of the diagonal, columns `span_lo[m C + c]` …, entries `span_at[m C + c]` ..
-    /// `span_at[m C + c + 1]` of `re` and `im` (real and imaginary parts). Each span is widened
-    /// with zeros to start at a multiple of 4 and hold whole 4-wide vectors (columns up to C
-    /// rounded up to a multiple of 4).
+    /// `span_at[m C + c + 1]` of `re` and `im` (real and imaginary parts).
     diag_re: Vec<f64>,
     span_at: Vec<u32>,
     span_lo: Vec<u32>,
@@ -290,7 +288,6 @@ impl Circulant {
         let threshold = drop_below * biggest;
         let (mut diag_re, mut span_at, mut span_lo) = (vec![0.0; nmodes * cc], vec![0u32], vec![0u32; nmodes * cc]);
         let (mut kept_re, mut kept_im) = (Vec::new(), Vec::new());
-        let mut kept = 0;
         let mut dropped_max = 0.0f64;
         for m in 0..nmodes {
             for i in 0..cc {
@@ -302,23 +299,10 @@ impl Circulant {
                 for k in (i + 1..lo).chain(hi..cc) {
                     dropped_max = dropped_max.max(big(k));
                 }
-                kept += hi - lo;
-                // the span widened to whole 4-wide vectors from a multiple of 4 (zeros outside
-                // it: the products add nothing), so the row kernel has no scalar remainder
-                let (lo4, hi4) = if lo < hi { (lo / 4 * 4, hi.div_ceil(4) * 4) } else { (0, 0) };
-                if lo < hi {
-                    for part in [&mut kept_re, &mut kept_im] {
-                        part.resize(part.len() + (lo - lo4), 0.0);
-                    }
-                    kept_re.extend_from_slice(&re[row + lo - i..row + hi - i]);
-                    kept_im.extend_from_slice(&im[row + lo - i..row + hi - i]);
-                    for part in [&mut kept_re, &mut kept_im] {
-                        part.resize(part.len() + (hi4 - hi), 0.0);
-                    }
-                }
-                span_lo[m * cc + i] = lo4 as u32;
+                kept_re.extend_from_slice(&re[row + lo - i..row + hi - i]);
+                kept_im.extend_from_slice(&im[row + lo - i..row + hi - i]);
+                span_lo[m * cc + i] = lo as u32;
                 span_at.push(kept_re.len() as u32);
-                debug_assert_eq!(span_at[span_at.len() - 1] - span_at[span_at.len() - 2], (hi4 - lo4) as u32);
             }
         }
         let off_diagonal = nmodes * (packed - cc);
@@ -332,7 +316,7 @@ impl Circulant {
             diag_re,
             span_at,
             span_lo,
-            kept_fraction: if off_diagonal > 0 { kept as f64 / off_diagonal as f64 } else { 1.0 },
+            kept_fraction: if off_diagonal > 0 { kept_re.len() as f64 / off_diagonal as f64 } else { 1.0 },
             dropped_max: dropped_max / biggest.max(1e-300),
             re: kept_re,
             im: kept_im,
@@ -431,13 +415,10 @@ impl Circulant {
             // row-major C × (H + 1) sums and C × (H − 1) differences (reused for the inverse's
             // two parts), column-major C × 2L half modes (E | O, then the pair sums | differences),
             // spectrum and Q̂ (column-major C × 2M: real parts, then imaginary parts)
-            // the spectrum's columns padded to whole 4-wide vectors (zeros: the block rows' spans
-            // may reach them)
-            let ccp = cc.div_ceil(4) * 4;
-            buf.resize(cc * (nphi + 4 * l) + 4 * ccp * nmodes, 0.0);
+            buf.resize(cc * (nphi + 4 * l + 4 * nmodes), 0.0);
             let (fold, rest) = buf.split_at_mut(cc * nphi);
             let (halves, rest) = rest.split_at_mut(4 * cc * l);
-            let (spectrum, qhat) = rest.split_at_mut(2 * ccp * nmodes);
+            let (spectrum, qhat) = rest.split_at_mut(2 * cc * nmodes);
             let (sums, diffs) = fold.split_at_mut(cc * (h + 1));
             for c in 0..cc {
                 let at = |k: usize| load(c * nphi + k);
@@ -473,34 +454,30 @@ impl Circulant {
                 product(col(se, cc, l), diffs.subcols(0, n_even_in), &t.fwd_sin_even);
                 product(col(so, cc, l), diffs.subcols(n_even_in, h - 1 - n_even_in), &t.fwd_sin_odd);
             }
-            let (spec_re, spec_im) = spectrum.split_at_mut(ccp * nmodes);
-            for m in 0..nmodes {
-                spec_re[m * ccp + cc..(m + 1) * ccp].fill(0.0);
-                spec_im[m * ccp + cc..(m + 1) * ccp].fill(0.0);
-            }
+            let (spec_re, spec_im) = spectrum.split_at_mut(cc * nmodes);
             for m in 0..l {
                 let (e_, o_) = (&hc[m * cc..(m + 1) * cc], &hc[(l + m) * cc..(l + m + 1) * cc]);
                 let (es, os) = (&hs[m * cc..(m + 1) * cc], &hs[(l + m) * cc..(l + m + 1) * cc]);
                 for c in 0..cc {
-                    spec_re[m * ccp + c] = e_[c] + o_[c];
-                    spec_im[m * ccp + c] = es[c] + os[c];
+                    spec_re[m * cc + c] = e_[c] + o_[c];
+                    spec_im[m * cc + c] = es[c] + os[c];
                 }
                 if h - m != m {
                     let p = h - m;
                     for c in 0..cc {
-                        spec_re[p * ccp + c] = e_[c] - o_[c];
-                        spec_im[p * ccp + c] = os[c] - es[c];
+                        spec_re[p * cc + c] = e_[c] - o_[c];
+                        spec_im[p * cc + c] = os[c] - es[c];
                     }
                 }
             }
-            pulp::Arch::new().dispatch(ModeBlocks { cc, ccp, nmodes, op: self, spectrum, qhat });
+            pulp::Arch::new().dispatch(ModeBlocks { cc, nmodes, op: self, spectrum, qhat });
             // the pair sums and differences of Q̂ over the modes m and H − m
-            let (q_re, q_im) = qhat.split_at(ccp * nmodes);
+            let (q_re, q_im) = qhat.split_at(cc * nmodes);
             for m in 0..l {
                 let p = h - m;
                 for c in 0..cc {
-                    let (a, b) = (q_re[m * ccp + c], q_im[m * ccp + c]);
-                    let (ap, bp) = if p != m { (q_re[p * ccp + c], q_im[p * ccp + c]) } else { (0.0, 0.0) };
+                    let (a, b) = (q_re[m * cc + c], q_im[m * cc + c]);
+                    let (ap, bp) = if p != m { (q_re[p * cc + c], q_im[p * cc + c]) } else { (0.0, 0.0) };
                     // (the self-paired mode appears once: both parities take it alone)
                     let (sum_re, dif_re, dif_im, sum_im) =
                         if p != m { (a + ap, a - ap, b - bp, b + bp) } else { (a, a, b, b) };
@@ -575,17 +552,14 @@ impl Circulant {
 /// The mode blocks' products Q̂(m) = R̃(m) Ê(m) (complex Hermitian C×C, upper triangle, times
 /// C), compiled for the widest instruction set the CPU has (`pulp`). Row c adds its part right of
 /// the diagonal to Q̂_c (four real dot products, each in four partial sums added as
-/// (s0 + s2) + (s1 + s3); the spans are whole 4-wide vectors, zero-padded) and its conjugate to Q̂_c' below the
+/// (s0 + s2) + (s1 + s3), then the remainder in order) and its conjugate to Q̂_c' below the
 /// diagonal (element by element): the same operations in the same order, without fused
 /// multiply-adds, with and without AVX2 (the same bits on every instruction set).
 struct ModeBlocks<'a> {
     cc: usize,
-    /// The spectrum's column stride: C rounded up to a multiple of 4.
-    ccp: usize,
     nmodes: usize,
     op: &'a Circulant,
-    /// Ê and Q̂, column-major `ccp` × 2M (real parts of the modes, then imaginary parts; rows
-    /// C … ccp − 1 of Ê zero).
+    /// Ê and Q̂, column-major C × 2M (real parts of the modes, then imaginary parts).
     spectrum: &'a [f64],
     qhat: &'a mut [f64],
 }
@@ -594,15 +568,15 @@ impl pulp::WithSimd for ModeBlocks<'_> {
     type Output = ();
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _: S) {
-        let ModeBlocks { cc, ccp, nmodes, op, spectrum, qhat } = self;
+        let ModeBlocks { cc, nmodes, op, spectrum, qhat } = self;
         let (re, im) = (&op.re[..], &op.im[..]);
         #[cfg(target_arch = "x86_64")]
         let v3 = pulp::x86::V3::try_new();
-        let (q_re, q_im) = qhat.split_at_mut(ccp * nmodes);
+        let (q_re, q_im) = qhat.split_at_mut(cc * nmodes);
         for m in 0..nmodes {
-            let (u, v) = (&spectrum[m * ccp..(m + 1) * ccp], &spectrum[(nmodes + m) * ccp..(nmodes + m + 1) * ccp]);
-            let qr = &mut q_re[m * ccp..(m + 1) * ccp];
-            let qi = &mut q_im[m * ccp..(m + 1) * ccp];
+            let (u, v) = (&spectrum[m * cc..(m + 1) * cc], &spectrum[(nmodes + m) * cc..(nmodes + m + 1) * cc]);
+            let qr = &mut q_re[m * cc..(m + 1) * cc];
+            let qi = &mut q_im[m * cc..(m + 1) * cc];
             qr.fill(0.0);
             qi.fill(0.0);
             for c in 0..cc {
