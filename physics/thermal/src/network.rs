@@ -2,6 +2,7 @@
 //! residual of the implicit-Euler step (local terms and internal radiation) and the outputs.
 
 use crate::config::{Config, Inputs, ValveState};
+use crate::lanes::LANES;
 use crate::layout::StateLayout;
 use crate::mesh::{dot, membrane_height, Geometry, V3};
 use crate::props::*;
@@ -315,7 +316,6 @@ impl Model {
         let (p, vg) = self.gas_pv(tg, tb, mb, empty);
         let kg = free_convection_k(k_helium(tg), p / (R_HE * tg), mu_helium(tg), tg);
         let kb = if empty { 0.0 } else { free_convection_k(k_air(tb), p / (R_AIR * tb), mu_air(tb), tb) };
-        let (mut qgas, mut qb) = (0.0, 0.0);
         // (a product per row: a division per element was a tenth of this function's time)
         let inv_dt = 1.0 / dt;
         // the free-convection laws first, in one vectorised pass: conv[e] = f(T_e − T_gas on its side)
@@ -331,40 +331,63 @@ impl Model {
         // an empty ballonet has no air film (kb = 0): its membrane terms are zero
         let used = if kb == 0.0 { ne + nm } else { ne + 2 * nm };
         conv_values(&mut conv[..used]);
-        for e in 0..ne {
-            let i = l.envelope(e);
-            let t = x[i];
-            let a = self.area[i];
-            let mut q = 0.0;
-            let above = self.env_above[e];
-            let k = if above { kg } else { kb };
-            let c = a * k * conv[e];
-            if above {
-                qgas += c
-            } else {
-                qb += c
+        // the element rows, in passes the compiler vectorises (for the widest instruction set the
+        // CPU has: no fused multiply-adds, so the same bits on every one); the heat to each gas
+        // summed in LANES partial sums (element e in lane e mod LANES, added pairwise in a fixed
+        // order) instead of one chain of dependent adds
+        let (qgas, qb) = pulp::Arch::new().dispatch(|| {
+            let (mut sg, mut sb) = ([0.0f64; LANES], [0.0f64; LANES]);
+            // envelope rows as if none carried the array (those are redone below): conv[e] becomes
+            // the convected heat A k f(ΔT) that the array rows read
+            let (xe, x0e, ae, ce) = (&x[..ne], &s0.x[..ne], &self.area[..ne], &self.cap[..ne]);
+            let (qe, above, fe, cve) = (&ld.q_env[..ne], &self.env_above[..ne], &mut f[..ne], &mut conv[..ne]);
+            let (eps_sigma, h, tair) = (m.eps_env_ext * SIGMA, ld.h_ext, ld.t_air);
+            macro_rules! row {
+                ($e:expr, $l:expr) => {{
+                    let (e, l) = ($e, $l);
+                    let (t, a) = (xe[e], ae[e]);
+                    let up = above[e];
+                    let c = a * if up { kg } else { kb } * cve[e];
+                    sg[l] += if up { c } else { 0.0 };
+                    sb[l] += if up { 0.0 } else { c };
+                    cve[e] = c;
+                    let em = eps_sigma * a * (t * t) * (t * t);
+                    let cv = a * h * (t - tair);
+                    fe[e] = ce[e] * (t - x0e[e]) * inv_dt - ((qe[e] - em - cv) - c);
+                }};
             }
-            q -= c;
-            let ai = self.arr_of_env[e];
-            if ai == usize::MAX {
-                let em = m.eps_env_ext * SIGMA * a * t.powi(4);
-                let cv = a * ld.h_ext * (t - ld.t_air);
-                q += ld.q_env[e] - em - cv;
-            } else {
-                q += self.g_se[ai] * (x[l.substrate(ai)] - t);
+            for k in 0..ne / LANES {
+                for l in 0..LANES {
+                    row!(k * LANES + l, l);
+                }
             }
-            f[i] = self.cap[i] * (t - s0.x[i]) * inv_dt - q;
-        }
-        for j in 0..nm {
-            let i = l.membrane(j);
-            let t = x[i];
-            let a = self.area[i];
-            let c1 = a * kg * conv[ne + j];
-            let c2 = if kb == 0.0 { 0.0 } else { a * kb * conv[ne + nm + j] };
-            qgas += c1;
-            qb += c2;
-            f[i] = self.cap[i] * (t - s0.x[i]) * inv_dt + c1 + c2;
-        }
+            for e in ne / LANES * LANES..ne {
+                row!(e, e % LANES);
+            }
+            let (a0, c0, x0) = (&self.area[ne..ne + nm], &self.cap[ne..ne + nm], &s0.x[ne..ne + nm]);
+            let (xm, fm) = (&x[ne..ne + nm], &mut f[ne..ne + nm]);
+            let (cg, cb) = conv[ne..ne + 2 * nm].split_at(nm);
+            macro_rules! row {
+                ($j:expr, $l:expr) => {{
+                    let (j, l) = ($j, $l);
+                    let a = a0[j];
+                    let c1 = a * kg * cg[j];
+                    let c2 = if kb == 0.0 { 0.0 } else { a * kb * cb[j] };
+                    sg[l] += c1;
+                    sb[l] += c2;
+                    fm[j] = c0[j] * (xm[j] - x0[j]) * inv_dt + c1 + c2;
+                }};
+            }
+            for k in 0..nm / LANES {
+                for l in 0..LANES {
+                    row!(k * LANES + l, l);
+                }
+            }
+            for j in nm / LANES * LANES..nm {
+                row!(j, j % LANES);
+            }
+            (crate::lanes::lane_sum(sg), crate::lanes::lane_sum(sb))
+        });
         for a in 0..na {
             let [gl, pv, su] = l.array_chain(a);
             let e = l.envelope(self.array[a]);
@@ -378,6 +401,8 @@ impl Model {
             f[gl] = self.cap[gl] * (x[gl] - s0.x[gl]) * inv_dt - (ld.q_glass[a] - em - cv - qgp);
             f[pv] = self.cap[pv] * (x[pv] - s0.x[pv]) * inv_dt - (ld.q_pv[a] - ppv + qgp - qps);
             f[su] = self.cap[su] * (x[su] - s0.x[su]) * inv_dt - (qps - qse);
+            // the envelope row under the array: conduction from the substrate, no exterior terms
+            f[e] = self.cap[e] * (x[e] - s0.x[e]) * inv_dt - (qse - conv[e]);
         }
         // gases (eqs 5.43–5.47 with the ideal-gas volume split 5.48–5.52)
         let (tg0, tb0, mb0) = (s0.x[ig], s0.x[ib], s0.x[im]);
