@@ -62,8 +62,9 @@ pub(crate) struct KrylovJac {
     /// Kept: D⁻¹ (the preconditioner multiplies: it runs at every Newton iteration).
     d_axi_inv: Vec<f64>,
     /// X: the global class of every element row in the gas and the ballonet enclosure
-    /// (usize::MAX: not a member; membrane elements are members of both).
-    class_of_row: Vec<[usize; 2]>,
+    /// (the class count: not a member, a zero of the class-space vectors; membrane elements are
+    /// members of both).
+    class_of_row: Vec<[u32; 2]>,
     /// The rows of each class in row order, interleaved: entry `j · classes + p` is the j-th row
     /// of class p (`nb`, a zero, where a class has fewer rows). The class sums Xᵀ diag(c) z walk
     /// it so that consecutive adds go to different classes (one class's adds in row order, as a
@@ -377,7 +378,7 @@ impl Model {
             steady: ld.steady,
             d_axi_inv: d_axi.iter().map(|d| 1.0 / d).collect(),
             class_rows: interleaved_class_rows(&gcls, nct),
-            class_of_row: gcls,
+            class_of_row: gcls.iter().map(|r| r.map(|c| c.min(nct) as u32)).collect(),
             mk,
         };
         let mut dinv_u = vec![[0.0; 3]; nb];
@@ -452,9 +453,11 @@ impl Model {
         if nct == 0 {
             return;
         }
-        crate::scratch::with_buffer(nb + 1 + 2 * nct, |buf| {
+        crate::scratch::with_buffer(nb + 2 + 2 * nct, |buf| {
             let (cz, buf) = buf.split_at_mut(nb + 1);
             let (s, w) = buf.split_at_mut(nct);
+            // w[nct]: the zero that rows outside an enclosure read
+            w[nct] = 0.0;
             for ((o, c), z) in cz.iter_mut().zip(&k.c).zip(&z[..nb]) {
                 *o = c * z;
             }
@@ -465,15 +468,12 @@ impl Model {
                     *s += cz[i as usize];
                 }
             }
-            for (p, w) in w.iter_mut().enumerate() {
+            for (p, w) in w[..nct].iter_mut().enumerate() {
                 *w = lane_dot(&k.mk[p * nct..(p + 1) * nct], s);
             }
-            for (i, cls) in k.class_of_row.iter().enumerate() {
-                for &cl in cls {
-                    if cl != usize::MAX {
-                        z[i] += w[cl] * k.d_axi_inv[i];
-                    }
-                }
+            // (a row outside an enclosure adds w[nct] d = +0: unchanged)
+            for ((z, &[c0, c1]), d) in z[..nb].iter_mut().zip(&k.class_of_row).zip(&k.d_axi_inv) {
+                *z = (*z + w[c0 as usize] * d) + w[c1 as usize] * d;
             }
         })
     }
@@ -613,7 +613,7 @@ impl Model {
     pub(crate) fn newton_update(&self, jac: &Jac, f: &[f64], dx: &mut [f64]) -> usize {
         let (na, l) = (self.na, self.layout);
         let ny = l.coupled();
-        crate::scratch::with_zeroed(ny + 3 * na, |buf| self.newton_update_in(jac, f, dx, buf))
+        crate::scratch::with_buffer(ny + 3 * na, |buf| self.newton_update_in(jac, f, dx, buf))
     }
 
     /// [`Model::newton_update`] with `buf` (ny + 3 na values) as the right-hand side and the

@@ -261,7 +261,7 @@ impl Model {
 
     /// Local (non-radiative) residual F (W; mass row kg/s).
     pub(crate) fn local_residual(&self, ld: &Loads, x: &[f64], s0: &State, dt: f64, empty: bool, f: &mut [f64]) {
-        crate::scratch::with_zeroed(self.ne + 2 * self.nm, |conv| self.local_residual_in(conv, ld, x, s0, dt, empty, f))
+        crate::scratch::with_buffer(self.ne + 2 * self.nm, |conv| self.local_residual_in(conv, ld, x, s0, dt, empty, f))
     }
 
     /// The ledger rates of a state, W: [absorbed, emitted, convected, electrical, flow enthalpy]

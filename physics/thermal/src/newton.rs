@@ -4,6 +4,7 @@ use crate::error::ThermalError;
 use crate::jacobian::Workspace;
 use crate::network::{Loads, Model};
 use crate::props::R_AIR;
+use crate::scratch::Pooled;
 use crate::state::{JacKey, State};
 use std::sync::Arc;
 
@@ -38,10 +39,9 @@ impl Model {
         }
         // mass scale: a ballonet filling the envelope
         let mscale = self.volume * ld.p_crit / (R_AIR * ld.t_air);
-        let mut f = vec![0.0; n];
-        let mut ft = vec![0.0; n];
-        let mut dx = vec![0.0; n];
-        let mut xt = vec![0.0; n];
+        // (every value of these is written before it is read)
+        let (mut f, mut ft) = (Pooled::take(n), Pooled::take(n));
+        let (mut dx, mut xt) = (Pooled::take(n), Pooled::take(n));
         // the Jacobian that produced s0, if usable for this step; rebuilt exactly if the
         // workspace holds another (restored state, other instance sharing the workspace)
         let usable =
@@ -122,7 +122,7 @@ impl Model {
             let mut accepted = false;
             let mut phi1 = f64::INFINITY;
             for _ in 0..o.line_search_halvings {
-                for ((t, a), d) in xt.iter_mut().zip(&x).zip(&dx) {
+                for ((t, a), d) in xt.iter_mut().zip(&x).zip(dx.iter()) {
                     *t = (a + lam * d).clamp(o.temperature_min, o.temperature_max);
                 }
                 xt[im] = x[im] + lam * dx[im];
@@ -148,7 +148,7 @@ impl Model {
                 last_corr = 0.0;
                 continue;
             }
-            std::mem::swap(&mut x, &mut xt);
+            std::mem::swap(&mut x, &mut *xt);
             std::mem::swap(&mut f, &mut ft);
             // slow contraction with an old Jacobian: refresh it
             let was_fresh = fresh;
