@@ -21,6 +21,7 @@
 //! enclosure's entries 78 / 97 % are kept at 1200 target elements, 52 / 76 % at 4800, 32 / 53 %
 //! at 19 200, so the blocks' share grows more slowly than n^1.5.
 
+use crate::lanes::{lane_sum, LANES};
 use crate::mesh::Geometry;
 use faer::linalg::matmul::matmul;
 use faer::linalg::solvers::Solve;
@@ -501,24 +502,37 @@ impl Circulant {
                 product(t_e, col(se), &t.inv_sin_even);
                 product(t_o, col(so), &t.inv_sin_odd);
             }
-            let mut total = 0.0;
             for c in 0..cc {
                 let q = &mut out[c * nphi..(c + 1) * nphi];
                 let (sr, tr) = (&s_cos[c * (h + 1)..(c + 1) * (h + 1)], &t_sin[c * (h - 1)..(c + 1) * (h - 1)]);
-                let s_at = |k: usize| if k.is_multiple_of(2) { sr[k / 2] } else { sr[n_even + k / 2] };
-                let t_at = |k: usize| if k.is_multiple_of(2) { tr[k / 2 - 1] } else { tr[n_even_in + k / 2] };
-                let (s0, sh) = (s_at(0), s_at(h));
-                q[0] = s0;
-                q[h] = sh;
-                total += s0 + sh;
-                for k in 1..h {
-                    let (s, t) = (s_at(k), t_at(k));
+                let (sre, sro) = sr.split_at(n_even);
+                let (tre, tro) = tr.split_at(n_even_in);
+                q[0] = sre[0];
+                q[h] = if h.is_multiple_of(2) { sre[h / 2] } else { sro[h / 2] };
+                for k in (2..h).step_by(2) {
+                    let (s, t) = (sre[k / 2], tre[k / 2 - 1]);
                     q[k] = s + t;
                     q[nphi - k] = s - t;
-                    total += s + s;
+                }
+                for k in (1..h).step_by(2) {
+                    let (s, t) = (sro[k / 2], tro[k / 2]);
+                    q[k] = s + t;
+                    q[nphi - k] = s - t;
                 }
             }
-            total
+            // the sum over the members in LANES partial sums (member i in lane i mod LANES)
+            let mut lanes = [0.0f64; LANES];
+            let chunks = out.chunks_exact(LANES);
+            let rest = chunks.remainder();
+            for ch in chunks {
+                for (l, v) in lanes.iter_mut().zip(ch) {
+                    *l += v;
+                }
+            }
+            for (l, v) in lanes.iter_mut().zip(rest) {
+                *l += v;
+            }
+            lane_sum(lanes)
         })
     }
 
