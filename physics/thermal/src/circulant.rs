@@ -121,6 +121,10 @@ pub struct Circulant {
     member: Vec<usize>,
     /// Area of each enclosure member, m² (for the energy-conserving correction).
     member_area: Vec<f64>,
+    /// The node (unknown) and the area of `member[i]`, in the same class/meridian order
+    /// ([`Circulant::set_nodes`]): the residual's gather and scatter by one index.
+    node_of: Vec<usize>,
+    area_of: Vec<f64>,
     total_area: f64,
     /// The real transforms over the meridians, folded twice (see [`Transforms`]).
     transforms: Transforms,
@@ -312,6 +316,8 @@ impl Circulant {
             n_classes: cc,
             member,
             member_area: area.to_vec(),
+            node_of: vec![],
+            area_of: vec![],
             total_area: area.iter().sum(),
             transforms: Transforms::new(nphi),
             diag_re,
@@ -367,7 +373,8 @@ impl Circulant {
             + self.member_area.len()
             + self.transforms.values())
             + 4 * (self.span_at.len() + self.span_lo.len())
-            + std::mem::size_of::<usize>() * self.member.len()
+            + 8 * self.area_of.len()
+            + std::mem::size_of::<usize>() * (self.member.len() + self.node_of.len())
     }
 
     /// Adds Q = R e to `q` (e_i = σT_i⁴ of member i, Q_i the net absorbed internal radiation, W).
@@ -390,18 +397,26 @@ impl Circulant {
     /// Subtracts Q = R e from `f[node_of(a)]` for every member a, e_a = σT⁴ of the temperature
     /// `x[node_of(a)]` (the residual's radiation term; [`Circulant::apply`] on a zeroed Q and the
     /// subtraction as one pass over the members, without gathering e or scattering Q twice).
-    pub fn subtract_absorbed(&self, nodes: &[usize], x: &[f64], f: &mut [f64]) {
+    pub fn subtract_absorbed(&self, x: &[f64], f: &mut [f64]) {
         if self.n_classes == 0 {
             return;
         }
+        assert_eq!(self.node_of.len(), self.member.len(), "Circulant::set_nodes was not called");
         let n = self.member.len();
         crate::scratch::with_buffer(n, |out| {
-            let total = self.apply_raw(|i| crate::props::SIGMA * x[nodes[self.member[i]]].powi(4), out);
+            let total = self.apply_raw(|i| crate::props::SIGMA * x[self.node_of[i]].powi(4), out);
             let s = total / self.total_area;
-            for (&a, v) in self.member.iter().zip(out.iter()) {
-                f[nodes[a]] -= (0.0 + v) - s * self.member_area[a];
+            for ((&k, v), a) in self.node_of.iter().zip(out.iter()).zip(&self.area_of) {
+                f[k] -= (0.0 + v) - s * a;
             }
         })
+    }
+
+    /// Records the node (unknown) of every enclosure member, `nodes[member]`, for
+    /// [`Circulant::subtract_absorbed`].
+    pub(crate) fn set_nodes(&mut self, nodes: &[usize]) {
+        self.node_of = self.member.iter().map(|&a| nodes[a]).collect();
+        self.area_of = self.member.iter().map(|&a| self.member_area[a]).collect();
     }
 
     /// The transformed product of the member values `load(i)` (i = c N + k: class c, meridian

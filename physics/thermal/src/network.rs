@@ -427,7 +427,7 @@ impl Model {
     pub(crate) fn radiation(&self, x: &[f64], f: &mut [f64]) {
         for e in &self.encl {
             if let Some(c) = &e.circ {
-                c.subtract_absorbed(&e.nodes, x, f);
+                c.subtract_absorbed(x, f);
                 continue;
             }
             crate::scratch::with_zeroed(e.n(), |ev| {

@@ -412,9 +412,10 @@ impl Enclosure {
             &rows,
             drop_below,
         );
-        let Some(circ) = circ else {
+        let Some(mut circ) = circ else {
             return Self::build(g, upper, eps_env, eps_mem);
         };
+        circ.set_nodes(&nodes);
         Enclosure {
             nodes,
             area,
