@@ -21,7 +21,6 @@
 //! enclosure's entries 78 / 97 % are kept at 1200 target elements, 52 / 76 % at 4800, 32 / 53 %
 //! at 19 200, so the blocks' share grows more slowly than n^1.5.
 
-use crate::lanes::{lane_sum, LANES};
 use crate::mesh::Geometry;
 use faer::linalg::matmul::matmul;
 use faer::linalg::solvers::Solve;
@@ -119,10 +118,9 @@ pub struct Circulant {
     pub n_classes: usize,
     /// Enclosure member of class c on meridian k: `member[c * N + k]`.
     member: Vec<usize>,
-    /// Area of each enclosure member, m² (for the energy-conserving correction).
-    member_area: Vec<f64>,
-    /// The node (unknown) and the area of `member[i]`, in the same class/meridian order
-    /// ([`Circulant::set_nodes`]): the residual's gather and scatter by one index.
+    /// The node (unknown) and the area (m², for the energy-conserving correction) of
+    /// `member[i]`, in the same class/meridian order: the residual's gather and scatter by one
+    /// index.
     node_of: Vec<usize>,
     area_of: Vec<f64>,
     total_area: f64,
@@ -159,7 +157,7 @@ impl Circulant {
     }
 
     /// Builds the operator of the enclosure whose members are `env` (envelope indices) then the
-    /// membrane elements `mem`, with the envelope→membrane factors `rows[c]` of each envelope
+    /// membrane elements `mem` (unknowns `nodes`, areas `area`), with the envelope→membrane factors `rows[c]` of each envelope
     /// class's meridian-0 element (`rows[c][jm]`, jm the membrane member). `classes` gives the
     /// (class, meridian) of every member, envelope classes first. Block entries outside each
     /// row's span reaching `drop_below` of the largest entry are dropped. None if a class misses
@@ -167,6 +165,7 @@ impl Circulant {
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn build(
         g: &Geometry,
+        nodes: &[usize],
         area: &[f64],
         eps: &[f64],
         n_env: usize,
@@ -311,13 +310,14 @@ impl Circulant {
             }
         }
         let off_diagonal = nmodes * (packed - cc);
+        let node_of = member.iter().map(|&a| nodes[a]).collect();
+        let area_of = member.iter().map(|&a| area[a]).collect();
         let mut out = Circulant {
             n_meridians: nphi,
             n_classes: cc,
             member,
-            member_area: area.to_vec(),
-            node_of: vec![],
-            area_of: vec![],
+            node_of,
+            area_of,
             total_area: area.iter().sum(),
             transforms: Transforms::new(nphi),
             diag_re,
@@ -370,7 +370,6 @@ impl Circulant {
             + self.diag_re.len()
             + self.mode0_full.len()
             + self.diag.len()
-            + self.member_area.len()
             + self.transforms.values())
             + 4 * (self.span_at.len() + self.span_lo.len())
             + 8 * self.area_of.len()
@@ -387,10 +386,10 @@ impl Circulant {
         let n = self.member.len();
         crate::scratch::with_buffer(n, |out| {
             let total = self.apply_raw(|i| e[self.member[i]], out);
-            for (&a, v) in self.member.iter().zip(out.iter()) {
-                q[a] += v;
+            let s = total / self.total_area;
+            for ((&a, v), area) in self.member.iter().zip(out.iter()).zip(&self.area_of) {
+                q[a] = (q[a] + v) - s * area;
             }
-            self.conserve(total, q);
         })
     }
 
@@ -401,7 +400,6 @@ impl Circulant {
         if self.n_classes == 0 {
             return;
         }
-        assert_eq!(self.node_of.len(), self.member.len(), "Circulant::set_nodes was not called");
         let n = self.member.len();
         crate::scratch::with_buffer(n, |out| {
             let total = self.apply_raw(|i| crate::props::SIGMA * x[self.node_of[i]].powi(4), out);
@@ -410,13 +408,6 @@ impl Circulant {
                 f[k] -= (0.0 + v) - s * a;
             }
         })
-    }
-
-    /// Records the node (unknown) of every enclosure member, `nodes[member]`, for
-    /// [`Circulant::subtract_absorbed`].
-    pub(crate) fn set_nodes(&mut self, nodes: &[usize]) {
-        self.node_of = self.member.iter().map(|&a| nodes[a]).collect();
-        self.area_of = self.member.iter().map(|&a| self.member_area[a]).collect();
     }
 
     /// The transformed product of the member values `load(i)` (i = c N + k: class c, meridian
@@ -535,33 +526,13 @@ impl Circulant {
                     q[nphi - k] = s - t;
                 }
             }
-            // the sum over the members in LANES partial sums (member i in lane i mod LANES)
-            let mut lanes = [0.0f64; LANES];
-            let chunks = out.chunks_exact(LANES);
-            let rest = chunks.remainder();
-            for ch in chunks {
-                for (l, v) in lanes.iter_mut().zip(ch) {
-                    *l += v;
-                }
-            }
-            for (l, v) in lanes.iter_mut().zip(rest) {
-                *l += v;
-            }
-            lane_sum(lanes)
+            crate::lanes::lane_total(out)
         })
-    }
-
-    /// Takes the global imbalance `total` (W) out of `q` in proportion to the areas.
-    fn conserve(&self, total: f64, q: &mut [f64]) {
-        let s = total / self.total_area;
-        for (qa, a) in q.iter_mut().zip(&self.member_area) {
-            *qa -= s * a;
-        }
     }
 
     /// The dense n×n operator (row-major), for tests against the dense build.
     pub fn to_dense(&self) -> Vec<f64> {
-        let n = self.member_area.len();
+        let n = self.member.len();
         let mut r = vec![0.0; n * n];
         let mut e = vec![0.0; n];
         let mut q = vec![0.0; n];

@@ -18,3 +18,19 @@ pub(crate) fn lane_sum(mut s: [f64; LANES]) -> f64 {
     }
     s[0]
 }
+
+/// Σ v in LANES partial sums (value i in lane i mod LANES), added as [`lane_sum`] does.
+pub(crate) fn lane_total(v: &[f64]) -> f64 {
+    let mut lanes = [0.0f64; LANES];
+    let chunks = v.chunks_exact(LANES);
+    let rest = chunks.remainder();
+    for ch in chunks {
+        for (l, x) in lanes.iter_mut().zip(ch) {
+            *l += x;
+        }
+    }
+    for (l, x) in lanes.iter_mut().zip(rest) {
+        *l += x;
+    }
+    lane_sum(lanes)
+}

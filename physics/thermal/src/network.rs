@@ -259,6 +259,19 @@ impl Model {
         valve_flow(self.cfg.valve_cd, self.cfg.valve_area, ld.p_crit - p, ld.rho_air, p / (R_AIR * tb.max(1.0)))
     }
 
+    /// Electrical power of array element `a` with its cells at `t_cells`, W: eq 5.42 on the
+    /// flux the cover glass transmits.
+    fn cell_power(&self, ld: &Loads, a: usize, t_cells: f64) -> f64 {
+        let m = &self.cfg.materials;
+        ld.q_tr[a] * m.eta0 * (1.0 - m.eta_ct * (t_cells - m.eta_t0))
+    }
+
+    /// Enthalpy the valve flow `md` (kg/s, > 0 into the ballonet) brings into the ballonet air,
+    /// W: inflow at the outside air's temperature, outflow at the ballonet's `tb`.
+    fn flow_enthalpy(ld: &Loads, md: f64, tb: f64) -> f64 {
+        CP_AIR * (md.max(0.0) * ld.t_air - (-md).max(0.0) * tb)
+    }
+
     /// Local (non-radiative) residual F (W; mass row kg/s).
     pub(crate) fn local_residual(&self, ld: &Loads, x: &[f64], s0: &State, dt: f64, empty: bool, f: &mut [f64]) {
         crate::scratch::with_buffer(self.ne + 2 * self.nm, |conv| self.local_residual_in(conv, ld, x, s0, dt, empty, f))
@@ -285,14 +298,14 @@ impl Model {
             emitted += m.eps_glass * SIGMA * ar * x[gl].powi(4);
             convected += ar * ld.h_ext * (x[gl] - ld.t_air);
             absorbed += ld.q_glass[a] + ld.q_pv[a];
-            elec += ld.q_tr[a] * m.eta0 * (1.0 - m.eta_ct * (x[pv] - m.eta_t0));
+            elec += self.cell_power(ld, a, x[pv]);
         }
         let mut flow = 0.0;
         if !empty {
             let (tg, tb, mb) = (x[l.t_gas()], x[l.t_ballonet()], x[l.m_ballonet()]);
             let (p, _) = self.gas_pv(tg, tb, mb, empty);
             let md = if ld.steady { 0.0 } else { self.valve(ld, p, tb) };
-            flow = CP_AIR * (md.max(0.0) * ld.t_air - (-md).max(0.0) * tb);
+            flow = Self::flow_enthalpy(ld, md, tb);
         }
         [absorbed, emitted, convected, elec, flow]
     }
@@ -397,7 +410,7 @@ impl Model {
             let qgp = self.g_gp[a] * (x[gl] - x[pv]);
             let qps = self.g_ps[a] * (x[pv] - x[su]);
             let qse = self.g_se[a] * (x[su] - x[e]);
-            let ppv = ld.q_tr[a] * m.eta0 * (1.0 - m.eta_ct * (x[pv] - m.eta_t0)); // eq 5.42 on the transmitted flux
+            let ppv = self.cell_power(ld, a, x[pv]);
             f[gl] = self.cap[gl] * (x[gl] - s0.x[gl]) * inv_dt - (ld.q_glass[a] - em - cv - qgp);
             f[pv] = self.cap[pv] * (x[pv] - s0.x[pv]) * inv_dt - (ld.q_pv[a] - ppv + qgp - qps);
             f[su] = self.cap[su] * (x[su] - s0.x[su]) * inv_dt - (qps - qse);
@@ -415,8 +428,7 @@ impl Model {
         } else {
             let vb0 = self.volume - vg0;
             let md = if ld.steady { 0.0 } else { self.valve(ld, p, tb) };
-            let (min, mout) = (md.max(0.0), (-md).max(0.0));
-            let flow = CP_AIR * (min * ld.t_air - mout * tb);
+            let flow = Self::flow_enthalpy(ld, md, tb);
             let vb = self.volume - vg;
             f[ib] = (CV_AIR * (mb * tb - mb0 * tb0) + p * (vb - vb0)) / dt - qb - flow;
             f[im] = if ld.steady { (p - ld.p_crit) * 1e-3 } else { (mb - mb0) / dt - md };
@@ -471,14 +483,13 @@ impl Model {
         (o.env_min, o.env_mean, o.env_max) = (lo, sum / at, hi);
         let (mut lo, mut hi, mut sum, mut at) = (f64::MAX, f64::MIN, 0.0, 0.0);
         let ld = self.loads(inp);
-        let m = &self.cfg.materials;
         for a in 0..self.na {
             let t = s.x[l.cells(a)];
             lo = lo.min(t);
             hi = hi.max(t);
             sum += t * self.area[l.glass(a)];
             at += self.area[l.glass(a)];
-            o.power += ld.q_tr[a] * m.eta0 * (1.0 - m.eta_ct * (t - m.eta_t0));
+            o.power += self.cell_power(&ld, a, t);
         }
         if self.na > 0 {
             (o.cell_min, o.cell_mean, o.cell_max) = (lo, sum / at, hi);

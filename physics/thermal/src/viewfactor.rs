@@ -403,6 +403,7 @@ impl Enclosure {
         classes.extend(ms.of.iter().map(|&(c, k)| (es.n_classes + c, k)));
         let circ = Circulant::build(
             g,
+            &nodes,
             &area,
             &eps,
             n_e,
@@ -412,10 +413,9 @@ impl Enclosure {
             &rows,
             drop_below,
         );
-        let Some(mut circ) = circ else {
+        let Some(circ) = circ else {
             return Self::build(g, upper, eps_env, eps_mem);
         };
-        circ.set_nodes(&nodes);
         Enclosure {
             nodes,
             area,
